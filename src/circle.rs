@@ -1,0 +1,161 @@
+//! The circle map z = F(q_e) of eqs. (5)–(9) and the rows b1, b2 of
+//! B(q_e) in eq. (11).
+//!
+//! Every point (x_e, y_e) off the y_e axis lies on exactly one circle of the
+//! family 𝒪 of eq. (5): the circle through the origin, centred on the y_e axis
+//! and tangent to the x_e axis there. θ_d is the angle of its tangent at the
+//! cart, a the signed arc length from the origin, α the heading error to that
+//! tangent.
+//!
+//! The printed formulas are written in β = y_e/x_e; they divide by zero on the
+//! y_e axis and lose all precision near y_e = 0. This module evaluates the same
+//! functions through the half-angle φ = arctan(y_e/x_e) and the unit vector
+//! (x_e, y_e)/ρ instead (derivation: proofs/circle-map.md), which is accurate
+//! over the whole plane and needs one `atan2` and, for α, b1 and b2, one
+//! `sin_cos` of θ_e.
+//!
+//! # Conventions on the singular sets (proofs/singular-sets.md)
+//! - y_e = 0, x_e ≠ 0: a = x_e, θ_d = 0; the functions are smooth there.
+//! - The set 𝒟, x_e = 0 (either sign of zero), y_e ≠ 0: every output is the
+//!   limit from x_e > 0. θ_d = π, a = (π/2)·|y_e| > 0.
+//! - The origin: θ_d = 0, a = 0, α = θ_e wrapped, b1 = cos θ_e, b2 = 0.
+//! - The set ℰ, α = −π: α is reported in (−π, π], so ℰ is reported as α = π.
+//! - b2 grows like 2/ρ; below ρ = 2/`MAX` (subnormal distances) it saturates at
+//!   ±`MAX`. [`CircleMap::b2_a`], the product the law needs, never does.
+//!
+//! Every output is finite for finite input; nothing panics.
+
+use crate::frame::ErrorPose;
+use crate::pose::wrap_angle;
+use crate::real::Real;
+
+/// The circle map at one error q_e: z = F(q_e) = (a, α) of eq. (9), the
+/// tangent angle θ_d, and the rows b1, b2 of B(q_e), eq. (11).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CircleMap<T> {
+    /// Tangent angle θ_d(x_e, y_e) of the circle at the cart, eq. (6), in
+    /// (−π, π] [rad].
+    pub theta_d: T,
+    /// Signed arc length a(x_e, y_e) from the origin to the cart along the
+    /// circle, eq. (7) [m]; it has the sign of x_e, and ρ ≤ |a| ≤ (π/2)·ρ.
+    pub a: T,
+    /// Orientation error α = θ_e − θ_d wrapped to (−π, π], eq. (8) [rad].
+    pub alpha: T,
+    /// b1 = ∂a/∂x_e·cos θ_e + ∂a/∂y_e·sin θ_e, eq. (11) [1]: the rate of a per
+    /// unit of v. |b1| ≤ √(1 + π²/4).
+    pub b1: T,
+    /// b2 = −(∂θ_d/∂x_e·cos θ_e + ∂θ_d/∂y_e·sin θ_e), eqs. (11), (13) [1/m]:
+    /// the rate of α per unit of v. |b2| ≤ 2/ρ.
+    pub b2: T,
+    /// The product b2·a [1], computed without forming b2; |b2·a| ≤ π.
+    pub b2_a: T,
+}
+
+/// The circle map F(q_e) and the rows of B(q_e), eqs. (6)–(13).
+///
+/// ```
+/// use sordalen::{ErrorPose, circle};
+/// use core::f64::consts::FRAC_PI_2;
+/// // (1, 1) lies a quarter of the way round the unit circle centred at (0, 1).
+/// let z = circle::eval(&ErrorPose::new(1.0, 1.0, FRAC_PI_2));
+/// assert!((z.a - FRAC_PI_2).abs() < 1e-15);
+/// assert!((z.theta_d - FRAC_PI_2).abs() < 1e-15);
+/// assert!(z.alpha.abs() < 1e-15); // heading along the tangent
+/// assert!((z.b1 - 1.0).abs() < 1e-15); // then a grows at the rate v
+/// ```
+#[must_use]
+pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
+    let ErrorPose { x_e: x, y_e: y, theta_e } = *q_e;
+    let zero = T::zero();
+    let one = T::one();
+    let two = T::lit(2.0);
+    let (sin_e, cos_e) = theta_e.sin_cos();
+
+    if x == zero && y == zero {
+        return CircleMap {
+            theta_d: zero,
+            a: zero,
+            alpha: wrap_angle(theta_e),
+            b1: cos_e,
+            b2: zero,
+            b2_a: zero,
+        };
+    }
+
+    let rho = x.hypot(y);
+    // The unit vector (x̂, ŷ) = (x_e, y_e)/ρ; when ρ overflows, from halved inputs.
+    let (xh, yh) = if rho.is_finite() {
+        (x / rho, y / rho)
+    } else {
+        let half = T::lit(0.5);
+        let r = (x * half).hypot(y * half);
+        ((x * half) / r, (y * half) / r)
+    };
+
+    // s = sign(x_e), with +1 on x_e = ±0; φ = arctan(y_e/x_e) in [−π/2, π/2].
+    let s = if x < zero { -one } else { one };
+    let phi = (s * y).atan2(x.abs());
+    let (sin_phi, cos_phi) = (s * yh, xh.abs());
+    let q = phi_over_sin(phi, sin_phi);
+
+    // θ_d = 2φ (eq. 6); its sine and cosine from φ's, without a trig call.
+    let u = two * phi;
+    let sin_u = two * sin_phi * cos_phi;
+    let cos_u = (cos_phi - sin_phi) * (cos_phi + sin_phi);
+    let m = tangent_normal_slope(u, sin_u, sin_phi, q);
+
+    // ∇a = t − m·n with t = (cos θ_d, sin θ_d), n = (−sin θ_d, cos θ_d).
+    let a_x = cos_u + m * sin_u;
+    let a_y = sin_u - m * cos_u;
+    let cross = yh * cos_e - xh * sin_e;
+
+    let theta_d = if u == -T::PI() { T::PI() } else { u };
+    CircleMap {
+        theta_d,
+        a: (s * rho * q).saturate(),
+        alpha: wrap_angle(theta_e - theta_d),
+        b1: a_x * cos_e + a_y * sin_e,
+        b2: (two * cross / rho).saturate(),
+        b2_a: two * s * q * cross,
+    }
+}
+
+/// q(φ) = φ/sin φ for |φ| ≤ π/2, with its limit 1 at φ = 0; in [1, π/2].
+#[inline]
+fn phi_over_sin<T: Real>(phi: T, sin_phi: T) -> T {
+    if phi == T::zero() { T::one() } else { phi / sin_phi }
+}
+
+/// m(θ_d) = (θ_d − sin θ_d)/(1 − cos θ_d) = −∇a·n, the slope of a across the
+/// circles (proofs/circle-map.md §2); odd, in [−π/2, π/2] for |θ_d| ≤ π.
+///
+/// `u` = θ_d = 2φ, `sin_u` = sin θ_d, `sin_phi` = sin φ, `q` = φ/sin φ.
+/// For |θ_d| ≥ 1 the quotient is formed directly: the numerator then cancels
+/// by at most a factor 1/(1 − sin 1) < 6.3. Below 1, θ_d − sin θ_d is a
+/// series in θ_d³ and the denominator 2 sin²φ = θ_d²/(2q²) is divided out
+/// exactly, so m = 2·θ_d·S(θ_d²)·q², which neither cancels nor underflows.
+#[inline]
+fn tangent_normal_slope<T: Real>(u: T, sin_u: T, sin_phi: T, q: T) -> T {
+    let two = T::lit(2.0);
+    if u.abs() >= T::one() {
+        return (u - sin_u) / (two * sin_phi * sin_phi);
+    }
+    // (u − sin u)/u³ = Σ_{j≥0} (−1)^j u^{2j}/(2j+3)!, truncated after u¹⁴:
+    // the first omitted term is below 6/19! < 5e-17 of the sum for |u| < 1.
+    const C: [f64; 8] = [
+        1.0 / 6.0,
+        -1.0 / 120.0,
+        1.0 / 5040.0,
+        -1.0 / 362_880.0,
+        1.0 / 39_916_800.0,
+        -1.0 / 6_227_020_800.0,
+        1.0 / 1_307_674_368_000.0,
+        -1.0 / 355_687_428_096_000.0,
+    ];
+    let w = u * u;
+    let mut series = T::lit(C[C.len() - 1]);
+    for &c in C.iter().rev().skip(1) {
+        series = series * w + T::lit(c);
+    }
+    two * u * series * q * q
+}

@@ -1,0 +1,46 @@
+//! # sordalen
+//!
+//! The piecewise-smooth feedback law of O. J. Sørdalen and C. Canudas de Wit,
+//! "Exponential Control Law for a Mobile Robot: Extension to Path Following",
+//! *IEEE Transactions on Robotics and Automation* 9(6), 1993, for a cart with
+//! unicycle kinematics q̇ = G(q)u, eq. (1).
+//!
+//! The pose error q_e is mapped onto the circles through the reference
+//! (arc length a, heading error α); the law of eqs. (14)–(15) then gives the
+//! closed loop ȧ = −γ·b1²·a, α̇ = −k·α of eq. (16).
+//!
+//! ```
+//! use sordalen::{Gains, PointLaw, Pose};
+//!
+//! let law = PointLaw::new(Gains::new(1.35, 4.60)?, Pose::new(0.0, 0.0, 0.0));
+//! let mut q = Pose::new(0.0, 1.0, core::f64::consts::FRAC_PI_2);
+//! for _ in 0..20_000 {
+//!     q = q.advance(law.command(&q), 1e-3); // 20 s at 1 kHz, zero-order hold
+//! }
+//! assert!(q.x.hypot(q.y) < 1e-6 && q.theta.abs() < 1e-6);
+//! # Ok::<(), sordalen::GainsError>(())
+//! ```
+//!
+//! Modules follow the paper: [`pose`] (eq. (1)), [`frame`] (eqs. (2)–(4)),
+//! [`circle`] (eqs. (5)–(13)), [`law`] (eqs. (14)–(16)). The core is `no_std`
+//! (build with `--no-default-features --features libm`), generic over `f32`
+//! and `f64`, and allocates nothing.
+
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("sordalen needs the `std` feature or the `libm` feature for its floating-point functions");
+
+pub mod circle;
+pub mod frame;
+pub mod law;
+pub mod pose;
+pub mod real;
+
+pub use circle::CircleMap;
+pub use frame::{ErrorPose, error_frame};
+pub use law::{Gains, GainsError, PointLaw};
+pub use pose::{Command, Pose, wrap_angle};
+pub use real::Real;
