@@ -65,7 +65,11 @@ pub struct CircleMap<T> {
 /// ```
 #[must_use]
 pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
-    let ErrorPose { x_e: x, y_e: y, theta_e } = *q_e;
+    let ErrorPose {
+        x_e: x,
+        y_e: y,
+        theta_e,
+    } = *q_e;
     let zero = T::zero();
     let one = T::one();
     let two = T::lit(2.0);
@@ -115,15 +119,37 @@ pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
         a: (s * rho * q).saturate(),
         alpha: wrap_angle(theta_e - theta_d),
         b1: a_x * cos_e + a_y * sin_e,
-        b2: (two * cross / rho).saturate(),
+        b2: b2(x, y, rho, cos_e, sin_e, cross),
         b2_a: two * s * q * cross,
+    }
+}
+
+/// b2 = 2(y_e cos θ_e − x_e sin θ_e)/ρ², eq. (13), with `cross` = ŷ cos θ_e − x̂ sin θ_e.
+///
+/// Where ρ² is a normal number, each term is one product of y_e or x_e with the normal factor
+/// 2 cos θ_e/ρ² or 2 sin θ_e/ρ², so a term is rounded once at its own magnitude even when
+/// y_e is subnormal. For extreme ρ the unit-vector form 2·cross/ρ is used, saturated at ±`MAX`
+/// where 2/ρ overflows (proofs/singular-sets.md §5).
+#[inline]
+fn b2<T: Real>(x: T, y: T, rho: T, cos_e: T, sin_e: T, cross: T) -> T {
+    let two = T::lit(2.0);
+    let rho2 = rho * rho;
+    if rho2.is_finite() && rho2 >= T::lit(4.0) * T::min_positive_value() {
+        let k2 = two / rho2;
+        (k2 * cos_e) * y - (k2 * sin_e) * x
+    } else {
+        (two * cross / rho).saturate()
     }
 }
 
 /// q(φ) = φ/sin φ for |φ| ≤ π/2, with its limit 1 at φ = 0; in [1, π/2].
 #[inline]
 fn phi_over_sin<T: Real>(phi: T, sin_phi: T) -> T {
-    if phi == T::zero() { T::one() } else { phi / sin_phi }
+    if phi == T::zero() {
+        T::one()
+    } else {
+        phi / sin_phi
+    }
 }
 
 /// m(θ_d) = (θ_d − sin θ_d)/(1 − cos θ_d) = −∇a·n, the slope of a across the

@@ -36,7 +36,11 @@ impl<T: Real> ErrorPose<T> {
     /// The error as a [`Pose`] in the reference frame.
     #[must_use]
     pub const fn as_pose(&self) -> Pose<T> {
-        Pose { x: self.x_e, y: self.y_e, theta: self.theta_e }
+        Pose {
+            x: self.x_e,
+            y: self.y_e,
+            theta: self.theta_e,
+        }
     }
 }
 

@@ -42,10 +42,14 @@ impl<T: Real> Gains<T> {
     pub fn new(gamma: T, k: T) -> Result<Self, GainsError> {
         let valid = |g: T| g.is_finite() && g > T::zero();
         if !valid(gamma) {
-            return Err(GainsError::Gamma { gamma: gamma.to_f64().unwrap_or(f64::NAN) });
+            return Err(GainsError::Gamma {
+                gamma: gamma.to_f64().unwrap_or(f64::NAN),
+            });
         }
         if !valid(k) {
-            return Err(GainsError::K { k: k.to_f64().unwrap_or(f64::NAN) });
+            return Err(GainsError::K {
+                k: k.to_f64().unwrap_or(f64::NAN),
+            });
         }
         Ok(Self { gamma, k })
     }

@@ -31,7 +31,9 @@
 #![warn(missing_docs)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
-compile_error!("sordalen needs the `std` feature or the `libm` feature for its floating-point functions");
+compile_error!(
+    "sordalen needs the `std` feature or the `libm` feature for its floating-point functions"
+);
 
 pub mod circle;
 pub mod frame;
@@ -44,3 +46,8 @@ pub use frame::{ErrorPose, error_frame};
 pub use law::{Gains, GainsError, PointLaw};
 pub use pose::{Command, Pose, wrap_angle};
 pub use real::Real;
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -92,7 +92,11 @@ pub struct Command<T> {
 #[must_use]
 #[inline]
 pub(crate) fn sinc<T: Real>(x: T) -> T {
-    if x == T::zero() { T::one() } else { x.sin() / x }
+    if x == T::zero() {
+        T::one()
+    } else {
+        x.sin() / x
+    }
 }
 
 /// The representative of `angle` in (−π, π] [rad].

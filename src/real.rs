@@ -18,7 +18,9 @@ mod sealed {
 /// The trait is sealed: the core's accuracy arguments (series cut-offs,
 /// saturation at the largest finite value) are made for IEEE 754 binary32 and
 /// binary64 and for nothing else.
-pub trait Real: Float + FloatConst + Debug + Display + Default + Send + Sync + 'static + sealed::Sealed {
+pub trait Real:
+    Float + FloatConst + Debug + Display + Default + Send + Sync + 'static + sealed::Sealed
+{
     /// The value of an `f64` literal in this type, rounded to nearest.
     fn lit(value: f64) -> Self;
 

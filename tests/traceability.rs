@@ -1,0 +1,142 @@
+//! Proofs and tests point at each other (STYLE.md, "Proofs and tests point at each other").
+//!
+//! - Every `tests/<file>.rs::<name>` cited in `proofs/*.md` is a test function in that file.
+//! - Every test function in `tests/*.rs` has a doc comment that starts
+//!   `/// Checks proofs/<file>.md §<n>`, naming a proof file that exists and a section that file
+//!   has, and is cited by that proof file.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// A test function found in a test source file.
+#[derive(Debug)]
+struct TestFn {
+    file: String,
+    name: String,
+    /// The first line of its doc comment, without `///`.
+    doc: Option<String>,
+}
+
+fn read(path: &Path) -> String {
+    fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+}
+
+fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = fs::read_dir(Path::new(ROOT).join(dir))
+        .unwrap_or_else(|e| panic!("cannot list {dir}: {e}"))
+        .map(|e| e.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == ext))
+        .collect();
+    out.sort();
+    out
+}
+
+/// The test functions of one source file: an `fn` whose attribute lines include `#[test]`.
+fn test_fns(path: &Path) -> Vec<TestFn> {
+    let text = read(path);
+    let lines: Vec<&str> = text.lines().map(str::trim).collect();
+    let file = path.file_name().expect("file name").to_string_lossy().into_owned();
+    let mut out = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let Some(rest) = line.strip_prefix("fn ") else { continue };
+        let name: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+        let mut j = i;
+        let mut is_test = false;
+        while j > 0 && lines[j - 1].starts_with("#[") {
+            j -= 1;
+            is_test |= lines[j].starts_with("#[test]");
+        }
+        if !is_test {
+            continue;
+        }
+        let mut k = j;
+        while k > 0 && lines[k - 1].starts_with("///") {
+            k -= 1;
+        }
+        let doc = (k < j).then(|| lines[k].trim_start_matches('/').trim().to_owned());
+        out.push(TestFn { file: file.clone(), name, doc });
+    }
+    out
+}
+
+/// Every `tests/<file>.rs::<name>` cited in a proof, with the proof that cites it.
+fn citations() -> Vec<(String, String, String)> {
+    let mut out = Vec::new();
+    for proof in files("proofs", "md") {
+        let text = read(&proof);
+        let proof_name = proof.file_name().expect("file name").to_string_lossy().into_owned();
+        let mut rest = text.as_str();
+        while let Some(at) = rest.find("tests/") {
+            rest = &rest[at + "tests/".len()..];
+            let cite: String =
+                rest.chars().take_while(|c| c.is_alphanumeric() || "_.:/".contains(*c)).collect();
+            if let Some((file, name)) = cite.split_once("::") {
+                out.push((proof_name.clone(), file.to_owned(), name.to_owned()));
+            }
+        }
+    }
+    out
+}
+
+fn all_tests() -> BTreeMap<(String, String), TestFn> {
+    files("tests", "rs")
+        .iter()
+        .flat_map(|p| test_fns(p))
+        .map(|t| ((t.file.clone(), t.name.clone()), t))
+        .collect()
+}
+
+/// Checks proofs/README.md §index: every test a proof cites exists.
+#[test]
+fn proofs_cite_only_existing_tests() {
+    let tests = all_tests();
+    let missing: Vec<String> = citations()
+        .into_iter()
+        .filter(|(_, file, name)| !tests.contains_key(&(file.clone(), name.clone())))
+        .map(|(proof, file, name)| format!("{proof} cites tests/{file}::{name}"))
+        .collect();
+    assert!(missing.is_empty(), "cited tests that do not exist:\n{}", missing.join("\n"));
+}
+
+/// Checks proofs/README.md §index: every test names an existing proof and section, and that
+/// proof cites it back.
+#[test]
+fn every_test_names_its_proof() {
+    let cited: Vec<(String, String, String)> = citations();
+    let mut problems = Vec::new();
+    for t in all_tests().values() {
+        let Some(doc) = &t.doc else {
+            problems.push(format!("tests/{}::{} has no doc comment", t.file, t.name));
+            continue;
+        };
+        let Some(rest) = doc.strip_prefix("Checks proofs/") else {
+            problems.push(format!("tests/{}::{}: doc does not start `Checks proofs/`", t.file, t.name));
+            continue;
+        };
+        let Some((proof, after)) = rest.split_once(' ') else {
+            problems.push(format!("tests/{}::{}: no section after the proof file", t.file, t.name));
+            continue;
+        };
+        let section: String = after
+            .trim_start()
+            .chars()
+            .take_while(|c| !c.is_whitespace() && *c != ':' && *c != ',')
+            .collect();
+        let path = Path::new(ROOT).join("proofs").join(proof);
+        if !path.exists() {
+            problems.push(format!("tests/{}::{} names {proof}, which does not exist", t.file, t.name));
+            continue;
+        }
+        if !section.starts_with('§') || !read(&path).contains(section.as_str()) {
+            problems.push(format!("tests/{}::{} names {proof} {section}, not found there", t.file, t.name));
+        }
+        let cites_back = cited.iter().any(|(p, f, n)| p == proof && *f == t.file && *n == t.name);
+        if !cites_back {
+            problems.push(format!("tests/{}::{} is not cited by {proof}", t.file, t.name));
+        }
+    }
+    assert!(problems.is_empty(), "traceability problems:\n{}", problems.join("\n"));
+}
