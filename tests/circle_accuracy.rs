@@ -61,3 +61,32 @@ proptest! {
         check(&q_e)?;
     }
 }
+
+/// Checks proofs/circle-map.md §1: θ_d just above −π (x_e slightly negative, y_e > 0) rounds to
+/// −fl(π) and is reported as fl(π), the same angle. Shrunk failure of
+/// `circle_map_matches_high_precision_oracle` (regression file), when angles were compared as
+/// numbers.
+#[test]
+fn theta_d_next_to_minus_pi_is_the_same_angle() {
+    let q_e = ErrorPose::new(-1.422_299_259_446_399_1e-176, 1.0, 0.0);
+    let z = circle::eval(&q_e);
+    assert_eq!(z.theta_d, core::f64::consts::PI);
+    assert_eq!(angle_distance(z.theta_d, exact(q_e.x_e, q_e.y_e, q_e.theta_e).theta_d), 0.0);
+    check(&q_e).expect("accurate");
+}
+
+/// Checks proofs/circle-map.md §5: a subnormal θ_d is accurate to a unit of the least subnormal,
+/// the floor of the metric. Shrunk failure of `circle_map_is_accurate_at_the_edges`, when the
+/// metric had no floor.
+#[test]
+fn subnormal_theta_d_is_within_the_floor() {
+    check(&ErrorPose::new(7.063_236_831_239_666e-5, 1e-323, 0.0)).expect("accurate");
+}
+
+/// Checks proofs/circle-map.md §5: b2 with a subnormal y_e is rounded once at its own magnitude.
+/// Shrunk failure of `circle_map_is_accurate_at_the_edges`, when b2 was formed from the rounded
+/// unit vector ŷ = y_e/ρ (scaled error 4.4e-6).
+#[test]
+fn b2_with_subnormal_y_e_is_rounded_once() {
+    check(&ErrorPose::new(0.001_481_494_109_708_180_3, 5e-324, 0.0)).expect("accurate");
+}
