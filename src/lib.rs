@@ -38,14 +38,18 @@ compile_error!(
 pub mod circle;
 pub mod frame;
 pub mod law;
+pub mod path;
 pub mod pose;
 pub mod real;
+pub mod sequencer;
 
 pub use circle::CircleMap;
 pub use frame::{ErrorPose, error_frame};
 pub use law::{Gains, GainsError, PointLaw};
+pub use path::{Path, PathError, Waypoint};
 pub use pose::{Command, Pose, wrap_angle};
 pub use real::Real;
+pub use sequencer::{Phase, Sequencer, Step};
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]
