@@ -42,6 +42,8 @@ pub mod path;
 pub mod pose;
 pub mod real;
 pub mod sequencer;
+#[cfg(feature = "sim")]
+pub mod sim;
 
 pub use circle::CircleMap;
 pub use frame::{ErrorPose, error_frame};

@@ -76,6 +76,20 @@ pub enum Phase {
     Arrived,
 }
 
+/// What a continuous-time event did ([`Sequencer::fire`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Event {
+    /// The index advanced to `to`.
+    Switched {
+        /// The new I.
+        to: usize,
+    },
+    /// The cart came within the arrival distance of p_n and started aligning.
+    Aligning,
+    /// The heading came within the arrival tolerance: arrived.
+    Arrived,
+}
+
 /// Why the index advanced.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Switch {
@@ -228,7 +242,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         }
         match &self.leg {
             None => Phase::Start,
-            Some(leg) => leg_phase(leg, self.tau(t), &self.config).0,
+            Some(leg) => leg_phase(leg, self.tau(t), self.tau(t), &self.config).0,
         }
     }
 
@@ -343,13 +357,19 @@ impl<'a, T: Real> Sequencer<'a, T> {
     /// switching or arrival checks: the right-hand side the continuous-time simulator integrates.
     #[must_use]
     pub fn evaluate(&self, t: T, z: &CircleMap<T>) -> Step<T> {
+        self.evaluate_in(t, t, z)
+    }
+
+    /// [`Sequencer::evaluate`] with the phase taken at `phase_time` and the speed law evaluated
+    /// at `t` (see [`Sequencer::command_at`]).
+    fn evaluate_in(&self, phase_time: T, t: T, z: &CircleMap<T>) -> Step<T> {
         let gamma = self.gains.gamma();
         let (phase, law) = match &self.leg {
             None => {
                 let f = T::one() - (-self.config.lambda_start * self.tau(t)).exp();
                 (Phase::Start, Speed::Feedback(f))
             }
-            Some(leg) => leg_phase(leg, self.tau(t), &self.config),
+            Some(leg) => leg_phase(leg, self.tau(phase_time), self.tau(t), &self.config),
         };
         // v and b2·v; the feedback family uses the bounded product b2·a (circle-map.md §3).
         let (v, b2_v) = match law {
@@ -372,6 +392,87 @@ impl<'a, T: Real> Sequencer<'a, T> {
             switch: None,
         }
     }
+
+    /// Continuous-time use: the command at time `t` and pose `q` in the current mode, with the
+    /// phase of the leg taken at `phase_time` (so that an integrator step that ends on a
+    /// breakpoint keeps the phase it started in). No switching, no latching: the right-hand side
+    /// of the switched system between events.
+    #[must_use]
+    pub fn command_at(&self, phase_time: T, t: T, q: &Pose<T>) -> Step<T> {
+        let q_e = error_frame(q, &self.target());
+        let z = circle::eval(&q_e);
+        if self.arrived {
+            return Step {
+                command: Command::default(),
+                index: self.index,
+                phase: Phase::Arrived,
+                a: z.a,
+                alpha: z.alpha,
+                switch: None,
+            };
+        }
+        if self.aligning {
+            let mut step = self.align(&q_e, &z);
+            step.phase = Phase::Align;
+            step.command.omega = -self.gains.k() * q_e.theta_e;
+            return step;
+        }
+        self.evaluate_in(phase_time, t, &z)
+    }
+
+    /// Continuous-time use: the event function of the current mode, whose crossing of zero from
+    /// above calls for [`Sequencer::fire`]: |a| − ε_I while I < n; at I = n the distance to p_n
+    /// less `arrival_distance`, then, while aligning, |θ_e| less `arrival_heading`. `None` once
+    /// arrived.
+    #[must_use]
+    pub fn guard(&self, q: &Pose<T>) -> Option<T> {
+        if self.arrived {
+            return None;
+        }
+        let q_e = error_frame(q, &self.target());
+        Some(match self.path.eps(self.index) {
+            Some(eps) => circle::eval(&q_e).a.abs() - eps,
+            None if self.aligning => q_e.theta_e.abs() - self.config.arrival_heading,
+            None => q_e.x_e.hypot(q_e.y_e) - self.config.arrival_distance,
+        })
+    }
+
+    /// Continuous-time use: takes the event of the current mode at time `t` (the guard reached
+    /// zero): switches to p_{I+1}, or starts aligning at p_n, or arrives.
+    pub fn fire(&mut self, t: T) -> Event {
+        self.t_last = t;
+        if self.index < self.path.len() {
+            self.advance_index(t);
+            Event::Switched { to: self.index }
+        } else if !self.aligning {
+            self.aligning = true;
+            Event::Aligning
+        } else {
+            self.arrived = true;
+            Event::Arrived
+        }
+    }
+
+    /// Continuous-time use: the first time after `t` at which the phase of the current leg
+    /// changes by the clock alone (end of the stand-still, τ_f, τ_f + ℑ), if any.
+    #[must_use]
+    pub fn next_breakpoint(&self, t: T) -> Option<T> {
+        let leg = self
+            .leg
+            .as_ref()
+            .filter(|_| !self.aligning && !self.arrived)?;
+        let start = self.t_switch + leg.dwell;
+        let mut times = [Some(start), None, None];
+        if let Profile::Cubic { tau_f } = leg.profile {
+            times[1] = Some(start + tau_f);
+            times[2] = Some(start + tau_f + self.config.overrun);
+        }
+        times
+            .into_iter()
+            .flatten()
+            .filter(|&b| b > t)
+            .fold(None, |m: Option<T>, b| Some(m.map_or(b, |m| m.min(b))))
+    }
 }
 
 /// The speed law of a phase: a profile value, or the feedback v = −γ b1 a·f with factor f.
@@ -381,21 +482,26 @@ enum Speed<T> {
     Feedback(T),
 }
 
-/// The phase and speed law of leg `leg` at τ since its switch.
-fn leg_phase<T: Real>(leg: &Leg<T>, tau: T, config: &Config<T>) -> (Phase, Speed<T>) {
-    if tau < leg.dwell {
+/// The phase of leg `leg` at `tau_phase` since its switch, and its speed law evaluated at `tau`.
+///
+/// The two times differ only inside a step of the continuous-time integrator, which is cut at
+/// every breakpoint and evaluates the whole step in the phase of its midpoint; elsewhere both
+/// are τ. The boundaries belong to the earlier phase (τ ≤ τ_f is on the cubic).
+fn leg_phase<T: Real>(leg: &Leg<T>, tau_phase: T, tau: T, config: &Config<T>) -> (Phase, Speed<T>) {
+    if tau_phase < leg.dwell {
         return (Phase::StandStill, Speed::Profile(T::zero()));
     }
-    let tau = tau - leg.dwell;
+    let tau_phase = tau_phase - leg.dwell;
+    let tau = (tau - leg.dwell).max(T::zero());
     let from_rest = || T::one() - (-config.lambda_start * tau).exp();
     match leg.profile {
         Profile::Cubic { tau_f } => {
-            if tau <= tau_f {
+            if tau_phase <= tau_f {
                 (
                     Phase::Transit,
                     Speed::Profile(cubic(leg.v_prev, leg.v_next, tau / tau_f)),
                 )
-            } else if tau <= tau_f + config.overrun {
+            } else if tau_phase <= tau_f + config.overrun {
                 (Phase::Overrun, Speed::Profile(leg.v_next))
             } else {
                 (Phase::Feedback, Speed::Feedback(T::one()))

@@ -1,0 +1,519 @@
+//! Closed-loop simulation of the cart under the point law or the sequencer (feature `sim`).
+//!
+//! Two modes:
+//! - [`Mode::Continuous`]: fixed-step classical RK4 on the switched system. Every step is cut at
+//!   the clock breakpoints of the current leg (end of a stand-still, τ_f, τ_f + ℑ), and the state
+//!   events (|a| − ε_I = 0, arrival) are located inside a step to [`EVENT_TIME_TOL`] by the
+//!   Illinois variant of regula falsi on the RK4 step length; the step then restarts in the new
+//!   mode (proofs/simulator.md).
+//! - [`Mode::Sampled`]: a zero-order hold at period h, with eq. (1) solved exactly between samples
+//!   ([`Pose::advance`]) and [`Sequencer::step`] called at every sample, as on a robot.
+//!
+//! Optional seeded Gaussian noise is added to the pose the controller measures (sampled mode).
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+use crate::frame::error_frame;
+use crate::law::PointLaw;
+use crate::pose::{Command, Pose, wrap_angle};
+use crate::sequencer::{Config, Event, Phase, Sequencer};
+
+/// Events are located to this accuracy in time [s].
+pub const EVENT_TIME_TOL: f64 = 1e-12;
+
+/// How the loop is closed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Mode {
+    /// Continuous time: RK4 with fixed step `step` [s] and event location.
+    Continuous {
+        /// The RK4 step [s], > 0.
+        step: f64,
+    },
+    /// Sampled data: the command is computed every `period` [s] and held.
+    Sampled {
+        /// The sampling period h [s], > 0.
+        period: f64,
+    },
+}
+
+/// Seeded Gaussian noise on the measured pose (sampled mode only).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// Seed of the generator (ChaCha8: reproducible across platforms).
+    pub seed: u64,
+    /// Standard deviation of x and y [m], ≥ 0.
+    pub position: f64,
+    /// Standard deviation of θ [rad], ≥ 0.
+    pub heading: f64,
+}
+
+/// What to simulate for how long.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Simulated time [s], > 0.
+    pub duration: f64,
+    /// Continuous or sampled.
+    pub mode: Mode,
+    /// Measurement noise, sampled mode only.
+    pub noise: Option<Noise>,
+}
+
+/// Why a simulation could not run.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// A setting is NaN, infinite or out of range.
+    #[error("simulation setting {field} = {value} is out of range ({range})")]
+    OutOfRange {
+        /// The setting.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The allowed range, in words.
+        range: &'static str,
+    },
+    /// Noise was asked for in continuous mode.
+    #[error("measurement noise needs the sampled mode")]
+    NoiseNeedsSampled,
+}
+
+/// One recorded instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time [s].
+    pub t: f64,
+    /// The true pose.
+    pub pose: Pose<f64>,
+    /// The command applied from this instant.
+    pub command: Command<f64>,
+    /// I, the 1-based point of attraction (1 for the point law).
+    pub index: usize,
+    /// The phase (`Start` … `Arrived`; the point law reports `Start` until it aligns).
+    pub phase: Phase,
+}
+
+/// One switch of the index.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwitchRecord {
+    /// Time [s].
+    pub t: f64,
+    /// The new I.
+    pub to_index: usize,
+    /// v just before the switch [m/s].
+    pub v_before: f64,
+    /// v just after the switch [m/s].
+    pub v_after: f64,
+    /// The pose at the switch.
+    pub pose: Pose<f64>,
+}
+
+/// The result of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// Every step (continuous) or sample (sampled), from t = 0 to the end.
+    pub samples: Vec<Sample>,
+    /// Every switch of the index, in order.
+    pub switches: Vec<SwitchRecord>,
+    /// The first time the controller reported `Arrived`.
+    pub arrival_time: Option<f64>,
+}
+
+impl Outcome {
+    /// The last pose.
+    #[must_use]
+    pub fn final_pose(&self) -> Pose<f64> {
+        self.samples.last().map_or_else(Pose::default, |s| s.pose)
+    }
+
+    /// max |v| over the run [m/s].
+    #[must_use]
+    pub fn max_abs_v(&self) -> f64 {
+        self.samples
+            .iter()
+            .map(|s| s.command.v.abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// max |ω| over the run [rad/s].
+    #[must_use]
+    pub fn max_abs_omega(&self) -> f64 {
+        self.samples
+            .iter()
+            .map(|s| s.command.omega.abs())
+            .fold(0.0, f64::max)
+    }
+}
+
+fn check(field: &'static str, value: f64, ok: bool, range: &'static str) -> Result<(), SimError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(SimError::OutOfRange {
+            field,
+            value,
+            range,
+        })
+    }
+}
+
+impl Settings {
+    fn validate(&self) -> Result<f64, SimError> {
+        check("duration", self.duration, self.duration > 0.0, "> 0")?;
+        let h = match self.mode {
+            Mode::Continuous { step } => {
+                check("step", step, step > 0.0, "> 0")?;
+                if self.noise.is_some() {
+                    return Err(SimError::NoiseNeedsSampled);
+                }
+                step
+            }
+            Mode::Sampled { period } => {
+                check("step", period, period > 0.0, "> 0")?;
+                period
+            }
+        };
+        if let Some(n) = self.noise {
+            check("noise.position", n.position, n.position >= 0.0, ">= 0")?;
+            check("noise.heading", n.heading, n.heading >= 0.0, ">= 0")?;
+        }
+        Ok(h)
+    }
+}
+
+/// A controller the simulator can close the loop with.
+trait Plant {
+    fn command(&self, phase_time: f64, t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase);
+    fn guard(&self, q: &Pose<f64>) -> Option<f64>;
+    fn fire(&mut self, t: f64) -> Event;
+    fn next_breakpoint(&self, t: f64) -> Option<f64>;
+    fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, Phase, bool);
+}
+
+impl Plant for Sequencer<'_, f64> {
+    fn command(&self, phase_time: f64, t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase) {
+        let s = self.command_at(phase_time, t, q);
+        (s.command, s.index, s.phase)
+    }
+    fn guard(&self, q: &Pose<f64>) -> Option<f64> {
+        Sequencer::guard(self, q)
+    }
+    fn fire(&mut self, t: f64) -> Event {
+        Sequencer::fire(self, t)
+    }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        Sequencer::next_breakpoint(self, t)
+    }
+    fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, Phase, bool) {
+        let s = self.step(t, measured);
+        (s.command, s.index, s.phase, s.switch.is_some())
+    }
+}
+
+/// The point law of Section II with the sequencer's stop-and-align arrival at its reference.
+struct PointPlant {
+    law: PointLaw<f64>,
+    config: Config<f64>,
+    aligning: bool,
+    arrived: bool,
+}
+
+impl Plant for PointPlant {
+    fn command(&self, _phase_time: f64, _t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase) {
+        if self.arrived {
+            return (Command::default(), 1, Phase::Arrived);
+        }
+        if self.aligning {
+            let theta_e = error_frame(q, self.law.reference()).theta_e;
+            return (
+                Command {
+                    v: 0.0,
+                    omega: -self.law.gains().k() * theta_e,
+                },
+                1,
+                Phase::Align,
+            );
+        }
+        (self.law.command(q), 1, Phase::Start)
+    }
+    fn guard(&self, q: &Pose<f64>) -> Option<f64> {
+        if self.arrived {
+            return None;
+        }
+        let q_e = error_frame(q, self.law.reference());
+        Some(if self.aligning {
+            q_e.theta_e.abs() - self.config.arrival_heading
+        } else {
+            q_e.x_e.hypot(q_e.y_e) - self.config.arrival_distance
+        })
+    }
+    fn fire(&mut self, _t: f64) -> Event {
+        if self.aligning {
+            self.arrived = true;
+            Event::Arrived
+        } else {
+            self.aligning = true;
+            Event::Aligning
+        }
+    }
+    fn next_breakpoint(&self, _t: f64) -> Option<f64> {
+        None
+    }
+    fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, Phase, bool) {
+        while self.guard(measured).is_some_and(|g| g <= 0.0) {
+            self.fire(t);
+        }
+        let (u, i, p) = self.command(t, t, measured);
+        (u, i, p, false)
+    }
+}
+
+/// Runs the sequencer along its path from `start`.
+pub fn run_path(
+    seq: Sequencer<'_, f64>,
+    start: Pose<f64>,
+    settings: &Settings,
+) -> Result<Outcome, SimError> {
+    run(seq, start, settings)
+}
+
+/// Runs the point law of Section II from `start`, ending with the stop-and-align arrival rule
+/// of the sequencer with the tolerances of `config`.
+pub fn run_point(
+    law: PointLaw<f64>,
+    config: Config<f64>,
+    start: Pose<f64>,
+    settings: &Settings,
+) -> Result<Outcome, SimError> {
+    run(
+        PointPlant {
+            law,
+            config,
+            aligning: false,
+            arrived: false,
+        },
+        start,
+        settings,
+    )
+}
+
+fn run<P: Plant>(mut plant: P, start: Pose<f64>, settings: &Settings) -> Result<Outcome, SimError> {
+    let h = settings.validate()?;
+    match settings.mode {
+        Mode::Continuous { .. } => Ok(continuous(&mut plant, start, settings.duration, h)),
+        Mode::Sampled { .. } => Ok(sampled(
+            &mut plant,
+            start,
+            settings.duration,
+            h,
+            settings.noise,
+        )),
+    }
+}
+
+/// One classical RK4 step of q̇ = G(q)u(t, q) of length `h` from (t, q), in the phase of
+/// `phase_time`.
+fn rk4<P: Plant>(plant: &P, phase_time: f64, t: f64, q: &Pose<f64>, h: f64) -> Pose<f64> {
+    let f = |t: f64, q: &Pose<f64>| q.rate(plant.command(phase_time, t, q).0);
+    let at = |q: &Pose<f64>, k: &Pose<f64>, c: f64| {
+        Pose::new(q.x + c * k.x, q.y + c * k.y, q.theta + c * k.theta)
+    };
+    let k1 = f(t, q);
+    let k2 = f(t + h / 2.0, &at(q, &k1, h / 2.0));
+    let k3 = f(t + h / 2.0, &at(q, &k2, h / 2.0));
+    let k4 = f(t + h, &at(q, &k3, h));
+    Pose::new(
+        q.x + h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
+        q.y + h / 6.0 * (k1.y + 2.0 * k2.y + 2.0 * k3.y + k4.y),
+        wrap_angle(q.theta + h / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta)),
+    )
+}
+
+/// The step length in (0, h] at which the guard of the RK4 step from (t, q) reaches zero, given
+/// g(0) > 0 ≥ g(h): Illinois regula falsi, to [`EVENT_TIME_TOL`].
+fn locate<P: Plant>(
+    plant: &P,
+    phase_time: f64,
+    t: f64,
+    q: &Pose<f64>,
+    h: f64,
+    g0: f64,
+    g1: f64,
+) -> f64 {
+    let g = |s: f64| plant.guard(&rk4(plant, phase_time, t, q, s)).unwrap_or(0.0);
+    let (mut lo, mut hi, mut g_lo, mut g_hi) = (0.0, h, g0, g1);
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if hi - lo <= EVENT_TIME_TOL {
+            break;
+        }
+        let mut s = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+        if !(s > lo && s < hi) {
+            s = 0.5 * (lo + hi);
+        }
+        let gs = g(s);
+        if gs > 0.0 {
+            lo = s;
+            g_lo = gs;
+            if side == 1 {
+                g_hi *= 0.5;
+            }
+            side = 1;
+        } else {
+            hi = s;
+            g_hi = gs;
+            if side == -1 {
+                g_lo *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    hi
+}
+
+fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) -> Outcome {
+    let mut out = Outcome {
+        samples: Vec::with_capacity((duration / h) as usize + 16),
+        switches: Vec::new(),
+        arrival_time: None,
+    };
+    let (mut t, mut q) = (0.0, start);
+    fire_pending(plant, t, &q, &mut out);
+    record(plant, t, &q, &mut out);
+    while t < duration && out.arrival_time.is_none() {
+        let mut step = h.min(duration - t);
+        let mut t_next = if step < h { duration } else { t + step };
+        if let Some(b) = plant.next_breakpoint(t).filter(|&b| b < t_next) {
+            step = b - t;
+            t_next = b;
+        }
+        }
+        let mid = t + step / 2.0;
+        let q1 = rk4(plant, mid, t, &q, step);
+        let (g0, g1) = (plant.guard(&q), plant.guard(&q1));
+        match (g0, g1) {
+            (Some(g0), Some(g1)) if g0 > 0.0 && g1 <= 0.0 => {
+                let s = locate(plant, mid, t, &q, step, g0, g1);
+                q = rk4(plant, mid, t, &q, s);
+                t += s;
+                let v_before = plant.command(t, t, &q).0.v;
+                let event = plant.fire(t);
+                note_event(event, t, v_before, plant, &q, &mut out);
+                fire_pending(plant, t, &q, &mut out);
+            }
+            _ => {
+                q = q1;
+                t = t_next;
+            }
+        }
+        record(plant, t, &q, &mut out);
+    }
+    if out.arrival_time.is_some() && t < duration {
+        let mut last = *out.samples.last().expect("at least the initial sample");
+        last.t = duration;
+        out.samples.push(last);
+    }
+    out
+}
+
+/// Takes every event whose guard is already ≤ 0 at (t, q) (bounded: each advances the mode).
+fn fire_pending<P: Plant>(plant: &mut P, t: f64, q: &Pose<f64>, out: &mut Outcome) {
+    while plant.guard(q).is_some_and(|g| g <= 0.0) {
+        let v_before = plant.command(t, t, q).0.v;
+        let event = plant.fire(t);
+        note_event(event, t, v_before, plant, q, out);
+    }
+}
+
+fn note_event<P: Plant>(
+    event: Event,
+    t: f64,
+    v_before: f64,
+    plant: &P,
+    q: &Pose<f64>,
+    out: &mut Outcome,
+) {
+    match event {
+        Event::Switched { to } => {
+            let v_after = plant.command(t, t, q).0.v;
+            out.switches.push(SwitchRecord {
+                t,
+                to_index: to,
+                v_before,
+                v_after,
+                pose: *q,
+            });
+        }
+        Event::Aligning => {}
+        Event::Arrived => out.arrival_time = Some(t),
+    }
+}
+
+fn record<P: Plant>(plant: &P, t: f64, q: &Pose<f64>, out: &mut Outcome) {
+    let (command, index, phase) = plant.command(t, t, q);
+    out.samples.push(Sample {
+        t,
+        pose: *q,
+        command,
+        index,
+        phase,
+    });
+}
+
+fn sampled<P: Plant>(
+    plant: &mut P,
+    start: Pose<f64>,
+    duration: f64,
+    h: f64,
+    noise: Option<Noise>,
+) -> Outcome {
+    let steps = (duration / h).ceil() as usize;
+    let mut out = Outcome {
+        samples: Vec::with_capacity(steps + 1),
+        switches: Vec::new(),
+        arrival_time: None,
+    };
+    let mut rng = noise.map(|n| (ChaCha8Rng::seed_from_u64(n.seed), n));
+    let mut q = start;
+    let mut v_prev = 0.0;
+    for k in 0..=steps {
+        let t = (k as f64 * h).min(duration);
+        let measured = match &mut rng {
+            None => q,
+            Some((rng, n)) => {
+                let mut draw = |sigma: f64| Normal::new(0.0, sigma).map_or(0.0, |d| d.sample(rng));
+                Pose::new(
+                    q.x + draw(n.position),
+                    q.y + draw(n.position),
+                    wrap_angle(q.theta + draw(n.heading)),
+                )
+            }
+        };
+        let (command, index, phase, switched) = plant.sample(t, &measured);
+        if switched {
+            out.switches.push(SwitchRecord {
+                t,
+                to_index: index,
+                v_before: v_prev,
+                v_after: command.v,
+                pose: q,
+            });
+        }
+        if phase == Phase::Arrived && out.arrival_time.is_none() {
+            out.arrival_time = Some(t);
+        }
+        out.samples.push(Sample {
+            t,
+            pose: q,
+            command,
+            index,
+            phase,
+        });
+        v_prev = command.v;
+        if k < steps {
+            let dt = ((k + 1) as f64 * h).min(duration) - t;
+            q = q.advance(command, dt);
+        }
+    }
+    out
+}
