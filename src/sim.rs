@@ -387,7 +387,6 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
             step = b - t;
             t_next = b;
         }
-        }
         let mid = t + step / 2.0;
         let q1 = rk4(plant, mid, t, &q, step);
         let (g0, g1) = (plant.guard(&q), plant.guard(&q1));
