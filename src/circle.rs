@@ -86,14 +86,18 @@ pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
         };
     }
 
-    let rho = x.hypot(y);
+    let rho = T::norm(x, y);
+    // 1/ρ where ρ² is safely normal (then 2/ρ² = 2·inv² too), else `None`.
+    let inv = (rho > T::NORM_SMALL && rho < T::NORM_BIG).then(|| one / rho);
     // The unit vector (x̂, ŷ) = (x_e, y_e)/ρ; when ρ overflows, from halved inputs.
-    let (xh, yh) = if rho.is_finite() {
-        (x / rho, y / rho)
-    } else {
-        let half = T::lit(0.5);
-        let r = (x * half).hypot(y * half);
-        ((x * half) / r, (y * half) / r)
+    let (xh, yh) = match inv {
+        Some(inv) => (x * inv, y * inv),
+        None if rho.is_finite() => (x / rho, y / rho),
+        None => {
+            let half = T::lit(0.5);
+            let r = (x * half).hypot(y * half);
+            ((x * half) / r, (y * half) / r)
+        }
     };
 
     // s = sign(x_e), with +1 on x_e = ±0; φ = arctan(y_e/x_e) in [−π/2, π/2].
@@ -119,26 +123,27 @@ pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
         a: (s * rho * q).saturate(),
         alpha: wrap_angle(theta_e - theta_d),
         b1: a_x * cos_e + a_y * sin_e,
-        b2: b2(x, y, rho, cos_e, sin_e, cross),
+        b2: b2(x, y, rho, inv, cos_e, sin_e, cross),
         b2_a: two * s * q * cross,
     }
 }
 
-/// b2 = 2(y_e cos θ_e − x_e sin θ_e)/ρ², eq. (13), with `cross` = ŷ cos θ_e − x̂ sin θ_e.
+/// b2 = 2(y_e cos θ_e − x_e sin θ_e)/ρ², eq. (13), with `cross` = ŷ cos θ_e − x̂ sin θ_e and
+/// `inv` = 1/ρ where ρ² is safely normal.
 ///
-/// Where ρ² is a normal number, each term is one product of y_e or x_e with the normal factor
-/// 2 cos θ_e/ρ² or 2 sin θ_e/ρ², so a term is rounded once at its own magnitude even when
-/// y_e is subnormal. For extreme ρ the unit-vector form 2·cross/ρ is used, saturated at ±`MAX`
-/// where 2/ρ overflows (proofs/singular-sets.md §5).
+/// There, each term is one product of y_e or x_e with the normal factor 2 cos θ_e/ρ² or
+/// 2 sin θ_e/ρ², so a term is rounded once at its own magnitude even when y_e is subnormal.
+/// For extreme ρ the unit-vector form 2·cross/ρ is used, saturated at ±`MAX` where 2/ρ
+/// overflows (proofs/singular-sets.md §5).
 #[inline]
-fn b2<T: Real>(x: T, y: T, rho: T, cos_e: T, sin_e: T, cross: T) -> T {
+fn b2<T: Real>(x: T, y: T, rho: T, inv: Option<T>, cos_e: T, sin_e: T, cross: T) -> T {
     let two = T::lit(2.0);
-    let rho2 = rho * rho;
-    if rho2.is_finite() && rho2 >= T::lit(4.0) * T::min_positive_value() {
-        let k2 = two / rho2;
-        (k2 * cos_e) * y - (k2 * sin_e) * x
-    } else {
-        (two * cross / rho).saturate()
+    match inv {
+        Some(inv) => {
+            let k2 = two * inv * inv;
+            (k2 * cos_e) * y - (k2 * sin_e) * x
+        }
+        None => (two * cross / rho).saturate(),
     }
 }
 
@@ -178,10 +183,15 @@ fn tangent_normal_slope<T: Real>(u: T, sin_u: T, sin_phi: T, q: T) -> T {
         1.0 / 1_307_674_368_000.0,
         -1.0 / 355_687_428_096_000.0,
     ];
+    // Estrin's scheme: a dependency chain of depth 4 instead of Horner's 8.
+    let c = |i: usize| T::lit(C[i]);
     let w = u * u;
-    let mut series = T::lit(C[C.len() - 1]);
-    for &c in C.iter().rev().skip(1) {
-        series = series * w + T::lit(c);
-    }
+    let w2 = w * w;
+    let w4 = w2 * w2;
+    let p01 = c(0) + c(1) * w;
+    let p23 = c(2) + c(3) * w;
+    let p45 = c(4) + c(5) * w;
+    let p67 = c(6) + c(7) * w;
+    let series = (p01 + w2 * p23) + w4 * (p45 + w2 * p67);
     two * u * series * q * q
 }

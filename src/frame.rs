@@ -44,6 +44,42 @@ impl<T: Real> ErrorPose<T> {
     }
 }
 
+/// A reference configuration q_r with T(θ_r) of eq. (3) precomputed: the frame in which errors
+/// are measured. Building it costs one `sin_cos`; each [`Frame::error`] then costs none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame<T> {
+    reference: Pose<T>,
+    sin: T,
+    cos: T,
+}
+
+impl<T: Real> Frame<T> {
+    /// The frame of `reference`.
+    #[must_use]
+    pub fn new(reference: Pose<T>) -> Self {
+        let (sin, cos) = reference.theta.sin_cos();
+        Self { reference, sin, cos }
+    }
+
+    /// q_r.
+    #[must_use]
+    pub const fn reference(&self) -> &Pose<T> {
+        &self.reference
+    }
+
+    /// q_e = T(θ_r)(q − q_r), eqs. (2)–(3), with θ_e wrapped to (−π, π].
+    #[must_use]
+    pub fn error(&self, q: &Pose<T>) -> ErrorPose<T> {
+        let dx = q.x - self.reference.x;
+        let dy = q.y - self.reference.y;
+        ErrorPose {
+            x_e: self.cos * dx + self.sin * dy,
+            y_e: self.cos * dy - self.sin * dx,
+            theta_e: wrap_angle(q.theta - self.reference.theta),
+        }
+    }
+}
+
 /// q_e = T(θ_r)(q − q_r), eqs. (2)–(3), with θ_e wrapped to (−π, π].
 ///
 /// ```
@@ -58,14 +94,7 @@ impl<T: Real> ErrorPose<T> {
 /// ```
 #[must_use]
 pub fn error_frame<T: Real>(q: &Pose<T>, q_r: &Pose<T>) -> ErrorPose<T> {
-    let (sin, cos) = q_r.theta.sin_cos();
-    let dx = q.x - q_r.x;
-    let dy = q.y - q_r.y;
-    ErrorPose {
-        x_e: cos * dx + sin * dy,
-        y_e: cos * dy - sin * dx,
-        theta_e: wrap_angle(q.theta - q_r.theta),
-    }
+    Frame::new(*q_r).error(q)
 }
 
 /// The inverse of [`error_frame`]: the pose q = q_r + T(θ_r)ᵀ q_e, with θ

@@ -1,7 +1,7 @@
 //! The gains and the point-stabilisation law of Section II, eqs. (14)–(16).
 
 use crate::circle::{self, CircleMap};
-use crate::frame::error_frame;
+use crate::frame::Frame;
 use crate::pose::{Command, Pose};
 use crate::real::Real;
 
@@ -96,14 +96,14 @@ pub fn point_command<T: Real>(gains: &Gains<T>, z: &CircleMap<T>) -> Command<T> 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointLaw<T> {
     gains: Gains<T>,
-    reference: Pose<T>,
+    frame: Frame<T>,
 }
 
 impl<T: Real> PointLaw<T> {
     /// The law with `gains` towards `reference`.
     #[must_use]
-    pub const fn new(gains: Gains<T>, reference: Pose<T>) -> Self {
-        Self { gains, reference }
+    pub fn new(gains: Gains<T>, reference: Pose<T>) -> Self {
+        Self { gains, frame: Frame::new(reference) }
     }
 
     /// The gains.
@@ -115,13 +115,13 @@ impl<T: Real> PointLaw<T> {
     /// The reference q_r.
     #[must_use]
     pub const fn reference(&self) -> &Pose<T> {
-        &self.reference
+        self.frame.reference()
     }
 
     /// The circle map of the pose `q` about the reference, eqs. (2)–(13).
     #[must_use]
     pub fn circle_map(&self, q: &Pose<T>) -> CircleMap<T> {
-        circle::eval(&error_frame(q, &self.reference))
+        circle::eval(&self.frame.error(q))
     }
 
     /// The command u = (v, ω) of eqs. (14)–(15) at the pose `q`.

@@ -38,12 +38,17 @@ compile_error!(
 pub mod circle;
 pub mod frame;
 pub mod law;
+pub mod literal;
 pub mod path;
 pub mod pose;
 pub mod real;
 pub mod sequencer;
 #[cfg(feature = "sim")]
 pub mod sim;
+#[cfg(feature = "scenario")]
+pub mod scenario;
+#[cfg(feature = "plot")]
+pub mod plot;
 
 pub use circle::CircleMap;
 pub use frame::{ErrorPose, error_frame};

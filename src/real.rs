@@ -21,8 +21,26 @@ mod sealed {
 pub trait Real:
     Float + FloatConst + Debug + Display + Default + Send + Sync + 'static + sealed::Sealed
 {
+    /// Below this magnitude, x² + y² may lose precision to underflow.
+    const NORM_SMALL: Self;
+    /// Above this magnitude, x² + y² may overflow.
+    const NORM_BIG: Self;
+
     /// The value of an `f64` literal in this type, rounded to nearest.
     fn lit(value: f64) -> Self;
+
+    /// √(x² + y²) to within an ulp, without overflow or underflow: the plain formula where the
+    /// squares are safely normal and finite, `hypot` elsewhere (it is several times slower).
+    #[must_use]
+    #[inline]
+    fn norm(x: Self, y: Self) -> Self {
+        let m = x.abs().max(y.abs());
+        if m > Self::NORM_SMALL && m < Self::NORM_BIG {
+            (x * x + y * y).sqrt()
+        } else {
+            x.hypot(y)
+        }
+    }
 
     /// `self` with an infinite value replaced by the finite value of the same
     /// sign and largest magnitude; finite values and NaN pass unchanged.
@@ -38,6 +56,8 @@ pub trait Real:
 }
 
 impl Real for f32 {
+    const NORM_SMALL: Self = 8.881_784e-16; // 2^-50: squares ≥ 2^-100, normal
+    const NORM_BIG: Self = 1.152_921_5e18; // 2^60: squares ≤ 2^121, finite
     #[inline]
     fn lit(value: f64) -> Self {
         // Rounding to nearest is the documented intent of the conversion.
@@ -48,6 +68,8 @@ impl Real for f32 {
 }
 
 impl Real for f64 {
+    const NORM_SMALL: Self = 3.186_183_822_264_905e-145; // 2^-480: squares ≥ 2^-960, normal
+    const NORM_BIG: Self = 3.273_390_607_896_142e150; // 2^500: squares ≤ 2^1001, finite
     #[inline]
     fn lit(value: f64) -> Self {
         value

@@ -6,7 +6,7 @@
 //! nothing and never panics on finite input.
 
 use crate::circle::{self, CircleMap};
-use crate::frame::{ErrorPose, error_frame};
+use crate::frame::{ErrorPose, Frame};
 use crate::law::Gains;
 use crate::path::{Leg, Path, Profile};
 use crate::pose::{Command, Pose};
@@ -145,6 +145,8 @@ pub struct Sequencer<'a, T> {
     config: Config<T>,
     /// I, 1-based.
     index: usize,
+    /// The frame of p_I.
+    frame: Frame<T>,
     /// The time t^I of the last switch [s] (0 for I = 1).
     t_switch: T,
     /// The leg I, for I ≥ 2.
@@ -198,6 +200,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             gains,
             config,
             index: 1,
+            frame: Frame::new(path.pose(1).unwrap_or(path.goal())),
             t_switch: zero,
             leg: None,
             prev_along: None,
@@ -273,11 +276,11 @@ impl<'a, T: Real> Sequencer<'a, T> {
         if self.arrived {
             return self.idle(q);
         }
-        let mut q_e = error_frame(q, &self.target());
+        let mut q_e = self.frame.error(q);
         let mut z = circle::eval(&q_e);
         let mut switch = None;
         if let Some(eps) = self.path.eps(self.index) {
-            let along = self.leg.map(|leg| leg.direction * q_e.x_e);
+            let along = self.leg.as_ref().map(|leg| leg.direction * q_e.x_e);
             let crossed =
                 matches!((self.prev_along, along), (Some(p), Some(c)) if p < zero && c >= zero);
             let reached = z.a.abs() <= eps;
@@ -288,11 +291,11 @@ impl<'a, T: Real> Sequencer<'a, T> {
                     Switch::Crossed
                 });
                 self.advance_index(t);
-                q_e = error_frame(q, &self.target());
+                q_e = self.frame.error(q);
                 z = circle::eval(&q_e);
             }
         }
-        self.prev_along = self.leg.map(|leg| leg.direction * q_e.x_e);
+        self.prev_along = self.leg.as_ref().map(|leg| leg.direction * q_e.x_e);
         if self.index == self.path.len() && (self.aligning || self.within_distance(&q_e)) {
             self.aligning = true;
             let mut step = self.align(&q_e, &z);
@@ -311,6 +314,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             self.index += 1;
             self.t_switch = t;
             self.leg = self.path.leg(self.index);
+            self.frame = Frame::new(self.target());
             self.prev_along = None;
         }
     }
@@ -342,7 +346,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
     }
 
     fn idle(&self, q: &Pose<T>) -> Step<T> {
-        let z = circle::eval(&error_frame(q, &self.target()));
+        let z = circle::eval(&self.frame.error(q));
         Step {
             command: Command::default(),
             index: self.index,
@@ -399,7 +403,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
     /// of the switched system between events.
     #[must_use]
     pub fn command_at(&self, phase_time: T, t: T, q: &Pose<T>) -> Step<T> {
-        let q_e = error_frame(q, &self.target());
+        let q_e = self.frame.error(q);
         let z = circle::eval(&q_e);
         if self.arrived {
             return Step {
@@ -429,7 +433,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         if self.arrived {
             return None;
         }
-        let q_e = error_frame(q, &self.target());
+        let q_e = self.frame.error(q);
         Some(match self.path.eps(self.index) {
             Some(eps) => circle::eval(&q_e).a.abs() - eps,
             None if self.aligning => q_e.theta_e.abs() - self.config.arrival_heading,
