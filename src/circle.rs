@@ -86,22 +86,23 @@ pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
         };
     }
 
-    let rho = T::norm(x, y);
-    // 1/ρ where ρ² is safely normal (then 2/ρ² = 2·inv² too), else `None`.
-    let inv = (rho > T::NORM_SMALL && rho < T::NORM_BIG).then(|| one / rho);
-    // The unit vector (x̂, ŷ) = (x_e, y_e)/ρ; when ρ overflows, from halved inputs.
-    let (xh, yh) = match inv {
-        Some(inv) => (x * inv, y * inv),
-        None if rho.is_finite() => (x / rho, y / rho),
-        None => {
-            let half = T::lit(0.5);
-            let r = (x * half).hypot(y * half);
-            ((x * half) / r, (y * half) / r)
-        }
-    };
-
-    // s = sign(x_e), with +1 on x_e = ±0; φ = arctan(y_e/x_e) in [−π/2, π/2].
+    // Scale by an exact power of two so that ρ² is safely normal: θ_d, α, b1 and b2·a do not
+    // depend on the scale, a scales like ρ and b2 like 1/ρ (proofs/circle-map.md §5).
+    // s = sign(x_e), with +1 on x_e = ±0, taken before scaling can flush a subnormal to zero.
     let s = if x < zero { -one } else { one };
+    let big = x.abs().max(y.abs());
+    let (x, y, up) = if big < T::NORM_SMALL {
+        (x * T::SCALE_UP, y * T::SCALE_UP, T::SCALE_UP)
+    } else if big > T::NORM_BIG {
+        (x * T::SCALE_DOWN, y * T::SCALE_DOWN, T::SCALE_DOWN)
+    } else {
+        (x, y, one)
+    };
+    let rho = (x * x + y * y).sqrt();
+    // The unit vector (x̂, ŷ) = (x_e, y_e)/ρ, by division so that it is exactly (±1, 0) on the axis.
+    let (xh, yh) = (x / rho, y / rho);
+
+    // φ = arctan(y_e/x_e) in [−π/2, π/2].
     let phi = (s * y).atan2(x.abs());
     let (sin_phi, cos_phi) = (s * yh, xh.abs());
     let q = phi_over_sin(phi, sin_phi);
@@ -120,30 +121,31 @@ pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
     let theta_d = if u == -T::PI() { T::PI() } else { u };
     CircleMap {
         theta_d,
-        a: (s * rho * q).saturate(),
+        a: (s * rho * q / up).saturate(),
         alpha: wrap_angle(theta_e - theta_d),
         b1: a_x * cos_e + a_y * sin_e,
-        b2: b2(x, y, rho, inv, cos_e, sin_e, cross),
+        b2: b2(x, y, rho, up, cos_e, sin_e, cross),
         b2_a: two * s * q * cross,
     }
 }
 
-/// b2 = 2(y_e cos θ_e − x_e sin θ_e)/ρ², eq. (13), with `cross` = ŷ cos θ_e − x̂ sin θ_e and
-/// `inv` = 1/ρ where ρ² is safely normal.
+/// b2 = 2(y_e cos θ_e − x_e sin θ_e)/ρ², eq. (13), from the inputs scaled by `up` (so that ρ² is
+/// safely normal); the result is for the unscaled inputs. `cross` = ŷ cos θ_e − x̂ sin θ_e.
 ///
-/// There, each term is one product of y_e or x_e with the normal factor 2 cos θ_e/ρ² or
-/// 2 sin θ_e/ρ², so a term is rounded once at its own magnitude even when y_e is subnormal.
-/// For extreme ρ the unit-vector form 2·cross/ρ is used, saturated at ±`MAX` where 2/ρ
-/// overflows (proofs/singular-sets.md §5).
+/// Each term is formed as ((2w/ρ²)·up)·c with w = y_e or x_e and c = cos θ_e or sin θ_e: the
+/// intermediate 2w/ρ² at the true scale is never smaller than the term because |c| ≤ 1, so a
+/// subnormal y_e, or a tiny c, is rounded once at the magnitude of its term. Where that
+/// overflows (ρ below about 1e-308) the unit-vector form 2·cross/ρ, saturated at ±`MAX`, gives the
+/// sign (proofs/singular-sets.md §5).
 #[inline]
-fn b2<T: Real>(x: T, y: T, rho: T, inv: Option<T>, cos_e: T, sin_e: T, cross: T) -> T {
+fn b2<T: Real>(x: T, y: T, rho: T, up: T, cos_e: T, sin_e: T, cross: T) -> T {
     let two = T::lit(2.0);
-    match inv {
-        Some(inv) => {
-            let k2 = two * inv * inv;
-            (k2 * cos_e) * y - (k2 * sin_e) * x
-        }
-        None => (two * cross / rho).saturate(),
+    let k2 = two / (rho * rho);
+    let b2 = ((k2 * y) * up) * cos_e - ((k2 * x) * up) * sin_e;
+    if b2.is_finite() {
+        b2
+    } else {
+        ((two * cross / rho) * up).saturate()
     }
 }
 

@@ -58,7 +58,11 @@ impl<T: Real> Frame<T> {
     #[must_use]
     pub fn new(reference: Pose<T>) -> Self {
         let (sin, cos) = reference.theta.sin_cos();
-        Self { reference, sin, cos }
+        Self {
+            reference,
+            sin,
+            cos,
+        }
     }
 
     /// q_r.
@@ -68,14 +72,17 @@ impl<T: Real> Frame<T> {
     }
 
     /// q_e = T(θ_r)(q − q_r), eqs. (2)–(3), with θ_e wrapped to (−π, π].
+    ///
+    /// A difference that overflows (poses near ±`MAX` apart) saturates at ±`MAX`, so that every
+    /// finite input gives a finite error (proofs/singular-sets.md §5).
     #[must_use]
     pub fn error(&self, q: &Pose<T>) -> ErrorPose<T> {
-        let dx = q.x - self.reference.x;
-        let dy = q.y - self.reference.y;
+        let dx = (q.x - self.reference.x).saturate();
+        let dy = (q.y - self.reference.y).saturate();
         ErrorPose {
-            x_e: self.cos * dx + self.sin * dy,
-            y_e: self.cos * dy - self.sin * dx,
-            theta_e: wrap_angle(q.theta - self.reference.theta),
+            x_e: (self.cos * dx + self.sin * dy).saturate(),
+            y_e: (self.cos * dy - self.sin * dx).saturate(),
+            theta_e: wrap_angle((q.theta - self.reference.theta).saturate()),
         }
     }
 }

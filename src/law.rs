@@ -75,11 +75,21 @@ impl<T: Real> Gains<T> {
 /// example γ near the largest float) it saturates at ±`MAX`.
 #[must_use]
 pub fn point_command<T: Real>(gains: &Gains<T>, z: &CircleMap<T>) -> Command<T> {
-    let gb1 = gains.gamma * z.b1;
-    Command {
-        v: (-(gb1 * z.a)).saturate(),
-        omega: (gb1 * z.b2_a - gains.k * z.alpha).saturate(),
-    }
+    feedback_command(gains, T::one(), z)
+}
+
+/// The feedback family v = −γ·f·b1·a, ω = −b2·v − k·α = γ·f·b1·(b2·a) − k·α, for a factor f in
+/// [0, 1] (f = 1 is eq. (14); eqs. (22) and (24) multiply by 1 − e^{−λt} and 1 − δe^{−λτ}).
+///
+/// Every product is saturated before it meets another, so that huge gains give ±`MAX`, never
+/// ∞ − ∞ or ∞·0 (proofs/singular-sets.md §5).
+#[must_use]
+pub(crate) fn feedback_command<T: Real>(gains: &Gains<T>, f: T, z: &CircleMap<T>) -> Command<T> {
+    let g = (gains.gamma * f).saturate();
+    let v = -(g * (z.b1 * z.a).saturate()).saturate();
+    let turn = (g * (z.b1 * z.b2_a)).saturate();
+    let omega = (turn - (gains.k * z.alpha).saturate()).saturate();
+    Command { v, omega }
 }
 
 /// The Section II law that drives the cart to one reference configuration q_r,
@@ -103,7 +113,10 @@ impl<T: Real> PointLaw<T> {
     /// The law with `gains` towards `reference`.
     #[must_use]
     pub fn new(gains: Gains<T>, reference: Pose<T>) -> Self {
-        Self { gains, frame: Frame::new(reference) }
+        Self {
+            gains,
+            frame: Frame::new(reference),
+        }
     }
 
     /// The gains.

@@ -40,15 +40,15 @@ pub mod frame;
 pub mod law;
 pub mod literal;
 pub mod path;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod pose;
 pub mod real;
+#[cfg(feature = "scenario")]
+pub mod scenario;
 pub mod sequencer;
 #[cfg(feature = "sim")]
 pub mod sim;
-#[cfg(feature = "scenario")]
-pub mod scenario;
-#[cfg(feature = "plot")]
-pub mod plot;
 
 pub use circle::CircleMap;
 pub use frame::{ErrorPose, error_frame};

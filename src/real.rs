@@ -25,6 +25,14 @@ pub trait Real:
     const NORM_SMALL: Self;
     /// Above this magnitude, x² + y² may overflow.
     const NORM_BIG: Self;
+    /// A power of two that brings any finite value below [`Real::NORM_SMALL`] to at least it
+    /// without overflow: 2^600 for f64, 2^100 for f32.
+    const SCALE_UP: Self;
+    /// The reciprocal of [`Real::SCALE_UP`], which brings any finite value above
+    /// [`Real::NORM_BIG`] below it without underflow of the larger component.
+    const SCALE_DOWN: Self;
+    /// √ε: below this |φ|, φ/sin φ = 1 + φ²/6 rounds to 1.
+    const SQRT_EPSILON: Self;
 
     /// The value of an `f64` literal in this type, rounded to nearest.
     fn lit(value: f64) -> Self;
@@ -56,8 +64,11 @@ pub trait Real:
 }
 
 impl Real for f32 {
-    const NORM_SMALL: Self = 8.881_784e-16; // 2^-50: squares ≥ 2^-100, normal
-    const NORM_BIG: Self = 1.152_921_5e18; // 2^60: squares ≤ 2^121, finite
+    const NORM_SMALL: Self = pow2_f32(-50); // squares ≥ 2^-100, normal
+    const NORM_BIG: Self = pow2_f32(60); // squares ≤ 2^121, finite
+    const SCALE_UP: Self = pow2_f32(100); // 2^-149 becomes 2^-49
+    const SCALE_DOWN: Self = pow2_f32(-100); // 2^128 becomes 2^28
+    const SQRT_EPSILON: Self = 3.452_669_8e-4; // 2^-11.5, rounded
     #[inline]
     fn lit(value: f64) -> Self {
         // Rounding to nearest is the documented intent of the conversion.
@@ -68,10 +79,36 @@ impl Real for f32 {
 }
 
 impl Real for f64 {
-    const NORM_SMALL: Self = 3.186_183_822_264_905e-145; // 2^-480: squares ≥ 2^-960, normal
-    const NORM_BIG: Self = 3.273_390_607_896_142e150; // 2^500: squares ≤ 2^1001, finite
+    const NORM_SMALL: Self = pow2_f64(-480); // squares ≥ 2^-960, normal
+    const NORM_BIG: Self = pow2_f64(500); // squares ≤ 2^1001, finite
+    const SCALE_UP: Self = pow2_f64(600); // 2^-1074 becomes 2^-474
+    const SCALE_DOWN: Self = pow2_f64(-600); // 2^1024 becomes 2^424
+    const SQRT_EPSILON: Self = pow2_f64(-26);
     #[inline]
     fn lit(value: f64) -> Self {
         value
+    }
+}
+
+/// 2^e as an f64, exactly, for a normal exponent e.
+const fn pow2_f64(e: i32) -> f64 {
+    f64::from_bits(((1023 + e) as u64) << 52)
+}
+
+/// 2^e as an f32, exactly, for a normal exponent e.
+const fn pow2_f32(e: i32) -> f32 {
+    f32::from_bits(((127 + e) as u32) << 23)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn powers_of_two_are_exact() {
+        assert_eq!(pow2_f64(-600), 1.0 / (2.0f64.powi(300) * 2.0f64.powi(300)));
+        assert_eq!(pow2_f64(600) * pow2_f64(-600), 1.0);
+        assert_eq!(pow2_f32(100) * pow2_f32(-100), 1.0);
+        assert_eq!(pow2_f64(-26), f64::EPSILON.sqrt());
     }
 }

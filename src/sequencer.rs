@@ -7,7 +7,7 @@
 
 use crate::circle::{self, CircleMap};
 use crate::frame::{ErrorPose, Frame};
-use crate::law::Gains;
+use crate::law::{Gains, feedback_command};
 use crate::path::{Leg, Path, Profile};
 use crate::pose::{Command, Pose};
 use crate::real::Real;
@@ -320,7 +320,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
     }
 
     fn within_distance(&self, q_e: &ErrorPose<T>) -> bool {
-        q_e.x_e.hypot(q_e.y_e) <= self.config.arrival_distance
+        T::norm(q_e.x_e, q_e.y_e) <= self.config.arrival_distance
     }
 
     /// Arrival at p_n: stop, turn onto θ_n with ω = −k θ_e, and report `Arrived` once
@@ -367,7 +367,6 @@ impl<'a, T: Real> Sequencer<'a, T> {
     /// [`Sequencer::evaluate`] with the phase taken at `phase_time` and the speed law evaluated
     /// at `t` (see [`Sequencer::command_at`]).
     fn evaluate_in(&self, phase_time: T, t: T, z: &CircleMap<T>) -> Step<T> {
-        let gamma = self.gains.gamma();
         let (phase, law) = match &self.leg {
             None => {
                 let f = T::one() - (-self.config.lambda_start * self.tau(t)).exp();
@@ -375,20 +374,17 @@ impl<'a, T: Real> Sequencer<'a, T> {
             }
             Some(leg) => leg_phase(leg, self.tau(phase_time), self.tau(t), &self.config),
         };
-        // v and b2·v; the feedback family uses the bounded product b2·a (circle-map.md §3).
-        let (v, b2_v) = match law {
-            Speed::Profile(v) => (v, z.b2 * v),
-            Speed::Feedback(f) => {
-                let g = gamma * z.b1 * f;
-                (-(g * z.a), -(g * z.b2_a))
+        // The feedback family uses the bounded product b2·a (circle-map.md §3).
+        let command = match law {
+            Speed::Profile(v) => {
+                let b2_v = (z.b2 * v).saturate();
+                let omega = (-b2_v - (self.gains.k() * z.alpha).saturate()).saturate();
+                Command { v, omega }
             }
+            Speed::Feedback(f) => feedback_command(&self.gains, f, z),
         };
-        let omega = -b2_v - self.gains.k() * z.alpha;
         Step {
-            command: Command {
-                v: v.saturate(),
-                omega: omega.saturate(),
-            },
+            command,
             index: self.index,
             phase,
             a: z.a,
@@ -437,7 +433,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         Some(match self.path.eps(self.index) {
             Some(eps) => circle::eval(&q_e).a.abs() - eps,
             None if self.aligning => q_e.theta_e.abs() - self.config.arrival_heading,
-            None => q_e.x_e.hypot(q_e.y_e) - self.config.arrival_distance,
+            None => T::norm(q_e.x_e, q_e.y_e) - self.config.arrival_distance,
         })
     }
 

@@ -41,7 +41,13 @@ pub fn ulps_from(x: f64, n: i64) -> f64 {
 
 /// A heading θ_e [rad]: uniform in (−π, π], or within 4 ulps of ±π, ±π/2 or 0.
 pub fn heading() -> impl Strategy<Value = f64> {
-    let special = prop_oneof![Just(PI), Just(-PI), Just(FRAC_PI_2), Just(-FRAC_PI_2), Just(0.0)];
+    let special = prop_oneof![
+        Just(PI),
+        Just(-PI),
+        Just(FRAC_PI_2),
+        Just(-FRAC_PI_2),
+        Just(0.0)
+    ];
     prop_oneof![
         3 => -PI..=PI,
         1 => (special, -4i64..=4).prop_map(|(c, n)| ulps_from(c, n)),
@@ -83,10 +89,13 @@ pub fn edge_error_pose() -> impl Strategy<Value = ErrorPose<f64>> {
         Just(-0.0),
         (1i64..=4, sign()).prop_map(|(n, s)| s * ulps_from(0.0, n)),
     ];
-    let size = prop_oneof![log_uniform(DISTANCE), log_uniform(1e-300..=1e-9), log_uniform(1e6..=1e300)];
-    let axis_point = (zeroish.clone(), size.clone(), sign(), any::<bool>()).prop_map(|(z, d, s, on_y)| {
-        if on_y { (z, s * d) } else { (s * d, z) }
-    });
+    let size = prop_oneof![
+        log_uniform(DISTANCE),
+        log_uniform(1e-300..=1e-9),
+        log_uniform(1e6..=1e300)
+    ];
+    let axis_point = (zeroish.clone(), size.clone(), sign(), any::<bool>())
+        .prop_map(|(z, d, s, on_y)| if on_y { (z, s * d) } else { (s * d, z) });
     let point = prop_oneof![
         4 => axis_point,
         1 => (zeroish.clone(), zeroish).prop_map(|(x, y)| (x, y)),
@@ -128,7 +137,11 @@ pub fn rigid_motion() -> impl Strategy<Value = (f64, f64, f64)> {
 /// translation — to a pose.
 pub fn move_pose(q: &Pose<f64>, (dx, dy, dth): (f64, f64, f64)) -> Pose<f64> {
     let (s, c) = dth.sin_cos();
-    Pose::new(c * q.x - s * q.y + dx, s * q.x + c * q.y + dy, q.theta + dth)
+    Pose::new(
+        c * q.x - s * q.y + dx,
+        s * q.x + c * q.y + dy,
+        q.theta + dth,
+    )
 }
 
 /// An error q_e on or within a few ulps of the x_e or y_e axis (both signs of zero, subnormal
@@ -140,12 +153,21 @@ pub fn axis_error_pose() -> impl Strategy<Value = ErrorPose<f64>> {
         (1i64..=4, sign()).prop_map(|(n, s)| s * ulps_from(0.0, n)),
         (log_uniform(1e-300..=1e-290), sign()).prop_map(|(r, s)| s * r),
     ];
-    (zeroish, log_uniform(DISTANCE), sign(), any::<bool>(), heading()).prop_map(
-        |(z, d, s, on_y, th)| {
-            let (x, y) = if on_y { (z * d.max(1.0), s * d) } else { (s * d, z * d.max(1.0)) };
-            ErrorPose::new(x, y, th)
-        },
+    (
+        zeroish,
+        log_uniform(DISTANCE),
+        sign(),
+        any::<bool>(),
+        heading(),
     )
+        .prop_map(|(z, d, s, on_y, th)| {
+            let (x, y) = if on_y {
+                (z * d.max(1.0), s * d)
+            } else {
+                (s * d, z * d.max(1.0))
+            };
+            ErrorPose::new(x, y, th)
+        })
 }
 
 /// A magnitude over the whole positive finite range of f64: log-uniform in
@@ -193,26 +215,32 @@ pub fn tiny_offset(d: f64) -> impl Strategy<Value = f64> {
 /// (x_e = ±d, d log-uniform in [1e-300, 1e300], y_e = ±0), `next` at the same
 /// x_e with y_e a [`tiny_offset`] of d.
 pub fn next_to_x_axis() -> impl Strategy<Value = (ErrorPose<f64>, ErrorPose<f64>)> {
-    (log_uniform(1e-300..=1e300), sign(), signed_zero(), heading()).prop_flat_map(
-        |(d, s, z, th)| {
-            tiny_offset(d).prop_map(move |y| {
-                (ErrorPose::new(s * d, z, th), ErrorPose::new(s * d, y, th))
-            })
-        },
+    (
+        log_uniform(1e-300..=1e300),
+        sign(),
+        signed_zero(),
+        heading(),
     )
+        .prop_flat_map(|(d, s, z, th)| {
+            tiny_offset(d)
+                .prop_map(move |y| (ErrorPose::new(s * d, z, th), ErrorPose::new(s * d, y, th)))
+        })
 }
 
 /// A pair (on, next) of errors with the same θ_e: `on` exactly on 𝒟 (x_e = ±0,
 /// y_e = ±d, d log-uniform in [1e-300, 1e300]), `next` at the same y_e with
 /// x_e a [`tiny_offset`] of d, of either sign.
 pub fn next_to_y_axis() -> impl Strategy<Value = (ErrorPose<f64>, ErrorPose<f64>)> {
-    (log_uniform(1e-300..=1e300), sign(), signed_zero(), heading()).prop_flat_map(
-        |(d, s, z, th)| {
-            tiny_offset(d).prop_map(move |x| {
-                (ErrorPose::new(z, s * d, th), ErrorPose::new(x, s * d, th))
-            })
-        },
+    (
+        log_uniform(1e-300..=1e300),
+        sign(),
+        signed_zero(),
+        heading(),
     )
+        .prop_flat_map(|(d, s, z, th)| {
+            tiny_offset(d)
+                .prop_map(move |x| (ErrorPose::new(z, s * d, th), ErrorPose::new(x, s * d, th)))
+        })
 }
 
 /// A point (x_e, y_e) with |y_e| ≥ |x_e|, so that |θ_d| ∈ [π/2, π]: ρ
@@ -237,12 +265,17 @@ pub fn steep_plane_point() -> impl Strategy<Value = (f64, f64)> {
 /// An error q_e with ρ log-uniform in [`DISTANCE`] and |y_e|/|x_e| in
 /// `ratio` (log-uniform, both ends > 0), all four quadrants, θ_e from [`heading`].
 pub fn error_pose_with_ratio(ratio: RangeInclusive<f64>) -> impl Strategy<Value = ErrorPose<f64>> {
-    (log_uniform(DISTANCE), log_uniform(ratio), sign(), sign(), heading()).prop_map(
-        |(rho, r, sx, sy, th)| {
+    (
+        log_uniform(DISTANCE),
+        log_uniform(ratio),
+        sign(),
+        sign(),
+        heading(),
+    )
+        .prop_map(|(rho, r, sx, sy, th)| {
             let x = rho / (1.0 + r * r).sqrt();
             ErrorPose::new(sx * x, sy * (x * r), th)
-        },
-    )
+        })
 }
 
 /// An error q_e of the accuracy domain at least a factor 1e6 closer to the x_e
@@ -349,8 +382,13 @@ pub fn off_d_error_pose() -> impl Strategy<Value = ErrorPose<f64>> {
     let ratio = prop_oneof![8 => log_uniform(RATIO), 1 => Just(0.0)];
     let regular = (log_uniform(DISTANCE), ratio, sign(), sign())
         .prop_map(|(rho, r, sx, sy)| point_at_ratio(rho, r, sx, sy));
-    let size = prop_oneof![log_uniform(DISTANCE), log_uniform(1e-300..=1e-9), log_uniform(1e6..=1e300)];
-    let near_d = (1i64..=4, sign(), size, sign()).prop_map(|(n, sx, d, sy)| (sx * ulps_from(0.0, n), sy * d));
+    let size = prop_oneof![
+        log_uniform(DISTANCE),
+        log_uniform(1e-300..=1e-9),
+        log_uniform(1e6..=1e300)
+    ];
+    let near_d = (1i64..=4, sign(), size, sign())
+        .prop_map(|(n, sx, d, sy)| (sx * ulps_from(0.0, n), sy * d));
     let point = prop_oneof![4 => regular, 1 => near_d];
     (point, heading()).prop_map(|((x, y), th)| ErrorPose::new(x, y, th))
 }
@@ -359,7 +397,13 @@ pub fn off_d_error_pose() -> impl Strategy<Value = ErrorPose<f64>> {
 /// [`MODERATE_DISTANCE`], |y_e|/|x_e| log-uniform in [`MODERATE_RATIO`], all
 /// four quadrants, any [`heading`].
 pub fn moderate_error_pose() -> impl Strategy<Value = ErrorPose<f64>> {
-    (log_uniform(MODERATE_DISTANCE), log_uniform(MODERATE_RATIO), sign(), sign(), heading())
+    (
+        log_uniform(MODERATE_DISTANCE),
+        log_uniform(MODERATE_RATIO),
+        sign(),
+        sign(),
+        heading(),
+    )
         .prop_map(|(rho, r, sx, sy, th)| {
             let (x, y) = point_at_ratio(rho, r, sx, sy);
             ErrorPose::new(x, y, th)
@@ -371,14 +415,341 @@ pub fn moderate_error_pose() -> impl Strategy<Value = ErrorPose<f64>> {
 /// and |α| ≤ π − 2·alpha_margin with α = θ_e − 2 arctan(y_e/x_e), built by
 /// choosing α and setting θ_e = wrap(α + θ_d). The factors 2 leave room for
 /// the rounding of later computations of q_e.
-pub fn smooth_error_pose(x_margin: f64, alpha_margin: f64) -> impl Strategy<Value = ErrorPose<f64>> {
+pub fn smooth_error_pose(
+    x_margin: f64,
+    alpha_margin: f64,
+) -> impl Strategy<Value = ErrorPose<f64>> {
     let cos_part = prop_oneof![log_uniform(2.0 * x_margin..=1.0), 2.0 * x_margin..=1.0];
     let alpha_max = PI - 2.0 * alpha_margin;
-    (log_uniform(MODERATE_DISTANCE), cos_part, sign(), sign(), -alpha_max..=alpha_max).prop_map(
-        |(rho, c, sx, sy, alpha)| {
+    (
+        log_uniform(MODERATE_DISTANCE),
+        cos_part,
+        sign(),
+        sign(),
+        -alpha_max..=alpha_max,
+    )
+        .prop_map(|(rho, c, sx, sy, alpha)| {
             let (x, y) = (sx * rho * c, sy * rho * (1.0 - c * c).max(0.0).sqrt());
             let theta_d = 2.0 * (y / x).atan();
             ErrorPose::new(x, y, sordalen::wrap_angle(alpha + theta_d))
-        },
+        })
+}
+
+/// An error q_e with ρ log-uniform in [`DISTANCE`] and |y_e|/|x_e|
+/// log-uniform in `ratio` (both ends > 0, up to 1e300: the point is built
+/// without squaring the ratio), all four quadrants, θ_e from [`heading`].
+pub fn error_pose_at_ratio(ratio: RangeInclusive<f64>) -> impl Strategy<Value = ErrorPose<f64>> {
+    (
+        log_uniform(DISTANCE),
+        log_uniform(ratio),
+        sign(),
+        sign(),
+        heading(),
+    )
+        .prop_map(|(rho, r, sx, sy, th)| {
+            let (x, y) = point_at_ratio(rho, r, sx, sy);
+            ErrorPose::new(x, y, th)
+        })
+}
+
+/// As [`edge_error_pose`] but at normal (not subnormal) distances ρ ≥ 1e-300: the
+/// x_e and y_e axes exactly and within a few ulps of zero, both signs of zero,
+/// tiny and huge distances, and the origin exactly (±0, ±0); not the points with
+/// both coordinates subnormal and nonzero.
+pub fn normal_edge_error_pose() -> impl Strategy<Value = ErrorPose<f64>> {
+    let zeroish = prop_oneof![
+        Just(0.0),
+        Just(-0.0),
+        (1i64..=4, sign()).prop_map(|(n, s)| s * ulps_from(0.0, n)),
+    ];
+    let size = prop_oneof![
+        log_uniform(DISTANCE),
+        log_uniform(1e-300..=1e-9),
+        log_uniform(1e6..=1e300)
+    ];
+    let axis_point = (zeroish, size, sign(), any::<bool>())
+        .prop_map(|(z, d, s, on_y)| if on_y { (z, s * d) } else { (s * d, z) });
+    let point = prop_oneof![
+        4 => axis_point,
+        1 => (signed_zero(), signed_zero()),
+    ];
+    (point, heading()).prop_map(|((x, y), th)| ErrorPose::new(x, y, th))
+}
+
+// ---------------------------------------------------------------------------
+// Paths of tests/path.rs and tests/sequencer.rs (proofs/sequencer.md).
+
+/// Legs per generated path, n − 1: paths of n = 2 to 6 poses.
+pub const PATH_LEGS: RangeInclusive<usize> = 1..=5;
+/// Arc length L of a generated leg [m].
+pub const LEG_LENGTH: RangeInclusive<f64> = 0.5..=3.0;
+/// The largest |turn| ψ of a generated leg [rad], 0.8π. The leg is an arc of turn ψ < π, so p_{i−1}
+/// lies on p_i's circle with the circle's tangent as heading, and
+/// |x_{i−1}^i| = L·sin|ψ|/|ψ| ≥ L·sin(0.8π)/(0.8π) > 0.23·L ≥ 0.117 m.
+pub const LEG_TURN_MAX: f64 = 0.8 * PI;
+/// |v_i| [m/s] of a waypoint that is not a stop.
+pub const PATH_SPEED: RangeInclusive<f64> = 0.1..=1.0;
+/// Accuracies ε_i [m]: at most 0.01 m, below 1/11 of the smallest |x_{i−1}^i| (0.117 m), so
+/// `PathError::CrossesYAxis` cannot occur.
+pub const PATH_EPS: RangeInclusive<f64> = 1e-3..=1e-2;
+/// Stand-still times T_i [s].
+pub const PATH_DWELL: RangeInclusive<f64> = 0.1..=2.0;
+/// Gains γ and k [1/s] of generated paths.
+pub const PATH_GAIN: RangeInclusive<f64> = 0.5..=4.0;
+/// The largest |v_{n−1}|/(γ·|d_{n−1}|) = 1 − δ of a generated terminal leg: with 0.8, δ ≥ 0.2 and
+/// γ exceeds the bound −v_{n−1}/d_{n−1} of `PathError::TerminalGain` by a factor ≥ 1.25.
+pub const TERMINAL_SPEED_RATIO: f64 = 0.8;
+/// Half the side of the box of start positions p_1 [m].
+pub const PATH_START_HALF_SIDE: f64 = 5.0;
+
+/// The poses p_1..p_n of a path of lines and arcs: p_1 = `start`, and p_j is reached from p_{j−1}
+/// by driving in the direction σ (+1 forward, −1 backward) along the arc of length L on which the
+/// heading turns by ψ (a line for ψ = 0), one `(σ, L, ψ)` per leg.
+///
+/// Why the arc is the circle of p_j's family (eq. (5)) with p_{j−1}'s heading its tangent: the arc
+/// is a circle through p_j tangent to θ_j, and for a turn |ψ| < π the chord from p_{j−1} to p_j
+/// bisects the headings, so in p_j's frame p_{j−1} has the polar angle φ = −ψ/2 (forward) and
+/// heading −ψ = 2φ = θ_d (proofs/circle-map.md §1); backward, p_{j−1} is ahead, φ = −ψ/2 again and
+/// the heading is the tangent too. Its arc length a about p_j is d_{j−1} = −σL.
+pub fn path_poses(start: Pose<f64>, legs: &[(f64, f64, f64)]) -> Vec<Pose<f64>> {
+    let mut poses = vec![start];
+    for &(sigma, length, turn) in legs {
+        let last = *poses.last().expect("starts with p_1");
+        let u = sordalen::Command {
+            v: sigma,
+            omega: turn / length,
+        };
+        poses.push(last.advance(u, length));
+    }
+    poses
+}
+
+/// One waypoint's random choices: |v_i| in [`PATH_SPEED`], whether it is a stop anyway, whether a
+/// stop gets a stand-still it does not need, the stand-still time, ε_i.
+type WaypointChoice = (f64, bool, bool, f64, f64);
+
+/// The path of `legs` (see [`path_poses`]) with the speeds, stops and stand-stills of `choices`,
+/// made valid for `Path::new` by construction:
+/// - v_i has the sign σ of the legs on both sides of p_i, or is 0: a stop where they differ (a
+///   reversal), and where the choice says so;
+/// - a stand-still only at a stop, and always at a stop p_i whose next leg ends at a stop too and is
+///   not the last (otherwise `PathError::RestToRest`);
+/// - |v_{n−1}| ≤ [`TERMINAL_SPEED_RATIO`]·γ·L_n on the terminal leg (`PathError::TerminalGain`).
+fn build_path(
+    start: Pose<f64>,
+    legs: &[(f64, f64, f64)],
+    choices: &[WaypointChoice],
+    gamma: f64,
+    k: f64,
+) -> (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>) {
+    use sordalen::Waypoint;
+    let poses = path_poses(start, legs);
+    let n = poses.len();
+    // Waypoint i (1-based, i < n) has leg i arriving (i ≥ 2) and leg i + 1 leaving; leg j is
+    // legs[j − 2].
+    let speed = |i: usize| -> f64 {
+        let (magnitude, stop, ..) = choices[i - 1];
+        let sigma_out = legs[i - 1].0;
+        let reversal = i >= 2 && legs[i - 2].0 != sigma_out;
+        if reversal || stop {
+            return 0.0;
+        }
+        let magnitude = if i == n - 1 {
+            magnitude.min(TERMINAL_SPEED_RATIO * gamma * legs[i - 1].1)
+        } else {
+            magnitude
+        };
+        sigma_out * magnitude
+    };
+    let speeds: Vec<f64> = (1..n).map(speed).collect();
+    let waypoints = (1..n)
+        .map(|i| {
+            let (_, _, extra_dwell, dwell, eps) = choices[i - 1];
+            let v = speeds[i - 1];
+            let next_is_rest = i + 1 < n && speeds[i] == 0.0;
+            let dwell = if v == 0.0 && (next_is_rest || extra_dwell) {
+                dwell
+            } else {
+                0.0
+            };
+            Waypoint::new(poses[i - 1], v, eps).with_dwell(dwell)
+        })
+        .collect();
+    let gains = Gains::new(gamma, k).expect("PATH_GAIN is a valid domain");
+    (waypoints, poses[n - 1], gains)
+}
+
+/// A valid path of lines and arcs with its gains: (p_1..p_{n−1} with v_i, ε_i, T_i; p_n; γ, k).
+///
+/// n − 1 legs in [`PATH_LEGS`], p_1 in the box of [`PATH_START_HALF_SIDE`] with any heading, each
+/// leg forward or backward (independently, so reversals are common) along an arc of length in
+/// [`LEG_LENGTH`] and turn |ψ| ≤ [`LEG_TURN_MAX`] (a straight line with weight 1/5); speeds in
+/// [`PATH_SPEED`] with a stop (v_i = 0) at every reversal and with weight 1/4 elsewhere, a
+/// stand-still in [`PATH_DWELL`] at half the stops and wherever a rest-to-rest leg needs one;
+/// ε_i log-uniform in [`PATH_EPS`]; γ, k in [`PATH_GAIN`]. Every heading mismatch is zero (up to
+/// rounding): the cart that starts at p_1 on p_1's heading follows the nominal arcs.
+pub fn valid_path() -> impl Strategy<Value = (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>)>
+{
+    let side = -PATH_START_HALF_SIDE..=PATH_START_HALF_SIDE;
+    let start = (side.clone(), side, -PI..=PI).prop_map(|(x, y, th)| Pose::new(x, y, th));
+    let leg = || {
+        let turn = prop_oneof![1 => Just(0.0), 4 => -LEG_TURN_MAX..=LEG_TURN_MAX];
+        (sign(), LEG_LENGTH, turn)
+    };
+    let choice = || {
+        let stop = prop_oneof![3 => Just(false), 1 => Just(true)];
+        (
+            PATH_SPEED,
+            stop,
+            any::<bool>(),
+            PATH_DWELL,
+            log_uniform(PATH_EPS),
+        )
+    };
+    PATH_LEGS
+        .prop_flat_map(move |count| {
+            (
+                start.clone(),
+                proptest::collection::vec(leg(), count),
+                proptest::collection::vec(choice(), count),
+                PATH_GAIN,
+                PATH_GAIN,
+            )
+        })
+        .prop_map(
+            |(start, legs, choices, gamma, k): (
+                Pose<f64>,
+                Vec<(f64, f64, f64)>,
+                Vec<WaypointChoice>,
+                f64,
+                f64,
+            )| { build_path(start, &legs, &choices, gamma, k) },
+        )
+}
+
+/// A TOML value to put in place of a scenario field (tests/cli.rs): each kind of bad input the
+/// schema must reject — `nan`, `inf`, zero, negatives, huge and tiny magnitudes, coordinates past
+/// `scenario::MAX_COORDINATE`, wrong types (string, boolean, datetime, table, arrays of the wrong
+/// length or with a NaN) — and valid poses and numbers, among them any finite f64 ([`any_finite`]).
+pub fn toml_value() -> impl Strategy<Value = String> {
+    let tokens = [
+        "nan",
+        "-nan",
+        "inf",
+        "+inf",
+        "-inf",
+        "0",
+        "-0.0",
+        "-1",
+        "2",
+        "0.5",
+        "-0.5",
+        "1e308",
+        "-1e308",
+        "1e-300",
+        "1e13",
+        "\"x\"",
+        "\"sampled\"",
+        "\"continuous\"",
+        "true",
+        "1979-05-27",
+        "{}",
+        "{ seed = 1, position = 0.001, heading = 0.001 }",
+        "[]",
+        "[1.0, 2.0]",
+        "[nan, 0.0, 0.0]",
+        "[1e13, 0.0, 0.0]",
+        "[0.0, 0.0, 0.0]",
+        "[1.0, 2.0, 3.0]",
+        "[1.0, 2.0, 3.0, 4.0]",
+    ];
+    prop_oneof![
+        3 => proptest::sample::select(tokens.to_vec()).prop_map(str::to_owned),
+        1 => any_finite().prop_map(|v| format!("{v:?}")),
+    ]
+}
+
+/// A number for plot input (tests/plot.rs): NaN, ±∞, zero, huge (±1e13, beyond `plot::LIMIT`),
+/// tiny, and ordinary values, among them any finite f64 ([`any_finite`]).
+#[cfg(feature = "plot")]
+pub fn plot_value() -> impl Strategy<Value = f64> {
+    let specials = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        0.0,
+        -0.0,
+        1e13,
+        -1e13,
+        1e-300,
+        1.0,
+        -1.0,
+        0.5,
+    ];
+    prop_oneof![
+        2 => proptest::sample::select(specials.to_vec()),
+        2 => -10.0..=10.0f64,
+        1 => any_finite(),
+    ]
+}
+
+/// A simulated outcome for plot input (tests/plot.rs): 0 to 40 samples whose times, poses and
+/// commands are drawn from [`plot_value`] (so possibly unsorted, repeated or non-finite), with
+/// random index and phase changes, 0 to 3 switches and an optional arrival time.
+#[cfg(feature = "plot")]
+pub fn plot_outcome() -> impl Strategy<Value = sordalen::sim::Outcome> {
+    use sordalen::Phase;
+    use sordalen::sim::{Outcome, Sample, SwitchRecord};
+    let phase = proptest::sample::select(vec![
+        Phase::Start,
+        Phase::Transit,
+        Phase::Align,
+        Phase::Arrived,
+    ]);
+    let sample = (
+        plot_value(),
+        plot_value(),
+        plot_value(),
+        plot_value(),
+        plot_value(),
+        plot_value(),
+        1usize..4,
+        phase,
+    )
+        .prop_map(|(t, x, y, theta, v, omega, index, phase)| Sample {
+            t,
+            pose: Pose::new(x, y, theta),
+            command: sordalen::Command { v, omega },
+            index,
+            phase,
+        });
+    let switch =
+        (plot_value(), 1usize..5, plot_value(), plot_value()).prop_map(|(t, to_index, a, b)| {
+            SwitchRecord {
+                t,
+                to_index,
+                v_before: a,
+                v_after: b,
+                pose: Pose::new(a, b, 0.0),
+            }
+        });
+    (
+        proptest::collection::vec(sample, 0..40),
+        proptest::collection::vec(switch, 0..4),
+        proptest::option::of(plot_value()),
+    )
+        .prop_map(|(samples, switches, arrival_time)| Outcome {
+            samples,
+            switches,
+            arrival_time,
+        })
+}
+
+/// Waypoints for plot input (tests/plot.rs): 0 to 4 poses with coordinates from [`plot_value`].
+#[cfg(feature = "plot")]
+pub fn plot_waypoints() -> impl Strategy<Value = Vec<Pose<f64>>> {
+    proptest::collection::vec(
+        (plot_value(), plot_value(), plot_value()).prop_map(|(x, y, theta)| Pose::new(x, y, theta)),
+        0..4,
     )
 }
