@@ -44,6 +44,10 @@ use crate::sim::{self, Mode, Noise, Outcome, Settings, SimError};
 /// recorded, so this bounds the memory of a run (about 64 bytes a sample) and of its outputs.
 pub const MAX_STEPS: f64 = 2.0e6;
 
+/// The largest |x| and |y| [m] of a pose in a scenario. Larger values make differences of
+/// coordinates overflow and cannot be drawn (`plot` draws up to ±1e12).
+pub const MAX_COORDINATE: f64 = 1.0e12;
+
 /// Why a scenario was rejected. Every message starts with the field at fault.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ScenarioError {
@@ -82,7 +86,7 @@ pub enum ScenarioError {
         found: &'static str,
     },
     /// A number is NaN or infinite (TOML allows `nan` and `inf`).
-    #[error("{field}: {value} is not a finite number")]
+    #[error("{field}: {value:?} is not a finite number")]
     NonFinite {
         /// The field, e.g. `waypoints[3].velocity` or `start.pose.theta`.
         field: String,
@@ -90,7 +94,7 @@ pub enum ScenarioError {
         value: f64,
     },
     /// A number outside its range.
-    #[error("{field}: {value} is out of range ({range})")]
+    #[error("{field}: {value:?} is out of range ({range})")]
     OutOfRange {
         /// The field.
         field: String,
@@ -121,7 +125,7 @@ pub enum ScenarioError {
     #[error("waypoints: at least one [[waypoints]] entry is needed")]
     NoWaypoints,
     /// The run would take more than [`MAX_STEPS`] steps.
-    #[error("simulation.step: duration / step = {steps} steps exceeds the limit of {limit}")]
+    #[error("simulation.step: duration / step = {steps:?} steps exceeds the limit of {limit:?}")]
     TooManySteps {
         /// duration / step.
         steps: f64,
@@ -213,7 +217,9 @@ impl Scenario {
     /// # Ok::<(), sordalen::scenario::ScenarioError>(())
     /// ```
     pub fn from_toml(text: &str) -> Result<Self> {
-        let root: toml::Table = text.parse().map_err(|e: toml::de::Error| syntax(text, &e))?;
+        let root: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| syntax(text, &e))?;
         let root = Fields {
             name: String::new(),
             table: &root,
@@ -285,7 +291,12 @@ impl Scenario {
             },
             error,
         })?;
-        range(g.field("lambda_start"), lambda_start, lambda_start > 0.0, "> 0")?;
+        range(
+            g.field("lambda_start"),
+            lambda_start,
+            lambda_start > 0.0,
+            "> 0",
+        )?;
         range(g.field("overrun"), overrun, overrun >= 0.0, ">= 0")?;
         let config = Config {
             lambda_start,
@@ -312,7 +323,7 @@ impl Scenario {
         };
         range(sim.field("step"), step, step > 0.0, "> 0")?;
         let steps = duration / step;
-        if !(steps <= MAX_STEPS) {
+        if steps > MAX_STEPS {
             return Err(ScenarioError::TooManySteps {
                 steps,
                 limit: MAX_STEPS,
@@ -643,7 +654,8 @@ impl<'a> Fields<'a> {
         }
     }
 
-    /// A pose `[x, y, θ]`: three finite numbers, named `.x`, `.y`, `.theta` in errors.
+    /// A pose `[x, y, θ]`: three finite numbers, |x|, |y| ≤ [`MAX_COORDINATE`], named `.x`, `.y`,
+    /// `.theta` in errors.
     fn pose(&self, key: &str) -> Result<Pose<f64>> {
         let v = self.required(key)?;
         let expected = "an array of three numbers [x, y, theta]";
@@ -663,9 +675,14 @@ impl<'a> Fields<'a> {
             });
         };
         let at = |c: &str| format!("{}.{c}", self.field(key));
+        let coordinate = |c: &str, v: &toml::Value| -> Result<f64> {
+            let x = Self::finite(at(c), v)?;
+            range(at(c), x, x.abs() <= MAX_COORDINATE, "|value| <= 1e12 m")?;
+            Ok(x)
+        };
         Ok(Pose::new(
-            Self::finite(at("x"), x)?,
-            Self::finite(at("y"), y)?,
+            coordinate("x", x)?,
+            coordinate("y", y)?,
             Self::finite(at("theta"), theta)?,
         ))
     }

@@ -11,7 +11,7 @@ use sordalen::{ErrorPose, circle};
 /// The required accuracy of every output, relative to its scale (proofs/circle-map.md §5).
 ///
 /// Measured: over 40,000 cases (20,000 each of `error_pose()` and `axis_error_pose()`, proptest's
-/// deterministic runner) the worst scaled errors were θ_d 1.5e-16, a 3.8e-16, α 1.9e-16,
+/// deterministic runner) the worst scaled errors were θ_d 1.5e-16, a 4.3e-16, α 1.9e-16,
 /// b1 4.7e-16, b2 4.4e-16: about 2 ulps, so the bound holds with a margin of 2000.
 const TOL: f64 = 1e-12;
 
