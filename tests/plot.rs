@@ -1,0 +1,731 @@
+//! The SVG figures (proofs/plot.md): labels with units, equal aspect, waypoints, downsampling,
+//! switch lines, and degenerate input. The figures are parsed as XML (`roxmltree`) and checked
+//! through the coordinates of what they draw.
+#![cfg(feature = "plot")]
+
+mod common;
+
+use common::strategies::*;
+use core::f64::consts::{FRAC_PI_2, PI};
+use proptest::prelude::*;
+use sordalen::plot::{self, Run, commands_svg, downsample, path_svg};
+use sordalen::sequencer::Config;
+use sordalen::sim::{Mode, Outcome, Sample, Settings, SwitchRecord, run_path, run_point};
+use sordalen::{Command, Gains, Path, Phase, PointLaw, Pose, Sequencer, Waypoint};
+
+/// Fill of the waypoint markers (black), and the stroke colours of the first run (Tableau blue),
+/// of the switch lines and of the arrival line, as `src/plot.rs` writes them.
+const WAYPOINT_FILL: &str = "#000000";
+const FIRST_RUN: &str = "#1F77B4";
+const SWITCH_GREY: &str = "#969696";
+const ARRIVAL_RED: &str = "#C81E1E";
+/// Displayed length of the heading arrows and distance of the waypoint labels from their markers
+/// [px] (`ARROW_LEN`, `LABEL_OFFSET` in src/plot.rs).
+const ARROW_LEN: f64 = 30.0;
+const LABEL_OFFSET: f64 = 17.0;
+
+/// Rounding of one coordinate to the SVG's integer document units: at most half a unit.
+const ROUNDING: f64 = 0.5;
+/// Greatest distance of a sample of a 40 001-sample corridor run from the drawn curve, in
+/// displayed pixels: the simplification tolerance (1/8 px) plus the rounding of the vertices
+/// (1/8 px per coordinate with 4 document units per pixel) plus the error of the map recovered from
+/// the rounded marker centres (~1/8 px): 0.4 px in all; measured 0.180 px.
+const CURVE_DEVIATION_PX: f64 = 0.4;
+/// The Fig. 4 setting with 64 runs of 40 001 samples each must stay below this size [bytes]
+/// (measured: 51 476 bytes; the commands figure of one such run: 12 176 bytes).
+const MANY_RUNS_SVG_LIMIT: usize = 300_000;
+
+// ---------------------------------------------------------------------------------------------
+// Reading the SVG.
+
+struct Svg {
+    /// Document units per displayed pixel: `viewBox` width / `width`.
+    scale: f64,
+    texts: Vec<(String, f64, f64)>,
+    /// (cx, cy, r, fill, stroke)
+    circles: Vec<(f64, f64, f64, String, String)>,
+    /// (stroke, points)
+    polylines: Vec<(String, Vec<(f64, f64)>)>,
+    /// (fill, points)
+    polygons: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+fn points(s: &str) -> Vec<(f64, f64)> {
+    s.split_whitespace()
+        .map(|p| {
+            let (x, y) = p.split_once(',').expect("x,y");
+            (x.parse().expect("x"), y.parse().expect("y"))
+        })
+        .collect()
+}
+
+/// Parses `svg` as XML and checks it is a complete SVG document whose numbers are all finite.
+fn parse(svg: &str) -> Svg {
+    assert!(
+        !svg.contains("NaN") && !svg.contains("inf"),
+        "non-finite number in the SVG"
+    );
+    let doc = roxmltree::Document::parse(svg).expect("the SVG is well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    let num = |n: roxmltree::Node, a: &str| -> f64 {
+        n.attribute(a)
+            .unwrap_or_else(|| panic!("attribute {a}"))
+            .parse()
+            .unwrap_or_else(|_| panic!("numeric {a}"))
+    };
+    let width = num(root, "width");
+    let view: Vec<f64> = root
+        .attribute("viewBox")
+        .expect("viewBox")
+        .split_whitespace()
+        .map(|v| v.parse().expect("viewBox number"))
+        .collect();
+    assert_eq!(view.len(), 4);
+    assert!(width > 0.0 && view[2] > 0.0 && view[3] > 0.0);
+    let mut out = Svg {
+        scale: view[2] / width,
+        texts: vec![],
+        circles: vec![],
+        polylines: vec![],
+        polygons: vec![],
+    };
+    let attr = |n: roxmltree::Node, a: &str| n.attribute(a).unwrap_or("").to_owned();
+    for n in root.descendants().filter(roxmltree::Node::is_element) {
+        match n.tag_name().name() {
+            "text" => out.texts.push((
+                n.text().unwrap_or("").trim().to_owned(),
+                num(n, "x"),
+                num(n, "y"),
+            )),
+            "circle" => out.circles.push((
+                num(n, "cx"),
+                num(n, "cy"),
+                num(n, "r"),
+                attr(n, "fill"),
+                attr(n, "stroke"),
+            )),
+            "polyline" => out
+                .polylines
+                .push((attr(n, "stroke"), points(&attr(n, "points")))),
+            "polygon" => out
+                .polygons
+                .push((attr(n, "fill"), points(&attr(n, "points")))),
+            _ => {}
+        }
+    }
+    out
+}
+
+impl Svg {
+    fn has_text(&self, t: &str) -> bool {
+        self.texts.iter().any(|(s, _, _)| s == t)
+    }
+
+    /// Centres of the filled black circles in document order: the waypoint markers (then the
+    /// legend's waypoint symbol).
+    fn markers(&self) -> Vec<(f64, f64)> {
+        self.circles
+            .iter()
+            .filter(|c| c.3 == WAYPOINT_FILL)
+            .map(|c| (c.0, c.1))
+            .collect()
+    }
+
+    fn lines(&self, stroke: &str) -> Vec<&Vec<(f64, f64)>> {
+        self.polylines
+            .iter()
+            .filter(|(s, _)| s == stroke)
+            .map(|(_, p)| p)
+            .collect()
+    }
+}
+
+/// The map from metres to document units recovered from the markers of `waypoints`:
+/// (s, X₀, Y₀) with X = X₀ + s·x, Y = Y₀ − s·y, by least squares.
+fn recover_map(svg: &Svg, waypoints: &[Pose<f64>]) -> (f64, f64, f64) {
+    let m = svg.markers();
+    let n = waypoints.len() as f64;
+    let (mx, my) = (
+        waypoints.iter().map(|p| p.x).sum::<f64>() / n,
+        waypoints.iter().map(|p| p.y).sum::<f64>() / n,
+    );
+    let (m_x, m_y) = (
+        m[..waypoints.len()].iter().map(|c| c.0).sum::<f64>() / n,
+        m[..waypoints.len()].iter().map(|c| c.1).sum::<f64>() / n,
+    );
+    let (mut num, mut den) = (0.0, 0.0);
+    for (p, c) in waypoints.iter().zip(&m) {
+        num += (p.x - mx) * (c.0 - m_x) - (p.y - my) * (c.1 - m_y);
+        den += (p.x - mx).powi(2) + (p.y - my).powi(2);
+    }
+    let s = num / den;
+    (s, m_x - s * mx, m_y + s * my)
+}
+
+fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Runs.
+
+fn corridor() -> (Vec<Pose<f64>>, Outcome) {
+    let gains = Gains::new(2.0, 2.0).expect("gains");
+    let legs = [
+        Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
+        Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
+        Waypoint::new(Pose::new(2.0, 3.0, 0.0), 0.5, 0.01),
+        Waypoint::new(Pose::new(4.0, 3.0, 0.0), 0.5, 0.01),
+        Waypoint::new(Pose::new(5.0, 2.0, -FRAC_PI_2), 0.5, 0.01),
+    ];
+    let goal = Pose::new(5.0, 1.0, -FRAC_PI_2);
+    let path = Path::new(&legs, goal, &gains).expect("the corridor is a valid path");
+    let seq = Sequencer::new(path, gains, Config::default()).expect("sequencer");
+    let settings = Settings {
+        duration: 40.0,
+        mode: Mode::Sampled { period: 1e-3 },
+        noise: None,
+    };
+    let out = run_path(seq, Pose::new(0.9, 0.9, 0.5), &settings).expect("run");
+    let mut wps: Vec<Pose<f64>> = legs.iter().map(|w| w.pose).collect();
+    wps.push(goal);
+    (wps, out)
+}
+
+/// The point law of Fig. 4 (k = 4.60, γ = 1.35, reference at the origin) from `n` poses on the
+/// unit circle with θ₀ = π/2, sampled at `period` for 20 s.
+fn fig4(n: usize, period: f64) -> Vec<Outcome> {
+    let gains = Gains::new(1.35, 4.60).expect("gains");
+    (0..n)
+        .map(|i| {
+            let phi = 2.0 * PI * i as f64 / n as f64;
+            let law = PointLaw::new(gains, Pose::new(0.0, 0.0, 0.0));
+            let settings = Settings {
+                duration: 20.0,
+                mode: Mode::Sampled { period },
+                noise: None,
+            };
+            run_point(
+                law,
+                Config::default(),
+                Pose::new(phi.cos(), phi.sin(), FRAC_PI_2),
+                &settings,
+            )
+            .expect("run")
+        })
+        .collect()
+}
+
+fn sample(t: f64, x: f64, y: f64, index: usize) -> Sample {
+    Sample {
+        t,
+        pose: Pose::new(x, y, 0.0),
+        command: Command {
+            v: t.sin(),
+            omega: t.cos(),
+        },
+        index,
+        phase: Phase::Transit,
+    }
+}
+
+/// A straight run along the x axis from 0 to 1 with `n` samples.
+fn straight(n: usize) -> Outcome {
+    Outcome {
+        samples: (0..n)
+            .map(|i| {
+                let s = i as f64 / (n.max(2) - 1) as f64;
+                sample(s, s, 0.5 * s, 1)
+            })
+            .collect(),
+        switches: vec![],
+        arrival_time: None,
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §1 Labels.
+
+/// Checks proofs/plot.md §1: both figures label their axes with units, carry the title, and
+/// the path legend names each of a few runs and the waypoints.
+#[test]
+fn axes_are_labelled_with_units() {
+    let (wps, out) = corridor();
+    let runs = [
+        Run {
+            label: "sampled, h = 1 ms",
+            outcome: &out,
+        },
+        Run {
+            label: "again",
+            outcome: &out,
+        },
+    ];
+    let svg = parse(&path_svg("Fig. 5", &wps, &runs).expect("path figure"));
+    for t in [
+        "Fig. 5",
+        "x [m]",
+        "y [m]",
+        "sampled, h = 1 ms",
+        "again",
+        "start",
+        "waypoints p1..p6",
+    ] {
+        assert!(svg.has_text(t), "path figure lacks the text {t:?}");
+    }
+    let svg = parse(&commands_svg("Fig. 6", &out).expect("commands figure"));
+    for t in [
+        "Fig. 6",
+        "t [s]",
+        "v [m/s]",
+        "ω [rad/s]",
+        "switch to p_i",
+        "arrival",
+    ] {
+        assert!(svg.has_text(t), "commands figure lacks the text {t:?}");
+    }
+    // Tick labels: numbers, none of them "-0".
+    let ticks: Vec<&String> = svg
+        .texts
+        .iter()
+        .map(|t| &t.0)
+        .filter(|t| t.parse::<f64>().is_ok())
+        .collect();
+    assert!(ticks.len() >= 8, "too few tick labels: {ticks:?}");
+    assert!(
+        ticks
+            .iter()
+            .all(|t| !t.starts_with("-0") || t.parse::<f64>() != Ok(0.0))
+    );
+}
+
+/// Checks proofs/plot.md §1: up to 8 runs get a legend entry each; more share one entry
+/// "trajectories (n)" and their own labels are not written.
+#[test]
+fn many_runs_share_one_legend_entry() {
+    let line = straight(50);
+    let labels: Vec<String> = (0..20).map(|i| format!("run {i}")).collect();
+    let runs: Vec<Run> = labels
+        .iter()
+        .map(|l| Run {
+            label: l,
+            outcome: &line,
+        })
+        .collect();
+    let target = [Pose::new(0.0, 0.0, 0.0)];
+    let few = parse(&path_svg("", &target, &runs[..8]).expect("8 runs"));
+    assert!((0..8).all(|i| few.has_text(&format!("run {i}"))));
+    assert!(few.has_text("target p1"));
+    let many = parse(&path_svg("", &target, &runs).expect("20 runs"));
+    assert!(many.has_text("trajectories (20)"));
+    assert!(!many.texts.iter().any(|t| t.0.starts_with("run ")));
+}
+
+// ---------------------------------------------------------------------------------------------
+// §2 Equal aspect.
+
+prop_compose! {
+    /// 2 to 6 waypoints: the first two at opposite corners of a box of width `w` and height
+    /// `w·r` (log-uniform w in [0.01, 100] m, r in [1/20, 20]) centred within ±100 m, the others
+    /// inside it, with any heading.
+    fn waypoint_box()(
+        cx in -100.0..100.0f64, cy in -100.0..100.0f64,
+        w in log_uniform(0.01..=100.0), r in log_uniform(0.05..=20.0),
+        inner in proptest::collection::vec((0.0..1.0f64, 0.0..1.0f64, heading()), 0..5),
+        t0 in heading(), t1 in heading(),
+    ) -> Vec<Pose<f64>> {
+        let h = w * r;
+        let (x0, y0) = (cx - w / 2.0, cy - h / 2.0);
+        let mut p = vec![Pose::new(x0, y0, t0), Pose::new(x0 + w, y0 + h, t1)];
+        p.extend(inner.into_iter().map(|(a, b, t)| Pose::new(x0 + a * w, y0 + b * h, t)));
+        p
+    }
+}
+
+proptest! {
+    /// Checks proofs/plot.md §2: one metre is as long on the x axis as on the y axis, measured
+    /// from the SVG coordinates of the markers of two opposite waypoints, for any box shape.
+    #[test]
+    fn one_metre_is_as_long_on_both_axes(wps in waypoint_box()) {
+        let svg = parse(&path_svg("aspect", &wps, &[]).expect("figure"));
+        let m = svg.markers();
+        prop_assert!(m.len() > wps.len(), "a marker per waypoint and the legend's");
+        let (w, h) = (wps[1].x - wps[0].x, wps[1].y - wps[0].y);
+        let sx = (m[1].0 - m[0].0) / w;
+        let sy = -(m[1].1 - m[0].1) / h;
+        // Each marker centre is rounded by ≤ ROUNDING per coordinate, so each difference errs by
+        // ≤ 2·ROUNDING, and the scale by ≤ 2·ROUNDING / span.
+        let tol = 2.0 * ROUNDING / w + 2.0 * ROUNDING / h;
+        prop_assert!((sx - sy).abs() <= tol, "sx = {sx}, sy = {sy}, tol = {tol}");
+        // The data lie inside the frame: a scale that fits the plot, not a degenerate one.
+        prop_assert!(sx > 0.0);
+    }
+}
+
+/// The spacing of the numeric tick labels on one axis: labels of the x axis share their y
+/// coordinate, labels of the y axis their x coordinate (the most common one in each case).
+fn tick_spacing(svg: &Svg, x_axis: bool) -> f64 {
+    let numeric: Vec<(f64, f64)> = svg
+        .texts
+        .iter()
+        .filter_map(|(t, x, y)| {
+            t.parse::<f64>()
+                .ok()
+                .map(|v| (v, if x_axis { *y } else { *x }))
+        })
+        .collect();
+    let key = numeric
+        .iter()
+        .map(|p| p.1)
+        .max_by_key(|k| numeric.iter().filter(|p| p.1 == *k).count())
+        .expect("tick labels");
+    let mut values: Vec<f64> = numeric.iter().filter(|p| p.1 == key).map(|p| p.0).collect();
+    values.sort_by(f64::total_cmp);
+    assert!(values.len() >= 2, "fewer than two ticks on an axis");
+    values
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min)
+}
+
+proptest! {
+    /// Checks proofs/plot.md §2: both axes of the path figure have the same tick spacing, so the
+    /// grid is made of squares.
+    #[test]
+    fn both_axes_share_the_tick_spacing(wps in waypoint_box()) {
+        let svg = parse(&path_svg("", &wps, &[]).expect("figure"));
+        let (dx, dy) = (tick_spacing(&svg, true), tick_spacing(&svg, false));
+        // The labels are printed with the decimals of the spacing, so parsing them back is exact
+        // up to the last printed digit.
+        prop_assert!((dx - dy).abs() <= 1e-9 * dx.max(dy), "x ticks every {dx}, y ticks every {dy}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §3 Waypoints.
+
+proptest! {
+    /// Checks proofs/plot.md §3: every waypoint is marked at its position (on one common map),
+    /// numbered p_i next to its marker, and shows its heading with an arrow of fixed length.
+    #[test]
+    fn waypoints_are_marked_numbered_and_show_their_heading(wps in waypoint_box()) {
+        let svg = parse(&path_svg("", &wps, &[]).expect("figure"));
+        let (s, x0, y0) = recover_map(&svg, &wps);
+        let m = svg.markers();
+        let arrows: Vec<&Vec<(f64, f64)>> = svg
+            .polygons
+            .iter()
+            .filter(|p| p.0 == WAYPOINT_FILL)
+            .map(|p| &p.1)
+            .collect();
+        let unit = svg.scale;
+        for (i, p) in wps.iter().enumerate() {
+            // Position: the recovered map errs by about one rounding; allow 2 units.
+            let (px, py) = (x0 + s * p.x, y0 - s * p.y);
+            prop_assert!((m[i].0 - px).abs() <= 4.0 * ROUNDING && (m[i].1 - py).abs() <= 4.0 * ROUNDING,
+                "p{} drawn at {:?}, expected ({px}, {py})", i + 1, m[i]);
+            // Number: the text p_i at LABEL_OFFSET from the marker.
+            let label = format!("p{}", i + 1);
+            let near = svg.texts.iter().any(|(t, x, y)| {
+                *t == label && ((x - m[i].0).hypot(y - m[i].1) - LABEL_OFFSET * unit).abs() <= 2.0
+            });
+            prop_assert!(near, "no label {label} next to its marker");
+            // Heading: the arrow's tip is ARROW_LEN from the centre in the direction θ
+            // (y down in the document). Rounding of tip and centre: ≤ 2·ROUNDING·√2 units.
+            let tip = arrows[i][0];
+            let (dx, dy) = (tip.0 - m[i].0, m[i].1 - tip.1);
+            prop_assert!((dx.hypot(dy) - ARROW_LEN * unit).abs() <= 2.0);
+            let err = sordalen::wrap_angle(dy.atan2(dx) - p.theta).abs();
+            prop_assert!(err <= 2.0 / (ARROW_LEN * unit), "heading of p{} off by {err}", i + 1);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §4 Downsampling.
+
+prop_compose! {
+    /// A run of 1 to 50 000 samples whose index changes at up to 20 random places, and a budget.
+    fn long_run()(n in 1usize..50_000, cuts in proptest::collection::vec(any::<proptest::sample::Index>(), 0..20),
+                  max_points in 1usize..5_000) -> (Vec<Sample>, usize) {
+        let mut cut: Vec<usize> = cuts.iter().map(|c| c.index(n)).filter(|&c| c > 0).collect();
+        cut.sort_unstable();
+        let samples = (0..n)
+            .map(|i| sample(i as f64, i as f64, 0.0, 1 + cut.partition_point(|&c| c <= i)))
+            .collect();
+        (samples, max_points)
+    }
+}
+
+proptest! {
+    /// Checks proofs/plot.md §4: `downsample` keeps the first and last sample and both samples
+    /// around every change of index or phase, in increasing order, and at most
+    /// max_points + 1 + 2·(changes) of them.
+    #[test]
+    fn downsampling_keeps_ends_and_switches((samples, max_points) in long_run()) {
+        let keep = downsample(&samples, max_points);
+        let n = samples.len();
+        prop_assert_eq!(keep.first(), Some(&0));
+        prop_assert_eq!(keep.last(), Some(&(n - 1)));
+        prop_assert!(keep.windows(2).all(|w| w[0] < w[1]));
+        let changes: Vec<usize> = (1..n).filter(|&i| samples[i].index != samples[i - 1].index).collect();
+        for &i in &changes {
+            prop_assert!(keep.binary_search(&(i - 1)).is_ok() && keep.binary_search(&i).is_ok(),
+                "change at {} not kept", i);
+        }
+        prop_assert!(keep.len() <= max_points + 1 + 2 * changes.len(),
+            "{} kept for a budget of {} with {} changes", keep.len(), max_points, changes.len());
+    }
+}
+
+/// Checks proofs/plot.md §4 ◇: a 40 001-sample corridor run is drawn within 0.4 displayed
+/// pixel of every sample, through every switch pose, in a small file.
+#[test]
+fn long_runs_are_thinned_but_drawn_faithfully() {
+    let (wps, out) = corridor();
+    assert!(out.samples.len() >= 40_000);
+    let text = path_svg(
+        "",
+        &wps,
+        &[Run {
+            label: "sampled",
+            outcome: &out,
+        }],
+    )
+    .expect("figure");
+    let svg = parse(&text);
+    let (s, x0, y0) = recover_map(&svg, &wps);
+    let lines = svg.lines(FIRST_RUN);
+    let segments: Vec<((f64, f64), (f64, f64))> = lines
+        .iter()
+        .flat_map(|l| l.windows(2).map(|w| (w[0], w[1])))
+        .collect();
+    let vertices: usize = lines.iter().map(|l| l.len()).sum();
+    let distance = |x: f64, y: f64| {
+        let p = (x0 + s * x, y0 - s * y);
+        segments
+            .iter()
+            .map(|&(a, b)| segment_distance(p, a, b))
+            .fold(f64::INFINITY, f64::min)
+            / svg.scale
+    };
+    let worst = out
+        .samples
+        .iter()
+        .map(|q| distance(q.pose.x, q.pose.y))
+        .fold(0.0, f64::max);
+    println!(
+        "{} samples drawn with {vertices} vertices, worst deviation {worst:.3} px, {} bytes",
+        out.samples.len(),
+        text.len()
+    );
+    assert!(worst <= CURVE_DEVIATION_PX, "worst deviation {worst} px");
+    // The switch poses are vertices of the curve (up to rounding and the recovered map).
+    for sw in &out.switches {
+        let p = (x0 + s * sw.pose.x, y0 - s * sw.pose.y);
+        let d = lines
+            .iter()
+            .flat_map(|l| l.iter())
+            .map(|v| (v.0 - p.0).hypot(v.1 - p.1))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            d <= 4.0 * ROUNDING,
+            "switch at t = {} is {d} units from a vertex",
+            sw.t
+        );
+    }
+    assert!(vertices < out.samples.len() / 10);
+}
+
+/// Checks proofs/plot.md §4 ◇: the Fig. 4 setting with 64 runs of 40 001 samples each gives a
+/// figure below `MANY_RUNS_SVG_LIMIT`.
+#[test]
+fn many_long_runs_give_a_small_file() {
+    let outs = fig4(64, 0.5e-3);
+    assert!(outs.iter().all(|o| o.samples.len() >= 40_000));
+    let runs: Vec<Run> = outs
+        .iter()
+        .map(|o| Run {
+            label: "run",
+            outcome: o,
+        })
+        .collect();
+    let text = path_svg("Fig. 4", &[Pose::new(0.0, 0.0, 0.0)], &runs).expect("figure");
+    println!("64 runs: {} bytes", text.len());
+    let svg = parse(&text);
+    assert!(text.len() <= MANY_RUNS_SVG_LIMIT, "{} bytes", text.len());
+    assert!(svg.has_text("trajectories (64)"));
+    let commands = commands_svg("", &outs[0]).expect("commands");
+    println!("commands of one run: {} bytes", commands.len());
+    assert!(commands.len() <= MANY_RUNS_SVG_LIMIT);
+}
+
+// ---------------------------------------------------------------------------------------------
+// §5 Degenerate input.
+
+proptest! {
+    /// Checks proofs/plot.md §5: on any input — NaN, infinities, huge and tiny values, empty or
+    /// single-sample runs, no waypoints — both figures return an error or a complete SVG with
+    /// finite numbers, and never panic.
+    #[test]
+    fn degenerate_inputs_give_an_error_or_a_valid_svg(
+        outcomes in proptest::collection::vec(plot_outcome(), 0..4),
+        wps in plot_waypoints(),
+    ) {
+        let runs: Vec<Run> = outcomes.iter().map(|o| Run { label: "r", outcome: o }).collect();
+        if let Ok(svg) = path_svg("t", &wps, &runs) {
+            parse(&svg);
+        }
+        for o in &outcomes {
+            if let Ok(svg) = commands_svg("t", o) {
+                parse(&svg);
+            }
+        }
+    }
+}
+
+/// Checks proofs/plot.md §5: nothing finite to draw is an error; a single sample, coinciding
+/// points, one waypoint alone and a value past `plot::LIMIT` each give what §5 says.
+#[test]
+fn degenerate_cases_are_errors_or_figures() {
+    let empty = Outcome {
+        samples: vec![],
+        switches: vec![],
+        arrival_time: None,
+    };
+    assert!(path_svg("", &[], &[]).is_err());
+    assert!(
+        path_svg(
+            "",
+            &[],
+            &[Run {
+                label: "e",
+                outcome: &empty
+            }]
+        )
+        .is_err()
+    );
+    assert!(commands_svg("", &empty).is_err());
+    let nan = Outcome {
+        samples: vec![sample(f64::NAN, f64::NAN, 0.0, 1)],
+        switches: vec![],
+        arrival_time: Some(f64::NAN),
+    };
+    assert!(
+        path_svg(
+            "",
+            &[],
+            &[Run {
+                label: "n",
+                outcome: &nan
+            }]
+        )
+        .is_err()
+    );
+    assert!(commands_svg("", &nan).is_err());
+
+    let one = straight(1);
+    let same = Outcome {
+        samples: vec![sample(0.0, 2.0, 3.0, 1); 5],
+        ..straight(0)
+    };
+    for o in [&one, &same] {
+        let svg = parse(
+            &path_svg(
+                "",
+                &[],
+                &[Run {
+                    label: "o",
+                    outcome: o,
+                }],
+            )
+            .expect("figure"),
+        );
+        assert!(svg.has_text("x [m]"));
+        parse(&commands_svg("", o).expect("commands"));
+    }
+    let svg = parse(&path_svg("", &[Pose::new(1.0, 1.0, f64::NAN)], &[]).expect("waypoint only"));
+    assert!(svg.has_text("p1") && !svg.markers().is_empty());
+
+    let far = Outcome {
+        samples: vec![sample(0.0, 2.0 * plot::LIMIT, 0.0, 1)],
+        ..straight(0)
+    };
+    assert!(
+        path_svg(
+            "",
+            &[],
+            &[Run {
+                label: "f",
+                outcome: &far
+            }]
+        )
+        .is_err()
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// §6 Switch lines.
+
+/// Checks proofs/plot.md §6: each switch and the arrival are vertical lines in both panels, at
+/// positions proportional to their times, labelled with the index switched to.
+#[test]
+fn switch_lines_sit_at_the_switch_times() {
+    let mut out = straight(0);
+    let times = [1.3, 4.7, 8.2];
+    out.samples = (0..=1000)
+        .map(|i| {
+            let t = i as f64 * 0.01;
+            sample(t, t, 0.0, 1 + times.iter().filter(|&&s| s <= t).count())
+        })
+        .collect();
+    out.switches = times
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| SwitchRecord {
+            t,
+            to_index: i + 2,
+            v_before: 0.0,
+            v_after: 0.0,
+            pose: Pose::default(),
+        })
+        .collect();
+    out.arrival_time = Some(9.1);
+    let svg = parse(&commands_svg("", &out).expect("figure"));
+    // The legend draws one horizontal line of each colour; the rest must be the vertical lines.
+    let vertical = |l: &&Vec<(f64, f64)>| l.len() == 2 && l[0].0 == l[1].0;
+    let (grey, legend_grey): (Vec<_>, Vec<_>) =
+        svg.lines(SWITCH_GREY).into_iter().partition(vertical);
+    let (red, legend_red): (Vec<_>, Vec<_>) =
+        svg.lines(ARRIVAL_RED).into_iter().partition(vertical);
+    assert_eq!((grey.len(), red.len()), (2 * times.len(), 2));
+    assert_eq!((legend_grey.len(), legend_red.len()), (1, 1));
+    let x = |l: &Vec<(f64, f64)>| l[0].0;
+    let mut lines: Vec<(f64, f64)> = grey
+        .iter()
+        .zip(times.iter().chain(&times))
+        .map(|(l, &t)| (t, x(l)))
+        .collect();
+    lines.extend(red.iter().map(|l| (9.1, x(l))));
+    // Linear in t: plotters floors each position, so the slope between any two lines errs by at
+    // most 1 unit over their time difference.
+    let (ta, xa) = lines[0];
+    let slope = (lines[2].1 - xa) / (lines[2].0 - ta);
+    for &(t, xt) in &lines {
+        assert!(
+            (xt - (xa + slope * (t - ta))).abs() <= 2.0,
+            "line at t = {t} drawn at {xt}"
+        );
+    }
+    for i in 2..=4 {
+        assert!(svg.has_text(&format!("p{i}")));
+    }
+}
