@@ -44,8 +44,8 @@ use crate::sim::{self, Mode, Noise, Outcome, Settings, SimError};
 /// recorded, so this bounds the memory of a run (about 64 bytes a sample) and of its outputs.
 pub const MAX_STEPS: f64 = 2.0e6;
 
-/// The largest |x| and |y| [m] of a pose in a scenario. Larger values make differences of
-/// coordinates overflow and cannot be drawn (`plot` draws up to ±1e12).
+/// The largest |x| and |y| of a pose in a scenario, in metres. Beyond it differences of
+/// coordinates may saturate, and the path cannot be drawn (`plot` draws up to ±1e12).
 pub const MAX_COORDINATE: f64 = 1.0e12;
 
 /// Why a scenario was rejected. Every message starts with the field at fault.

@@ -437,6 +437,20 @@ impl<'a, T: Real> Sequencer<'a, T> {
         })
     }
 
+    /// Continuous-time use: the crossing guard of the current leg, −direction·x_e about p_I for
+    /// 1 < I < n: it reaches zero when the cart crosses the y axis of p_I in its direction of
+    /// motion. A coarse integrator step can carry the cart across the whole ε-neighbourhood; the
+    /// crossing then counts as reaching p_I, as in sampled use (proofs/sequencer.md §5). `None`
+    /// where the rule does not apply.
+    #[must_use]
+    pub fn crossing_guard(&self, q: &Pose<T>) -> Option<T> {
+        if self.arrived || self.aligning || self.index >= self.path.len() {
+            return None;
+        }
+        let leg = self.leg.as_ref()?;
+        Some(-(leg.direction * self.frame.error(q).x_e))
+    }
+
     /// Continuous-time use: takes the event of the current mode at time `t` (the guard reached
     /// zero): switches to p_{I+1}, or starts aligning at p_n, or arrives.
     pub fn fire(&mut self, t: T) -> Event {

@@ -23,6 +23,13 @@ use crate::sequencer::{Config, Event, Phase, Sequencer};
 /// Events are located to this accuracy in time [s].
 pub const EVENT_TIME_TOL: f64 = 1e-12;
 
+/// The most steps (continuous) or samples (sampled) one run may take: duration/step above this is
+/// rejected ([`SimError::TooManySteps`]), since every step is recorded (64 bytes each).
+pub const MAX_STEPS: f64 = 5.0e7;
+
+/// Samples reserved up front; the buffer grows past this only as the run needs.
+const RESERVE: usize = 1 << 20;
+
 /// How the loop is closed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
@@ -76,6 +83,25 @@ pub enum SimError {
     /// Noise was asked for in continuous mode.
     #[error("measurement noise needs the sampled mode")]
     NoiseNeedsSampled,
+    /// The continuous mode's step is too coarse to resolve the ε-neighbourhood of waypoint
+    /// `index`: it needs step·max(|v_{index−1}|, |v_index|) ≤ ε_index/2.
+    #[error(
+        "step {step} s is too coarse for waypoint {index}: RK4 needs step <= {limit} s to resolve its accuracy eps (or use the sampled mode)"
+    )]
+    StepTooCoarse {
+        /// The waypoint.
+        index: usize,
+        /// The step [s].
+        step: f64,
+        /// The largest step that resolves it [s].
+        limit: f64,
+    },
+    /// duration/step exceeds [`MAX_STEPS`].
+    #[error("duration / step = {steps:e} steps exceeds the limit of {MAX_STEPS:e}")]
+    TooManySteps {
+        /// duration/step.
+        steps: f64,
+    },
 }
 
 /// One recorded instant.
@@ -173,6 +199,10 @@ impl Settings {
                 period
             }
         };
+        let steps = self.duration / h;
+        if !(steps <= MAX_STEPS) {
+            return Err(SimError::TooManySteps { steps });
+        }
         if let Some(n) = self.noise {
             check("noise.position", n.position, n.position >= 0.0, ">= 0")?;
             check("noise.heading", n.heading, n.heading >= 0.0, ">= 0")?;
@@ -185,6 +215,10 @@ impl Settings {
 trait Plant {
     fn command(&self, phase_time: f64, t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase);
     fn guard(&self, q: &Pose<f64>) -> Option<f64>;
+    /// A second event function whose zero also fires the event (the crossing rule).
+    fn crossing_guard(&self, _q: &Pose<f64>) -> Option<f64> {
+        None
+    }
     fn fire(&mut self, t: f64) -> Event;
     fn next_breakpoint(&self, t: f64) -> Option<f64>;
     fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, Phase, bool);
@@ -197,6 +231,9 @@ impl Plant for Sequencer<'_, f64> {
     }
     fn guard(&self, q: &Pose<f64>) -> Option<f64> {
         Sequencer::guard(self, q)
+    }
+    fn crossing_guard(&self, q: &Pose<f64>) -> Option<f64> {
+        Sequencer::crossing_guard(self, q)
     }
     fn fire(&mut self, t: f64) -> Event {
         Sequencer::fire(self, t)
@@ -269,11 +306,32 @@ impl Plant for PointPlant {
 }
 
 /// Runs the sequencer along its path from `start`.
+///
+/// In continuous mode the step must resolve every ε-neighbourhood: near p_i the vector field turns
+/// at the rate |b2 v| ≤ π|v|/|a| (proofs/sequencer.md §6), so fixed-step RK4 is only meaningful with
+/// step·max(|v_{i−1}|, |v_i|) ≤ ε_i/2; a coarser step is rejected ([`SimError::StepTooCoarse`]).
 pub fn run_path(
     seq: Sequencer<'_, f64>,
     start: Pose<f64>,
     settings: &Settings,
 ) -> Result<Outcome, SimError> {
+    settings.validate()?;
+    if let Mode::Continuous { step } = settings.mode {
+        let path = seq.path();
+        for i in 2..path.len() {
+            let (Some(leg), Some(eps)) = (path.leg(i), path.eps(i)) else {
+                continue;
+            };
+            let limit = eps / (2.0 * leg.v_prev.abs().max(leg.v_next.abs()));
+            if step > limit {
+                return Err(SimError::StepTooCoarse {
+                    index: i,
+                    step,
+                    limit,
+                });
+            }
+        }
+    }
     run(seq, start, settings)
 }
 
@@ -329,18 +387,9 @@ fn rk4<P: Plant>(plant: &P, phase_time: f64, t: f64, q: &Pose<f64>, h: f64) -> P
     )
 }
 
-/// The step length in (0, h] at which the guard of the RK4 step from (t, q) reaches zero, given
-/// g(0) > 0 ≥ g(h): Illinois regula falsi, to [`EVENT_TIME_TOL`].
-fn locate<P: Plant>(
-    plant: &P,
-    phase_time: f64,
-    t: f64,
-    q: &Pose<f64>,
-    h: f64,
-    g0: f64,
-    g1: f64,
-) -> f64 {
-    let g = |s: f64| plant.guard(&rk4(plant, phase_time, t, q, s)).unwrap_or(0.0);
+/// The step length in (0, h] at which `g` (a guard along the RK4 step from the step's start)
+/// reaches zero, given g(0) > 0 ≥ g(h): Illinois regula falsi, to [`EVENT_TIME_TOL`].
+fn locate(g: impl Fn(f64) -> f64, h: f64, g0: f64, g1: f64) -> f64 {
     let (mut lo, mut hi, mut g_lo, mut g_hi) = (0.0, h, g0, g1);
     let mut side = 0i8;
     for _ in 0..200 {
@@ -371,9 +420,33 @@ fn locate<P: Plant>(
     hi
 }
 
+/// The earliest zero, within the RK4 step of length `step` from (t, q), of the plant's guards
+/// that cross from > 0 to ≤ 0 over the step; `None` if neither does.
+fn first_event<P: Plant>(
+    plant: &P,
+    mid: f64,
+    t: f64,
+    q: &Pose<f64>,
+    q1: &Pose<f64>,
+    step: f64,
+) -> Option<f64> {
+    let guards: [&dyn Fn(&Pose<f64>) -> Option<f64>; 2] =
+        [&|p| plant.guard(p), &|p| plant.crossing_guard(p)];
+    guards
+        .iter()
+        .filter_map(|guard| match (guard(q), guard(q1)) {
+            (Some(g0), Some(g1)) if g0 > 0.0 && g1 <= 0.0 => {
+                let g = |s: f64| guard(&rk4(plant, mid, t, q, s)).unwrap_or(0.0);
+                Some(locate(g, step, g0, g1))
+            }
+            _ => None,
+        })
+        .reduce(f64::min)
+}
+
 fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) -> Outcome {
     let mut out = Outcome {
-        samples: Vec::with_capacity((duration / h) as usize + 16),
+        samples: Vec::with_capacity(((duration / h) as usize).min(RESERVE) + 16),
         switches: Vec::new(),
         arrival_time: None,
     };
@@ -389,10 +462,8 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
         }
         let mid = t + step / 2.0;
         let q1 = rk4(plant, mid, t, &q, step);
-        let (g0, g1) = (plant.guard(&q), plant.guard(&q1));
-        match (g0, g1) {
-            (Some(g0), Some(g1)) if g0 > 0.0 && g1 <= 0.0 => {
-                let s = locate(plant, mid, t, &q, step, g0, g1);
+        match first_event(plant, mid, t, &q, &q1, step) {
+            Some(s) => {
                 q = rk4(plant, mid, t, &q, s);
                 t += s;
                 let v_before = plant.command(t, t, &q).0.v;
@@ -400,7 +471,7 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
                 note_event(event, t, v_before, plant, &q, &mut out);
                 fire_pending(plant, t, &q, &mut out);
             }
-            _ => {
+            None => {
                 q = q1;
                 t = t_next;
             }
@@ -468,7 +539,7 @@ fn sampled<P: Plant>(
 ) -> Outcome {
     let steps = (duration / h).ceil() as usize;
     let mut out = Outcome {
-        samples: Vec::with_capacity(steps + 1),
+        samples: Vec::with_capacity(steps.min(RESERVE) + 1),
         switches: Vec::new(),
         arrival_time: None,
     };

@@ -590,10 +590,30 @@ fn build_path(
 /// rounding): the cart that starts at p_1 on p_1's heading follows the nominal arcs.
 pub fn valid_path() -> impl Strategy<Value = (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>)>
 {
+    paths(false)
+}
+
+/// A valid path as [`valid_path`] makes, with every leg straight: all poses on one line with one
+/// heading, driven forwards and backwards with stops and stand-stills. A cart that leaves p_i
+/// early (at |a| ≤ ε_i before it) is still on the next leg's line, so a run from p_1 stays on the
+/// nominal path.
+pub fn valid_line_path()
+-> impl Strategy<Value = (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>)> {
+    paths(true)
+}
+
+/// The strategy of [`valid_path`], or of [`valid_line_path`] when `straight`.
+fn paths(
+    straight: bool,
+) -> impl Strategy<Value = (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>)> {
     let side = -PATH_START_HALF_SIDE..=PATH_START_HALF_SIDE;
     let start = (side.clone(), side, -PI..=PI).prop_map(|(x, y, th)| Pose::new(x, y, th));
-    let leg = || {
-        let turn = prop_oneof![1 => Just(0.0), 4 => -LEG_TURN_MAX..=LEG_TURN_MAX];
+    let leg = move || {
+        let turn = if straight {
+            Just(0.0).boxed()
+        } else {
+            prop_oneof![1 => Just(0.0), 4 => -LEG_TURN_MAX..=LEG_TURN_MAX].boxed()
+        };
         (sign(), LEG_LENGTH, turn)
     };
     let choice = || {

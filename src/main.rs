@@ -1,0 +1,804 @@
+//! `sordalen`: the figures of the paper, scenario simulation, path checks and one-shot evaluation
+//! of the control law, from the command line.
+//!
+//! Exit codes: 0 success; 2 invalid input (bad flags; a missing, unreadable, malformed or invalid
+//! scenario), with one line `error: …` on stderr; 1 any other failure (an output directory that
+//! cannot be written). Outputs are built in memory first and moved into place only when all of
+//! them exist (proofs/cli.md §3).
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::fmt::Write as _;
+use std::fs;
+use std::io::{self, IsTerminal, Write};
+use std::path::{Path as FsPath, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::anyhow;
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use sordalen::path::Profile;
+use sordalen::plot::{self, Run};
+use sordalen::scenario::Scenario;
+use sordalen::sequencer::Config;
+use sordalen::sim::{self, Mode, Outcome, Settings};
+use sordalen::{Gains, PointLaw, Pose, circle, error_frame, law, wrap_angle};
+
+/// The exponential control law of Sørdalen & Canudas de Wit (1993) for a unicycle cart.
+#[derive(Debug, Parser)]
+#[command(name = "sordalen", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Figures 4, 5 and 6 of the paper as SVG with their CSV data, and a summary table.
+    Demo {
+        /// Directory for fig4.svg, fig4.csv, fig5.svg, fig5.csv, fig6.svg, fig6.csv.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// Simulate a scenario file: trajectory.csv, switches.csv, summary.json, path.svg,
+    /// velocities.svg.
+    Simulate {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Directory for the outputs.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// Validate a scenario file and print d_i, τ_f, δ, λ and the input bounds of its legs.
+    Check {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+    },
+    /// Evaluate the circle map and the point law (eqs. (2)–(15)) at one pose, as JSON.
+    Eval {
+        /// The pose q = x,y,θ [m, m, rad].
+        #[arg(long, value_name = "X,Y,THETA", value_parser = parse_pose, allow_hyphen_values = true)]
+        pose: Pose<f64>,
+        /// The reference q_r = x,y,θ [m, m, rad].
+        #[arg(long, value_name = "X,Y,THETA", value_parser = parse_pose, allow_hyphen_values = true,
+              default_value = "0,0,0")]
+        reference: Pose<f64>,
+        /// γ > 0 [1/s] (default: Fig. 4 of the paper).
+        #[arg(long, value_name = "G", default_value_t = FIG4_GAMMA, allow_hyphen_values = true)]
+        gamma: f64,
+        /// k > 0 [1/s] (default: Fig. 4 of the paper).
+        #[arg(long, value_name = "K", default_value_t = FIG4_K, allow_hyphen_values = true)]
+        k: f64,
+    },
+}
+
+/// γ and k of Fig. 4 (Section II).
+const FIG4_GAMMA: f64 = 1.35;
+const FIG4_K: f64 = 4.60;
+/// Number of initial poses of Fig. 4, evenly spaced on the unit circle.
+const FIG4_RUNS: usize = 16;
+/// Fig. 4 runs: continuous RK4 with 1 ms steps, for at most 30 s (all arrive in about 15 s).
+const FIG4_SETTINGS: Settings = Settings {
+    duration: 30.0,
+    mode: Mode::Continuous { step: 1e-3 },
+    noise: None,
+};
+/// At most this many samples of each Fig. 4 run go to fig4.csv ([`plot::downsample`]).
+const FIG4_CSV_POINTS: usize = 1_000;
+/// At most this many samples of the corridor go to fig5.csv and fig6.csv.
+const CORRIDOR_CSV_POINTS: usize = 5_000;
+/// The corridor of Fig. 5, the shipped scenario file.
+const CORRIDOR: &str = include_str!("../scenarios/corridor.toml");
+/// A heading mismatch above this [rad] is reported by `check` (the corridor's are below 1e-15).
+const HEADING_MISMATCH_TOL: f64 = 1e-9;
+
+/// A failure and the exit code it maps to.
+#[derive(Debug)]
+enum Failure {
+    /// Invalid input: exit code 2.
+    Input(anyhow::Error),
+    /// Anything else: exit code 1.
+    Other(anyhow::Error),
+}
+
+fn input(e: impl Into<anyhow::Error>) -> Failure {
+    Failure::Input(e.into())
+}
+
+fn other(e: impl Into<anyhow::Error>) -> Failure {
+    Failure::Other(e.into())
+}
+
+/// Prints `error: <message>` on one line of stderr.
+fn report(message: &str) {
+    let line = message.split_whitespace().collect::<Vec<_>>().join(" ");
+    let _ = writeln!(io::stderr().lock(), "error: {line}");
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_failure(&e),
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(e)) => {
+            report(&format!("{e:#}"));
+            ExitCode::from(2)
+        }
+        Err(Failure::Other(e)) => {
+            report(&format!("{e:#}"));
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Help and version go to stdout with exit code 0; every other clap error becomes one line
+/// `error: …` (clap's message without its usage and tips) and exit code 2.
+fn clap_failure(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        let _ = write!(io::stdout().lock(), "{}", e.render());
+        return ExitCode::SUCCESS;
+    }
+    let text = e.render().to_string();
+    let message: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty() && !l.starts_with("tip:"))
+        .collect();
+    let message = message.join(" ");
+    let message = message.strip_prefix("error:").unwrap_or(&message).trim();
+    let message = if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand
+    ) {
+        "a command is required: demo, simulate, check or eval (see --help)"
+    } else {
+        message
+    };
+    report(message);
+    ExitCode::from(2)
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        Command::Demo { out } => demo(&out),
+        Command::Simulate { scenario, out } => simulate(&scenario, &out),
+        Command::Check { scenario } => check(&scenario),
+        Command::Eval {
+            pose,
+            reference,
+            gamma,
+            k,
+        } => eval(pose, reference, gamma, k),
+    }
+}
+
+/// `X,Y,THETA`: three finite numbers.
+fn parse_pose(s: &str) -> Result<Pose<f64>, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y, theta] = parts.as_slice() else {
+        return Err(format!(
+            "expected three numbers X,Y,THETA separated by commas, got {} field(s)",
+            parts.len()
+        ));
+    };
+    let number = |name: &str, text: &str| -> Result<f64, String> {
+        let v: f64 = text
+            .parse()
+            .map_err(|_| format!("{name} = {text:?} is not a number"))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(format!("{name} = {text} is not finite"))
+        }
+    };
+    Ok(Pose::new(
+        number("x", x)?,
+        number("y", y)?,
+        number("theta", theta)?,
+    ))
+}
+
+/// Writes `text` to stdout; a closed or full stdout is an "other" failure.
+fn print(text: &str) -> Result<(), Failure> {
+    let mut out = io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| other(anyhow!("cannot write to stdout: {e}")))
+}
+
+fn load(file: &FsPath) -> Result<Scenario, Failure> {
+    let text = fs::read_to_string(file)
+        .map_err(|e| input(anyhow!("cannot read scenario {}: {e}", file.display())))?;
+    Scenario::from_toml(&text).map_err(|e| input(anyhow!("{}: {e}", file.display())))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Outputs: all in memory, then temporary files, then renames (proofs/cli.md §3).
+
+/// One output file: its name in the output directory and its bytes.
+struct Output {
+    name: &'static str,
+    bytes: Vec<u8>,
+}
+
+fn output(name: &'static str, text: String) -> Output {
+    Output {
+        name,
+        bytes: text.into_bytes(),
+    }
+}
+
+/// Writes every output to a temporary file `.NAME.PID.tmp` in `dir` (created if need be), and
+/// only when all of them are written and synced renames each onto `NAME`. On a failure before
+/// the renames every temporary file is removed and no file named `NAME` is touched.
+fn write_outputs(dir: &FsPath, outputs: &[Output]) -> Result<(), Failure> {
+    let fail = |what: String, e: io::Error| other(anyhow!("{what}: {e}"));
+    fs::create_dir_all(dir).map_err(|e| {
+        fail(
+            format!("cannot create output directory {}", dir.display()),
+            e,
+        )
+    })?;
+    let pid = std::process::id();
+    let mut written: Vec<(PathBuf, PathBuf)> = Vec::with_capacity(outputs.len());
+    let cleanup = |written: &[(PathBuf, PathBuf)]| {
+        for (tmp, _) in written {
+            let _ = fs::remove_file(tmp);
+        }
+    };
+    for o in outputs {
+        let tmp = dir.join(format!(".{}.{pid}.tmp", o.name));
+        let dest = dir.join(o.name);
+        written.push((tmp.clone(), dest.clone()));
+        let result = (|| -> io::Result<()> {
+            let mut f = fs::File::create(&tmp)?;
+            f.write_all(&o.bytes)?;
+            f.sync_all()
+        })();
+        if let Err(e) = result {
+            cleanup(&written);
+            return Err(fail(format!("cannot write {}", tmp.display()), e));
+        }
+    }
+    // A directory in the way would make its rename fail after others succeeded: check first.
+    if let Some((_, dest)) = written.iter().find(|(_, dest)| dest.is_dir()) {
+        cleanup(&written);
+        return Err(other(anyhow!(
+            "cannot write {}: a directory is in the way",
+            dest.display()
+        )));
+    }
+    for (k, (tmp, dest)) in written.iter().enumerate() {
+        if let Err(e) = fs::rename(tmp, dest) {
+            cleanup(&written[k..]);
+            let done: Vec<&str> = outputs[..k].iter().map(|o| o.name).collect();
+            return Err(fail(
+                format!(
+                    "cannot move {} onto {} (already replaced: [{}])",
+                    tmp.display(),
+                    dest.display(),
+                    done.join(", ")
+                ),
+                e,
+            ));
+        }
+    }
+    // Make the renames durable where the platform can sync a directory (best effort).
+    if let Ok(d) = fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+fn pose_array(p: &Pose<f64>) -> [f64; 3] {
+    [p.x, p.y, p.theta]
+}
+
+/// The trajectory as CSV `t,x,y,theta,v,omega,index,phase`, for the samples `keep` (all if None).
+fn trajectory_csv(outcome: &Outcome, keep: Option<&[usize]>) -> String {
+    let mut csv = String::from("t,x,y,theta,v,omega,index,phase\n");
+    let mut row = |s: &sim::Sample| {
+        let _ = writeln!(
+            csv,
+            "{:?},{:?},{:?},{:?},{:?},{:?},{},{:?}",
+            s.t, s.pose.x, s.pose.y, s.pose.theta, s.command.v, s.command.omega, s.index, s.phase
+        );
+    };
+    match keep {
+        None => outcome.samples.iter().for_each(&mut row),
+        Some(keep) => keep.iter().for_each(|&i| row(&outcome.samples[i])),
+    }
+    csv
+}
+
+fn switches_csv(outcome: &Outcome) -> String {
+    let mut csv = String::from("t,to_index,v_before,v_after,x,y,theta\n");
+    for s in &outcome.switches {
+        let _ = writeln!(
+            csv,
+            "{:?},{},{:?},{:?},{:?},{:?},{:?}",
+            s.t, s.to_index, s.v_before, s.v_after, s.pose.x, s.pose.y, s.pose.theta
+        );
+    }
+    csv
+}
+
+/// Distance to the goal [m] and |heading error| [rad] of the last pose.
+fn final_error(outcome: &Outcome, goal: &Pose<f64>) -> (f64, f64) {
+    let q = outcome.final_pose();
+    (
+        (q.x - goal.x).hypot(q.y - goal.y),
+        wrap_angle(q.theta - goal.theta).abs(),
+    )
+}
+
+fn plot_error(what: &str) -> impl Fn(plot::PlotError) -> Failure + '_ {
+    move |e| other(anyhow!("{what}: {e}"))
+}
+
+// ---------------------------------------------------------------------------------------------
+// simulate
+
+/// The contents of summary.json.
+#[derive(Serialize)]
+struct Summary<'a> {
+    scenario: String,
+    kind: &'a str,
+    mode: &'a str,
+    step: f64,
+    duration: f64,
+    goal: [f64; 3],
+    final_pose: [f64; 3],
+    final_distance: f64,
+    final_heading_error: f64,
+    arrived: bool,
+    arrival_time: Option<f64>,
+    max_abs_v: f64,
+    max_abs_omega: f64,
+    switch_times: Vec<f64>,
+    samples: usize,
+}
+
+fn simulate(file: &FsPath, out: &FsPath) -> Result<(), Failure> {
+    let scenario = load(file)?;
+    let outcome = scenario
+        .run()
+        .map_err(|e| input(anyhow!("{}: {e}", file.display())))?;
+    let name = file.file_name().map_or_else(
+        || file.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let goal = scenario.goal();
+    let settings = scenario.settings();
+    let (mode, step) = match settings.mode {
+        Mode::Continuous { step } => ("continuous", step),
+        Mode::Sampled { period } => ("sampled", period),
+    };
+    let (final_distance, final_heading_error) = final_error(&outcome, &goal);
+    let summary = Summary {
+        scenario: name.clone(),
+        kind: if scenario.is_point() { "point" } else { "path" },
+        mode,
+        step,
+        duration: settings.duration,
+        goal: pose_array(&goal),
+        final_pose: pose_array(&outcome.final_pose()),
+        final_distance,
+        final_heading_error,
+        arrived: outcome.arrival_time.is_some(),
+        arrival_time: outcome.arrival_time,
+        max_abs_v: outcome.max_abs_v(),
+        max_abs_omega: outcome.max_abs_omega(),
+        switch_times: outcome.switches.iter().map(|s| s.t).collect(),
+        samples: outcome.samples.len(),
+    };
+    let json = serde_json::to_string_pretty(&summary).map_err(other)? + "\n";
+    let path_title = format!("{name}: path");
+    let velocity_title = format!("{name}: v(t) and ω(t)");
+    let runs = [Run {
+        label: &name,
+        outcome: &outcome,
+    }];
+    let outputs = [
+        output("trajectory.csv", trajectory_csv(&outcome, None)),
+        output("switches.csv", switches_csv(&outcome)),
+        output("summary.json", json),
+        output(
+            "path.svg",
+            plot::path_svg(&path_title, &scenario.poses(), &runs)
+                .map_err(plot_error("path.svg"))?,
+        ),
+        output(
+            "velocities.svg",
+            plot::commands_svg(&velocity_title, &outcome).map_err(plot_error("velocities.svg"))?,
+        ),
+    ];
+    write_outputs(out, &outputs)?;
+    let arrival = outcome.arrival_time.map_or_else(
+        || "not arrived".to_owned(),
+        |t| format!("arrived at t = {t:.3} s"),
+    );
+    print(&format!(
+        "{name}: {arrival}, final error {final_distance:.3e} m, {final_heading_error:.3e} rad; \
+         {} switches; wrote {} files to {}\n",
+        outcome.switches.len(),
+        outputs.len(),
+        out.display()
+    ))
+}
+
+// ---------------------------------------------------------------------------------------------
+// check
+
+/// √(1 + π²/4): the bound on |b1| (circle-map.md §2).
+fn b1_bound() -> f64 {
+    (1.0 + PI * PI / 4.0).sqrt()
+}
+
+fn check(file: &FsPath) -> Result<(), Failure> {
+    let scenario = load(file)?;
+    let (text, warnings) = check_report(&scenario, &file.display().to_string());
+    let mut err = io::stderr().lock();
+    for w in warnings {
+        let _ = writeln!(err, "warning: {w}");
+    }
+    drop(err);
+    print(&text)
+}
+
+/// The report of `check` and its warnings (proofs/cli.md §6, proofs/sequencer.md §6).
+fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
+    let gains = scenario.gains();
+    let (gamma, k) = (gains.gamma(), gains.k());
+    let config = scenario.config();
+    let c = b1_bound();
+    let mut s = String::new();
+    let mut warnings = Vec::new();
+    let poses = scenario.poses();
+    let n = poses.len();
+    let a0 = scenario.start_arc_length();
+    let feedback_b2v = gamma * c * PI;
+    let _ = writeln!(s, "{name}: valid");
+    let _ = writeln!(
+        s,
+        "gains: gamma = {gamma:?} 1/s, k = {k:?} 1/s, lambda_start = {:?} 1/s, overrun = {:?} s",
+        config.lambda_start, config.overrun
+    );
+    let Some(path) = scenario.path() else {
+        let _ = writeln!(
+            s,
+            "point stabilisation (Section II law, eqs. (14)-(15)) to p1 = {:?}",
+            pose_array(&poses[0])
+        );
+        let _ = writeln!(s, "a(0) = {a0:?} m");
+        let _ = writeln!(
+            s,
+            "bounds (closed-loop.md §4): |v| <= gamma*sqrt(1+pi^2/4)*|a| = {:?}*|a| <= {:?} m/s, \
+             |omega| <= gamma*sqrt(1+pi^2/4)*pi + k*pi = {:?} rad/s",
+            gamma * c,
+            gamma * c * a0.abs(),
+            feedback_b2v + k * PI
+        );
+        return (s, warnings);
+    };
+    let legs: Vec<_> = (2..=n).filter_map(|i| path.leg(i)).collect();
+    let d: Vec<String> = legs.iter().map(|l| format!("{:?}", l.d)).collect();
+    let _ = writeln!(
+        s,
+        "path: n = {n} poses; leg 1 from the start to p1, leg i from p(i-1) to p(i)"
+    );
+    let _ = writeln!(s, "d = [{}]", d.join(", "));
+    let _ = writeln!(
+        s,
+        "leg 1 (start -> p1): law of eq. (22), a(0) = {a0:?} m\n  \
+         feedback:  |v| <= {:?}*|a| <= {:?} m/s, |b2 v| <= {feedback_b2v:?} rad/s, \
+         |omega| <= {:?} rad/s",
+        gamma * c,
+        gamma * c * a0.abs(),
+        feedback_b2v + k * PI
+    );
+    for leg in &legs {
+        let i = leg.index;
+        let _ = write!(
+            s,
+            "leg {i} (p{} -> p{i}): d_{} = {:?} m, ",
+            i - 1,
+            i - 1,
+            leg.d
+        );
+        if leg.dwell > 0.0 {
+            let _ = write!(s, "stand-still {:?} s, ", leg.dwell);
+        }
+        let mut profile = false;
+        match leg.profile {
+            Profile::Cubic { tau_f } => {
+                profile = true;
+                let _ = writeln!(
+                    s,
+                    "cubic eqs. (19)-(20) from v = {:?} to {:?} m/s, tau_f = {tau_f:?} s",
+                    leg.v_prev, leg.v_next
+                );
+            }
+            Profile::Approach => {
+                let _ = writeln!(s, "from rest to rest, law of eq. (22)");
+            }
+            Profile::Terminal { delta, lambda } => {
+                let _ = writeln!(
+                    s,
+                    "terminal eq. (24) from v = {:?} m/s, delta = {delta:?}, lambda = {lambda:?} 1/s",
+                    leg.v_prev
+                );
+            }
+            Profile::TerminalFromRest => {
+                let _ = writeln!(s, "terminal from rest, law of eq. (22)");
+            }
+        }
+        if profile {
+            let v_max = leg.v_prev.abs().max(leg.v_next.abs());
+            let b2v = PI * v_max / leg.eps;
+            let _ = writeln!(
+                s,
+                "  profile:   |v| <= {v_max:?} m/s, |b2 v| < pi*{v_max:?}/{:?} = {b2v:?} rad/s, \
+                 |omega| < {:?} rad/s",
+                leg.eps,
+                b2v + k * PI
+            );
+        }
+        let _ = writeln!(
+            s,
+            "  feedback:  |v| <= {:?}*|a| ({:?} m/s at |a| = |d_{}|), |b2 v| <= {feedback_b2v:?} \
+             rad/s, |omega| <= {:?} rad/s",
+            gamma * c,
+            gamma * c * leg.d.abs(),
+            i - 1,
+            feedback_b2v + k * PI
+        );
+    }
+    for i in 1..n {
+        if let Some(alpha) = path
+            .heading_mismatch(i)
+            .filter(|a| a.abs() > HEADING_MISMATCH_TOL)
+        {
+            warnings.push(format!(
+                "waypoints[{i}]: heading mismatch alpha = {alpha:?} rad: theta_{i} is not the \
+                 tangent of the circle through p{i} to p{}, so the arc is not invariant",
+                i + 1
+            ));
+        }
+    }
+    (s, warnings)
+}
+
+// ---------------------------------------------------------------------------------------------
+// eval
+
+/// The output of `eval`: the error frame (eqs. (2)–(3)), the circle map (eqs. (6)–(13)) and the
+/// command of the point law (eqs. (14)–(15)).
+#[derive(Serialize)]
+struct Evaluation {
+    xe: f64,
+    ye: f64,
+    theta_e: f64,
+    theta_d: f64,
+    a: f64,
+    alpha: f64,
+    b1: f64,
+    b2: f64,
+    v: f64,
+    omega: f64,
+}
+
+fn eval(pose: Pose<f64>, reference: Pose<f64>, gamma: f64, k: f64) -> Result<(), Failure> {
+    let gains = Gains::new(gamma, k).map_err(|e| {
+        let flag = match e {
+            sordalen::GainsError::Gamma { .. } => "--gamma",
+            sordalen::GainsError::K { .. } => "--k",
+        };
+        input(anyhow!("{flag}: {e}"))
+    })?;
+    let q_e = error_frame(&pose, &reference);
+    if !(q_e.x_e.is_finite() && q_e.y_e.is_finite() && q_e.theta_e.is_finite()) {
+        return Err(input(anyhow!(
+            "--pose, --reference: the error q_e = T(theta_r)(q - q_r) overflows \
+             (x_e = {:?}, y_e = {:?}, theta_e = {:?}); the poses are too far apart",
+            q_e.x_e,
+            q_e.y_e,
+            q_e.theta_e
+        )));
+    }
+    let z = circle::eval(&q_e);
+    let u = law::point_command(&gains, &z);
+    let e = Evaluation {
+        xe: q_e.x_e,
+        ye: q_e.y_e,
+        theta_e: q_e.theta_e,
+        theta_d: z.theta_d,
+        a: z.a,
+        alpha: z.alpha,
+        b1: z.b1,
+        b2: z.b2,
+        v: u.v,
+        omega: u.omega,
+    };
+    print(&(serde_json::to_string(&e).map_err(other)? + "\n"))
+}
+
+// ---------------------------------------------------------------------------------------------
+// demo
+
+fn progress(len: usize) -> ProgressBar {
+    let target = if io::stderr().is_terminal() {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    };
+    let bar = ProgressBar::with_draw_target(Some(len as u64), target);
+    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} runs") {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message("simulating");
+    bar
+}
+
+/// One row of the demo table.
+struct Row {
+    label: String,
+    outcome: Outcome,
+    goal: Pose<f64>,
+}
+
+fn demo(out: &FsPath) -> Result<(), Failure> {
+    let corridor = Scenario::from_toml(CORRIDOR)
+        .map_err(|e| other(anyhow!("the built-in corridor scenario: {e}")))?;
+    let gains = Gains::new(FIG4_GAMMA, FIG4_K).map_err(other)?;
+    let origin = Pose::new(0.0, 0.0, 0.0);
+    let bar = progress(FIG4_RUNS + 1);
+    let (fig4, corridor_run) = rayon::join(
+        || {
+            (0..FIG4_RUNS)
+                .into_par_iter()
+                .map(|j| {
+                    let phi = 2.0 * PI * j as f64 / FIG4_RUNS as f64;
+                    let start = Pose::new(phi.cos(), phi.sin(), FRAC_PI_2);
+                    let law = PointLaw::new(gains, origin);
+                    let run = sim::run_point(law, Config::default(), start, &FIG4_SETTINGS);
+                    bar.inc(1);
+                    run.map(|outcome| Row {
+                        label: format!("fig4 start at {:.1} deg", phi.to_degrees()),
+                        outcome,
+                        goal: origin,
+                    })
+                })
+                .collect::<Result<Vec<Row>, _>>()
+        },
+        || {
+            let run = corridor.run();
+            bar.inc(1);
+            run
+        },
+    );
+    bar.finish_and_clear();
+    let fig4 = fig4.map_err(|e| other(anyhow!("fig. 4: {e}")))?;
+    let corridor_run = corridor_run.map_err(|e| other(anyhow!("fig. 5: {e}")))?;
+
+    let fig4_runs: Vec<Run<'_>> = fig4
+        .iter()
+        .map(|r| Run {
+            label: &r.label,
+            outcome: &r.outcome,
+        })
+        .collect();
+    let mut fig4_csv = String::from("run,t,x,y,theta,v,omega\n");
+    for (j, r) in fig4.iter().enumerate() {
+        for i in plot::downsample(&r.outcome.samples, FIG4_CSV_POINTS) {
+            let s = &r.outcome.samples[i];
+            let _ = writeln!(
+                fig4_csv,
+                "{j},{:?},{:?},{:?},{:?},{:?},{:?}",
+                s.t, s.pose.x, s.pose.y, s.pose.theta, s.command.v, s.command.omega
+            );
+        }
+    }
+    let keep = plot::downsample(&corridor_run.samples, CORRIDOR_CSV_POINTS);
+    let mut fig5_csv = String::from("t,x,y,theta,index,phase\n");
+    let mut fig6_csv = String::from("t,v,omega,index,phase\n");
+    for &i in &keep {
+        let s = &corridor_run.samples[i];
+        let _ = writeln!(
+            fig5_csv,
+            "{:?},{:?},{:?},{:?},{},{:?}",
+            s.t, s.pose.x, s.pose.y, s.pose.theta, s.index, s.phase
+        );
+        let _ = writeln!(
+            fig6_csv,
+            "{:?},{:?},{:?},{},{:?}",
+            s.t, s.command.v, s.command.omega, s.index, s.phase
+        );
+    }
+    let corridor_label = "corridor (figs. 5-6)";
+    let outputs = [
+        output(
+            "fig4.svg",
+            plot::path_svg(
+                "Fig. 4: from the unit circle, θ(0) = π/2, k = 4.60, γ = 1.35",
+                &[origin],
+                &fig4_runs,
+            )
+            .map_err(plot_error("fig4.svg"))?,
+        ),
+        output("fig4.csv", fig4_csv),
+        output(
+            "fig5.svg",
+            plot::path_svg(
+                "Fig. 5: the corridor, k = γ = 2",
+                &corridor.poses(),
+                &[Run {
+                    label: corridor_label,
+                    outcome: &corridor_run,
+                }],
+            )
+            .map_err(plot_error("fig5.svg"))?,
+        ),
+        output("fig5.csv", fig5_csv),
+        output(
+            "fig6.svg",
+            plot::commands_svg("Fig. 6: v(t) and ω(t) in the corridor", &corridor_run)
+                .map_err(plot_error("fig6.svg"))?,
+        ),
+        output("fig6.csv", fig6_csv),
+    ];
+    write_outputs(out, &outputs)?;
+
+    let mut rows = fig4;
+    rows.push(Row {
+        label: corridor_label.to_owned(),
+        outcome: corridor_run,
+        goal: corridor.goal(),
+    });
+    let mut table = format!(
+        "{:<26} {:>11} {:>12} {:>12} {:>10} {:>12}  switch times [s]\n",
+        "run", "arrival [s]", "|p - p_n| m", "|θ_e| rad", "max |v|", "max |ω|"
+    );
+    for r in &rows {
+        let (dist, heading) = final_error(&r.outcome, &r.goal);
+        let arrival = r
+            .outcome
+            .arrival_time
+            .map_or_else(|| "-".to_owned(), |t| format!("{t:.3}"));
+        let switches: Vec<String> = r
+            .outcome
+            .switches
+            .iter()
+            .map(|s| format!("{:.3}", s.t))
+            .collect();
+        let _ = writeln!(
+            table,
+            "{:<26} {arrival:>11} {dist:>12.3e} {heading:>12.3e} {:>10.4} {:>12.4}  {}",
+            r.label,
+            r.outcome.max_abs_v(),
+            r.outcome.max_abs_omega(),
+            if switches.is_empty() {
+                "-".to_owned()
+            } else {
+                switches.join(", ")
+            }
+        );
+    }
+    let _ = writeln!(
+        table,
+        "wrote {} to {}",
+        outputs
+            .iter()
+            .map(|o| o.name)
+            .collect::<Vec<_>>()
+            .join(", "),
+        out.display()
+    );
+    print(&table)
+}

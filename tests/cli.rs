@@ -1,0 +1,1485 @@
+//! The `sordalen` binary run as a user would run it (proofs/cli.md): scenario files good and bad,
+//! the exit codes and the one-line errors, the all-or-nothing outputs, and the four commands.
+#![cfg(feature = "cli")]
+
+mod common;
+use common::strategies::*;
+
+use std::ffi::OsStr;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use approx::assert_abs_diff_eq;
+use core::f64::consts::{FRAC_PI_2, PI};
+use proptest::prelude::*;
+use sordalen::scenario::Scenario;
+use sordalen::{Gains, Pose, Waypoint, circle, error_frame, law};
+
+const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// The shipped scenarios and whether each must arrive within its duration.
+const SHIPPED: [&str; 4] = ["corridor", "point", "cusp", "stand_still"];
+
+/// The outputs of `simulate`, in the order they are written.
+const SIMULATE_OUTPUTS: [&str; 5] = [
+    "trajectory.csv",
+    "switches.csv",
+    "summary.json",
+    "path.svg",
+    "velocities.svg",
+];
+
+/// The outputs of `demo`.
+const DEMO_OUTPUTS: [&str; 6] = [
+    "fig4.svg", "fig4.csv", "fig5.svg", "fig5.csv", "fig6.svg", "fig6.csv",
+];
+
+/// Arrival leaves the cart within `arrival_distance` = √ε ≈ 1.49e-8 m of p_n (proofs/sequencer.md
+/// §4); the summary's final distance is compared against this, with a factor 2 for rounding.
+const ARRIVAL_TOL: f64 = 3.0e-8;
+
+/// |d_i − d_i(paper)| for the corridor: measured 2.3e-16 (one ulp of π/2) over its 5 legs;
+/// circle-map.md §5 bounds the error of a by 1e-12 relative.
+const D_TOL: f64 = 1e-12;
+
+/// The result of one run of the binary.
+struct Ran {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+fn sordalen<I, S>(args: I) -> Ran
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    let out = Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    Ran {
+        code: out.status.code(),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+fn shipped(name: &str) -> String {
+    fs::read_to_string(
+        Path::new(ROOT)
+            .join("scenarios")
+            .join(format!("{name}.toml")),
+    )
+    .expect("shipped scenario")
+}
+
+fn shipped_path(name: &str) -> PathBuf {
+    Path::new(ROOT)
+        .join("scenarios")
+        .join(format!("{name}.toml"))
+}
+
+fn tempdir() -> tempfile::TempDir {
+    tempfile::tempdir().expect("temporary directory")
+}
+
+/// `text` with the one occurrence of `from` replaced by `to`.
+fn edit(text: &str, from: &str, to: &str) -> String {
+    assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
+    text.replacen(from, to, 1)
+}
+
+/// `text` with `from` replaced by `to` inside the i-th `[[waypoints]]` entry (1-based).
+fn edit_waypoint(text: &str, i: usize, from: &str, to: &str) -> String {
+    let mut parts: Vec<String> = text.split("[[waypoints]]").map(str::to_owned).collect();
+    assert!(i < parts.len(), "no waypoint {i}");
+    assert_eq!(
+        parts[i].matches(from).count(),
+        1,
+        "{from:?} must occur once in waypoint {i}"
+    );
+    parts[i] = parts[i].replacen(from, to, 1);
+    parts.join("[[waypoints]]")
+}
+
+/// The single stderr line, which must start with `error: `.
+fn error_line(r: &Ran) -> &str {
+    let lines: Vec<&str> = r.stderr.lines().collect();
+    assert_eq!(
+        lines.len(),
+        1,
+        "expected one stderr line, got {:?}",
+        r.stderr
+    );
+    assert!(
+        lines[0].starts_with("error: "),
+        "not an error line: {:?}",
+        lines[0]
+    );
+    lines[0]
+}
+
+fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .expect("readable directory")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// Runs `simulate` and `check` on `text`: both exit 2 with one line `error: …` that contains
+/// `field: ` and `phrase`; the output directory stays empty and nothing goes to stdout.
+fn assert_rejected(case: &str, text: &str, field: &str, phrase: &str) {
+    let dir = tempdir();
+    let file = dir.path().join("scenario.toml");
+    fs::write(&file, text).expect("write scenario");
+    let out = dir.path().join("out");
+    fs::create_dir(&out).expect("output directory");
+    for args in [
+        vec![
+            OsStr::new("simulate"),
+            file.as_os_str(),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ],
+        vec![OsStr::new("check"), file.as_os_str()],
+    ] {
+        let r = sordalen(&args);
+        assert_eq!(r.code, Some(2), "{case}: exit code; stderr {:?}", r.stderr);
+        let line = error_line(&r);
+        assert!(
+            line.contains(&format!("{field}: ")),
+            "{case}: {line:?} does not name {field:?}"
+        );
+        assert!(
+            line.contains(phrase),
+            "{case}: {line:?} does not say {phrase:?}"
+        );
+        assert!(r.stdout.is_empty(), "{case}: stdout {:?}", r.stdout);
+        assert!(
+            entries(&out).is_empty(),
+            "{case}: output written: {:?}",
+            entries(&out)
+        );
+    }
+}
+
+fn read(path: &Path) -> String {
+    fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+}
+
+fn parse_f64(s: &str) -> f64 {
+    s.trim()
+        .parse()
+        .unwrap_or_else(|_| panic!("not a number: {s:?}"))
+}
+
+/// The numbers after every occurrence of `key` in `text`, each up to the next space or comma.
+fn numbers_after(text: &str, key: &str) -> Vec<f64> {
+    text.match_indices(key)
+        .map(|(at, _)| {
+            let rest = &text[at + key.len()..];
+            let end = rest.find([' ', ',', '\n']).unwrap_or(rest.len());
+            parse_f64(&rest[..end])
+        })
+        .collect()
+}
+
+fn json(text: &str) -> serde_json::Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("invalid JSON ({e}): {text}"))
+}
+
+fn pose_from_json(v: &serde_json::Value) -> Pose<f64> {
+    let a: Vec<f64> = v
+        .as_array()
+        .expect("a pose array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect();
+    assert_eq!(a.len(), 3);
+    Pose::new(a[0], a[1], a[2])
+}
+
+/// proptest's configuration with `cases` cases, or `PROPTEST_CASES` when that is set: each case
+/// runs the binary, so the default is smaller than proptest's 256.
+fn config(cases: u32) -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(cases);
+    ProptestConfig::with_cases(cases)
+}
+
+// -------------------------------------------------------------------------------------------
+// §1 Scenario files
+
+/// Checks proofs/cli.md §1: a NaN (TOML `nan`) is rejected naming its field, e.g.
+/// `waypoints[3].velocity`.
+#[test]
+fn nan_is_rejected_naming_the_field() {
+    let corridor = shipped("corridor");
+    let cases = [
+        (
+            edit_waypoint(&corridor, 3, "velocity = 0.5", "velocity = nan"),
+            "waypoints[3].velocity",
+        ),
+        (edit(&corridor, "gamma = 2.0", "gamma = nan"), "gains.gamma"),
+        (
+            edit(
+                &corridor,
+                "pose = [0.9, 0.9, 0.5]",
+                "pose = [0.9, -nan, 0.5]",
+            ),
+            "start.pose.y",
+        ),
+        (
+            edit(&corridor, "duration = 40.0", "duration = nan"),
+            "simulation.duration",
+        ),
+    ];
+    for (text, field) in cases {
+        assert_rejected(field, &text, field, "NaN is not a finite number");
+    }
+}
+
+/// Checks proofs/cli.md §1: an infinity (TOML `inf`, `+inf`, `-inf`) is rejected naming its field.
+#[test]
+fn infinities_are_rejected_naming_the_field() {
+    let corridor = shipped("corridor");
+    let cases = [
+        (edit(&corridor, "k = 2.0", "k = inf"), "gains.k", "inf"),
+        (
+            edit(
+                &corridor,
+                "pose = [0.9, 0.9, 0.5]",
+                "pose = [0.9, 0.9, -inf]",
+            ),
+            "start.pose.theta",
+            "-inf",
+        ),
+        (
+            edit_waypoint(&corridor, 2, "accuracy = 0.01", "accuracy = +inf"),
+            "waypoints[2].accuracy",
+            "inf",
+        ),
+        (
+            edit_waypoint(&corridor, 6, "[5.0, 1.0,", "[5.0, inf,"),
+            "waypoints[6].pose.y",
+            "inf",
+        ),
+        (
+            edit(&corridor, "step = 0.001", "step = inf"),
+            "simulation.step",
+            "inf",
+        ),
+    ];
+    for (text, field, value) in cases {
+        assert_rejected(
+            field,
+            &text,
+            field,
+            &format!("{value} is not a finite number"),
+        );
+    }
+}
+
+/// Checks proofs/cli.md §1: a missing, unreadable (a directory) or non-UTF-8 scenario file exits 2
+/// naming the file, and writes nothing.
+#[test]
+fn missing_or_unreadable_scenario_files_are_rejected() {
+    let dir = tempdir();
+    let out = dir.path().join("out");
+    let missing = dir.path().join("no-such-scenario.toml");
+    let binary = dir.path().join("binary.toml");
+    fs::write(&binary, [0xff_u8, 0xfe, 0x00, 0x80]).expect("write");
+    for file in [&missing, &dir.path().to_path_buf(), &binary] {
+        for args in [
+            vec![
+                OsStr::new("simulate"),
+                file.as_os_str(),
+                OsStr::new("--out"),
+                out.as_os_str(),
+            ],
+            vec![OsStr::new("check"), file.as_os_str()],
+        ] {
+            let r = sordalen(&args);
+            assert_eq!(r.code, Some(2), "{}: {:?}", file.display(), r.stderr);
+            let line = error_line(&r);
+            assert!(line.contains("cannot read scenario"), "{line}");
+            assert!(line.contains(&file.display().to_string()), "{line}");
+            assert!(!out.exists(), "output directory created");
+        }
+    }
+}
+
+/// Checks proofs/cli.md §1: text that is not TOML is rejected with the line and column of the
+/// error.
+#[test]
+fn malformed_toml_is_rejected_with_its_line() {
+    let corridor = shipped("corridor");
+    let line = corridor
+        .lines()
+        .position(|l| l == "[start]")
+        .expect("a [start] line")
+        + 1;
+    let cases = [
+        (edit(&corridor, "[start]", "[start"), line),
+        (
+            edit(&corridor, "gamma = 2.0", "gamma = 2.0\ngamma = 3.0"),
+            0,
+        ),
+        (
+            edit(&corridor, "mode = \"continuous\"", "mode = continuous"),
+            0,
+        ),
+    ];
+    for (text, line) in cases {
+        let at = if line > 0 {
+            format!("line {line}, column")
+        } else {
+            "line ".to_owned()
+        };
+        assert_rejected("malformed", &text, "scenario.toml", &at);
+    }
+}
+
+/// Checks proofs/cli.md §1: a field the schema does not have is rejected naming it.
+#[test]
+fn unknown_fields_are_rejected_naming_them() {
+    let corridor = shipped("corridor");
+    let sampled = edit(&corridor, "mode = \"continuous\"", "mode = \"sampled\"");
+    let cases = [
+        (edit(&corridor, "gamma = 2.0", "gama = 2.0"), "gains.gama"),
+        (
+            edit_waypoint(&corridor, 2, "velocity = 0.5", "speed = 0.5"),
+            "waypoints[2].speed",
+        ),
+        (corridor.clone() + "\n[plot]\nwidth = 3\n", "plot"),
+        (
+            edit(
+                &sampled,
+                "step = 0.001",
+                "step = 0.001\nnoise = { seed = 1, position = 0.0, heading = 0.0, sigma = 1.0 }",
+            ),
+            "simulation.noise.sigma",
+        ),
+    ];
+    for (text, field) in cases {
+        assert_rejected(field, &text, field, "unknown field");
+    }
+}
+
+/// Checks proofs/cli.md §1: a required field that is absent is rejected naming it; so is a file
+/// without waypoints.
+#[test]
+fn missing_fields_are_rejected_naming_them() {
+    let corridor = shipped("corridor");
+    let no_waypoints: String = {
+        let parts: Vec<&str> = corridor.split("[[waypoints]]").collect();
+        let last = parts[parts.len() - 1];
+        let simulation = &last[last.find("[simulation]").expect("simulation")..];
+        format!("{}{}", parts[0], simulation)
+    };
+    let cases = [
+        (edit(&corridor, "k = 2.0\n", ""), "gains.k"),
+        (
+            edit(&corridor, "pose = [0.9, 0.9, 0.5]\n", ""),
+            "start.pose",
+        ),
+        (
+            edit_waypoint(&corridor, 2, "accuracy = 0.01\n", ""),
+            "waypoints[2].accuracy",
+        ),
+        (
+            edit_waypoint(&corridor, 3, "velocity = 0.5\n", ""),
+            "waypoints[3].velocity",
+        ),
+        (edit(&corridor, "step = 0.001\n", ""), "simulation.step"),
+        (
+            edit(&corridor, "mode = \"continuous\"\n", ""),
+            "simulation.mode",
+        ),
+        (no_waypoints, "waypoints"),
+    ];
+    for (text, field) in cases {
+        assert_rejected(field, &text, field, "missing");
+    }
+}
+
+/// Checks proofs/cli.md §1: a field of the wrong TOML type is rejected naming it.
+#[test]
+fn wrong_types_are_rejected_naming_the_field() {
+    let corridor = shipped("corridor");
+    let sampled = edit(&corridor, "mode = \"continuous\"", "mode = \"sampled\"");
+    let cases = [
+        (
+            edit(&corridor, "duration = 40.0", "duration = \"40\""),
+            "simulation.duration",
+        ),
+        (
+            edit(&corridor, "pose = [0.9, 0.9, 0.5]", "pose = [0.9, 0.9]"),
+            "start.pose",
+        ),
+        (
+            edit(&corridor, "pose = [0.9, 0.9, 0.5]", "pose = 0.9"),
+            "start.pose",
+        ),
+        (
+            edit(&corridor, "mode = \"continuous\"", "mode = 1"),
+            "simulation.mode",
+        ),
+        (edit(&corridor, "k = 2.0", "k = true"), "gains.k"),
+        (
+            edit(
+                &sampled,
+                "step = 0.001",
+                "step = 0.001\nnoise = { seed = 1.5, position = 0.0, heading = 0.0 }",
+            ),
+            "simulation.noise.seed",
+        ),
+        (
+            edit(
+                &shipped("point"),
+                "[[waypoints]] # the reference",
+                "[waypoints] # the reference",
+            ),
+            "waypoints",
+        ),
+        (
+            "waypoints = [1]\n".to_owned()
+                + &edit(
+                    &shipped("point"),
+                    "[[waypoints]] # the reference q_r\npose = [0.0, 0.0, 0.0]",
+                    "",
+                ),
+            "waypoints[1]",
+        ),
+    ];
+    for (text, field) in cases {
+        assert_rejected(field, &text, field, "expected");
+    }
+}
+
+/// Checks proofs/cli.md §1: the last waypoint has a pose only; a velocity, accuracy or dwell there
+/// is rejected naming it, also in a point-stabilisation file.
+#[test]
+fn the_last_waypoint_has_a_pose_only() {
+    let corridor = shipped("corridor");
+    let goal = "pose = [5.0, 1.0, -1.5707963267948966]";
+    for key in ["velocity = 0.0", "accuracy = 0.01", "dwell = 1.0"] {
+        let text = edit_waypoint(&corridor, 6, goal, &format!("{goal}\n{key}"));
+        let field = format!("waypoints[6].{}", key.split(' ').next().expect("key"));
+        assert_rejected(key, &text, &field, "has a pose only");
+    }
+    let point = shipped("point");
+    let text = edit(
+        &point,
+        "pose = [0.0, 0.0, 0.0]",
+        "pose = [0.0, 0.0, 0.0]\naccuracy = 0.01",
+    );
+    assert_rejected("point", &text, "waypoints[1].accuracy", "has a pose only");
+}
+
+/// Checks proofs/cli.md §1: numbers outside their ranges are rejected naming the field: gains,
+/// λ, ℑ, duration, step, the step count, the mode, noise, coordinates beyond 1e12 m.
+#[test]
+fn out_of_range_values_are_rejected_naming_the_field() {
+    let corridor = shipped("corridor");
+    let sampled = edit(&corridor, "mode = \"continuous\"", "mode = \"sampled\"");
+    let noise = |n: &str| {
+        edit(
+            &sampled,
+            "step = 0.001",
+            &format!("step = 0.001\nnoise = {n}"),
+        )
+    };
+    let cases = [
+        (
+            edit(&corridor, "gamma = 2.0", "gamma = 0.0"),
+            "gains.gamma",
+            "must be finite and > 0",
+        ),
+        (
+            edit(&corridor, "k = 2.0", "k = -1"),
+            "gains.k",
+            "must be finite and > 0",
+        ),
+        (
+            edit(&corridor, "k = 2.0", "k = 2.0\nlambda_start = 0.0"),
+            "gains.lambda_start",
+            "out of range",
+        ),
+        (
+            edit(&corridor, "k = 2.0", "k = 2.0\noverrun = -1.0"),
+            "gains.overrun",
+            "out of range",
+        ),
+        (
+            edit(&corridor, "duration = 40.0", "duration = 0.0"),
+            "simulation.duration",
+            "out of range",
+        ),
+        (
+            edit(&corridor, "step = 0.001", "step = -0.001"),
+            "simulation.step",
+            "out of range",
+        ),
+        (
+            edit(&corridor, "step = 0.001", "step = 1e-9"),
+            "simulation.step",
+            "exceeds the limit",
+        ),
+        (
+            edit(&corridor, "step = 0.001", "step = 5e-324"),
+            "simulation.step",
+            "exceeds the limit",
+        ),
+        (
+            edit(&corridor, "mode = \"continuous\"", "mode = \"fast\""),
+            "simulation.mode",
+            "is not one of",
+        ),
+        (
+            edit(
+                &corridor,
+                "step = 0.001",
+                "step = 0.001\nnoise = { seed = 1, position = 0.001, heading = 0.001 }",
+            ),
+            "simulation.noise",
+            "needs mode = \"sampled\"",
+        ),
+        (
+            noise("{ seed = 1, position = -0.001, heading = 0.001 }"),
+            "simulation.noise.position",
+            "out of range",
+        ),
+        (
+            noise("{ seed = 1, position = 0.001, heading = -1.0 }"),
+            "simulation.noise.heading",
+            "out of range",
+        ),
+        (
+            noise("{ seed = -1, position = 0.001, heading = 0.001 }"),
+            "simulation.noise.seed",
+            "out of range",
+        ),
+        (
+            edit(
+                &corridor,
+                "pose = [0.9, 0.9, 0.5]",
+                "pose = [1e13, 0.9, 0.5]",
+            ),
+            "start.pose.x",
+            "out of range",
+        ),
+        (
+            edit_waypoint(&corridor, 4, "[4.0, 3.0,", "[4.0, -1e300,"),
+            "waypoints[4].pose.y",
+            "out of range",
+        ),
+    ];
+    for (text, field, phrase) in cases {
+        assert_rejected(field, &text, field, phrase);
+    }
+}
+
+/// Checks proofs/cli.md §1: every `PathError` variant that a scenario can reach is reported with
+/// the scenario field (the waypoint, or its value) first and the path error's own message, which
+/// names the waypoint and the leg. (`NonFinite` and `TooFewWaypoints` are caught earlier, naming
+/// the TOML field: see the NaN, infinity and missing-field tests.)
+#[test]
+fn every_reachable_path_error_is_reported_with_its_waypoint() {
+    let c = shipped("corridor");
+    let cases = [
+        (
+            "Accuracy",
+            edit_waypoint(&c, 2, "accuracy = 0.01", "accuracy = 0.0"),
+            "waypoints[2].accuracy",
+            "waypoint 2: accuracy eps must be > 0",
+        ),
+        (
+            "NegativeDwell",
+            edit_waypoint(&c, 1, "accuracy = 0.001", "accuracy = 0.001\ndwell = -1.0"),
+            "waypoints[1].dwell",
+            "waypoint 1: stand-still time must be >= 0",
+        ),
+        (
+            "DwellWhileMoving",
+            edit_waypoint(&c, 2, "accuracy = 0.01", "accuracy = 0.01\ndwell = 1.0"),
+            "waypoints[2].dwell",
+            "waypoint 2: a stand-still of 1 s needs speed 0",
+        ),
+        (
+            "OppositeVelocities",
+            edit_waypoint(&c, 3, "velocity = 0.5", "velocity = -0.5"),
+            "waypoints[3]",
+            "leg 3: speeds 0.5 at waypoint 2 and -0.5 at waypoint 3 have opposite signs",
+        ),
+        (
+            "RestToRest",
+            edit_waypoint(&c, 2, "velocity = 0.5", "velocity = 0.0"),
+            "waypoints[2]",
+            "leg 2: speed 0 at both waypoint 1 and waypoint 2",
+        ),
+        (
+            "Coincident",
+            edit_waypoint(&c, 2, "[1.0, 2.0,", "[1.0, 1.0,"),
+            "waypoints[2]",
+            "leg 2: waypoints 1 and 2 are at the same position",
+        ),
+        (
+            "WrongDirection",
+            edit_waypoint(&c, 2, "[1.0, 2.0,", "[1.0, 0.0,"),
+            "waypoints[2]",
+            "from waypoint 1 to the frame of waypoint 2 must have the sign opposite",
+        ),
+        (
+            "CrossesYAxis",
+            edit_waypoint(&c, 1, "accuracy = 0.001", "accuracy = 2.0"),
+            "waypoints[2]",
+            "leg 2: waypoint 1 is -1 m from the y axis of waypoint 2, not more than its accuracy 2",
+        ),
+        (
+            "TerminalGain",
+            edit(&c, "gamma = 2.0", "gamma = 0.3"),
+            "gains.gamma, waypoints[6]",
+            "terminal leg: gain gamma = 0.3 must exceed -v/d",
+        ),
+    ];
+    for (variant, text, field, phrase) in cases {
+        assert_rejected(variant, &text, field, phrase);
+    }
+}
+
+/// Checks proofs/cli.md §1: any valid path of lines, arcs, stops, reversals and stand-stills,
+/// written as a scenario, is accepted by `check` with exit code 0, and the file gives back the
+/// same waypoints, goal and gains (floats written with `{:?}` round-trip exactly) and prints the
+/// same d_i.
+#[test]
+fn every_valid_path_written_as_a_scenario_is_accepted() {
+    let mut runner = proptest::test_runner::TestRunner::new(config(48));
+    let dir = tempdir();
+    let file = dir.path().join("scenario.toml");
+    runner
+        .run(&valid_path(), |(waypoints, goal, gains)| {
+            let text = scenario_toml(&waypoints, &goal, &gains, &waypoints[0].pose);
+            let scenario = Scenario::from_toml(&text)
+                .map_err(|e| TestCaseError::fail(format!("rejected: {e}\n{text}")))?;
+            prop_assert_eq!(scenario.waypoints(), waypoints.as_slice());
+            prop_assert_eq!(scenario.goal(), goal);
+            prop_assert_eq!(scenario.gains(), gains);
+            fs::write(&file, &text).expect("write");
+            let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+            prop_assert_eq!(r.code, Some(0), "stderr {}", r.stderr);
+            let path = scenario.path().expect("a path");
+            let d: Vec<f64> = (2..=path.len())
+                .map(|i| path.leg(i).expect("leg").d)
+                .collect();
+            prop_assert_eq!(printed_d(&r.stdout), d);
+            Ok(())
+        })
+        .expect("property");
+}
+
+fn scenario_toml(
+    waypoints: &[Waypoint<f64>],
+    goal: &Pose<f64>,
+    gains: &Gains<f64>,
+    start: &Pose<f64>,
+) -> String {
+    let pose = |p: &Pose<f64>| format!("[{:?}, {:?}, {:?}]", p.x, p.y, p.theta);
+    let mut s = format!(
+        "[gains]\ngamma = {:?}\nk = {:?}\n[start]\npose = {}\n",
+        gains.gamma(),
+        gains.k(),
+        pose(start)
+    );
+    for w in waypoints {
+        s += &format!(
+            "[[waypoints]]\npose = {}\nvelocity = {:?}\naccuracy = {:?}\ndwell = {:?}\n",
+            pose(&w.pose),
+            w.v,
+            w.eps,
+            w.dwell
+        );
+    }
+    s += &format!(
+        "[[waypoints]]\npose = {}\n[simulation]\nduration = 10.0\nmode = \"sampled\"\nstep = 0.01\n",
+        pose(goal)
+    );
+    s
+}
+
+/// The list of `d = [...]` in the output of `check`.
+fn printed_d(stdout: &str) -> Vec<f64> {
+    let line = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("d = ["))
+        .unwrap_or_else(|| panic!("no d line in {stdout}"));
+    line.trim_end_matches(']')
+        .split(", ")
+        .map(parse_f64)
+        .collect()
+}
+
+/// Checks proofs/cli.md §1: whatever a field is replaced by, a line removed or duplicated, or an
+/// unknown key inserted, `check` exits 0 (and says valid) or 2 with one line `error: …`, never
+/// panics; and it agrees with `Scenario::from_toml`.
+#[test]
+fn mutated_scenarios_are_accepted_or_rejected_without_panic() {
+    let mut runner = proptest::test_runner::TestRunner::new(config(96));
+    let dir = tempdir();
+    let file = dir.path().join("scenario.toml");
+    let bases: Vec<String> = SHIPPED.iter().map(|n| shipped(n)).collect();
+    let strategy = (
+        0..bases.len(),
+        any::<proptest::sample::Index>(),
+        0..4_u8,
+        toml_value(),
+    );
+    runner
+        .run(&strategy, |(base, line, kind, value)| {
+            let lines: Vec<&str> = bases[base].lines().collect();
+            let at = line.index(lines.len());
+            let mut out: Vec<String> = lines.iter().map(|l| (*l).to_owned()).collect();
+            match kind {
+                0 => {
+                    if let Some((key, _)) = lines[at].split_once(" = ") {
+                        out[at] = format!("{key} = {value}");
+                    }
+                }
+                1 => {
+                    out.remove(at);
+                }
+                2 => out.insert(at, lines[at].to_owned()),
+                _ => out.insert(at + 1, format!("bogus = {value}")),
+            }
+            let text = out.join("\n");
+            fs::write(&file, &text).expect("write");
+            let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+            let library = Scenario::from_toml(&text);
+            match r.code {
+                Some(0) => {
+                    prop_assert!(library.is_ok(), "the library rejects what check accepts");
+                    prop_assert!(r.stdout.contains(": valid"), "{}", r.stdout);
+                }
+                Some(2) => {
+                    let lines: Vec<&str> = r.stderr.lines().collect();
+                    prop_assert_eq!(lines.len(), 1, "{}", r.stderr);
+                    prop_assert!(lines[0].starts_with("error: "), "{}", lines[0]);
+                    let e = library.expect_err("the library rejects it too");
+                    prop_assert!(lines[0].ends_with(&e.to_string()), "{} vs {}", lines[0], e);
+                }
+                other => prop_assert!(false, "exit code {other:?}: {}\n{text}", r.stderr),
+            }
+            Ok(())
+        })
+        .expect("property");
+}
+
+// -------------------------------------------------------------------------------------------
+// §2 Exit codes
+
+/// Checks proofs/cli.md §2: bad flags, a missing or unknown command, and bad values exit 2 with
+/// one line `error: …` naming the flag or argument.
+#[test]
+fn bad_flags_exit_2_with_one_error_line() {
+    let cases: [(&[&str], &str); 14] = [
+        (&[], "command"),
+        (&["frobnicate"], "frobnicate"),
+        (&["demo", "--bogus"], "--bogus"),
+        (&["demo", "--out"], "--out"),
+        (&["simulate"], "SCENARIO"),
+        (&["check", "a.toml", "extra"], "extra"),
+        (&["eval"], "--pose"),
+        (&["eval", "--pose", "1,2"], "--pose"),
+        (&["eval", "--pose", "nan,0,0"], "--pose"),
+        (&["eval", "--pose", "1,x,0"], "--pose"),
+        (
+            &["eval", "--pose", "0,0,0", "--reference", "1,1"],
+            "--reference",
+        ),
+        (&["eval", "--pose", "0,0,0", "--gamma", "-1"], "--gamma"),
+        (&["eval", "--pose", "0,0,0", "--k", "0"], "--k"),
+        (&["eval", "--pose", "0,0,0", "--k", "inf"], "--k"),
+    ];
+    for (args, name) in cases {
+        let r = sordalen(args);
+        assert_eq!(r.code, Some(2), "{args:?}: {:?}", r.stderr);
+        let line = error_line(&r);
+        assert!(
+            line.contains(name),
+            "{args:?}: {line:?} does not name {name:?}"
+        );
+        assert!(r.stdout.is_empty(), "{args:?}: {:?}", r.stdout);
+    }
+}
+
+/// Checks proofs/cli.md §2: `--help` and `--version` print to stdout and exit 0.
+#[test]
+fn help_and_version_exit_0() {
+    for args in [
+        &["--help"][..],
+        &["--version"],
+        &["eval", "--help"],
+        &["help", "simulate"],
+    ] {
+        let r = sordalen(args);
+        assert_eq!(r.code, Some(0), "{args:?}: {}", r.stderr);
+        assert!(!r.stdout.is_empty() && r.stderr.is_empty(), "{args:?}");
+    }
+}
+
+/// Checks proofs/cli.md §2: an output directory that cannot be created exits 1 with one error
+/// line, for `simulate` and `demo`, and creates nothing.
+#[test]
+fn unwritable_output_directory_exits_1_and_writes_nothing() {
+    let dir = tempdir();
+    let blocker = dir.path().join("a-file");
+    fs::write(&blocker, "not a directory\n").expect("write");
+    let out = blocker.join("out");
+    let corridor = shipped_path("corridor");
+    for args in [
+        vec![
+            OsStr::new("simulate"),
+            corridor.as_os_str(),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ],
+        vec![OsStr::new("demo"), OsStr::new("--out"), out.as_os_str()],
+    ] {
+        let r = sordalen(&args);
+        assert_eq!(r.code, Some(1), "{:?}", r.stderr);
+        let line = error_line(&r);
+        assert!(line.contains("cannot create output directory"), "{line}");
+        assert_eq!(read(&blocker), "not a directory\n");
+        assert_eq!(entries(dir.path()), ["a-file"]);
+    }
+}
+
+// -------------------------------------------------------------------------------------------
+// §3 Outputs
+
+/// Checks proofs/cli.md §3: when one output cannot be put in place (a directory is in the way of
+/// velocities.svg, the last), the command exits 1 before any file is replaced: earlier outputs
+/// keep their old contents, new ones are not created, no temporary file is left.
+#[test]
+fn a_blocked_output_fails_before_any_file_is_replaced() {
+    let dir = tempdir();
+    let out = dir.path().join("out");
+    fs::create_dir_all(out.join("velocities.svg")).expect("directory in the way");
+    fs::write(out.join("velocities.svg").join("keep"), "x").expect("write");
+    fs::write(out.join("trajectory.csv"), "old\n").expect("write");
+    fs::write(out.join("summary.json"), "old\n").expect("write");
+    let r = sordalen([
+        OsStr::new("simulate"),
+        shipped_path("corridor").as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, Some(1), "{:?}", r.stderr);
+    assert!(error_line(&r).contains("velocities.svg"));
+    assert_eq!(
+        entries(&out),
+        ["summary.json", "trajectory.csv", "velocities.svg"]
+    );
+    assert_eq!(read(&out.join("trajectory.csv")), "old\n");
+    assert_eq!(read(&out.join("summary.json")), "old\n");
+    assert_eq!(entries(&out.join("velocities.svg")), ["keep"]);
+}
+
+/// Checks proofs/cli.md §3: a second run replaces every output of the first with identical
+/// contents (the runs are deterministic) and leaves exactly the outputs, no temporary files.
+#[test]
+fn outputs_replace_earlier_ones_and_leave_no_temporary_files() {
+    let dir = tempdir();
+    let out = dir.path().join("out");
+    let cusp = shipped_path("cusp");
+    let args = [
+        OsStr::new("simulate"),
+        cusp.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ];
+    assert_eq!(sordalen(args).code, Some(0));
+    let first: Vec<String> = SIMULATE_OUTPUTS
+        .iter()
+        .map(|n| read(&out.join(n)))
+        .collect();
+    fs::write(out.join("summary.json"), "stale\n").expect("write");
+    assert_eq!(sordalen(args).code, Some(0));
+    let second: Vec<String> = SIMULATE_OUTPUTS
+        .iter()
+        .map(|n| read(&out.join(n)))
+        .collect();
+    assert!(first == second, "outputs differ between two runs");
+    let mut expected: Vec<String> = SIMULATE_OUTPUTS.iter().map(|s| (*s).to_owned()).collect();
+    expected.sort();
+    assert_eq!(entries(&out), expected);
+}
+
+// -------------------------------------------------------------------------------------------
+// §4 simulate
+
+/// Checks proofs/cli.md §4: `simulate` writes the five outputs for each shipped scenario, with the
+/// exact CSV headers, one trajectory row per sample, one switch row per switch, a summary.json that
+/// parses and says arrived = true with the final pose at the goal, and two SVG documents.
+#[test]
+fn simulate_writes_every_output_for_each_shipped_scenario() {
+    for name in SHIPPED {
+        let dir = tempdir();
+        let out = dir.path().join("out");
+        let r = sordalen([
+            OsStr::new("simulate"),
+            shipped_path(name).as_os_str(),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ]);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        assert!(r.stderr.is_empty(), "{name}: {}", r.stderr);
+        let mut expected: Vec<String> = SIMULATE_OUTPUTS.iter().map(|s| (*s).to_owned()).collect();
+        expected.sort();
+        assert_eq!(entries(&out), expected, "{name}");
+
+        let trajectory = read(&out.join("trajectory.csv"));
+        let rows: Vec<&str> = trajectory.lines().collect();
+        assert_eq!(rows[0], "t,x,y,theta,v,omega,index,phase", "{name}");
+        assert!(
+            rows[1..].iter().all(|r| r.split(',').count() == 8),
+            "{name}"
+        );
+        let switches = read(&out.join("switches.csv"));
+        let switch_rows: Vec<&str> = switches.lines().collect();
+        assert_eq!(
+            switch_rows[0], "t,to_index,v_before,v_after,x,y,theta",
+            "{name}"
+        );
+
+        let summary = json(&read(&out.join("summary.json")));
+        for key in [
+            "final_pose",
+            "arrived",
+            "arrival_time",
+            "max_abs_v",
+            "max_abs_omega",
+            "switch_times",
+        ] {
+            assert!(summary.get(key).is_some(), "{name}: summary has no {key}");
+        }
+        assert_eq!(summary["arrived"], serde_json::Value::Bool(true), "{name}");
+        assert!(summary["arrival_time"].as_f64().is_some(), "{name}");
+        assert_eq!(
+            summary["samples"].as_u64(),
+            Some(rows.len() as u64 - 1),
+            "{name}"
+        );
+        let times = summary["switch_times"].as_array().expect("switch_times");
+        assert_eq!(times.len(), switch_rows.len() - 1, "{name}");
+        let scenario = Scenario::from_toml(&shipped(name)).expect("valid");
+        assert_eq!(
+            times.len(),
+            scenario.poses().len() - 1,
+            "{name}: one switch per waypoint"
+        );
+        let q = pose_from_json(&summary["final_pose"]);
+        let goal = scenario.goal();
+        assert!(
+            (q.x - goal.x).hypot(q.y - goal.y) < ARRIVAL_TOL,
+            "{name}: {q:?}"
+        );
+        assert_abs_diff_eq!(
+            sordalen::wrap_angle(q.theta - goal.theta),
+            0.0,
+            epsilon = ARRIVAL_TOL
+        );
+
+        for svg in ["path.svg", "velocities.svg"] {
+            let text = read(&out.join(svg));
+            assert!(
+                text.contains("<svg") && text.trim_end().ends_with("</svg>"),
+                "{name}: {svg}"
+            );
+        }
+        assert!(r.stdout.contains("arrived at t ="), "{name}: {}", r.stdout);
+    }
+}
+
+/// Checks proofs/cli.md §4: the files agree with the library's run of the same scenario: every
+/// trajectory row and switch row, and the summary's numbers, equal `Scenario::run` exactly (the
+/// simulation is deterministic, and `{:?}` and serde_json print floats that read back exactly).
+#[test]
+fn simulate_outputs_agree_with_the_library() {
+    let dir = tempdir();
+    let out = dir.path().join("out");
+    let r = sordalen([
+        OsStr::new("simulate"),
+        shipped_path("corridor").as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let outcome = Scenario::from_toml(&shipped("corridor"))
+        .expect("valid")
+        .run()
+        .expect("runs");
+    let trajectory = read(&out.join("trajectory.csv"));
+    let rows: Vec<Vec<&str>> = trajectory
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), outcome.samples.len());
+    for (row, s) in rows.iter().zip(&outcome.samples) {
+        let numbers: Vec<f64> = row[..6].iter().map(|x| parse_f64(x)).collect();
+        let expected = [
+            s.t,
+            s.pose.x,
+            s.pose.y,
+            s.pose.theta,
+            s.command.v,
+            s.command.omega,
+        ];
+        assert!(numbers == expected, "{row:?} vs {expected:?}");
+        assert_eq!(row[6], s.index.to_string());
+        assert_eq!(row[7], format!("{:?}", s.phase));
+    }
+    let switches = read(&out.join("switches.csv"));
+    let rows: Vec<Vec<f64>> = switches
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(parse_f64).collect())
+        .collect();
+    assert_eq!(rows.len(), outcome.switches.len());
+    for (row, s) in rows.iter().zip(&outcome.switches) {
+        let expected = [
+            s.t,
+            s.to_index as f64,
+            s.v_before,
+            s.v_after,
+            s.pose.x,
+            s.pose.y,
+            s.pose.theta,
+        ];
+        assert!(row.as_slice() == expected, "{row:?} vs {expected:?}");
+    }
+    let summary = json(&read(&out.join("summary.json")));
+    assert!(pose_from_json(&summary["final_pose"]) == outcome.final_pose());
+    assert_eq!(summary["arrival_time"].as_f64(), outcome.arrival_time);
+    assert_eq!(summary["max_abs_v"].as_f64(), Some(outcome.max_abs_v()));
+    assert_eq!(
+        summary["max_abs_omega"].as_f64(),
+        Some(outcome.max_abs_omega())
+    );
+    let times: Vec<f64> = summary["switch_times"]
+        .as_array()
+        .expect("array")
+        .iter()
+        .map(|t| t.as_f64().expect("number"))
+        .collect();
+    let expected: Vec<f64> = outcome.switches.iter().map(|s| s.t).collect();
+    assert!(times == expected);
+}
+
+/// Checks proofs/cli.md §4: a sampled run with noise is reproducible from its seed (two runs give
+/// identical files) and depends on it (another seed gives another trajectory).
+#[test]
+fn sampled_noise_is_reproducible() {
+    let dir = tempdir();
+    let sampled = edit(
+        &shipped("corridor"),
+        "mode = \"continuous\"",
+        "mode = \"sampled\"",
+    );
+    let with_seed = |seed: u64| {
+        edit(
+            &sampled,
+            "step = 0.001",
+            &format!(
+                "step = 0.001\nnoise = {{ seed = {seed}, position = 0.001, heading = 0.001 }}"
+            ),
+        )
+    };
+    let run = |seed: u64, tag: &str| {
+        let file = dir.path().join(format!("{tag}.toml"));
+        fs::write(&file, with_seed(seed)).expect("write");
+        let out = dir.path().join(tag);
+        let r = sordalen([
+            OsStr::new("simulate"),
+            file.as_os_str(),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ]);
+        assert_eq!(r.code, Some(0), "{}", r.stderr);
+        read(&out.join("trajectory.csv"))
+    };
+    let a = run(7, "a");
+    let b = run(7, "b");
+    let c = run(8, "c");
+    assert!(a == b, "same seed, different trajectories");
+    assert!(a != c, "different seeds, same trajectory");
+}
+
+/// Checks proofs/cli.md §4: scenarios/corridor.toml holds the paper's numbers (Section III):
+/// p_1..p_6, V, ε, q_0 and k = γ = 2.
+#[test]
+fn corridor_scenario_has_the_papers_numbers() {
+    let s = Scenario::from_toml(&shipped("corridor")).expect("valid");
+    let poses = [
+        Pose::new(1.0, 1.0, FRAC_PI_2),
+        Pose::new(1.0, 2.0, FRAC_PI_2),
+        Pose::new(2.0, 3.0, 0.0),
+        Pose::new(4.0, 3.0, 0.0),
+        Pose::new(5.0, 2.0, -FRAC_PI_2),
+        Pose::new(5.0, 1.0, -FRAC_PI_2),
+    ];
+    // Exact: the file writes each number as the f64 nearest to the paper's value.
+    assert_eq!(s.poses(), poses);
+    let v: Vec<f64> = s.waypoints().iter().map(|w| w.v).collect();
+    let eps: Vec<f64> = s.waypoints().iter().map(|w| w.eps).collect();
+    assert_eq!(v, [0.0, 0.5, 0.5, 0.5, 0.5]);
+    assert_eq!(eps, [0.001, 0.01, 0.01, 0.01, 0.01]);
+    assert_eq!(s.start(), Pose::new(0.9, 0.9, 0.5));
+    assert_eq!(s.gains(), Gains::new(2.0, 2.0).expect("valid"));
+    assert!(
+        !s.is_point()
+            && Scenario::from_toml(&shipped("point"))
+                .expect("valid")
+                .is_point()
+    );
+}
+
+// -------------------------------------------------------------------------------------------
+// §5 demo
+
+/// Checks proofs/cli.md §5: `demo` writes fig4–fig6 as SVG and CSV: fig4.csv has a run column with
+/// 16 runs, each starting on the unit circle with θ(0) = π/2; fig5.csv and fig6.csv hold the
+/// corridor; the printed table has a row per run, every run arrived, and the corridor row lists
+/// its five switch times. No progress bar is drawn when stderr is not a terminal.
+#[test]
+fn demo_writes_figures_4_to_6_and_their_data() {
+    let dir = tempdir();
+    let out = dir.path().join("out");
+    let r = sordalen([OsStr::new("demo"), OsStr::new("--out"), out.as_os_str()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    let mut expected: Vec<String> = DEMO_OUTPUTS.iter().map(|s| (*s).to_owned()).collect();
+    expected.sort();
+    assert_eq!(entries(&out), expected);
+    for svg in ["fig4.svg", "fig5.svg", "fig6.svg"] {
+        let text = read(&out.join(svg));
+        assert!(
+            text.contains("<svg") && text.trim_end().ends_with("</svg>"),
+            "{svg}"
+        );
+    }
+
+    let fig4 = read(&out.join("fig4.csv"));
+    let mut lines = fig4.lines();
+    assert_eq!(lines.next(), Some("run,t,x,y,theta,v,omega"));
+    let mut starts: Vec<(usize, Vec<f64>)> = Vec::new();
+    for line in lines {
+        let (run, rest) = line.split_once(',').expect("a run column");
+        let run: usize = run.parse().expect("run number");
+        if starts.last().is_none_or(|(r, _)| *r != run) {
+            starts.push((run, rest.split(',').map(parse_f64).collect()));
+        }
+    }
+    assert_eq!(
+        starts.iter().map(|(r, _)| *r).collect::<Vec<_>>(),
+        (0..16).collect::<Vec<_>>()
+    );
+    for (run, row) in &starts {
+        let (t, x, y, theta) = (row[0], row[1], row[2], row[3]);
+        assert_eq!(t, 0.0, "run {run}");
+        // cos² + sin² of one angle: within a few ulps of 1.
+        assert_abs_diff_eq!(x.hypot(y), 1.0, epsilon = 1e-15);
+        assert_eq!(theta, FRAC_PI_2, "run {run}: θ(0) = π/2 exactly");
+    }
+    assert_eq!(
+        read(&out.join("fig5.csv")).lines().next(),
+        Some("t,x,y,theta,index,phase")
+    );
+    assert_eq!(
+        read(&out.join("fig6.csv")).lines().next(),
+        Some("t,v,omega,index,phase")
+    );
+
+    let rows: Vec<&str> = r
+        .stdout
+        .lines()
+        .filter(|l| l.starts_with("fig4") || l.starts_with("corridor"))
+        .collect();
+    assert_eq!(rows.len(), 17, "{}", r.stdout);
+    for row in &rows {
+        // The label ends in "deg" (fig. 4) or "5-6)" (the corridor); the arrival time follows.
+        let (_, rest) = row
+            .split_once("deg ")
+            .or_else(|| row.split_once("5-6) "))
+            .unwrap_or_else(|| panic!("unexpected label in {row:?}"));
+        let arrival = rest
+            .split_whitespace()
+            .next()
+            .and_then(|w| w.parse::<f64>().ok());
+        assert!(
+            arrival.is_some_and(|t| t > 0.0),
+            "no arrival time in {row:?}"
+        );
+    }
+    let corridor = rows.last().expect("corridor row");
+    assert_eq!(
+        corridor.matches(", ").count(),
+        4,
+        "five switch times: {corridor}"
+    );
+}
+
+// -------------------------------------------------------------------------------------------
+// §6 check
+
+/// Checks proofs/cli.md §6: `check` on the corridor prints d = [−1, −π/2, −2, −π/2, −1], the τ_f of
+/// its cubic legs (−2d/(v_{i−1} + v_i) = 4, π, 4, π s), δ = 0.75 and λ = 1/6 of the terminal leg,
+/// and the bounds of proofs/sequencer.md §6, with no warnings.
+#[test]
+fn check_prints_the_corridor_quantities() {
+    let r = sordalen([OsStr::new("check"), shipped_path("corridor").as_os_str()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(
+        r.stderr.is_empty(),
+        "warnings for the corridor: {}",
+        r.stderr
+    );
+    let d = printed_d(&r.stdout);
+    let paper = [-1.0, -FRAC_PI_2, -2.0, -FRAC_PI_2, -1.0];
+    assert_eq!(d.len(), paper.len());
+    for (d, p) in d.iter().zip(paper) {
+        assert_abs_diff_eq!(*d, p, epsilon = D_TOL);
+    }
+    let tau_f = numbers_after(&r.stdout, "tau_f = ");
+    assert_eq!(tau_f.len(), 4);
+    for (t, e) in tau_f.iter().zip([4.0, PI, 4.0, PI]) {
+        assert_abs_diff_eq!(*t, e, epsilon = D_TOL);
+    }
+    assert_abs_diff_eq!(
+        numbers_after(&r.stdout, "delta = ")[0],
+        0.75,
+        epsilon = D_TOL
+    );
+    assert_abs_diff_eq!(
+        numbers_after(&r.stdout, "lambda = ")[0],
+        1.0 / 6.0,
+        epsilon = D_TOL
+    );
+    // Profile phases: |b2 v| < π·max(|v|)/ε_I = π·0.5/0.01; feedback: γ√(1+π²/4)π; k = γ = 2.
+    let c = (1.0 + PI * PI / 4.0).sqrt();
+    let profile = numbers_after(&r.stdout, "pi*0.5/0.01 = ");
+    assert_eq!(profile.len(), 4);
+    assert!(profile.iter().all(|b| (b - PI * 0.5 / 0.01).abs() < 1e-12));
+    let feedback = numbers_after(&r.stdout, "|b2 v| <= ");
+    assert_eq!(feedback.len(), 6, "leg 1 and the five legs");
+    assert!(feedback.iter().all(|b| (b - 2.0 * c * PI).abs() < 1e-12));
+    let omega = numbers_after(&r.stdout, "|omega| <= ");
+    assert!(
+        omega
+            .iter()
+            .all(|b| (b - (2.0 * c * PI + 2.0 * PI)).abs() < 1e-12)
+    );
+    let omega_profile = numbers_after(&r.stdout, "|omega| < ");
+    assert!(
+        omega_profile
+            .iter()
+            .all(|b| (b - (PI * 0.5 / 0.01 + 2.0 * PI)).abs() < 1e-12)
+    );
+}
+
+/// Checks proofs/cli.md §6: a heading that is not the tangent of the circle to the next waypoint
+/// (`Path::heading_mismatch`) is a warning on stderr naming the waypoints, not an error.
+#[test]
+fn check_warns_about_heading_mismatches() {
+    let dir = tempdir();
+    let file = dir.path().join("mismatch.toml");
+    let text = edit_waypoint(
+        &shipped("corridor"),
+        2,
+        "[1.0, 2.0, 1.5707963267948966]",
+        "[1.0, 2.0, 1.0]",
+    );
+    fs::write(&file, text).expect("write");
+    let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let warnings: Vec<&str> = r.stderr.lines().collect();
+    assert_eq!(warnings.len(), 2, "{}", r.stderr);
+    assert!(
+        warnings[0].starts_with("warning: waypoints[1]: heading mismatch"),
+        "{}",
+        warnings[0]
+    );
+    assert!(
+        warnings[1].starts_with("warning: waypoints[2]: heading mismatch"),
+        "{}",
+        warnings[1]
+    );
+    assert!(r.stdout.contains(": valid"));
+}
+
+/// Checks proofs/cli.md §6: `check` on a point-stabilisation file reports the Section II law with
+/// a(0) and the bounds of proofs/closed-loop.md §4.
+#[test]
+fn check_reports_point_stabilisation() {
+    let r = sordalen([OsStr::new("check"), shipped_path("point").as_os_str()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(r.stdout.contains("point stabilisation"), "{}", r.stdout);
+    let s = Scenario::from_toml(&shipped("point")).expect("valid");
+    let a0 = numbers_after(&r.stdout, "a(0) = ")[0];
+    assert!(
+        a0 == s.start_arc_length(),
+        "printed {a0:?} with round-trip precision"
+    );
+    let c = (1.0 + PI * PI / 4.0).sqrt();
+    let omega = numbers_after(&r.stdout, "k*pi = ")[0];
+    assert_abs_diff_eq!(omega, 1.35 * c * PI + 4.60 * PI, epsilon = 1e-12);
+}
+
+// -------------------------------------------------------------------------------------------
+// §7 eval
+
+fn eval_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["eval"];
+    all.extend_from_slice(args);
+    let r = sordalen(&all);
+    assert_eq!(r.code, Some(0), "{args:?}: {}", r.stderr);
+    assert_eq!(r.stdout.lines().count(), 1, "one JSON line");
+    json(&r.stdout)
+}
+
+/// The library's values for `eval`, in its field order.
+fn library_eval(q: &Pose<f64>, q_r: &Pose<f64>, gamma: f64, k: f64) -> [(&'static str, f64); 10] {
+    let q_e = error_frame(q, q_r);
+    let z = circle::eval(&q_e);
+    let u = law::point_command(&Gains::new(gamma, k).expect("valid gains"), &z);
+    [
+        ("xe", q_e.x_e),
+        ("ye", q_e.y_e),
+        ("theta_e", q_e.theta_e),
+        ("theta_d", z.theta_d),
+        ("a", z.a),
+        ("alpha", z.alpha),
+        ("b1", z.b1),
+        ("b2", z.b2),
+        ("v", u.v),
+        ("omega", u.omega),
+    ]
+}
+
+fn assert_eval_matches(out: &serde_json::Value, expected: &[(&str, f64); 10]) {
+    let object = out.as_object().expect("a JSON object");
+    let keys: Vec<&str> = object.keys().map(String::as_str).collect();
+    let mut want: Vec<&str> = expected.iter().map(|(k, _)| *k).collect();
+    want.sort_unstable();
+    let mut got = keys.clone();
+    got.sort_unstable();
+    assert_eq!(got, want, "fields");
+    for (key, value) in expected {
+        let printed = object[*key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{key} is not a number: {out}"));
+        // Exact: serde_json prints the shortest decimal that reads back to the same f64.
+        assert!(
+            printed == *value || (printed == 0.0 && *value == 0.0),
+            "{key}: printed {printed:?}, library {value:?}"
+        );
+    }
+}
+
+/// Checks proofs/cli.md §7: `eval` prints one JSON object whose ten fields equal the library's
+/// error frame, circle map and point-law command, at ordinary poses and on the singular sets
+/// (y_e = 0, the set 𝒟, the origin), with negative numbers and non-default gains.
+#[test]
+fn eval_agrees_with_the_library() {
+    let cases: [(&str, Option<&str>, f64, f64); 6] = [
+        ("0.3,-0.7,2.5", None, 1.35, 4.60),
+        ("0,1,1.5707963267948966", None, 1.35, 4.60),
+        ("-2,0,0.3", None, 2.0, 3.0),
+        ("0,0,1", None, 0.5, 0.25),
+        ("-1,0.5,3", Some("1,1,1"), 2.0, 3.0),
+        ("1e-300,-1e-300,-3.14159", Some("-0.0,0,0"), 10.0, 0.1),
+    ];
+    for (pose, reference, gamma, k) in cases {
+        let mut args = vec!["--pose", pose];
+        if let Some(r) = reference {
+            args.extend(["--reference", r]);
+        }
+        let (g, kk) = (format!("{gamma:?}"), format!("{k:?}"));
+        args.extend(["--gamma", &g, "--k", &kk]);
+        let out = eval_json(&args);
+        let parse = |s: &str| {
+            let v: Vec<f64> = s.split(',').map(parse_f64).collect();
+            Pose::new(v[0], v[1], v[2])
+        };
+        let q_r = reference.map_or(Pose::new(0.0, 0.0, 0.0), parse);
+        assert_eval_matches(&out, &library_eval(&parse(pose), &q_r, gamma, k));
+    }
+}
+
+/// Checks proofs/cli.md §7: without `--reference`, `--gamma`, `--k`, `eval` uses q_r = (0, 0, 0),
+/// γ = 1.35 and k = 4.60, the gains of Fig. 4.
+#[test]
+fn eval_defaults_are_the_fig4_gains_and_the_origin() {
+    let default = eval_json(&["--pose", "0.4,-0.9,-2"]);
+    let explicit = eval_json(&[
+        "--pose",
+        "0.4,-0.9,-2",
+        "--reference",
+        "0,0,0",
+        "--gamma",
+        "1.35",
+        "--k",
+        "4.60",
+    ]);
+    assert_eq!(default, explicit);
+    assert_eval_matches(
+        &default,
+        &library_eval(
+            &Pose::new(0.4, -0.9, -2.0),
+            &Pose::new(0.0, 0.0, 0.0),
+            1.35,
+            4.60,
+        ),
+    );
+}
+
+/// Checks proofs/cli.md §7: for any finite pose and reference, extremes included, `eval` exits 0
+/// with ten finite numbers (no `null`).
+#[test]
+fn eval_prints_finite_numbers_for_any_finite_pose() {
+    let mut runner = proptest::test_runner::TestRunner::new(config(64));
+    let strategy = (
+        (any_finite(), any_finite(), any_finite()),
+        (any_finite(), any_finite(), any_finite()),
+    );
+    runner
+        .run(&strategy, |((x, y, th), (xr, yr, thr))| {
+            let pose = format!("--pose={x:?},{y:?},{th:?}");
+            let reference = format!("--reference={xr:?},{yr:?},{thr:?}");
+            let r = sordalen(["eval", &pose, &reference]);
+            prop_assert_eq!(r.code, Some(0), "{}", r.stderr);
+            let out = json(&r.stdout);
+            let object = out.as_object().expect("object");
+            prop_assert_eq!(object.len(), 10);
+            for (key, v) in object {
+                prop_assert!(
+                    v.as_f64().is_some_and(f64::is_finite),
+                    "{} = {} for {} {}",
+                    key,
+                    v,
+                    pose,
+                    reference
+                );
+            }
+            Ok(())
+        })
+        .expect("property");
+}

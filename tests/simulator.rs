@@ -1,0 +1,1117 @@
+//! The closed-loop simulator (proofs/simulator.md): continuous-time RK4 with located events against
+//! an adaptive DOP853 reference driven through the sequencer's public continuous-time interface,
+//! the sampled zero-order hold, seeded measurement noise, settings validation, and the point law
+//! runs of Fig. 4.
+#![cfg(feature = "sim")]
+
+mod common;
+use common::strategies::*;
+
+use core::f64::consts::{FRAC_PI_2, PI};
+
+use differential_equations::control::ControlFlag;
+use differential_equations::interpolate::Interpolation;
+use differential_equations::methods::ExplicitRungeKutta;
+use differential_equations::ode::{ODE, OrdinaryNumericalMethod, solve_ode};
+use differential_equations::solout::{DefaultSolout, Solout};
+use differential_equations::solution::Solution;
+use proptest::prelude::*;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use sordalen::sequencer::{Config, Event};
+use sordalen::sim::{Mode, Noise, Outcome, Settings, SimError, run_path, run_point};
+use sordalen::{Gains, Path, Phase, PointLaw, Pose, Sequencer, Waypoint, wrap_angle};
+
+// ---------------------------------------------------------------------------------------------
+// The corridor of Fig. 5 and the Fig. 4 set.
+
+/// p_1..p_5 of the corridor with V = [0, 0.5, 0.5, 0.5, 0.5] and ε = [0.001, 0.01, …].
+static CORRIDOR: [Waypoint<f64>; 5] = [
+    waypoint(1.0, 1.0, FRAC_PI_2, 0.0, 0.001),
+    waypoint(1.0, 2.0, FRAC_PI_2, 0.5, 0.01),
+    waypoint(2.0, 3.0, 0.0, 0.5, 0.01),
+    waypoint(4.0, 3.0, 0.0, 0.5, 0.01),
+    waypoint(5.0, 2.0, -FRAC_PI_2, 0.5, 0.01),
+];
+/// p_6, the goal of the corridor.
+const CORRIDOR_GOAL: Pose<f64> = Pose::new(5.0, 1.0, -FRAC_PI_2);
+/// The start q_0 of the corridor run.
+const CORRIDOR_START: Pose<f64> = Pose::new(0.9, 0.9, 0.5);
+/// Long enough for the corridor to arrive (it does at ≈ 34 s at h = 1 ms).
+const CORRIDOR_DURATION: f64 = 40.0;
+/// The step of the issue's continuous runs and the period of its sampled runs [s].
+const H: f64 = 1e-3;
+
+const fn waypoint(x: f64, y: f64, theta: f64, v: f64, eps: f64) -> Waypoint<f64> {
+    Waypoint {
+        pose: Pose::new(x, y, theta),
+        v,
+        eps,
+        dwell: 0.0,
+    }
+}
+
+/// A path that visits every clock phase: a stand-still at p_1 (entered at t = 0, since the start
+/// lies within ε_1 = 0.3 of p_1: a pending event), the cubic to p_2, the overrun and the feedback
+/// law of eq. (21) (the cart is late and ℑ = 0.1 s), a stop at p_3 with a stand-still, and the
+/// terminal law from rest to p_4.
+static STOP_AND_GO: [Waypoint<f64>; 3] = [
+    Waypoint {
+        dwell: 0.5,
+        ..waypoint(1.0, 1.0, FRAC_PI_2, 0.0, 0.3)
+    },
+    waypoint(1.0, 2.0, FRAC_PI_2, 0.5, 0.01),
+    Waypoint {
+        dwell: 0.5,
+        ..waypoint(2.0, 3.0, 0.0, 0.0, 0.01)
+    },
+];
+/// p_4, the goal of [`STOP_AND_GO`].
+const STOP_AND_GO_GOAL: Pose<f64> = Pose::new(3.0, 3.0, 0.0);
+/// ℑ of the stop-and-go run [s]: short, so that the late cart reaches the feedback phase.
+const STOP_AND_GO_OVERRUN: f64 = 0.1;
+
+fn stop_and_go() -> Sequencer<'static, f64> {
+    let gains = corridor_gains();
+    let path = Path::new(&STOP_AND_GO, STOP_AND_GO_GOAL, &gains).expect("a valid path");
+    let config = Config {
+        overrun: STOP_AND_GO_OVERRUN,
+        ..Config::default()
+    };
+    Sequencer::new(path, gains, config).expect("a valid configuration")
+}
+
+/// A continuous-time test case: the sequencer, the start, the goal, and the events it takes.
+struct Scenario {
+    name: &'static str,
+    sequencer: fn() -> Sequencer<'static, f64>,
+    start: Pose<f64>,
+    goal: Pose<f64>,
+    /// The number of switches (then the alignment and the arrival follow).
+    switches: usize,
+}
+
+const SCENARIOS: [Scenario; 2] = [
+    Scenario {
+        name: "corridor",
+        sequencer: corridor,
+        start: CORRIDOR_START,
+        goal: CORRIDOR_GOAL,
+        switches: 5,
+    },
+    Scenario {
+        name: "stop-and-go",
+        sequencer: stop_and_go,
+        start: CORRIDOR_START,
+        goal: STOP_AND_GO_GOAL,
+        switches: 3,
+    },
+];
+
+impl Scenario {
+    fn run(&self, settings: &Settings) -> Outcome {
+        run_path((self.sequencer)(), self.start, settings).expect("valid settings")
+    }
+
+    /// The events the run takes in order: every switch, the alignment, the arrival.
+    fn expected_events(&self) -> Vec<Event> {
+        (2..=self.switches + 1)
+            .map(|to| Event::Switched { to })
+            .chain([Event::Aligning, Event::Arrived])
+            .collect()
+    }
+}
+
+fn corridor_gains() -> Gains<f64> {
+    Gains::new(2.0, 2.0).expect("γ = k = 2 are valid gains")
+}
+
+fn corridor() -> Sequencer<'static, f64> {
+    let gains = corridor_gains();
+    let path = Path::new(&CORRIDOR, CORRIDOR_GOAL, &gains).expect("the corridor is a valid path");
+    Sequencer::new(path, gains, Config::default()).expect("the default configuration is valid")
+}
+
+fn continuous(step: f64, duration: f64) -> Settings {
+    Settings {
+        duration,
+        mode: Mode::Continuous { step },
+        noise: None,
+    }
+}
+
+fn sampled(period: f64, duration: f64, noise: Option<Noise>) -> Settings {
+    Settings {
+        duration,
+        mode: Mode::Sampled { period },
+        noise,
+    }
+}
+
+fn run_corridor(settings: &Settings) -> Outcome {
+    run_path(corridor(), CORRIDOR_START, settings).expect("valid settings")
+}
+
+/// The Section II law of Fig. 4: γ = 1.35, k = 4.60, to the origin.
+fn fig4_law() -> PointLaw<f64> {
+    PointLaw::new(
+        Gains::new(1.35, 4.60).expect("valid gains"),
+        Pose::new(0.0, 0.0, 0.0),
+    )
+}
+
+/// The 16 starts of Fig. 4: on the unit circle every 22.5°, heading θ_0 = π/2.
+fn fig4_starts() -> impl Iterator<Item = Pose<f64>> {
+    (0..16).map(|j| {
+        let phi = 2.0 * PI * f64::from(j) / 16.0;
+        Pose::new(phi.cos(), phi.sin(), FRAC_PI_2)
+    })
+}
+
+/// |Δx|, |Δy| of two positions, the larger one [m].
+fn position_gap(a: &Pose<f64>, b: &Pose<f64>) -> f64 {
+    (a.x - b.x).abs().max((a.y - b.y).abs())
+}
+
+/// |Δθ| of two headings, wrapped [rad].
+fn heading_gap(a: &Pose<f64>, b: &Pose<f64>) -> f64 {
+    wrap_angle(a.theta - b.theta).abs()
+}
+
+/// Within both arrival tolerances (distance and heading, default √ε) of `goal`.
+fn at_goal(q: &Pose<f64>, goal: &Pose<f64>) -> bool {
+    let tol = f64::EPSILON.sqrt();
+    (q.x - goal.x).hypot(q.y - goal.y) <= tol && heading_gap(q, goal) <= tol
+}
+
+/// The events of a continuous run in order: every switch, the start of the alignment (the first
+/// sample in `Align`), the arrival.
+fn events_of(out: &Outcome) -> Vec<(f64, Event)> {
+    let mut events: Vec<(f64, Event)> = out
+        .switches
+        .iter()
+        .map(|s| (s.t, Event::Switched { to: s.to_index }))
+        .collect();
+    if let Some(s) = out.samples.iter().find(|s| s.phase == Phase::Align) {
+        events.push((s.t, Event::Aligning));
+    }
+    if let Some(t) = out.arrival_time {
+        events.push((t, Event::Arrived));
+    }
+    events
+}
+
+// ---------------------------------------------------------------------------------------------
+// The reference: the switched system integrated mode by mode with DOP853.
+
+type State = [f64; 3];
+
+fn pose_of(y: &State) -> Pose<f64> {
+    Pose::new(y[0], y[1], y[2])
+}
+
+fn state_of(q: &Pose<f64>) -> State {
+    [q.x, q.y, q.theta]
+}
+
+/// One mode of the switched system: the sequencer between two events, its phase taken at
+/// `phase_time` (any time strictly inside the mode's clock interval).
+struct ModeRhs<'s> {
+    seq: &'s Sequencer<'static, f64>,
+    phase_time: f64,
+}
+
+impl ODE<f64, State> for ModeRhs<'_> {
+    fn diff(&self, t: f64, y: &State, dydt: &mut State) {
+        let q = pose_of(y);
+        *dydt = state_of(&q.rate(self.seq.command_at(self.phase_time, t, &q).command));
+    }
+}
+
+/// Event detection on DOP853's accepted step ends: stops at the first step whose start has
+/// guard > 0 and whose end has guard ≤ 0, and keeps that step as the bracket. Step ends carry the
+/// integrator's controlled accuracy; the dense output of differential-equations 0.7.0 does not
+/// (proofs/simulator.md §1), so the event is then located by re-integration, not interpolation.
+struct GuardBracket<'s> {
+    seq: &'s Sequencer<'static, f64>,
+    end: State,
+    bracket: Option<(f64, State, f64)>,
+}
+
+impl Solout<f64, State> for GuardBracket<'_> {
+    fn solout<I>(
+        &mut self,
+        t_curr: f64,
+        t_prev: f64,
+        y_curr: &State,
+        y_prev: &State,
+        _interpolator: &mut I,
+        _solution: &mut Solution<f64, State>,
+    ) -> ControlFlag<f64, State>
+    where
+        I: Interpolation<f64, State> + ?Sized,
+    {
+        self.end = *y_curr;
+        let guard = |y: &State| self.seq.guard(&pose_of(y));
+        let crossed = t_curr > t_prev
+            && guard(y_prev).is_some_and(|g| g > 0.0)
+            && guard(y_curr).is_some_and(|g| g <= 0.0);
+        if crossed {
+            self.bracket = Some((t_prev, *y_prev, t_curr));
+            return ControlFlag::Terminate;
+        }
+        ControlFlag::Continue
+    }
+}
+
+fn dop853(tol: f64) -> impl OrdinaryNumericalMethod<f64, State> + Interpolation<f64, State> {
+    ExplicitRungeKutta::dop853()
+        .rtol(tol)
+        .atol(tol)
+        .max_steps(10_000_000)
+}
+
+/// y(t_f) of the mode `rhs` from (t_0, y_0): the end point of a DOP853 solve.
+fn integrate(rhs: &ModeRhs<'_>, t0: f64, y0: &State, tf: f64, tol: f64) -> State {
+    let sol = solve_ode(&mut dop853(tol), rhs, t0, tf, y0, &mut DefaultSolout::new())
+        .expect("DOP853 integrates one mode");
+    *sol.y.last().expect("a solve records its end point")
+}
+
+/// What the reference saw: every event with its time and pose, the poses at the requested times,
+/// and the number of accepted DOP853 steps.
+#[derive(Debug, Default)]
+struct Reference {
+    events: Vec<(f64, Event, Pose<f64>)>,
+    at: Vec<(f64, Pose<f64>)>,
+    steps: usize,
+}
+
+/// Integrates the switched system of `seq` from `start` with DOP853 at rtol = atol = `tol`:
+/// each mode until its guard crosses zero from above, its next clock breakpoint, the next time of
+/// `at`, or `t_end`; an event is located by bisection on the re-integrated end state to 1e-14
+/// relative, fired with `Sequencer::fire`, and the integration restarts in the new mode.
+fn reference(
+    mut seq: Sequencer<'static, f64>,
+    start: Pose<f64>,
+    t_end: f64,
+    at: &[f64],
+    tol: f64,
+) -> Reference {
+    let mut out = Reference::default();
+    let (mut t, mut y) = (0.0, state_of(&start));
+    loop {
+        while seq.guard(&pose_of(&y)).is_some_and(|g| g <= 0.0) {
+            let event = seq.fire(t);
+            out.events.push((t, event, pose_of(&y)));
+        }
+        if t >= t_end || seq.guard(&pose_of(&y)).is_none() {
+            return out;
+        }
+        let mut t_stop = t_end;
+        if let Some(b) = seq.next_breakpoint(t) {
+            t_stop = t_stop.min(b);
+        }
+        if let Some(&o) = at.iter().find(|&&o| o > t) {
+            t_stop = t_stop.min(o);
+        }
+        let rhs = ModeRhs {
+            seq: &seq,
+            phase_time: 0.5 * (t + t_stop),
+        };
+        let mut detect = GuardBracket {
+            seq: &seq,
+            end: y,
+            bracket: None,
+        };
+        let sol = solve_ode(&mut dop853(tol), &rhs, t, t_stop, &y, &mut detect)
+            .expect("DOP853 integrates one mode");
+        out.steps += sol.steps.accepted;
+        let Some((t_a, y_a, t_b)) = detect.bracket else {
+            (t, y) = (t_stop, detect.end);
+            if at.contains(&t_stop) {
+                out.at.push((t, pose_of(&y)));
+            }
+            continue;
+        };
+        let (mut lo, mut hi, mut y_hi) = (t_a, t_b, integrate(&rhs, t_a, &y_a, t_b, tol));
+        while hi - lo > 1e-14 * hi.max(1.0) {
+            let mid = 0.5 * (lo + hi);
+            let y_mid = integrate(&rhs, t_a, &y_a, mid, tol);
+            if seq.guard(&pose_of(&y_mid)).is_some_and(|g| g > 0.0) {
+                lo = mid;
+            } else {
+                (hi, y_hi) = (mid, y_mid);
+            }
+        }
+        (t, y) = (hi, y_hi);
+        let event = seq.fire(t);
+        out.events.push((t, event, pose_of(&y)));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// An independent classical RK4 step, to replay the simulator's continuous trajectory.
+
+/// One classical RK4 step of q̇ = G(q)u(t, q) of length `h` from (t, q) in the current mode of
+/// `seq`, its phase taken at `phase_time`; θ wrapped as the simulator records it.
+fn rk4_step(
+    seq: &Sequencer<'static, f64>,
+    phase_time: f64,
+    t: f64,
+    q: &Pose<f64>,
+    h: f64,
+) -> Pose<f64> {
+    let f = |t: f64, p: &Pose<f64>| p.rate(seq.command_at(phase_time, t, p).command);
+    let at = |k: &Pose<f64>, c: f64| Pose::new(q.x + c * k.x, q.y + c * k.y, q.theta + c * k.theta);
+    let k1 = f(t, q);
+    let k2 = f(t + h / 2.0, &at(&k1, h / 2.0));
+    let k3 = f(t + h / 2.0, &at(&k2, h / 2.0));
+    let k4 = f(t + h, &at(&k3, h));
+    let sum = |a: f64, b: f64, c: f64, d: f64| h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
+    Pose::new(
+        q.x + sum(k1.x, k2.x, k3.x, k4.x),
+        q.y + sum(k1.y, k2.y, k3.y, k4.y),
+        wrap_angle(q.theta + sum(k1.theta, k2.theta, k3.theta, k4.theta)),
+    )
+}
+
+/// The step the simulator takes from `t`: `h`, cut at the end of the run and at the next clock
+/// breakpoint (src/sim.rs, `continuous`).
+fn planned_step(seq: &Sequencer<'static, f64>, t: f64, h: f64, duration: f64) -> f64 {
+    let step = h.min(duration - t);
+    let t_next = if step < h { duration } else { t + step };
+    match seq.next_breakpoint(t).filter(|&b| b < t_next) {
+        Some(b) => b - t,
+        None => step,
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §1 Continuous mode against the reference.
+
+/// Reference tolerance rtol = atol of DOP853. Its own error, bounded by comparing with a run at
+/// 10× the tolerance in the test, is ≤ 1.2e-12 s on the switch times (measured).
+const REF_TOL: f64 = 1e-13;
+/// The fixed times at which the poses are compared [s]: one in each leg and one in the terminal
+/// approach (the run arrives at ≈ 34 s).
+const FIXED_TIMES: [f64; 5] = [5.0, 10.0, 15.0, 20.0, 25.0];
+/// |Δt| of the switches, RK4 at h = 1 ms vs the reference. Measured: 6.9e-12 s on the corridor,
+/// 1.8e-11 s on the stop-and-go run, where the stop at p_3 is reached at v ≈ 8 mm/s and a
+/// position error δs becomes δs/v in time. The RK4 global error O(h⁴) (the convergence test gives
+/// its constant); 10× margin.
+const SWITCH_TIME_TOL: f64 = 2e-10;
+/// Position at the switches and at the fixed times, RK4 vs reference. Measured ≤ 7.0e-12 m at the
+/// switches and ≤ 1.9e-11 m at the fixed times (corridor, t = 20 s, in the terminal approach); 10×.
+const POSITION_TOL: f64 = 2e-10;
+/// Heading at the switches and at the fixed times. Measured ≤ 1.4e-9 rad, at the switches where
+/// b2 ~ 1/ρ is large near p_I (ρ ≈ ε_I) and so are the RK4 error constants (it falls 16× at
+/// h = 0.5 ms: truncation, not a defect); ≤ 2.0e-10 rad at the fixed times; 10× margin.
+const HEADING_TOL: f64 = 1.5e-8;
+/// The start of the alignment (distance to p_n = 1.5e-8 m). Its time is set by positions known to
+/// ~1e-14 m absolute while the distance falls at γρ ≈ 3e-8 m/s: δt ≈ 1e-14/3e-8 ≈ 3e-7 s. Measured:
+/// RK4 vs reference ≤ 1.8e-7 s, the reference at 1e-12 vs 1e-13 ≤ 8.7e-8 s; 1e-5 s bounds it.
+const ALIGN_TIME_TOL: f64 = 1e-5;
+
+/// Compares the continuous run of `scenario` at h = 1 ms with the reference: the events in order,
+/// the switch times and poses, the start of the alignment, the poses at `fixed_times`, and the
+/// arrival at the goal; and checks the reference against itself at 10× its tolerance.
+fn check_against_reference(scenario: &Scenario, fixed_times: &[f64]) {
+    let name = scenario.name;
+    let reference_at = |tol| {
+        reference(
+            (scenario.sequencer)(),
+            scenario.start,
+            CORRIDOR_DURATION,
+            fixed_times,
+            tol,
+        )
+    };
+    let (exact, coarse) = (reference_at(REF_TOL), reference_at(10.0 * REF_TOL));
+    let expected = scenario.expected_events();
+    let n = scenario.switches;
+
+    // The reference itself: the expected events, self-consistent across a tenfold change of
+    // tolerance, ending at the goal.
+    let kinds: Vec<Event> = exact.events.iter().map(|e| e.1).collect();
+    assert_eq!(kinds, expected, "{name}: reference events");
+    assert_eq!(exact.at.len(), fixed_times.len());
+    for (e, c) in exact.events.iter().zip(&coarse.events).take(n) {
+        assert!(
+            (e.0 - c.0).abs() < SWITCH_TIME_TOL / 10.0,
+            "{name}: reference switch at {} vs {} (tol ×10)",
+            e.0,
+            c.0
+        );
+    }
+    assert!(at_goal(&exact.events[n + 1].2, &scenario.goal));
+
+    let out = scenario.run(&continuous(H, CORRIDOR_DURATION));
+    let rk4 = events_of(&out);
+    let kinds: Vec<Event> = rk4.iter().map(|e| e.1).collect();
+    assert_eq!(kinds, expected, "{name}: RK4 events");
+    assert!(
+        at_goal(&out.final_pose(), &scenario.goal),
+        "{name}: RK4 ends at p_n: {:?}",
+        out.final_pose()
+    );
+    for (s, r) in out.switches.iter().zip(&exact.events) {
+        let what = format!("{name}: switch to {} at {} vs {}", s.to_index, s.t, r.0);
+        assert!((s.t - r.0).abs() <= SWITCH_TIME_TOL, "{what}");
+        assert!(
+            position_gap(&s.pose, &r.2) <= POSITION_TOL,
+            "{what}: {:?} vs {:?}",
+            s.pose,
+            r.2
+        );
+        assert!(
+            heading_gap(&s.pose, &r.2) <= HEADING_TOL,
+            "{what}: {:?} vs {:?}",
+            s.pose,
+            r.2
+        );
+    }
+    let (t_align, t_align_ref) = (rk4[n].0, exact.events[n].0);
+    assert!(
+        (t_align - t_align_ref).abs() <= ALIGN_TIME_TOL,
+        "{name}: alignment {t_align} vs {t_align_ref}"
+    );
+    for &(t, q_ref) in &exact.at {
+        let q = scenario.run(&continuous(H, t)).final_pose();
+        assert!(
+            position_gap(&q, &q_ref) <= POSITION_TOL,
+            "{name}, t = {t}: {q:?} vs {q_ref:?}"
+        );
+        assert!(
+            heading_gap(&q, &q_ref) <= HEADING_TOL,
+            "{name}, t = {t}: {q:?} vs {q_ref:?}"
+        );
+    }
+}
+
+/// Checks proofs/simulator.md §1: on the corridor, RK4 at h = 1 ms with located events agrees
+/// with DOP853 (rtol = atol = 1e-13) on the switched system: switch times, poses at the switches
+/// and at fixed times, the start of the alignment, and both arrive.
+#[test]
+fn continuous_matches_adaptive_reference_on_the_corridor() {
+    check_against_reference(&SCENARIOS[0], &FIXED_TIMES);
+}
+
+/// One time in each clock phase of the stop-and-go run [s]: stand-still, cubic, overrun,
+/// feedback, cubic to the stop, stand-still at the stop, terminal law.
+const STOP_AND_GO_TIMES: [f64; 7] = [0.25, 2.0, 4.55, 5.0, 8.0, 11.5, 15.0];
+
+/// Checks proofs/simulator.md §1: across every clock breakpoint (end of a stand-still, τ_f,
+/// τ_f + ℑ) and a pending event at t = 0, RK4 at h = 1 ms agrees with the DOP853 reference as on
+/// the corridor; the run visits every phase.
+#[test]
+fn continuous_matches_adaptive_reference_across_clock_phases() {
+    let scenario = &SCENARIOS[1];
+    let out = scenario.run(&continuous(H, CORRIDOR_DURATION));
+    let visited = |p: Phase| out.samples.iter().any(|s| s.phase == p);
+    for phase in [
+        Phase::StandStill,
+        Phase::Transit,
+        Phase::Overrun,
+        Phase::Feedback,
+        Phase::Terminal,
+        Phase::Align,
+        Phase::Arrived,
+    ] {
+        assert!(visited(phase), "the stop-and-go run visits {phase:?}");
+    }
+    assert_eq!(
+        out.switches[0].t, 0.0,
+        "the start lies within ε_1: switched at t = 0 (exact)"
+    );
+    check_against_reference(scenario, &STOP_AND_GO_TIMES);
+}
+
+/// The smooth stretch of the convergence test: the Start phase before the first switch (≈ 3.45 s).
+const SMOOTH_END: f64 = 2.0;
+/// The steps of the convergence test [s]: coarse enough that the RK4 error (≈ 9e-13 at the
+/// finest, 1.4e-11 at 2.5 ms) stays above the reference's (≤ 1e-13).
+const HALVINGS: [f64; 4] = [0.01, 0.005, 0.0025, 0.00125];
+/// Error ratio per halving for order 4 is 16; measured 16.25, 16.09, 16.06 at t = 2 s for
+/// h = 10 → 5 → 2.5 → 1.25 ms (10 ms is the coarsest step the corridor accepts). The band allows
+/// order 3.8–4.2.
+const RATIO_BAND: (f64, f64) = (13.9, 18.4);
+/// Over two halvings (h = 10 ms → 2.5 ms) each switch-time error falls by 256 at order 4;
+/// measured 178–270 (the third switch's error has a cancelling component); at least 2^3.5.
+const TWO_HALVINGS_MIN: f64 = 90.0;
+
+/// Checks proofs/simulator.md §1: the continuous mode converges at order 4: halving the step cuts
+/// the pose error against the reference ≈ 16× on a smooth stretch, and the switch times converge
+/// at the same order.
+#[test]
+fn halving_the_step_cuts_the_error_sixteenfold() {
+    let exact = reference(
+        corridor(),
+        CORRIDOR_START,
+        CORRIDOR_DURATION - 20.0,
+        &[SMOOTH_END],
+        REF_TOL,
+    );
+    let q_ref = exact.at[0].1;
+    let errors: Vec<f64> = HALVINGS
+        .iter()
+        .map(|&h| {
+            let q = run_corridor(&continuous(h, SMOOTH_END)).final_pose();
+            position_gap(&q, &q_ref).max(heading_gap(&q, &q_ref))
+        })
+        .collect();
+    for (pair, h) in errors.windows(2).zip(HALVINGS) {
+        let ratio = pair[0] / pair[1];
+        assert!(
+            (RATIO_BAND.0..=RATIO_BAND.1).contains(&ratio),
+            "h = {h} → {}: error {:.3e} → {:.3e}, ratio {ratio:.2}",
+            h / 2.0,
+            pair[0],
+            pair[1]
+        );
+    }
+
+    let switch_errors = |h: f64| -> Vec<f64> {
+        let out = run_corridor(&continuous(h, CORRIDOR_DURATION - 20.0));
+        assert_eq!(
+            out.switches.len(),
+            5,
+            "h = {h}: all five switches before 20 s"
+        );
+        out.switches
+            .iter()
+            .zip(&exact.events)
+            .map(|(s, r)| (s.t - r.0).abs())
+            .collect()
+    };
+    let (e10, e5, e2) = (
+        switch_errors(0.01),
+        switch_errors(0.005),
+        switch_errors(0.0025),
+    );
+    let first = (e10[0] / e5[0], e5[0] / e2[0]);
+    assert!(
+        (RATIO_BAND.0..=RATIO_BAND.1).contains(&first.0),
+        "first switch: ratio {:.2}",
+        first.0
+    );
+    assert!(
+        (RATIO_BAND.0..=RATIO_BAND.1).contains(&first.1),
+        "first switch: ratio {:.2}",
+        first.1
+    );
+    for (k, (a, b)) in e10.iter().zip(&e2).enumerate() {
+        assert!(
+            a / b >= TWO_HALVINGS_MIN,
+            "switch {}: error {a:.3e} at 10 ms, {b:.3e} at 2.5 ms",
+            k + 2
+        );
+    }
+}
+
+/// Replays each recorded step of the outcome `out` of `scenario` with [`rk4_step`], firing a
+/// fresh sequencer at each recorded event; returns the worst position and heading gap.
+fn replay_rk4(scenario: &Scenario, out: &Outcome) -> (f64, f64) {
+    let mut seq = (scenario.sequencer)();
+    let mut events = events_of(out).into_iter().peekable();
+    let (mut worst_x, mut worst_th) = (0.0_f64, 0.0_f64);
+    for pair in out.samples.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        while let Some((_, expected)) = events.next_if(|e| e.0 <= a.t) {
+            assert_eq!(seq.fire(a.t), expected);
+        }
+        if a.phase == Phase::Arrived {
+            break;
+        }
+        let q = rk4_step(&seq, 0.5 * (a.t + b.t), a.t, &a.pose, b.t - a.t);
+        worst_x = worst_x.max(position_gap(&q, &b.pose));
+        worst_th = worst_th.max(heading_gap(&q, &b.pose));
+    }
+    (worst_x, worst_th)
+}
+
+/// A step replayed from its recorded end points: the recorded step length t_{k+1} − t_k differs
+/// from the one integrated by the rounding of t (≤ 4 ulp of 40 s ≈ 3e-14 s), times |q̇| ≤ 4 m/s or
+/// rad/s; measured ≤ 1.6e-15 over the four runs (≈ 80 000 steps).
+const REPLAY_TOL: f64 = 1e-13;
+
+/// Checks proofs/simulator.md §1: every recorded continuous step is one classical RK4 step of the
+/// switched system in its current mode (an independent RK4, the modes replayed through
+/// `Sequencer::fire`).
+#[test]
+fn every_continuous_step_is_one_classical_rk4_step() {
+    for scenario in &SCENARIOS {
+        for h in [H, 0.01] {
+            let (x, th) = replay_rk4(scenario, &scenario.run(&continuous(h, CORRIDOR_DURATION)));
+            let name = scenario.name;
+            assert!(
+                x <= REPLAY_TOL && th <= REPLAY_TOL,
+                "{name}, h = {h}: replay gap {x:.1e} m, {th:.1e} rad"
+            );
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §2 Event location.
+
+/// The issue's requirement on a located event time [s]. Measured: ≤ 7.4e-13 s (22 events, both
+/// scenarios at h = 1 ms and 10 ms), the locator's own `EVENT_TIME_TOL` = 1e-12 s.
+const EVENT_TIME_REQUIRED: f64 = 1e-9;
+/// The guard at a located event: in [−|ġ|·EVENT_TIME_TOL, 0] (the locator keeps the side where
+/// g ≤ 0), with |ġ| = |b1 v| ≤ 1.9|v|, |v| or |ω|, below 1 on these runs, plus the rounding of |a|
+/// (~1e-16). Measured ≥ −1.7e-13 (22 events).
+const GUARD_TOL: f64 = 1e-11;
+
+/// Checks proofs/simulator.md §2: at every located event (switches, alignment, arrival) the
+/// guard is ≤ 0 and ~0 at the recorded pose, and the located time is within 1 ns of the crossing
+/// found by an independent bisection on the length of the same RK4 step.
+#[test]
+fn events_are_located_to_a_nanosecond() {
+    for (scenario, h) in SCENARIOS.iter().flat_map(|s| [(s, H), (s, 0.01)]) {
+        let out = scenario.run(&continuous(h, CORRIDOR_DURATION));
+        let events = events_of(&out);
+        let kinds: Vec<Event> = events.iter().map(|e| e.1).collect();
+        assert_eq!(
+            kinds,
+            scenario.expected_events(),
+            "{}, h = {h}",
+            scenario.name
+        );
+        let mut seq = (scenario.sequencer)();
+        let name = scenario.name;
+        for &(t_event, expected) in &events {
+            if t_event == 0.0 {
+                // Pending at the start (exact: recorded at t = 0): taken before the first step.
+                assert!(
+                    seq.guard(&scenario.start).is_some_and(|g| g <= 0.0),
+                    "{name}: pending at t = 0"
+                );
+                assert_eq!(seq.fire(0.0), expected);
+                continue;
+            }
+            // The step that contains the event starts at the last sample before it.
+            let k = out
+                .samples
+                .iter()
+                .rposition(|s| s.t < t_event)
+                .expect("a sample before the event");
+            let start = out.samples[k];
+            let at_event = out.samples[k + 1];
+            assert_eq!(
+                at_event.t, t_event,
+                "the event is recorded as a sample (exact: same value)"
+            );
+            let g = seq.guard(&at_event.pose).expect("a guard before arrival");
+            assert!(
+                (-GUARD_TOL..=0.0).contains(&g),
+                "{name}, h = {h}, {expected:?} at {t_event}: guard {g:e}"
+            );
+
+            let step = planned_step(&seq, start.t, h, CORRIDOR_DURATION);
+            let phase_time = start.t + step / 2.0;
+            let guard_after = |s: f64| {
+                seq.guard(&rk4_step(&seq, phase_time, start.t, &start.pose, s))
+                    .expect("a guard")
+            };
+            assert!(
+                guard_after(0.0) > 0.0 && guard_after(step) <= 0.0,
+                "{name}: the step brackets the event"
+            );
+            let (mut lo, mut hi) = (0.0, step);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                if guard_after(mid) > 0.0 {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
+            }
+            let gap = (start.t + hi - t_event).abs();
+            assert!(
+                gap <= EVENT_TIME_REQUIRED,
+                "{name}, h = {h}, {expected:?}: located {t_event}, bisection {}",
+                start.t + hi
+            );
+            assert_eq!(seq.fire(t_event), expected);
+        }
+    }
+}
+
+/// Checks proofs/simulator.md §2: up to the coarsest step the continuous mode accepts
+/// (step·|v| ≤ ε/2: 0.01 s on the corridor) every switch happens within one step of the fine run's
+/// time, and a coarser step is rejected naming the waypoint it cannot resolve. At h = 0.04 s RK4
+/// stages land inside the 1 cm neighbourhood of p_4, where the field turns at up to π|v|/ε =
+/// 157 rad/s, and the cart left p_4 heading 2.8 rad off: that run was meaningless, not only late.
+#[test]
+fn no_switch_is_missed_at_coarse_steps() {
+    let fine = run_corridor(&continuous(0.001, CORRIDOR_DURATION));
+    for h in [0.005, 0.01] {
+        let out = run_corridor(&continuous(h, CORRIDOR_DURATION));
+        assert_eq!(out.switches.len(), fine.switches.len());
+        for (c, f) in out.switches.iter().zip(&fine.switches) {
+            assert!(
+                (c.t - f.t).abs() <= h,
+                "h = {h}: switch to {} at {} instead of {}",
+                c.to_index,
+                c.t,
+                f.t
+            );
+        }
+    }
+    for h in [0.0101, 0.04, 0.1] {
+        let err = run_path(corridor(), CORRIDOR_START, &continuous(h, CORRIDOR_DURATION));
+        assert!(
+            matches!(err, Err(SimError::StepTooCoarse { index: 2, .. })),
+            "h = {h}: {err:?}"
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §3 Sampled mode.
+
+/// Verifies the sampled outcome `out` of `corridor()`: each pose is the previous one advanced
+/// exactly under the held command, and a fresh sequencer stepped over the recorded (t, q) returns
+/// the recorded commands, indices, phases and switches.
+fn check_sampled_replay(out: &Outcome) -> Result<(), TestCaseError> {
+    for pair in out.samples.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        // Exact by construction: the simulator makes this very call with these very arguments.
+        prop_assert_eq!(
+            b.pose,
+            a.pose.advance(a.command, b.t - a.t),
+            "at t = {}",
+            a.t
+        );
+    }
+    let mut seq = corridor();
+    let mut switches = out.switches.iter();
+    for s in &out.samples {
+        let step = seq.step(s.t, &s.pose);
+        prop_assert_eq!(step.command, s.command, "at t = {}", s.t);
+        prop_assert_eq!(
+            (step.index, step.phase),
+            (s.index, s.phase),
+            "at t = {}",
+            s.t
+        );
+        if step.switch.is_some() {
+            let record = switches.next().expect("every switch is recorded");
+            prop_assert_eq!(
+                (record.t, record.to_index, record.pose),
+                (s.t, s.index, s.pose)
+            );
+        }
+    }
+    prop_assert!(
+        switches.next().is_none(),
+        "no switch recorded that the replay did not take"
+    );
+    Ok(())
+}
+
+/// Sampling periods of the property [s]: from 1 kHz to 10 Hz.
+const PERIOD: core::ops::RangeInclusive<f64> = 1e-3..=0.1;
+
+/// Checks proofs/simulator.md §3: without noise, each sample's pose is the previous one advanced
+/// exactly (bit for bit) under the held command, and each command is `Sequencer::step` of a fresh
+/// sequencer replayed over the same samples; on the corridor and from random starts and periods.
+#[test]
+fn sampled_mode_is_exact_between_samples() {
+    let out = run_corridor(&sampled(H, CORRIDOR_DURATION, None));
+    assert!(out.arrival_time.is_some(), "the sampled corridor arrives");
+    check_sampled_replay(&out).expect("corridor replay");
+    proptest!(|(start in pose_in_box(), period in PERIOD)| {
+        let out = run_path(corridor(), start, &sampled(period, 5.0, None)).expect("valid settings");
+        check_sampled_replay(&out)?;
+        let law = fig4_law();
+        let out = run_point(law, Config::default(), start, &sampled(period, 5.0, None)).expect("valid settings");
+        for pair in out.samples.windows(2) {
+            let (a, b) = (&pair[0], &pair[1]);
+            prop_assert_eq!(b.pose, a.pose.advance(a.command, b.t - a.t));
+            if a.phase == Phase::Start {
+                prop_assert_eq!(a.command, law.command(&a.pose));
+            }
+        }
+    });
+}
+
+// ---------------------------------------------------------------------------------------------
+// §4 Noise.
+
+fn noisy(seed: u64, position: f64, heading: f64) -> Settings {
+    sampled(
+        H,
+        20.0,
+        Some(Noise {
+            seed,
+            position,
+            heading,
+        }),
+    )
+}
+
+/// Checks proofs/simulator.md §4: the same seed gives the same outcome, different seeds give
+/// different outcomes, zero deviations give the outcome without noise, and the noise enters only
+/// the measurement (the true pose still advances exactly under the held command).
+#[test]
+fn noise_is_seeded_and_reproducible() {
+    // Equality of whole outcomes is exact by construction: the same computation, repeated.
+    let a = run_corridor(&noisy(7, 1e-3, 1e-3));
+    assert_eq!(
+        a,
+        run_corridor(&noisy(7, 1e-3, 1e-3)),
+        "same seed, same outcome"
+    );
+    let b = run_corridor(&noisy(8, 1e-3, 1e-3));
+    assert_ne!(a.samples, b.samples, "another seed, another outcome");
+    let quiet = run_corridor(&sampled(H, 20.0, None));
+    for seed in [0, 7, u64::MAX] {
+        assert_eq!(
+            run_corridor(&noisy(seed, 0.0, 0.0)),
+            quiet,
+            "σ = 0 is no noise (seed {seed})"
+        );
+    }
+    assert_ne!(a.samples, quiet.samples);
+    for pair in a.samples.windows(2) {
+        assert_eq!(
+            pair[1].pose,
+            pair[0].pose.advance(pair[0].command, pair[1].t - pair[0].t)
+        );
+    }
+}
+
+/// Standard deviations of the statistics test: 1 mm and 1 mrad.
+const SIGMA: (f64, f64) = (1e-3, 1e-3);
+/// The statistical tolerance in standard errors: 5 (a two-sided miss has probability 6e-7 per
+/// statistic for a correct generator; the seed is fixed, so the test is deterministic).
+const STANDARD_ERRORS: f64 = 5.0;
+
+/// Checks proofs/simulator.md §4: the noise the controller measured — recovered by regenerating
+/// the documented stream (ChaCha8 from the seed, N(0, σ) for x, y, θ at each sample) and confirmed
+/// draw for draw by replaying the commands — has mean 0, the set deviations and uncorrelated
+/// components, within 5 standard errors over 20 001 samples.
+#[test]
+fn noise_has_zero_mean_and_the_set_deviation() {
+    let seed = 2024;
+    let out = run_corridor(&noisy(seed, SIGMA.0, SIGMA.1));
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (position, heading) = (
+        Normal::new(0.0, SIGMA.0).expect("σ > 0"),
+        Normal::new(0.0, SIGMA.1).expect("σ > 0"),
+    );
+    let mut seq = corridor();
+    let mut draws: Vec<[f64; 3]> = Vec::with_capacity(out.samples.len());
+    for s in &out.samples {
+        let d = [
+            position.sample(&mut rng),
+            position.sample(&mut rng),
+            heading.sample(&mut rng),
+        ];
+        let measured = Pose::new(
+            s.pose.x + d[0],
+            s.pose.y + d[1],
+            wrap_angle(s.pose.theta + d[2]),
+        );
+        // Exact: the same sequencer computation on the same measured pose.
+        assert_eq!(
+            seq.step(s.t, &measured).command,
+            s.command,
+            "the regenerated draw at t = {}",
+            s.t
+        );
+        draws.push(d);
+    }
+    let n = draws.len() as f64;
+    let mean = |c: usize| draws.iter().map(|d| d[c]).sum::<f64>() / n;
+    let cov = |c: usize, e: usize| {
+        let (mc, me) = (mean(c), mean(e));
+        draws.iter().map(|d| (d[c] - mc) * (d[e] - me)).sum::<f64>() / (n - 1.0)
+    };
+    for (c, sigma) in [(0, SIGMA.0), (1, SIGMA.0), (2, SIGMA.1)] {
+        // mean: standard error σ/√N; sample deviation: relative standard error 1/√(2N).
+        assert!(
+            mean(c).abs() <= STANDARD_ERRORS * sigma / n.sqrt(),
+            "component {c}: mean {:e}",
+            mean(c)
+        );
+        let ratio = cov(c, c).sqrt() / sigma;
+        assert!(
+            (ratio - 1.0).abs() <= STANDARD_ERRORS / (2.0 * n).sqrt(),
+            "component {c}: s/σ = {ratio}"
+        );
+    }
+    for (c, e) in [(0, 1), (0, 2), (1, 2)] {
+        let r = cov(c, e) / (cov(c, c) * cov(e, e)).sqrt();
+        assert!(
+            r.abs() <= STANDARD_ERRORS / n.sqrt(),
+            "components {c}, {e}: correlation {r}"
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §5 Settings.
+
+/// Checks proofs/simulator.md §5: every out-of-range setting is rejected with its `SimError`:
+/// non-finite or non-positive duration, step or period, negative or non-finite noise deviations,
+/// and noise in continuous mode.
+#[test]
+fn settings_are_validated() {
+    let run = |s: Settings| run_path(corridor(), CORRIDOR_START, &s);
+    let bad = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        0.0,
+        -0.0,
+        -1.0,
+        -f64::MIN_POSITIVE,
+    ];
+    let out_of_range = |e: Result<Outcome, SimError>, fields: &[&str], value: f64| match e {
+        Err(SimError::OutOfRange {
+            field, value: v, ..
+        }) => {
+            assert!(
+                fields.contains(&field),
+                "field {field}, expected one of {fields:?}"
+            );
+            assert!(
+                v == value || (v.is_nan() && value.is_nan()),
+                "value {v} for {value}"
+            );
+        }
+        other => panic!("{fields:?} = {value}: {other:?}"),
+    };
+    for &v in &bad {
+        out_of_range(run(continuous(H, v)), &["duration"], v);
+        out_of_range(run(sampled(H, v, None)), &["duration"], v);
+        out_of_range(run(continuous(v, 1.0)), &["step"], v);
+        // The sampled period is reported under the field name "step" (src/sim.rs); "period" would
+        // match the setting's name. Either is accepted here (reported to the lead).
+        out_of_range(run(sampled(v, 1.0, None)), &["period", "step"], v);
+    }
+    for v in [f64::NAN, f64::INFINITY, -1e-300, -1.0] {
+        let position = Some(Noise {
+            seed: 1,
+            position: v,
+            heading: 0.0,
+        });
+        out_of_range(run(sampled(H, 1.0, position)), &["noise.position"], v);
+        let heading = Some(Noise {
+            seed: 1,
+            position: 0.0,
+            heading: v,
+        });
+        out_of_range(run(sampled(H, 1.0, heading)), &["noise.heading"], v);
+    }
+    let noise = Some(Noise {
+        seed: 1,
+        position: 0.0,
+        heading: 0.0,
+    });
+    let settings = Settings {
+        duration: 1.0,
+        mode: Mode::Continuous { step: H },
+        noise,
+    };
+    assert_eq!(run(settings), Err(SimError::NoiseNeedsSampled));
+    let law = fig4_law();
+    assert_eq!(
+        run_point(law, Config::default(), CORRIDOR_START, &settings),
+        Err(SimError::NoiseNeedsSampled)
+    );
+    // The boundary values are accepted: σ = 0, and the smallest positive duration and step.
+    assert!(run(sampled(H, 1.0, noise)).is_ok());
+    assert!(run(continuous(f64::MIN_POSITIVE, f64::MIN_POSITIVE)).is_ok());
+}
+
+// ---------------------------------------------------------------------------------------------
+// §6 Continuous and sampled agree at fine rates.
+
+/// Switch times of the two modes at h = 1 ms: the sampled switch is taken at the first sample past
+/// the crossing (≤ h late), on a trajectory that the zero-order hold moves by O(h); measured
+/// 0.85 h at most. Three h.
+const SWITCH_GAP_STEPS: f64 = 3.0;
+/// Final poses: both within the arrival tolerances (1.5e-8 m and rad) of p_n, so within 3e-8 of
+/// each other; the issue asks for 1e-6.
+const FINAL_POSE_TOL: f64 = 1e-6;
+
+/// Checks proofs/simulator.md §6: at h = 1 ms the continuous and the sampled corridor both arrive,
+/// switch at the same waypoints within a few h of each other, and end within 1e-6 of each other.
+#[test]
+fn continuous_and_sampled_agree_at_fine_rates() {
+    let c = run_corridor(&continuous(H, CORRIDOR_DURATION));
+    let s = run_corridor(&sampled(H, CORRIDOR_DURATION, None));
+    assert!(
+        c.arrival_time.is_some() && s.arrival_time.is_some(),
+        "both arrive"
+    );
+    let to = |o: &Outcome| o.switches.iter().map(|r| r.to_index).collect::<Vec<_>>();
+    assert_eq!(to(&c), vec![2, 3, 4, 5, 6]);
+    assert_eq!(to(&s), to(&c));
+    for (a, b) in c.switches.iter().zip(&s.switches) {
+        assert!(
+            (a.t - b.t).abs() <= SWITCH_GAP_STEPS * H,
+            "switch to {}: {} vs {}",
+            a.to_index,
+            a.t,
+            b.t
+        );
+    }
+    let (qc, qs) = (c.final_pose(), s.final_pose());
+    assert!(
+        position_gap(&qc, &qs) <= FINAL_POSE_TOL && heading_gap(&qc, &qs) <= FINAL_POSE_TOL,
+        "{qc:?} vs {qs:?}"
+    );
+    assert!(at_goal(&qc, &CORRIDOR_GOAL) && at_goal(&qs, &CORRIDOR_GOAL));
+}
+
+// ---------------------------------------------------------------------------------------------
+// §7 The point law of Fig. 4.
+
+/// |α(t) − α(0)e^{−kt}| along the continuous runs of Fig. 4 at h = 1 ms until the alignment.
+/// Measured: 1.2e-11 rad at most (16 runs, ≈ 13 500 samples each, worst at the starts beside 𝒟 at
+/// t ≈ 0.05 s); it falls 16× at h = 0.5 ms, so it is the RK4 error, not a model error; 8× margin.
+const ALPHA_TOL: f64 = 1e-10;
+
+/// Checks proofs/simulator.md §7: every continuous point run of the Fig. 4 set (16 starts on the
+/// unit circle, θ_0 = π/2, γ = 1.35, k = 4.60) arrives, and along it α(t) = α(0)e^{−kt} until the
+/// alignment.
+#[test]
+fn point_runs_of_fig4_arrive_with_alpha_decaying_at_rate_k() {
+    let law = fig4_law();
+    let k = law.gains().k();
+    for start in fig4_starts() {
+        let out =
+            run_point(law, Config::default(), start, &continuous(H, 30.0)).expect("valid settings");
+        assert!(out.arrival_time.is_some(), "{start:?} arrives");
+        assert!(
+            at_goal(&out.final_pose(), &Pose::new(0.0, 0.0, 0.0)),
+            "{start:?}: {:?}",
+            out.final_pose()
+        );
+        let alpha0 = law.circle_map(&start).alpha;
+        let mut decaying = 0;
+        for s in out.samples.iter().take_while(|s| s.phase == Phase::Start) {
+            let alpha = law.circle_map(&s.pose).alpha;
+            let expected = alpha0 * (-k * s.t).exp();
+            assert!(
+                (alpha - expected).abs() <= ALPHA_TOL,
+                "{start:?}, t = {}: α = {alpha:e}, α(0)e^(−kt) = {expected:e}",
+                s.t
+            );
+            decaying += 1;
+        }
+        assert!(
+            decaying > 10_000,
+            "{start:?}: the law ran for {decaying} steps before aligning"
+        );
+    }
+}
