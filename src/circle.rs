@@ -34,20 +34,20 @@ use crate::real::Real;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CircleMap<T> {
     /// Tangent angle θ_d(x_e, y_e) of the circle at the cart, eq. (6), in
-    /// (−π, π] [rad].
+    /// (−π, π] \[rad\].
     pub theta_d: T,
     /// Signed arc length a(x_e, y_e) from the origin to the cart along the
-    /// circle, eq. (7) [m]; it has the sign of x_e, and ρ ≤ |a| ≤ (π/2)·ρ.
+    /// circle, eq. (7) \[m\]; it has the sign of x_e, and ρ ≤ |a| ≤ (π/2)·ρ.
     pub a: T,
-    /// Orientation error α = θ_e − θ_d wrapped to (−π, π], eq. (8) [rad].
+    /// Orientation error α = θ_e − θ_d wrapped to (−π, π], eq. (8) \[rad\].
     pub alpha: T,
-    /// b1 = ∂a/∂x_e·cos θ_e + ∂a/∂y_e·sin θ_e, eq. (11) [1]: the rate of a per
+    /// b1 = ∂a/∂x_e·cos θ_e + ∂a/∂y_e·sin θ_e, eq. (11) \[1\]: the rate of a per
     /// unit of v. |b1| ≤ √(1 + π²/4).
     pub b1: T,
-    /// b2 = −(∂θ_d/∂x_e·cos θ_e + ∂θ_d/∂y_e·sin θ_e), eqs. (11), (13) [1/m]:
+    /// b2 = −(∂θ_d/∂x_e·cos θ_e + ∂θ_d/∂y_e·sin θ_e), eqs. (11), (13) \[1/m\]:
     /// the rate of α per unit of v. |b2| ≤ 2/ρ.
     pub b2: T,
-    /// The product b2·a [1], computed without forming b2; |b2·a| ≤ π.
+    /// The product b2·a \[1\], computed without forming b2; |b2·a| ≤ π.
     pub b2_a: T,
 }
 

@@ -6,15 +6,15 @@ use crate::real::Real;
 /// The configuration error q_e = [x_e, y_e, θ_e]ᵀ of eq. (2): the cart's pose
 /// expressed in the frame of the reference q_r.
 ///
-/// x_e [m] is along the reference heading, y_e [m] to its left, θ_e [rad] is
+/// x_e \[m\] is along the reference heading, y_e \[m\] to its left, θ_e \[rad\] is
 /// the heading relative to θ_r, in (−π, π] when built by [`error_frame`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ErrorPose<T> {
-    /// x_e [m].
+    /// x_e \[m\].
     pub x_e: T,
-    /// y_e [m].
+    /// y_e \[m\].
     pub y_e: T,
-    /// θ_e [rad].
+    /// θ_e \[rad\].
     pub theta_e: T,
 }
 

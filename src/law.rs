@@ -22,8 +22,8 @@ pub enum GainsError {
     },
 }
 
-/// The gains of eqs. (14)–(15): γ > 0 [1/s] sets the rate at which the arc
-/// length a decays, k > 0 [1/s] the rate at which the heading error α decays.
+/// The gains of eqs. (14)–(15): γ > 0 \[1/s\] sets the rate at which the arc
+/// length a decays, k > 0 \[1/s\] the rate at which the heading error α decays.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gains<T> {
     gamma: T,
@@ -54,13 +54,13 @@ impl<T: Real> Gains<T> {
         Ok(Self { gamma, k })
     }
 
-    /// γ [1/s].
+    /// γ \[1/s\].
     #[must_use]
     pub fn gamma(&self) -> T {
         self.gamma
     }
 
-    /// k [1/s].
+    /// k \[1/s\].
     #[must_use]
     pub fn k(&self) -> T {
         self.k

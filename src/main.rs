@@ -65,10 +65,10 @@ enum Command {
         #[arg(long, value_name = "X,Y,THETA", value_parser = parse_pose, allow_hyphen_values = true,
               default_value = "0,0,0")]
         reference: Pose<f64>,
-        /// γ > 0 [1/s] (default: Fig. 4 of the paper).
+        /// γ > 0 \[1/s\] (default: Fig. 4 of the paper).
         #[arg(long, value_name = "G", default_value_t = FIG4_GAMMA, allow_hyphen_values = true)]
         gamma: f64,
-        /// k > 0 [1/s] (default: Fig. 4 of the paper).
+        /// k > 0 \[1/s\] (default: Fig. 4 of the paper).
         #[arg(long, value_name = "K", default_value_t = FIG4_K, allow_hyphen_values = true)]
         k: f64,
     },
@@ -91,7 +91,7 @@ const FIG4_CSV_POINTS: usize = 1_000;
 const CORRIDOR_CSV_POINTS: usize = 5_000;
 /// The corridor of Fig. 5, the shipped scenario file.
 const CORRIDOR: &str = include_str!("../scenarios/corridor.toml");
-/// A heading mismatch above this [rad] is reported by `check` (the corridor's are below 1e-15).
+/// A heading mismatch above this \[rad\] is reported by `check` (the corridor's are below 1e-15).
 const HEADING_MISMATCH_TOL: f64 = 1e-9;
 
 /// A failure and the exit code it maps to.
@@ -329,7 +329,7 @@ fn switches_csv(outcome: &Outcome) -> String {
     csv
 }
 
-/// Distance to the goal [m] and |heading error| [rad] of the last pose.
+/// Distance to the goal \[m\] and |heading error| \[rad\] of the last pose.
 fn final_error(outcome: &Outcome, goal: &Pose<f64>) -> (f64, f64) {
     let q = outcome.final_pose();
     (

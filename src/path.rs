@@ -11,18 +11,18 @@ use crate::law::Gains;
 use crate::pose::Pose;
 use crate::real::Real;
 
-/// A waypoint p_i, i < n: its pose, the desired speed v_i [m/s] there, the accuracy ε_i [m] that
-/// makes it count as reached (the switch to p_{i+1} happens when |a| ≤ ε_i), and the time T_i [s]
+/// A waypoint p_i, i < n: its pose, the desired speed v_i \[m/s\] there, the accuracy ε_i \[m\] that
+/// makes it count as reached (the switch to p_{i+1} happens when |a| ≤ ε_i), and the time T_i \[s\]
 /// to stand still there before leaving (0 for none; needs v_i = 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Waypoint<T> {
     /// The pose p_i.
     pub pose: Pose<T>,
-    /// Desired speed v_i [m/s]; negative for reversing, 0 for a stop.
+    /// Desired speed v_i \[m/s\]; negative for reversing, 0 for a stop.
     pub v: T,
-    /// Accuracy ε_i > 0 [m].
+    /// Accuracy ε_i > 0 \[m\].
     pub eps: T,
-    /// Stand-still time T_i ≥ 0 [s] at p_i.
+    /// Stand-still time T_i ≥ 0 \[s\] at p_i.
     pub dwell: T,
 }
 
@@ -157,7 +157,7 @@ pub enum Profile<T> {
     /// Cubic from v_{i−1} to v_i over τ_f (eqs. (19)–(20)), then v_i for the overrun time ℑ,
     /// then the feedback law v = −γ b1 a (eq. (21)).
     Cubic {
-        /// τ_f = −2 d_{i−1}/(v_{i−1} + v_i) > 0 [s], eq. (20).
+        /// τ_f = −2 d_{i−1}/(v_{i−1} + v_i) > 0 \[s\], eq. (20).
         tau_f: T,
     },
     /// A leg from rest to rest after a stand-still: v = −γ b1 a (1 − e^{−λτ}) with the λ of
@@ -168,7 +168,7 @@ pub enum Profile<T> {
     Terminal {
         /// δ = 1 + v_{n−1}/(d_{n−1} γ), in (0, 1).
         delta: T,
-        /// λ = v_{n−1}²/((d_{n−1} γ + v_{n−1}) d_{n−1}) > 0 [1/s].
+        /// λ = v_{n−1}²/((d_{n−1} γ + v_{n−1}) d_{n−1}) > 0 \[1/s\].
         lambda: T,
     },
     /// The terminal leg entered at rest (v_{n−1} = 0): δ = 1 and λ → 0 in eq. (24) would never
@@ -183,15 +183,15 @@ pub struct Leg<T> {
     pub index: usize,
     /// p_i.
     pub target: Pose<T>,
-    /// d_{i−1} = a(x_{i−1}^i, y_{i−1}^i) [m]: the arc length of p_{i−1} in the frame of p_i.
+    /// d_{i−1} = a(x_{i−1}^i, y_{i−1}^i) \[m\]: the arc length of p_{i−1} in the frame of p_i.
     pub d: T,
-    /// v_{i−1} [m/s].
+    /// v_{i−1} \[m/s\].
     pub v_prev: T,
-    /// v_i [m/s]; 0 on the last leg (the cart arrives at rest).
+    /// v_i \[m/s\]; 0 on the last leg (the cart arrives at rest).
     pub v_next: T,
-    /// ε_i [m], the accuracy of p_i; 0 on the last leg, which ends by arrival instead.
+    /// ε_i \[m\], the accuracy of p_i; 0 on the last leg, which ends by arrival instead.
     pub eps: T,
-    /// The stand-still time T_{i−1} [s] at p_{i−1} before the leg starts moving.
+    /// The stand-still time T_{i−1} \[s\] at p_{i−1} before the leg starts moving.
     pub dwell: T,
     /// The direction of motion: +1 forward, −1 reversing (−sign d_{i−1}).
     pub direction: T,

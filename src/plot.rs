@@ -617,7 +617,7 @@ fn canvas<'a>(
 }
 
 /// x–y plot: trajectories, the waypoint poses (marked, with short heading arrows, numbered p1..pn),
-/// equal aspect ratio, axes `x [m]` / `y [m]`, legend. Returns the SVG text (the caller writes files).
+/// equal aspect ratio, axes `x \[m\]` / `y \[m\]`, legend. Returns the SVG text (the caller writes files).
 ///
 /// Up to 8 runs get a colour and a legend entry each (the first drawn widest, so overlapping
 /// runs stay visible); more are drawn in one colour under one entry "trajectories (n)". Each run's
@@ -847,7 +847,7 @@ pub fn path_svg(
     finish(buf, width, height)
 }
 
-/// Commands against time: two stacked panels, v(t) [m/s] and ω(t) [rad/s], with the switch times of
+/// Commands against time: two stacked panels, v(t) \[m/s\] and ω(t) \[rad/s\], with the switch times of
 /// `outcome.switches` marked as thin vertical lines (and the arrival time if any), axes labelled with units.
 ///
 /// Each switch line is labelled above the upper panel with the index it switches to (a label

@@ -11,11 +11,11 @@ use crate::real::Real;
 /// (−π, π] wrap it with [`wrap_angle`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pose<T> {
-    /// x [m].
+    /// x \[m\].
     pub x: T,
-    /// y [m].
+    /// y \[m\].
     pub y: T,
-    /// θ [rad].
+    /// θ \[rad\].
     pub theta: T,
 }
 
@@ -47,7 +47,7 @@ impl<T: Real> Pose<T> {
         Pose::new(u.v * cos, u.v * sin, u.omega)
     }
 
-    /// The exact solution of eq. (1) after a time `h` [s] with the input `u`
+    /// The exact solution of eq. (1) after a time `h` \[s\] with the input `u`
     /// held constant: a straight segment when ω = 0, a circular arc otherwise.
     ///
     /// With φ = ωh/2 the displacement is v·h·sinc(φ)·(cos(θ + φ), sin(θ + φ)),
@@ -75,13 +75,13 @@ impl<T: Real> Pose<T> {
     }
 }
 
-/// The input u = [v, ω]ᵀ of eq. (1): tangential velocity v [m/s] and angular
-/// velocity ω [rad/s].
+/// The input u = [v, ω]ᵀ of eq. (1): tangential velocity v \[m/s\] and angular
+/// velocity ω \[rad/s\].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Command<T> {
-    /// Tangential velocity v [m/s].
+    /// Tangential velocity v \[m/s\].
     pub v: T,
-    /// Angular velocity ω [rad/s].
+    /// Angular velocity ω \[rad/s\].
     pub omega: T,
 }
 
@@ -99,7 +99,7 @@ pub(crate) fn sinc<T: Real>(x: T) -> T {
     }
 }
 
-/// The representative of `angle` in (−π, π] [rad].
+/// The representative of `angle` in (−π, π] \[rad\].
 ///
 /// The reduction uses the exact floating-point remainder by fl(2π), so the
 /// only error is that of fl(2π) itself, |k|·(2π − fl(2π)) for an angle of

@@ -3,23 +3,23 @@
 //!
 //! ```toml
 //! [gains]
-//! gamma = 2.0          # γ > 0 [1/s]
-//! k = 2.0              # k > 0 [1/s]
-//! lambda_start = 1.0   # λ of eq. (22) [1/s], optional, default 1.0
-//! overrun = 1.0        # ℑ of eq. (21) [s], optional, default 1.0
+//! gamma = 2.0          # γ > 0 \[1/s\]
+//! k = 2.0              # k > 0 \[1/s\]
+//! lambda_start = 1.0   # λ of eq. (22) \[1/s\], optional, default 1.0
+//! overrun = 1.0        # ℑ of eq. (21) \[s\], optional, default 1.0
 //! [start]
-//! pose = [0.9, 0.9, 0.5]          # x [m], y [m], θ [rad]
+//! pose = [0.9, 0.9, 0.5]          # x \[m\], y \[m\], θ \[rad\]
 //! [[waypoints]]
 //! pose = [1.0, 1.0, 1.5707963267948966]
-//! velocity = 0.0                  # v_i [m/s]
-//! accuracy = 0.001                # ε_i [m]
-//! dwell = 0.0                     # stand-still T_i [s], optional
+//! velocity = 0.0                  # v_i \[m/s\]
+//! accuracy = 0.001                # ε_i \[m\]
+//! dwell = 0.0                     # stand-still T_i \[s\], optional
 //! [[waypoints]]                   # the last one, p_n, has a pose only
 //! pose = [1.0, 2.0, 1.5707963267948966]
 //! [simulation]
-//! duration = 40.0                 # [s]
+//! duration = 40.0                 # \[s\]
 //! mode = "continuous"             # or "sampled"
-//! step = 0.001                    # RK4 step or sampling period [s]
+//! step = 0.001                    # RK4 step or sampling period \[s\]
 //! ```
 //!
 //! A file with exactly one `[[waypoints]]` entry (a pose only) is point stabilisation to that pose

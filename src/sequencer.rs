@@ -15,13 +15,13 @@ use crate::real::Real;
 /// The constants the paper leaves open, and the arrival tolerances.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Config<T> {
-    /// λ of eq. (22) [1/s], > 0; default 1.0.
+    /// λ of eq. (22) \[1/s\], > 0; default 1.0.
     pub lambda_start: T,
-    /// ℑ of eq. (21) [s], the time to hold v_i after τ_f before the feedback law, ≥ 0; default 1.0.
+    /// ℑ of eq. (21) \[s\], the time to hold v_i after τ_f before the feedback law, ≥ 0; default 1.0.
     pub overrun: T,
-    /// Arrival distance [m] to p_n, > 0; default √ε of the float type (1.5e-8 m in f64).
+    /// Arrival distance \[m\] to p_n, > 0; default √ε of the float type (1.5e-8 m in f64).
     pub arrival_distance: T,
-    /// Arrival heading error [rad] to θ_n, > 0; default √ε (1.5e-8 rad in f64).
+    /// Arrival heading error \[rad\] to θ_n, > 0; default √ε (1.5e-8 rad in f64).
     pub arrival_heading: T,
 }
 
@@ -109,9 +109,9 @@ pub struct Step<T> {
     pub index: usize,
     /// The phase after this step's switch.
     pub phase: Phase,
-    /// The arc length a about p_I that the command used [m].
+    /// The arc length a about p_I that the command used \[m\].
     pub a: T,
-    /// The heading error α about p_I that the command used [rad].
+    /// The heading error α about p_I that the command used \[rad\].
     pub alpha: T,
     /// Whether, and why, the index advanced at this step.
     pub switch: Option<Switch>,
@@ -147,13 +147,13 @@ pub struct Sequencer<'a, T> {
     index: usize,
     /// The frame of p_I.
     frame: Frame<T>,
-    /// The time t^I of the last switch [s] (0 for I = 1).
+    /// The time t^I of the last switch \[s\] (0 for I = 1).
     t_switch: T,
     /// The leg I, for I ≥ 2.
     leg: Option<Leg<T>>,
     /// direction·x_e about p_I at the previous sample, for the crossing rule.
     prev_along: Option<T>,
-    /// The time of the last step [s].
+    /// The time of the last step \[s\].
     t_last: T,
     /// Within the arrival distance of p_n (latched).
     aligning: bool,
@@ -222,7 +222,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         self.index
     }
 
-    /// The time t^I of the last switch [s].
+    /// The time t^I of the last switch \[s\].
     #[must_use]
     pub fn switch_time(&self) -> T {
         self.t_switch
@@ -267,7 +267,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
     }
 
     /// One sample: switch if p_I is reached (|a| ≤ ε_I) or was crossed since the last sample,
-    /// check arrival at p_n, and return the command for the pose `q` at time `t` [s].
+    /// check arrival at p_n, and return the command for the pose `q` at time `t` \[s\].
     ///
     /// `t` is the time since the start, non-decreasing from one call to the next.
     pub fn step(&mut self, t: T, q: &Pose<T>) -> Step<T> {

@@ -20,7 +20,7 @@ use crate::law::PointLaw;
 use crate::pose::{Command, Pose, wrap_angle};
 use crate::sequencer::{Config, Event, Phase, Sequencer};
 
-/// Events are located to this accuracy in time [s].
+/// Events are located to this accuracy in time \[s\].
 pub const EVENT_TIME_TOL: f64 = 1e-12;
 
 /// The most steps (continuous) or samples (sampled) one run may take: duration/step above this is
@@ -33,14 +33,14 @@ const RESERVE: usize = 1 << 20;
 /// How the loop is closed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Mode {
-    /// Continuous time: RK4 with fixed step `step` [s] and event location.
+    /// Continuous time: RK4 with fixed step `step` \[s\] and event location.
     Continuous {
-        /// The RK4 step [s], > 0.
+        /// The RK4 step \[s\], > 0.
         step: f64,
     },
-    /// Sampled data: the command is computed every `period` [s] and held.
+    /// Sampled data: the command is computed every `period` \[s\] and held.
     Sampled {
-        /// The sampling period h [s], > 0.
+        /// The sampling period h \[s\], > 0.
         period: f64,
     },
 }
@@ -50,16 +50,16 @@ pub enum Mode {
 pub struct Noise {
     /// Seed of the generator (ChaCha8: reproducible across platforms).
     pub seed: u64,
-    /// Standard deviation of x and y [m], ≥ 0.
+    /// Standard deviation of x and y \[m\], ≥ 0.
     pub position: f64,
-    /// Standard deviation of θ [rad], ≥ 0.
+    /// Standard deviation of θ \[rad\], ≥ 0.
     pub heading: f64,
 }
 
 /// What to simulate for how long.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
-    /// Simulated time [s], > 0.
+    /// Simulated time \[s\], > 0.
     pub duration: f64,
     /// Continuous or sampled.
     pub mode: Mode,
@@ -91,9 +91,9 @@ pub enum SimError {
     StepTooCoarse {
         /// The waypoint.
         index: usize,
-        /// The step [s].
+        /// The step \[s\].
         step: f64,
-        /// The largest step that resolves it [s].
+        /// The largest step that resolves it \[s\].
         limit: f64,
     },
     /// duration/step exceeds [`MAX_STEPS`].
@@ -107,7 +107,7 @@ pub enum SimError {
 /// One recorded instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// The true pose.
     pub pose: Pose<f64>,
@@ -122,13 +122,13 @@ pub struct Sample {
 /// One switch of the index.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SwitchRecord {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// The new I.
     pub to_index: usize,
-    /// v just before the switch [m/s].
+    /// v just before the switch \[m/s\].
     pub v_before: f64,
-    /// v just after the switch [m/s].
+    /// v just after the switch \[m/s\].
     pub v_after: f64,
     /// The pose at the switch.
     pub pose: Pose<f64>,
@@ -152,7 +152,7 @@ impl Outcome {
         self.samples.last().map_or_else(Pose::default, |s| s.pose)
     }
 
-    /// max |v| over the run [m/s].
+    /// max |v| over the run \[m/s\].
     #[must_use]
     pub fn max_abs_v(&self) -> f64 {
         self.samples
@@ -161,7 +161,7 @@ impl Outcome {
             .fold(0.0, f64::max)
     }
 
-    /// max |ω| over the run [rad/s].
+    /// max |ω| over the run \[rad/s\].
     #[must_use]
     pub fn max_abs_omega(&self) -> f64 {
         self.samples
