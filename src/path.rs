@@ -138,8 +138,13 @@ pub enum PathError {
         eps: f64,
     },
     /// γ ≤ −v_{n−1}/d_{n−1}: δ and λ of the terminal law (after eq. (24)) would not be positive.
-    #[error("terminal leg: gain gamma = {gamma} must exceed -v/d = {bound} (v = {v}, d = {d})")]
+    #[error(
+        "leg {index} (the terminal leg): gain gamma = {gamma} must exceed -v/d = {bound} (v = {v} at waypoint {prev}, d = {d})",
+        prev = index - 1
+    )]
     TerminalGain {
+        /// n, the end point of the terminal leg.
+        index: usize,
         /// γ.
         gamma: f64,
         /// −v_{n−1}/d_{n−1}.
@@ -343,6 +348,7 @@ impl<'a, T: Real> Path<'a, T> {
             let bound = -v_prev / d;
             if self.gamma <= bound {
                 return Err(PathError::TerminalGain {
+                    index: i,
                     gamma: to_f64(self.gamma),
                     bound: to_f64(bound),
                     v: to_f64(v_prev),

@@ -70,9 +70,15 @@ fn control_step_allocates_nothing() {
 
     assert_eq!(after - before, 0, "the control step allocated");
     // The run went through the start, transit, terminal, align and arrived phases.
-    assert!(phases_seen.count_ones() >= 5, "phases seen: {phases_seen:#b}");
+    assert!(
+        phases_seen.count_ones() >= 5,
+        "phases seen: {phases_seen:#b}"
+    );
     // The counter does count: a Vec allocates.
     let v: Vec<u8> = Vec::with_capacity(16);
     std::hint::black_box(&v);
-    assert!(allocations() > after, "the counting allocator saw no allocation");
+    assert!(
+        allocations() > after,
+        "the counting allocator saw no allocation"
+    );
 }

@@ -22,17 +22,33 @@ const FLOOR: f64 = 4.0 * 4.940_656_458_412_465e-324;
 /// The distance between two angles [rad], in [0, π]: fl(π) and −fl(π) are the same angle.
 fn angle_distance(a: f64, b: f64) -> f64 {
     let d = (a - b).abs();
-    if d > core::f64::consts::PI { (d - 2.0 * core::f64::consts::PI).abs() } else { d }
+    if d > core::f64::consts::PI {
+        (d - 2.0 * core::f64::consts::PI).abs()
+    } else {
+        d
+    }
 }
 
 /// The errors of `circle::eval` at `q_e`, each divided by its scale (less the floor).
 fn scaled_errors(q_e: &ErrorPose<f64>, e: &Exact) -> [(&'static str, f64); 5] {
     let z = circle::eval(q_e);
-    let rel = |err: f64, scale: f64| if err <= FLOOR { 0.0 } else { (err - FLOOR) / scale };
+    let rel = |err: f64, scale: f64| {
+        if err <= FLOOR {
+            0.0
+        } else {
+            (err - FLOOR) / scale
+        }
+    };
     [
-        ("theta_d", rel(angle_distance(z.theta_d, e.theta_d), e.theta_d.abs())),
+        (
+            "theta_d",
+            rel(angle_distance(z.theta_d, e.theta_d), e.theta_d.abs()),
+        ),
         ("a", rel((z.a - e.a).abs(), e.a.abs())),
-        ("alpha", rel(angle_distance(z.alpha, e.alpha), e.alpha_scale)),
+        (
+            "alpha",
+            rel(angle_distance(z.alpha, e.alpha), e.alpha_scale),
+        ),
         ("b1", rel((z.b1 - e.b1).abs(), e.b1_scale)),
         ("b2", rel((z.b2 - e.b2).abs(), e.b2_scale)),
     ]
@@ -41,7 +57,11 @@ fn scaled_errors(q_e: &ErrorPose<f64>, e: &Exact) -> [(&'static str, f64); 5] {
 fn check(q_e: &ErrorPose<f64>) -> Result<(), TestCaseError> {
     let e = exact(q_e.x_e, q_e.y_e, q_e.theta_e);
     for (name, err) in scaled_errors(q_e, &e) {
-        prop_assert!(err <= TOL, "{name}: scaled error {err:e} at {q_e:?}; exact {e:?}; got {:?}", circle::eval(q_e));
+        prop_assert!(
+            err <= TOL,
+            "{name}: scaled error {err:e} at {q_e:?}; exact {e:?}; got {:?}",
+            circle::eval(q_e)
+        );
     }
     Ok(())
 }
@@ -71,7 +91,10 @@ fn theta_d_next_to_minus_pi_is_the_same_angle() {
     let q_e = ErrorPose::new(-1.422_299_259_446_399_1e-176, 1.0, 0.0);
     let z = circle::eval(&q_e);
     assert_eq!(z.theta_d, core::f64::consts::PI);
-    assert_eq!(angle_distance(z.theta_d, exact(q_e.x_e, q_e.y_e, q_e.theta_e).theta_d), 0.0);
+    assert_eq!(
+        angle_distance(z.theta_d, exact(q_e.x_e, q_e.y_e, q_e.theta_e).theta_d),
+        0.0
+    );
     check(&q_e).expect("accurate");
 }
 

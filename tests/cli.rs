@@ -647,7 +647,7 @@ fn every_reachable_path_error_is_reported_with_its_waypoint() {
             "TerminalGain",
             edit(&c, "gamma = 2.0", "gamma = 0.3"),
             "gains.gamma, waypoints[6]",
-            "terminal leg: gain gamma = 0.3 must exceed -v/d",
+            "leg 6 (the terminal leg): gain gamma = 0.3 must exceed -v/d",
         ),
     ];
     for (variant, text, field, phrase) in cases {

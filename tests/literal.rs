@@ -13,7 +13,9 @@ const TOL: f64 = 1e-12;
 fn uniform(seed: u64) -> impl FnMut() -> f64 {
     let mut s = seed;
     move || {
-        s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        s = s
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
         (s >> 11) as f64 / (1u64 << 53) as f64
     }
 }
@@ -23,11 +25,19 @@ fn uniform(seed: u64) -> impl FnMut() -> f64 {
 fn errors(q_e: &ErrorPose<f64>) -> (f64, f64) {
     let e = oracle::exact(q_e.x_e, q_e.y_e, q_e.theta_e);
     let z = circle::eval(q_e);
-    let (_, a, alpha, b1, b2, _) =
-        literal::point_law(1.0, 1.0, &Pose::new(q_e.x_e, q_e.y_e, q_e.theta_e), &Pose::new(0.0, 0.0, 0.0));
+    let (_, a, alpha, b1, b2, _) = literal::point_law(
+        1.0,
+        1.0,
+        &Pose::new(q_e.x_e, q_e.y_e, q_e.theta_e),
+        &Pose::new(0.0, 0.0, 0.0),
+    );
     let angle = |x: f64, y: f64| {
         let d = (x - y).abs();
-        if d > core::f64::consts::PI { (d - 2.0 * core::f64::consts::PI).abs() } else { d }
+        if d > core::f64::consts::PI {
+            (d - 2.0 * core::f64::consts::PI).abs()
+        } else {
+            d
+        }
     };
     let worst = |a_: f64, al: f64, b1_: f64, b2_: f64| {
         let errs = [
@@ -37,7 +47,9 @@ fn errors(q_e: &ErrorPose<f64>) -> (f64, f64) {
             (b2_ - e.b2).abs() / e.b2_scale,
         ];
         // NaN (the literal form divides 0/0) counts as an infinite error.
-        errs.into_iter().map(|x| if x.is_nan() { f64::INFINITY } else { x }).fold(0.0, f64::max)
+        errs.into_iter()
+            .map(|x| if x.is_nan() { f64::INFINITY } else { x })
+            .fold(0.0, f64::max)
     };
     (worst(z.a, z.alpha, z.b1, z.b2), worst(a, alpha, b1, b2))
 }
@@ -52,12 +64,19 @@ fn real_step_is_at_least_as_accurate_as_the_literal_one() {
     let mut next = uniform(0x5EED_0000_0000_0001);
     let (mut real_worst, mut literal_worst) = (0.0f64, 0.0f64);
     for _ in 0..2000 {
-        let q_e = ErrorPose::new(20.0 * next() - 10.0, 20.0 * next() - 10.0, (2.0 * next() - 1.0) * 3.14159);
+        let q_e = ErrorPose::new(
+            20.0 * next() - 10.0,
+            20.0 * next() - 10.0,
+            (2.0 * next() - 1.0) * 3.14159,
+        );
         let (r, l) = errors(&q_e);
         real_worst = real_worst.max(r);
         literal_worst = literal_worst.max(l);
     }
-    assert!(real_worst <= literal_worst, "box: real {real_worst:e} > literal {literal_worst:e}");
+    assert!(
+        real_worst <= literal_worst,
+        "box: real {real_worst:e} > literal {literal_worst:e}"
+    );
     assert!(real_worst <= TOL, "box: real {real_worst:e}");
 
     let (mut real_axis, mut literal_axis) = (0.0f64, 0.0f64);
@@ -69,5 +88,8 @@ fn real_step_is_at_least_as_accurate_as_the_literal_one() {
         literal_axis = literal_axis.max(l);
     }
     assert!(real_axis <= TOL, "axis: real {real_axis:e}");
-    assert!(literal_axis > 1e-6, "axis: the literal form was accurate ({literal_axis:e})");
+    assert!(
+        literal_axis > 1e-6,
+        "axis: the literal form was accurate ({literal_axis:e})"
+    );
 }

@@ -764,7 +764,11 @@ fn no_switch_is_missed_at_coarse_steps() {
         }
     }
     for h in [0.0101, 0.04, 0.1] {
-        let err = run_path(corridor(), CORRIDOR_START, &continuous(h, CORRIDOR_DURATION));
+        let err = run_path(
+            corridor(),
+            CORRIDOR_START,
+            &continuous(h, CORRIDOR_DURATION),
+        );
         assert!(
             matches!(err, Err(SimError::StepTooCoarse { index: 2, .. })),
             "h = {h}: {err:?}"

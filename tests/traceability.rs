@@ -38,11 +38,20 @@ fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
 fn test_fns(path: &Path) -> Vec<TestFn> {
     let text = read(path);
     let lines: Vec<&str> = text.lines().map(str::trim).collect();
-    let file = path.file_name().expect("file name").to_string_lossy().into_owned();
+    let file = path
+        .file_name()
+        .expect("file name")
+        .to_string_lossy()
+        .into_owned();
     let mut out = Vec::new();
     for (i, line) in lines.iter().enumerate() {
-        let Some(rest) = line.strip_prefix("fn ") else { continue };
-        let name: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+        let Some(rest) = line.strip_prefix("fn ") else {
+            continue;
+        };
+        let name: String = rest
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
         let mut j = i;
         let mut is_test = false;
         while j > 0 && lines[j - 1].starts_with("#[") {
@@ -57,7 +66,11 @@ fn test_fns(path: &Path) -> Vec<TestFn> {
             k -= 1;
         }
         let doc = (k < j).then(|| lines[k].trim_start_matches('/').trim().to_owned());
-        out.push(TestFn { file: file.clone(), name, doc });
+        out.push(TestFn {
+            file: file.clone(),
+            name,
+            doc,
+        });
     }
     out
 }
@@ -67,12 +80,18 @@ fn citations() -> Vec<(String, String, String)> {
     let mut out = Vec::new();
     for proof in files("proofs", "md") {
         let text = read(&proof);
-        let proof_name = proof.file_name().expect("file name").to_string_lossy().into_owned();
+        let proof_name = proof
+            .file_name()
+            .expect("file name")
+            .to_string_lossy()
+            .into_owned();
         let mut rest = text.as_str();
         while let Some(at) = rest.find("tests/") {
             rest = &rest[at + "tests/".len()..];
-            let cite: String =
-                rest.chars().take_while(|c| c.is_alphanumeric() || "_.:/".contains(*c)).collect();
+            let cite: String = rest
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || "_.:/".contains(*c))
+                .collect();
             if let Some((file, name)) = cite.split_once("::") {
                 out.push((proof_name.clone(), file.to_owned(), name.to_owned()));
             }
@@ -98,7 +117,11 @@ fn proofs_cite_only_existing_tests() {
         .filter(|(_, file, name)| !tests.contains_key(&(file.clone(), name.clone())))
         .map(|(proof, file, name)| format!("{proof} cites tests/{file}::{name}"))
         .collect();
-    assert!(missing.is_empty(), "cited tests that do not exist:\n{}", missing.join("\n"));
+    assert!(
+        missing.is_empty(),
+        "cited tests that do not exist:\n{}",
+        missing.join("\n")
+    );
 }
 
 /// Checks proofs/README.md §index: every test names an existing proof and section, and that
@@ -113,11 +136,17 @@ fn every_test_names_its_proof() {
             continue;
         };
         let Some(rest) = doc.strip_prefix("Checks proofs/") else {
-            problems.push(format!("tests/{}::{}: doc does not start `Checks proofs/`", t.file, t.name));
+            problems.push(format!(
+                "tests/{}::{}: doc does not start `Checks proofs/`",
+                t.file, t.name
+            ));
             continue;
         };
         let Some((proof, after)) = rest.split_once(' ') else {
-            problems.push(format!("tests/{}::{}: no section after the proof file", t.file, t.name));
+            problems.push(format!(
+                "tests/{}::{}: no section after the proof file",
+                t.file, t.name
+            ));
             continue;
         };
         let section: String = after
@@ -127,16 +156,31 @@ fn every_test_names_its_proof() {
             .collect();
         let path = Path::new(ROOT).join("proofs").join(proof);
         if !path.exists() {
-            problems.push(format!("tests/{}::{} names {proof}, which does not exist", t.file, t.name));
+            problems.push(format!(
+                "tests/{}::{} names {proof}, which does not exist",
+                t.file, t.name
+            ));
             continue;
         }
         if !section.starts_with('§') || !read(&path).contains(section.as_str()) {
-            problems.push(format!("tests/{}::{} names {proof} {section}, not found there", t.file, t.name));
+            problems.push(format!(
+                "tests/{}::{} names {proof} {section}, not found there",
+                t.file, t.name
+            ));
         }
-        let cites_back = cited.iter().any(|(p, f, n)| p == proof && *f == t.file && *n == t.name);
+        let cites_back = cited
+            .iter()
+            .any(|(p, f, n)| p == proof && *f == t.file && *n == t.name);
         if !cites_back {
-            problems.push(format!("tests/{}::{} is not cited by {proof}", t.file, t.name));
+            problems.push(format!(
+                "tests/{}::{} is not cited by {proof}",
+                t.file, t.name
+            ));
         }
     }
-    assert!(problems.is_empty(), "traceability problems:\n{}", problems.join("\n"));
+    assert!(
+        problems.is_empty(),
+        "traceability problems:\n{}",
+        problems.join("\n")
+    );
 }
