@@ -524,6 +524,19 @@ pub fn path_poses(start: Pose<f64>, legs: &[(f64, f64, f64)]) -> Vec<Pose<f64>> 
     poses
 }
 
+/// A generated path: p_1..p_{n−1} with v_i, ε_i, T_i; p_n; the gains γ, k.
+pub type PathData = (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>);
+
+/// The random choices of a path: p_1, (σ, L, ψ) of each leg ([`path_poses`]), the choices of
+/// each waypoint, γ and k.
+type PathChoice = (
+    Pose<f64>,
+    Vec<(f64, f64, f64)>,
+    Vec<WaypointChoice>,
+    f64,
+    f64,
+);
+
 /// One waypoint's random choices: |v_i| in [`PATH_SPEED`], whether it is a stop anyway, whether a
 /// stop gets a stand-still it does not need, the stand-still time, ε_i.
 type WaypointChoice = (f64, bool, bool, f64, f64);
@@ -541,7 +554,7 @@ fn build_path(
     choices: &[WaypointChoice],
     gamma: f64,
     k: f64,
-) -> (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>) {
+) -> PathData {
     use sordalen::Waypoint;
     let poses = path_poses(start, legs);
     let n = poses.len();
@@ -588,8 +601,7 @@ fn build_path(
 /// stand-still in [`PATH_DWELL`] at half the stops and wherever a rest-to-rest leg needs one;
 /// ε_i log-uniform in [`PATH_EPS`]; γ, k in [`PATH_GAIN`]. Every heading mismatch is zero (up to
 /// rounding): the cart that starts at p_1 on p_1's heading follows the nominal arcs.
-pub fn valid_path() -> impl Strategy<Value = (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>)>
-{
+pub fn valid_path() -> impl Strategy<Value = PathData> {
     paths(false)
 }
 
@@ -597,15 +609,12 @@ pub fn valid_path() -> impl Strategy<Value = (Vec<sordalen::Waypoint<f64>>, Pose
 /// heading, driven forwards and backwards with stops and stand-stills. A cart that leaves p_i
 /// early (at |a| ≤ ε_i before it) is still on the next leg's line, so a run from p_1 stays on the
 /// nominal path.
-pub fn valid_line_path()
--> impl Strategy<Value = (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>)> {
+pub fn valid_line_path() -> impl Strategy<Value = PathData> {
     paths(true)
 }
 
 /// The strategy of [`valid_path`], or of [`valid_line_path`] when `straight`.
-fn paths(
-    straight: bool,
-) -> impl Strategy<Value = (Vec<sordalen::Waypoint<f64>>, Pose<f64>, Gains<f64>)> {
+fn paths(straight: bool) -> impl Strategy<Value = PathData> {
     let side = -PATH_START_HALF_SIDE..=PATH_START_HALF_SIDE;
     let start = (side.clone(), side, -PI..=PI).prop_map(|(x, y, th)| Pose::new(x, y, th));
     let leg = move || {
@@ -636,15 +645,9 @@ fn paths(
                 PATH_GAIN,
             )
         })
-        .prop_map(
-            |(start, legs, choices, gamma, k): (
-                Pose<f64>,
-                Vec<(f64, f64, f64)>,
-                Vec<WaypointChoice>,
-                f64,
-                f64,
-            )| { build_path(start, &legs, &choices, gamma, k) },
-        )
+        .prop_map(|(start, legs, choices, gamma, k): PathChoice| {
+            build_path(start, &legs, &choices, gamma, k)
+        })
 }
 
 /// A TOML value to put in place of a scenario field (tests/cli.rs): each kind of bad input the
@@ -772,4 +775,84 @@ pub fn plot_waypoints() -> impl Strategy<Value = Vec<Pose<f64>>> {
         (plot_value(), plot_value(), plot_value()).prop_map(|(x, y, theta)| Pose::new(x, y, theta)),
         0..4,
     )
+}
+
+// ---------------------------------------------------------------------------
+// Domains of tests/convergence.rs (proofs/convergence.md).
+
+/// A nonzero coordinate of a start in the 20 m box: ± log-uniform in [1e-3, `BOX_HALF_SIDE`] [m].
+fn box_coordinate() -> impl Strategy<Value = f64> {
+    (log_uniform(1e-3..=BOX_HALF_SIDE), sign()).prop_map(|(d, s)| s * d)
+}
+
+/// A start of the convergence runs towards the reference q_r = (0, 0, 0), where the error frame
+/// is the identity bit for bit (q_e = q): a [`pose_in_box`] (weight 6), or exactly on a singular
+/// set of the circle map (proofs/singular-sets.md): on 𝒟 (x = ±0) or on the x axis (y = ±0) with
+/// a [`heading`], or on ℰ (α = −π, reported π): heading π on the x axis, heading 0 on 𝒟. Never the
+/// origin itself (ρ = 0 has already arrived).
+pub fn convergence_start() -> impl Strategy<Value = Pose<f64>> {
+    prop_oneof![
+        6 => pose_in_box(),
+        1 => (signed_zero(), box_coordinate(), heading()).prop_map(|(x, y, th)| Pose::new(x, y, th)),
+        1 => (box_coordinate(), signed_zero(), heading()).prop_map(|(x, y, th)| Pose::new(x, y, th)),
+        1 => (signed_zero(), box_coordinate()).prop_map(|(x, y)| Pose::new(x, y, 0.0)),
+        1 => (box_coordinate(), signed_zero()).prop_map(|(x, y)| Pose::new(x, y, PI)),
+    ]
+}
+
+/// The largest α₁ [rad] for which c = cos α₁ − (π/2) sin α₁ of proofs/closed-loop.md §3 is
+/// positive is arctan(2/π) = 0.5669; the α₁ of the arc-length property are drawn up to this.
+pub const ALPHA_1: RangeInclusive<f64> = 0.05..=0.55;
+
+/// The ratio h/h_max of a sampling period to the bound h_max of proofs/convergence.md §5:
+/// log-uniform in [0.05, 1], or exactly 1 (weight 1/4).
+pub fn sampling_fraction() -> impl Strategy<Value = f64> {
+    prop_oneof![3 => log_uniform(0.05..=1.0), 1 => Just(1.0)]
+}
+
+/// A pose on a circle of the family 𝒪 about q_r = (0, 0, 0) (eq. (5)), heading along its tangent,
+/// so that α = 0: p = R(sin τ, 1 − cos τ), θ = τ, with the radius R = ±log-uniform in [1e-2, 10]
+/// [m] (centre (0, R)) and τ uniform in [−0.999π, 0.999π] (θ_d = τ, proofs/circle-map.md §1).
+pub fn on_circle_pose() -> impl Strategy<Value = Pose<f64>> {
+    (log_uniform(1e-2..=10.0), sign(), -0.999 * PI..=0.999 * PI).prop_map(|(r, s, tau)| {
+        let radius = s * r;
+        Pose::new(radius * tau.sin(), radius * (1.0 - tau.cos()), tau)
+    })
+}
+
+/// Any finite pose: x, y and θ each from [`any_finite`].
+pub fn any_finite_pose() -> impl Strategy<Value = Pose<f64>> {
+    (any_finite(), any_finite(), any_finite()).prop_map(|(x, y, th)| Pose::new(x, y, th))
+}
+
+/// A pose about the reference `q_r`, for the finiteness properties: exactly at q_r's position
+/// with a [`heading`] (the origin of the error frame), at an [`edge_error_pose`] or an
+/// [`error_pose`] mapped back by `from_error_frame` (next to 𝒟, the x_e axis, ℰ; tiny and huge
+/// distances), or any finite pose. Where q_r + q_e overflows (q_r near ±`MAX`), the pose at q_r's
+/// position is used instead, so every pose is finite.
+pub fn pose_about(q_r: Pose<f64>) -> impl Strategy<Value = Pose<f64>> {
+    let at = move |q_e: ErrorPose<f64>| {
+        let q = sordalen::frame::from_error_frame(&q_e, &q_r);
+        if q.x.is_finite() && q.y.is_finite() && q.theta.is_finite() {
+            q
+        } else {
+            Pose::new(q_r.x, q_r.y, q_e.theta_e)
+        }
+    };
+    prop_oneof![
+        1 => heading().prop_map(move |th| Pose::new(q_r.x, q_r.y, th)),
+        2 => edge_error_pose().prop_map(at),
+        1 => error_pose().prop_map(at),
+        2 => any_finite_pose(),
+    ]
+}
+
+/// A time increment between two samples [s]: 0, ordinary (up to 1 s), or log-uniform up to
+/// 1e300, so that sample times run from 0 over the whole finite range.
+pub fn time_increment() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        1 => Just(0.0),
+        3 => 0.0..=1.0,
+        1 => log_uniform(1.0..=1e300),
+    ]
 }
