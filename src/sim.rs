@@ -200,7 +200,7 @@ impl Settings {
             }
         };
         let steps = self.duration / h;
-        if !(steps <= MAX_STEPS) {
+        if steps.is_nan() || steps > MAX_STEPS {
             return Err(SimError::TooManySteps { steps });
         }
         if let Some(n) = self.noise {
@@ -420,6 +420,9 @@ fn locate(g: impl Fn(f64) -> f64, h: f64, g0: f64, g1: f64) -> f64 {
     hi
 }
 
+/// An event function of the plant at a pose.
+type Guard<'a> = &'a dyn Fn(&Pose<f64>) -> Option<f64>;
+
 /// The earliest zero, within the RK4 step of length `step` from (t, q), of the plant's guards
 /// that cross from > 0 to ≤ 0 over the step; `None` if neither does.
 fn first_event<P: Plant>(
@@ -430,8 +433,7 @@ fn first_event<P: Plant>(
     q1: &Pose<f64>,
     step: f64,
 ) -> Option<f64> {
-    let guards: [&dyn Fn(&Pose<f64>) -> Option<f64>; 2] =
-        [&|p| plant.guard(p), &|p| plant.crossing_guard(p)];
+    let guards: [Guard<'_>; 2] = [&|p| plant.guard(p), &|p| plant.crossing_guard(p)];
     guards
         .iter()
         .filter_map(|guard| match (guard(q), guard(q1)) {

@@ -17,7 +17,7 @@ const TOL: f64 = 1e-12;
 
 /// The absolute floor of the metric: four units of the least subnormal. A subnormal result
 /// has an absolute, not a relative, precision of 2⁻¹⁰⁷⁴ (proofs/circle-map.md §5).
-const FLOOR: f64 = 4.0 * 4.940_656_458_412_465e-324;
+const FLOOR: f64 = 4.0 * f64::from_bits(1);
 
 /// The distance between two angles [rad], in [0, π]: fl(π) and −fl(π) are the same angle.
 fn angle_distance(a: f64, b: f64) -> f64 {

@@ -1,7 +1,6 @@
 //! The real step against the literal transcription of the paper (proofs/performance.md §3).
 
 #[path = "common/oracle.rs"]
-#[allow(dead_code)]
 mod oracle;
 
 use sordalen::{ErrorPose, Pose, circle, literal};
@@ -67,7 +66,7 @@ fn real_step_is_at_least_as_accurate_as_the_literal_one() {
         let q_e = ErrorPose::new(
             20.0 * next() - 10.0,
             20.0 * next() - 10.0,
-            (2.0 * next() - 1.0) * 3.14159,
+            (2.0 * next() - 1.0) * core::f64::consts::PI,
         );
         let (r, l) = errors(&q_e);
         real_worst = real_worst.max(r);
@@ -83,7 +82,11 @@ fn real_step_is_at_least_as_accurate_as_the_literal_one() {
     for _ in 0..500 {
         let x = 20.0 * next() - 10.0;
         let y = x * 1e-6 * (2.0 * next() - 1.0) * (-30.0 * next()).exp();
-        let (r, l) = errors(&ErrorPose::new(x, y, (2.0 * next() - 1.0) * 3.14159));
+        let (r, l) = errors(&ErrorPose::new(
+            x,
+            y,
+            (2.0 * next() - 1.0) * core::f64::consts::PI,
+        ));
         real_axis = real_axis.max(r);
         literal_axis = literal_axis.max(l);
     }
