@@ -811,12 +811,17 @@ pub fn sampling_fraction() -> impl Strategy<Value = f64> {
 }
 
 /// A pose on a circle of the family 𝒪 about q_r = (0, 0, 0) (eq. (5)), heading along its tangent,
-/// so that α = 0: p = R(sin τ, 1 − cos τ), θ = τ, with the radius R = ±log-uniform in [1e-2, 10]
-/// [m] (centre (0, R)) and τ uniform in [−0.999π, 0.999π] (θ_d = τ, proofs/circle-map.md §1).
+/// so that α = 0: p = R(sin τ, 1 − cos τ) (formed as 2R sin²(τ/2), without cancellation), θ = τ,
+/// with the radius R = ±log-uniform in [1e-2, 10] [m] (centre (0, R)) and ±τ uniform in
+/// [1e-3, 0.999π] (θ_d = τ, proofs/circle-map.md §1; τ = 0 is the origin, τ = ±π the set 𝒟).
 pub fn on_circle_pose() -> impl Strategy<Value = Pose<f64>> {
-    (log_uniform(1e-2..=10.0), sign(), -0.999 * PI..=0.999 * PI).prop_map(|(r, s, tau)| {
-        let radius = s * r;
-        Pose::new(radius * tau.sin(), radius * (1.0 - tau.cos()), tau)
+    (log_uniform(1e-2..=10.0), sign(), 1e-3..=0.999 * PI, sign()).prop_map(|(r, s, t, st)| {
+        let (radius, tau) = (s * r, st * t);
+        Pose::new(
+            radius * tau.sin(),
+            2.0 * radius * (0.5 * tau).sin().powi(2),
+            tau,
+        )
     })
 }
 
@@ -855,4 +860,39 @@ pub fn time_increment() -> impl Strategy<Value = f64> {
         3 => 0.0..=1.0,
         1 => log_uniform(1.0..=1e300),
     ]
+}
+
+// ---------------------------------------------------------------------------
+// Starts near p_1 for tests/path_following.rs (proofs/path-following.md).
+
+/// The largest distance of a generated start from p_1 [m]: a few centimetres. Below every
+/// |x_1^2| > 0.117 m ([`LEG_TURN_MAX`]): the Start phase keeps the cart within (π/2)·0.05 m of p_1
+/// (|a| does not grow under eq. (22)), on the approach side of p_2's y axis.
+pub const NEAR_START_DISTANCE: f64 = 0.05;
+/// The largest heading offset of a generated start from θ_1 [rad].
+pub const NEAR_START_HEADING: f64 = 0.3;
+
+/// A [`valid_path`] and a start q_0 near its first pose p_1.
+#[derive(Debug, Clone)]
+pub struct NearStart {
+    /// The path and gains.
+    pub path: PathData,
+    /// The start q_0.
+    pub start: Pose<f64>,
+}
+
+/// A [`valid_path`] with a start q_0 = p_1 ⊕ (r cos β, r sin β, Δθ) in p_1's frame: r uniform in
+/// [0, [`NEAR_START_DISTANCE`]], β any direction (so behind, beside and ahead of p_1, and next to
+/// p_1's set 𝒟), Δθ uniform in ±[`NEAR_START_HEADING`]; with weight 1/8 exactly p_1.
+pub fn valid_path_near_start() -> impl Strategy<Value = NearStart> {
+    let offset = prop_oneof![
+        1 => Just((0.0, 0.0, 0.0)),
+        7 => (0.0..=NEAR_START_DISTANCE, -PI..=PI, -NEAR_START_HEADING..=NEAR_START_HEADING),
+    ];
+    (valid_path(), offset).prop_map(|(path, (r, beta, dth))| {
+        let p1 = path.0[0].pose;
+        let q_e = ErrorPose::new(r * beta.cos(), r * beta.sin(), dth);
+        let start = sordalen::frame::from_error_frame(&q_e, &p1);
+        NearStart { path, start }
+    })
 }
