@@ -534,5 +534,7 @@ fn leg_phase<T: Real>(leg: &Leg<T>, tau_phase: T, tau: T, config: &Config<T>) ->
 #[must_use]
 pub fn cubic<T: Real>(v_prev: T, v_next: T, s: T) -> T {
     let s = s.max(T::zero()).min(T::one());
-    v_prev + (v_next - v_prev) * s * s * (T::lit(3.0) - T::lit(2.0) * s)
+    let v = v_prev + (v_next - v_prev) * s * s * (T::lit(3.0) - T::lit(2.0) * s);
+    // Rounding can put v an ulp outside [v_prev, v_next] (and give a stop the wrong sign).
+    v.max(v_prev.min(v_next)).min(v_prev.max(v_next))
 }

@@ -1,0 +1,1433 @@
+//! Path following from starts near p_1 along generated paths of lines and arcs
+//! (proofs/path-following.md): every waypoint visited in order, no overshoot, the deviation bound
+//! of eq. (27), the speed at every kind of switch, Theorem 1 over its whole region, invariance
+//! under a rigid motion, and coarse sampling.
+//!
+//! The starts are [`valid_path_near_start`]: within 5 cm and 0.3 rad of p_1, in every direction,
+//! so the cart enters the path off its nominal arcs (the tests of proofs/sequencer.md start
+//! exactly at p_1). Sampled runs close the loop with a zero-order hold (`Sequencer::step` at every
+//! sample, `Pose::advance` between); continuous runs are `sim::run_path` (RK4 at the largest step
+//! it accepts, at most 1 ms, events located).
+//!
+//! The trajectory-level properties run [`TRAJECTORY_CASES`] proptest cases rather than the
+//! default 256: each case simulates a whole path (10⁴–10⁶ samples, ≈ 10 ms sampled and ≈ 40 ms
+//! continuous in the test profile, against microseconds for a pointwise case), so 128 cases (512 for
+//! the cheap coarse runs of §7) keep the file near 20 s. `PROPTEST_CASES` overrides.
+
+mod common;
+
+use common::strategies::*;
+use core::f64::consts::{FRAC_PI_2, PI};
+use proptest::prelude::*;
+use proptest::test_runner::{TestCaseError, TestRunner};
+use sordalen::path::Profile;
+use sordalen::sequencer::{Config, Phase, Switch};
+use sordalen::sim::{self, Mode, Outcome, Settings};
+use sordalen::{
+    Command, ErrorPose, Gains, Path, Pose, Sequencer, Step, Waypoint, circle, error_frame,
+    wrap_angle,
+};
+
+const EPS: f64 = f64::EPSILON;
+
+/// √(1 + π²/4): the bound on |b1| (proofs/circle-map.md §2) and on |∇a| = √(1 + m²).
+const B1_MAX: f64 = 1.862_096_619_670_449_6;
+
+/// The sample period of the fine sampled runs [s]: 1 kHz, as in the paper's example.
+const H_FINE: f64 = 1e-3;
+
+/// Trajectory-level proptest cases (see the module docs); `PROPTEST_CASES` overrides.
+const TRAJECTORY_CASES: u32 = 128;
+
+/// The simulated time after which a run that has not arrived fails [s]. Derived as in
+/// tests/sequencer.rs for the generated domain: < 85 s per leg for five legs, and the terminal
+/// leg converges at the rate ≥ |v_{n−1}|/|d_{n−1}| ≥ 0.1/3 s⁻¹ (< 575 s from 3 m to 1.5e-8 m);
+/// the Start phase from ≤ 5 cm adds a few seconds. 1200 s covers the sum with room.
+const T_MAX: f64 = 1200.0;
+
+/// Relative slack of the Theorem 1 bounds for rounding. Derived: `circle::eval` is accurate to
+/// 1e-12 of the scales S_b1 < 4 and S_b2 < 3/ρ (proofs/circle-map.md §5), so the computed
+/// |b1| ≤ B(1 + 2.2e-12) and |b2| ≤ (2/ρ)(1 + 1.5e-12); a and the products of the law add a few ε.
+const BOUND_SLACK: f64 = 4e-12;
+
+/// Rounding of `cubic(v_prev, v_next, s)` relative to max(|v_prev|, |v_next|), as derived in
+/// tests/sequencer.rs: five roundings of the increment and one of the sum, 6u = 3ε; 4ε.
+const CUBIC_ROUNDING: f64 = 4.0 * EPS;
+
+/// Rounding of a coordinate computed in a waypoint's frame, per unit of the coordinate scale C
+/// (the largest coordinate magnitude involved, ≥ 1 m). Derived: x_e = cos θ·dx + sin θ·dy rounds
+/// the two differences, the two products and the sum: < 4ε·C; a distance from two such
+/// coordinates (a hypot or the arc formula of [`distance_to_arc`]) adds a few ε relative; 16ε·C
+/// covers both with a factor 2 of room.
+const FRAME_ROUNDING: f64 = 16.0 * EPS;
+
+fn config() -> Config<f64> {
+    Config::default()
+}
+
+/// `default` cases, or `PROPTEST_CASES` when set.
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(default)
+}
+
+/// A runner of `default` cases (see [`cases`]) that records failures in
+/// tests/path_following.proptest-regressions, as the `proptest!` macro does.
+fn runner(default: u32) -> TestRunner {
+    TestRunner::new(ProptestConfig {
+        source_file: Some(file!()),
+        ..ProptestConfig::with_cases(cases(default))
+    })
+}
+
+/// The circle map of the pose `q` about `target` (the sequencer's own frame computation).
+fn map_about(q: &Pose<f64>, target: &Pose<f64>) -> circle::CircleMap<f64> {
+    circle::eval(&error_frame(q, target))
+}
+
+/// The largest coordinate magnitude of the poses, at least 1 m.
+fn scale(poses: &[Pose<f64>]) -> f64 {
+    poses
+        .iter()
+        .fold(1.0_f64, |m, p| m.max(p.x.abs()).max(p.y.abs()))
+}
+
+/// p_i of a path.
+fn pose(path: &Path<'_, f64>, i: usize) -> Pose<f64> {
+    path.pose(i).expect("1 ≤ i ≤ n")
+}
+
+// ---------------------------------------------------------------------------------------------
+// Runs.
+
+/// One sample of a sampled run: its time, the pose measured, the sequencer before and after its
+/// step, and the step.
+struct Visit<'s, 'a> {
+    t: f64,
+    q: Pose<f64>,
+    before: &'s Sequencer<'a, f64>,
+    after: &'s Sequencer<'a, f64>,
+    step: Step<f64>,
+}
+
+/// The end of a sampled run: whether it reported `Arrived` by [`T_MAX`], and the last pose.
+struct End {
+    arrived: bool,
+    t: f64,
+    q: Pose<f64>,
+}
+
+/// Runs the sequencer on `path` from `q0` sampled at period `h` (t_j = j·h) until the first sample
+/// that reports `Arrived` or [`T_MAX`], holding each command for h, and calls `visit` at every
+/// sample.
+fn sampled<'a>(
+    path: Path<'a, f64>,
+    gains: Gains<f64>,
+    q0: Pose<f64>,
+    h: f64,
+    mut visit: impl FnMut(&Visit<'_, 'a>) -> Result<(), TestCaseError>,
+) -> Result<End, TestCaseError> {
+    let mut seq =
+        Sequencer::new(path, gains, config()).expect("the default configuration is valid");
+    let mut q = q0;
+    let mut j: u32 = 0;
+    loop {
+        let t = f64::from(j) * h;
+        if t > T_MAX {
+            return Ok(End {
+                arrived: false,
+                t,
+                q,
+            });
+        }
+        let before = seq;
+        let step = seq.step(t, &q);
+        visit(&Visit {
+            t,
+            q,
+            before: &before,
+            after: &seq,
+            step,
+        })?;
+        if step.phase == Phase::Arrived {
+            return Ok(End {
+                arrived: true,
+                t,
+                q,
+            });
+        }
+        q = q.advance(step.command, h);
+        j += 1;
+    }
+}
+
+/// The RK4 step of the continuous runs: 1 ms, or the largest step `run_path` accepts for `path`
+/// (step·max(|v_{i−1}|, |v_i|) ≤ ε_i/2, the same expression), whichever is smaller.
+fn continuous_step(path: &Path<'_, f64>) -> f64 {
+    (2..path.len())
+        .filter_map(|i| {
+            let (leg, eps) = (path.leg(i)?, path.eps(i)?);
+            Some(eps / (2.0 * leg.v_prev.abs().max(leg.v_next.abs())))
+        })
+        .fold(H_FINE, f64::min)
+}
+
+/// The continuous run of `path` from `q0` for [`T_MAX`] (it stops at arrival).
+fn continuous(path: Path<'_, f64>, gains: Gains<f64>, q0: Pose<f64>) -> Outcome {
+    let seq = Sequencer::new(path, gains, config()).expect("the default configuration is valid");
+    let settings = Settings {
+        duration: T_MAX,
+        mode: Mode::Continuous {
+            step: continuous_step(&path),
+        },
+        noise: None,
+    };
+    sim::run_path(seq, q0, &settings).expect("the step is within the accepted limit")
+}
+
+/// Checks that `q` is at p_n within the arrival tolerances. Exact by construction: the sequencer
+/// latched Align at a pose whose distance (computed by the same `Frame::error`) was within the
+/// arrival distance, v = 0 from then on leaves the position unchanged bit for bit (the chord of
+/// `Pose::advance` and every RK4 increment are 0), and it reported `Arrived` at this pose.
+fn check_arrived(path: &Path<'_, f64>, q: &Pose<f64>) -> Result<(), TestCaseError> {
+    let e = error_frame(q, &path.goal());
+    let c = config();
+    prop_assert!(
+        e.x_e.hypot(e.y_e) <= c.arrival_distance,
+        "final distance {:e}",
+        e.x_e.hypot(e.y_e)
+    );
+    prop_assert!(
+        e.theta_e.abs() <= c.arrival_heading,
+        "final heading error {:e}",
+        e.theta_e
+    );
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------------
+// §1 Every waypoint in order.
+
+/// Checks proofs/path-following.md §1: from a start near p_1 along a generated path, sampled at
+/// 1 kHz and in continuous time (RK4 with located events), the index takes the values 1, 2, …, n
+/// in order by steps of +1, every switch is the paper's (`Switch::Reached`, |a| ≤ ε_I about the
+/// p_I it leaves, recomputed here), and the cart arrives at p_n within the arrival tolerances.
+#[test]
+fn every_waypoint_is_visited_in_order() {
+    runner(TRAJECTORY_CASES)
+        .run(&valid_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let n = path.len();
+
+            let mut indices = vec![1];
+            let end = sampled(path, *gains, case.start, H_FINE, |s| {
+                let (old, new) = (s.before.index(), s.after.index());
+                match s.step.switch {
+                    None => {
+                        prop_assert_eq!(new, old, "the index moved without a switch at t = {}", s.t)
+                    }
+                    Some(kind) => {
+                        prop_assert_eq!(
+                            new,
+                            old + 1,
+                            "switch from {} to {} at t = {}",
+                            old,
+                            new,
+                            s.t
+                        );
+                        prop_assert_eq!(kind, Switch::Reached, "at t = {}", s.t);
+                        let a = map_about(&s.q, &pose(&path, old)).a;
+                        let eps = path.eps(old).expect("ε_I below n");
+                        prop_assert!(
+                            a.abs() <= eps,
+                            "switched at |a| = {:e} > ε = {eps}",
+                            a.abs()
+                        );
+                        indices.push(new);
+                    }
+                }
+                Ok(())
+            })?;
+            prop_assert!(end.arrived, "sampled run did not arrive by t = {}", end.t);
+            prop_assert_eq!(&indices, &(1..=n).collect::<Vec<_>>());
+            check_arrived(&path, &end.q)?;
+
+            let out = continuous(path, *gains, case.start);
+            prop_assert!(out.arrival_time.is_some(), "continuous run did not arrive");
+            let to: Vec<usize> = out.switches.iter().map(|r| r.to_index).collect();
+            prop_assert_eq!(&to, &(2..=n).collect::<Vec<_>>());
+            for r in &out.switches {
+                let old = r.to_index - 1;
+                // Exact: the event's guard |a| − ε ≤ 0 was evaluated at this very pose.
+                let a = map_about(&r.pose, &pose(&path, old)).a;
+                prop_assert!(
+                    a.abs() <= path.eps(old).expect("ε_I"),
+                    "continuous switch at |a| = {:e}",
+                    a.abs()
+                );
+            }
+            let steps_ok = out
+                .samples
+                .windows(2)
+                .all(|w| w[1].index == w[0].index || w[1].index == w[0].index + 1);
+            prop_assert!(steps_ok, "the recorded index skipped or went back");
+            check_arrived(&path, &out.final_pose())?;
+            Ok(())
+        })
+        .unwrap();
+}
+
+// ---------------------------------------------------------------------------------------------
+// §2 No overshoot.
+
+/// Checks proofs/path-following.md §2: the cart enters each ε_i-neighbourhood before it passes
+/// p_i. On leg i (2 ≤ i < n), at every sample (1 kHz) and every recorded RK4 step before the
+/// switch away from p_i, the cart is strictly before p_i's y axis in the leg's direction of motion
+/// (σ·x_e < 0); the switch is `Reached`, never `Crossed` (continuously: it is the |a| − ε guard,
+/// not the crossing guard, that fires); and on the last leg the cart does not pass p_n before it
+/// is within the arrival distance.
+#[test]
+fn no_overshoot_before_each_switch() {
+    runner(TRAJECTORY_CASES)
+        .run(&valid_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            // σ·x_e about p_I for a pose on leg I (I ≥ 2).
+            let along = |q: &Pose<f64>, i: usize| {
+                let leg = path.leg(i).expect("leg I");
+                leg.direction * error_frame(q, &leg.target).x_e
+            };
+            sampled(path, *gains, case.start, H_FINE, |s| {
+                let i = s.before.index();
+                if let Some(kind) = s.step.switch {
+                    prop_assert_eq!(
+                        kind,
+                        Switch::Reached,
+                        "switch at t = {} away from p_{}",
+                        s.t,
+                        i
+                    );
+                } else if i >= 2 && !matches!(s.step.phase, Phase::Align | Phase::Arrived) {
+                    let x = along(&s.q, i);
+                    prop_assert!(
+                        x < 0.0,
+                        "on leg {i} past p_{i}'s y axis (σ·x_e = {x:e}) at t = {} without a switch",
+                        s.t
+                    );
+                }
+                Ok(())
+            })?;
+            let out = continuous(path, *gains, case.start);
+            for r in &out.switches {
+                let old = r.to_index - 1;
+                let a = map_about(&r.pose, &pose(&path, old)).a;
+                prop_assert!(
+                    a.abs() <= path.eps(old).expect("ε_I"),
+                    "the crossing guard fired at t = {} (|a| = {:e})",
+                    r.t,
+                    a.abs()
+                );
+            }
+            // A recorded step is at the state after its events: one still on leg i has not
+            // reached p_i's neighbourhood.
+            for s in out
+                .samples
+                .iter()
+                .filter(|s| s.index >= 2 && !matches!(s.phase, Phase::Align | Phase::Arrived))
+            {
+                let x = along(&s.pose, s.index);
+                prop_assert!(
+                    x < 0.0,
+                    "continuous: on leg {} past the axis (σ·x_e = {x:e}) at t = {}",
+                    s.index,
+                    s.t
+                );
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
+// ---------------------------------------------------------------------------------------------
+// §3 The deviation bound of eq. (27).
+
+/// The distance [m] from the cart `q` to the nominal arc of leg i: the arc, from p_{i−1} (`prev`)
+/// to p_i (`target`), of the circle of p_i's family (eq. (5)) through p_{i−1}; `d` = d_{i−1}.
+///
+/// In p_i's frame the circle is tangent to the x axis at the origin with curvature
+/// κ = 2y₀/ρ₀² ((x₀, y₀) = p_{i−1}; κ = 0 for the straight leg y₀ = 0); its points are
+/// (sin κs/κ, (1 − cos κs)/κ) at the arc length s, which is the a of the circle map, so the arc is
+/// s between d and 0. The nearest point of the whole circle to q = (x, y) has
+/// s* = atan2(κx, 1 − κy)/κ (the angle about the centre (0, 1/κ)); if s* lies on the arc the
+/// distance is the radial one, ||q − c| − 1/|κ|| = |κρ² − 2y|/(|(κx, κy − 1)| + 1) (no
+/// cancellation as κ → 0, where it is |y|), otherwise the nearer end point's.
+fn distance_to_arc(q: &Pose<f64>, prev: &Pose<f64>, target: &Pose<f64>, d: f64) -> f64 {
+    let p0 = error_frame(prev, target);
+    let (x0, y0) = (p0.x_e, p0.y_e);
+    let kappa = 2.0 * y0 / (x0 * x0 + y0 * y0);
+    let e = error_frame(q, target);
+    let (x, y) = (e.x_e, e.y_e);
+    let s = if kappa == 0.0 {
+        x
+    } else {
+        (kappa * x).atan2(1.0 - kappa * y) / kappa
+    };
+    if s >= d.min(0.0) && s <= d.max(0.0) {
+        let w = (kappa * x).hypot(kappa * y - 1.0);
+        (kappa * (x * x + y * y) - 2.0 * y).abs() / (w + 1.0)
+    } else {
+        (x - x0).hypot(y - y0).min(x.hypot(y))
+    }
+}
+
+/// What one leg of a run saw, for the deviation bound.
+#[derive(Debug, Clone, Copy, Default)]
+struct LegDeviation {
+    /// i.
+    index: usize,
+    /// α about p_i at the switch onto the leg [rad].
+    alpha0: f64,
+    /// The largest distance from the nominal arc [m].
+    deviation: f64,
+    /// sup |v| on the leg [m/s].
+    v_sup: f64,
+    /// The largest deviation/(∫₀^t |v sin α| dτ + ε_{i−1}) on the leg (sampled runs only): the
+    /// geometric step of eq. (27), measured.
+    geometric_ratio: f64,
+    /// The coordinate scale C [m].
+    scale: f64,
+}
+
+/// Per-leg deviation statistics of a sampled run at period `h`.
+fn sampled_deviations(
+    path: Path<'_, f64>,
+    gains: Gains<f64>,
+    q0: Pose<f64>,
+    h: f64,
+) -> Result<Vec<LegDeviation>, TestCaseError> {
+    let mut legs: Vec<LegDeviation> = Vec::new();
+    let mut integral = 0.0;
+    let end = sampled(path, gains, q0, h, |s| {
+        let i = s.after.index();
+        if s.step.switch.is_some() {
+            legs.push(LegDeviation {
+                index: i,
+                alpha0: s.step.alpha,
+                ..LegDeviation::default()
+            });
+            integral = 0.0;
+        }
+        if i < 2 || matches!(s.step.phase, Phase::Align | Phase::Arrived) {
+            return Ok(());
+        }
+        let leg = s.after.leg().expect("leg i");
+        let prev = pose(&path, i - 1);
+        let dev = distance_to_arc(&s.q, &prev, &leg.target, leg.d);
+        let eps_prev = path.eps(i - 1).expect("ε_{i−1}");
+        let cur = legs.last_mut().expect("a leg starts with a switch");
+        cur.deviation = cur.deviation.max(dev);
+        cur.v_sup = cur.v_sup.max(s.step.command.v.abs());
+        cur.geometric_ratio = cur.geometric_ratio.max(dev / (integral + eps_prev));
+        cur.scale = cur.scale.max(scale(&[s.q, prev, leg.target]));
+        integral += (s.step.command.v * s.step.alpha.sin()).abs() * h;
+        Ok(())
+    })?;
+    prop_assert!(end.arrived);
+    Ok(legs)
+}
+
+/// Per-leg deviation statistics of a continuous run (the geometric ratio is not computed).
+fn continuous_deviations(
+    path: Path<'_, f64>,
+    gains: Gains<f64>,
+    q0: Pose<f64>,
+) -> Vec<LegDeviation> {
+    let out = continuous(path, gains, q0);
+    let mut legs: Vec<LegDeviation> = out
+        .switches
+        .iter()
+        .map(|r| {
+            let alpha0 = map_about(&r.pose, &pose(&path, r.to_index)).alpha;
+            LegDeviation {
+                index: r.to_index,
+                alpha0,
+                ..LegDeviation::default()
+            }
+        })
+        .collect();
+    for s in out
+        .samples
+        .iter()
+        .filter(|s| s.index >= 2 && !matches!(s.phase, Phase::Align | Phase::Arrived))
+    {
+        let leg = path.leg(s.index).expect("leg i");
+        let prev = pose(&path, s.index - 1);
+        let cur = &mut legs[s.index - 2];
+        cur.deviation = cur
+            .deviation
+            .max(distance_to_arc(&s.pose, &prev, &leg.target, leg.d));
+        cur.v_sup = cur.v_sup.max(s.command.v.abs());
+        cur.scale = cur.scale.max(scale(&[s.pose, prev, leg.target]));
+    }
+    legs
+}
+
+/// The bound of §3 for leg `dev` of `path`: V|α(0)|/k·`growth` + ε_{i−1} with V = sup |v| on the
+/// leg, and whether the leg's speeds stayed within v_m = max(|v_{i−1}|, |v_i|), where V ≤ v_m
+/// makes it the bound of proofs/sequencer.md §7 as stated.
+fn deviation_bound(path: &Path<'_, f64>, k: f64, dev: &LegDeviation, growth: f64) -> (f64, bool) {
+    let leg = path.leg(dev.index).expect("leg i");
+    let v_m = leg.v_prev.abs().max(leg.v_next.abs());
+    let eps_prev = path.eps(dev.index - 1).expect("ε_{i−1}");
+    let v = dev.v_sup.max(v_m);
+    let within = dev.v_sup <= v_m * (1.0 + BOUND_SLACK);
+    let bound = v * dev.alpha0.abs() / k * growth + eps_prev * (1.0 + BOUND_SLACK);
+    (bound + FRAME_ROUNDING * dev.scale, within)
+}
+
+/// Checks proofs/path-following.md §3: along each leg i, from the switch onto it to the switch
+/// away (or arrival), the distance of the cart from the nominal arc (the arc of p_i's circle
+/// through p_{i−1}, [`distance_to_arc`]) stays ≤ V|α(0)|/k + ε_{i−1}, with α(0) the heading error
+/// about p_i at the switch onto the leg and V the largest |v| on the leg, which is the
+/// v_m = max(|v_{i−1}|, |v_i|) of proofs/sequencer.md §7 on every leg whose speeds stay on the
+/// profile (about half the generated legs; the others are driven by the feedback law, where the
+/// stated v_m fails, see the erratum tests below). ◇ measured: continuous runs (RK4) as they are,
+/// sampled 1 kHz runs with the factor e^{kh} of the held α. Also checks `distance_to_arc` on the
+/// arcs themselves.
+#[test]
+fn deviation_bound_of_eq_27_holds() {
+    let stats = core::cell::Cell::new((0_usize, 0_usize, 0.0_f64, 0.0_f64));
+    runner(TRAJECTORY_CASES)
+        .run(&valid_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let k = gains.k();
+            // The helper on the nominal arcs: 0 at both ends, and a normal offset δ at the middle
+            // is at distance δ.
+            for i in 2..=path.len() {
+                let leg = path.leg(i).expect("leg i");
+                let prev = pose(&path, i - 1);
+                let c = scale(&[prev, leg.target]);
+                prop_assert!(
+                    distance_to_arc(&prev, &prev, &leg.target, leg.d) <= FRAME_ROUNDING * c
+                );
+                prop_assert!(
+                    distance_to_arc(&leg.target, &prev, &leg.target, leg.d) <= FRAME_ROUNDING * c
+                );
+                // The middle of the arc: a = d/2 on the circle.
+                let p0 = error_frame(&prev, &leg.target);
+                let kappa = 2.0 * p0.y_e / (p0.x_e * p0.x_e + p0.y_e * p0.y_e);
+                let s = leg.d / 2.0;
+                let (x, y) = if kappa == 0.0 {
+                    (s, 0.0)
+                } else {
+                    ((kappa * s).sin() / kappa, (1.0 - (kappa * s).cos()) / kappa)
+                };
+                let delta = 0.01;
+                let (nx, ny) = (-(kappa * s).sin(), (kappa * s).cos());
+                let q_e = ErrorPose::new(x + delta * nx, y + delta * ny, 0.0);
+                let off = sordalen::frame::from_error_frame(&q_e, &leg.target);
+                let dist = distance_to_arc(&off, &prev, &leg.target, leg.d);
+                prop_assert!(
+                    (dist - delta).abs() <= 1e-12 * c,
+                    "offset {delta} measured {dist}"
+                );
+            }
+            let (mut legs, mut off_profile, mut worst, mut worst_geo) = stats.get();
+            let sampled_legs = sampled_deviations(path, *gains, case.start, H_FINE)?;
+            for dev in &sampled_legs {
+                let (bound, within) = deviation_bound(&path, k, dev, (k * H_FINE).exp());
+                prop_assert!(
+                    dev.deviation <= bound,
+                    "sampled: leg {} deviates {:e} > bound {bound:e} ({dev:?})",
+                    dev.index,
+                    dev.deviation
+                );
+                legs += 1;
+                off_profile += usize::from(!within);
+                worst = worst.max(dev.deviation / bound);
+                worst_geo = worst_geo.max(dev.geometric_ratio);
+            }
+            for dev in &continuous_deviations(path, *gains, case.start) {
+                let (bound, _) = deviation_bound(&path, k, dev, 1.0);
+                prop_assert!(
+                    dev.deviation <= bound,
+                    "continuous: leg {} deviates {:e} > bound {bound:e} ({dev:?})",
+                    dev.index,
+                    dev.deviation
+                );
+                worst = worst.max(dev.deviation / bound);
+            }
+            stats.set((legs, off_profile, worst, worst_geo));
+            Ok(())
+        })
+        .unwrap();
+    let (legs, off_profile, worst, worst_geo) = stats.get();
+    eprintln!(
+        "§3: {legs} sampled legs ({off_profile} with sup|v| > v_m), worst deviation/bound {worst:.6}, \
+         worst deviation/(∫|v sin α| + ε) {worst_geo:.4}"
+    );
+}
+
+/// Checks proofs/path-following.md §3 (erratum): the bound of proofs/sequencer.md §7 with
+/// v_m = max(|v_{i−1}|, |v_i|) (the corrected form of ERRATA.md §E4) fails on a leg that starts
+/// at rest, because the feedback law drives it (`Profile::TerminalFromRest`, eq. (22)) and
+/// v_m = 0 there: the bound is ε_1 while the cart, which leaves p_1 with a heading error, deviates
+/// by centimetres. With V = sup |v| on the leg the bound holds.
+///
+/// The minimal case: the straight leg from p_1 = (−1, 0, 0), v_1 = 0, ε_1 = 1 mm, to p_2 = 0 at
+/// γ = k = 1, the cart at p_1 heading 0.5 rad off (the switch is at t = 0, |a| = 0); the nominal
+/// arc is the x axis, so the deviation is |y|.
+#[test]
+fn deviation_bound_with_the_waypoint_speeds_fails_on_a_leg_from_rest() {
+    let waypoints = [Waypoint::new(Pose::new(-1.0, 0.0, 0.0), 0.0, 1e-3)];
+    let gains = Gains::new(1.0, 1.0).expect("valid gains");
+    let path = Path::new(&waypoints, Pose::new(0.0, 0.0, 0.0), &gains).expect("a valid path");
+    assert_eq!(
+        path.leg(2).expect("leg 2").profile,
+        Profile::TerminalFromRest
+    );
+    let q0 = Pose::new(-1.0, 0.0, 0.5);
+    for dev in continuous_deviations(path, gains, q0) {
+        let leg = path.leg(dev.index).expect("leg 2");
+        let v_m = leg.v_prev.abs().max(leg.v_next.abs());
+        assert_eq!(v_m, 0.0);
+        approx::assert_relative_eq!(dev.alpha0, 0.5, max_relative = 1e-12);
+        let stated = v_m * dev.alpha0.abs() / gains.k() + 1e-3;
+        assert!(
+            dev.deviation > 10.0 * stated,
+            "deviation {:e}, stated bound {stated:e}",
+            dev.deviation
+        );
+        let (bound, within) = deviation_bound(&path, gains.k(), &dev, 1.0);
+        assert!(
+            !within && dev.deviation <= bound,
+            "{dev:?}, bound {bound:e}"
+        );
+        eprintln!(
+            "leg from rest: deviation {:e} m, stated bound {stated:e} m, with V: {bound:e} m ({dev:?})",
+            dev.deviation
+        );
+    }
+}
+
+/// Checks proofs/path-following.md §3 (erratum): the geometric step of eq. (27),
+/// |ρ(t)| ≤ |I_ρ| ≤ ∫₀^t |v sin α| dτ + ε_i (the deviation from the nominal arc is at most the
+/// distance travelled across the circles), is false: on a strongly curved leg a heading error
+/// towards the outside of the turn carries the cart away from p_i, where the circles of the family
+/// spread apart, and the deviation exceeds that integral by 10 % and more. The final bound
+/// V|α(0)|/k + ε_i still holds there, by the slack of |sin α| ≤ |α| and of t → ∞.
+///
+/// The minimal case: the terminal leg of turn ψ = 2.5 rad and length 1 m into p_2 = 0, v_1 = 0.3,
+/// ε_1 = 1 mm, γ = k = 1, the cart at p_1 with α(0) = −1.04 rad; continuous run, the integral by
+/// the trapezoidal rule over the RK4 steps (its error is far below the 10 % margin).
+#[test]
+fn geometric_step_of_eq_27_fails_on_a_strong_turn() {
+    let goal = Pose::new(0.0, 0.0, 0.0);
+    let p1 = goal.advance(
+        Command {
+            v: -1.0,
+            omega: -2.5,
+        },
+        1.0,
+    );
+    let waypoints = [Waypoint::new(p1, 0.3, 1e-3)];
+    let gains = Gains::new(1.0, 1.0).expect("valid gains");
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let leg = path.leg(2).expect("leg 2");
+    approx::assert_abs_diff_eq!(path.heading_mismatch(1).expect("p_1"), 0.0, epsilon = 1e-12);
+    let q0 = Pose::new(p1.x, p1.y, p1.theta - 1.04);
+    let out = continuous(path, gains, q0);
+    assert!(out.arrival_time.is_some());
+    let on_leg: Vec<_> = out
+        .samples
+        .iter()
+        .filter(|s| s.index == 2 && s.phase == Phase::Terminal)
+        .collect();
+    let (mut integral, mut worst, mut v_sup, mut deviation) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    let rate = |s: &sim::Sample| (s.command.v * map_about(&s.pose, &goal).alpha.sin()).abs();
+    for w in on_leg.windows(2) {
+        let dev = distance_to_arc(&w[1].pose, &p1, &goal, leg.d);
+        integral += 0.5 * (rate(w[0]) + rate(w[1])) * (w[1].t - w[0].t);
+        worst = worst.max(dev / (integral + 1e-3));
+        deviation = deviation.max(dev);
+        v_sup = v_sup.max(w[1].command.v.abs());
+    }
+    assert!(
+        worst > 1.1,
+        "deviation/(∫|v sin α| + ε) reached only {worst}"
+    );
+    let alpha0 = map_about(&q0, &goal).alpha;
+    approx::assert_relative_eq!(alpha0, -1.04, max_relative = 1e-9);
+    assert!(
+        deviation <= v_sup * alpha0.abs() / gains.k() + 1e-3,
+        "deviation {deviation}"
+    );
+    eprintln!(
+        "strong turn: deviation/(∫|v sin α| + ε) = {worst:.4}, deviation {deviation:e} m, V|α(0)|/k + ε = {:e} m",
+        v_sup * alpha0.abs() / gains.k() + 1e-3
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// §4 Speed at the switches.
+
+/// The remaining nominal arc of the cubic at x = 1 − s, per τ_f [m/s]: τ_f∫_{1−x}^1 |v| du with
+/// |v(u)| = |v_i| − D(1 − u)²(1 + 2u), D = |v_i| − |v_{i−1}| (same signs):
+/// |v_i|x − D(x³ − x⁴/2). Increasing in x (its integrand |v| ≥ 0).
+fn cubic_remaining(v_prev: f64, v_next: f64, x: f64) -> f64 {
+    let dm = v_next.abs() - v_prev.abs();
+    v_next.abs() * x - dm * (x.powi(3) - x.powi(4) / 2.0)
+}
+
+/// The bound of the speed jump at a switch reached on the cubic with remaining nominal arc
+/// ≤ `remaining` [m]: |Δv|·x̄²(3 − 2x̄), where x̄ ∈ [0, 1] is the largest 1 − s whose remaining arc
+/// τ_f·[`cubic_remaining`] is ≤ `remaining` (bisection; 1 when the whole leg qualifies). Since
+/// |v_i − v(s)| = |Δv|(1 − s)²(1 + 2s) grows with 1 − s, this is the exact form of
+/// proofs/sequencer.md §8; its closed forms 3|Δv|(ε/(|v_i|τ_f))² and 3|v_{i−1}|(3ε/(|v_{i−1}|τ_f))^{2/3}
+/// bound it from above while x̄ ≤ 1/3.
+fn cubic_jump_bound(v_prev: f64, v_next: f64, tau_f: f64, remaining: f64) -> f64 {
+    let dv = (v_next - v_prev).abs();
+    let target = remaining / tau_f;
+    let x = if cubic_remaining(v_prev, v_next, 1.0) <= target {
+        1.0
+    } else {
+        let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if cubic_remaining(v_prev, v_next, mid) <= target {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        hi
+    };
+    dv * x * x * (3.0 - 2.0 * x)
+}
+
+/// Numerical allowance on the arc bookkeeping of the continuous runs [m]: the events are located
+/// to 1e-12 s and RK4's position error on these runs is ≤ 1.9e-11 m (proofs/simulator.md §1);
+/// 1e-9 m is 50× that.
+const ARC_NUMERICAL: f64 = 1e-9;
+
+/// Rounding of the speeds compared at a switch, relative to the speeds involved: the cubic's
+/// five roundings and the products of the feedback law, a few ε each; 64ε leaves room.
+const SPEED_ROUNDING: f64 = 64.0 * EPS;
+
+/// What the speed-continuity check saw over all runs.
+#[derive(Debug, Default, Clone, Copy)]
+struct JumpStats {
+    /// Switches by the phase they left: Start, Transit, Overrun, Feedback, Approach.
+    from: [usize; 5],
+    /// Switches onto the terminal law.
+    terminal: usize,
+    /// Worst jump/bound on the cubic, and at the terminal entry.
+    worst_cubic: f64,
+    worst_terminal: f64,
+}
+
+/// Checks proofs/path-following.md §4 at every switch of a continuous run; accumulates `stats`.
+fn check_switch_speeds(
+    path: &Path<'_, f64>,
+    gains: &Gains<f64>,
+    out: &Outcome,
+    stats: &mut JumpStats,
+) -> Result<(), TestCaseError> {
+    let (gamma, k) = (gains.gamma(), gains.k());
+    let lambda_start = config().lambda_start;
+    let mut replay = Sequencer::new(*path, *gains, config()).expect("valid configuration");
+    // |a| and α about p_i at the switch onto leg i.
+    let mut entry: Option<(f64, f64)> = None;
+    for r in &out.switches {
+        let i = r.to_index - 1; // the waypoint switched away from
+        let (v_minus, v_plus) = (r.v_before, r.v_after);
+        let v_i = path.waypoints()[i - 1].v;
+        let eps_i = path.eps(i).expect("ε_i");
+        let old_phase = replay.phase_at(r.t);
+        let round = SPEED_ROUNDING * (v_minus.abs() + v_plus.abs() + v_i.abs());
+        // |v_i − v⁻| by the phase left.
+        let before = match old_phase {
+            Phase::Start => {
+                stats.from[0] += 1;
+                gamma * B1_MAX * eps_i * (1.0 - (-lambda_start * r.t).exp())
+            }
+            Phase::Transit => {
+                stats.from[1] += 1;
+                let leg = replay.leg().expect("leg i");
+                let Profile::Cubic { tau_f } = leg.profile else {
+                    panic!("Transit is on a cubic")
+                };
+                let (a0, alpha0) = entry.expect("leg i was entered at a switch");
+                let v_m = leg.v_prev.abs().max(leg.v_next.abs());
+                // The schedule lead ℓ: the leg began (|d| − |a(0)|)⁺ ahead, and a advanced at
+                // b1|v| ≤ |v| + |b1 − 1||v|, |b1 − 1| ≤ α²/2 + (π/2)|α|, α = α(0)e^{−kτ}.
+                let lead = (leg.d.abs() - a0).max(0.0)
+                    + v_m * (alpha0 * alpha0 / (4.0 * k) + FRAC_PI_2 * alpha0.abs() / k);
+                let bound =
+                    cubic_jump_bound(leg.v_prev, leg.v_next, tau_f, eps_i + lead + ARC_NUMERICAL);
+                let jump = (v_i - v_minus).abs();
+                stats.worst_cubic = stats.worst_cubic.max(jump / bound.max(f64::MIN_POSITIVE));
+                bound
+            }
+            Phase::Overrun => {
+                stats.from[2] += 1;
+                // v⁻ = v_i exactly: the overrun holds the cubic's end value.
+                prop_assert_eq!(v_minus, v_i, "overrun speed at t = {}", r.t);
+                0.0
+            }
+            Phase::Feedback | Phase::Approach => {
+                stats.from[if old_phase == Phase::Feedback { 3 } else { 4 }] += 1;
+                // v⁻ = −γ b1 a·f with |a| ≤ ε_i, f ∈ [0, 1]: |v⁻| ≤ γBε_i, so the jump is
+                // ≈ |v_i| (0 after an Approach leg, whose v_i = 0).
+                v_i.abs() + gamma * B1_MAX * eps_i
+            }
+            other => {
+                return Err(TestCaseError::fail(format!(
+                    "a switch from the phase {other:?} at t = {}",
+                    r.t
+                )));
+            }
+        };
+        if old_phase == Phase::Start {
+            prop_assert!(
+                v_minus.abs() <= before * (1.0 + BOUND_SLACK) + round,
+                "Start: |v⁻| = {:e} > γBε₁ {before:e}",
+                v_minus.abs()
+            );
+        } else if old_phase != Phase::Overrun {
+            prop_assert!(
+                (v_i - v_minus).abs() <= before * (1.0 + BOUND_SLACK) + round,
+                "{old_phase:?}: |v_i − v⁻| = {:e} > {before:e} at t = {} (leg {:?})",
+                (v_i - v_minus).abs(),
+                r.t,
+                replay.leg()
+            );
+        }
+        replay.advance_index(r.t);
+        let new_leg = *replay.leg().expect("leg i + 1");
+        let z = map_about(&r.pose, &new_leg.target);
+        entry = Some((z.a.abs(), z.alpha));
+        // |v⁺ − v_i| by the law entered.
+        let after = match new_leg.profile {
+            Profile::Terminal { .. } => {
+                // v⁺ = −γ b1 a (1 − δ) = v_{n−1}·b1·a/d, |a − d| ≤ Bε_{n−1} (|∇a| ≤ B near
+                // p_{n−1}), |b1 − 1| ≤ α²/2 + (π/2)|α|.
+                stats.terminal += 1;
+                let r_a = B1_MAX * eps_i / new_leg.d.abs();
+                let b1_dev = z.alpha * z.alpha / 2.0 + FRAC_PI_2 * z.alpha.abs();
+                let bound = v_i.abs() * (b1_dev * (1.0 + r_a) + r_a);
+                stats.worst_terminal = stats
+                    .worst_terminal
+                    .max((v_plus - v_i).abs() / bound.max(f64::MIN_POSITIVE));
+                bound
+            }
+            // The cubic starts at v_prev exactly (s = 0), a stand-still or a leg from rest at
+            // 0 = v_i exactly (the factor 1 − e^0 = 0).
+            _ => {
+                prop_assert_eq!(
+                    v_plus,
+                    v_i,
+                    "the law entered at t = {} does not start at v_i ({:?})",
+                    r.t,
+                    new_leg.profile
+                );
+                0.0
+            }
+        };
+        prop_assert!(
+            (v_plus - v_i).abs() <= after * (1.0 + BOUND_SLACK) + round,
+            "|v⁺ − v_i| = {:e} > {after:e}",
+            (v_plus - v_i).abs()
+        );
+        // v̇(t⁺) = 0 on the next cubic: a later sample of its law at the same pose moves by
+        // ≤ 3|Δv|(δ/τ_f)².
+        if let (Profile::Cubic { tau_f }, 0.0) = (new_leg.profile, new_leg.dwell) {
+            let delta = 1e-4 * tau_f;
+            let later = replay.evaluate(r.t + delta, &z).command.v;
+            let flat = 3.0 * (new_leg.v_next - new_leg.v_prev).abs() * 1e-8 + round;
+            prop_assert!(
+                (later - v_plus).abs() <= flat,
+                "the next cubic does not start flat: {v_plus} → {later}"
+            );
+        }
+    }
+    // After a stand-still v starts at 0: the first recorded step past each dwell is at the
+    // breakpoint itself (steps are cut there), where the cubic (s = 0) or the factor 1 − e^0
+    // gives 0.
+    let mut last_switch = (1_usize, 0.0_f64);
+    for s in &out.samples {
+        if s.index != last_switch.0 {
+            last_switch = (s.index, s.t);
+        }
+        let Some(leg) = path.leg(s.index) else {
+            continue;
+        };
+        if leg.dwell > 0.0
+            && s.t >= last_switch.1 + leg.dwell
+            && s.t <= last_switch.1 + leg.dwell + 1e-9
+        {
+            prop_assert!(
+                s.command.v.abs() <= 1e-12,
+                "v = {} at the end of the stand-still",
+                s.command.v
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Checks proofs/path-following.md §4: at every switch of a continuous run from a start near
+/// p_1, |v(t⁺) − v(t⁻)| ≤ |v⁺ − v_i| + |v_i − v⁻| with each part bounded by the kind of switch:
+/// from the Start phase |v⁻| ≤ γ√(1 + π²/4)ε_1(1 − e^{−λt}) (so the speed jumps by ≈ |v_1|); from
+/// the cubic the exact form of proofs/sequencer.md §8 with ε_i widened by the schedule lead
+/// (|d| − |a(0)|)⁺ + v_m(α(0)²/(4k) + π|α(0)|/(2k)) of an off-nominal leg; from the overrun 0;
+/// from the feedback phases |v_i| + γ√(1 + π²/4)ε_i; the next law starts at v_i exactly, except
+/// the terminal law, v(0⁺) = v_{n−1}·b1·a/d, within |v_{n−1}|((α²/2 + π|α|/2)(1 + r) + r),
+/// r = √(1 + π²/4)ε_{n−1}/|d_{n−1}|; the next cubic starts flat; after a stand-still v starts at 0.
+#[test]
+fn speed_is_continuous_at_switches_within_the_derived_bound() {
+    let stats = core::cell::Cell::new(JumpStats::default());
+    runner(TRAJECTORY_CASES)
+        .run(&valid_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let out = continuous(path, *gains, case.start);
+            let mut s = stats.get();
+            check_switch_speeds(&path, gains, &out, &mut s)?;
+            stats.set(s);
+            Ok(())
+        })
+        .unwrap();
+    let s = stats.get();
+    eprintln!("§4: {s:?}");
+    assert!(
+        s.from[0] > 0 && s.from[1] > 0 && s.terminal > 0,
+        "switch kinds not exercised: {s:?}"
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// §5 Theorem 1 over its region.
+
+/// Checks the Theorem 1 bounds (proofs/sequencer.md §6) for the step `step` of a sequencer at
+/// index I on `leg` (None for I = 1) with the circle map `z` about p_I, ε_I = `eps` (0 at I = n).
+/// Returns false outside the region (|a| ≤ ε_I, Align, Arrived).
+fn check_theorem_1(
+    leg: Option<&sordalen::path::Leg<f64>>,
+    gains: &Gains<f64>,
+    step: &Step<f64>,
+    z: &circle::CircleMap<f64>,
+    eps: f64,
+) -> Result<bool, TestCaseError> {
+    let a = z.a;
+    if a.abs() <= eps || a == 0.0 || matches!(step.phase, Phase::Align | Phase::Arrived) {
+        return Ok(false);
+    }
+    let (gamma, k) = (gains.gamma(), gains.k());
+    let Command { v, omega } = step.command;
+    // The code's b2·v, recovered from ω = −b2·v − kα (one rounding each way).
+    let b2_v = -omega - k * step.alpha;
+    let recover = 2.0 * EPS * (omega.abs() + (k * step.alpha).abs());
+    match step.phase {
+        Phase::StandStill | Phase::Transit | Phase::Overrun => {
+            let leg = leg.expect("profile phases are on a leg");
+            let max = leg.v_prev.abs().max(leg.v_next.abs());
+            // The sign up to the cubic's rounding: `cubic` can end one ulp past v_i (reported:
+            // cubic(0.6430951387401579, 0.0, 0.9999999999999998) = −1.1e-16).
+            prop_assert!(
+                v * leg.direction >= -CUBIC_ROUNDING * max,
+                "v = {v} against the direction {}",
+                leg.direction
+            );
+            prop_assert!(
+                v.abs() <= max * (1.0 + BOUND_SLACK),
+                "|v| = {} > max {max}",
+                v.abs()
+            );
+            let bound = PI * v.abs() / a.abs();
+            prop_assert!(
+                b2_v.abs() <= bound * (1.0 + BOUND_SLACK) + recover,
+                "|b2 v| = {:e} > π|v|/|a| = {bound:e}",
+                b2_v.abs()
+            );
+            if eps > 0.0 {
+                prop_assert!(
+                    bound <= PI * max / eps * (1.0 + BOUND_SLACK),
+                    "π|v|/|a| > π max/ε_I"
+                );
+            }
+        }
+        Phase::Start | Phase::Feedback | Phase::Approach | Phase::Terminal => {
+            let v_max = gamma * B1_MAX * a.abs();
+            prop_assert!(
+                v.abs() <= v_max * (1.0 + BOUND_SLACK),
+                "|v| = {:e} > γB|a| = {v_max:e}",
+                v.abs()
+            );
+            let bound = gamma * B1_MAX * PI;
+            prop_assert!(
+                b2_v.abs() <= bound * (1.0 + BOUND_SLACK) + recover,
+                "|b2 v| = {:e} > γBπ = {bound:e}",
+                b2_v.abs()
+            );
+        }
+        Phase::Align | Phase::Arrived => return Ok(false),
+    }
+    Ok(true)
+}
+
+/// The phases a state of the region can be in, by the leg's profile.
+fn phases_of(leg: Option<&sordalen::path::Leg<f64>>) -> Vec<Phase> {
+    let Some(leg) = leg else {
+        return vec![Phase::Start];
+    };
+    let mut out = Vec::new();
+    if leg.dwell > 0.0 {
+        out.push(Phase::StandStill);
+    }
+    match leg.profile {
+        Profile::Cubic { .. } => out.extend([Phase::Transit, Phase::Overrun, Phase::Feedback]),
+        Profile::Approach => out.push(Phase::Approach),
+        Profile::Terminal { .. } | Profile::TerminalFromRest => out.push(Phase::Terminal),
+    }
+    out
+}
+
+/// A time τ since the switch onto `leg` in `phase`, at the fraction `u` ∈ [0, 1] of the phase
+/// (the feedback phases: up to 30 s in).
+fn tau_in(leg: Option<&sordalen::path::Leg<f64>>, phase: Phase, u: f64, overrun: f64) -> f64 {
+    let Some(leg) = leg else { return 30.0 * u };
+    let tau_f = match leg.profile {
+        Profile::Cubic { tau_f } => tau_f,
+        _ => 0.0,
+    };
+    let t0 = leg.dwell;
+    match phase {
+        Phase::StandStill => 0.999 * u * leg.dwell,
+        Phase::Transit => t0 + u * tau_f,
+        Phase::Overrun => t0 + tau_f + overrun * u.max(1e-6),
+        Phase::Feedback => t0 + tau_f + overrun * (1.0 + 1e-6) + 30.0 * u,
+        _ => t0 + 30.0 * u,
+    }
+}
+
+/// Checks proofs/path-following.md §5: the bounds of Theorem 1 (proofs/sequencer.md §6) hold over
+/// the whole claimed region, not only along runs: at random poses around every p_I of generated
+/// paths with |a| > ε_I (from just above ε_I to 100 m, any heading), in every phase of the
+/// sequencer (τ drawn inside each phase of the leg), through `Sequencer::step`, which must not
+/// switch there; and along sampled (1 kHz) and continuous runs from starts near p_1. Every phase
+/// of the region is hit.
+#[test]
+fn theorem_1_bounds_hold_over_the_claimed_region() {
+    let seen = core::cell::RefCell::new(std::collections::BTreeSet::new());
+    // Directly over the region: one evaluation per case, so the default number of cases.
+    // The direction β of the pose from p_I: any, or exactly beside p_I (β = ±π/2, the set 𝒟,
+    // where |b2| = 2/ρ and |a| = (π/2)ρ make the bounds of b2·v tight or nearly).
+    let beta = prop_oneof![3 => -PI..=PI, 1 => Just(FRAC_PI_2), 1 => Just(-FRAC_PI_2)];
+    let state = (
+        valid_path(),
+        0_usize..6,
+        0_usize..4,
+        0.0..=1.0,
+        log_uniform(1e-6..=1e10),
+        beta,
+        heading(),
+    );
+    TestRunner::new(ProptestConfig {
+        source_file: Some(file!()),
+        ..ProptestConfig::default()
+    })
+    .run(
+        &state,
+        |((waypoints, goal, gains), pick, which, u, r, beta, theta_e)| {
+            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let n = path.len();
+            let index = 1 + pick % n;
+            let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
+            for _ in 1..index {
+                seq.advance_index(0.0);
+            }
+            let leg = path.leg(index);
+            let phases = phases_of(leg.as_ref());
+            let phase = phases[which % phases.len()];
+            let tau = tau_in(leg.as_ref(), phase, u, config().overrun);
+            let eps = path.eps(index).unwrap_or(0.0);
+            // ρ > ε_I, so |a| ≥ ρ > ε_I (proofs/circle-map.md §1); at I = n ρ stays above twice
+            // the arrival distance, so `step` does not align.
+            let base = if eps > 0.0 {
+                eps
+            } else {
+                2.0 * config().arrival_distance
+            };
+            let rho = (base * (1.0 + r)).min(100.0);
+            let target = pose(&path, index);
+            let q = sordalen::frame::from_error_frame(
+                &ErrorPose::new(rho * beta.cos(), rho * beta.sin(), theta_e),
+                &target,
+            );
+            let z = map_about(&q, &target);
+            prop_assert!(z.a.abs() > eps);
+            let step = seq.step(tau, &q);
+            prop_assert!(
+                step.switch.is_none(),
+                "switched inside the region: {step:?}"
+            );
+            prop_assert_eq!(step.index, index);
+            prop_assert!(
+                check_theorem_1(leg.as_ref(), &gains, &step, &z, eps)?,
+                "outside the region: {:?}",
+                step
+            );
+            seen.borrow_mut().insert(format!("{:?}", step.phase));
+            Ok(())
+        },
+    )
+    .unwrap();
+    let seen = seen.into_inner();
+    for phase in [
+        "Start",
+        "StandStill",
+        "Transit",
+        "Overrun",
+        "Feedback",
+        "Approach",
+        "Terminal",
+    ] {
+        assert!(seen.contains(phase), "phase {phase} not sampled: {seen:?}");
+    }
+
+    // Along runs.
+    runner(TRAJECTORY_CASES)
+        .run(&valid_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            sampled(path, *gains, case.start, H_FINE, |s| {
+                let i = s.after.index();
+                let z = map_about(&s.q, &pose(&path, i));
+                check_theorem_1(
+                    s.after.leg(),
+                    gains,
+                    &s.step,
+                    &z,
+                    path.eps(i).unwrap_or(0.0),
+                )?;
+                Ok(())
+            })?;
+            let out = continuous(path, *gains, case.start);
+            for s in &out.samples {
+                let z = map_about(&s.pose, &pose(&path, s.index));
+                let step = Step {
+                    command: s.command,
+                    index: s.index,
+                    phase: s.phase,
+                    a: z.a,
+                    alpha: z.alpha,
+                    switch: None,
+                };
+                check_theorem_1(
+                    path.leg(s.index).as_ref(),
+                    gains,
+                    &step,
+                    &z,
+                    path.eps(s.index).unwrap_or(0.0),
+                )?;
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
+// ---------------------------------------------------------------------------------------------
+// §6 Rigid motion.
+
+/// The largest difference of the moved run from the moved original, in position per unit of the
+/// coordinate scale C and per sample [1]. Derived: each sample rounds the error frame (< 4ε·C) and
+/// the update of the pose (< 2ε·C) differently in the two runs; the closed loop contracts the
+/// cross-track and heading parts of a difference (α̇ = −kα, ȧ ∝ −a on the feedback phases), and
+/// the along-track part, driven open-loop by the profile, adds up at most linearly: ≤ 8ε·C per
+/// sample.
+const RIGID_POSITION_PER_SAMPLE: f64 = 8.0 * EPS;
+
+/// The largest heading difference of the moved run [rad] while the cart is farther than 1 mm (in
+/// |a|) from its target. Measured (◇): worst 4.6e-10 rad over 1024 cases at 1 kHz; set at 20×
+/// that. (Nearer the target θ_d = 2 arctan(y_e/x_e) is ill-conditioned, |∇θ_d| = 2/ρ, and the
+/// headings of the two runs may differ more; the arrival at the moved goal is checked instead.)
+const RIGID_HEADING_FAR: f64 = 1e-8;
+
+/// Checks proofs/path-following.md §6: moving the path and the start by one rigid motion moves the
+/// sampled (1 kHz) trajectory by it: the moved run has the same indices, phases and switches at
+/// every sample until the alignment at p_n, its poses are the moved poses within
+/// [`RIGID_POSITION_PER_SAMPLE`]·C per sample elapsed (headings within [`RIGID_HEADING_FAR`] while
+/// the cart is > 1 mm from its target), and both arrive at the moved goal.
+#[test]
+fn path_following_moves_with_a_rigid_motion() {
+    let worst = core::cell::Cell::new((0.0_f64, 0.0_f64));
+    runner(TRAJECTORY_CASES)
+        .run(
+            &(valid_path_near_start(), rigid_motion()),
+            |(case, motion)| {
+                let (waypoints, goal, gains) = &case.path;
+                let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+                let moved_waypoints: Vec<Waypoint<f64>> = waypoints
+                    .iter()
+                    .map(|w| Waypoint {
+                        pose: move_pose(&w.pose, motion),
+                        ..*w
+                    })
+                    .collect();
+                let moved_goal = move_pose(goal, motion);
+                let moved_path = Path::new(&moved_waypoints, moved_goal, gains)
+                    .expect("a rigid motion keeps a path valid");
+                let mut a = Sequencer::new(path, *gains, config()).expect("valid configuration");
+                let mut b =
+                    Sequencer::new(moved_path, *gains, config()).expect("valid configuration");
+                let (mut qa, mut qb) = (case.start, move_pose(&case.start, motion));
+                let (mut pos_worst, mut head_worst) = worst.get();
+                let mut j: u32 = 0;
+                let (mut done_a, mut done_b) = (false, false);
+                while !(done_a && done_b) {
+                    let t = f64::from(j) * H_FINE;
+                    prop_assert!(t <= T_MAX, "did not arrive");
+                    let sa = a.step(t, &qa);
+                    let sb = b.step(t, &qb);
+                    let aligning = |s: &Step<f64>| matches!(s.phase, Phase::Align | Phase::Arrived);
+                    if !aligning(&sa) && !aligning(&sb) {
+                        prop_assert_eq!(
+                            (sa.index, sa.phase, sa.switch),
+                            (sb.index, sb.phase, sb.switch),
+                            "at t = {}",
+                            t
+                        );
+                        let expect = move_pose(&qa, motion);
+                        let c = scale(&[qa, qb, expect]);
+                        let dist = (expect.x - qb.x).hypot(expect.y - qb.y);
+                        let allowed = RIGID_POSITION_PER_SAMPLE * c * f64::from(j + 1);
+                        prop_assert!(
+                            dist <= allowed,
+                            "position differs by {dist:e} > {allowed:e} at t = {t}"
+                        );
+                        pos_worst = pos_worst.max(dist / (c * EPS * f64::from(j + 1)));
+                        if map_about(&qa, &pose(&path, sa.index)).a.abs() > 1e-3 {
+                            let dth = wrap_angle(expect.theta - qb.theta).abs();
+                            prop_assert!(
+                                dth <= RIGID_HEADING_FAR,
+                                "heading differs by {dth:e} at t = {t}"
+                            );
+                            head_worst = head_worst.max(dth);
+                        }
+                    }
+                    done_a |= sa.phase == Phase::Arrived;
+                    done_b |= sb.phase == Phase::Arrived;
+                    qa = qa.advance(sa.command, H_FINE);
+                    qb = qb.advance(sb.command, H_FINE);
+                    j += 1;
+                }
+                let e = error_frame(&qb, &moved_goal);
+                prop_assert!(
+                    e.x_e.hypot(e.y_e) <= config().arrival_distance
+                        && e.theta_e.abs() <= config().arrival_heading
+                );
+                worst.set((pos_worst, head_worst));
+                Ok(())
+            },
+        )
+        .unwrap();
+    let (pos, head) = worst.get();
+    eprintln!(
+        "§6: worst position difference {pos:.3} ε·C per sample, worst far heading difference {head:e} rad"
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// §7 Coarse sampling.
+
+/// The sample periods of §7 [s]: from where one step at the top speed (1 m/s) just exceeds the
+/// smallest 2ε (2 mm) to 0.2 s, below 1/max(γ, k) = 0.25 s of the generated gains (the derived
+/// limit of the feedback phases). ◇ The cart converges at all of them; at 0.3 s 1 of 300 cases
+/// and at 0.5 s 68 of 300 did not.
+const H_COARSE: [f64; 5] = [0.002, 0.02, 0.05, 0.1, 0.2];
+
+/// How far σ·x_e about a passed waypoint may fall below its value at the switch, per unit of the
+/// coordinate scale: rounding only (as in tests/sequencer.rs, 8ε·C per difference, ×4).
+const NEVER_BACK_ROUNDING: f64 = 32.0 * EPS;
+
+/// What the coarse runs saw.
+#[derive(Debug, Default, Clone, Copy)]
+struct CoarseStats {
+    crossed: usize,
+    reached: usize,
+    /// Legs checked for never moving back, and legs outside the premise of that check.
+    checked: usize,
+    excluded: usize,
+    /// Of the excluded legs, those that did move back.
+    moved_back: usize,
+}
+
+/// Checks §7 on one run of `path` from `q0` at period `h`.
+fn check_coarse_run(
+    path: Path<'_, f64>,
+    gains: Gains<f64>,
+    q0: Pose<f64>,
+    h: f64,
+    stats: &mut CoarseStats,
+) -> Result<(), TestCaseError> {
+    let n = path.len();
+    let mut indices = vec![1];
+    let mut prev_along: Option<f64> = None;
+    // On the current leg: σ·x_e about p_{I−1} at the switch, whether the premise of the
+    // never-back check holds so far, and the largest fall below the switch value.
+    let mut leg_state: Option<(f64, bool, f64)> = None;
+    let close_leg = |state: Option<(f64, bool, f64)>,
+                     stats: &mut CoarseStats,
+                     i: usize,
+                     t: f64|
+     -> Result<(), TestCaseError> {
+        let Some((_, premise, fall)) = state else {
+            return Ok(());
+        };
+        if premise {
+            stats.checked += 1;
+            prop_assert!(
+                fall <= 0.0,
+                "moved back towards p_{} by {fall:e} m (h = {h}, t = {t})",
+                i - 1
+            );
+        } else {
+            stats.excluded += 1;
+            stats.moved_back += usize::from(fall > 0.0);
+        }
+        Ok(())
+    };
+    let end = sampled(path, gains, q0, h, |s| {
+        let (old, new) = (s.before.index(), s.after.index());
+        match s.step.switch {
+            None => prop_assert_eq!(new, old),
+            Some(kind) => {
+                prop_assert_eq!(
+                    new,
+                    old + 1,
+                    "switch from {} to {} at t = {}",
+                    old,
+                    new,
+                    s.t
+                );
+                indices.push(new);
+                let p_old = pose(&path, old);
+                match kind {
+                    Switch::Reached => {
+                        stats.reached += 1;
+                        let a = map_about(&s.q, &p_old).a;
+                        prop_assert!(a.abs() <= path.eps(old).expect("ε_I"));
+                    }
+                    Switch::Crossed => {
+                        stats.crossed += 1;
+                        let leg = s.before.leg().expect("crossing needs a leg");
+                        let along = leg.direction * error_frame(&s.q, &p_old).x_e;
+                        prop_assert!(
+                            along >= 0.0 && prev_along.is_some_and(|p| p < 0.0),
+                            "Crossed without crossing at t = {}",
+                            s.t
+                        );
+                    }
+                }
+                close_leg(leg_state.take(), stats, old, s.t)?;
+            }
+        }
+        if new >= 2 {
+            let leg = s.after.leg().expect("leg I");
+            prev_along = Some(leg.direction * error_frame(&s.q, &leg.target).x_e);
+            let passed = pose(&path, new - 1);
+            let c = scale(&[s.q, passed]);
+            let progress = leg.direction * error_frame(&s.q, &passed).x_e;
+            let state = leg_state.get_or_insert_with(|| {
+                // The premise (◇): the leg is entered with |α(0)| ≤ π/2 (the cart heads along its
+                // circle, not against it) ...
+                (progress, s.step.alpha.abs() <= FRAC_PI_2, 0.0)
+            });
+            // ... and the speed never opposes the leg's direction (the feedback law reverses
+            // where b1 < 0, at large |α|).
+            if !matches!(s.step.phase, Phase::Align | Phase::Arrived)
+                && s.step.command.v * leg.direction < 0.0
+            {
+                state.1 = false;
+            }
+            state.2 = state.2.max(state.0 - progress - NEVER_BACK_ROUNDING * c);
+        } else {
+            prev_along = None;
+        }
+        Ok(())
+    })?;
+    close_leg(leg_state.take(), stats, n, end.t)?;
+    prop_assert!(end.arrived, "did not arrive by t = {} at h = {h}", end.t);
+    prop_assert_eq!(&indices, &(1..=n).collect::<Vec<_>>());
+    check_arrived(&path, &end.q)?;
+    Ok(())
+}
+
+/// Checks proofs/path-following.md §7: at sample periods from 2 ms (one step at 1 m/s crosses
+/// 2ε_min) to 0.2 s, from starts near p_1 on generated paths, the index takes every value 1..n by
+/// steps of +1, every `Crossed` switch has the cart past the waypoint's y axis where it was before
+/// it at the previous sample, every `Reached` one |a| ≤ ε_I, and the cart arrives within the
+/// arrival tolerances (◇ for h above the derived limits). ◇ On a leg entered with |α(0)| ≤ π/2
+/// whose speed never opposes its direction, the cart never moves back towards the waypoint it has
+/// passed (σ·x_e about it never falls below its value at the switch); outside that premise it
+/// can (counted, see proofs/path-following.md §7).
+#[test]
+fn no_waypoint_is_skipped_at_coarse_rates() {
+    let stats = core::cell::Cell::new(CoarseStats::default());
+    runner(4 * TRAJECTORY_CASES)
+        .run(&valid_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let mut s = stats.get();
+            for h in H_COARSE {
+                check_coarse_run(path, *gains, case.start, h, &mut s)?;
+            }
+            stats.set(s);
+            Ok(())
+        })
+        .unwrap();
+    let s = stats.get();
+    eprintln!("§7: {s:?}");
+    assert!(s.crossed > 0 && s.checked > 0, "{s:?}");
+}
+
+/// Checks proofs/path-following.md §7 (finding): the switch of the Start phase asks only
+/// |a| ≤ ε_1, not a heading, so a start 0.1 mm behind and 2.5 mm beside p_1 = 0 on p_1's heading
+/// (|a| = 3.8 mm > ε_1 = 3 mm, θ_d ≈ π: the cart must turn round) switches to leg 2 with the
+/// heading error α(0) ≈ −2.04 rad about p_2, and the cubic, which starts at v_1 = 0.5 m/s, then
+/// drives the cart back along −θ_1, away from p_2, by about 8 mm before it has turned (γ = 1.5,
+/// k = 3): §5 of proofs/sequencer.md ("never driven back towards a point it has passed") holds
+/// for the point of attraction, not for the cart's motion. The index still advances by +1 and
+/// the cart arrives.
+#[test]
+fn start_switch_accepts_any_heading() {
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.5, 3e-3),
+        Waypoint::new(Pose::new(1.0, 0.0, 0.0), 0.5, 3e-3),
+    ];
+    let gains = Gains::new(1.5, 3.0).expect("valid gains");
+    let path = Path::new(&waypoints, Pose::new(2.0, 0.0, 0.0), &gains).expect("a valid path");
+    let q0 = Pose::new(-1e-4, 2.5e-3, 0.0);
+    let (mut alpha_at_switch, mut back, mut start_x) = (None, 0.0_f64, None);
+    let end = sampled(path, gains, q0, H_FINE, |s| {
+        if s.step.switch.is_some() && s.after.index() == 2 {
+            alpha_at_switch = Some(s.step.alpha);
+            start_x = Some(s.q.x);
+        }
+        if let (2, Some(x0)) = (s.after.index(), start_x) {
+            back = back.max(x0 - s.q.x);
+        }
+        Ok(())
+    })
+    .unwrap();
+    assert!(end.arrived);
+    let alpha = alpha_at_switch.expect("switched to leg 2");
+    assert!(alpha.abs() > FRAC_PI_2, "α(0) on leg 2 = {alpha}");
+    assert!(back > 1e-3, "moved back by only {back:e} m");
+    eprintln!("start beside p_1: α(0) on leg 2 = {alpha:.4} rad, moved back {back:e} m");
+}
