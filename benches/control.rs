@@ -116,20 +116,22 @@ fn sequencer_step(c: &mut Criterion) {
     let (legs, goal, gains) = corridor();
     let path = Path::new(&legs, goal, &gains).expect("valid corridor");
     let mut seq = Sequencer::new(path, gains, Config::default()).expect("valid config");
-    // Snapshots of the sequencer before each sample of a 1 kHz corridor run (2^15 samples, so
-    // that the index wraps with a mask rather than a division).
+    // Snapshots of the sequencer before every 32nd sample of a 1 kHz corridor run (1024 of the
+    // 32768 samples, 300 kB, so that they stay in cache as a robot's single sequencer would).
     let (h, mut q) = (1e-3, START);
     let mut snaps = Vec::new();
     for k in 0..(1 << 15) {
         let t = k as f64 * h;
-        snaps.push((seq, t, q));
+        if k % 32 == 0 {
+            snaps.push((seq, t, q));
+        }
         q = q.advance(seq.step(t, &q).command, h);
     }
     let mut g = c.benchmark_group("sequencer");
     let mut i = 0;
     g.bench_function("step", |b| {
         b.iter(|| {
-            i = (i + 97) & (snaps.len() - 1);
+            i = (i + 1) & (snaps.len() - 1);
             let (mut s, t, q) = snaps[i];
             black_box(&mut s).step(black_box(t), black_box(&q))
         })
