@@ -274,7 +274,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         let zero = T::zero();
         self.t_last = t;
         if self.arrived {
-            return self.idle(q);
+            return self.idle(&circle::eval(&self.frame.error(q)));
         }
         let mut q_e = self.frame.error(q);
         let mut z = circle::eval(&q_e);
@@ -345,8 +345,8 @@ impl<'a, T: Real> Sequencer<'a, T> {
         }
     }
 
-    fn idle(&self, q: &Pose<T>) -> Step<T> {
-        let z = circle::eval(&self.frame.error(q));
+    /// The zero command of the arrived sequencer, reporting the circle map `z` about p_n.
+    fn idle(&self, z: &CircleMap<T>) -> Step<T> {
         Step {
             command: Command::default(),
             index: self.index,
@@ -402,14 +402,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         let q_e = self.frame.error(q);
         let z = circle::eval(&q_e);
         if self.arrived {
-            return Step {
-                command: Command::default(),
-                index: self.index,
-                phase: Phase::Arrived,
-                a: z.a,
-                alpha: z.alpha,
-                switch: None,
-            };
+            return self.idle(&z);
         }
         if self.aligning {
             let mut step = self.align(&q_e, &z);
