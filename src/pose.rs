@@ -26,12 +26,6 @@ impl<T: Real> Pose<T> {
         Self { x, y, theta }
     }
 
-    /// True when x, y and θ are all finite.
-    #[must_use]
-    pub fn is_finite(&self) -> bool {
-        self.x.is_finite() && self.y.is_finite() && self.theta.is_finite()
-    }
-
     /// The rate q̇ = G(q)u of eq. (1) for the input u = [v, ω]ᵀ.
     ///
     /// ```
