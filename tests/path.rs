@@ -11,23 +11,6 @@ use sordalen::{Gains, Path, PathError, Pose, Waypoint, error_frame};
 
 const EPS: f64 = f64::EPSILON;
 
-/// The corridor of the paper (Fig. 5): p_1..p_5 with V = [0, 0.5, 0.5, 0.5, 0.5] and
-/// ε = [0.001, 0.01, 0.01, 0.01, 0.01].
-fn corridor() -> (Vec<Waypoint<f64>>, Pose<f64>) {
-    let waypoints = vec![
-        Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
-        Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
-        Waypoint::new(Pose::new(2.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(4.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(5.0, 2.0, -FRAC_PI_2), 0.5, 0.01),
-    ];
-    (waypoints, Pose::new(5.0, 1.0, -FRAC_PI_2))
-}
-
-fn corridor_gains() -> Gains<f64> {
-    Gains::new(2.0, 2.0).expect("γ = k = 2 are valid gains")
-}
-
 /// The name of an error's class. The match has no wildcard arm, so a new variant does not compile
 /// until it is given a case below.
 fn class(e: &PathError) -> &'static str {

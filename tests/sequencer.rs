@@ -51,22 +51,6 @@ fn config() -> Config<f64> {
     Config::default()
 }
 
-fn corridor_gains() -> Gains<f64> {
-    Gains::new(2.0, 2.0).expect("γ = k = 2 are valid gains")
-}
-
-/// The corridor of the paper (Fig. 5): p_1..p_5 with V and ε, and the goal p_6.
-fn corridor() -> (Vec<Waypoint<f64>>, Pose<f64>) {
-    let waypoints = vec![
-        Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
-        Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
-        Waypoint::new(Pose::new(2.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(4.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(5.0, 2.0, -FRAC_PI_2), 0.5, 0.01),
-    ];
-    (waypoints, Pose::new(5.0, 1.0, -FRAC_PI_2))
-}
-
 /// The start of the paper's corridor run.
 const CORRIDOR_START: Pose<f64> = Pose::new(0.9, 0.9, 0.5);
 
