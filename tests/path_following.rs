@@ -936,8 +936,9 @@ fn check_theorem_1(
         Phase::StandStill | Phase::Transit | Phase::Overrun => {
             let leg = leg.expect("profile phases are on a leg");
             let max = leg.v_prev.abs().max(leg.v_next.abs());
-            // The sign up to the cubic's rounding: `cubic` can end one ulp past v_i (reported:
-            // cubic(0.6430951387401579, 0.0, 0.9999999999999998) = −1.1e-16).
+            // The sign up to the cubic's rounding. `cubic` used to end one ulp past v_i
+            // (cubic(0.6430951387401579, 0.0, 0.9999999999999998) = −1.1e-16); it now clamps to
+            // [v_prev, v_next], so the allowance is slack, kept for other profile roundings.
             prop_assert!(
                 v * leg.direction >= -CUBIC_ROUNDING * max,
                 "v = {v} against the direction {}",
