@@ -17,6 +17,7 @@
 mod common;
 
 use common::strategies::*;
+use common::theorem::{B1_MAX, BOUND_SLACK, check_theorem_1};
 use core::f64::consts::{FRAC_PI_2, PI};
 use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
@@ -30,9 +31,6 @@ use sordalen::{
 
 const EPS: f64 = f64::EPSILON;
 
-/// √(1 + π²/4): the bound on |b1| (proofs/circle-map.md §2) and on |∇a| = √(1 + m²).
-const B1_MAX: f64 = 1.862_096_619_670_449_6;
-
 /// The sample period of the fine sampled runs [s]: 1 kHz, as in the paper's example.
 const H_FINE: f64 = 1e-3;
 
@@ -44,15 +42,6 @@ const TRAJECTORY_CASES: u32 = 128;
 /// leg converges at the rate ≥ |v_{n−1}|/|d_{n−1}| ≥ 0.1/3 s⁻¹ (< 575 s from 3 m to 1.5e-8 m);
 /// the Start phase from ≤ 5 cm adds a few seconds. 1200 s covers the sum with room.
 const T_MAX: f64 = 1200.0;
-
-/// Relative slack of the Theorem 1 bounds for rounding. Derived: `circle::eval` is accurate to
-/// 1e-12 of the scales S_b1 < 4 and S_b2 < 3/ρ (proofs/circle-map.md §5), so the computed
-/// |b1| ≤ B(1 + 2.2e-12) and |b2| ≤ (2/ρ)(1 + 1.5e-12); a and the products of the law add a few ε.
-const BOUND_SLACK: f64 = 4e-12;
-
-/// Rounding of `cubic(v_prev, v_next, s)` relative to max(|v_prev|, |v_next|), as derived in
-/// tests/sequencer.rs: five roundings of the increment and one of the sum, 6u = 3ε; 4ε.
-const CUBIC_ROUNDING: f64 = 4.0 * EPS;
 
 /// Rounding of a coordinate computed in a waypoint's frame, per unit of the coordinate scale C
 /// (the largest coordinate magnitude involved, ≥ 1 m). Derived: x_e = cos θ·dx + sin θ·dy rounds
@@ -912,74 +901,6 @@ fn speed_is_continuous_at_switches_within_the_derived_bound() {
 
 // ---------------------------------------------------------------------------------------------
 // §5 Theorem 1 over its region.
-
-/// Checks the Theorem 1 bounds (proofs/sequencer.md §6) for the step `step` of a sequencer at
-/// index I on `leg` (None for I = 1) with the circle map `z` about p_I, ε_I = `eps` (0 at I = n).
-/// Returns false outside the region (|a| ≤ ε_I, Align, Arrived).
-fn check_theorem_1(
-    leg: Option<&sordalen::path::Leg<f64>>,
-    gains: &Gains<f64>,
-    step: &Step<f64>,
-    z: &circle::CircleMap<f64>,
-    eps: f64,
-) -> Result<bool, TestCaseError> {
-    let a = z.a;
-    if a.abs() <= eps || a == 0.0 || matches!(step.phase, Phase::Align | Phase::Arrived) {
-        return Ok(false);
-    }
-    let (gamma, k) = (gains.gamma(), gains.k());
-    let Command { v, omega } = step.command;
-    // The code's b2·v, recovered from ω = −b2·v − kα (one rounding each way).
-    let b2_v = -omega - k * step.alpha;
-    let recover = 2.0 * EPS * (omega.abs() + (k * step.alpha).abs());
-    match step.phase {
-        Phase::StandStill | Phase::Transit | Phase::Overrun => {
-            let leg = leg.expect("profile phases are on a leg");
-            let max = leg.v_prev.abs().max(leg.v_next.abs());
-            // The sign up to the cubic's rounding. `cubic` used to end one ulp past v_i
-            // (cubic(0.6430951387401579, 0.0, 0.9999999999999998) = −1.1e-16); it now clamps to
-            // [v_prev, v_next], so the allowance is slack, kept for other profile roundings.
-            prop_assert!(
-                v * leg.direction >= -CUBIC_ROUNDING * max,
-                "v = {v} against the direction {}",
-                leg.direction
-            );
-            prop_assert!(
-                v.abs() <= max * (1.0 + BOUND_SLACK),
-                "|v| = {} > max {max}",
-                v.abs()
-            );
-            let bound = PI * v.abs() / a.abs();
-            prop_assert!(
-                b2_v.abs() <= bound * (1.0 + BOUND_SLACK) + recover,
-                "|b2 v| = {:e} > π|v|/|a| = {bound:e}",
-                b2_v.abs()
-            );
-            if eps > 0.0 {
-                prop_assert!(
-                    bound <= PI * max / eps * (1.0 + BOUND_SLACK),
-                    "π|v|/|a| > π max/ε_I"
-                );
-            }
-        }
-        Phase::Start | Phase::Feedback | Phase::Approach | Phase::Terminal => {
-            let v_max = gamma * B1_MAX * a.abs();
-            prop_assert!(
-                v.abs() <= v_max * (1.0 + BOUND_SLACK),
-                "|v| = {:e} > γB|a| = {v_max:e}",
-                v.abs()
-            );
-            let bound = gamma * B1_MAX * PI;
-            prop_assert!(
-                b2_v.abs() <= bound * (1.0 + BOUND_SLACK) + recover,
-                "|b2 v| = {:e} > γBπ = {bound:e}",
-                b2_v.abs()
-            );
-        }
-        Phase::Align | Phase::Arrived => return Ok(false),
-    }
-    Ok(true)
-}
 
 /// The phases a state of the region can be in, by the leg's profile.
 fn phases_of(leg: Option<&sordalen::path::Leg<f64>>) -> Vec<Phase> {

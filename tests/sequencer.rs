@@ -11,6 +11,7 @@
 mod common;
 
 use common::strategies::*;
+use common::theorem::{BOUND_SLACK, check_theorem_1};
 use core::f64::consts::{FRAC_PI_2, PI};
 use core::ops::RangeInclusive;
 use proptest::prelude::*;
@@ -23,9 +24,6 @@ use sordalen::{
 };
 
 const EPS: f64 = f64::EPSILON;
-
-/// √(1 + π²/4): the bound on |b1| (proofs/circle-map.md §2, proofs/closed-loop.md §4).
-const B1_MAX: f64 = 1.862_096_619_670_449_6;
 
 /// The sample period of the "continuous" runs [s]: 1 kHz, as in the paper's example.
 const H_FINE: f64 = 1e-3;
@@ -872,80 +870,6 @@ fn each_switch_happens_once_when_a_is_within_eps() {
 // ---------------------------------------------------------------------------------------------
 // §6 Theorem 1.
 
-/// Relative slack of the Theorem 1 bounds for rounding. Derived: `circle::eval` is accurate to
-/// 1e-12 of the scales S_b1 < 4 and S_b2 < 3/ρ (proofs/circle-map.md §5), so the computed
-/// |b1| ≤ B + 4e-12 = B(1 + 2.2e-12) and |b2| ≤ (2 + 3e-12)/ρ = (2/ρ)(1 + 1.5e-12); a and the
-/// products of the law add a few ε. 4e-12 covers each.
-const BOUND_SLACK: f64 = 4e-12;
-
-/// Checks the Theorem 1 bounds of §6 for the step `step` taken by `seq` (at index I) with the
-/// circle map `z` about p_I; `eps` = ε_I (0 at I = n). Returns whether the step was in the
-/// region |a| > ε_I of the theorem.
-fn check_theorem_1(
-    seq: &Sequencer<'_, f64>,
-    gains: &Gains<f64>,
-    step: &Step<f64>,
-    z: &circle::CircleMap<f64>,
-    eps: f64,
-) -> Result<bool, TestCaseError> {
-    let a = z.a;
-    if a.abs() <= eps || a == 0.0 {
-        return Ok(false);
-    }
-    let (gamma, k) = (gains.gamma(), gains.k());
-    let Command { v, omega } = step.command;
-    // The code's b2·v, recovered from ω = −b2·v − kα (one rounding each way).
-    let b2_v = -omega - k * step.alpha;
-    let recover = 2.0 * EPS * (omega.abs() + (k * step.alpha).abs());
-    match step.phase {
-        Phase::StandStill | Phase::Transit | Phase::Overrun => {
-            let leg = seq.leg().expect("profile phases are on a leg");
-            let max = leg.v_prev.abs().max(leg.v_next.abs());
-            if step.phase != Phase::StandStill {
-                prop_assert!(
-                    v * leg.direction >= 0.0,
-                    "v = {v} against the direction {}",
-                    leg.direction
-                );
-            }
-            prop_assert!(
-                v.abs() <= max * (1.0 + BOUND_SLACK),
-                "|v| = {} > max {max}",
-                v.abs()
-            );
-            let bound = PI * v.abs() / a.abs();
-            prop_assert!(
-                b2_v.abs() <= bound * (1.0 + BOUND_SLACK) + recover,
-                "|b2 v| = {:e} > π|v|/|a| = {bound:e} at {z:?}",
-                b2_v.abs()
-            );
-            // ε_I > 0 below n; at I = n the stand-still of a terminal leg (v = 0) has no ε_I.
-            if eps > 0.0 {
-                prop_assert!(
-                    bound <= PI * max / eps * (1.0 + BOUND_SLACK),
-                    "π|v|/|a| ≥ π max/ε"
-                );
-            }
-        }
-        Phase::Start | Phase::Feedback | Phase::Approach | Phase::Terminal => {
-            let v_max = gamma * B1_MAX * a.abs();
-            prop_assert!(
-                v.abs() <= v_max * (1.0 + BOUND_SLACK),
-                "|v| = {:e} > γB|a| = {v_max:e}",
-                v.abs()
-            );
-            let bound = gamma * B1_MAX * PI;
-            prop_assert!(
-                b2_v.abs() <= bound * (1.0 + BOUND_SLACK) + recover,
-                "|b2 v| = {:e} > γBπ = {bound:e} at {z:?}",
-                b2_v.abs()
-            );
-        }
-        Phase::Align | Phase::Arrived => return Ok(false),
-    }
-    Ok(true)
-}
-
 /// The bounds of §6 at every sample of a run of `path` from `q0` at period `h`.
 fn check_theorem_1_along(
     path: Path<'_, f64>,
@@ -959,7 +883,7 @@ fn check_theorem_1_along(
         let target = path.pose(index).expect("p_I");
         let z = map_about(&s.q, &target);
         let eps = path.eps(index).unwrap_or(0.0);
-        if check_theorem_1(s.after, &gains, &s.step, &z, eps)? {
+        if check_theorem_1(s.after.leg(), &gains, &s.step, &z, eps)? {
             checked += 1;
         }
         Ok(())
@@ -1035,7 +959,7 @@ fn speeds_follow_the_path_signs_and_bounds() {
         let eps = path.eps(index).unwrap_or(1e-3);
         prop_assert!(z.a.abs() > eps, "the strategy missed the region: a = {:e}, ε = {eps}", z.a);
         let step = seq.evaluate(tau, &z);
-        prop_assert!(check_theorem_1(&seq, &gains, &step, &z, eps)?, "{step:?}");
+        prop_assert!(check_theorem_1(seq.leg(), &gains, &step, &z, eps)?, "{step:?}");
     });
 }
 
