@@ -82,6 +82,38 @@ proptest! {
     }
 }
 
+/// The accuracy the series for m attains, relative to S_b1 (proofs/circle-map.md §5): 12ε. Measured
+/// (◇): worst 5.7e-16 (2.6ε) over 40,000 evaluations of the domain of
+/// [`series_for_m_is_accurate_to_a_few_ulps`]; set at about 5× that. Dropping or flipping its last
+/// term, u¹⁴/17! ≈ 2.8e-15·u¹⁴, moves b1 by up to 9e-15·S_b1 there, which this detects for
+/// |θ_d| > 0.92; the requirement [`TOL`] would not.
+const SERIES_TOL: f64 = 12.0 * f64::EPSILON;
+
+proptest! {
+    /// Checks proofs/circle-map.md §5: where m comes from the truncated series (|θ_d| in [0.5, 1),
+    /// next to the switch to the direct quotient, where the omitted terms are largest), b1 is
+    /// within [`SERIES_TOL`]·S_b1 of the oracle: at a random heading, and at θ_e = θ_d + π/2,
+    /// where b1 = −m.
+    #[test]
+    fn series_for_m_is_accurate_to_a_few_ulps(
+        f in 0.0..=1.0f64,
+        sign_phi in sign(),
+        sign_x in sign(),
+        rho in log_uniform(1e-3..=1e3),
+        theta_e in heading(),
+    ) {
+        // θ_d = 2φ with |φ| in [0.25, 0.5).
+        let phi = sign_phi * (0.25 + 0.25 * f).min(0.499_999_9);
+        let (x, y) = (sign_x * rho * phi.cos(), sign_x * rho * phi.sin());
+        for th in [theta_e, 2.0 * phi + core::f64::consts::FRAC_PI_2] {
+            let q_e = ErrorPose::new(x, y, th);
+            let (z, e) = (circle::eval(&q_e), exact(x, y, th));
+            let err = (z.b1 - e.b1).abs() / e.b1_scale;
+            prop_assert!(err <= SERIES_TOL, "b1 error {err:e} of S_b1 at {q_e:?}: {} vs {}", z.b1, e.b1);
+        }
+    }
+}
+
 /// Checks proofs/circle-map.md §1: θ_d just above −π (x_e slightly negative, y_e > 0) rounds to
 /// −fl(π) and is reported as fl(π), the same angle. Shrunk failure of
 /// `circle_map_matches_high_precision_oracle` (regression file), when angles were compared as
