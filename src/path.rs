@@ -329,7 +329,9 @@ impl<'a, T: Real> Path<'a, T> {
         }
         let d = circle::eval(&q_e).a;
         let motion = v_prev + v_next;
-        if motion != zero && d * motion >= zero {
+        // The signs are compared, not the product d·(v_{i−1} + v_i), which underflows to ±0 on
+        // short legs driven slowly. d ≠ 0: p_{i−1} and p_i are not coincident.
+        if motion != zero && (d > zero) == (motion > zero) {
             return Err(PathError::WrongDirection {
                 index: i,
                 d: to_f64(d),

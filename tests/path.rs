@@ -269,6 +269,32 @@ fn every_path_error_is_reported_with_its_waypoint() {
 /// covers the sum with room.
 const MISMATCH_ROUNDING: f64 = 32.0 * EPS;
 
+/// Checks proofs/sequencer.md §3: validation does not depend on units. Scaling every length of a
+/// valid path (positions, ε) by λ = 2^−j and every speed by μ = λ·2^−l (0 ≤ j ≤ 540, 0 ≤ l ≤ 40:
+/// down to 2^−580 m/s) keeps it valid: the circle map and the error frame scale exactly, and the
+/// direction test compares signs, so a product d·v that underflows to 0 (here as small as 2^−1120)
+/// does not reject a leg. (Mutation testing found the sign test written as d·v ≥ 0, which the
+/// underflow breaks.) Only the terminal gain bound −v/d scales, by μ/λ ≤ 1, so it still holds.
+#[test]
+fn validation_is_invariant_under_power_of_two_units() {
+    proptest!(|((waypoints, goal, gains) in valid_path(), j in 0..=540_i32, l in 0..=40_i32)| {
+        let lambda = 2.0_f64.powi(-j);
+        let mu = lambda * 2.0_f64.powi(-l);
+        let scale = |p: &Pose<f64>| Pose::new(p.x * lambda, p.y * lambda, p.theta);
+        let scaled: Vec<Waypoint<f64>> = waypoints
+            .iter()
+            .map(|w| Waypoint { pose: scale(&w.pose), v: w.v * mu, eps: w.eps * lambda, dwell: w.dwell })
+            .collect();
+        let path = Path::new(&scaled, scale(&goal), &gains);
+        prop_assert!(
+            path.is_ok(),
+            "rejected at λ = 2^-{j}, μ = λ·2^-{l}: {:?} for {scaled:?} → {:?}",
+            path.err(),
+            scale(&goal)
+        );
+    });
+}
+
 /// Checks proofs/sequencer.md §3: a path of lines and arcs built as `valid_path` builds it (each
 /// leg an arc of p_i's circle family with p_{i−1}'s heading its tangent, speeds of the legs'
 /// signs with a stop at each reversal, stand-stills only at stops, ε small against the legs) is
@@ -280,6 +306,9 @@ fn valid_generated_paths_are_accepted() {
         prop_assert!(path.is_ok(), "rejected: {:?} for {waypoints:?} → {goal:?}", path.err());
         let path = path.unwrap();
         prop_assert_eq!(path.len(), waypoints.len() + 1);
+        prop_assert!(!path.is_empty());
+        prop_assert_eq!(path.waypoints(), &waypoints[..]);
+        prop_assert_eq!(path.goal(), goal);
         for i in 1..path.len() {
             let (here, next) = (path.pose(i).unwrap(), path.pose(i + 1).unwrap());
             let mismatch = path.heading_mismatch(i).unwrap();
