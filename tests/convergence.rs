@@ -65,15 +65,47 @@ const TIME_REL_TOL: f64 = 1e-10;
 const A_REL_TOL: f64 = 4e-11;
 
 /// Position gap between the moved trajectory and the trajectory from the moved start, in units of
-/// ε·L (L the largest coordinate involved, + 1 m). Measured (◇): worst 206 over 3000 sampled and
-/// 169 over 800 continuous pairs of runs (the rounding of the two error frames, ε·L, amplified by
-/// the early transient); set at about 10× that.
-const RIGID_POSITION: f64 = 2e3;
+/// ε·L·A(t) (L the largest coordinate involved, + 1 m; A(t) ≥ 1 the measured amplification of
+/// [`RIGID_TWIN`] perturbations, see [`amplification`]): the rounding of the two error frames, ε·L,
+/// grown by the closed loop. Measured (◇): worst 57 over 2000 continuous pairs; set at about 15×.
+/// (Without A the worst was 206 over 3000 sampled and 169 over 800 continuous pairs, but 2517 in
+/// the deep run of 4096 cases: see proofs/convergence.md §4.)
+const RIGID_POSITION: f64 = 1e3;
 
-/// Heading gap between the two trajectories, in units of ε·L/ρ + ε: the law depends on the
+/// Heading gap between the two trajectories, in units of (ε·L/ρ + ε)·A(t): the law depends on the
 /// direction of (x_e, y_e), which the rounding ε·L of the error frame moves by ε·L/ρ. Measured (◇):
-/// worst 272 (sampled) and 330 (continuous) over the same runs; set at about 10× that.
-const RIGID_HEADING: f64 = 3e3;
+/// worst 68 over the same runs; set at about 15×. (Without A: 330, then 3714 in the deep run.)
+const RIGID_HEADING: f64 = 1e3;
+
+/// The relative size of the perturbations that measure the amplification A(t): each start
+/// coordinate moved by 2⁻²⁶·L (x, y) or 2⁻²⁶ rad (θ), small enough for the linear regime (growth to
+/// 10⁴ keeps them below 1.5e-4·L) and far above rounding.
+const RIGID_TWIN: f64 = 1.0 / 67_108_864.0;
+
+/// A(t) ≥ 1 at each sample of `out`: the largest of max(|Δx|, |Δy|)/δ_p and |Δθ|/δ_θ over the
+/// `twins` (runs from the start moved by δ_p = [`RIGID_TWIN`]·L in x, in y, and by δ_θ =
+/// [`RIGID_TWIN`] rad in θ), each at its sample of the same time. A twin steps the same clock
+/// until its own events; after its clock has parted from the run's (a located event, within a few
+/// samples of the run's own end of the law phase) its last value is kept.
+fn amplification(out: &Outcome, twins: &[Outcome], scale: f64) -> Vec<f64> {
+    let (dp, dth) = (RIGID_TWIN * scale, RIGID_TWIN);
+    let mut last = vec![1.0_f64; twins.len()];
+    out.samples
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            for (twin, last) in twins.iter().zip(&mut last) {
+                if let Some(c) = twin.samples.get(i).filter(|c| c.t == a.t) {
+                    let position =
+                        (a.pose.x - c.pose.x).abs().max((a.pose.y - c.pose.y).abs()) / dp;
+                    let heading = wrap_angle(a.pose.theta - c.pose.theta).abs() / dth;
+                    *last = position.max(heading);
+                }
+            }
+            last.iter().fold(1.0_f64, |m, &x| m.max(x))
+        })
+        .collect()
+}
 
 /// How closely the step bound is attained on a circle with α = 0 (relative): RK4's local error,
 /// which makes |a| decay slightly faster there. Measured: 5.3e-11 (the first step) over the 2088
@@ -311,8 +343,9 @@ proptest! {
 
     /// Checks proofs/convergence.md §4: moving the start and the reference by one rigid motion
     /// moves the whole trajectory by it, continuous and sampled (h ≤ h_max): positions to
-    /// [`RIGID_POSITION`]·ε·L, headings to [`RIGID_HEADING`]·(ε·L/ρ + ε), at every sample until
-    /// the arrival distance.
+    /// [`RIGID_POSITION`]·ε·L·A(t), headings to [`RIGID_HEADING`]·(ε·L/ρ + ε)·A(t), at every
+    /// sample until the arrival distance, A(t) the closed loop's measured amplification of a
+    /// perturbation of the start ([`amplification`]).
     #[test]
     fn trajectory_moves_with_a_rigid_motion(
         start in pose_in_box(),
@@ -333,13 +366,24 @@ proptest! {
             .iter()
             .map(|q| q.x.abs().max(q.y.abs()))
             .fold(1.0, f64::max);
+        let (dp, dth) = (RIGID_TWIN * scale, RIGID_TWIN);
+        let twin_starts = [
+            Pose::new(start.x + dp, start.y, start.theta),
+            Pose::new(start.x, start.y + dp, start.theta),
+            Pose::new(start.x, start.y, start.theta + dth),
+        ];
         for settings in [continuous(duration), sampled(fraction * h_max(&gains), duration)] {
             let out = run_point(law, config, start, &settings).expect("valid settings");
             let moved_out =
                 run_point(moved_law, config, moved(&start), &settings).expect("valid settings");
+            let twins: Vec<Outcome> = twin_starts
+                .iter()
+                .map(|q| run_point(law, config, *q, &settings).expect("valid settings"))
+                .collect();
+            let amp = amplification(&out, &twins, scale);
             let mut compared = 0;
             // Both runs step the same clock (t += h, the same float operations) until an event.
-            for (a, b) in law_phase(&out).zip(law_phase(&moved_out)) {
+            for ((a, b), amp) in law_phase(&out).zip(law_phase(&moved_out)).zip(amp) {
                 if a.t != b.t {
                     break;
                 }
@@ -347,8 +391,8 @@ proptest! {
                 let p = moved(&a.pose);
                 let gap = (p.x - b.pose.x).abs().max((p.y - b.pose.y).abs());
                 prop_assert!(
-                    gap <= RIGID_POSITION * EPS * scale,
-                    "{:?}, t = {}: positions {gap:e} apart",
+                    gap <= RIGID_POSITION * EPS * scale * amp,
+                    "{:?}, t = {}: positions {gap:e} apart, A = {amp:e}",
                     settings.mode,
                     a.t
                 );
@@ -356,8 +400,8 @@ proptest! {
                 let rho = q_e.x_e.hypot(q_e.y_e);
                 let heading_gap = wrap_angle(p.theta - b.pose.theta).abs();
                 prop_assert!(
-                    heading_gap <= RIGID_HEADING * (EPS * scale / rho + EPS),
-                    "{:?}, t = {}: headings {heading_gap:e} apart at ρ = {rho:e}",
+                    heading_gap <= RIGID_HEADING * (EPS * scale / rho + EPS) * amp,
+                    "{:?}, t = {}: headings {heading_gap:e} apart at ρ = {rho:e}, A = {amp:e}",
                     settings.mode,
                     a.t
                 );
