@@ -195,12 +195,13 @@ impl Settings {
                 step
             }
             Mode::Sampled { period } => {
-                check("step", period, period > 0.0, "> 0")?;
+                check("period", period, period > 0.0, "> 0")?;
                 period
             }
         };
+        // Finite and > 0 both, so the quotient is > 0 and never NaN (+∞ on overflow).
         let steps = self.duration / h;
-        if steps.is_nan() || steps > MAX_STEPS {
+        if steps > MAX_STEPS {
             return Err(SimError::TooManySteps { steps });
         }
         if let Some(n) = self.noise {

@@ -20,8 +20,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use sordalen::sequencer::{Config, Event};
-use sordalen::sim::{Mode, Noise, Outcome, Settings, SimError, run_path, run_point};
-use sordalen::{Gains, Path, Phase, PointLaw, Pose, Sequencer, Waypoint, wrap_angle};
+use sordalen::sim::{MAX_STEPS, Mode, Noise, Outcome, Settings, SimError, run_path, run_point};
+use sordalen::{Command, Gains, Path, Phase, PointLaw, Pose, Sequencer, Waypoint, wrap_angle};
 
 // ---------------------------------------------------------------------------------------------
 // The corridor of Fig. 5 and the Fig. 4 set.
@@ -776,6 +776,65 @@ fn no_switch_is_missed_at_coarse_steps() {
     }
 }
 
+/// Checks proofs/simulator.md §2: the crossing rule is an event of the continuous mode too. On a
+/// line p_1 = (0, 0, 0) (ε_1 = 1 m, so the cart starting 0.5 m ahead switches at once) → p_2 =
+/// (2, 0, 0) (ε_2 = 5 cm) → p_3 = (4, 0, 0) at 1 m/s, with k = 0.05 and the cart heading −2 rad,
+/// α decays too slowly to bring the cart into p_2's neighbourhood: it passes p_2's y axis 0.37 m
+/// beside it during the overrun, where v is the held v_2 and the field is continuous across the
+/// axis. The switch to p_3 is located there: x_e about p_2 within 1e-9 m of 0 (the event tolerance
+/// 1e-12 s at 1 m/s, with rounding), |a| > ε_2, on the fine run and at a 4× coarser step.
+#[test]
+fn crossing_rule_fires_in_continuous_mode() {
+    let line = |x: f64, eps: f64| Waypoint {
+        pose: Pose::new(x, 0.0, 0.0),
+        v: 1.0,
+        eps,
+        dwell: 0.0,
+    };
+    let waypoints = [line(0.0, 1.0), line(2.0, 0.05)];
+    let gains = Gains::new(1.0, 0.05).expect("valid gains");
+    let path = Path::new(&waypoints, Pose::new(4.0, 0.0, 0.0), &gains).expect("a valid line");
+    let p_2 = path.pose(2).expect("p_2");
+    for h in [1e-3, 4e-3] {
+        let seq = Sequencer::new(path, gains, Config::default()).expect("valid configuration");
+        let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(h, 20.0)).expect("valid");
+        let to_2 = out
+            .switches
+            .iter()
+            .find(|s| s.to_index == 2)
+            .expect("switch to p_2");
+        assert_eq!(to_2.t, 0.0, "the start is inside ε_1");
+        let to_3 = out
+            .switches
+            .iter()
+            .find(|s| s.to_index == 3)
+            .expect("switch to p_3");
+        let e = sordalen::error_frame(&to_3.pose, &p_2);
+        let a = sordalen::circle::eval(&e).a;
+        assert!(
+            e.x_e.abs() <= 1e-9,
+            "h = {h}: x_e = {:e} at the switch",
+            e.x_e
+        );
+        assert!(
+            a.abs() > 0.3,
+            "h = {h}: a = {a} at the switch: reached, not crossed"
+        );
+        let before = out
+            .samples
+            .iter()
+            .rev()
+            .find(|s| s.t < to_3.t)
+            .expect("a sample before the switch");
+        assert_eq!(
+            before.phase,
+            Phase::Overrun,
+            "h = {h}: switch at t = {}",
+            to_3.t
+        );
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // §3 Sampled mode.
 
@@ -997,9 +1056,7 @@ fn settings_are_validated() {
         out_of_range(run(continuous(H, v)), &["duration"], v);
         out_of_range(run(sampled(H, v, None)), &["duration"], v);
         out_of_range(run(continuous(v, 1.0)), &["step"], v);
-        // The sampled period is reported under the field name "step" (src/sim.rs); "period" would
-        // match the setting's name. Either is accepted here (reported to the lead).
-        out_of_range(run(sampled(v, 1.0, None)), &["period", "step"], v);
+        out_of_range(run(sampled(v, 1.0, None)), &["period"], v);
     }
     for v in [f64::NAN, f64::INFINITY, -1e-300, -1.0] {
         let position = Some(Noise {
@@ -1034,6 +1091,39 @@ fn settings_are_validated() {
     // The boundary values are accepted: σ = 0, and the smallest positive duration and step.
     assert!(run(sampled(H, 1.0, noise)).is_ok());
     assert!(run(continuous(f64::MIN_POSITIVE, f64::MIN_POSITIVE)).is_ok());
+
+    // duration/step above MAX_STEPS is rejected before anything runs, with the quotient (exact
+    // here: h = 2⁻¹⁰), and +∞ when the quotient overflows; exactly MAX_STEPS is accepted (a
+    // continuous run that starts on the reference arrives at t = 0 and stops, so none of the steps
+    // is taken; a sampled run would record all 5e7 samples).
+    let h = 2.0_f64.powi(-10);
+    let too_many = (MAX_STEPS + 1.0) * h;
+    assert_eq!(
+        run(continuous(h, too_many)),
+        Err(SimError::TooManySteps {
+            steps: MAX_STEPS + 1.0
+        })
+    );
+    assert_eq!(
+        run(sampled(h, too_many, None)),
+        Err(SimError::TooManySteps {
+            steps: MAX_STEPS + 1.0
+        })
+    );
+    assert_eq!(
+        run(continuous(1e-300, 1e300)),
+        Err(SimError::TooManySteps {
+            steps: f64::INFINITY
+        })
+    );
+    let at_reference = Pose::new(0.0, 0.0, 0.0);
+    let out = run_point(
+        law,
+        Config::default(),
+        at_reference,
+        &continuous(h, MAX_STEPS * h),
+    );
+    assert_eq!(out.map(|o| o.arrival_time), Ok(Some(0.0)));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1087,7 +1177,8 @@ const ALPHA_TOL: f64 = 1e-10;
 
 /// Checks proofs/simulator.md §7: every continuous point run of the Fig. 4 set (16 starts on the
 /// unit circle, θ_0 = π/2, γ = 1.35, k = 4.60) arrives, and along it α(t) = α(0)e^{−kt} until the
-/// alignment.
+/// alignment; the outcome's `max_abs_v` and `max_abs_omega` are the largest |v| and |ω| of its
+/// samples.
 #[test]
 fn point_runs_of_fig4_arrive_with_alpha_decaying_at_rate_k() {
     let law = fig4_law();
@@ -1096,6 +1187,18 @@ fn point_runs_of_fig4_arrive_with_alpha_decaying_at_rate_k() {
         let out =
             run_point(law, Config::default(), start, &continuous(H, 30.0)).expect("valid settings");
         assert!(out.arrival_time.is_some(), "{start:?} arrives");
+        let largest = |f: &dyn Fn(&Command<f64>) -> f64| {
+            out.samples
+                .iter()
+                .map(|s| f(&s.command))
+                .fold(0.0, f64::max)
+        };
+        assert_eq!(out.max_abs_v(), largest(&|u| u.v.abs()), "{start:?}");
+        assert_eq!(
+            out.max_abs_omega(),
+            largest(&|u| u.omega.abs()),
+            "{start:?}"
+        );
         assert!(
             at_goal(&out.final_pose(), &Pose::new(0.0, 0.0, 0.0)),
             "{start:?}: {:?}",
