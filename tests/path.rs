@@ -298,7 +298,8 @@ fn validation_is_invariant_under_power_of_two_units() {
 /// Checks proofs/sequencer.md §3: a path of lines and arcs built as `valid_path` builds it (each
 /// leg an arc of p_i's circle family with p_{i−1}'s heading its tangent, speeds of the legs'
 /// signs with a stop at each reversal, stand-stills only at stops, ε small against the legs) is
-/// accepted by `Path::new`, and its heading mismatch is zero at every waypoint.
+/// accepted by `Path::new`, its heading mismatch is zero at every waypoint, and its accessors
+/// return the poses p_1..p_n, the ε_i of i < n and the legs 2..n, and None outside.
 #[test]
 fn valid_generated_paths_are_accepted() {
     proptest!(|((waypoints, goal, gains) in valid_path())| {
@@ -309,6 +310,21 @@ fn valid_generated_paths_are_accepted() {
         prop_assert!(!path.is_empty());
         prop_assert_eq!(path.waypoints(), &waypoints[..]);
         prop_assert_eq!(path.goal(), goal);
+        // The accessors are 1-based, p_1..p_n and legs 2..n, and None outside.
+        let n = path.len();
+        for (i, w) in waypoints.iter().enumerate() {
+            prop_assert_eq!(path.pose(i + 1), Some(w.pose));
+            prop_assert_eq!(path.eps(i + 1), Some(w.eps));
+        }
+        prop_assert_eq!(path.pose(n), Some(goal));
+        for outside in [0, n + 1, usize::MAX] {
+            prop_assert_eq!(path.pose(outside), None);
+            prop_assert!(path.leg(outside).is_none());
+        }
+        prop_assert!(path.leg(1).is_none());
+        prop_assert_eq!(path.eps(0), None);
+        prop_assert_eq!(path.eps(n), None);
+        prop_assert!((2..=n).all(|i| path.leg(i).is_some()));
         for i in 1..path.len() {
             let (here, next) = (path.pose(i).unwrap(), path.pose(i + 1).unwrap());
             let mismatch = path.heading_mismatch(i).unwrap();
