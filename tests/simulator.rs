@@ -747,6 +747,7 @@ fn events_are_located_to_a_nanosecond() {
 /// time, and a coarser step is rejected naming the waypoint it cannot resolve. At h = 0.04 s RK4
 /// stages land inside the 1 cm neighbourhood of p_4, where the field turns at up to π|v|/ε =
 /// 157 rad/s, and the cart left p_4 heading 2.8 rad off: that run was meaningless, not only late.
+/// The reported limit is ε_i/(2·max(|v_{i−1}|, |v_i|)), checked where that factor is not 1.
 #[test]
 fn no_switch_is_missed_at_coarse_steps() {
     let fine = run_corridor(&continuous(0.001, CORRIDOR_DURATION));
@@ -774,6 +775,33 @@ fn no_switch_is_missed_at_coarse_steps() {
             "h = {h}: {err:?}"
         );
     }
+    // The limit is ε_i/(2·max(|v_{i−1}|, |v_i|)): 0.05/(2·1) on the line of `line_beside`.
+    let (path, gains) = line_beside();
+    let run_line = |h: f64| {
+        let seq = Sequencer::new(path, gains, Config::default()).expect("valid configuration");
+        run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(h, 1.0))
+    };
+    assert!(run_line(0.025).is_ok());
+    assert_eq!(
+        run_line(0.03).err(),
+        Some(SimError::StepTooCoarse {
+            index: 2,
+            step: 0.03,
+            limit: 0.025
+        })
+    );
+}
+
+/// The line p_1 = (0, 0, 0) (ε_1 = 1 m) → p_2 = (2, 0, 0) (ε_2 = 5 cm) → p_3 = (4, 0, 0) at 1 m/s,
+/// with γ = 1, k = 0.05.
+fn line_beside() -> (Path<'static, f64>, Gains<f64>) {
+    const LINE: [Waypoint<f64>; 2] = [
+        waypoint(0.0, 0.0, 0.0, 1.0, 1.0),
+        waypoint(2.0, 0.0, 0.0, 1.0, 0.05),
+    ];
+    let gains = Gains::new(1.0, 0.05).expect("valid gains");
+    let path = Path::new(&LINE, Pose::new(4.0, 0.0, 0.0), &gains).expect("a valid line");
+    (path, gains)
 }
 
 /// Checks proofs/simulator.md §2: the crossing rule is an event of the continuous mode too. On a
@@ -785,15 +813,7 @@ fn no_switch_is_missed_at_coarse_steps() {
 /// 1e-12 s at 1 m/s, with rounding), |a| > ε_2, on the fine run and at a 4× coarser step.
 #[test]
 fn crossing_rule_fires_in_continuous_mode() {
-    let line = |x: f64, eps: f64| Waypoint {
-        pose: Pose::new(x, 0.0, 0.0),
-        v: 1.0,
-        eps,
-        dwell: 0.0,
-    };
-    let waypoints = [line(0.0, 1.0), line(2.0, 0.05)];
-    let gains = Gains::new(1.0, 0.05).expect("valid gains");
-    let path = Path::new(&waypoints, Pose::new(4.0, 0.0, 0.0), &gains).expect("a valid line");
+    let (path, gains) = line_beside();
     let p_2 = path.pose(2).expect("p_2");
     for h in [1e-3, 4e-3] {
         let seq = Sequencer::new(path, gains, Config::default()).expect("valid configuration");
