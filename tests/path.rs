@@ -269,6 +269,26 @@ fn every_path_error_is_reported_with_its_waypoint() {
 /// covers the sum with room.
 const MISMATCH_ROUNDING: f64 = 32.0 * EPS;
 
+/// Checks proofs/sequencer.md §3: the heading mismatch of p_i is α of p_i about p_{i+1}: for
+/// p_1 = (0, 0, δ) before p_2 = (2, 0, 0) the circle through p_1 is the x axis (θ_d = 0), so the
+/// mismatch is δ exactly, for δ on both sides and next to ±π; it is None at p_n and outside.
+#[test]
+fn heading_mismatch_is_alpha_about_the_next_pose() {
+    let gains = Gains::new(1.0, 1.0).expect("valid gains");
+    for delta in [0.3, -2.0, 3.1, -3.1, 1e-300] {
+        let waypoints = [Waypoint {
+            pose: Pose::new(0.0, 0.0, delta),
+            v: 1.0,
+            eps: 0.1,
+            dwell: 0.0,
+        }];
+        let path = Path::new(&waypoints, Pose::new(2.0, 0.0, 0.0), &gains).expect("valid");
+        assert_eq!(path.heading_mismatch(1), Some(delta), "δ = {delta}");
+        assert_eq!(path.heading_mismatch(2), None);
+        assert_eq!(path.heading_mismatch(0), None);
+    }
+}
+
 /// Checks proofs/sequencer.md §3: validation does not depend on units. Scaling every length of a
 /// valid path (positions, ε) by λ = 2^−j and every speed by μ = λ·2^−l (0 ≤ j ≤ 540, 0 ≤ l ≤ 40:
 /// down to 2^−580 m/s) keeps it valid: the circle map and the error frame scale exactly, and the
