@@ -389,18 +389,28 @@ fn rk4<P: Plant>(plant: &P, phase_time: f64, t: f64, q: &Pose<f64>, h: f64) -> P
 }
 
 /// The step length in (0, h] at which `g` (a guard along the RK4 step from the step's start)
-/// reaches zero, given g(0) > 0 ≥ g(h): Illinois regula falsi, to [`EVENT_TIME_TOL`].
+/// reaches zero, given g(0) > 0 ≥ g(h): Illinois regula falsi, to [`EVENT_TIME_TOL`], with a
+/// bisection whenever two steps have not halved the bracket, so that it never needs more than
+/// about twice the evaluations of bisection (a multiple root, or a root that regula falsi hits
+/// exactly, keeps one end of the bracket in place).
 fn locate(g: impl Fn(f64) -> f64, h: f64, g0: f64, g1: f64) -> f64 {
     let (mut lo, mut hi, mut g_lo, mut g_hi) = (0.0, h, g0, g1);
     let mut side = 0i8;
+    // The bracket's width before each of the last three steps (2h: none yet).
+    let mut widths = [2.0 * h; 3];
     for _ in 0..200 {
         if hi - lo <= EVENT_TIME_TOL {
             break;
         }
-        let mut s = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+        let mut s = if hi - lo > 0.5 * widths[2] {
+            0.5 * (lo + hi)
+        } else {
+            (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
+        };
         if !(s > lo && s < hi) {
             s = 0.5 * (lo + hi);
         }
+        widths = [hi - lo, widths[0], widths[1]];
         let gs = g(s);
         if gs > 0.0 {
             lo = s;
@@ -589,4 +599,67 @@ fn sampled<P: Plant>(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::cell::Cell;
+
+    /// A guard along a step: step length [s] ↦ g.
+    type Scalar = fn(f64) -> f64;
+
+    /// Guards with g(0) > 0 ≥ g(h), each with its zero: about linear (|a| − ε along a short
+    /// step), a decay and an oscillation (simple zeros), and a triple zero.
+    fn guards() -> [(Scalar, f64, f64); 4] {
+        [
+            (|s| 7e-4 - s, 1e-3, 7e-4),
+            (
+                |s| (-1000.0 * s).exp() - 0.5,
+                1e-3,
+                core::f64::consts::LN_2 / 1000.0,
+            ),
+            (|s| (2000.0 * s).cos(), 1e-3, core::f64::consts::PI / 4000.0),
+            (|s| (3e-4 - s).powi(3) * 1e9, 1e-3, 3e-4),
+        ]
+    }
+
+    /// Checks proofs/simulator.md §2: `locate` returns a step length with g ≤ 0 within
+    /// [`EVENT_TIME_TOL`] after the zero; at the simple zeros of the decay and the oscillation,
+    /// as Illinois regula falsi, in at most [`SIMPLE_ZERO_EVALUATIONS`] evaluations of the guard
+    /// (bisection from a 1 ms bracket to 1e-12 s needs 30), and at any zero in at most
+    /// 3⌈log₂(h/tol)⌉ + 3 (the bracket halves at least every three steps). The linear guard is in
+    /// the second class: regula falsi lands on its zero with g = 0 exactly, which keeps the other
+    /// end in place, and the boundary between g > 0 and g ≤ 0 is then found by bisection.
+    #[test]
+    fn locate_finds_the_zero_in_few_evaluations() {
+        for (i, (f, h, zero)) in guards().into_iter().enumerate() {
+            let calls = Cell::new(0);
+            let g = |s: f64| {
+                calls.set(calls.get() + 1);
+                f(s)
+            };
+            let s = locate(g, h, f(0.0), f(h));
+            assert!(f(s) <= 0.0, "g({s:e}) = {:e} > 0", f(s));
+            assert!(
+                s >= zero - 4.0 * f64::EPSILON * h && s - zero <= EVENT_TIME_TOL,
+                "located {s:e}, zero at {zero:e}"
+            );
+            let halvings = (h / EVENT_TIME_TOL).log2().ceil() as usize;
+            let bound = if i == 1 || i == 2 {
+                SIMPLE_ZERO_EVALUATIONS
+            } else {
+                3 * halvings + 3
+            };
+            assert!(
+                calls.get() <= bound,
+                "{} evaluations for the zero at {zero:e}, bound {bound}",
+                calls.get()
+            );
+        }
+    }
+
+    /// The most guard evaluations at the decay and the oscillation of [`guards`]: measured 8 and
+    /// 5 (the linear guard takes 21, the triple zero 88, within 3⌈log₂(h/tol)⌉ + 3 = 93).
+    const SIMPLE_ZERO_EVALUATIONS: usize = 10;
 }
