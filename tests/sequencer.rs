@@ -851,7 +851,7 @@ fn trajectory_config() -> ProptestConfig {
 
 /// Checks proofs/sequencer.md §5: at 1 kHz every switch is the paper's, `Switch::Reached` with
 /// |a| ≤ ε_I about the old p_I, each waypoint is switched away from exactly once (n − 1 switches),
-/// on the corridor and on generated paths.
+/// on the corridor and on generated paths; `advance_index` stops at I = n.
 #[test]
 fn each_switch_happens_once_when_a_is_within_eps() {
     let (waypoints, goal) = corridor();
@@ -859,6 +859,19 @@ fn each_switch_happens_once_when_a_is_within_eps() {
     let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
     let log = check_sampled_run(path, gains, CORRIDOR_START, H_FINE).unwrap();
     assert_eq!((log.reached, log.crossed), (5, 0), "{log:?}");
+    // `advance_index` moves I by one up to n and is a no-op there: n − 1 calls from I = 1 reach n.
+    let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
+    for i in 1..path.len() {
+        assert_eq!(seq.index(), i);
+        seq.advance_index(f64::from(u32::try_from(i).expect("small")));
+    }
+    let at_n = (seq.index(), seq.leg().copied());
+    seq.advance_index(100.0);
+    assert_eq!(
+        (seq.index(), seq.leg().copied()),
+        at_n,
+        "advance_index at I = n"
+    );
 
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
