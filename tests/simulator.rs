@@ -664,6 +664,44 @@ const EVENT_TIME_REQUIRED: f64 = 1e-9;
 /// (~1e-16). Measured ≥ −1.7e-13 (22 events).
 const GUARD_TOL: f64 = 1e-11;
 
+/// Checks proofs/simulator.md §1: a continuous run's record ends at the duration exactly: one
+/// that has not arrived takes a last, shorter step to t = duration (1.0005 s at h = 1 ms, where
+/// t + (duration − t) need not round to the duration); one that arrives earlier gets one closing
+/// sample at t = duration with the arrival's pose and command (the Fig. 4 run from (1, 0, π/2)
+/// arrives near 13 s of 30).
+#[test]
+fn continuous_record_ends_at_the_duration() {
+    let out = run_corridor(&continuous(H, 1.0005));
+    assert!(out.arrival_time.is_none());
+    let last = out.samples.last().expect("samples");
+    assert_eq!(last.t, 1.0005);
+    let before = &out.samples[out.samples.len() - 2];
+    assert!(
+        before.t < 1.0005 && 1.0005 - before.t <= H,
+        "the last step is from {}",
+        before.t
+    );
+
+    let law = fig4_law();
+    let out = run_point(
+        law,
+        Config::default(),
+        Pose::new(1.0, 0.0, FRAC_PI_2),
+        &continuous(H, 30.0),
+    )
+    .expect("valid settings");
+    let arrival = out.arrival_time.expect("arrives");
+    assert!(arrival < 30.0);
+    let n = out.samples.len();
+    let (closing, arrived) = (&out.samples[n - 1], &out.samples[n - 2]);
+    assert_eq!(arrived.t, arrival);
+    assert_eq!(closing.t, 30.0);
+    assert_eq!(
+        (closing.pose, closing.command, closing.phase),
+        (arrived.pose, arrived.command, arrived.phase)
+    );
+}
+
 /// Checks proofs/simulator.md §2: at every located event (switches, alignment, arrival) the
 /// guard is ≤ 0 and ~0 at the recorded pose, and the located time is within 1 ns of the crossing
 /// found by an independent bisection on the length of the same RK4 step.
