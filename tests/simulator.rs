@@ -21,7 +21,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use sordalen::sequencer::{Config, Event};
 use sordalen::sim::{MAX_STEPS, Mode, Noise, Outcome, Settings, SimError, run_path, run_point};
-use sordalen::{Command, Gains, Path, Phase, PointLaw, Pose, Sequencer, Waypoint, wrap_angle};
+use sordalen::{
+    Command, Gains, Path, Phase, PointLaw, Pose, Sequencer, Waypoint, error_frame, wrap_angle,
+};
 
 // ---------------------------------------------------------------------------------------------
 // The corridor of Fig. 5 and the Fig. 4 set.
@@ -848,14 +850,23 @@ fn line_beside() -> (Path<'static, f64>, Gains<f64>) {
 /// α decays too slowly to bring the cart into p_2's neighbourhood: it passes p_2's y axis 0.37 m
 /// beside it during the overrun, where v is the held v_2 and the field is continuous across the
 /// axis. The switch to p_3 is located there: x_e about p_2 within 1e-9 m of 0 (the event tolerance
-/// 1e-12 s at 1 m/s, with rounding), |a| > ε_2, on the fine run and at a 4× coarser step.
+/// 1e-12 s at 1 m/s, with rounding), |a| > ε_2, on the fine run and at a 4× coarser step; the
+/// cart then arrives at p_3. On a terminal leg the rule does not apply: a cart that passes the
+/// goal's y axis beside it goes on and arrives.
 #[test]
 fn crossing_rule_fires_in_continuous_mode() {
     let (path, gains) = line_beside();
     let p_2 = path.pose(2).expect("p_2");
     for h in [1e-3, 4e-3] {
         let seq = Sequencer::new(path, gains, Config::default()).expect("valid configuration");
-        let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(h, 20.0)).expect("valid");
+        let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(h, 600.0)).expect("valid");
+        let goal = path.goal();
+        assert!(out.arrival_time.is_some(), "h = {h}: no arrival");
+        assert!(
+            at_goal(&out.final_pose(), &goal),
+            "h = {h}: arrived at {:?}",
+            out.final_pose()
+        );
         let to_2 = out
             .switches
             .iter()
@@ -891,6 +902,29 @@ fn crossing_rule_fires_in_continuous_mode() {
             to_3.t
         );
     }
+
+    // On the terminal leg the rule does not apply: with p_2 = (2, 0, 0) the goal and k = 0.1 the
+    // cart crosses p_2's y axis 0.27 m beside it at t ≈ 4.6 s, goes on, and arrives at p_2.
+    let waypoints = [waypoint(0.0, 0.0, 0.0, 1.0, 1.0)];
+    let gains = Gains::new(1.0, 0.1).expect("valid gains");
+    let goal = Pose::new(2.0, 0.0, 0.0);
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid line");
+    let seq = Sequencer::new(path, gains, Config::default()).expect("valid configuration");
+    let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(H, 300.0)).expect("valid");
+    let beside = out.samples.windows(2).any(|w| {
+        let (e0, e1) = (
+            error_frame(&w[0].pose, &goal),
+            error_frame(&w[1].pose, &goal),
+        );
+        (e0.x_e < 0.0) != (e1.x_e < 0.0) && e1.y_e.abs() > 0.1
+    });
+    assert!(beside, "the cart no longer passes p_2 beside it");
+    assert!(out.arrival_time.is_some(), "no arrival");
+    assert!(
+        at_goal(&out.final_pose(), &goal),
+        "arrived at {:?}",
+        out.final_pose()
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
