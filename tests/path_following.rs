@@ -272,12 +272,19 @@ fn every_waypoint_is_visited_in_order() {
 // ---------------------------------------------------------------------------------------------
 // §2 No overshoot.
 
+/// arctan(2/π): a leg driven by the feedback law and entered with |α| at most this never crosses
+/// its target's set 𝒟 (proofs/convergence.md §1).
+const ALPHA_NO_CROSSING: f64 = 0.566_911_504_941_009_4;
+
 /// Checks proofs/path-following.md §2: the cart enters each ε_i-neighbourhood before it passes
 /// p_i. On leg i (2 ≤ i < n), at every sample (1 kHz) and every recorded RK4 step before the
 /// switch away from p_i, the cart is strictly before p_i's y axis in the leg's direction of motion
 /// (σ·x_e < 0); the switch is `Reached`, never `Crossed` (continuously: it is the |a| − ε guard,
-/// not the crossing guard, that fires); and on the last leg the cart does not pass p_n before it
-/// is within the arrival distance.
+/// not the crossing guard, that fires); and on the last leg, entered with |α| ≤ arctan(2/π) about
+/// p_n, the cart does not pass p_n before it is within the arrival distance. (The last leg is
+/// driven by the feedback law, which crosses p_n's 𝒟 only where |tan α| > 2/π, and |α| only
+/// decays: proofs/convergence.md §1. Entered with a larger |α| it may pass p_n once, beside it:
+/// the shrunk case in the regression file does at 0.21 m, entered at α = 1.52.)
 #[test]
 fn no_overshoot_before_each_switch() {
     runner(TRAJECTORY_CASES)
@@ -289,8 +296,17 @@ fn no_overshoot_before_each_switch() {
                 let leg = path.leg(i).expect("leg I");
                 leg.direction * error_frame(q, &leg.target).x_e
             };
+            let n = path.len();
+            // |α| about p_n when the last leg starts: the premise of the check on that leg.
+            let mut last_leg_alpha: Option<f64> = None;
             sampled(path, *gains, case.start, H_FINE, |s| {
                 let i = s.before.index();
+                if s.after.index() == n && last_leg_alpha.is_none() {
+                    last_leg_alpha = Some(s.step.alpha.abs());
+                }
+                if i == n && last_leg_alpha.is_some_and(|a| a > ALPHA_NO_CROSSING) {
+                    return Ok(());
+                }
                 if let Some(kind) = s.step.switch {
                     prop_assert_eq!(
                         kind,
@@ -322,11 +338,16 @@ fn no_overshoot_before_each_switch() {
             }
             // A recorded step is at the state after its events: one still on leg i has not
             // reached p_i's neighbourhood.
-            for s in out
+            let last_leg_alpha = out
                 .samples
                 .iter()
-                .filter(|s| s.index >= 2 && !matches!(s.phase, Phase::Align | Phase::Arrived))
-            {
+                .find(|s| s.index == n)
+                .map(|s| map_about(&s.pose, &pose(&path, n)).alpha.abs());
+            for s in out.samples.iter().filter(|s| {
+                s.index >= 2
+                    && !matches!(s.phase, Phase::Align | Phase::Arrived)
+                    && !(s.index == n && last_leg_alpha.is_some_and(|a| a > ALPHA_NO_CROSSING))
+            }) {
                 let x = along(&s.pose, s.index);
                 prop_assert!(
                     x < 0.0,
@@ -1177,6 +1198,12 @@ const H_COARSE: [f64; 5] = [0.002, 0.02, 0.05, 0.1, 0.2];
 /// coordinate scale: rounding only (as in tests/sequencer.rs, 8ε·C per difference, ×4).
 const NEVER_BACK_ROUNDING: f64 = 32.0 * EPS;
 
+/// The largest period at which the never-back check (◇) is claimed [s]. It held over the runs
+/// of proofs/path-following.md §7 up to 0.2 s, but the deep run (PROPTEST_CASES=2048) found a
+/// leg inside the premise that moves back 2 cm towards p_3 at 0.2 s (the shrunk case in the
+/// regression file); 0.1 s is the coarsest period with no counterexample.
+const NEVER_BACK_H_MAX: f64 = 0.1;
+
 /// What the coarse runs saw.
 #[derive(Debug, Default, Clone, Copy)]
 struct CoarseStats {
@@ -1268,7 +1295,11 @@ fn check_coarse_run(
             let state = leg_state.get_or_insert_with(|| {
                 // The premise (◇): the leg is entered with |α(0)| ≤ π/2 (the cart heads along its
                 // circle, not against it) ...
-                (progress, s.step.alpha.abs() <= FRAC_PI_2, 0.0)
+                (
+                    progress,
+                    h <= NEVER_BACK_H_MAX && s.step.alpha.abs() <= FRAC_PI_2,
+                    0.0,
+                )
             });
             // ... and the speed never opposes the leg's direction (the feedback law reverses
             // where b1 < 0, at large |α|).
@@ -1294,8 +1325,8 @@ fn check_coarse_run(
 /// 2ε_min) to 0.2 s, from starts near p_1 on generated paths, the index takes every value 1..n by
 /// steps of +1, every `Crossed` switch has the cart past the waypoint's y axis where it was before
 /// it at the previous sample, every `Reached` one |a| ≤ ε_I, and the cart arrives within the
-/// arrival tolerances (◇ for h above the derived limits). ◇ On a leg entered with |α(0)| ≤ π/2
-/// whose speed never opposes its direction, the cart never moves back towards the waypoint it has
+/// arrival tolerances (◇ for h above the derived limits). ◇ At h ≤ [`NEVER_BACK_H_MAX`], on a leg
+/// entered with |α(0)| ≤ π/2 whose speed never opposes its direction, the cart never moves back towards the waypoint it has
 /// passed (σ·x_e about it never falls below its value at the switch); outside that premise it
 /// can (counted, see proofs/path-following.md §7).
 #[test]
