@@ -1199,8 +1199,8 @@ const H_COARSE: [f64; 5] = [0.002, 0.02, 0.05, 0.1, 0.2];
 const NEVER_BACK_ROUNDING: f64 = 32.0 * EPS;
 
 /// The largest period at which the never-back check (◇) is claimed [s]. It held over the runs
-/// of proofs/path-following.md §7 up to 0.2 s, but the deep run (PROPTEST_CASES=2048) found a
-/// leg inside the premise that moves back 2 cm towards p_3 at 0.2 s (the shrunk case in the
+/// of proofs/path-following.md §7 up to 0.2 s, but the mutation-testing runs (which run this
+/// suite afresh, with new cases, for every mutant) found a leg inside the premise that moves back 2 cm towards p_3 at 0.2 s (the shrunk case in the
 /// regression file); 0.1 s is the coarsest period with no counterexample.
 const NEVER_BACK_H_MAX: f64 = 0.1;
 
