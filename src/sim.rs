@@ -390,9 +390,9 @@ fn rk4<P: Plant>(plant: &P, phase_time: f64, t: f64, q: &Pose<f64>, h: f64) -> P
 
 /// The step length in (0, h] at which `g` (a guard along the RK4 step from the step's start)
 /// reaches zero, given g(0) > 0 ≥ g(h): Illinois regula falsi, to [`EVENT_TIME_TOL`], with a
-/// bisection whenever two steps have not halved the bracket, so that it never needs more than
-/// about twice the evaluations of bisection (a multiple root, or a root that regula falsi hits
-/// exactly, keeps one end of the bracket in place).
+/// bisection whenever the last three steps have not halved the bracket, so that it never needs
+/// more than about three times the evaluations of bisection (at a multiple root, or a root that
+/// regula falsi hits with g = 0 exactly, one end of the bracket stays in place).
 fn locate(g: impl Fn(f64) -> f64, h: f64, g0: f64, g1: f64) -> f64 {
     let (mut lo, mut hi, mut g_lo, mut g_hi) = (0.0, h, g0, g1);
     let mut side = 0i8;
