@@ -1233,23 +1233,20 @@ fn check_coarse_run(
     // On the current leg: σ·x_e about p_{I−1} at the switch, whether the premise of the
     // never-back check holds so far, and the largest fall below the switch value.
     let mut leg_state: Option<(f64, bool, f64)> = None;
-    let close_leg = |state: Option<(f64, bool, f64)>,
-                     stats: &mut CoarseStats,
-                     _waypoint: usize,
-                     _t: f64|
-     -> Result<(), TestCaseError> {
+    // Counts a finished leg: inside or outside the premise, and whether it moved back.
+    let close_leg = |state: Option<(f64, bool, f64)>, stats: &mut CoarseStats| {
         let Some((_, premise, fall)) = state else {
-            return Ok(());
+            return;
         };
+        let moved_back = usize::from(fall > 0.0);
         if premise {
             // Measured, not asserted: see [`NEVER_BACK_H_MAX`].
             stats.checked += 1;
-            stats.checked_moved_back += usize::from(fall > 0.0);
+            stats.checked_moved_back += moved_back;
         } else {
             stats.excluded += 1;
-            stats.moved_back += usize::from(fall > 0.0);
+            stats.moved_back += moved_back;
         }
-        Ok(())
     };
     let end = sampled(path, gains, q0, h, |s| {
         let (old, new) = (s.before.index(), s.after.index());
@@ -1283,7 +1280,7 @@ fn check_coarse_run(
                         );
                     }
                 }
-                close_leg(leg_state.take(), stats, old, s.t)?;
+                close_leg(leg_state.take(), stats);
             }
         }
         if new >= 2 {
@@ -1314,7 +1311,7 @@ fn check_coarse_run(
         }
         Ok(())
     })?;
-    close_leg(leg_state.take(), stats, n, end.t)?;
+    close_leg(leg_state.take(), stats);
     prop_assert!(end.arrived, "did not arrive by t = {} at h = {h}", end.t);
     prop_assert_eq!(&indices, &(1..=n).collect::<Vec<_>>());
     check_arrived(&path, &end.q)?;
