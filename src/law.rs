@@ -92,8 +92,44 @@ pub(crate) fn feedback_command<T: Real>(gains: &Gains<T>, f: T, z: &CircleMap<T>
     Command { v, omega }
 }
 
+/// The smallest arrival distance \[m\] that a sampled loop resolves at the coordinates of
+/// `reference`: 2¹⁰·ε·max(|x_r|, |y_r|), with ε the machine epsilon of `T` (proofs/coordinates.md
+/// §2). 0 at the origin; 9.6e-7 m at UTM-like coordinates (4.2e6 m) in f64.
+///
+/// Near q_r a cart driven by eq. (14) moves γ|a|h per sample of period h; once that falls below
+/// half a unit in the last place of its coordinates, the position held in floating point stops
+/// changing. Above this floor it still moves for every loop with γh ≥ 2⁻¹⁰/√2 ≈ 6.9e-4 (for
+/// example γ ≥ 0.69 s⁻¹ at 1 kHz), so an arrival distance at least this large is reached.
+#[must_use]
+pub fn arrival_floor<T: Real>(reference: &Pose<T>) -> T {
+    T::lit(1024.0) * T::epsilon() * reference.x.abs().max(reference.y.abs())
+}
+
+/// Why an arrival tolerance was rejected.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ArrivalError {
+    /// The distance must be finite and > 0.
+    #[error("arrival distance must be finite and > 0, got {distance}")]
+    Distance {
+        /// The rejected value \[m\].
+        distance: f64,
+    },
+    /// The heading must be finite and > 0.
+    #[error("arrival heading must be finite and > 0, got {heading}")]
+    Heading {
+        /// The rejected value \[rad\].
+        heading: f64,
+    },
+}
+
 /// The Section II law that drives the cart to one reference configuration q_r,
-/// giving the closed loop ȧ = −γ·b1²·a, α̇ = −k·α of eq. (16).
+/// giving the closed loop ȧ = −γ·b1²·a, α̇ = −k·α of eq. (16), with a stateless arrival rule at
+/// q_r (proofs/point-arrival.md).
+///
+/// [`PointLaw::command`] is eqs. (14)–(15) until the cart is within the arrival distance of q_r;
+/// there it stops translating (v = 0) and turns onto θ_r with ω = −k·θ_e, and once the heading
+/// is within the arrival heading it commands exactly zero. [`PointLaw::raw_command`] is
+/// eqs. (14)–(15) everywhere.
 ///
 /// ```
 /// use sordalen::{Gains, PointLaw, Pose};
@@ -101,22 +137,55 @@ pub(crate) fn feedback_command<T: Real>(gains: &Gains<T>, f: T, z: &CircleMap<T>
 /// // Behind the reference on its axis, facing it: drive forward, no turn.
 /// let u = law.command(&Pose::new(-2.0, 0.0, 0.0));
 /// assert!((u.v - 2.7).abs() < 1e-12 && u.omega == 0.0);
+/// // At the reference, turned by 0.1 rad: turn back in place.
+/// let u = law.command(&Pose::new(0.0, 0.0, 0.1));
+/// assert!(u.v == 0.0 && (u.omega + 0.46).abs() < 1e-12);
+/// // Arrived: exactly zero.
+/// assert_eq!(law.command(&Pose::new(0.0, 0.0, 0.0)), Default::default());
 /// # Ok::<(), sordalen::GainsError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointLaw<T> {
     gains: Gains<T>,
     frame: Frame<T>,
+    arrival_distance: T,
+    arrival_heading: T,
 }
 
 impl<T: Real> PointLaw<T> {
-    /// The law with `gains` towards `reference`.
+    /// The law with `gains` towards `reference`, with the default arrival tolerances: √ε of `T`
+    /// in distance (raised to [`arrival_floor`] of the reference where that is larger) and in
+    /// heading (1.5e-8 m and rad in f64).
     #[must_use]
     pub fn new(gains: Gains<T>, reference: Pose<T>) -> Self {
+        let tol = T::epsilon().sqrt();
         Self {
             gains,
             frame: Frame::new(reference),
+            arrival_distance: tol.max(arrival_floor(&reference)),
+            arrival_heading: tol,
         }
+    }
+
+    /// The same law with arrival tolerances `distance` \[m\] (raised to [`arrival_floor`] of the
+    /// reference where that is larger) and `heading` \[rad\], both finite and > 0.
+    pub fn with_arrival(self, distance: T, heading: T) -> Result<Self, ArrivalError> {
+        let valid = |x: T| x.is_finite() && x > T::zero();
+        if !valid(distance) {
+            return Err(ArrivalError::Distance {
+                distance: distance.to_f64().unwrap_or(f64::NAN),
+            });
+        }
+        if !valid(heading) {
+            return Err(ArrivalError::Heading {
+                heading: heading.to_f64().unwrap_or(f64::NAN),
+            });
+        }
+        Ok(Self {
+            arrival_distance: distance.max(arrival_floor(self.frame.reference())),
+            arrival_heading: heading,
+            ..self
+        })
     }
 
     /// The gains.
@@ -131,15 +200,49 @@ impl<T: Real> PointLaw<T> {
         self.frame.reference()
     }
 
+    /// The arrival distance in use \[m\].
+    #[must_use]
+    pub const fn arrival_distance(&self) -> T {
+        self.arrival_distance
+    }
+
+    /// The arrival heading \[rad\].
+    #[must_use]
+    pub const fn arrival_heading(&self) -> T {
+        self.arrival_heading
+    }
+
     /// The circle map of the pose `q` about the reference, eqs. (2)–(13).
     #[must_use]
     pub fn circle_map(&self, q: &Pose<T>) -> CircleMap<T> {
         circle::eval(&self.frame.error(q))
     }
 
-    /// The command u = (v, ω) of eqs. (14)–(15) at the pose `q`.
+    /// The command at the pose `q`: eqs. (14)–(15) outside the arrival distance; inside it
+    /// v = 0 and ω = −k·θ_e, and exactly zero once |θ_e| ≤ the arrival heading
+    /// (proofs/point-arrival.md §1).
     #[must_use]
     pub fn command(&self, q: &Pose<T>) -> Command<T> {
+        let q_e = self.frame.error(q);
+        if T::norm(q_e.x_e, q_e.y_e) > self.arrival_distance {
+            return point_command(&self.gains, &circle::eval(&q_e));
+        }
+        let omega = if q_e.theta_e.abs() <= self.arrival_heading {
+            T::zero()
+        } else {
+            -(self.gains.k * q_e.theta_e).saturate()
+        };
+        Command {
+            v: T::zero(),
+            omega,
+        }
+    }
+
+    /// The command u = (v, ω) of eqs. (14)–(15) at the pose `q`, without the arrival rule: at
+    /// round-off distance from q_r its heading follows the direction of a position error that
+    /// is only rounding (proofs/point-arrival.md §Statement 1).
+    #[must_use]
+    pub fn raw_command(&self, q: &Pose<T>) -> Command<T> {
         point_command(&self.gains, &self.circle_map(q))
     }
 }

@@ -52,7 +52,7 @@ pub mod sim;
 
 pub use circle::CircleMap;
 pub use frame::{ErrorPose, error_frame};
-pub use law::{Gains, GainsError, PointLaw};
+pub use law::{ArrivalError, Gains, GainsError, PointLaw};
 pub use path::{Path, PathError, Waypoint};
 pub use pose::{Command, Pose, wrap_angle};
 pub use real::Real;

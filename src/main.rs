@@ -538,6 +538,13 @@ fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
             Profile::TerminalFromRest => {
                 let _ = writeln!(s, "terminal from rest, law of eq. (22)");
             }
+            Profile::Cruise { v_cruise, w } => {
+                let _ = writeln!(
+                    s,
+                    "terminal cruise at {v_cruise:?} m/s, then eq. (14) below |a| = {:?} m",
+                    (1.0 - w) * v_cruise / gamma
+                );
+            }
         }
         if profile {
             let v_max = leg.v_prev.abs().max(leg.v_next.abs());

@@ -179,6 +179,15 @@ pub enum Profile<T> {
     /// The terminal leg entered at rest (v_{n−1} = 0): δ = 1 and λ → 0 in eq. (24) would never
     /// move the cart; the law of eq. (22), v = −γ b1 a (1 − e^{−λτ}), is used instead.
     TerminalFromRest,
+    /// The cruise terminal law ([`crate::sequencer::TerminalLaw::Cruise`]): v = −γ f b1 a with
+    /// f = ψ_w(x)/x, x = γ|a|/V (proofs/profiles.md §5). The sequencer sets it up at the switch;
+    /// [`Path::leg`] gives the printed laws only.
+    Cruise {
+        /// V > 0 \[m/s\]: the cruise speed, |v_{n−1}| (or the speed at the switch over b1 there).
+        v_cruise: T,
+        /// w in (0, 1/2]: the half-width of the saturation's bend, at most x(0) − 1.
+        w: T,
+    },
 }
 
 /// Leg i of a path: the motion from p_{i−1} to p_i, while p_i is the point of attraction.
@@ -190,7 +199,8 @@ pub struct Leg<T> {
     pub target: Pose<T>,
     /// d_{i−1} = a(x_{i−1}^i, y_{i−1}^i) \[m\]: the arc length of p_{i−1} in the frame of p_i.
     pub d: T,
-    /// v_{i−1} \[m/s\].
+    /// v_{i−1} \[m/s\]: the speed the profile starts from. In the sequencer's live leg under
+    /// [`crate::sequencer::ProfileFrom::Switch`] it is the speed commanded just before the switch.
     pub v_prev: T,
     /// v_i \[m/s\]; 0 on the last leg (the cart arrives at rest).
     pub v_next: T,

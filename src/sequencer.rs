@@ -7,22 +7,66 @@
 
 use crate::circle::{self, CircleMap};
 use crate::frame::{ErrorPose, Frame};
-use crate::law::{Gains, feedback_command};
+use crate::law::{Gains, arrival_floor, feedback_command};
 use crate::path::{Leg, Path, Profile};
 use crate::pose::{Command, Pose};
 use crate::real::Real;
 
-/// The constants the paper leaves open, and the arrival tolerances.
+/// Where a leg's speed profile takes its start values from (proofs/profiles.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ProfileFrom {
+    /// As printed: the cubic of eq. (20) runs from v_{i−1} over the waypoint-to-waypoint arc
+    /// d_{i−1}, eq. (24) takes δ and λ from v_{n−1} and d_{n−1}, the overrun holds v_i and the
+    /// feedback law then starts at full gain, and the index advances as soon as |a| ≤ ε_I. The
+    /// cart stalls short of a stop and v jumps at switches (proofs/ERRATA.md §D1–§D3).
+    Waypoint,
+    /// From the switch: each leg's profile starts from the speed commanded just before the
+    /// switch and covers the arc length measured there; the terminal law is fitted to the
+    /// measured a, b1 and speed; the feedback phase blends in from the overrun speed; a stop that
+    /// is followed by a stand-still or a reversal is left only once the commanded speed is at
+    /// most [`Config::stop_speed`]. v is continuous at every switch and phase change
+    /// (proofs/profiles.md §1–§4).
+    #[default]
+    Switch,
+}
+
+/// The speed law of the terminal leg (proofs/profiles.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum TerminalLaw {
+    /// Eq. (24): v = −γ b1 a (1 − δ e^{−λτ}). With a small λ it crawls (proofs/ERRATA.md §D4).
+    Eq24,
+    /// Cruise, then the point law: v = −γ f b1 a with f = ψ_w(x)/x, x = γ|a|/V, where ψ_w is a
+    /// C¹ saturation (ψ_w(x) = x for x ≤ 1 − w, 1 for x ≥ 1 + w). It starts at the switch speed
+    /// with zero slope, keeps |a| decreasing, and is eq. (14) itself once γ|a| ≤ (1 − w)V.
+    #[default]
+    Cruise,
+}
+
+/// The constants the paper leaves open, the rules chosen where it is loose, and the arrival
+/// tolerances.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Config<T> {
-    /// λ of eq. (22) \[1/s\], > 0; default 1.0.
+    /// λ of eq. (22) \[1/s\], > 0; default 1.0. Under [`ProfileFrom::Switch`] also the rate at
+    /// which the feedback phase blends in after the overrun.
     pub lambda_start: T,
     /// ℑ of eq. (21) \[s\], the time to hold v_i after τ_f before the feedback law, ≥ 0; default 1.0.
+    /// Under [`ProfileFrom::Switch`] a leg into a stop (v_i = 0) has no overrun: holding v = 0
+    /// would be a stall.
     pub overrun: T,
-    /// Arrival distance \[m\] to p_n, > 0; default √ε of the float type (1.5e-8 m in f64).
+    /// Arrival distance \[m\] to p_n, > 0; default √ε of the float type (1.5e-8 m in f64). The
+    /// sequencer never uses less than [`crate::law::arrival_floor`] of p_n, the smallest distance
+    /// a sampled loop can resolve at p_n's coordinates (proofs/coordinates.md §2).
     pub arrival_distance: T,
     /// Arrival heading error \[rad\] to θ_n, > 0; default √ε (1.5e-8 rad in f64).
     pub arrival_heading: T,
+    /// Where the profiles take their start values from; default [`ProfileFrom::Switch`].
+    pub profile_from: ProfileFrom,
+    /// The terminal leg's speed law; default [`TerminalLaw::Cruise`].
+    pub terminal: TerminalLaw,
+    /// Under [`ProfileFrom::Switch`], the commanded speed \[m/s\] at or below which a stop
+    /// followed by a stand-still or a reversal counts as reached, ≥ 0; default 1e-4 m/s. It bounds
+    /// the speed jump entering the stand-still (proofs/profiles.md §3).
+    pub stop_speed: T,
 }
 
 impl<T: Real> Default for Config<T> {
@@ -33,6 +77,22 @@ impl<T: Real> Default for Config<T> {
             overrun: T::one(),
             arrival_distance: tol,
             arrival_heading: tol,
+            profile_from: ProfileFrom::Switch,
+            terminal: TerminalLaw::Cruise,
+            stop_speed: T::lit(1e-4),
+        }
+    }
+}
+
+impl<T: Real> Config<T> {
+    /// The paper's rules as printed: [`ProfileFrom::Waypoint`] and [`TerminalLaw::Eq24`], with the
+    /// other fields at their defaults. It reproduces the paper's switch times.
+    #[must_use]
+    pub fn paper() -> Self {
+        Self {
+            profile_from: ProfileFrom::Waypoint,
+            terminal: TerminalLaw::Eq24,
+            ..Self::default()
         }
     }
 }
@@ -143,22 +203,41 @@ pub struct Sequencer<'a, T> {
     path: Path<'a, T>,
     gains: Gains<T>,
     config: Config<T>,
+    /// The arrival distance in use: `config.arrival_distance`, or the floor of p_n if larger.
+    arrival_distance: T,
     /// I, 1-based.
     index: usize,
     /// The frame of p_I.
     frame: Frame<T>,
     /// The time t^I of the last switch \[s\] (0 for I = 1).
     t_switch: T,
-    /// The leg I, for I ≥ 2.
+    /// The leg I as driven (its profile fitted at the switch), for I ≥ 2.
     leg: Option<Leg<T>>,
+    /// Whether p_I is a stop left only at rest (proofs/profiles.md §3).
+    wait_for_rest: bool,
+    /// Under [`ProfileFrom::Switch`], g = (v(t⁻) − v(t⁺))/a(t⁺) for a leg that enters a
+    /// feedback law at its switch: the law is given g·a·e^{−λτ} more, which makes up the jump
+    /// and vanishes with a (proofs/profiles.md §2). 0 otherwise.
+    bump: T,
     /// direction·x_e about p_I at the previous sample, for the crossing rule.
     prev_along: Option<T>,
     /// The time of the last step \[s\].
     t_last: T,
+    /// The speed of the last command \[m/s\] (0 before the first).
+    v_last: T,
     /// Within the arrival distance of p_n (latched).
     aligning: bool,
     /// At p_n (latched).
     arrived: bool,
+}
+
+/// What the cart measured at a switch: the circle map about the new p_I, and the speed commanded
+/// just before the switch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AtSwitch<T> {
+    a: T,
+    b1: T,
+    v: T,
 }
 
 impl<'a, T: Real> Sequencer<'a, T> {
@@ -195,25 +274,56 @@ impl<'a, T: Real> Sequencer<'a, T> {
             config.arrival_heading > zero,
             "> 0",
         )?;
-        Ok(Self {
+        check(
+            "stop_speed",
+            config.stop_speed,
+            config.stop_speed >= zero,
+            ">= 0",
+        )?;
+        let mut seq = Self {
             path,
             gains,
             config,
+            arrival_distance: config.arrival_distance.max(arrival_floor(&path.goal())),
             index: 1,
             frame: Frame::new(path.pose(1).unwrap_or(path.goal())),
             t_switch: zero,
             leg: None,
+            wait_for_rest: false,
+            bump: zero,
             prev_along: None,
             t_last: zero,
+            v_last: zero,
             aligning: false,
             arrived: false,
-        })
+        };
+        seq.wait_for_rest = seq.stop_needs_rest();
+        Ok(seq)
     }
 
     /// The path.
     #[must_use]
     pub fn path(&self) -> &Path<'a, T> {
         &self.path
+    }
+
+    /// The gains.
+    #[must_use]
+    pub fn gains(&self) -> &Gains<T> {
+        &self.gains
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &Config<T> {
+        &self.config
+    }
+
+    /// The arrival distance in use \[m\]: `Config::arrival_distance`, raised to
+    /// [`arrival_floor`] of p_n where that is larger (proofs/coordinates.md §2).
+    #[must_use]
+    pub fn arrival_distance(&self) -> T {
+        self.arrival_distance
     }
 
     /// I, the 1-based index of the current point of attraction.
@@ -228,7 +338,8 @@ impl<'a, T: Real> Sequencer<'a, T> {
         self.t_switch
     }
 
-    /// The current leg (I ≥ 2), `None` while converging to p_1.
+    /// The current leg as driven (I ≥ 2): under [`ProfileFrom::Switch`] its start speed and
+    /// profile are those fitted at the switch. `None` while converging to p_1.
     #[must_use]
     pub fn leg(&self) -> Option<&Leg<T>> {
         self.leg.as_ref()
@@ -245,7 +356,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         }
         match &self.leg {
             None => Phase::Start,
-            Some(leg) => leg_phase(leg, self.tau(t), self.tau(t), &self.config).0,
+            Some(leg) => leg_phase(leg, self.tau(t), self.tau(t), &self.config, self.bump).0,
         }
     }
 
@@ -266,11 +377,36 @@ impl<'a, T: Real> Sequencer<'a, T> {
         self.path.pose(self.index).unwrap_or(self.path.goal())
     }
 
-    /// One sample: switch if p_I is reached (|a| ≤ ε_I) or was crossed since the last sample,
-    /// check arrival at p_n, and return the command for the pose `q` at time `t` \[s\].
+    /// Whether p_I (I < n) is a stop that the rule of [`ProfileFrom::Switch`] leaves only once
+    /// the commanded speed is at most `stop_speed`: v_I = 0 and the next leg starts with a
+    /// stand-still or reverses.
+    fn stop_needs_rest(&self) -> bool {
+        let i = self.index;
+        let Some(w) = i.checked_sub(1).and_then(|k| self.path.waypoints().get(k)) else {
+            return false;
+        };
+        if self.config.profile_from != ProfileFrom::Switch || w.v != T::zero() {
+            return false;
+        }
+        let reverses = match (self.leg.as_ref(), self.path.leg(i + 1)) {
+            (Some(this), Some(next)) => this.direction != next.direction,
+            _ => false,
+        };
+        w.dwell > T::zero() || reverses
+    }
+
+    /// One sample: switch if p_I is reached (|a| ≤ ε_I, and at a stop that needs it the
+    /// commanded speed at most `stop_speed`) or was crossed since the last sample, check arrival
+    /// at p_n, and return the command for the pose `q` at time `t` \[s\].
     ///
     /// `t` is the time since the start, non-decreasing from one call to the next.
     pub fn step(&mut self, t: T, q: &Pose<T>) -> Step<T> {
+        let step = self.step_inner(t, q);
+        self.v_last = step.command.v;
+        step
+    }
+
+    fn step_inner(&mut self, t: T, q: &Pose<T>) -> Step<T> {
         let zero = T::zero();
         self.t_last = t;
         if self.arrived {
@@ -281,16 +417,21 @@ impl<'a, T: Real> Sequencer<'a, T> {
         let mut switch = None;
         if let Some(eps) = self.path.eps(self.index) {
             let along = self.leg.as_ref().map(|leg| leg.direction * q_e.x_e);
-            let crossed =
-                matches!((self.prev_along, along), (Some(p), Some(c)) if p < zero && c >= zero);
-            let reached = z.a.abs() <= eps;
+            let inside = z.a.abs() <= eps;
+            // At a stop left only at rest the cart may pass p_I's y axis inside the
+            // ε-neighbourhood while it slows down; only a crossing outside it counts there.
+            let crossed = matches!((self.prev_along, along), (Some(p), Some(c)) if p < zero && c >= zero)
+                && !(self.wait_for_rest && inside);
+            let reached = inside
+                && (!self.wait_for_rest
+                    || self.evaluate(t, &z).command.v.abs() <= self.config.stop_speed);
             if reached || crossed {
                 switch = Some(if reached {
                     Switch::Reached
                 } else {
                     Switch::Crossed
                 });
-                self.advance_index(t);
+                self.switch(t, q, self.v_last);
                 q_e = self.frame.error(q);
                 z = circle::eval(&q_e);
             }
@@ -308,19 +449,45 @@ impl<'a, T: Real> Sequencer<'a, T> {
         step
     }
 
-    /// Advances I by one at time `t`: τ restarts from 0 (no-op at I = n).
-    pub fn advance_index(&mut self, t: T) {
-        if self.index < self.path.len() {
-            self.index += 1;
-            self.t_switch = t;
-            self.leg = self.path.leg(self.index);
-            self.frame = Frame::new(self.target());
-            self.prev_along = None;
+    /// Advances I by one at time `t`, with the cart at `q` (no-op at I = n). τ restarts from 0;
+    /// under [`ProfileFrom::Switch`] the new leg's profile is fitted to `q` and to the speed of
+    /// the last command.
+    pub fn advance_index(&mut self, t: T, q: &Pose<T>) {
+        self.switch(t, q, self.v_last);
+    }
+
+    /// The switch to p_{I+1} at time `t` with the cart at `q`, moving at `v` just before.
+    fn switch(&mut self, t: T, q: &Pose<T>, v: T) {
+        if self.index >= self.path.len() {
+            return;
+        }
+        self.index += 1;
+        self.t_switch = t;
+        self.frame = Frame::new(self.target());
+        let z = circle::eval(&self.frame.error(q));
+        let at = AtSwitch {
+            a: z.a,
+            b1: z.b1,
+            v,
+        };
+        self.leg = self
+            .path
+            .leg(self.index)
+            .map(|leg| live_leg(leg, &self.config, self.gains.gamma(), &at));
+        self.prev_along = None;
+        self.wait_for_rest = self.stop_needs_rest();
+        self.bump = T::zero();
+        let feedback_first = self.leg.as_ref().is_some_and(|leg| {
+            leg.dwell == T::zero() && !matches!(leg.profile, Profile::Cubic { .. })
+        });
+        if self.config.profile_from == ProfileFrom::Switch && feedback_first {
+            let g = (v - self.evaluate(t, &z).command.v) / z.a;
+            self.bump = if g.is_finite() { g } else { T::zero() };
         }
     }
 
     fn within_distance(&self, q_e: &ErrorPose<T>) -> bool {
-        T::norm(q_e.x_e, q_e.y_e) <= self.config.arrival_distance
+        T::norm(q_e.x_e, q_e.y_e) <= self.arrival_distance
     }
 
     /// Arrival at p_n: stop, turn onto θ_n with ω = −k θ_e, and report `Arrived` once
@@ -372,16 +539,29 @@ impl<'a, T: Real> Sequencer<'a, T> {
                 let f = T::one() - (-self.config.lambda_start * self.tau(t)).exp();
                 (Phase::Start, Speed::Feedback(f))
             }
-            Some(leg) => leg_phase(leg, self.tau(phase_time), self.tau(t), &self.config),
+            Some(leg) => leg_phase(
+                leg,
+                self.tau(phase_time),
+                self.tau(t),
+                &self.config,
+                self.bump,
+            ),
         };
+        let k = self.gains.k();
         // The feedback family uses the bounded product b2·a (circle-map.md §3).
         let command = match law {
-            Speed::Profile(v) => {
-                let b2_v = (z.b2 * v).saturate();
-                let omega = (-b2_v - (self.gains.k() * z.alpha).saturate()).saturate();
-                Command { v, omega }
-            }
+            Speed::Profile(v) => profile_command(k, v, z),
             Speed::Feedback(f) => feedback_command(&self.gains, f, z),
+            Speed::Blend { f, v, g } => add(feedback_command(&self.gains, f, z), v, g, z),
+            Speed::Cruise { v_cruise, w, g } => {
+                let x = (self.gains.gamma() * z.a.abs() / v_cruise).saturate();
+                add(
+                    feedback_command(&self.gains, cruise_factor(x, w), z),
+                    T::zero(),
+                    g,
+                    z,
+                )
+            }
         };
         Step {
             command,
@@ -413,43 +593,62 @@ impl<'a, T: Real> Sequencer<'a, T> {
         self.evaluate_in(phase_time, t, &z)
     }
 
-    /// Continuous-time use: the event function of the current mode, whose crossing of zero from
-    /// above calls for [`Sequencer::fire`]: |a| − ε_I while I < n; at I = n the distance to p_n
-    /// less `arrival_distance`, then, while aligning, |θ_e| less `arrival_heading`. `None` once
-    /// arrived.
+    /// Continuous-time use: the event function of the current mode at time `t` and pose `q`,
+    /// whose crossing of zero from above calls for [`Sequencer::fire`]: |a| − ε_I while I < n
+    /// (at a stop that is left only at rest, the larger of that and |v| − `stop_speed`); at
+    /// I = n the distance to p_n less the arrival distance, then, while aligning, |θ_e| less
+    /// `arrival_heading`. `None` once arrived.
     #[must_use]
-    pub fn guard(&self, q: &Pose<T>) -> Option<T> {
+    pub fn guard(&self, t: T, q: &Pose<T>) -> Option<T> {
         if self.arrived {
             return None;
         }
         let q_e = self.frame.error(q);
         Some(match self.path.eps(self.index) {
-            Some(eps) => circle::eval(&q_e).a.abs() - eps,
+            Some(eps) => {
+                let z = circle::eval(&q_e);
+                let g = z.a.abs() - eps;
+                if self.wait_for_rest {
+                    let v = self.evaluate(t, &z).command.v;
+                    g.max(v.abs() - self.config.stop_speed)
+                } else {
+                    g
+                }
+            }
             None if self.aligning => q_e.theta_e.abs() - self.config.arrival_heading,
-            None => T::norm(q_e.x_e, q_e.y_e) - self.config.arrival_distance,
+            None => T::norm(q_e.x_e, q_e.y_e) - self.arrival_distance,
         })
     }
 
     /// Continuous-time use: the crossing guard of the current leg, −direction·x_e about p_I for
     /// 1 < I < n: it reaches zero when the cart crosses the y axis of p_I in its direction of
     /// motion. A coarse integrator step can carry the cart across the whole ε-neighbourhood; the
-    /// crossing then counts as reaching p_I, as in sampled use (proofs/sequencer.md §5). `None`
-    /// where the rule does not apply.
+    /// crossing then counts as reaching p_I, as in sampled use (proofs/sequencer.md §5); at a
+    /// stop left only at rest, only a crossing outside the ε-neighbourhood counts (the larger of
+    /// the two functions). `None` where the rule does not apply.
     #[must_use]
     pub fn crossing_guard(&self, q: &Pose<T>) -> Option<T> {
         if self.arrived || self.aligning || self.index >= self.path.len() {
             return None;
         }
         let leg = self.leg.as_ref()?;
-        Some(-(leg.direction * self.frame.error(q).x_e))
+        let q_e = self.frame.error(q);
+        let g = -(leg.direction * q_e.x_e);
+        Some(match self.path.eps(self.index) {
+            Some(eps) if self.wait_for_rest => g.max(eps - circle::eval(&q_e).a.abs()),
+            _ => g,
+        })
     }
 
-    /// Continuous-time use: takes the event of the current mode at time `t` (the guard reached
-    /// zero): switches to p_{I+1}, or starts aligning at p_n, or arrives.
-    pub fn fire(&mut self, t: T) -> Event {
+    /// Continuous-time use: takes the event of the current mode at time `t` with the cart at `q`
+    /// (the guard reached zero): switches to p_{I+1}, fitting its profile to `q` and to the speed
+    /// v(t⁻), or starts aligning at p_n, or arrives.
+    pub fn fire(&mut self, t: T, q: &Pose<T>) -> Event {
+        let v = self.command_at(t, t, q).command.v;
         self.t_last = t;
+        self.v_last = v;
         if self.index < self.path.len() {
-            self.advance_index(t);
+            self.switch(t, q, v);
             Event::Switched { to: self.index }
         } else if !self.aligning {
             self.aligning = true;
@@ -472,7 +671,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         let mut times = [Some(start), None, None];
         if let Profile::Cubic { tau_f } = leg.profile {
             times[1] = Some(start + tau_f);
-            times[2] = Some(start + tau_f + self.config.overrun);
+            times[2] = Some(start + tau_f + overrun_of(leg, &self.config));
         }
         times
             .into_iter()
@@ -482,11 +681,158 @@ impl<'a, T: Real> Sequencer<'a, T> {
     }
 }
 
-/// The speed law of a phase: a profile value, or the feedback v = −γ b1 a·f with factor f.
+/// The command `c` of a feedback law with the speed v + g·a added, and ω changed by −b2 times
+/// that (eq. (17) keeps α̇ = −kα): g·a enters ω as g·(b2·a), the bounded product.
+fn add<T: Real>(c: Command<T>, v: T, g: T, z: &CircleMap<T>) -> Command<T> {
+    if v == T::zero() && g == T::zero() {
+        return c;
+    }
+    let extra = (v + (g * z.a).saturate()).saturate();
+    let turn = ((z.b2 * v).saturate() + (g * z.b2_a).saturate()).saturate();
+    Command {
+        v: (c.v + extra).saturate(),
+        omega: (c.omega - turn).saturate(),
+    }
+}
+
+/// The command for a profile speed `v`: ω = −b2·v − k·α, eq. (17).
+fn profile_command<T: Real>(k: T, v: T, z: &CircleMap<T>) -> Command<T> {
+    let b2_v = (z.b2 * v).saturate();
+    let omega = (-b2_v - (k * z.alpha).saturate()).saturate();
+    Command { v, omega }
+}
+
+/// The leg `printed` (from the waypoints, [`Path::leg`]) as the sequencer drives it after a switch
+/// that measured `at` (proofs/profiles.md §1, §5). Under [`ProfileFrom::Waypoint`] only the
+/// terminal law may change (to [`TerminalLaw::Cruise`] from the waypoint values); under
+/// [`ProfileFrom::Switch`] the profile starts from the measured speed and covers the measured arc
+/// length, and where the measured values leave it undefined the waypoint values are used.
+fn live_leg<T: Real>(printed: Leg<T>, config: &Config<T>, gamma: T, at: &AtSwitch<T>) -> Leg<T> {
+    let zero = T::zero();
+    let terminal = matches!(
+        printed.profile,
+        Profile::Terminal { .. } | Profile::TerminalFromRest
+    );
+    let mut leg = printed;
+    if config.profile_from == ProfileFrom::Waypoint {
+        if let (true, TerminalLaw::Cruise, true) =
+            (terminal, config.terminal, printed.v_prev != zero)
+        {
+            leg.profile =
+                cruise(printed.v_prev, printed.d, T::one(), gamma).unwrap_or(printed.profile);
+        }
+        return leg;
+    }
+    // After a stand-still the cart starts from rest; a speed against the leg's direction
+    // (possible only off the nominal path) is not carried into the profile.
+    let v0 = if printed.dwell > zero || at.v * printed.direction < zero {
+        zero
+    } else {
+        at.v
+    };
+    leg.v_prev = v0;
+    if !terminal {
+        let sum = v0 + leg.v_next;
+        let tau_f = -T::lit(2.0) * at.a / sum;
+        leg.profile = if sum == zero {
+            Profile::Approach
+        } else if tau_f > zero && tau_f.is_finite() {
+            Profile::Cubic { tau_f }
+        } else {
+            return printed;
+        };
+        return leg;
+    }
+    if v0 == zero {
+        leg.profile = Profile::TerminalFromRest;
+        return leg;
+    }
+    let fitted = match config.terminal {
+        TerminalLaw::Eq24 => eq24(v0, at.a, at.b1, gamma),
+        TerminalLaw::Cruise => cruise(v0, at.a, at.b1, gamma),
+    };
+    match fitted {
+        Some(profile) => leg.profile = profile,
+        None if printed.v_prev == zero => leg.profile = Profile::TerminalFromRest,
+        None => {
+            leg = printed;
+            if config.terminal == TerminalLaw::Cruise {
+                leg.profile =
+                    cruise(printed.v_prev, printed.d, T::one(), gamma).unwrap_or(printed.profile);
+            }
+        }
+    }
+    leg
+}
+
+/// Eq. (24)'s δ and λ for v(0) = `v`, v̇(0) = 0 at arc length `a` with b1 = `b1` (b1 held
+/// constant): δ = 1 + v/(γ b1 a), λ = v²/(γ a² δ); `None` unless 0 < δ < 1 and λ > 0 is finite.
+fn eq24<T: Real>(v: T, a: T, b1: T, gamma: T) -> Option<Profile<T>> {
+    let delta = T::one() + v / (gamma * b1 * a);
+    let lambda = v * v / (gamma * a * a * delta);
+    (delta > T::zero() && delta < T::one() && lambda > T::zero() && lambda.is_finite())
+        .then_some(Profile::Terminal { delta, lambda })
+}
+
+/// The cruise law for v(0) = `v` at arc length `a` with b1 = `b1`: V = |v|/b1,
+/// x(0) = γ|a|/V, w = min(1/2, x(0) − 1); `None` unless b1 > 0, v moves towards p_n and x(0) > 1
+/// (the measured form of the terminal condition γ > −v_{n−1}/d_{n−1}).
+fn cruise<T: Real>(v: T, a: T, b1: T, gamma: T) -> Option<Profile<T>> {
+    let zero = T::zero();
+    let v_cruise = v.abs() / b1;
+    let x0 = gamma * a.abs() / v_cruise;
+    let half = T::lit(0.5);
+    (b1 > zero && v * a < zero && x0 > T::one() && x0.is_finite() && v_cruise.is_finite()).then(
+        || Profile::Cruise {
+            v_cruise,
+            w: half.min(x0 - T::one()),
+        },
+    )
+}
+
+/// The factor f = ψ_w(x)/x of the cruise law (proofs/profiles.md §5): 1 for x ≤ 1 − w (eq. (14)
+/// itself), 1/x for x ≥ 1 + w (cruise at V), and between them the quadratic bend
+/// ψ_w(x) = x − (x − 1 + w)²/(4w), which joins the two with a continuous slope.
+#[must_use]
+pub fn cruise_factor<T: Real>(x: T, w: T) -> T {
+    let one = T::one();
+    if x <= one - w {
+        one
+    } else if x >= one + w {
+        one / x
+    } else {
+        let u = x - one + w;
+        (x - u * u / (T::lit(4.0) * w)) / x
+    }
+}
+
+/// The overrun time of `leg`: ℑ, or 0 for a leg into a stop under [`ProfileFrom::Switch`].
+fn overrun_of<T: Real>(leg: &Leg<T>, config: &Config<T>) -> T {
+    if config.profile_from == ProfileFrom::Switch && leg.v_next == T::zero() {
+        T::zero()
+    } else {
+        config.overrun
+    }
+}
+
+/// The speed law of a phase: a profile value, the feedback v = −γ b1 a·f with factor f, the
+/// feedback blended with a decaying profile speed, or the cruise law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Speed<T> {
     Profile(T),
     Feedback(T),
+    /// v = −γ f b1 a + `v` + `g`·a.
+    Blend {
+        f: T,
+        v: T,
+        g: T,
+    },
+    /// The cruise law plus `g`·a.
+    Cruise {
+        v_cruise: T,
+        w: T,
+        g: T,
+    },
 }
 
 /// The phase of leg `leg` at `tau_phase` since its switch, and its speed law evaluated at `tau`.
@@ -494,32 +840,77 @@ enum Speed<T> {
 /// The two times differ only inside a step of the continuous-time integrator, which is cut at
 /// every breakpoint and evaluates the whole step in the phase of its midpoint; elsewhere both
 /// are τ. The boundaries belong to the earlier phase (τ ≤ τ_f is on the cubic).
-fn leg_phase<T: Real>(leg: &Leg<T>, tau_phase: T, tau: T, config: &Config<T>) -> (Phase, Speed<T>) {
+/// `bump` is the jump at the switch taken back by the feedback laws (proofs/profiles.md §2), 0
+/// under [`ProfileFrom::Waypoint`].
+fn leg_phase<T: Real>(
+    leg: &Leg<T>,
+    tau_phase: T,
+    tau: T,
+    config: &Config<T>,
+    bump: T,
+) -> (Phase, Speed<T>) {
     if tau_phase < leg.dwell {
         return (Phase::StandStill, Speed::Profile(T::zero()));
     }
     let tau_phase = tau_phase - leg.dwell;
     let tau = (tau - leg.dwell).max(T::zero());
-    let from_rest = || T::one() - (-config.lambda_start * tau).exp();
+    let decay = |tau: T| (-config.lambda_start * tau).exp();
+    // The law of eq. (22) from rest, blended from the speed v0 it takes over and with the bump
+    // of the switch (proofs/profiles.md §2): v = −γ b1 a (1 − e^{−λτ}) + (v0 + g·a) e^{−λτ}.
+    let blend_in = |tau: T, v0: T, g: T| {
+        let e = decay(tau);
+        if v0 == T::zero() && g == T::zero() {
+            Speed::Feedback(T::one() - e)
+        } else {
+            Speed::Blend {
+                f: T::one() - e,
+                v: v0 * e,
+                g: g * e,
+            }
+        }
+    };
     match leg.profile {
         Profile::Cubic { tau_f } => {
+            let hold = overrun_of(leg, config);
             if tau_phase <= tau_f {
                 (
                     Phase::Transit,
                     Speed::Profile(cubic(leg.v_prev, leg.v_next, tau / tau_f)),
                 )
-            } else if tau_phase <= tau_f + config.overrun {
+            } else if tau_phase <= tau_f + hold {
                 (Phase::Overrun, Speed::Profile(leg.v_next))
+            } else if config.profile_from == ProfileFrom::Switch {
+                (
+                    Phase::Feedback,
+                    blend_in((tau - tau_f - hold).max(T::zero()), leg.v_next, T::zero()),
+                )
             } else {
                 (Phase::Feedback, Speed::Feedback(T::one()))
             }
         }
-        Profile::Approach => (Phase::Approach, Speed::Feedback(from_rest())),
-        Profile::Terminal { delta, lambda } => (
+        Profile::Approach => (Phase::Approach, blend_in(tau, T::zero(), bump)),
+        Profile::Terminal { delta, lambda } => {
+            let f = T::one() - delta * (-lambda * tau).exp();
+            let speed = if bump == T::zero() {
+                Speed::Feedback(f)
+            } else {
+                Speed::Blend {
+                    f,
+                    v: T::zero(),
+                    g: bump * decay(tau),
+                }
+            };
+            (Phase::Terminal, speed)
+        }
+        Profile::TerminalFromRest => (Phase::Terminal, blend_in(tau, T::zero(), bump)),
+        Profile::Cruise { v_cruise, w } => (
             Phase::Terminal,
-            Speed::Feedback(T::one() - delta * (-lambda * tau).exp()),
+            Speed::Cruise {
+                v_cruise,
+                w,
+                g: bump * decay(tau),
+            },
         ),
-        Profile::TerminalFromRest => (Phase::Terminal, Speed::Feedback(from_rest())),
     }
 }
 

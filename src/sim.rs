@@ -16,7 +16,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
 use crate::frame::error_frame;
-use crate::law::PointLaw;
+use crate::law::{ArrivalError, PointLaw};
+use crate::path::{Path, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
 use crate::sequencer::{Config, Event, Phase, Sequencer};
 
@@ -215,12 +216,12 @@ impl Settings {
 /// A controller the simulator can close the loop with.
 trait Plant {
     fn command(&self, phase_time: f64, t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase);
-    fn guard(&self, q: &Pose<f64>) -> Option<f64>;
+    fn guard(&self, t: f64, q: &Pose<f64>) -> Option<f64>;
     /// A second event function whose zero also fires the event (the crossing rule).
     fn crossing_guard(&self, _q: &Pose<f64>) -> Option<f64> {
         None
     }
-    fn fire(&mut self, t: f64) -> Event;
+    fn fire(&mut self, t: f64, q: &Pose<f64>) -> Event;
     fn next_breakpoint(&self, t: f64) -> Option<f64>;
     fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, Phase, bool);
 }
@@ -230,14 +231,14 @@ impl Plant for Sequencer<'_, f64> {
         let s = self.command_at(phase_time, t, q);
         (s.command, s.index, s.phase)
     }
-    fn guard(&self, q: &Pose<f64>) -> Option<f64> {
-        Sequencer::guard(self, q)
+    fn guard(&self, t: f64, q: &Pose<f64>) -> Option<f64> {
+        Sequencer::guard(self, t, q)
     }
     fn crossing_guard(&self, q: &Pose<f64>) -> Option<f64> {
         Sequencer::crossing_guard(self, q)
     }
-    fn fire(&mut self, t: f64) -> Event {
-        Sequencer::fire(self, t)
+    fn fire(&mut self, t: f64, q: &Pose<f64>) -> Event {
+        Sequencer::fire(self, t, q)
     }
     fn next_breakpoint(&self, t: f64) -> Option<f64> {
         Sequencer::next_breakpoint(self, t)
@@ -248,10 +249,9 @@ impl Plant for Sequencer<'_, f64> {
     }
 }
 
-/// The point law of Section II with the sequencer's stop-and-align arrival at its reference.
+/// The point law of Section II with its stop-and-align arrival at its reference, latched.
 struct PointPlant {
     law: PointLaw<f64>,
-    config: Config<f64>,
     aligning: bool,
     arrived: bool,
 }
@@ -272,20 +272,20 @@ impl Plant for PointPlant {
                 Phase::Align,
             );
         }
-        (self.law.command(q), 1, Phase::Start)
+        (self.law.raw_command(q), 1, Phase::Start)
     }
-    fn guard(&self, q: &Pose<f64>) -> Option<f64> {
+    fn guard(&self, _t: f64, q: &Pose<f64>) -> Option<f64> {
         if self.arrived {
             return None;
         }
         let q_e = error_frame(q, self.law.reference());
         Some(if self.aligning {
-            q_e.theta_e.abs() - self.config.arrival_heading
+            q_e.theta_e.abs() - self.law.arrival_heading()
         } else {
-            q_e.x_e.hypot(q_e.y_e) - self.config.arrival_distance
+            q_e.x_e.hypot(q_e.y_e) - self.law.arrival_distance()
         })
     }
-    fn fire(&mut self, _t: f64) -> Event {
+    fn fire(&mut self, _t: f64, _q: &Pose<f64>) -> Event {
         if self.aligning {
             self.arrived = true;
             Event::Arrived
@@ -298,15 +298,21 @@ impl Plant for PointPlant {
         None
     }
     fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, Phase, bool) {
-        while self.guard(measured).is_some_and(|g| g <= 0.0) {
-            self.fire(t);
+        while self.guard(t, measured).is_some_and(|g| g <= 0.0) {
+            self.fire(t, measured);
         }
         let (u, i, p) = self.command(t, t, measured);
         (u, i, p, false)
     }
 }
 
-/// Runs the sequencer along its path from `start`.
+/// Runs the sequencer's path from `start`, with the sequencer's gains and configuration, from
+/// I = 1.
+///
+/// The run takes place in a frame local to the path (proofs/coordinates.md §3): every pose is
+/// translated by p_1's position rounded to a multiple of [`LOCAL_GRID`] (exactly, and not at all
+/// for a path that starts within half of it of the origin), and the recorded poses are
+/// translated back. A path far from the origin then gives the run of the same path near it.
 ///
 /// In continuous mode the step must resolve every ε-neighbourhood: near p_i the vector field turns
 /// at the rate |b2 v| ≤ π|v|/|a| (proofs/sequencer.md §6), so fixed-step RK4 is only meaningful with
@@ -317,8 +323,8 @@ pub fn run_path(
     settings: &Settings,
 ) -> Result<Outcome, SimError> {
     settings.validate()?;
+    let path = seq.path();
     if let Mode::Continuous { step } = settings.mode {
-        let path = seq.path();
         for i in 2..path.len() {
             let (Some(leg), Some(eps)) = (path.leg(i), path.eps(i)) else {
                 continue;
@@ -333,27 +339,90 @@ pub fn run_path(
             }
         }
     }
-    run(seq, start, settings)
+    let origin = local_origin(&path.pose(1).unwrap_or(path.goal()));
+    let local: Vec<Waypoint<f64>> = path
+        .waypoints()
+        .iter()
+        .map(|w| Waypoint {
+            pose: translate(&w.pose, origin, -1.0),
+            ..*w
+        })
+        .collect();
+    // The translation is exact, so the local path passes the same checks as the given one.
+    let local_seq = Path::new(&local, translate(&path.goal(), origin, -1.0), seq.gains())
+        .ok()
+        .and_then(|p| Sequencer::new(p, *seq.gains(), *seq.config()).ok());
+    let Some(local_seq) = local_seq else {
+        return run(seq, start, settings);
+    };
+    let out = run(local_seq, translate(&start, origin, -1.0), settings)?;
+    Ok(translate_outcome(out, origin))
 }
 
-/// Runs the point law of Section II from `start`, ending with the stop-and-align arrival rule
-/// of the sequencer with the tolerances of `config`.
+/// Runs the point law of Section II from `start`, with its stop-and-align arrival at the
+/// tolerances of `config` (latched: once `Arrived`, the command is zero), in a frame local to the
+/// reference as [`run_path`] does.
 pub fn run_point(
     law: PointLaw<f64>,
     config: Config<f64>,
     start: Pose<f64>,
     settings: &Settings,
 ) -> Result<Outcome, SimError> {
-    run(
+    let origin = local_origin(law.reference());
+    let local = PointLaw::new(*law.gains(), translate(law.reference(), origin, -1.0))
+        .with_arrival(config.arrival_distance, config.arrival_heading)
+        .map_err(|e| match e {
+            ArrivalError::Distance { distance } => SimError::OutOfRange {
+                field: "arrival_distance",
+                value: distance,
+                range: "> 0",
+            },
+            ArrivalError::Heading { heading } => SimError::OutOfRange {
+                field: "arrival_heading",
+                value: heading,
+                range: "> 0",
+            },
+        })?;
+    let out = run(
         PointPlant {
-            law,
-            config,
+            law: local,
             aligning: false,
             arrived: false,
         },
-        start,
+        translate(&start, origin, -1.0),
         settings,
-    )
+    )?;
+    Ok(translate_outcome(out, origin))
+}
+
+/// The grid \[m\] to which the simulator rounds the origin of its local frame: 2¹⁶ m.
+pub const LOCAL_GRID: f64 = 65536.0;
+
+/// The origin of the local frame for a run near `p`: its position rounded to a multiple of
+/// [`LOCAL_GRID`] per axis, (0, 0) within half of it of the origin. Translating a coordinate
+/// within half a grid of it is exact (proofs/coordinates.md §3).
+#[must_use]
+pub fn local_origin(p: &Pose<f64>) -> (f64, f64) {
+    let round = |x: f64| (x / LOCAL_GRID).round() * LOCAL_GRID;
+    (round(p.x), round(p.y))
+}
+
+/// `p` translated by `sign`·`origin`.
+fn translate(p: &Pose<f64>, origin: (f64, f64), sign: f64) -> Pose<f64> {
+    Pose::new(p.x + sign * origin.0, p.y + sign * origin.1, p.theta)
+}
+
+/// The outcome of a run in the local frame at `origin`, in the given frame.
+fn translate_outcome(mut out: Outcome, origin: (f64, f64)) -> Outcome {
+    if origin != (0.0, 0.0) {
+        for s in &mut out.samples {
+            s.pose = translate(&s.pose, origin, 1.0);
+        }
+        for s in &mut out.switches {
+            s.pose = translate(&s.pose, origin, 1.0);
+        }
+    }
+    out
 }
 
 fn run<P: Plant>(mut plant: P, start: Pose<f64>, settings: &Settings) -> Result<Outcome, SimError> {
@@ -431,8 +500,8 @@ fn locate(g: impl Fn(f64) -> f64, h: f64, g0: f64, g1: f64) -> f64 {
     hi
 }
 
-/// An event function of the plant at a pose.
-type Guard<'a> = &'a dyn Fn(&Pose<f64>) -> Option<f64>;
+/// An event function of the plant at a time and a pose.
+type Guard<'a> = &'a dyn Fn(f64, &Pose<f64>) -> Option<f64>;
 
 /// The earliest zero, within the RK4 step of length `step` from (t, q), of the plant's guards
 /// that cross from > 0 to ≤ 0 over the step; `None` if neither does.
@@ -444,12 +513,12 @@ fn first_event<P: Plant>(
     q1: &Pose<f64>,
     step: f64,
 ) -> Option<f64> {
-    let guards: [Guard<'_>; 2] = [&|p| plant.guard(p), &|p| plant.crossing_guard(p)];
+    let guards: [Guard<'_>; 2] = [&|s, p| plant.guard(s, p), &|_, p| plant.crossing_guard(p)];
     guards
         .iter()
-        .filter_map(|guard| match (guard(q), guard(q1)) {
+        .filter_map(|guard| match (guard(t, q), guard(t + step, q1)) {
             (Some(g0), Some(g1)) if g0 > 0.0 && g1 <= 0.0 => {
-                let g = |s: f64| guard(&rk4(plant, mid, t, q, s)).unwrap_or(0.0);
+                let g = |s: f64| guard(t + s, &rk4(plant, mid, t, q, s)).unwrap_or(0.0);
                 Some(locate(g, step, g0, g1))
             }
             _ => None,
@@ -480,7 +549,7 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
                 q = rk4(plant, mid, t, &q, s);
                 t += s;
                 let v_before = plant.command(t, t, &q).0.v;
-                let event = plant.fire(t);
+                let event = plant.fire(t, &q);
                 note_event(event, t, v_before, plant, &q, &mut out);
                 fire_pending(plant, t, &q, &mut out);
             }
@@ -501,9 +570,9 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
 
 /// Takes every event whose guard is already ≤ 0 at (t, q) (bounded: each advances the mode).
 fn fire_pending<P: Plant>(plant: &mut P, t: f64, q: &Pose<f64>, out: &mut Outcome) {
-    while plant.guard(q).is_some_and(|g| g <= 0.0) {
+    while plant.guard(t, q).is_some_and(|g| g <= 0.0) {
         let v_before = plant.command(t, t, q).0.v;
-        let event = plant.fire(t);
+        let event = plant.fire(t, q);
         note_event(event, t, v_before, plant, q, out);
     }
 }

@@ -560,7 +560,7 @@ const LITERAL_TOL_V: f64 = 1.4e-13;
 const LITERAL_TOL_OMEGA: f64 = 9e-14;
 
 proptest! {
-    /// Checks proofs/closed-loop.md §1: `PointLaw::command` agrees with a literal transcription
+    /// Checks proofs/closed-loop.md §1: `PointLaw::raw_command` agrees with a literal transcription
     /// of eqs. (2)–(15) (corrected eq. (12), the β forms of eqs. (7), (13)) within
     /// [`LITERAL_TOL_V`], [`LITERAL_TOL_OMEGA`] of the §4 scales, for |β| = |y_e/x_e| in [1e-2, 1e2], where the literal
     /// forms are accurate, ρ in the accuracy domain and the reference anywhere in the box.
@@ -572,7 +572,7 @@ proptest! {
     ) {
         let q = from_error_frame(&q_e, &q_r);
         let law = PointLaw::new(gains, q_r);
-        let u = law.command(&q);
+        let u = law.raw_command(&q);
         let (gamma, k) = (gains.gamma(), gains.k());
         let (v, omega, a) = literal_command(&q, &q_r, gamma, k);
         let ev = (u.v - v).abs() / (gamma * B1_MAX * a.abs());

@@ -50,8 +50,10 @@ const T_MAX: f64 = 1200.0;
 /// covers both with a factor 2 of room.
 const FRAME_ROUNDING: f64 = 16.0 * EPS;
 
+/// The paper's rules as printed ([`Config::paper`]), whose properties this file checks;
+/// tests/profiles.rs checks the default rules.
 fn config() -> Config<f64> {
-    Config::default()
+    Config::paper()
 }
 
 /// `default` cases, or `PROPTEST_CASES` when set.
@@ -817,7 +819,7 @@ fn check_switch_speeds(
                 replay.leg()
             );
         }
-        replay.advance_index(r.t);
+        replay.advance_index(r.t, &r.pose);
         let new_leg = *replay.leg().expect("leg i + 1");
         let z = map_about(&r.pose, &new_leg.target);
         entry = Some((z.a.abs(), z.alpha));
@@ -935,7 +937,9 @@ fn phases_of(leg: Option<&sordalen::path::Leg<f64>>) -> Vec<Phase> {
     match leg.profile {
         Profile::Cubic { .. } => out.extend([Phase::Transit, Phase::Overrun, Phase::Feedback]),
         Profile::Approach => out.push(Phase::Approach),
-        Profile::Terminal { .. } | Profile::TerminalFromRest => out.push(Phase::Terminal),
+        Profile::Terminal { .. } | Profile::TerminalFromRest | Profile::Cruise { .. } => {
+            out.push(Phase::Terminal)
+        }
     }
     out
 }
@@ -992,7 +996,7 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
             let index = 1 + pick % n;
             let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
             for _ in 1..index {
-                seq.advance_index(0.0);
+                seq.advance_index(0.0, &seq.target());
             }
             let leg = path.leg(index);
             let phases = phases_of(leg.as_ref());

@@ -45,8 +45,10 @@ const TRAJECTORY_CASES: u32 = 64;
 /// from 3 m to 1.5e-8 m in < ln(2e8)·30 s ≈ 575 s. 1200 s covers the sum with room.
 const T_MAX: f64 = 1200.0;
 
+/// The paper's rules as printed ([`Config::paper`]): this file checks them; tests/profiles.rs
+/// checks the default rules.
 fn config() -> Config<f64> {
-    Config::default()
+    Config::paper()
 }
 
 /// The start of the paper's corridor run.
@@ -310,7 +312,7 @@ fn terminal_law_starts_at_v_prev_with_zero_slope() {
 
         // v(0) from the sequencer at the start of the leg, on the nominal arc.
         let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
-        seq.advance_index(0.0);
+        seq.advance_index(0.0, &seq.target());
         let v0 = seq.evaluate(0.0, &on_axis(d)).command.v;
         prop_assert!((v0 - v).abs() <= 4.0 * EPS * cond * v.abs(), "v(0) = {v0} ≠ v_(n−1) = {v}");
 
@@ -863,10 +865,10 @@ fn each_switch_happens_once_when_a_is_within_eps() {
     let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
     for i in 1..path.len() {
         assert_eq!(seq.index(), i);
-        seq.advance_index(f64::from(u32::try_from(i).expect("small")));
+        seq.advance_index(f64::from(u32::try_from(i).expect("small")), &seq.target());
     }
     let at_n = (seq.index(), seq.leg().copied());
-    seq.advance_index(100.0);
+    seq.advance_index(100.0, &seq.target());
     assert_eq!(
         (seq.index(), seq.leg().copied()),
         at_n,
@@ -965,7 +967,7 @@ fn speeds_follow_the_path_signs_and_bounds() {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
         let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
         for _ in 1..index {
-            seq.advance_index(0.0);
+            seq.advance_index(0.0, &seq.target());
         }
         prop_assert_eq!(seq.index(), index);
         let z = circle::eval(&q_e);
@@ -1132,7 +1134,7 @@ fn printed_theorem_1_bound_fails_beside_the_target() {
     let gains = corridor_gains();
     let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
     let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
-    seq.advance_index(0.0); // I = 2: the cubic from 0 to 0.5 m/s towards p_2.
+    seq.advance_index(0.0, &seq.target()); // I = 2: the cubic from 0 to 0.5 m/s towards p_2.
     let Profile::Cubic { tau_f } = seq.leg().unwrap().profile else {
         panic!("leg 2 is a cubic")
     };

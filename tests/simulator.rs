@@ -77,9 +77,11 @@ const STOP_AND_GO_OVERRUN: f64 = 0.1;
 fn stop_and_go() -> Sequencer<'static, f64> {
     let gains = corridor_gains();
     let path = Path::new(&STOP_AND_GO, STOP_AND_GO_GOAL, &gains).expect("a valid path");
+    // The printed rules, whose overrun and full-gain feedback phases this run visits; the
+    // corridor runs with the default rules.
     let config = Config {
         overrun: STOP_AND_GO_OVERRUN,
-        ..Config::default()
+        ..Config::paper()
     };
     Sequencer::new(path, gains, config).expect("a valid configuration")
 }
@@ -255,10 +257,10 @@ impl Solout<f64, State> for GuardBracket<'_> {
         I: Interpolation<f64, State> + ?Sized,
     {
         self.end = *y_curr;
-        let guard = |y: &State| self.seq.guard(&pose_of(y));
+        let guard = |t: f64, y: &State| self.seq.guard(t, &pose_of(y));
         let crossed = t_curr > t_prev
-            && guard(y_prev).is_some_and(|g| g > 0.0)
-            && guard(y_curr).is_some_and(|g| g <= 0.0);
+            && guard(t_prev, y_prev).is_some_and(|g| g > 0.0)
+            && guard(t_curr, y_curr).is_some_and(|g| g <= 0.0);
         if crossed {
             self.bracket = Some((t_prev, *y_prev, t_curr));
             return ControlFlag::Terminate;
@@ -304,11 +306,11 @@ fn reference(
     let mut out = Reference::default();
     let (mut t, mut y) = (0.0, state_of(&start));
     loop {
-        while seq.guard(&pose_of(&y)).is_some_and(|g| g <= 0.0) {
-            let event = seq.fire(t);
+        while seq.guard(t, &pose_of(&y)).is_some_and(|g| g <= 0.0) {
+            let event = seq.fire(t, &pose_of(&y));
             out.events.push((t, event, pose_of(&y)));
         }
-        if t >= t_end || seq.guard(&pose_of(&y)).is_none() {
+        if t >= t_end || seq.guard(t, &pose_of(&y)).is_none() {
             return out;
         }
         let mut t_stop = t_end;
@@ -341,14 +343,14 @@ fn reference(
         while hi - lo > 1e-14 * hi.max(1.0) {
             let mid = 0.5 * (lo + hi);
             let y_mid = integrate(&rhs, t_a, &y_a, mid, tol);
-            if seq.guard(&pose_of(&y_mid)).is_some_and(|g| g > 0.0) {
+            if seq.guard(mid, &pose_of(&y_mid)).is_some_and(|g| g > 0.0) {
                 lo = mid;
             } else {
                 (hi, y_hi) = (mid, y_mid);
             }
         }
         (t, y) = (hi, y_hi);
-        let event = seq.fire(t);
+        let event = seq.fire(t, &pose_of(&y));
         out.events.push((t, event, pose_of(&y)));
     }
 }
@@ -621,7 +623,7 @@ fn replay_rk4(scenario: &Scenario, out: &Outcome) -> (f64, f64) {
     for pair in out.samples.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
         while let Some((_, expected)) = events.next_if(|e| e.0 <= a.t) {
-            assert_eq!(seq.fire(a.t), expected);
+            assert_eq!(seq.fire(a.t, &a.pose), expected);
         }
         if a.phase == Phase::Arrived {
             break;
@@ -725,10 +727,10 @@ fn events_are_located_to_a_nanosecond() {
             if t_event == 0.0 {
                 // Pending at the start (exact: recorded at t = 0): taken before the first step.
                 assert!(
-                    seq.guard(&scenario.start).is_some_and(|g| g <= 0.0),
+                    seq.guard(0.0, &scenario.start).is_some_and(|g| g <= 0.0),
                     "{name}: pending at t = 0"
                 );
-                assert_eq!(seq.fire(0.0), expected);
+                assert_eq!(seq.fire(0.0, &scenario.start), expected);
                 continue;
             }
             // The step that contains the event starts at the last sample before it.
@@ -743,7 +745,9 @@ fn events_are_located_to_a_nanosecond() {
                 at_event.t, t_event,
                 "the event is recorded as a sample (exact: same value)"
             );
-            let g = seq.guard(&at_event.pose).expect("a guard before arrival");
+            let g = seq
+                .guard(t_event, &at_event.pose)
+                .expect("a guard before arrival");
             assert!(
                 (-GUARD_TOL..=0.0).contains(&g),
                 "{name}, h = {h}, {expected:?} at {t_event}: guard {g:e}"
@@ -752,8 +756,11 @@ fn events_are_located_to_a_nanosecond() {
             let step = planned_step(&seq, start.t, h, CORRIDOR_DURATION);
             let phase_time = start.t + step / 2.0;
             let guard_after = |s: f64| {
-                seq.guard(&rk4_step(&seq, phase_time, start.t, &start.pose, s))
-                    .expect("a guard")
+                seq.guard(
+                    start.t + s,
+                    &rk4_step(&seq, phase_time, start.t, &start.pose, s),
+                )
+                .expect("a guard")
             };
             assert!(
                 guard_after(0.0) > 0.0 && guard_after(step) <= 0.0,
@@ -777,7 +784,7 @@ fn events_are_located_to_a_nanosecond() {
                 "{name}, h = {h}, {expected:?}: located {t_event}, bisection {}",
                 start.t + hi
             );
-            assert_eq!(seq.fire(t_event), expected);
+            assert_eq!(seq.fire(t_event, &at_event.pose), expected);
         }
     }
 }
@@ -848,7 +855,8 @@ fn line_beside() -> (Path<'static, f64>, Gains<f64>) {
 /// line p_1 = (0, 0, 0) (ε_1 = 1 m, so the cart starting 0.5 m ahead switches at once) → p_2 =
 /// (2, 0, 0) (ε_2 = 5 cm) → p_3 = (4, 0, 0) at 1 m/s, with k = 0.05 and the cart heading −2 rad,
 /// α decays too slowly to bring the cart into p_2's neighbourhood: it passes p_2's y axis 0.37 m
-/// beside it during the overrun, where v is the held v_2 and the field is continuous across the
+/// beside it during the overrun (the printed rules, `Config::paper`: the default rules reach the
+/// axis later, in the feedback phase), where v is the held v_2 and the field is continuous across the
 /// axis. The switch to p_3 is located there: x_e about p_2 within 1e-9 m of 0 (the event tolerance
 /// 1e-12 s at 1 m/s, with rounding), |a| > ε_2, on the fine run and at a 4× coarser step; the
 /// cart then arrives at p_3. On a terminal leg the rule does not apply: a cart that passes the
@@ -858,7 +866,7 @@ fn crossing_rule_fires_in_continuous_mode() {
     let (path, gains) = line_beside();
     let p_2 = path.pose(2).expect("p_2");
     for h in [1e-3, 4e-3] {
-        let seq = Sequencer::new(path, gains, Config::default()).expect("valid configuration");
+        let seq = Sequencer::new(path, gains, Config::paper()).expect("valid configuration");
         let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(h, 600.0)).expect("valid");
         let goal = path.goal();
         assert!(out.arrival_time.is_some(), "h = {h}: no arrival");
