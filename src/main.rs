@@ -525,6 +525,14 @@ fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
                     leg.v_prev, leg.v_next
                 );
             }
+            Profile::Cubics { v_mid, tau_f, .. } => {
+                profile = true;
+                let _ = writeln!(
+                    s,
+                    "cubics from v = {:?} through {v_mid:?} to {:?} m/s, tau_f = {tau_f:?} s",
+                    leg.v_prev, leg.v_next
+                );
+            }
             Profile::Approach => {
                 let _ = writeln!(s, "from rest to rest, law of eq. (22)");
             }
@@ -538,7 +546,7 @@ fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
             Profile::TerminalFromRest => {
                 let _ = writeln!(s, "terminal from rest, law of eq. (22)");
             }
-            Profile::Cruise { v_cruise, w } => {
+            Profile::Cruise { v_cruise, w, .. } => {
                 let _ = writeln!(
                     s,
                     "terminal cruise at {v_cruise:?} m/s, then eq. (14) below |a| = {:?} m",

@@ -165,6 +165,18 @@ pub enum Profile<T> {
         /// τ_f = −2 d_{i−1}/(v_{i−1} + v_i) > 0 \[s\], eq. (20).
         tau_f: T,
     },
+    /// Under [`crate::sequencer::ProfileFrom::Switch`], the live profile of a leg whose start
+    /// speed v(0) differs from v_{i−1}: the cubic of eq. (19) from v(0) to v_{i−1} over `tau_a`,
+    /// then the cubic from v_{i−1} to v_i until `tau_f`, together covering the arc length
+    /// measured at the switch (proofs/profiles.md §1). The sequencer sets it up at the switch.
+    Cubics {
+        /// v_{i−1} \[m/s\], the speed between the two cubics.
+        v_mid: T,
+        /// The end of the first cubic \[s\], in [0, τ_f).
+        tau_a: T,
+        /// The end of the second \[s\].
+        tau_f: T,
+    },
     /// A leg from rest to rest after a stand-still: v = −γ b1 a (1 − e^{−λτ}) with the λ of
     /// eq. (22), which starts from v = 0 and converges exponentially (proofs/sequencer.md §3).
     Approach,
@@ -183,8 +195,13 @@ pub enum Profile<T> {
     /// f = ψ_w(x)/x, x = γ|a|/V (proofs/profiles.md §5). The sequencer sets it up at the switch;
     /// [`Path::leg`] gives the printed laws only.
     Cruise {
-        /// V > 0 \[m/s\]: the cruise speed, |v_{n−1}| (or the speed at the switch over b1 there).
+        /// V(0) > 0 \[m/s\]: the speed at the switch over b1 there (|v_{n−1}| from the waypoints).
+        v_start: T,
+        /// V > 0 \[m/s\]: the cruise speed |v_{n−1}|, reached from V(0) along the cubic of eq. (19)
+        /// over `tau_ramp`.
         v_cruise: T,
+        /// The time of the ramp from V(0) to V \[s\], ≥ 0.
+        tau_ramp: T,
         /// w in (0, 1/2]: the half-width of the saturation's bend, at most x(0) − 1.
         w: T,
     },

@@ -7,6 +7,9 @@
 //! k = 2.0              # k > 0 \[1/s\]
 //! lambda_start = 1.0   # λ of eq. (22) \[1/s\], optional, default 1.0
 //! overrun = 1.0        # ℑ of eq. (21) \[s\], optional, default 1.0
+//! profile_from = "switch"  # or "waypoint": eq. (20) as printed; optional
+//! terminal = "cruise"  # or "eq24": the printed terminal law; optional
+//! stop_speed = 1e-4    # \[m/s\], a stop before a stand-still or a reversal; optional
 //! [start]
 //! pose = [0.9, 0.9, 0.5]          # x \[m\], y \[m\], θ \[rad\]
 //! [[waypoints]]
@@ -37,7 +40,7 @@ use crate::frame::error_frame;
 use crate::law::{Gains, GainsError, PointLaw};
 use crate::path::{Path, PathError, Waypoint};
 use crate::pose::Pose;
-use crate::sequencer::{Config, ConfigError, Sequencer};
+use crate::sequencer::{Config, ConfigError, ProfileFrom, Sequencer, TerminalLaw};
 use crate::sim::{self, Mode, Noise, Outcome, Settings, SimError};
 
 /// The most integration steps or samples a scenario may ask for (duration / step); each is
@@ -227,11 +230,50 @@ impl Scenario {
         root.deny_unknown(&["gains", "start", "waypoints", "simulation"], ROOT_FIELDS)?;
 
         let g = root.table("gains")?;
-        g.deny_unknown(&["gamma", "k", "lambda_start", "overrun"], GAINS_FIELDS)?;
+        g.deny_unknown(
+            &[
+                "gamma",
+                "k",
+                "lambda_start",
+                "overrun",
+                "profile_from",
+                "terminal",
+                "stop_speed",
+            ],
+            GAINS_FIELDS,
+        )?;
         let gamma = g.number("gamma")?;
         let k = g.number("k")?;
         let lambda_start = g.optional_number("lambda_start")?.unwrap_or(1.0);
         let overrun = g.optional_number("overrun")?.unwrap_or(1.0);
+        let defaults = Config::<f64>::default();
+        let profile_from = match g.optional_string("profile_from")? {
+            None => defaults.profile_from,
+            Some("switch") => ProfileFrom::Switch,
+            Some("waypoint") => ProfileFrom::Waypoint,
+            Some(other) => {
+                return Err(ScenarioError::Choice {
+                    field: g.field("profile_from"),
+                    value: other.to_owned(),
+                    expected: "\"switch\", \"waypoint\"",
+                });
+            }
+        };
+        let terminal = match g.optional_string("terminal")? {
+            None => defaults.terminal,
+            Some("cruise") => TerminalLaw::Cruise,
+            Some("eq24") => TerminalLaw::Eq24,
+            Some(other) => {
+                return Err(ScenarioError::Choice {
+                    field: g.field("terminal"),
+                    value: other.to_owned(),
+                    expected: "\"cruise\", \"eq24\"",
+                });
+            }
+        };
+        let stop_speed = g
+            .optional_number("stop_speed")?
+            .unwrap_or(defaults.stop_speed);
 
         let s = root.table("start")?;
         s.deny_unknown(&["pose"], START_FIELDS)?;
@@ -298,10 +340,14 @@ impl Scenario {
             "> 0",
         )?;
         range(g.field("overrun"), overrun, overrun >= 0.0, ">= 0")?;
+        range(g.field("stop_speed"), stop_speed, stop_speed >= 0.0, ">= 0")?;
         let config = Config {
             lambda_start,
             overrun,
-            ..Config::default()
+            profile_from,
+            terminal,
+            stop_speed,
+            ..defaults
         };
         let target = if waypoints.is_empty() {
             Target::Point(goal)
@@ -451,7 +497,7 @@ impl Scenario {
 }
 
 const ROOT_FIELDS: &str = "gains, start, waypoints, simulation";
-const GAINS_FIELDS: &str = "gamma, k, lambda_start, overrun";
+const GAINS_FIELDS: &str = "gamma, k, lambda_start, overrun, profile_from, terminal, stop_speed";
 const START_FIELDS: &str = "pose";
 const WAYPOINT_FIELDS: &str = "pose, velocity, accuracy, dwell";
 const SIMULATION_FIELDS: &str = "duration, mode, step, noise";
@@ -634,6 +680,14 @@ impl<'a> Fields<'a> {
             .get(key)
             .map(|v| Self::finite(self.field(key), v))
             .transpose()
+    }
+
+    fn optional_string(&self, key: &str) -> Result<Option<&'a str>> {
+        match self.table.get(key) {
+            None => Ok(None),
+            Some(toml::Value::String(s)) => Ok(Some(s)),
+            Some(other) => Err(self.type_error(key, "a string", other)),
+        }
     }
 
     fn string(&self, key: &str) -> Result<&'a str> {

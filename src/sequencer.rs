@@ -422,9 +422,9 @@ impl<'a, T: Real> Sequencer<'a, T> {
             // ε-neighbourhood while it slows down; only a crossing outside it counts there.
             let crossed = matches!((self.prev_along, along), (Some(p), Some(c)) if p < zero && c >= zero)
                 && !(self.wait_for_rest && inside);
-            let reached = inside
-                && (!self.wait_for_rest
-                    || self.evaluate(t, &z).command.v.abs() <= self.config.stop_speed);
+            // The speed held until this sample is what the stand-still would cut to zero.
+            let reached =
+                inside && (!self.wait_for_rest || self.v_last.abs() <= self.config.stop_speed);
             if reached || crossed {
                 switch = Some(if reached {
                     Switch::Reached
@@ -478,7 +478,8 @@ impl<'a, T: Real> Sequencer<'a, T> {
         self.wait_for_rest = self.stop_needs_rest();
         self.bump = T::zero();
         let feedback_first = self.leg.as_ref().is_some_and(|leg| {
-            leg.dwell == T::zero() && !matches!(leg.profile, Profile::Cubic { .. })
+            leg.dwell == T::zero()
+                && !matches!(leg.profile, Profile::Cubic { .. } | Profile::Cubics { .. })
         });
         if self.config.profile_from == ProfileFrom::Switch && feedback_first {
             let g = (v - self.evaluate(t, &z).command.v) / z.a;
@@ -535,10 +536,10 @@ impl<'a, T: Real> Sequencer<'a, T> {
     /// at `t` (see [`Sequencer::command_at`]).
     fn evaluate_in(&self, phase_time: T, t: T, z: &CircleMap<T>) -> Step<T> {
         let (phase, law) = match &self.leg {
-            None => {
-                let f = T::one() - (-self.config.lambda_start * self.tau(t)).exp();
-                (Phase::Start, Speed::Feedback(f))
-            }
+            None => (
+                Phase::Start,
+                Speed::Feedback(from_rest(self.tau(t), &self.config)),
+            ),
             Some(leg) => leg_phase(
                 leg,
                 self.tau(phase_time),
@@ -553,8 +554,8 @@ impl<'a, T: Real> Sequencer<'a, T> {
             Speed::Profile(v) => profile_command(k, v, z),
             Speed::Feedback(f) => feedback_command(&self.gains, f, z),
             Speed::Blend { f, v, g } => add(feedback_command(&self.gains, f, z), v, g, z),
-            Speed::Cruise { v_cruise, w, g } => {
-                let x = (self.gains.gamma() * z.a.abs() / v_cruise).saturate();
+            Speed::Cruise { v, w, g } => {
+                let x = (self.gains.gamma() * z.a.abs() / v).saturate();
                 add(
                     feedback_command(&self.gains, cruise_factor(x, w), z),
                     T::zero(),
@@ -660,7 +661,8 @@ impl<'a, T: Real> Sequencer<'a, T> {
     }
 
     /// Continuous-time use: the first time after `t` at which the phase of the current leg
-    /// changes by the clock alone (end of the stand-still, τ_f, τ_f + ℑ), if any.
+    /// changes by the clock alone (end of the stand-still, τ_f, τ_f + ℑ), or the profile joins
+    /// its two cubics (τ_a), if any.
     #[must_use]
     pub fn next_breakpoint(&self, t: T) -> Option<T> {
         let leg = self
@@ -668,10 +670,11 @@ impl<'a, T: Real> Sequencer<'a, T> {
             .as_ref()
             .filter(|_| !self.aligning && !self.arrived)?;
         let start = self.t_switch + leg.dwell;
-        let mut times = [Some(start), None, None];
-        if let Profile::Cubic { tau_f } = leg.profile {
+        let mut times = [Some(start), None, None, None];
+        if let Some((tau_a, tau_f)) = cubic_times(&leg.profile) {
             times[1] = Some(start + tau_f);
             times[2] = Some(start + tau_f + overrun_of(leg, &self.config));
+            times[3] = (tau_a > T::zero()).then_some(start + tau_a);
         }
         times
             .into_iter()
@@ -718,29 +721,20 @@ fn live_leg<T: Real>(printed: Leg<T>, config: &Config<T>, gamma: T, at: &AtSwitc
         if let (true, TerminalLaw::Cruise, true) =
             (terminal, config.terminal, printed.v_prev != zero)
         {
-            leg.profile =
-                cruise(printed.v_prev, printed.d, T::one(), gamma).unwrap_or(printed.profile);
+            leg.profile = cruise(printed.v_prev, printed.v_prev, printed.d, T::one(), gamma)
+                .unwrap_or(printed.profile);
         }
         return leg;
     }
-    // After a stand-still the cart starts from rest; a speed against the leg's direction
-    // (possible only off the nominal path) is not carried into the profile.
-    let v0 = if printed.dwell > zero || at.v * printed.direction < zero {
-        zero
-    } else {
-        at.v
-    };
+    // After a stand-still the cart starts from rest.
+    let v0 = if printed.dwell > zero { zero } else { at.v };
     leg.v_prev = v0;
     if !terminal {
-        let sum = v0 + leg.v_next;
-        let tau_f = -T::lit(2.0) * at.a / sum;
-        leg.profile = if sum == zero {
-            Profile::Approach
-        } else if tau_f > zero && tau_f.is_finite() {
-            Profile::Cubic { tau_f }
-        } else {
-            return printed;
-        };
+        leg.profile = cubics(v0, printed.v_prev, leg.v_next, at.a, printed.direction)
+            // A start speed against the leg's direction and at least |v_{i−1}| (possible only
+            // off the nominal path): no cubic covers the arc; the feedback law takes the cart
+            // to p_i from the speed it has (proofs/profiles.md §1).
+            .unwrap_or(Profile::Approach);
         return leg;
     }
     if v0 == zero {
@@ -749,7 +743,7 @@ fn live_leg<T: Real>(printed: Leg<T>, config: &Config<T>, gamma: T, at: &AtSwitc
     }
     let fitted = match config.terminal {
         TerminalLaw::Eq24 => eq24(v0, at.a, at.b1, gamma),
-        TerminalLaw::Cruise => cruise(v0, at.a, at.b1, gamma),
+        TerminalLaw::Cruise => cruise(v0, printed.v_prev, at.a, at.b1, gamma),
     };
     match fitted {
         Some(profile) => leg.profile = profile,
@@ -757,12 +751,63 @@ fn live_leg<T: Real>(printed: Leg<T>, config: &Config<T>, gamma: T, at: &AtSwitc
         None => {
             leg = printed;
             if config.terminal == TerminalLaw::Cruise {
-                leg.profile =
-                    cruise(printed.v_prev, printed.d, T::one(), gamma).unwrap_or(printed.profile);
+                leg.profile = cruise(printed.v_prev, printed.v_prev, printed.d, T::one(), gamma)
+                    .unwrap_or(printed.profile);
             }
         }
     }
     leg
+}
+
+/// The live cubics of a leg (proofs/profiles.md §1) from the start speed `v0`, through
+/// `v_mid` = v_{i−1} to `v_next` = v_i, over the measured arc length `a` in the direction
+/// `direction`: the first cubic, from v0 to v_{i−1}, covers the fraction
+/// φ = |v_{i−1} − v0|/(2(|v_{i−1}| + |v0|)) ∈ [0, 1/2] of |a| (none when v0 = v_{i−1}), the second
+/// the rest; at a stop-free start (v_{i−1} = 0) one cubic from v0 to v_i covers it all. A leg from
+/// rest to rest is [`Profile::Approach`]. `None` where no such profile moves the cart towards
+/// p_i.
+fn cubics<T: Real>(v0: T, v_mid: T, v_next: T, a: T, direction: T) -> Option<Profile<T>> {
+    let zero = T::zero();
+    let two = T::lit(2.0);
+    let toward = |v: T| v * direction > zero;
+    let dist = a.abs();
+    if a * direction > zero || dist == zero {
+        return None;
+    }
+    if v_mid == zero || v0 == v_mid {
+        if v0 == zero && v_next == zero {
+            return Some(Profile::Approach);
+        }
+        if !toward(v0 + v_next) {
+            return None;
+        }
+        let tau_f = two * dist / (v0 + v_next).abs();
+        return tau_f.is_finite().then_some(Profile::Cubics {
+            v_mid: v0,
+            tau_a: zero,
+            tau_f,
+        });
+    }
+    if !toward(v0 + v_mid) || !toward(v_mid + v_next) {
+        return None;
+    }
+    let phi = (v_mid - v0).abs() / (two * (v_mid.abs() + v0.abs()));
+    let tau_a = two * phi * dist / (v0 + v_mid).abs();
+    let tau_f = tau_a + two * (T::one() - phi) * dist / (v_mid + v_next).abs();
+    (tau_a.is_finite() && tau_f.is_finite()).then_some(Profile::Cubics {
+        v_mid,
+        tau_a,
+        tau_f,
+    })
+}
+
+/// (τ_a, τ_f) of a cubic profile: the joint of the two live cubics (0 for one) and the end.
+fn cubic_times<T: Real>(profile: &Profile<T>) -> Option<(T, T)> {
+    match *profile {
+        Profile::Cubic { tau_f } => Some((T::zero(), tau_f)),
+        Profile::Cubics { tau_a, tau_f, .. } => Some((tau_a, tau_f)),
+        _ => None,
+    }
 }
 
 /// Eq. (24)'s δ and λ for v(0) = `v`, v̇(0) = 0 at arc length `a` with b1 = `b1` (b1 held
@@ -774,20 +819,34 @@ fn eq24<T: Real>(v: T, a: T, b1: T, gamma: T) -> Option<Profile<T>> {
         .then_some(Profile::Terminal { delta, lambda })
 }
 
-/// The cruise law for v(0) = `v` at arc length `a` with b1 = `b1`: V = |v|/b1,
-/// x(0) = γ|a|/V, w = min(1/2, x(0) − 1); `None` unless b1 > 0, v moves towards p_n and x(0) > 1
-/// (the measured form of the terminal condition γ > −v_{n−1}/d_{n−1}).
-fn cruise<T: Real>(v: T, a: T, b1: T, gamma: T) -> Option<Profile<T>> {
+/// The cruise law for v(0) = `v` at arc length `a` with b1 = `b1`, cruising at |`v_n`|:
+/// V(0) = |v|/b1, x(0) = γ|a|/V(0), w = min(1/2, x(0) − 1), and V(τ) on the cubic of eq. (19)
+/// from V(0) to |v_n| over |a|/(V(0) + |v_n|) (the time that cubic takes over half the arc);
+/// `None` unless b1 > 0, v moves towards p_n and x(0) > 1 (the measured form of the terminal
+/// condition γ > −v_{n−1}/d_{n−1}).
+fn cruise<T: Real>(v: T, v_n: T, a: T, b1: T, gamma: T) -> Option<Profile<T>> {
     let zero = T::zero();
-    let v_cruise = v.abs() / b1;
-    let x0 = gamma * a.abs() / v_cruise;
-    let half = T::lit(0.5);
-    (b1 > zero && v * a < zero && x0 > T::one() && x0.is_finite() && v_cruise.is_finite()).then(
-        || Profile::Cruise {
-            v_cruise,
-            w: half.min(x0 - T::one()),
-        },
-    )
+    let v_start = v.abs() / b1;
+    let v_cruise = v_n.abs();
+    let x0 = gamma * a.abs() / v_start;
+    let tau_ramp = if v_start == v_cruise {
+        zero
+    } else {
+        a.abs() / (v_start + v_cruise)
+    };
+    let ok = b1 > zero
+        && v * a < zero
+        && x0 > T::one()
+        && x0.is_finite()
+        && v_start.is_finite()
+        && v_cruise > zero
+        && tau_ramp.is_finite();
+    ok.then(|| Profile::Cruise {
+        v_start,
+        v_cruise,
+        tau_ramp,
+        w: T::lit(0.5).min(x0 - T::one()),
+    })
 }
 
 /// The factor f = ψ_w(x)/x of the cruise law (proofs/profiles.md §5): 1 for x ≤ 1 − w (eq. (14)
@@ -803,6 +862,18 @@ pub fn cruise_factor<T: Real>(x: T, w: T) -> T {
     } else {
         let u = x - one + w;
         (x - u * u / (T::lit(4.0) * w)) / x
+    }
+}
+
+/// The factor of the feedback law started from rest at τ = 0: 1 − e^{−λτ} of eq. (22) under
+/// [`ProfileFrom::Waypoint`]; under [`ProfileFrom::Switch`] the ramp 1 − (1 + λτ)e^{−λτ}, which
+/// also starts with zero slope, so that v̇(0⁺) = 0 (proofs/profiles.md §2).
+fn from_rest<T: Real>(tau: T, config: &Config<T>) -> T {
+    let l = config.lambda_start * tau;
+    let e = (-l).exp();
+    match config.profile_from {
+        ProfileFrom::Waypoint => T::one() - e,
+        ProfileFrom::Switch => T::one() - (T::one() + l) * e,
     }
 }
 
@@ -827,9 +898,9 @@ enum Speed<T> {
         v: T,
         g: T,
     },
-    /// The cruise law plus `g`·a.
+    /// The cruise law at V = `v` plus `g`·a.
     Cruise {
-        v_cruise: T,
+        v: T,
         w: T,
         g: T,
     },
@@ -855,28 +926,41 @@ fn leg_phase<T: Real>(
     let tau_phase = tau_phase - leg.dwell;
     let tau = (tau - leg.dwell).max(T::zero());
     let decay = |tau: T| (-config.lambda_start * tau).exp();
-    // The law of eq. (22) from rest, blended from the speed v0 it takes over and with the bump
-    // of the switch (proofs/profiles.md §2): v = −γ b1 a (1 − e^{−λτ}) + (v0 + g·a) e^{−λτ}.
+    // The feedback law blended in (proofs/profiles.md §2): from the speed v0 ≠ 0 it takes over,
+    // v = −γ b1 a (1 − e^{−λτ}) + v0 e^{−λτ}; from rest, v = −γ b1 a f(τ) with the ramp f of
+    // [`from_rest`]; either with the bump g·a·e^{−λτ} of the switch.
     let blend_in = |tau: T, v0: T, g: T| {
         let e = decay(tau);
+        let f = if v0 == T::zero() {
+            from_rest(tau, config)
+        } else {
+            T::one() - e
+        };
         if v0 == T::zero() && g == T::zero() {
-            Speed::Feedback(T::one() - e)
+            Speed::Feedback(f)
         } else {
             Speed::Blend {
-                f: T::one() - e,
+                f,
                 v: v0 * e,
                 g: g * e,
             }
         }
     };
     match leg.profile {
-        Profile::Cubic { tau_f } => {
+        Profile::Cubic { .. } | Profile::Cubics { .. } => {
+            let (tau_a, tau_f) = cubic_times(&leg.profile).unwrap_or((T::zero(), T::zero()));
             let hold = overrun_of(leg, config);
             if tau_phase <= tau_f {
-                (
-                    Phase::Transit,
-                    Speed::Profile(cubic(leg.v_prev, leg.v_next, tau / tau_f)),
-                )
+                let v = match leg.profile {
+                    Profile::Cubics { v_mid, .. } if tau < tau_a => {
+                        cubic(leg.v_prev, v_mid, tau / tau_a)
+                    }
+                    Profile::Cubics { v_mid, .. } => {
+                        cubic(v_mid, leg.v_next, (tau - tau_a) / (tau_f - tau_a))
+                    }
+                    _ => cubic(leg.v_prev, leg.v_next, tau / tau_f),
+                };
+                (Phase::Transit, Speed::Profile(v))
             } else if tau_phase <= tau_f + hold {
                 (Phase::Overrun, Speed::Profile(leg.v_next))
             } else if config.profile_from == ProfileFrom::Switch {
@@ -903,14 +987,26 @@ fn leg_phase<T: Real>(
             (Phase::Terminal, speed)
         }
         Profile::TerminalFromRest => (Phase::Terminal, blend_in(tau, T::zero(), bump)),
-        Profile::Cruise { v_cruise, w } => (
-            Phase::Terminal,
-            Speed::Cruise {
-                v_cruise,
-                w,
-                g: bump * decay(tau),
-            },
-        ),
+        Profile::Cruise {
+            v_start,
+            v_cruise,
+            tau_ramp,
+            w,
+        } => {
+            let v = if tau < tau_ramp {
+                cubic(v_start, v_cruise, tau / tau_ramp)
+            } else {
+                v_cruise
+            };
+            (
+                Phase::Terminal,
+                Speed::Cruise {
+                    v,
+                    w,
+                    g: bump * decay(tau),
+                },
+            )
+        }
     }
 }
 

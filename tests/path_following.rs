@@ -935,7 +935,9 @@ fn phases_of(leg: Option<&sordalen::path::Leg<f64>>) -> Vec<Phase> {
         out.push(Phase::StandStill);
     }
     match leg.profile {
-        Profile::Cubic { .. } => out.extend([Phase::Transit, Phase::Overrun, Phase::Feedback]),
+        Profile::Cubic { .. } | Profile::Cubics { .. } => {
+            out.extend([Phase::Transit, Phase::Overrun, Phase::Feedback])
+        }
         Profile::Approach => out.push(Phase::Approach),
         Profile::Terminal { .. } | Profile::TerminalFromRest | Profile::Cruise { .. } => {
             out.push(Phase::Terminal)

@@ -1,0 +1,337 @@
+//! Arrival of the point law in a user's own loop (proofs/point-arrival.md), and runs far from the
+//! origin (proofs/coordinates.md): the point law and the sequencer at UTM-like coordinates, in a
+//! user's loop and in the simulator.
+
+mod common;
+
+use common::strategies::*;
+use core::f64::consts::{FRAC_PI_2, PI};
+use proptest::prelude::*;
+use proptest::test_runner::TestRunner;
+use sordalen::law::arrival_floor;
+use sordalen::scenario::Scenario;
+use sordalen::sequencer::{Config, Phase};
+use sordalen::sim::{local_origin, run_path, run_point};
+use sordalen::{Command, Gains, Path, PointLaw, Pose, Sequencer, Waypoint, error_frame};
+
+/// The goals of the point-law runs: the origin, two near it, and two UTM-like positions.
+const GOALS: [(f64, f64, f64); 5] = [
+    (0.0, 0.0, 0.0),
+    (2.0, 1.0, FRAC_PI_2),
+    (100.0, 50.0, 0.0),
+    (512_345.6, 4_212_345.7, 1.0),
+    (-3.0e6, 1.0e6, -2.5),
+];
+
+/// The requirement on the final error of the point law in a user's loop [m and rad].
+const FINAL_ERROR_REQUIRED: f64 = 1e-6;
+/// The requirement on the commands over the last 10 s of a 90 s run.
+const LAST_COMMAND_REQUIRED: f64 = 1e-6;
+/// The length of a run [s].
+const RUN: f64 = 90.0;
+
+/// The point law's command in a user's Euler loop at period `h` from `start` for `RUN` seconds:
+/// the final pose and the largest |v| and |ω| over the last 10 s.
+fn euler_loop(
+    command: impl Fn(&Pose<f64>) -> Command<f64>,
+    start: Pose<f64>,
+    h: f64,
+) -> (Pose<f64>, f64) {
+    let mut q = start;
+    let n = (RUN / h).round() as usize;
+    let tail = n - (10.0 / h).round() as usize;
+    let mut last = 0.0_f64;
+    for k in 0..n {
+        let u = command(&q);
+        if k >= tail {
+            last = last.max(u.v.abs()).max(u.omega.abs());
+        }
+        q = Pose::new(
+            q.x + h * u.v * q.theta.cos(),
+            q.y + h * u.v * q.theta.sin(),
+            q.theta + h * u.omega,
+        );
+    }
+    (q, last)
+}
+
+/// A start up to 2 m and 3 rad off `goal`.
+fn start_near(goal: &Pose<f64>, r: f64, dir: f64, dth: f64) -> Pose<f64> {
+    Pose::new(
+        goal.x + r * dir.cos(),
+        goal.y + r * dir.sin(),
+        goal.theta + dth,
+    )
+}
+
+/// Checks proofs/point-arrival.md §1: `PointLaw::command` in a user's own Euler loop at 1 kHz
+/// and at 50 Hz, from starts up to 2 m and 3 rad off, ends within 1e-6 m and 1e-6 rad of goals
+/// at the origin, at (2, 1), at (100, 50) and at two UTM-like positions, and commands below
+/// 1e-6 over the last 10 s of a 90 s run (exactly zero, measured).
+#[test]
+fn point_law_arrives_and_stays_in_a_users_loop() {
+    let gains = Gains::new(1.35, 4.6).expect("the gains of Fig. 4");
+    let mut runner = TestRunner::new(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(24),
+        source_file: Some(file!()),
+        ..ProptestConfig::default()
+    });
+    let state = (
+        0_usize..GOALS.len(),
+        1e-3..=2.0_f64,
+        -PI..=PI,
+        -3.0..=3.0_f64,
+    );
+    runner
+        .run(&state, |(g, r, dir, dth)| {
+            let (x, y, th) = GOALS[g];
+            let goal = Pose::new(x, y, th);
+            let law = PointLaw::new(gains, goal);
+            for h in [1e-3, 0.02] {
+                let start = start_near(&goal, r, dir, dth);
+                let (end, last) = euler_loop(|q| law.command(q), start, h);
+                let e = error_frame(&end, &goal);
+                prop_assert!(
+                    e.x_e.hypot(e.y_e) <= FINAL_ERROR_REQUIRED
+                        && e.theta_e.abs() <= FINAL_ERROR_REQUIRED,
+                    "h = {h}: ends {e:?} off {goal:?}"
+                );
+                prop_assert!(last <= LAST_COMMAND_REQUIRED, "h = {h}: commands {last:e}");
+                prop_assert!(last == 0.0, "h = {h}: not exactly zero");
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
+/// Checks proofs/point-arrival.md §Statement 1: the raw law of eqs. (14)–(15) in the same loop
+/// does not settle at the goal: at (2, 1) its heading drifts off by more than 0.1 rad (1.06 rad
+/// measured) once the position error is rounding, and at a UTM-like goal the cart stops short
+/// of 1e-7 m with its heading off; `PointLaw::command` ends within 1e-6 of both.
+#[test]
+fn raw_point_law_drifts_at_the_goal() {
+    let gains = Gains::new(1.35, 4.6).expect("the gains of Fig. 4");
+    for (goal, start) in [
+        (Pose::new(2.0, 1.0, FRAC_PI_2), Pose::new(0.0, 0.0, 0.0)),
+        (
+            Pose::new(512_345.6, 4_212_345.7, 0.0),
+            Pose::new(512_345.6 - 2.0, 4_212_345.7 - 1.0, 0.0),
+        ),
+    ] {
+        let law = PointLaw::new(gains, goal);
+        let (raw, _) = euler_loop(|q| law.raw_command(q), start, 1e-3);
+        let e = error_frame(&raw, &goal);
+        eprintln!("raw law at {goal:?}: ends {e:?}");
+        assert!(
+            e.theta_e.abs() > 0.1 || e.x_e.hypot(e.y_e) > 1e-7,
+            "the raw law settled: {e:?}"
+        );
+        let (end, _) = euler_loop(|q| law.command(q), start, 1e-3);
+        let e = error_frame(&end, &goal);
+        assert!(e.x_e.hypot(e.y_e) <= 1e-6 && e.theta_e.abs() <= 1e-6);
+    }
+}
+
+/// Checks proofs/point-arrival.md §1: inside the arrival distance the command is v = 0 and
+/// ω = −k·θ_e, exactly zero once |θ_e| ≤ the arrival heading; outside it is the raw law; and the
+/// arrival distance is √ε, or the floor 2¹⁰·ε·max(|x_r|, |y_r|) where that is larger.
+#[test]
+fn point_law_stops_and_aligns_inside_its_tolerances() {
+    proptest!(|(q_r in pose_in_box(), scale in 0.0..=7.0_f64, r in 0.0..=2.0_f64, dir in -PI..=PI, th in heading(), gains in gains())| {
+        let q_r = Pose::new(q_r.x * 10f64.powf(scale), q_r.y * 10f64.powf(scale), q_r.theta);
+        let law = PointLaw::new(gains, q_r);
+        let d = law.arrival_distance();
+        prop_assert_eq!(d, f64::EPSILON.sqrt().max(arrival_floor(&q_r)));
+        let q = Pose::new(q_r.x + r * d * dir.cos(), q_r.y + r * d * dir.sin(), th);
+        let e = error_frame(&q, &q_r);
+        let u = law.command(&q);
+        if e.x_e.hypot(e.y_e) <= d {
+            prop_assert_eq!(u.v, 0.0);
+            if e.theta_e.abs() <= law.arrival_heading() {
+                prop_assert_eq!(u.omega, 0.0);
+            } else {
+                prop_assert_eq!(u.omega, -gains.k() * e.theta_e);
+            }
+        } else {
+            prop_assert_eq!(u, law.raw_command(&q));
+        }
+    });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Far from the origin.
+
+/// The UTM-like offsets of the issue.
+const OFFSETS: [(f64, f64); 2] = [(512_345.6, 4_212_345.7), (-3.0e6, 1.0e6)];
+
+/// The requirement on the switch times of a translated run against the original [s].
+const SWITCH_TIME_REQUIRED: f64 = 1e-5;
+
+fn shipped(name: &str) -> String {
+    std::fs::read_to_string(format!("{}/scenarios/{name}", env!("CARGO_MANIFEST_DIR")))
+        .expect("a shipped scenario")
+}
+
+/// `p` moved by (dx, dy).
+fn shift(p: &Pose<f64>, (dx, dy): (f64, f64)) -> Pose<f64> {
+    Pose::new(p.x + dx, p.y + dy, p.theta)
+}
+
+/// Checks proofs/coordinates.md §3: the corridor and the point scenario moved to UTM-like
+/// coordinates run in the simulator as the originals do: the corridor's switches within 1e-5 s
+/// of the original's, and both arrive with the final error within the original's arrival
+/// tolerances (plus the grid of the recorded global pose).
+#[test]
+fn simulator_runs_far_from_the_origin_as_near_it() {
+    let corridor = Scenario::from_toml(&shipped("corridor.toml")).expect("valid");
+    let path = corridor.path().expect("a path");
+    let seq = Sequencer::new(path, corridor.gains(), corridor.config()).expect("valid");
+    let original = run_path(seq, corridor.start(), &corridor.settings()).expect("runs");
+    let config = corridor.config();
+    for offset in OFFSETS {
+        let moved: Vec<Waypoint<f64>> = path
+            .waypoints()
+            .iter()
+            .map(|w| Waypoint {
+                pose: shift(&w.pose, offset),
+                ..*w
+            })
+            .collect();
+        let goal = shift(&path.goal(), offset);
+        let moved_path = Path::new(&moved, goal, &corridor.gains()).expect("valid");
+        assert_ne!(local_origin(&moved[0].pose), (0.0, 0.0));
+        let seq = Sequencer::new(moved_path, corridor.gains(), config).expect("valid");
+        let run =
+            run_path(seq, shift(&corridor.start(), offset), &corridor.settings()).expect("runs");
+        assert!(run.arrival_time.is_some(), "{offset:?}: no arrival");
+        assert_eq!(run.switches.len(), original.switches.len());
+        for (a, b) in run.switches.iter().zip(&original.switches) {
+            assert!(
+                (a.t - b.t).abs() <= SWITCH_TIME_REQUIRED,
+                "{offset:?}: switch at {} vs {}",
+                a.t,
+                b.t
+            );
+        }
+        let e = error_frame(&run.final_pose(), &goal);
+        // The recorded pose is the local one translated back: rounded to the grid at the offset.
+        let grid = 4_212_345.7_f64.max(3e6) * f64::EPSILON;
+        assert!(
+            e.x_e.hypot(e.y_e) <= config.arrival_distance + grid,
+            "{offset:?}: {e:?}"
+        );
+        assert!(
+            e.theta_e.abs() <= config.arrival_heading,
+            "{offset:?}: {e:?}"
+        );
+    }
+    // The point scenario: arrival at the original's tolerances. (Its arrival time is not
+    // compared: rounding the moved goal and start to the grid at the offset, ~1e-9 m, turns the
+    // direction of the last 1.5e-8 m of approach, and with it the heading left to align.)
+    let point = Scenario::from_toml(&shipped("point.toml")).expect("valid");
+    for offset in OFFSETS {
+        let goal = shift(&point.goal(), offset);
+        let law = PointLaw::new(point.gains(), goal);
+        let run = run_point(
+            law,
+            point.config(),
+            shift(&point.start(), offset),
+            &point.settings(),
+        )
+        .expect("runs");
+        assert!(run.arrival_time.is_some(), "{offset:?}: no arrival");
+        let e = error_frame(&run.final_pose(), &goal);
+        let grid = 4_212_345.7_f64 * f64::EPSILON;
+        let config = point.config();
+        assert!(
+            e.x_e.hypot(e.y_e) <= config.arrival_distance + grid,
+            "{offset:?}: {e:?}"
+        );
+        assert!(
+            e.theta_e.abs() <= config.arrival_heading,
+            "{offset:?}: {e:?}"
+        );
+    }
+}
+
+/// Checks proofs/coordinates.md §2: the corridor moved to UTM-like coordinates, in a user's own
+/// loop at 1 kHz (the pose held in global coordinates), switches within 1e-5 s of the original
+/// loop, arrives within the sequencer's arrival distance (the floor at the goal's coordinates,
+/// below 1e-6 m) and 1e-6 rad, and then commands exactly zero.
+#[test]
+fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
+    let corridor = Scenario::from_toml(&shipped("corridor.toml")).expect("valid");
+    let path = corridor.path().expect("a path");
+    let run = |offset: (f64, f64)| {
+        let moved: Vec<Waypoint<f64>> = path
+            .waypoints()
+            .iter()
+            .map(|w| Waypoint {
+                pose: shift(&w.pose, offset),
+                ..*w
+            })
+            .collect();
+        let goal = shift(&path.goal(), offset);
+        let p = Path::new(&moved, goal, &corridor.gains()).expect("valid");
+        let mut seq = Sequencer::new(p, corridor.gains(), Config::default()).expect("valid");
+        let mut q = shift(&corridor.start(), offset);
+        let (mut switches, mut arrived, mut after) = (Vec::new(), None, 0.0_f64);
+        for k in 0..60_000 {
+            let t = k as f64 * 1e-3;
+            let step = seq.step(t, &q);
+            if step.switch.is_some() {
+                switches.push(t);
+            }
+            if step.phase == Phase::Arrived {
+                arrived.get_or_insert(t);
+                after = after
+                    .max(step.command.v.abs())
+                    .max(step.command.omega.abs());
+            }
+            q = q.advance(step.command, 1e-3);
+        }
+        let e = error_frame(&q, &goal);
+        (switches, arrived, after, e, seq.arrival_distance())
+    };
+    let (original, ..) = run((0.0, 0.0));
+    for offset in OFFSETS {
+        let (switches, arrived, after, e, distance) = run(offset);
+        assert!(arrived.is_some(), "{offset:?}: no arrival");
+        assert_eq!(after, 0.0);
+        assert!(distance < 1e-6, "{offset:?}: arrival distance {distance}");
+        assert!(
+            e.x_e.hypot(e.y_e) <= distance && e.theta_e.abs() <= 1e-6,
+            "{offset:?}: {e:?}"
+        );
+        assert_eq!(switches.len(), original.len());
+        for (a, b) in switches.iter().zip(&original) {
+            assert!(
+                (a - b).abs() <= SWITCH_TIME_REQUIRED,
+                "{offset:?}: {a} vs {b}"
+            );
+        }
+    }
+}
+
+/// Checks proofs/coordinates.md §3: the simulator's local origin is p's position rounded to a
+/// multiple of 2¹⁶ m, (0, 0) within 2¹⁵ m of the origin, and translating by it is exact for
+/// coordinates within 2¹⁵ m of it.
+#[test]
+fn local_origin_translates_exactly() {
+    proptest!(|(x in -1e7..=1e7_f64, y in -1e7..=1e7_f64, dx in -3e4..=3e4_f64)| {
+        let (ox, oy) = local_origin(&Pose::new(x, y, 0.0));
+        prop_assert_eq!(ox % 65536.0, 0.0);
+        prop_assert!((x - ox).abs() <= 32768.0 && (y - oy).abs() <= 32768.0);
+        if x.abs() < 32768.0 {
+            prop_assert_eq!(ox, 0.0);
+        }
+        // p − o is exact: the rounding error of the difference (Knuth's two-sum) is zero.
+        let p = x + dx;
+        let s = p - ox;
+        let b = s - p;
+        prop_assert_eq!((p - (s - b)) + (-ox - b), 0.0);
+    });
+}

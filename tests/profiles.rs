@@ -1,0 +1,576 @@
+//! The default rules of the sequencer, [`ProfileFrom::Switch`] with [`TerminalLaw::Cruise`]
+//! (proofs/profiles.md), against the printed ones ([`Config::paper`], proofs/ERRATA.md §D1–§D4):
+//! speed continuity at every switch and phase change, no stall, arrival, and the time of the
+//! terminal approach. Runs are a user's own loop (`Sequencer::step` at every sample,
+//! `Pose::advance` between) at 1 kHz, and `sim::run_path` in continuous time.
+
+mod common;
+
+use common::strategies::*;
+use core::f64::consts::PI;
+use proptest::prelude::*;
+use proptest::test_runner::{TestCaseError, TestRunner};
+use sordalen::path::Profile;
+use sordalen::scenario::Scenario;
+use sordalen::sequencer::{Config, Phase, ProfileFrom, TerminalLaw, cruise_factor};
+use sordalen::sim::{Mode, Settings, run_path};
+use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, circle, error_frame};
+
+/// The sample period of a user's loop [s]: 1 kHz, the target rate.
+const H: f64 = 1e-3;
+
+/// The requirement on |Δv| between consecutive 1 ms samples across a switch or a phase change
+/// [m/s] (the robot-ready issue's target).
+const JUMP_REQUIRED: f64 = 1e-3;
+
+/// The requirement: v = 0 (|v| ≤ [`STALL_SPEED`]) for this long outside a stand-still or the
+/// alignment is a stall [s].
+const STALL_TIME: f64 = 0.2;
+
+/// A speed this small counts as standing [m/s]: far below the smallest speed the laws command
+/// while moving (`stop_speed` = 1e-4 at a stop, γ·|a| ≥ 0.5·1.5e-8 only at the arrival distance,
+/// which ends in the alignment).
+const STALL_SPEED: f64 = 1e-9;
+
+/// The requirement on the terminal approach: at most this multiple of the reference time.
+const TERMINAL_RATIO_REQUIRED: f64 = 1.5;
+
+/// Trajectory-level proptest cases: each case runs a whole path at 1 kHz (≈ 10 ms).
+const TRAJECTORY_CASES: u32 = 128;
+
+/// The time after which a run that has not arrived fails [s]: the bound T_MAX of
+/// tests/path_following.rs (1200 s) for the same generated domain.
+const T_MAX: f64 = 1200.0;
+
+/// After arrival the loop runs on for this long, to see that the command stays zero [s].
+const AFTER_ARRIVAL: f64 = 5.0;
+
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+fn runner(default: u32) -> TestRunner {
+    TestRunner::new(ProptestConfig {
+        cases: cases(default),
+        source_file: Some(file!()),
+        ..ProptestConfig::default()
+    })
+}
+
+/// One sample of a user's loop.
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    t: f64,
+    pose: Pose<f64>,
+    v: f64,
+    omega: f64,
+    index: usize,
+    phase: Phase,
+}
+
+/// A user's loop: `Sequencer::step(t, &q)` at period `h`, the command held for one period
+/// (`Pose::advance`), until `AFTER_ARRIVAL` after arrival or `t_max`.
+fn user_loop(mut seq: Sequencer<'_, f64>, start: Pose<f64>, h: f64, t_max: f64) -> Vec<Sample> {
+    let mut q = start;
+    let mut out = Vec::new();
+    let mut arrived_at = None;
+    for k in 0.. {
+        let t = k as f64 * h;
+        if t > t_max || arrived_at.is_some_and(|a| t > a + AFTER_ARRIVAL) {
+            break;
+        }
+        let step = seq.step(t, &q);
+        if step.phase == Phase::Arrived && arrived_at.is_none() {
+            arrived_at = Some(t);
+        }
+        out.push(Sample {
+            t,
+            pose: q,
+            v: step.command.v,
+            omega: step.command.omega,
+            index: step.index,
+            phase: step.phase,
+        });
+        q = q.advance(step.command, h);
+    }
+    out
+}
+
+/// What a run violated of the robot-ready criteria, if anything.
+fn robot_ready(samples: &[Sample], goal: &Pose<f64>) -> Result<(), String> {
+    let arrival = samples
+        .iter()
+        .position(|s| s.phase == Phase::Arrived)
+        .ok_or_else(|| "no arrival".to_owned())?;
+    for s in &samples[arrival..] {
+        if s.v != 0.0 || s.omega != 0.0 {
+            return Err(format!("a command after arrival at t = {}: {s:?}", s.t));
+        }
+    }
+    let end = samples[arrival].pose;
+    let e = error_frame(&end, goal);
+    if e.x_e.hypot(e.y_e) > 1e-6 || e.theta_e.abs() > 1e-6 {
+        return Err(format!("arrived at {end:?}, not at {goal:?}"));
+    }
+    for w in samples.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        if (a.phase != b.phase || a.index != b.index) && (b.v - a.v).abs() > JUMP_REQUIRED {
+            return Err(format!(
+                "v jumps by {:e} at t = {} ({:?} I = {} → {:?} I = {})",
+                b.v - a.v,
+                b.t,
+                a.phase,
+                a.index,
+                b.phase,
+                b.index
+            ));
+        }
+    }
+    let mut still_since: Option<f64> = None;
+    for s in samples {
+        let exempt = matches!(s.phase, Phase::StandStill | Phase::Align | Phase::Arrived);
+        if s.v.abs() <= STALL_SPEED && !exempt {
+            let since = *still_since.get_or_insert(s.t);
+            if s.t - since >= STALL_TIME {
+                return Err(format!(
+                    "stalls from t = {since} ({:?}, I = {})",
+                    s.phase, s.index
+                ));
+            }
+        } else {
+            still_since = None;
+        }
+    }
+    Ok(())
+}
+
+/// A generated path with a start within 5 cm and 0.3 rad of p_1 (or exactly at p_1).
+fn path_and_start() -> impl Strategy<Value = (PathData, Pose<f64>)> {
+    let offset = prop_oneof![
+        1 => Just((0.0, 0.0, 0.0)),
+        3 => (0.0..=0.05, -PI..=PI, -0.3..=0.3),
+    ];
+    (valid_path(), offset).prop_map(|(data, (r, dir, dth))| {
+        let p1 = data.0[0].pose;
+        let start = Pose::new(p1.x + r * dir.cos(), p1.y + r * dir.sin(), p1.theta + dth);
+        (data, start)
+    })
+}
+
+fn shipped(name: &str) -> Scenario {
+    let path = format!("{}/scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
+    Scenario::from_toml(&std::fs::read_to_string(path).expect("a shipped scenario"))
+        .expect("a valid scenario")
+}
+
+const PATH_SCENARIOS: [&str; 3] = ["corridor.toml", "cusp.toml", "stand_still.toml"];
+
+// ---------------------------------------------------------------------------------------------
+// §4 Continuity, no stall, arrival.
+
+/// Checks proofs/profiles.md §4: on every shipped path scenario, in a user's loop at 1 kHz and
+/// in continuous time, the default rules arrive, never stall, never jump v by more than 1e-3 m/s
+/// between samples across a switch or a phase change, and command exactly zero after arrival;
+/// in continuous time v(t⁺) = v(t⁻) at every switch to within [`CONTINUOUS_JUMP_TOL`].
+#[test]
+fn shipped_paths_are_robot_ready() {
+    for name in PATH_SCENARIOS {
+        let scenario = shipped(name);
+        let path = scenario.path().expect("a path scenario");
+        let goal = path.goal();
+        let seq = Sequencer::new(path, scenario.gains(), scenario.config()).expect("valid");
+        let samples = user_loop(seq, scenario.start(), H, T_MAX);
+        if let Err(e) = robot_ready(&samples, &goal) {
+            panic!("{name}, user's loop at 1 kHz: {e}");
+        }
+        let settings = Settings {
+            duration: 120.0,
+            mode: Mode::Continuous { step: H },
+            noise: None,
+        };
+        let out = run_path(seq, scenario.start(), &settings).expect("valid settings");
+        assert!(out.arrival_time.is_some(), "{name}, continuous: no arrival");
+        for s in &out.switches {
+            assert!(
+                (s.v_after - s.v_before).abs() <= CONTINUOUS_JUMP_TOL,
+                "{name}, continuous: {s:?}"
+            );
+        }
+    }
+}
+
+/// |v(t⁺) − v(t⁻)| at a continuous-time switch [m/s]: the new profile starts at the speed
+/// commanded at the switch, so only rounding remains (a few ulps of |v| ≤ 2 m/s), or at a stop
+/// left at rest the jump to the stand-still, at most `stop_speed` = 1e-4 m/s.
+const CONTINUOUS_JUMP_TOL: f64 = 1e-4;
+
+/// Checks proofs/profiles.md §4: on generated paths with stops, cusps and stand-stills, from
+/// starts at and near p_1, the default rules in a user's loop at 1 kHz arrive within 1e-6 m and
+/// rad, never stall, never jump v by more than 1e-3 m/s across a switch or a phase change, and
+/// command exactly zero after arrival.
+#[test]
+fn generated_paths_are_robot_ready() {
+    runner(TRAJECTORY_CASES)
+        .run(&path_and_start(), |((waypoints, goal, gains), start)| {
+            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+            let samples = user_loop(seq, start, H, T_MAX);
+            robot_ready(&samples, &goal).map_err(TestCaseError::fail)
+        })
+        .unwrap();
+}
+
+// ---------------------------------------------------------------------------------------------
+// §1 The cubic from the switch.
+
+/// Checks proofs/profiles.md §1: at every switch onto a moving leg the live profile starts at
+/// the speed commanded just before it and its cubics cover the arc length measured there, so
+/// that the command at the switch sample equals the one before it (to rounding).
+#[test]
+fn cubic_starts_at_the_switch_speed_and_covers_the_measured_arc() {
+    runner(TRAJECTORY_CASES)
+        .run(&path_and_start(), |((waypoints, goal, gains), start)| {
+            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let mut seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+            let mut q = start;
+            let mut v_last = 0.0;
+            for k in 0..(T_MAX / H) as usize {
+                let t = k as f64 * H;
+                let step = seq.step(t, &q);
+                if step.switch.is_some() {
+                    let leg = *seq.leg().expect("a leg after a switch");
+                    if let (
+                        Profile::Cubics {
+                            v_mid,
+                            tau_a,
+                            tau_f,
+                        },
+                        0.0,
+                    ) = (leg.profile, leg.dwell)
+                    {
+                        let a = circle::eval(&error_frame(&q, &leg.target)).a;
+                        prop_assert_eq!(leg.v_prev, v_last, "the cubic starts at v(t⁻)");
+                        // The distance the two cubics cover: each its duration times its mean.
+                        let covered = tau_a * (v_last + v_mid) / 2.0
+                            + (tau_f - tau_a) * (v_mid + leg.v_next) / 2.0;
+                        prop_assert!(
+                            0.0 <= tau_a && tau_a < tau_f,
+                            "τ_a = {tau_a}, τ_f = {tau_f}"
+                        );
+                        prop_assert!(
+                            (covered + a).abs() <= 16.0 * f64::EPSILON * a.abs(),
+                            "covers {covered}, measured a = {a}"
+                        );
+                        prop_assert!((step.command.v - v_last).abs() <= 4.0 * f64::EPSILON);
+                    }
+                }
+                if step.phase == Phase::Arrived {
+                    break;
+                }
+                v_last = step.command.v;
+                q = q.advance(step.command, H);
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
+// ---------------------------------------------------------------------------------------------
+// §5 The cruise terminal law.
+
+/// Checks proofs/profiles.md §5: the factor f = ψ_w(x)/x of the cruise law is 1 (eq. (14)) for
+/// x ≤ 1 − w and 1/x (cruise) for x ≥ 1 + w; ψ_w = x·f is continuous with a continuous slope,
+/// concave, and between min(x, 1) − w/4 and min(x, 1).
+#[test]
+fn cruise_saturation_is_c1_and_between_its_limbs() {
+    proptest!(|(w in 1e-3..=0.5_f64, x in 0.0..=4.0_f64)| {
+        let psi = |x: f64| x * cruise_factor(x, w);
+        let p = psi(x);
+        prop_assert!(p <= x.min(1.0) + 1e-15 && p >= x.min(1.0) - w / 4.0 - 1e-15, "ψ({x}) = {p}");
+        if x <= 1.0 - w {
+            prop_assert_eq!(cruise_factor(x, w), 1.0);
+        }
+        if x >= 1.0 + w {
+            prop_assert!((p - 1.0).abs() <= f64::EPSILON, "ψ({x}) = {p}");
+        }
+        // The slope by central differences: within [0, 1], and continuous at the joints.
+        let d = 1e-7;
+        let slope = (psi(x + d) - psi((x - d).max(0.0))) / (x + d - (x - d).max(0.0));
+        prop_assert!((-1e-6..=1.0 + 1e-6).contains(&slope), "ψ'({x}) = {slope}");
+    });
+    for w in [1e-3, 0.1, 0.5] {
+        for joint in [1.0 - w, 1.0 + w] {
+            let psi = |x: f64| x * cruise_factor(x, w);
+            let d = 1e-9;
+            let left = (psi(joint) - psi(joint - d)) / d;
+            let right = (psi(joint + d) - psi(joint)) / d;
+            assert!(
+                (left - right).abs() < 1e-5,
+                "w = {w}, x = {joint}: {left} vs {right}"
+            );
+        }
+    }
+}
+
+/// A last leg from a cubic: p_1 (at rest, where the cart starts) → p_2 (speed `v`, accuracy
+/// `eps`) along a line of 1 m, then p_2 → p_3 along a leg of arc length `length` and turn `turn`.
+fn last_leg_path(v: f64, eps: f64, length: f64, turn: f64) -> (Vec<Waypoint<f64>>, Pose<f64>) {
+    let sigma = v.signum();
+    let poses = path_poses(
+        Pose::new(0.0, 0.0, 0.0),
+        &[(sigma, 1.0, 0.0), (sigma, length, turn)],
+    );
+    (
+        vec![
+            Waypoint::new(poses[0], 0.0, 1e-3),
+            Waypoint::new(poses[1], v, eps),
+        ],
+        poses[2],
+    )
+}
+
+/// The reference time of the terminal approach [s]: the fastest approach from arc length `a`
+/// with |v| ≤ `v`, decaying at rate γ: cruise at |v| until |a| = |v|/γ, then the exponential
+/// a(t) = (|v|/γ)e^{−γt} down to the arrival distance `r`.
+fn terminal_reference(a: f64, v: f64, gamma: f64, r: f64) -> f64 {
+    let knee = v / gamma;
+    (a.abs() - knee).max(0.0) / v + (a.abs().min(knee) / r).ln() / gamma
+}
+
+/// The terminal approach of the last-leg path: time from the last switch to the arrival
+/// distance (where the alignment starts) over the reference time from the state at that switch.
+fn terminal_ratio(
+    config: Config<f64>,
+    gains: Gains<f64>,
+    v: f64,
+    eps: f64,
+    len: f64,
+    turn: f64,
+) -> f64 {
+    let (waypoints, goal) = last_leg_path(v, eps, len, turn);
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid last leg");
+    let seq = Sequencer::new(path, gains, config).expect("valid");
+    let samples = user_loop(seq, waypoints[0].pose, H, 2000.0);
+    let switch = samples
+        .iter()
+        .position(|s| s.index == 3)
+        .expect("the last switch");
+    // The approach ends at the arrival distance, where the alignment starts.
+    let arrival = samples
+        .iter()
+        .position(|s| matches!(s.phase, Phase::Align | Phase::Arrived))
+        .expect("arrives");
+    let s = samples[switch];
+    let a = circle::eval(&error_frame(&s.pose, &goal)).a;
+    let time = samples[arrival].t - s.t;
+    time / terminal_reference(a, v.abs(), gains.gamma(), config.arrival_distance)
+}
+
+/// Checks proofs/profiles.md §5: on generated last legs (γ ∈ [1, 4], |v_{n−1}| ∈ [0.1, 1],
+/// |d_{n−1}| ≤ 2 with γ|d_{n−1}| > |v_{n−1}|, lines and arcs, forward and reversing) the cruise
+/// law takes the cart from the last switch to the arrival distance in at most 1.5× the reference
+/// time (cruise
+/// at |v_{n−1}| to |a| = |v_{n−1}|/γ, then the exponential at rate γ). The median and the worst
+/// ratio are printed.
+#[test]
+fn terminal_cruise_is_within_1_5_of_the_fastest_approach() {
+    let ratios = std::cell::RefCell::new(Vec::new());
+    let leg = (
+        1.0..=4.0_f64,
+        0.1..=1.0_f64,
+        sign(),
+        0.0..=1.0_f64,
+        -0.8 * PI..=0.8 * PI,
+        1e-3..=1e-2_f64,
+    );
+    runner(64)
+        .run(&leg, |(gamma, speed, sigma, u, turn, eps)| {
+            // |d| in (|v|/γ, 2]: above the terminal condition with a margin of 2ε.
+            let low = speed / gamma + 2.0 * eps;
+            let length = low + u * (2.0 - low).max(0.0);
+            let gains = Gains::new(gamma, 2.0).expect("valid gains");
+            let r = terminal_ratio(Config::default(), gains, sigma * speed, eps, length, turn);
+            ratios.borrow_mut().push(r);
+            prop_assert!(
+                r <= TERMINAL_RATIO_REQUIRED,
+                "ratio {r} at γ = {gamma}, v = {speed}, d = {length}"
+            );
+            Ok(())
+        })
+        .unwrap();
+    let mut r = ratios.into_inner();
+    r.sort_by(f64::total_cmp);
+    eprintln!(
+        "terminal cruise / reference over {} legs: median {:.3}, worst {:.3}",
+        r.len(),
+        r[r.len() / 2],
+        r[r.len() - 1]
+    );
+}
+
+/// Checks proofs/ERRATA.md §D4: the printed terminal law, eq. (24), crawls when λ is small. The
+/// issue's leg (d_{n−1} = −1.76 m, v_{n−1} = 0.246 m/s, γ = 2: λ ≈ 0.01 s⁻¹) takes more than
+/// 1.5× the reference time (2.8× measured), and the cruise law on the same leg stays within it.
+#[test]
+fn printed_terminal_law_crawls_when_lambda_is_small() {
+    let gains = Gains::new(2.0, 2.0).expect("valid gains");
+    let printed = terminal_ratio(Config::paper(), gains, 0.246, 0.01, 1.76, 0.0);
+    let cruise = terminal_ratio(Config::default(), gains, 0.246, 0.01, 1.76, 0.0);
+    assert!(
+        printed > TERMINAL_RATIO_REQUIRED,
+        "eq. (24): ratio {printed}"
+    );
+    assert!(cruise <= TERMINAL_RATIO_REQUIRED, "cruise: ratio {cruise}");
+    eprintln!("d = −1.76, v = 0.246, γ = 2: eq. (24) {printed:.2}, cruise {cruise:.2}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The printed rules' flaws (proofs/ERRATA.md §D1–§D3).
+
+/// Checks proofs/ERRATA.md §D1: under the printed rule the cart stalls short of the stop of
+/// scenarios/cusp.toml: the cubic of eq. (20) covers d_2 from a switch up to ε_2 before p_2, so it
+/// ends short of p_3's ε-neighbourhood with v = 0, and stands there for the whole overrun
+/// ℑ = 1 s. The default rules do not stall there.
+#[test]
+fn printed_rule_stalls_short_of_a_stop() {
+    let scenario = shipped("cusp.toml");
+    let path = scenario.path().expect("a path");
+    // The scenario's own run: continuous time, RK4 at 1 ms.
+    let stall = |config: Config<f64>| {
+        let seq = Sequencer::new(path, scenario.gains(), config).expect("valid");
+        let out = run_path(seq, scenario.start(), &scenario.settings()).expect("runs");
+        let mut longest = 0.0_f64;
+        let mut since = None;
+        for s in &out.samples {
+            let exempt = matches!(s.phase, Phase::StandStill | Phase::Align | Phase::Arrived);
+            if s.command.v == 0.0 && !exempt {
+                longest = longest.max(s.t - *since.get_or_insert(s.t));
+            } else {
+                since = None;
+            }
+        }
+        longest
+    };
+    let printed = stall(Config::paper());
+    assert!(
+        printed >= 0.99,
+        "the printed rule stands still for {printed} s"
+    );
+    let default = stall(Config::default());
+    assert!(
+        default < STALL_TIME,
+        "the default rules stand still for {default} s"
+    );
+}
+
+/// Checks proofs/ERRATA.md §D2: under the printed rule v jumps at the switches of the corridor
+/// (into the first cubic from the start law, into the terminal law: first order in ε) and at the
+/// overrun's end on the cusp (the feedback law starts at full gain): each jump is above the
+/// 1e-3 m/s requirement somewhere on the shipped scenarios; the default rules stay within it.
+#[test]
+fn printed_rule_jumps_at_switches_and_phase_changes() {
+    let worst = |name: &str, config: Config<f64>| {
+        let scenario = shipped(name);
+        let path = scenario.path().expect("a path");
+        let seq = Sequencer::new(path, scenario.gains(), config).expect("valid");
+        let samples = user_loop(seq, scenario.start(), H, T_MAX);
+        samples
+            .windows(2)
+            .filter(|w| w[0].phase != w[1].phase || w[0].index != w[1].index)
+            .map(|w| (w[1].v - w[0].v).abs())
+            .fold(0.0, f64::max)
+    };
+    for name in PATH_SCENARIOS {
+        let printed = worst(name, Config::paper());
+        let default = worst(name, Config::default());
+        eprintln!(
+            "{name}: largest |Δv| at a switch or phase change: printed {printed:.2e}, default {default:.2e}"
+        );
+        assert!(printed > JUMP_REQUIRED, "{name}: printed {printed}");
+        assert!(default <= JUMP_REQUIRED, "{name}: default {default}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §6 The printed rule stays selectable.
+
+/// Checks proofs/profiles.md §6: `profile_from = "waypoint"` with `terminal = "eq24"` in a
+/// scenario file gives `Config::paper()`, whose corridor run switches on the printed schedule:
+/// each leg lasts τ_f of eq. (20) less the ε-lag, at most (ε_{i−1} + ε_i)/|v_i|; the default rules
+/// switch at other times.
+#[test]
+fn printed_rule_is_selectable_and_keeps_the_papers_switch_times() {
+    let base = std::fs::read_to_string(format!(
+        "{}/scenarios/corridor.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("the corridor");
+    let printed_text = base.replace(
+        "[gains]\n",
+        "[gains]\nprofile_from = \"waypoint\"\nterminal = \"eq24\"\n",
+    );
+    let printed = Scenario::from_toml(&printed_text).expect("valid");
+    assert_eq!(printed.config(), Config::paper());
+    let corridor = Scenario::from_toml(&base).expect("valid");
+    assert_eq!(corridor.config().profile_from, ProfileFrom::Switch);
+    assert_eq!(corridor.config().terminal, TerminalLaw::Cruise);
+    let run = |s: &Scenario| {
+        s.run()
+            .expect("runs")
+            .switches
+            .iter()
+            .map(|r| r.t)
+            .collect::<Vec<_>>()
+    };
+    let (t_printed, t_default) = (run(&printed), run(&corridor));
+    // The printed schedule: each leg's cubic lasts τ_f = −2d/(v_{i−1} + v_i) from its switch, and
+    // the cart reaches |a| = ε before the cubic's end, ε/|v_i| early on these constant-speed legs.
+    let path = printed.path().expect("a path");
+    for (k, w) in t_printed.windows(2).enumerate() {
+        let i = k + 2;
+        let leg = path.leg(i).expect("a leg");
+        let Profile::Cubic { tau_f } = leg.profile else {
+            panic!("cubic")
+        };
+        let lag = path.eps(i).expect("ε") / leg.v_next.abs();
+        // The leg starts up to ε_{i−1} ahead of p_{i−1} and ends ε_i before p_i.
+        let head = path.eps(i - 1).expect("ε") / leg.v_next.abs();
+        let dt = w[1] - w[0];
+        assert!(
+            (dt - tau_f).abs() <= lag + head,
+            "leg {i}: {dt} s, τ_f = {tau_f} s, lags {lag} + {head} s"
+        );
+    }
+    assert_eq!(t_printed.len(), t_default.len());
+    for (p, d) in t_printed.iter().zip(&t_default).skip(1) {
+        assert!(d != p, "the default rules switch at other times");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §3 The stop rule.
+
+/// Checks proofs/profiles.md §3: at a stop followed by a stand-still or a reversal the default
+/// rules switch only once the commanded speed is at most `stop_speed`, so the stand-still is
+/// entered with |v| ≤ `stop_speed`; on the shipped cusp and stand-still scenarios and on
+/// generated paths, in a user's loop.
+#[test]
+fn stops_are_left_at_rest() {
+    runner(TRAJECTORY_CASES)
+        .run(&path_and_start(), |((waypoints, goal, gains), start)| {
+            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let config = Config::default();
+            let seq = Sequencer::new(path, gains, config).expect("valid");
+            let samples = user_loop(seq, start, H, T_MAX);
+            for w in samples.windows(2) {
+                if w[1].index != w[0].index && w[1].phase == Phase::StandStill {
+                    prop_assert!(w[0].v.abs() <= config.stop_speed, "{:?}", w);
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+}
