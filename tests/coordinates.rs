@@ -107,7 +107,7 @@ fn point_law_arrives_and_stays_in_a_users_loop() {
         .unwrap();
 }
 
-/// Checks proofs/point-arrival.md §Statement 1: the raw law of eqs. (14)–(15) in the same loop
+/// Checks proofs/ERRATA.md §D3: the raw law of eqs. (14)–(15) in the same loop
 /// does not settle at the goal: at (2, 1) its heading drifts off by more than 0.1 rad (1.06 rad
 /// measured) once the position error is rounding, and at a UTM-like goal the cart stops short
 /// of 1e-7 m with its heading off; `PointLaw::command` ends within 1e-6 of both.
@@ -333,5 +333,24 @@ fn local_origin_translates_exactly() {
         let s = p - ox;
         let b = s - p;
         prop_assert_eq!((p - (s - b)) + (-ox - b), 0.0);
+    });
+}
+
+/// Checks proofs/coordinates.md §1: the error frame of a pose within 100 m of a reference
+/// anywhere up to 1e7 m from the origin is bit for bit that of the pair translated by the local
+/// origin: the differences of the coordinates are exact, so the offset costs nothing but the
+/// grid of the poses themselves.
+#[test]
+fn error_frame_is_exact_far_from_the_origin() {
+    proptest!(|(x in -1e7..=1e7_f64, y in -1e7..=1e7_f64, th in heading(), dx in -100.0..=100.0_f64, dy in -100.0..=100.0_f64, dth in heading())| {
+        let q_r = Pose::new(x, y, th);
+        let q = Pose::new(x + dx, y + dy, dth);
+        let (ox, oy) = local_origin(&q_r);
+        let near = |p: &Pose<f64>| Pose::new(p.x - ox, p.y - oy, p.theta);
+        let far = error_frame(&q, &q_r);
+        let local = error_frame(&near(&q), &near(&q_r));
+        prop_assert_eq!(far.x_e.to_bits(), local.x_e.to_bits());
+        prop_assert_eq!(far.y_e.to_bits(), local.y_e.to_bits());
+        prop_assert_eq!(far.theta_e.to_bits(), local.theta_e.to_bits());
     });
 }

@@ -912,12 +912,13 @@ fn crossing_rule_fires_in_continuous_mode() {
     }
 
     // On the terminal leg the rule does not apply: with p_2 = (2, 0, 0) the goal and k = 0.1 the
-    // cart crosses p_2's y axis 0.27 m beside it at t ≈ 4.6 s, goes on, and arrives at p_2.
+    // cart crosses p_2's y axis 0.27 m beside it at t ≈ 4.6 s under the printed terminal law,
+    // goes on, and arrives at p_2.
     let waypoints = [waypoint(0.0, 0.0, 0.0, 1.0, 1.0)];
     let gains = Gains::new(1.0, 0.1).expect("valid gains");
     let goal = Pose::new(2.0, 0.0, 0.0);
     let path = Path::new(&waypoints, goal, &gains).expect("a valid line");
-    let seq = Sequencer::new(path, gains, Config::default()).expect("valid configuration");
+    let seq = Sequencer::new(path, gains, Config::paper()).expect("valid configuration");
     let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(H, 300.0)).expect("valid");
     let beside = out.samples.windows(2).any(|w| {
         let (e0, e1) = (
