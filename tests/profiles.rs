@@ -69,6 +69,8 @@ struct Sample {
     omega: f64,
     index: usize,
     phase: Phase,
+    /// max(|v(0)|, |v_{i−1}|, |v_i|) of the live leg's profile (proofs/profiles.md §6).
+    profile_max: f64,
 }
 
 /// A user's loop: `Sequencer::step(t, &q)` at period `h`, the command held for one period
@@ -86,6 +88,13 @@ fn user_loop(mut seq: Sequencer<'_, f64>, start: Pose<f64>, h: f64, t_max: f64) 
         if step.phase == Phase::Arrived && arrived_at.is_none() {
             arrived_at = Some(t);
         }
+        let profile_max = seq.leg().map_or(0.0, |leg| {
+            let mid = match leg.profile {
+                Profile::Cubics { v_mid, .. } => v_mid.abs(),
+                _ => 0.0,
+            };
+            leg.v_prev.abs().max(leg.v_next.abs()).max(mid)
+        });
         out.push(Sample {
             t,
             pose: q,
@@ -93,6 +102,7 @@ fn user_loop(mut seq: Sequencer<'_, f64>, start: Pose<f64>, h: f64, t_max: f64) 
             omega: step.command.omega,
             index: step.index,
             phase: step.phase,
+            profile_max,
         });
         q = q.advance(step.command, h);
     }
@@ -126,6 +136,16 @@ fn robot_ready(samples: &[Sample], goal: &Pose<f64>) -> Result<(), String> {
                 a.index,
                 b.phase,
                 b.index
+            ));
+        }
+    }
+    for s in samples {
+        if matches!(s.phase, Phase::Transit | Phase::Overrun)
+            && s.v.abs() > s.profile_max * (1.0 + 4.0 * f64::EPSILON)
+        {
+            return Err(format!(
+                "|v| = {} above the profile's {} at t = {}",
+                s.v, s.profile_max, s.t
             ));
         }
     }
@@ -209,8 +229,9 @@ const CONTINUOUS_JUMP_TOL: f64 = 1e-4;
 
 /// Checks proofs/profiles.md §4: on generated paths with stops, cusps and stand-stills, from
 /// starts at and near p_1, the default rules in a user's loop at 1 kHz arrive within 1e-6 m and
-/// rad, never stall, never jump v by more than 1e-3 m/s across a switch or a phase change, and
-/// command exactly zero after arrival.
+/// rad, never stall, never jump v by more than 1e-3 m/s across a switch or a phase change, keep
+/// |v| ≤ max(|v(0)|, |v_{i−1}|, |v_i|) on the profile phases (§6), and command exactly zero after
+/// arrival.
 #[test]
 fn generated_paths_are_robot_ready() {
     runner(TRAJECTORY_CASES)
@@ -413,7 +434,8 @@ fn terminal_cruise_is_within_1_5_of_the_fastest_approach() {
 
 /// Checks proofs/ERRATA.md §D4: the printed terminal law, eq. (24), crawls when λ is small. The
 /// issue's leg (d_{n−1} = −1.76 m, v_{n−1} = 0.246 m/s, γ = 2: λ ≈ 0.01 s⁻¹) takes more than
-/// 1.5× the reference time (2.8× measured), and the cruise law on the same leg stays within it.
+/// 1.5× the reference time (2.67× measured), and the cruise law on the same leg stays within it
+/// (1.00×).
 #[test]
 fn printed_terminal_law_crawls_when_lambda_is_small() {
     let gains = Gains::new(2.0, 2.0).expect("valid gains");
