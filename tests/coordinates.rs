@@ -321,15 +321,16 @@ fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
 /// coordinates within 2¹⁵ m of it.
 #[test]
 fn local_origin_translates_exactly() {
-    proptest!(|(x in -1e7..=1e7_f64, y in -1e7..=1e7_f64, dx in -3e4..=3e4_f64)| {
+    proptest!(|(x in -1e7..=1e7_f64, y in -1e7..=1e7_f64, u in -32767.0..=32767.0_f64)| {
         let (ox, oy) = local_origin(&Pose::new(x, y, 0.0));
         prop_assert_eq!(ox % 65536.0, 0.0);
         prop_assert!((x - ox).abs() <= 32768.0 && (y - oy).abs() <= 32768.0);
         if x.abs() < 32768.0 {
             prop_assert_eq!(ox, 0.0);
         }
-        // p − o is exact: the rounding error of the difference (Knuth's two-sum) is zero.
-        let p = x + dx;
+        // For a coordinate p within 2¹⁵ m of o, p − o is exact: the rounding error of the
+        // difference (Knuth's two-sum) is zero.
+        let p = ox + u;
         let s = p - ox;
         let b = s - p;
         prop_assert_eq!((p - (s - b)) + (-ox - b), 0.0);
