@@ -9,7 +9,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt::Write as _;
 use std::fs;
-use std::io::{self, IsTerminal, Write};
+use std::io::{self, IsTerminal, Read as _, Write};
 use std::path::{Path as FsPath, PathBuf};
 use std::process::ExitCode;
 
@@ -21,7 +21,7 @@ use serde::Serialize;
 
 use sordalen::path::Profile;
 use sordalen::plot::{self, Run};
-use sordalen::scenario::Scenario;
+use sordalen::scenario::{self, Scenario, ScenarioError};
 use sordalen::sequencer::Config;
 use sordalen::sim::{self, Mode, Outcome, Settings};
 use sordalen::{Gains, PointLaw, Pose, circle, error_frame, law, wrap_angle};
@@ -111,13 +111,111 @@ fn other(e: impl Into<anyhow::Error>) -> Failure {
     Failure::Other(e.into())
 }
 
-/// Prints `error: <message>` on one line of stderr.
+/// Prints `error: <message>` on one line of stderr ([`one_line`]).
 fn report(message: &str) {
+    let _ = writeln!(io::stderr().lock(), "error: {}", one_line(message));
+}
+
+/// `message` on one line for a terminal (proofs/cli.md §2): whitespace runs become one space,
+/// every other control character is escaped (`\u{1b}`), and a number printed in full decimal
+/// (`1e100` as 101 digits, `5e-324` as 327) is shortened to its shortest round-trip form.
+fn one_line(message: &str) -> String {
     let line = message.split_whitespace().collect::<Vec<_>>().join(" ");
-    let _ = writeln!(io::stderr().lock(), "error: {line}");
+    let escaped: String = line
+        .chars()
+        .flat_map(|c| {
+            let e: Vec<char> = if c.is_control() {
+                c.escape_default().collect()
+            } else {
+                vec![c]
+            };
+            e
+        })
+        .collect();
+    shorten_numbers(&escaped)
+}
+
+/// Replaces each decimal number token of `text` whose shortest round-trip form (`{:?}`) is
+/// shorter, and reads back to the same value, by that form.
+fn shorten_numbers(text: &str) -> String {
+    let b = text.as_bytes();
+    let word = |c: u8| c.is_ascii_alphanumeric() || c == b'_' || c == b'.';
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    let mut copied = 0;
+    while i < b.len() {
+        if !b[i].is_ascii_digit() || (i > 0 && word(b[i - 1])) {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        let digits = |mut j: usize| {
+            while j < b.len() && b[j].is_ascii_digit() {
+                j += 1;
+            }
+            j
+        };
+        let mut j = digits(i);
+        if j + 1 < b.len() && b[j] == b'.' && b[j + 1].is_ascii_digit() {
+            j = digits(j + 1);
+        }
+        if j < b.len() && (b[j] == b'e' || b[j] == b'E') {
+            let k = if j + 1 < b.len() && (b[j + 1] == b'-' || b[j + 1] == b'+') {
+                j + 2
+            } else {
+                j + 1
+            };
+            if k < b.len() && b[k].is_ascii_digit() {
+                j = digits(k);
+            }
+        }
+        i = j;
+        if j < b.len() && word(b[j]) && b[j] != b'.' {
+            continue;
+        }
+        let token = &text[start..j];
+        let Ok(x) = token.parse::<f64>() else {
+            continue;
+        };
+        let short = format!("{x:?}");
+        let exact_integer = token.bytes().all(|c| c.is_ascii_digit())
+            && token.parse::<u128>().ok() == Some(x as u128);
+        let is_decimal = token.bytes().any(|c| !c.is_ascii_digit());
+        if x.is_finite() && short.len() < token.len() && (is_decimal || exact_integer) {
+            out.push_str(&text[copied..start]);
+            out.push_str(&short);
+            copied = j;
+        }
+    }
+    out.push_str(&text[copied..]);
+    out
+}
+
+/// Whether stdout can take the output (proofs/cli.md §2). A closed fd 1 is not an error to
+/// Rust's standard library: at start-up it opens /dev/null read-write in its place, and writes
+/// then succeed. That descriptor is recognised on Linux by its target and its access mode (a
+/// shell's `> /dev/null` opens it write-only).
+fn stdout_closed() -> bool {
+    let target = fs::read_link("/proc/self/fd/1");
+    let flags = fs::read_to_string("/proc/self/fdinfo/1");
+    match (target, flags) {
+        (Ok(target), Ok(info)) => {
+            let mode = info
+                .lines()
+                .find_map(|l| l.strip_prefix("flags:"))
+                .and_then(|f| u32::from_str_radix(f.trim(), 8).ok());
+            // O_ACCMODE = 3, O_RDWR = 2.
+            target == FsPath::new("/dev/null") && mode.is_some_and(|m| m & 3 == 2)
+        }
+        _ => false,
+    }
 }
 
 fn main() -> ExitCode {
+    if stdout_closed() {
+        report("cannot write to stdout: it is closed");
+        return ExitCode::from(1);
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return clap_failure(&e),
@@ -213,9 +311,30 @@ fn print(text: &str) -> Result<(), Failure> {
 }
 
 fn load(file: &FsPath) -> Result<Scenario, Failure> {
-    let text = fs::read_to_string(file)
-        .map_err(|e| input(anyhow!("cannot read scenario {}: {e}", file.display())))?;
-    Scenario::from_toml(&text).map_err(|e| input(anyhow!("{}: {e}", file.display())))
+    let unreadable = |e: io::Error| input(anyhow!("cannot read scenario {}: {e}", file.display()));
+    let invalid = |e: ScenarioError| input(anyhow!("{}: {e}", file.display()));
+    // Read at most one byte past the limit: memory stays linear in the limit, not the file.
+    let mut bytes = Vec::new();
+    fs::File::open(file)
+        .and_then(|f| {
+            io::Read::take(f, scenario::MAX_TEXT_BYTES as u64 + 1).read_to_end(&mut bytes)
+        })
+        .map_err(unreadable)?;
+    if bytes.len() > scenario::MAX_TEXT_BYTES {
+        return Err(invalid(ScenarioError::TooLong {
+            bytes: fs::metadata(file).map_or(bytes.len(), |m| {
+                usize::try_from(m.len()).unwrap_or(usize::MAX)
+            }),
+            limit: scenario::MAX_TEXT_BYTES,
+        }));
+    }
+    let text = String::from_utf8(bytes).map_err(|_| {
+        unreadable(io::Error::new(
+            io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        ))
+    })?;
+    Scenario::from_toml(&text).map_err(invalid)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -234,12 +353,28 @@ fn output(name: &'static str, text: String) -> Output {
     }
 }
 
-/// Writes every output to a temporary file `.NAME.PID.tmp` in `dir` (created if need be), and
-/// only when all of them are written and synced renames each onto `NAME`. On a failure before
-/// the renames every temporary file is removed and no file named `NAME` is touched.
-fn write_outputs(dir: &FsPath, outputs: &[Output]) -> Result<(), Failure> {
+/// The directories `create_dir_all(dir)` would create, deepest first.
+fn missing_dirs(dir: &FsPath) -> Vec<PathBuf> {
+    dir.ancestors()
+        .take_while(|d| !d.as_os_str().is_empty() && fs::symlink_metadata(d).is_err())
+        .map(FsPath::to_path_buf)
+        .collect()
+}
+
+/// Writes every output to a temporary file `.NAME.PID.tmp` in `dir` (created if need be), then
+/// writes `summary` to stdout, and only when all of that succeeded renames each file onto
+/// `NAME`. On a failure before the renames every temporary file is removed, the directories it
+/// created are removed again, and no file named `NAME` is touched (proofs/cli.md §3).
+fn write_outputs(dir: &FsPath, outputs: &[Output], summary: &str) -> Result<(), Failure> {
     let fail = |what: String, e: io::Error| other(anyhow!("{what}: {e}"));
+    let created = missing_dirs(dir);
+    let remove_created = || {
+        for d in &created {
+            let _ = fs::remove_dir(d);
+        }
+    };
     fs::create_dir_all(dir).map_err(|e| {
+        remove_created();
         fail(
             format!("cannot create output directory {}", dir.display()),
             e,
@@ -251,6 +386,7 @@ fn write_outputs(dir: &FsPath, outputs: &[Output]) -> Result<(), Failure> {
         for (tmp, _) in written {
             let _ = fs::remove_file(tmp);
         }
+        remove_created();
     };
     for o in outputs {
         let tmp = dir.join(format!(".{}.{pid}.tmp", o.name));
@@ -266,6 +402,11 @@ fn write_outputs(dir: &FsPath, outputs: &[Output]) -> Result<(), Failure> {
             return Err(fail(format!("cannot write {}", tmp.display()), e));
         }
     }
+    // stdout is part of the output: the summary is written before any file is replaced.
+    if let Err(e) = print(summary) {
+        cleanup(&written);
+        return Err(e);
+    }
     // A directory in the way would make its rename fail after others succeeded: check first.
     if let Some((_, dest)) = written.iter().find(|(_, dest)| dest.is_dir()) {
         cleanup(&written);
@@ -276,7 +417,9 @@ fn write_outputs(dir: &FsPath, outputs: &[Output]) -> Result<(), Failure> {
     }
     for (k, (tmp, dest)) in written.iter().enumerate() {
         if let Err(e) = fs::rename(tmp, dest) {
-            cleanup(&written[k..]);
+            for (tmp, _) in &written[k..] {
+                let _ = fs::remove_file(tmp);
+            }
             let done: Vec<&str> = outputs[..k].iter().map(|o| o.name).collect();
             return Err(fail(
                 format!(
@@ -365,11 +508,30 @@ struct Summary<'a> {
     samples: usize,
 }
 
-fn simulate(file: &FsPath, out: &FsPath) -> Result<(), Failure> {
+/// A scenario that passed every check `simulate` makes, run, with its outputs in memory.
+struct Prepared {
+    scenario: Scenario,
+    outputs: Vec<Output>,
+    /// The line `simulate` prints.
+    summary: String,
+}
+
+/// Everything `simulate` does short of writing: load and validate the file
+/// ([`Scenario::from_toml`], which calls [`Scenario::validate`]), run it ([`Scenario::run`], which
+/// rejects a run that left the bounds of the proofs), and build the five outputs, drawing
+/// included. `check` calls it too, so what `simulate` rejects as input `check` rejects with the
+/// same message (proofs/cli.md §8). Every failure here is invalid input: exit 2.
+fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
     let scenario = load(file)?;
-    let outcome = scenario
-        .run()
-        .map_err(|e| input(anyhow!("{}: {e}", file.display())))?;
+    let invalid = |e: ScenarioError| input(anyhow!("{}: {e}", file.display()));
+    let outcome = scenario.run().map_err(invalid)?;
+    let undrawable = |what: &'static str| {
+        move |e: plot::PlotError| {
+            invalid(ScenarioError::Undrawable {
+                what: format!("{what}: {e}"),
+            })
+        }
+    };
     let name = file.file_name().map_or_else(
         || file.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
@@ -405,32 +567,50 @@ fn simulate(file: &FsPath, out: &FsPath) -> Result<(), Failure> {
         label: &name,
         outcome: &outcome,
     }];
-    let outputs = [
+    let outputs = vec![
         output("trajectory.csv", trajectory_csv(&outcome, None)),
         output("switches.csv", switches_csv(&outcome)),
         output("summary.json", json),
         output(
             "path.svg",
             plot::path_svg(&path_title, &scenario.poses(), &runs)
-                .map_err(plot_error("path.svg"))?,
+                .map_err(undrawable("path.svg"))?,
         ),
         output(
             "velocities.svg",
-            plot::commands_svg(&velocity_title, &outcome).map_err(plot_error("velocities.svg"))?,
+            plot::commands_svg(&velocity_title, &outcome).map_err(undrawable("velocities.svg"))?,
         ),
     ];
-    write_outputs(out, &outputs)?;
     let arrival = outcome.arrival_time.map_or_else(
         || "not arrived".to_owned(),
         |t| format!("arrived at t = {t:.3} s"),
     );
-    print(&format!(
+    let summary = format!(
         "{name}: {arrival}, final error {final_distance:.3e} m, {final_heading_error:.3e} rad; \
          {} switches; wrote {} files to {}\n",
         outcome.switches.len(),
         outputs.len(),
         out.display()
-    ))
+    );
+    Ok(Prepared {
+        scenario,
+        outputs,
+        summary,
+    })
+}
+
+/// Prints each warning as one line `warning: …` on stderr.
+fn warn(warnings: &[String]) {
+    let mut err = io::stderr().lock();
+    for w in warnings {
+        let _ = writeln!(err, "warning: {}", one_line(w));
+    }
+}
+
+fn simulate(file: &FsPath, out: &FsPath) -> Result<(), Failure> {
+    let prepared = prepare(file, out)?;
+    warn(&prepared.scenario.warnings());
+    write_outputs(out, &prepared.outputs, &prepared.summary)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -442,13 +622,11 @@ fn b1_bound() -> f64 {
 }
 
 fn check(file: &FsPath) -> Result<(), Failure> {
-    let scenario = load(file)?;
-    let (text, warnings) = check_report(&scenario, &file.display().to_string());
-    let mut err = io::stderr().lock();
-    for w in warnings {
-        let _ = writeln!(err, "warning: {w}");
-    }
-    drop(err);
+    // The same validation, run and drawing as `simulate` (proofs/cli.md §8); nothing is written.
+    let scenario = prepare(file, FsPath::new("out"))?.scenario;
+    let (text, mut warnings) = check_report(&scenario, &file.display().to_string());
+    warnings.extend(scenario.warnings());
+    warn(&warnings);
     print(&text)
 }
 
@@ -753,8 +931,6 @@ fn demo(out: &FsPath) -> Result<(), Failure> {
         ),
         output("fig6.csv", fig6_csv),
     ];
-    write_outputs(out, &outputs)?;
-
     let mut rows = fig4;
     rows.push(Row {
         label: corridor_label.to_owned(),
@@ -800,5 +976,5 @@ fn demo(out: &FsPath) -> Result<(), Failure> {
             .join(", "),
         out.display()
     );
-    print(&table)
+    write_outputs(out, &outputs, &table)
 }

@@ -38,11 +38,23 @@ use crate::law::{Gains, GainsError, PointLaw};
 use crate::path::{Path, PathError, Waypoint};
 use crate::pose::Pose;
 use crate::sequencer::{Config, ConfigError, Sequencer};
+use crate::sequencer::Phase;
 use crate::sim::{self, Mode, Noise, Outcome, Settings, SimError};
 
 /// The most integration steps or samples a scenario may ask for (duration / step); each is
 /// recorded, so this bounds the memory of a run (about 64 bytes a sample) and of its outputs.
 pub const MAX_STEPS: f64 = 2.0e6;
+
+/// Step counts are compared with [`MAX_STEPS`] with this relative tolerance, so that
+/// `duration = 0.2`, `step = 1e-7` (whose quotient rounds to 2000000.0000000002) is 2·10⁶ steps.
+pub const STEP_COUNT_RTOL: f64 = sim::STEP_COUNT_RTOL;
+
+/// The most `[[waypoints]]` entries a scenario may have (the path p_1..p_n, n ≤ 10⁵).
+pub const MAX_WAYPOINTS: usize = 100_000;
+
+/// The longest scenario text accepted, in bytes (16 MiB): parsing takes memory linear in the
+/// text, about 40 bytes per byte of a waypoint list, so this bounds it by about 700 MB.
+pub const MAX_TEXT_BYTES: usize = 16 << 20;
 
 /// The largest |x| and |y| of a pose in a scenario, in metres. Beyond it differences of
 /// coordinates may saturate, and the path cannot be drawn (`plot` draws up to ±1e12).
@@ -164,6 +176,71 @@ pub enum ScenarioError {
         /// The simulator's error.
         error: SimError,
     },
+    /// The text is longer than [`MAX_TEXT_BYTES`].
+    #[error("the scenario is {bytes} bytes long, more than the limit of {limit} bytes")]
+    TooLong {
+        /// The length of the text.
+        bytes: usize,
+        /// [`MAX_TEXT_BYTES`].
+        limit: usize,
+    },
+    /// More than [`MAX_WAYPOINTS`] `[[waypoints]]` entries.
+    #[error("waypoints: {count} entries exceed the limit of {limit}")]
+    TooManyWaypoints {
+        /// The number of entries.
+        count: usize,
+        /// [`MAX_WAYPOINTS`].
+        limit: usize,
+    },
+    /// A quantity derived from the file (τ_f, δ, λ, an input bound) is not finite or not in its
+    /// range: the numbers of the file are too extreme to be used together.
+    #[error("{field}: the derived {quantity} = {value:?} is not {range}")]
+    Derived {
+        /// The field the quantity comes from, e.g. `waypoints[2]` for leg 2.
+        field: String,
+        /// The quantity, e.g. `tau_f of leg 2`.
+        quantity: String,
+        /// Its value.
+        value: f64,
+        /// What it must be, in words.
+        range: &'static str,
+    },
+    /// The sampled loop provably cannot converge at this period (proofs/convergence.md §5):
+    /// γh ≥ 2 or kh ≥ 2.
+    #[error(
+        "simulation.step: the sampled loop cannot converge at period {period:?} s: {gain} h = {product:?} >= 2 (proofs/convergence.md §5); the period must be < {limit:?} s"
+    )]
+    SampledDiverges {
+        /// The sampling period h \[s\].
+        period: f64,
+        /// `gamma` or `k`.
+        gain: &'static str,
+        /// The product of that gain and h.
+        product: f64,
+        /// 2 / gain \[s\].
+        limit: f64,
+    },
+    /// The continuous run left a bound that the proofs give for the closed loop: the RK4
+    /// integration is unstable or inaccurate at this step (proofs/simulator.md §8).
+    #[error(
+        "simulation.step: the continuous run left the bounds of the proofs at t = {t:?} s ({what}); RK4 at step {step:?} s is not stable or not accurate here; on the linear part of the closed loop it is stable only for step <= {stable_step:?} s"
+    )]
+    LeftBounds {
+        /// The time of the first sample outside the bounds \[s\].
+        t: f64,
+        /// Which bound, with the values.
+        what: String,
+        /// The RK4 step \[s\].
+        step: f64,
+        /// [`RK4_STABILITY`] / max(γ(1 + π²/4), k) \[s\].
+        stable_step: f64,
+    },
+    /// The run cannot be drawn.
+    #[error("simulation: the run cannot be drawn: {what}")]
+    Undrawable {
+        /// The figure and the plotter's reason.
+        what: String,
+    },
 }
 
 type Result<T> = core::result::Result<T, ScenarioError>;
@@ -217,6 +294,12 @@ impl Scenario {
     /// # Ok::<(), sordalen::scenario::ScenarioError>(())
     /// ```
     pub fn from_toml(text: &str) -> Result<Self> {
+        if text.len() > MAX_TEXT_BYTES {
+            return Err(ScenarioError::TooLong {
+                bytes: text.len(),
+                limit: MAX_TEXT_BYTES,
+            });
+        }
         let root: toml::Table = text
             .parse()
             .map_err(|e: toml::de::Error| syntax(text, &e))?;
@@ -241,6 +324,12 @@ impl Scenario {
         let n = entries.len();
         if n == 0 {
             return Err(ScenarioError::NoWaypoints);
+        }
+        if n > MAX_WAYPOINTS {
+            return Err(ScenarioError::TooManyWaypoints {
+                count: n,
+                limit: MAX_WAYPOINTS,
+            });
         }
         let mut waypoints = Vec::with_capacity(n - 1);
         let mut goal = Pose::default();
@@ -323,7 +412,7 @@ impl Scenario {
         };
         range(sim.field("step"), step, step > 0.0, "> 0")?;
         let steps = duration / step;
-        if steps > MAX_STEPS {
+        if steps > MAX_STEPS * (1.0 + STEP_COUNT_RTOL) {
             return Err(ScenarioError::TooManySteps {
                 steps,
                 limit: MAX_STEPS,
@@ -352,6 +441,7 @@ impl Scenario {
         if let Some(path) = scenario.path() {
             Sequencer::new(path, gains, config).map_err(|error| ScenarioError::Config { error })?;
         }
+        scenario.validate()?;
         Ok(scenario)
     }
 
@@ -447,6 +537,278 @@ impl Scenario {
                 sim::run_path(seq, self.start, &self.settings).map_err(sim_error)
             }
         }
+        .and_then(|outcome| self.within_bounds(&outcome).map(|()| outcome))
+    }
+}
+
+/// The real stability limit of classical RK4: its amplification factor
+/// 1 + z + z²/2 + z³/6 + z⁴/24 has modulus ≤ 1 on the negative real axis exactly for
+/// z ∈ [−2.7853, 0].
+pub const RK4_STABILITY: f64 = 2.785_293_563_405_282;
+
+/// |α| may exceed |α(t₀)|e^{−k(t − t₀)} along a continuous run by this much \[rad\] before the run
+/// counts as having left the bounds of proofs/closed-loop.md §2. RK4 reproduces the decay to
+/// ≤ 1.2e-11 rad on Fig. 4 (proofs/simulator.md §7); the margin is for coarse steps that are
+/// still stable, and is far below what an unstable step produces (|α| grows by a factor
+/// ≥ 1.01 a step, and reaches π).
+pub const ALPHA_BOUND_TOL: f64 = 1e-3;
+
+/// |a| may grow along a feedback phase (where d|a|/dt = −γ f b1²|a| ≤ 0, proofs/closed-loop.md
+/// §1) by this fraction of its value at the start of the phase before the run counts as having
+/// left the bounds. A step that straddles 𝒟 moves the cart by up to h·|Δv|/6 off the true
+/// trajectory, |Δv| ≤ γπρ (proofs/simulator.md, Assumptions), a fraction γπh/6 < 0.42 of ρ ≤ |a|
+/// wherever RK4 is stable on the linear part (γ(1 + π²/4)h ≤ 2.79).
+pub const A_BOUND_RTOL: f64 = 0.5;
+
+/// The absolute part of the |a| margin \[m\], for phases that start at |a| ≈ 0.
+pub const A_BOUND_ATOL: f64 = 1e-6;
+
+/// √(1 + π²/4): the bound on |b1| (proofs/circle-map.md §2).
+fn b1_bound() -> f64 {
+    (1.0 + core::f64::consts::PI * core::f64::consts::PI / 4.0).sqrt()
+}
+
+impl Scenario {
+    /// Everything that [`Scenario::run`] and the drawing of its outcome could reject, checked
+    /// from the file alone (proofs/cli.md §1, §8): the simulator's settings, the continuous
+    /// step against every ε-neighbourhood ([`sim::check_step`]), the sampled period against the
+    /// limits beyond which the loop cannot converge, and every derived quantity (τ_f, δ, λ, d and
+    /// the input bounds that `check` prints) finite and in range. [`Scenario::from_toml`] calls it.
+    pub fn validate(&self) -> Result<()> {
+        let sim_error = |error| ScenarioError::Sim { error };
+        self.settings.validate().map_err(sim_error)?;
+        if let Some(path) = self.path() {
+            sim::check_step(&path, &self.settings).map_err(sim_error)?;
+        }
+        let (gamma, k) = (self.gains.gamma(), self.gains.k());
+        if let Mode::Sampled { period } = self.settings.mode {
+            for (gain, value) in [("gamma", gamma), ("k", k)] {
+                let product = value * period;
+                if product >= 2.0 {
+                    return Err(ScenarioError::SampledDiverges {
+                        period,
+                        gain,
+                        product,
+                        limit: 2.0 / value,
+                    });
+                }
+            }
+        }
+        let derived = |field: String, quantity: String, value: f64, ok: bool, range| {
+            if value.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(ScenarioError::Derived {
+                    field,
+                    quantity,
+                    value,
+                    range,
+                })
+            }
+        };
+        let pi = core::f64::consts::PI;
+        let c = b1_bound();
+        let a0 = self.start_arc_length();
+        derived(
+            "start.pose".into(),
+            "arc length a(0)".into(),
+            a0,
+            true,
+            "finite",
+        )?;
+        derived(
+            "gains.gamma, start.pose".into(),
+            "bound gamma*sqrt(1+pi^2/4)*|a(0)| on |v|".into(),
+            gamma * c * a0.abs(),
+            true,
+            "finite",
+        )?;
+        let omega_feedback = gamma * c * pi + k * pi;
+        derived(
+            "gains".into(),
+            "bound gamma*sqrt(1+pi^2/4)*pi + k*pi on |omega|".into(),
+            omega_feedback,
+            true,
+            "finite",
+        )?;
+        let Some(path) = self.path() else {
+            return Ok(());
+        };
+        for i in 2..=path.len() {
+            let Some(leg) = path.leg(i) else {
+                continue;
+            };
+            let field = format!("waypoints[{i}]");
+            derived(
+                field.clone(),
+                format!("d_{} of leg {i}", i - 1),
+                leg.d,
+                true,
+                "finite",
+            )?;
+            derived(
+                field.clone(),
+                format!("feedback bound on |v| of leg {i}"),
+                gamma * c * leg.d.abs(),
+                true,
+                "finite",
+            )?;
+            match leg.profile {
+                crate::path::Profile::Cubic { tau_f } => {
+                    derived(
+                        field.clone(),
+                        format!("tau_f of leg {i}"),
+                        tau_f,
+                        tau_f > 0.0,
+                        "finite and > 0",
+                    )?;
+                    let v_max = leg.v_prev.abs().max(leg.v_next.abs());
+                    let omega = pi * v_max / leg.eps + k * pi;
+                    derived(
+                        format!("{field}.accuracy"),
+                        format!("profile bound pi*max|v|/eps + k*pi on |omega| of leg {i}"),
+                        omega,
+                        true,
+                        "finite",
+                    )?;
+                }
+                crate::path::Profile::Terminal { delta, lambda } => {
+                    derived(
+                        field.clone(),
+                        format!("delta of leg {i}"),
+                        delta,
+                        delta > 0.0 && delta < 1.0,
+                        "in (0, 1)",
+                    )?;
+                    derived(
+                        field.clone(),
+                        format!("lambda of leg {i}"),
+                        lambda,
+                        lambda > 0.0,
+                        "finite and > 0",
+                    )?;
+                }
+                crate::path::Profile::Approach | crate::path::Profile::TerminalFromRest => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// The warnings of a valid scenario (proofs/simulator.md §8): a sampling period beyond the
+    /// proved sufficient h_max = 1/(2 max(γ(1 + π²/4), k)) of proofs/convergence.md §5, where
+    /// convergence is not proved (but often seen: the corridor arrives at h = 0.2 s).
+    #[must_use]
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if let Mode::Sampled { period } = self.settings.mode {
+            let (gamma, k) = (self.gains.gamma(), self.gains.k());
+            let c2 = b1_bound() * b1_bound();
+            let h_max = 1.0 / (2.0 * (gamma * c2).max(k));
+            if period > h_max {
+                out.push(format!(
+                    "simulation.step: the sampling period {period:?} s exceeds \
+                     h_max = 1/(2 max(gamma*(1+pi^2/4), k)) = {h_max:?} s, below which \
+                     convergence is proved (proofs/convergence.md §5)"
+                ));
+            }
+        }
+        out
+    }
+
+    /// The pose p_I of index I (the reference for point stabilisation).
+    fn attraction(&self, index: usize) -> Pose<f64> {
+        match &self.target {
+            Target::Point(goal) => *goal,
+            Target::Path { waypoints, goal } => waypoints
+                .get(index.wrapping_sub(1))
+                .map_or(*goal, |w| w.pose),
+        }
+    }
+
+    /// Whether a run stayed inside the bounds that the proofs give for it (proofs/simulator.md
+    /// §8). Every sample must be finite. In continuous mode, while the point of attraction p_I
+    /// stays the same and the cart is not aligning, |α| ≤ |α(t₀)|e^{−k(t − t₀)} + tol
+    /// (closed-loop.md §2: α̇ = −kα in every phase), and on each phase of the feedback family
+    /// (eqs. (14), (21), (22), (24); and a stand-still, v = 0) |a| does not grow beyond its
+    /// value at the start of the phase by more than the margin (closed-loop.md §1:
+    /// d|a|/dt = −γ f b1²|a| ≤ 0). The sampled mode is the exact zero-order hold, whose runs are
+    /// what a robot would do; only finiteness is asked there.
+    fn within_bounds(&self, outcome: &Outcome) -> Result<()> {
+        let step = match self.settings.mode {
+            Mode::Continuous { step } => Some(step),
+            Mode::Sampled { .. } => None,
+        };
+        let k = self.gains.k();
+        let stable_step = RK4_STABILITY / (self.gains.gamma() * b1_bound() * b1_bound()).max(k);
+        let left = |t: f64, what: String| ScenarioError::LeftBounds {
+            t,
+            what,
+            step: step.unwrap_or(0.0),
+            stable_step,
+        };
+        // (index, t0, |α(t0)|) and (index, phase, |a(t0)|) of the current stretch.
+        let mut alpha0: Option<(usize, f64, f64)> = None;
+        let mut a0: Option<(usize, Phase, f64)> = None;
+        for s in &outcome.samples {
+            let q = &s.pose;
+            let u = &s.command;
+            if ![s.t, q.x, q.y, q.theta, u.v, u.omega]
+                .iter()
+                .all(|x| x.is_finite())
+            {
+                return Err(ScenarioError::LeftBounds {
+                    t: s.t,
+                    what: "a sample is not finite".into(),
+                    step: step.unwrap_or(0.0),
+                    stable_step,
+                });
+            }
+            if step.is_none() {
+                continue;
+            }
+            if matches!(s.phase, Phase::Align | Phase::Arrived) {
+                alpha0 = None;
+                a0 = None;
+                continue;
+            }
+            let z = circle::eval(&error_frame(q, &self.attraction(s.index)));
+            let (a, alpha) = (z.a.abs(), z.alpha.abs());
+            match alpha0 {
+                Some((i, t0, al0)) if i == s.index => {
+                    let bound = al0 * (-k * (s.t - t0)).exp() + ALPHA_BOUND_TOL;
+                    if !(alpha <= bound) {
+                        return Err(left(
+                            s.t,
+                            format!(
+                                "|alpha| about p_{i} is {alpha:?} rad, above \
+                                 |alpha({t0:?})|*exp(-k*t) + tol = {bound:?} rad"
+                            ),
+                        ));
+                    }
+                }
+                _ => alpha0 = Some((s.index, s.t, alpha)),
+            }
+            if matches!(s.phase, Phase::Transit | Phase::Overrun) {
+                a0 = None;
+                continue;
+            }
+            match a0 {
+                Some((i, phase, a_start)) if i == s.index && phase == s.phase => {
+                    let bound = a_start * (1.0 + A_BOUND_RTOL) + A_BOUND_ATOL;
+                    if !(a <= bound) {
+                        return Err(left(
+                            s.t,
+                            format!(
+                                "|a| about p_{i} grew to {a:?} m from {a_start:?} m on a \
+                                 {phase:?} phase, where it cannot grow"
+                            ),
+                        ));
+                    }
+                }
+                _ => a0 = Some((s.index, s.phase, a)),
+            }
+        }
+        Ok(())
     }
 }
 

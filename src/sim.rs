@@ -17,6 +17,7 @@ use rand_distr::{Distribution, Normal};
 
 use crate::frame::error_frame;
 use crate::law::PointLaw;
+use crate::path::Path;
 use crate::pose::{Command, Pose, wrap_angle};
 use crate::sequencer::{Config, Event, Phase, Sequencer};
 
@@ -26,6 +27,11 @@ pub const EVENT_TIME_TOL: f64 = 1e-12;
 /// The most steps (continuous) or samples (sampled) one run may take: duration/step above this is
 /// rejected ([`SimError::TooManySteps`]), since every step is recorded (64 bytes each).
 pub const MAX_STEPS: f64 = 5.0e7;
+
+/// Step counts duration/step are compared with their limits with this relative tolerance, so
+/// that a quotient that rounds a few ulps above the limit (0.2/1e-7 = 2000000.0000000002) is the
+/// limit.
+pub const STEP_COUNT_RTOL: f64 = 1e-9;
 
 /// Samples reserved up front; the buffer grows past this only as the run needs.
 const RESERVE: usize = 1 << 20;
@@ -71,7 +77,7 @@ pub struct Settings {
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum SimError {
     /// A setting is NaN, infinite or out of range.
-    #[error("simulation setting {field} = {value} is out of range ({range})")]
+    #[error("simulation setting {field} = {value:?} is out of range ({range})")]
     OutOfRange {
         /// The setting.
         field: &'static str,
@@ -86,7 +92,7 @@ pub enum SimError {
     /// The continuous mode's step is too coarse to resolve the ε-neighbourhood of waypoint
     /// `index`: it needs step·max(|v_{index−1}|, |v_index|) ≤ ε_index/2.
     #[error(
-        "step {step} s is too coarse for waypoint {index}: RK4 needs step <= {limit} s to resolve its accuracy eps (or use the sampled mode)"
+        "step {step:?} s is too coarse for waypoint {index}: RK4 needs step <= {limit:?} s to resolve its accuracy eps (or use the sampled mode)"
     )]
     StepTooCoarse {
         /// The waypoint.
@@ -184,7 +190,8 @@ fn check(field: &'static str, value: f64, ok: bool, range: &'static str) -> Resu
 }
 
 impl Settings {
-    fn validate(&self) -> Result<f64, SimError> {
+    /// Checks the settings (proofs/simulator.md §5) and returns the step or period \[s\].
+    pub fn validate(&self) -> Result<f64, SimError> {
         check("duration", self.duration, self.duration > 0.0, "> 0")?;
         let h = match self.mode {
             Mode::Continuous { step } => {
@@ -201,7 +208,7 @@ impl Settings {
         };
         // Finite and > 0 both, so the quotient is > 0 and never NaN (+∞ on overflow).
         let steps = self.duration / h;
-        if steps > MAX_STEPS {
+        if steps > MAX_STEPS * (1.0 + STEP_COUNT_RTOL) {
             return Err(SimError::TooManySteps { steps });
         }
         if let Some(n) = self.noise {
@@ -317,8 +324,14 @@ pub fn run_path(
     settings: &Settings,
 ) -> Result<Outcome, SimError> {
     settings.validate()?;
+    check_step(seq.path(), settings)?;
+    run(seq, start, settings)
+}
+
+/// The check of [`run_path`] on the continuous step: step·max(|v_{i−1}|, |v_i|) ≤ ε_i/2 for every
+/// intermediate waypoint i ([`SimError::StepTooCoarse`]); always `Ok` in sampled mode.
+pub fn check_step(path: &Path<'_, f64>, settings: &Settings) -> Result<(), SimError> {
     if let Mode::Continuous { step } = settings.mode {
-        let path = seq.path();
         for i in 2..path.len() {
             let (Some(leg), Some(eps)) = (path.leg(i), path.eps(i)) else {
                 continue;
@@ -333,7 +346,7 @@ pub fn run_path(
             }
         }
     }
-    run(seq, start, settings)
+    Ok(())
 }
 
 /// Runs the point law of Section II from `start`, ending with the stop-and-align arrival rule
