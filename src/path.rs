@@ -433,10 +433,13 @@ impl<'a, T: Real> Path<'a, T> {
         } else if v_prev == zero {
             Profile::TerminalFromRest
         } else {
-            let dg = d * self.gamma;
+            // With r = v_{n−1}/d_{n−1} (finite, −γ < r < 0, by the terminal-gain check):
+            // δ = 1 + r/γ and λ = v²/((dγ + v)d) = r·r/(γ + r), which does not overflow where
+            // v² or d² would.
+            let r = v_prev / d;
             Profile::Terminal {
-                delta: T::one() + v_prev / dg,
-                lambda: v_prev * v_prev / ((dg + v_prev) * d),
+                delta: T::one() + r / self.gamma,
+                lambda: r * (r / (self.gamma + r)),
             }
         };
         let direction = if d > zero { -T::one() } else { T::one() };
