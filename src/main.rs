@@ -135,8 +135,9 @@ fn one_line(message: &str) -> String {
     shorten_numbers(&escaped)
 }
 
-/// Replaces each decimal number token of `text` whose shortest round-trip form (`{:?}`) is
-/// shorter, and reads back to the same value, by that form.
+/// Replaces each number of `text` printed in full decimal by `{}` (for example
+/// `0.0000001`, or 1e100 as its 101 digits) by its shortest round-trip form `{:?}` when that is
+/// shorter (`1e-7`, `1e100`).
 fn shorten_numbers(text: &str) -> String {
     let b = text.as_bytes();
     let word = |c: u8| c.is_ascii_alphanumeric() || c == b'_' || c == b'.';
@@ -177,11 +178,10 @@ fn shorten_numbers(text: &str) -> String {
         let Ok(x) = token.parse::<f64>() else {
             continue;
         };
+        // Only a number that `{}` printed (its exact decimal form) is reprinted: an integer
+        // count or a seed that no f64 prints that way stays as it is.
         let short = format!("{x:?}");
-        let exact_integer = token.bytes().all(|c| c.is_ascii_digit())
-            && token.parse::<u128>().ok() == Some(x as u128);
-        let is_decimal = token.bytes().any(|c| !c.is_ascii_digit());
-        if x.is_finite() && short.len() < token.len() && (is_decimal || exact_integer) {
+        if x.is_finite() && short.len() < token.len() && format!("{x}") == token {
             out.push_str(&text[copied..start]);
             out.push_str(&short);
             copied = j;

@@ -36,7 +36,7 @@ use crate::circle;
 use crate::frame::error_frame;
 use crate::law::{Gains, GainsError, PointLaw};
 use crate::path::{Path, PathError, Waypoint};
-use crate::pose::Pose;
+use crate::pose::{Pose, wrap_angle};
 use crate::sequencer::{Config, ConfigError, Sequencer};
 use crate::sequencer::Phase;
 use crate::sim::{self, Mode, Noise, Outcome, Settings, SimError};
@@ -546,11 +546,13 @@ impl Scenario {
 /// z ∈ [−2.7853, 0].
 pub const RK4_STABILITY: f64 = 2.785_293_563_405_282;
 
-/// |α| may exceed |α(t₀)|e^{−k(t − t₀)} along a continuous run by this much \[rad\] before the run
-/// counts as having left the bounds of proofs/closed-loop.md §2. RK4 reproduces the decay to
-/// ≤ 1.2e-11 rad on Fig. 4 (proofs/simulator.md §7); the margin is for coarse steps that are
-/// still stable, and is far below what an unstable step produces (|α| grows by a factor
-/// ≥ 1.01 a step, and reaches π).
+/// |α| may exceed |α(t₀)|e^{−k(t − t₀)} along a continuous run by this much \[rad\], plus γπh for
+/// a step h, before the run counts as having left the bounds of proofs/closed-loop.md §2. RK4
+/// reproduces the decay to ≤ 1.2e-11 rad on Fig. 4 (proofs/simulator.md §7). A step that
+/// straddles 𝒟 moves the cart off the true trajectory by up to h·γπρ/6 (proofs/simulator.md,
+/// Assumptions), which turns θ_d = 2ψ by up to about 2·(γπh/6) < γπh; the fixed part covers
+/// coarse steps that are still stable, and is far below what an unstable step produces (|α|
+/// grows by a factor ≥ 1.01 a step, and reaches π).
 pub const ALPHA_BOUND_TOL: f64 = 1e-3;
 
 /// |a| may grow along a feedback phase (where d|a|/dt = −γ f b1²|a| ≤ 0, proofs/closed-loop.md
@@ -739,6 +741,8 @@ impl Scenario {
             Mode::Sampled { .. } => None,
         };
         let k = self.gains.k();
+        let alpha_tol = ALPHA_BOUND_TOL
+            + self.gains.gamma() * core::f64::consts::PI * step.unwrap_or(0.0);
         let stable_step = RK4_STABILITY / (self.gains.gamma() * b1_bound() * b1_bound()).max(k);
         let left = |t: f64, what: String| ScenarioError::LeftBounds {
             t,
@@ -775,7 +779,7 @@ impl Scenario {
             let (a, alpha) = (z.a.abs(), z.alpha.abs());
             match alpha0 {
                 Some((i, t0, al0)) if i == s.index => {
-                    let bound = al0 * (-k * (s.t - t0)).exp() + ALPHA_BOUND_TOL;
+                    let bound = al0 * (-k * (s.t - t0)).exp() + alpha_tol;
                     if !(alpha <= bound) {
                         return Err(left(
                             s.t,
@@ -1017,7 +1021,7 @@ impl<'a> Fields<'a> {
     }
 
     /// A pose `[x, y, θ]`: three finite numbers, |x|, |y| ≤ [`MAX_COORDINATE`], named `.x`, `.y`,
-    /// `.theta` in errors.
+    /// `.theta` in errors; θ wrapped to (−π, π].
     fn pose(&self, key: &str) -> Result<Pose<f64>> {
         let v = self.required(key)?;
         let expected = "an array of three numbers [x, y, theta]";
@@ -1042,10 +1046,12 @@ impl<'a> Fields<'a> {
             range(at(c), x, x.abs() <= MAX_COORDINATE, "|value| <= 1e12 m")?;
             Ok(x)
         };
+        // θ is taken modulo 2π, in (−π, π]: the error frame subtracts headings, and a heading
+        // of 1e100 rad would swallow the cart's own θ in that difference.
         Ok(Pose::new(
             coordinate("x", x)?,
             coordinate("y", y)?,
-            Self::finite(at("theta"), theta)?,
+            wrap_angle(Self::finite(at("theta"), theta)?),
         ))
     }
 }

@@ -726,9 +726,24 @@ fn printed_d(stdout: &str) -> Vec<f64> {
         .collect()
 }
 
+/// Whether two messages have the same words, numbers compared by value: the binary prints the
+/// library's numbers in their shortest form (`1e100` for its 101 digits).
+fn same_up_to_numbers(a: &str, b: &str) -> bool {
+    let words = |s: &str| -> Vec<String> {
+        s.split(|c: char| c.is_whitespace() || c == ',' || c == ';' || c == '(' || c == ')')
+            .filter(|w| !w.is_empty())
+            .map(|w| match w.parse::<f64>() {
+                Ok(x) => format!("{x:?}"),
+                Err(_) => w.to_owned(),
+            })
+            .collect()
+    };
+    words(a) == words(b)
+}
+
 /// Checks proofs/cli.md §1: whatever a field is replaced by, a line removed or duplicated, or an
 /// unknown key inserted, `check` exits 0 (and says valid) or 2 with one line `error: …`, never
-/// panics; and it agrees with `Scenario::from_toml`.
+/// panics; and it agrees with `Scenario::from_toml` (numbers compared by value).
 #[test]
 fn mutated_scenarios_are_accepted_or_rejected_without_panic() {
     let mut runner = proptest::test_runner::TestRunner::new(config(96));
@@ -772,7 +787,12 @@ fn mutated_scenarios_are_accepted_or_rejected_without_panic() {
                     prop_assert_eq!(lines.len(), 1, "{}", r.stderr);
                     prop_assert!(lines[0].starts_with("error: "), "{}", lines[0]);
                     let e = library.expect_err("the library rejects it too");
-                    prop_assert!(lines[0].ends_with(&e.to_string()), "{} vs {}", lines[0], e);
+                    prop_assert!(
+                        same_up_to_numbers(lines[0], &format!("error: {}: {e}", file.display())),
+                        "{} vs {}",
+                        lines[0],
+                        e
+                    );
                 }
                 other => prop_assert!(false, "exit code {other:?}: {}\n{text}", r.stderr),
             }
@@ -1482,4 +1502,377 @@ fn eval_prints_finite_numbers_for_any_finite_pose() {
             Ok(())
         })
         .expect("property");
+}
+
+// -------------------------------------------------------------------------------------------
+// §8 One validation for check and simulate (issue 17)
+
+/// Runs `check` and `simulate` (into a fresh DIR) on `text`.
+fn check_and_simulate(text: &str) -> (Ran, Ran, tempfile::TempDir) {
+    let dir = tempdir();
+    let file = dir.path().join("scenario.toml");
+    fs::write(&file, text).expect("write scenario");
+    let out = dir.path().join("out");
+    let check = sordalen([OsStr::new("check"), file.as_os_str()]);
+    let simulate = sordalen([
+        OsStr::new("simulate"),
+        file.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    (check, simulate, dir)
+}
+
+/// Both `check` and `simulate` exit 2 on `text` with the same one line `error: …` containing
+/// every phrase of `phrases`, and nothing is written.
+fn assert_both_reject(case: &str, text: &str, phrases: &[&str]) {
+    let (check, simulate, dir) = check_and_simulate(text);
+    for (name, r) in [("check", &check), ("simulate", &simulate)] {
+        assert_eq!(r.code, Some(2), "{case}: {name} exit code; stderr {:?}", r.stderr);
+        let line = error_line(r);
+        for phrase in phrases {
+            assert!(line.contains(phrase), "{case}: {name}: {line:?} does not say {phrase:?}");
+        }
+        assert!(r.stdout.is_empty(), "{case}: {name} stdout {:?}", r.stdout);
+    }
+    assert_eq!(check.stderr, simulate.stderr, "{case}: the two messages differ");
+    assert!(!dir.path().join("out").exists(), "{case}: the output directory was created");
+}
+
+/// Checks proofs/cli.md §8: F1 of issue 17, the corridor with step = 0.02, is rejected by `check`
+/// as by `simulate`, with the message of the simulator's step limit.
+#[test]
+fn a_step_too_coarse_for_an_accuracy_is_rejected_by_check() {
+    let text = edit(&shipped("corridor"), "step = 0.001", "step = 0.02");
+    assert_both_reject(
+        "F1",
+        &text,
+        &["simulation: ", "step 0.02 s is too coarse for waypoint 2", "step <= 0.01 s"],
+    );
+}
+
+/// Checks proofs/cli.md §8: F2 of issue 17, a run that cannot be drawn (a start at 1e12 m, noise
+/// of σ = 1e12 m, a duration of 1e308 s), exits 2 in `check` and `simulate` with the same message,
+/// and no output directory is created.
+#[test]
+fn an_undrawable_run_is_rejected_by_check_and_simulate() {
+    let point = shipped("point");
+    let far = edit(
+        &point,
+        "pose = [0.7071067811865476, 0.7071067811865476, 1.5707963267948966]",
+        "pose = [1e12, 0.0, 0.0]",
+    );
+    assert_both_reject("start 1e12", &far, &["the run cannot be drawn", "velocities.svg"]);
+    let noisy = edit(
+        &point,
+        "mode = \"continuous\"",
+        "mode = \"sampled\"\nnoise = { seed = 1, position = 1e12, heading = 0.1 }",
+    );
+    assert_both_reject("noise 1e12", &noisy, &["the run cannot be drawn"]);
+    let long = edit(
+        &edit(&point, "duration = 30.0", "duration = 1e308"),
+        "step = 0.001",
+        "step = 1e302",
+    );
+    assert_both_reject("duration 1e308", &long, &["simulation.step: "]);
+}
+
+/// Checks proofs/simulator.md §8: F3 of issue 17, the point scenario at γ = 3000 (and at
+/// k = 2 000 001) with 1 ms RK4 steps, blows up; the run is rejected with exit 2 by `check` and
+/// `simulate`, never reported as arrived, and the message gives RK4's stable step.
+#[test]
+fn a_numerical_blow_up_is_rejected_not_reported_as_arrived() {
+    let point = shipped("point");
+    for (case, text) in [
+        ("gamma 3000", edit(&point, "gamma = 1.35", "gamma = 3000")),
+        ("k 2000001", edit(&point, "\nk = 4.60\n", "\nk = 2000001\n")),
+        ("gamma 1e4", edit(&point, "gamma = 1.35", "gamma = 1e4")),
+    ] {
+        assert_both_reject(
+            case,
+            &text,
+            &["left the bounds of the proofs", "stable only for step <= "],
+        );
+    }
+}
+
+/// Checks proofs/cli.md §8: F5 of issue 17, derived infinities (τ_f = ∞ from a speed of 5e-324,
+/// a profile bound π|v|/ε = ∞ from an accuracy of 5e-324, kπ = ∞ from k = 1.797e308) are rejected
+/// by `check` and `simulate`, naming the field and the quantity.
+#[test]
+fn derived_infinities_are_rejected() {
+    let corridor = shipped("corridor");
+    let slow = edit_waypoint(&corridor, 2, "velocity = 0.5", "velocity = 5e-324");
+    assert_both_reject("velocity 5e-324", &slow, &["waypoints[2]: ", "tau_f of leg 2", "inf"]);
+    let sampled = edit(&corridor, "mode = \"continuous\"", "mode = \"sampled\"");
+    let sharp = edit_waypoint(&sampled, 2, "accuracy = 0.01", "accuracy = 5e-324");
+    assert_both_reject("accuracy 5e-324", &sharp, &["waypoints[2].accuracy: ", "inf"]);
+    let stiff = edit(&corridor, "k = 2.0", "k = 1.797e308");
+    assert_both_reject("k 1.797e308", &stiff, &["gains: ", "on |omega| = inf"]);
+}
+
+/// Checks proofs/cli.md §8: for numerically mutated shipped scenarios (one number replaced by an
+/// extreme, a limit-straddling step or gain, or scaled by 10^±6), whenever `check` exits 0,
+/// `simulate` exits 0, and whenever one exits 2 the other does with the same message.
+#[test]
+fn check_accepts_exactly_what_simulate_runs() {
+    let mut runner = proptest::test_runner::TestRunner::new(config(24));
+    let bases: Vec<String> = SHIPPED.iter().map(|n| shipped(n)).collect();
+    let strategy = (
+        0..bases.len(),
+        any::<proptest::sample::Index>(),
+        numeric_edit(),
+    );
+    let accepted = std::cell::Cell::new(0_u32);
+    let rejected = std::cell::Cell::new(0_u32);
+    runner
+        .run(&strategy, |(base, at, change)| {
+            let spans = number_spans(&bases[base]);
+            let text = edit_number(&bases[base], spans[at.index(spans.len())].clone(), &change);
+            let (check, simulate, _dir) = check_and_simulate(&text);
+            prop_assert_eq!(
+                check.code,
+                simulate.code,
+                "check {:?} vs simulate {:?}\n{}",
+                check.stderr,
+                simulate.stderr,
+                text
+            );
+            match check.code {
+                Some(0) => accepted.set(accepted.get() + 1),
+                Some(2) => {
+                    prop_assert_eq!(&check.stderr, &simulate.stderr);
+                    rejected.set(rejected.get() + 1);
+                }
+                other => prop_assert!(false, "exit {other:?}: {}\n{text}", check.stderr),
+            }
+            Ok(())
+        })
+        .expect("property");
+    eprintln!(
+        "check_accepts_exactly_what_simulate_runs: {} accepted, {} rejected by both",
+        accepted.get(),
+        rejected.get()
+    );
+}
+
+/// Checks proofs/cli.md §8: the library half, over more mutants. Whenever `Scenario::from_toml`
+/// accepts a numerically mutated shipped scenario, `Scenario::run` either succeeds or reports
+/// that the run left the bounds of the proofs (no setting the simulator rejects gets through
+/// validation); a successful run is finite and draws unless a value is beyond the plot's ±1e12;
+/// and a point run that arrives stayed inside |v| ≤ γ√(1 + π²/4)|a(0)| (proofs/closed-loop.md §4).
+#[test]
+fn every_accepted_scenario_runs_or_leaves_the_bounds() {
+    use sordalen::scenario::ScenarioError;
+    let mut runner = proptest::test_runner::TestRunner::new(config(160));
+    let bases: Vec<String> = SHIPPED.iter().map(|n| shipped(n)).collect();
+    let strategy = (
+        0..bases.len(),
+        any::<proptest::sample::Index>(),
+        numeric_edit(),
+    );
+    runner
+        .run(&strategy, |(base, at, change)| {
+            let spans = number_spans(&bases[base]);
+            let text = edit_number(&bases[base], spans[at.index(spans.len())].clone(), &change);
+            let Ok(scenario) = Scenario::from_toml(&text) else {
+                return Ok(());
+            };
+            let outcome = match scenario.run() {
+                Ok(outcome) => outcome,
+                Err(ScenarioError::LeftBounds { .. }) => return Ok(()),
+                Err(e) => {
+                    prop_assert!(false, "{e}\n{text}");
+                    unreachable!()
+                }
+            };
+            let limit = sordalen::plot::LIMIT;
+            let beyond = outcome.samples.iter().any(|s| {
+                [s.t, s.pose.x, s.pose.y, s.command.v, s.command.omega]
+                    .iter()
+                    .any(|x| !x.is_finite() || x.abs() > limit)
+            });
+            let runs = [sordalen::plot::Run {
+                label: "mutant",
+                outcome: &outcome,
+            }];
+            let path = sordalen::plot::path_svg("mutant", &scenario.poses(), &runs);
+            let commands = sordalen::plot::commands_svg("mutant", &outcome);
+            prop_assert!(
+                beyond || (path.is_ok() && commands.is_ok()),
+                "{:?} {:?}\n{text}",
+                path.err(),
+                commands.err()
+            );
+            if scenario.is_point() && outcome.arrival_time.is_some() {
+                let c = (1.0 + PI * PI / 4.0).sqrt();
+                let bound = scenario.gains().gamma() * c * scenario.start_arc_length().abs();
+                prop_assert!(
+                    outcome.max_abs_v() <= bound * (1.0 + 1e-9),
+                    "max |v| = {:e} above {bound:e}\n{text}",
+                    outcome.max_abs_v()
+                );
+            }
+            Ok(())
+        })
+        .expect("property");
+}
+
+/// Checks proofs/cli.md §2: with stdout closed, `check`, `eval` and `simulate` exit 1 with one
+/// line `error: …`, and `simulate` writes nothing (F6 of issue 17).
+#[test]
+fn a_closed_stdout_exits_1() {
+    let dir = tempdir();
+    let out = dir.path().join("out");
+    let point = shipped_path("point");
+    let closed = |args: &[&OsStr]| {
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg("exec \"$0\" \"$@\" >&-")
+            .arg(BIN)
+            .args(args)
+            .output()
+            .expect("sh runs");
+        Ran {
+            code: o.status.code(),
+            stdout: String::new(),
+            stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+        }
+    };
+    for args in [
+        vec![OsStr::new("check"), point.as_os_str()],
+        vec![OsStr::new("eval"), OsStr::new("--pose"), OsStr::new("1,0,0")],
+        vec![
+            OsStr::new("simulate"),
+            point.as_os_str(),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ],
+    ] {
+        let r = closed(&args);
+        assert_eq!(r.code, Some(1), "{args:?}: stderr {:?}", r.stderr);
+        assert!(error_line(&r).contains("stdout"), "{:?}", r.stderr);
+    }
+    assert!(!out.exists(), "simulate created its output directory");
+    // A shell's `> /dev/null` is not a closed stdout.
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg("exec \"$0\" \"$@\" > /dev/null")
+        .arg(BIN)
+        .args([OsStr::new("check"), point.as_os_str()])
+        .output()
+        .expect("sh runs");
+    assert_eq!(o.status.code(), Some(0));
+}
+
+/// Checks proofs/cli.md §3: with stdout on /dev/full, `simulate` exits 1, every earlier output
+/// keeps its old contents, no temporary file is left, and a nested output directory it had to
+/// create is removed again (F7 and F9 of issue 17).
+#[test]
+fn a_full_stdout_replaces_no_output() {
+    let dir = tempdir();
+    let out = dir.path().join("out");
+    let first = sordalen([
+        OsStr::new("simulate"),
+        shipped_path("point").as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    assert_eq!(first.code, Some(0), "{}", first.stderr);
+    let before: Vec<String> = SIMULATE_OUTPUTS.iter().map(|n| read(&out.join(n))).collect();
+    let full = |out: &Path| {
+        let file = fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full");
+        Command::new(BIN)
+            .args([
+                OsStr::new("simulate"),
+                shipped_path("corridor").as_os_str(),
+                OsStr::new("--out"),
+                out.as_os_str(),
+            ])
+            .stdout(file)
+            .output()
+            .expect("the binary runs")
+    };
+    let o = full(&out);
+    assert_eq!(o.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.starts_with("error: cannot write to stdout"), "{stderr}");
+    let after: Vec<String> = SIMULATE_OUTPUTS.iter().map(|n| read(&out.join(n))).collect();
+    assert_eq!(before, after, "an output was replaced");
+    assert_eq!(entries(&out).len(), SIMULATE_OUTPUTS.len(), "{:?}", entries(&out));
+    let nested = dir.path().join("new").join("a").join("b");
+    let o = full(&nested);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(!dir.path().join("new").exists(), "the new directories were left behind");
+}
+
+/// Checks proofs/cli.md §1: more than `MAX_WAYPOINTS` = 10⁵ waypoints, or a text longer than
+/// `MAX_TEXT_BYTES`, is rejected with exit 2 and a message that gives the limit (F8 of issue 17).
+#[test]
+fn the_waypoint_count_and_the_file_size_are_limited() {
+    use sordalen::scenario::{MAX_TEXT_BYTES, MAX_WAYPOINTS};
+    use std::fmt::Write as _;
+    let mut text = String::from(
+        "[gains]\ngamma = 2.0\nk = 2.0\n[start]\npose = [0.0, 0.0, 0.0]\n\
+         [simulation]\nduration = 1.0\nmode = \"sampled\"\nstep = 0.1\n",
+    );
+    for i in 1..=MAX_WAYPOINTS + 1 {
+        let _ = writeln!(
+            text,
+            "[[waypoints]]\npose = [{i}.0, 0.0, 0.0]\nvelocity = 0.5\naccuracy = 0.01"
+        );
+    }
+    // The last entry has a pose only.
+    let text = text.trim_end().trim_end_matches("\nvelocity = 0.5\naccuracy = 0.01").to_owned();
+    assert!(text.len() < MAX_TEXT_BYTES);
+    let dir = tempdir();
+    let file = dir.path().join("many.toml");
+    fs::write(&file, &text).expect("write");
+    let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    assert!(
+        error_line(&r).ends_with("waypoints: 100001 entries exceed the limit of 100000"),
+        "{}",
+        r.stderr
+    );
+    let long = format!("{}\n{}", shipped("point"), "#".repeat(MAX_TEXT_BYTES));
+    fs::write(&file, long).expect("write");
+    let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    assert!(error_line(&r).contains("more than the limit of 16777216 bytes"), "{}", r.stderr);
+}
+
+/// Checks proofs/cli.md §2: error lines give numbers in their shortest round-trip form (`1e100`,
+/// not 101 digits), escape control characters, and count steps with a relative tolerance
+/// (duration 0.2 s at step 1e-7 s is 2·10⁶ steps, the limit), F9 of issue 17.
+#[test]
+fn error_text_is_short_and_escaped() {
+    let corridor = shipped("corridor");
+    let fast = edit_waypoint(&corridor, 3, "velocity = 0.5", "velocity = -1e100");
+    let (check, _, _dir) = check_and_simulate(&fast);
+    let line = error_line(&check);
+    assert!(line.contains("-1e100"), "{line}");
+    assert!(!line.contains("00000000"), "{line}");
+    let coarse = edit(&corridor, "step = 0.001", "step = 1e-300");
+    let (check, _, _dir) = check_and_simulate(&coarse);
+    assert!(!error_line(&check).contains("00000000"), "{}", check.stderr);
+    let control = edit(&shipped("point"), "gamma = 1.35", "gamma = 1.35\n\"a\\u001bb\\u0000\" = 1");
+    let (check, _, _dir) = check_and_simulate(&control);
+    let line = error_line(&check);
+    assert!(!line.contains('\u{1b}') && !line.contains('\0'), "{line:?}");
+    assert!(line.contains("gains.a\\u{1b}b\\u{0}: unknown field"), "{line:?}");
+    let point = shipped("point");
+    let limit = edit(
+        &edit(&point, "duration = 30.0", "duration = 0.2"),
+        "step = 0.001",
+        "step = 1e-7",
+    );
+    // Validation only: the run itself would record 2·10⁶ samples.
+    assert!(Scenario::from_toml(&limit).is_ok());
+    let over = edit(&limit, "step = 1e-7", "step = 0.99e-7");
+    let e = Scenario::from_toml(&over).expect_err("above the limit");
+    assert!(e.to_string().starts_with("simulation.step: duration / step = "), "{e}");
 }

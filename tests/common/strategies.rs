@@ -918,3 +918,71 @@ pub fn corridor() -> (Vec<sordalen::Waypoint<f64>>, Pose<f64>) {
 pub fn corridor_gains() -> Gains<f64> {
     Gains::new(2.0, 2.0).expect("γ = k = 2 are valid gains")
 }
+
+/// One edit of one number of a scenario file (tests/cli.rs, proofs/cli.md §8).
+#[derive(Debug, Clone)]
+pub enum NumericEdit {
+    /// Replace the number by this literal.
+    Token(&'static str),
+    /// Multiply it by 10^j.
+    Scale(i32),
+    /// Change its sign.
+    Negate,
+}
+
+/// The numeric mutations of the issue-17 run: the extremes (subnormals, 1e±300, near f64::MAX),
+/// steps around the simulator's limits, gains at which RK4 or the sampled loop is unstable, and
+/// the original number scaled by a power of ten in [10⁻⁶, 10⁶] or negated.
+pub fn numeric_edit() -> impl Strategy<Value = NumericEdit> {
+    let tokens = [
+        "0", "-0.0", "5e-324", "2.2250738585072014e-308", "1e-300", "1e-9", "1e-7", "0.001",
+        "0.02", "0.2", "0.5", "1.5", "2", "10", "3000", "2000001", "1e6", "1e12", "-1e12",
+        "1e100", "1e302", "1e308", "1.797e308", "-1", "-0.5", "3.141592653589793",
+    ];
+    prop_oneof![
+        3 => proptest::sample::select(tokens.to_vec()).prop_map(NumericEdit::Token),
+        3 => (-6..=6_i32).prop_map(NumericEdit::Scale),
+        1 => Just(NumericEdit::Negate),
+    ]
+}
+
+/// The byte ranges of the numbers in the values of `text` (after ` = `, outside comments), in
+/// order: `0.9`, each coordinate of `[0.9, 0.9, 0.5]`.
+pub fn number_spans(text: &str) -> Vec<core::ops::Range<usize>> {
+    let mut spans = Vec::new();
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let code = line.split('#').next().unwrap_or("");
+        if let Some(eq) = code.find(" = ") {
+            let b = code.as_bytes();
+            let mut i = eq + 3;
+            while i < b.len() {
+                let start = i;
+                let number = |c: u8| c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'E' | b'-' | b'+');
+                if (b[i].is_ascii_digit() || b[i] == b'-') && (i == eq + 3 || matches!(b[i - 1], b' ' | b'[' | b',')) {
+                    while i < b.len() && number(b[i]) {
+                        i += 1;
+                    }
+                    if code[start..i].parse::<f64>().is_ok() {
+                        spans.push(offset + start..offset + i);
+                    }
+                } else {
+                    i += 1;
+                }
+            }
+        }
+        offset += line.len();
+    }
+    spans
+}
+
+/// `text` with the number at `span` edited.
+pub fn edit_number(text: &str, span: core::ops::Range<usize>, edit: &NumericEdit) -> String {
+    let old: f64 = text[span.clone()].parse().expect("a number span");
+    let new = match edit {
+        NumericEdit::Token(t) => (*t).to_owned(),
+        NumericEdit::Scale(j) => format!("{:?}", old * 10f64.powi(*j)),
+        NumericEdit::Negate => format!("{:?}", -old),
+    };
+    format!("{}{new}{}", &text[..span.start], &text[span.end..])
+}
