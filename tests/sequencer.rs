@@ -300,7 +300,14 @@ fn terminal_law_starts_at_v_prev_with_zero_slope() {
         };
         prop_assert!(delta > 0.0 && delta < 1.0 && lambda > 0.0, "δ = {delta}, λ = {lambda}");
         approx::assert_relative_eq!(delta, 1.0 + v / (d * gamma), max_relative = 4.0 * EPS);
-        approx::assert_relative_eq!(lambda, v * v / ((d * gamma + v) * d), max_relative = 8.0 * EPS);
+        // λ is formed as r·(r/(γ + r)) with r = v/d (no overflow where v² would), the oracle as
+        // v²/((dγ + v)d): both denominators cancel like dγδ, so each has relative error of a few
+        // u/δ, and they agree to 8u(1 + 1/δ).
+        approx::assert_relative_eq!(
+            lambda,
+            v * v / ((d * gamma + v) * d),
+            max_relative = 8.0 * EPS * (1.0 + 1.0 / delta)
+        );
 
         // Conditioning of the rounding: δ = 1 + v/(dγ) is formed by cancellation when δ is small
         // (absolute error ≤ 2u, relative 2u/δ), λ's denominator dγ + v = dγδ likewise, and 1 − δ
@@ -1219,5 +1226,38 @@ fn printed_deviation_bound_is_negative_when_reversing() {
     assert!(
         integral <= v_m * alpha0 / k * (k * h).exp(),
         "∫|v sin α| = {integral}"
+    );
+}
+
+/// Checks proofs/sequencer.md §2: the terminal law's δ and λ stay finite where v_{n−1}² and
+/// d_{n−1}² overflow. Found by the `sequencer_step` fuzz target (fuzz/): a terminal leg with
+/// v_{n−1} ≈ 3.4e165 m/s and d_{n−1} ≈ −5e165 m gave λ = ∞, and `Sequencer::step` at the switch
+/// onto it returned a NaN command.
+#[test]
+fn terminal_law_is_finite_where_v_squared_overflows() {
+    let gains = Gains::new(1.0_f64, 3.0).expect("gains");
+    let waypoints = [Waypoint::new(
+        Pose::new(0.0, 0.0, 0.0),
+        3.434_895_488_219_055_3e165,
+        8.008e-320,
+    )];
+    let goal = Pose::new(
+        5.471_525_982_358_700_6e-145,
+        3.434_895_488_225_756_3e165,
+        -7.057_130_318_036_328e174,
+    );
+    let path = Path::new(&waypoints, goal, &gains).expect("an accepted path");
+    let leg = path.leg(2).expect("leg 2");
+    let Profile::Terminal { delta, lambda } = leg.profile else {
+        panic!("not a terminal leg: {leg:?}");
+    };
+    assert!(delta > 0.0 && delta < 1.0, "δ = {delta}");
+    assert!(lambda.is_finite() && lambda > 0.0, "λ = {lambda}");
+    let mut seq = Sequencer::new(path, gains, Config::default()).expect("sequencer");
+    let s = seq.step(1.5964e-319, &Pose::new(0.0, 0.0, 7.980_144_215_886_996e66));
+    assert!(
+        s.command.v.is_finite() && s.command.omega.is_finite(),
+        "{:?}",
+        s.command
     );
 }

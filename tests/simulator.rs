@@ -1314,3 +1314,104 @@ fn point_runs_of_fig4_arrive_with_alpha_decaying_at_rate_k() {
         );
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// §8 Stability of the continuous mode and limits of the sampled mode (issue 17).
+
+/// The shipped scenario `name` with `from` replaced by `to` (once).
+#[cfg(feature = "scenario")]
+fn shipped_with(name: &str, edits: &[(&str, &str)]) -> String {
+    let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut text = std::fs::read_to_string(path).expect("shipped scenario");
+    for (from, to) in edits {
+        assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
+        text = text.replacen(from, to, 1);
+    }
+    text
+}
+
+/// Checks proofs/simulator.md §8: a continuous run that RK4 makes unstable (F3 of issue 17: the
+/// point scenario at γ = 3000, or k = 2 000 001, at 1 ms) is rejected with
+/// `ScenarioError::LeftBounds`, never returned as an arrival; each shipped scenario, and the Fig. 4
+/// gains up to the RK4 limit, stay inside the bounds.
+#[cfg(feature = "scenario")]
+#[test]
+fn a_blow_up_is_rejected_at_run_time() {
+    use sordalen::scenario::{RK4_STABILITY, Scenario, ScenarioError};
+    for edits in [
+        [("gamma = 1.35", "gamma = 3000")],
+        [("\nk = 4.60\n", "\nk = 2000001\n")],
+    ] {
+        let scenario = Scenario::from_toml(&shipped_with("point", &edits)).expect("valid file");
+        match scenario.run() {
+            Err(ScenarioError::LeftBounds { t, stable_step, .. }) => {
+                assert!(t < 0.1, "detected at {t} s");
+                let (gamma, k) = (scenario.gains().gamma(), scenario.gains().k());
+                let c2 = 1.0 + PI * PI / 4.0;
+                assert_eq!(stable_step, RK4_STABILITY / (gamma * c2).max(k));
+                assert!(stable_step < 1e-3);
+            }
+            other => panic!("{edits:?}: {other:?}"),
+        }
+    }
+    for name in ["corridor", "point", "cusp", "stand_still"] {
+        let scenario = Scenario::from_toml(&shipped_with(name, &[])).expect("valid file");
+        let outcome = scenario.run().expect("inside the bounds");
+        assert!(outcome.arrival_time.is_some(), "{name}");
+    }
+    // The Fig. 4 start at a γ where the linear part of RK4 is still stable at 1 ms.
+    let stable = shipped_with("point", &[("gamma = 1.35", "gamma = 300")]);
+    let outcome = Scenario::from_toml(&stable)
+        .expect("valid file")
+        .run()
+        .expect("inside the bounds");
+    assert!(outcome.arrival_time.is_some());
+}
+
+/// Checks proofs/simulator.md §8: the sampled mode is rejected where the loop provably cannot
+/// converge (γh ≥ 2 or kh ≥ 2, proofs/convergence.md §5), with the largest period in the
+/// message; between the proved sufficient h_max and those limits it runs with a warning (the
+/// corridor at h = 0.2 s arrives), and below h_max it has no warning.
+#[cfg(feature = "scenario")]
+#[test]
+fn sampled_periods_are_limited_by_the_necessary_conditions() {
+    use sordalen::scenario::{Scenario, ScenarioError};
+    let sampled = |step: &str| {
+        shipped_with(
+            "corridor",
+            &[
+                ("mode = \"continuous\"", "mode = \"sampled\""),
+                ("step = 0.001", step),
+            ],
+        )
+    };
+    // γ = k = 2: both limits are h < 1 s.
+    for step in ["step = 1.0", "step = 1.5"] {
+        match Scenario::from_toml(&sampled(step)) {
+            Err(e @ ScenarioError::SampledDiverges { .. }) => {
+                let text = e.to_string();
+                assert!(text.starts_with("simulation.step: "), "{text}");
+                assert!(text.contains("the period must be < 1.0 s"), "{text}");
+            }
+            other => panic!("{step}: {other:?}"),
+        }
+    }
+    let k_limit = shipped_with(
+        "point",
+        &[
+            ("mode = \"continuous\"", "mode = \"sampled\""),
+            ("step = 0.001", "step = 0.5"),
+        ],
+    );
+    match Scenario::from_toml(&k_limit) {
+        Err(ScenarioError::SampledDiverges { gain, .. }) => assert_eq!(gain, "k"),
+        other => panic!("k h = 2.3: {other:?}"),
+    }
+    let coarse = Scenario::from_toml(&sampled("step = 0.2")).expect("h = 0.2 s is accepted");
+    let warnings = coarse.warnings();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("exceeds h_max"), "{}", warnings[0]);
+    assert!(coarse.run().expect("runs").arrival_time.is_some());
+    let fine = Scenario::from_toml(&sampled("step = 0.05")).expect("accepted");
+    assert!(fine.warnings().is_empty(), "{:?}", fine.warnings());
+}
