@@ -235,6 +235,19 @@ pub enum ScenarioError {
         /// [`RK4_STABILITY`] / max(γ(1 + π²/4), k) \[s\].
         stable_step: f64,
     },
+    /// The continuous step cannot follow the fastest turn of the feedback law: RK4 needs
+    /// step·(γ√(1 + π²/4)π + kπ) ≤ [`MAX_TURN_PER_STEP`].
+    #[error(
+        "simulation.step: step {step:?} s is too coarse for the gains: the law turns at up to gamma*sqrt(1+pi^2/4)*pi + k*pi = {omega:?} rad/s, and RK4 needs step <= {limit:?} s ({MAX_TURN_PER_STEP} rad a step) to follow it (or use the sampled mode)"
+    )]
+    TurnTooFast {
+        /// The RK4 step \[s\].
+        step: f64,
+        /// The bound on |ω| of the feedback phases \[rad/s\].
+        omega: f64,
+        /// [`MAX_TURN_PER_STEP`] / omega \[s\].
+        limit: f64,
+    },
     /// The run cannot be drawn.
     #[error("simulation: the run cannot be drawn: {what}")]
     Undrawable {
@@ -546,6 +559,15 @@ impl Scenario {
 /// z ∈ [−2.7853, 0].
 pub const RK4_STABILITY: f64 = 2.785_293_563_405_282;
 
+/// The most the feedback law may turn the cart in one continuous RK4 step \[rad\]: the step must
+/// satisfy step·(γ√(1 + π²/4)π + kπ) ≤ this (a named requirement, proofs/simulator.md §8).
+/// Measured on the Fig. 4 start (point scenario, h = 1 ms) against h = 0.1 ms: at γ = 20
+/// (0.13 rad a step) the arrival time agrees to 0.2 %, at γ = 50 (0.31 rad) it is 49 % late, at
+/// γ = 300 (1.8 rad) 9 times late, though every one of those runs stays inside the bounds that
+/// [`Scenario::run`] checks. It also keeps RK4 inside its linear stability interval
+/// ([`RK4_STABILITY`]): γ(1 + π²/4)h ≤ 0.2·√(1 + π²/4)/π < 0.12, kh ≤ 0.2/π.
+pub const MAX_TURN_PER_STEP: f64 = 0.2;
+
 /// |α| may exceed |α(t₀)|e^{−k(t − t₀)} along a continuous run by this much \[rad\], plus γπh for
 /// a step h, before the run counts as having left the bounds of proofs/closed-loop.md §2. RK4
 /// reproduces the decay to ≤ 1.2e-11 rad on Fig. 4 (proofs/simulator.md §7). A step that
@@ -573,7 +595,8 @@ fn b1_bound() -> f64 {
 impl Scenario {
     /// Everything that [`Scenario::run`] and the drawing of its outcome could reject, checked
     /// from the file alone (proofs/cli.md §1, §8): the simulator's settings, the continuous
-    /// step against every ε-neighbourhood ([`sim::check_step`]), the sampled period against the
+    /// step against every ε-neighbourhood ([`sim::check_step`]) and against the fastest turn of
+    /// the law ([`MAX_TURN_PER_STEP`]), the sampled period against the
     /// limits beyond which the loop cannot converge, and every derived quantity (τ_f, δ, λ, d and
     /// the input bounds that `check` prints) finite and in range. [`Scenario::from_toml`] calls it.
     pub fn validate(&self) -> Result<()> {
@@ -633,6 +656,16 @@ impl Scenario {
             true,
             "finite",
         )?;
+        if let Mode::Continuous { step } = self.settings.mode {
+            let limit = MAX_TURN_PER_STEP / omega_feedback;
+            if step > limit {
+                return Err(ScenarioError::TurnTooFast {
+                    step,
+                    omega: omega_feedback,
+                    limit,
+                });
+            }
+        }
         let Some(path) = self.path() else {
             return Ok(());
         };
@@ -735,7 +768,10 @@ impl Scenario {
     /// value at the start of the phase by more than the margin (closed-loop.md §1:
     /// d|a|/dt = −γ f b1²|a| ≤ 0). The sampled mode is the exact zero-order hold, whose runs are
     /// what a robot would do; only finiteness is asked there.
-    fn within_bounds(&self, outcome: &Outcome) -> Result<()> {
+    ///
+    /// [`Scenario::run`] calls it on its outcome; it is public so that an outcome of the simulator
+    /// run by other means can be checked against this scenario's bounds.
+    pub fn within_bounds(&self, outcome: &Outcome) -> Result<()> {
         let step = match self.settings.mode {
             Mode::Continuous { step } => Some(step),
             Mode::Sampled { .. } => None,

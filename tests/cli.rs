@@ -1578,8 +1578,8 @@ fn an_undrawable_run_is_rejected_by_check_and_simulate() {
 }
 
 /// Checks proofs/simulator.md §8: F3 of issue 17, the point scenario at γ = 3000 (and at
-/// k = 2 000 001) with 1 ms RK4 steps, blows up; the run is rejected with exit 2 by `check` and
-/// `simulate`, never reported as arrived, and the message gives RK4's stable step.
+/// k = 2 000 001, γ = 1e4) with 1 ms RK4 steps, where RK4 blows up, is rejected with exit 2 by
+/// `check` and `simulate`, never reported as arrived, and the message gives the largest step.
 #[test]
 fn a_numerical_blow_up_is_rejected_not_reported_as_arrived() {
     let point = shipped("point");
@@ -1591,7 +1591,7 @@ fn a_numerical_blow_up_is_rejected_not_reported_as_arrived() {
         assert_both_reject(
             case,
             &text,
-            &["left the bounds of the proofs", "stable only for step <= "],
+            &["simulation.step: step 0.001 s is too coarse for the gains", "RK4 needs step <= "],
         );
     }
 }

@@ -1231,7 +1231,7 @@ fn printed_deviation_bound_is_negative_when_reversing() {
 
 /// Checks proofs/sequencer.md §2: the terminal law's δ and λ stay finite where v_{n−1}² and
 /// d_{n−1}² overflow. Found by the `sequencer_step` fuzz target (fuzz/): a terminal leg with
-/// v_{n−1} ≈ 3.4e165 m/s and d_{n−1} ≈ −5e165 m gave λ = ∞, and `Sequencer::step` at the switch
+/// v_{n−1} ≈ 3.4e165 m/s and |d_{n−1}| of the same order gave λ = ∞, and `Sequencer::step` at the switch
 /// onto it returned a NaN command.
 #[test]
 fn terminal_law_is_finite_where_v_squared_overflows() {

@@ -1330,28 +1330,41 @@ fn shipped_with(name: &str, edits: &[(&str, &str)]) -> String {
     text
 }
 
-/// Checks proofs/simulator.md §8: a continuous run that RK4 makes unstable (F3 of issue 17: the
-/// point scenario at γ = 3000, or k = 2 000 001, at 1 ms) is rejected with
-/// `ScenarioError::LeftBounds`, never returned as an arrival; each shipped scenario, and the Fig. 4
-/// gains up to the RK4 limit, stay inside the bounds.
+/// Checks proofs/simulator.md §8: a continuous step beyond the fastest turn of the law
+/// (F3 of issue 17: the point scenario at γ = 3000, or k = 2 000 001, at 1 ms) is rejected by
+/// `Scenario::from_toml` with the largest admissible step; and the run-time check
+/// `Scenario::within_bounds` rejects the blown-up RK4 trajectories themselves (γ = 3000 at 1 ms,
+/// k h = 3.2), which the earlier code reported as arrived, while every shipped scenario and the
+/// Fig. 4 start at the largest admissible step stay inside the bounds and arrive.
 #[cfg(feature = "scenario")]
 #[test]
-fn a_blow_up_is_rejected_at_run_time() {
-    use sordalen::scenario::{RK4_STABILITY, Scenario, ScenarioError};
+fn a_blow_up_is_rejected() {
+    use sordalen::scenario::{MAX_TURN_PER_STEP, Scenario, ScenarioError};
+    let c = (1.0 + PI * PI / 4.0).sqrt();
     for edits in [
         [("gamma = 1.35", "gamma = 3000")],
         [("\nk = 4.60\n", "\nk = 2000001\n")],
     ] {
-        let scenario = Scenario::from_toml(&shipped_with("point", &edits)).expect("valid file");
-        match scenario.run() {
-            Err(ScenarioError::LeftBounds { t, stable_step, .. }) => {
-                assert!(t < 0.1, "detected at {t} s");
-                let (gamma, k) = (scenario.gains().gamma(), scenario.gains().k());
-                let c2 = 1.0 + PI * PI / 4.0;
-                assert_eq!(stable_step, RK4_STABILITY / (gamma * c2).max(k));
-                assert!(stable_step < 1e-3);
+        match Scenario::from_toml(&shipped_with("point", &edits)) {
+            Err(ScenarioError::TurnTooFast { step, omega, limit }) => {
+                assert_eq!(step, 1e-3);
+                assert!(step * omega > MAX_TURN_PER_STEP);
+                assert_eq!(limit, MAX_TURN_PER_STEP / omega);
             }
             other => panic!("{edits:?}: {other:?}"),
+        }
+    }
+    // The trajectories themselves, run by the simulator directly.
+    let point = Scenario::from_toml(&shipped_with("point", &[])).expect("valid file");
+    let start = point.start();
+    let fig4 = Gains::new(1.35, 4.60).expect("gains");
+    for (gains, h) in [(Gains::new(3000.0, 4.60).expect("gains"), 1e-3), (fig4, 0.7)] {
+        let law = PointLaw::new(gains, point.goal());
+        let outcome =
+            run_point(law, Config::default(), start, &continuous(h, 30.0)).expect("runs");
+        match point.within_bounds(&outcome) {
+            Err(ScenarioError::LeftBounds { t, .. }) => assert!(t <= 10.0 * h, "at {t} s"),
+            other => panic!("γ = {}, h = {h}: {other:?}", gains.gamma()),
         }
     }
     for name in ["corridor", "point", "cusp", "stand_still"] {
@@ -1359,10 +1372,10 @@ fn a_blow_up_is_rejected_at_run_time() {
         let outcome = scenario.run().expect("inside the bounds");
         assert!(outcome.arrival_time.is_some(), "{name}");
     }
-    // The Fig. 4 start at a γ where the linear part of RK4 is still stable at 1 ms.
-    let stable = shipped_with("point", &[("gamma = 1.35", "gamma = 300")]);
-    let outcome = Scenario::from_toml(&stable)
-        .expect("valid file")
+    let limit = MAX_TURN_PER_STEP / (1.35 * c * PI + 4.60 * PI);
+    let coarsest = shipped_with("point", &[("step = 0.001", &format!("step = {limit:?}"))]);
+    let outcome = Scenario::from_toml(&coarsest)
+        .expect("the largest admissible step")
         .run()
         .expect("inside the bounds");
     assert!(outcome.arrival_time.is_some());
