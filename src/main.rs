@@ -2,9 +2,11 @@
 //! of the control law, from the command line.
 //!
 //! Exit codes: 0 success; 2 invalid input (bad flags; a missing, unreadable, malformed or invalid
-//! scenario), with one line `error: …` on stderr; 1 any other failure (an output directory that
-//! cannot be written). Outputs are built in memory first and moved into place only when all of
-//! them exist (proofs/cli.md §3).
+//! scenario, or one whose run leaves the bounds of the proofs or cannot be drawn), with one line
+//! `error: …` on stderr; 1 any other failure (an output directory that cannot be written, stdout
+//! closed or full). `check` and `simulate` share one validation, [`prepare`] (proofs/cli.md §8).
+//! Outputs are built in memory first, staged, the summary printed, and only then moved into place
+//! (proofs/cli.md §3).
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::fmt::Write as _;

@@ -26,9 +26,11 @@
 //! with the law of Section II ([`sim::run_point`]). Sampled runs may add measurement noise:
 //! `noise = { seed = 1, position = 0.001, heading = 0.001 }` under `[simulation]`.
 //!
-//! Validation is complete at [`Scenario::from_toml`]: unknown fields, missing fields, wrong types,
-//! NaN and infinities, out-of-range values and every [`PathError`] are reported as a
-//! [`ScenarioError`] whose message starts with the field at fault: `gains.k`, `start.pose.theta`,
+//! Validation is complete at [`Scenario::from_toml`] (which ends with [`Scenario::validate`]):
+//! unknown fields, missing fields, wrong types, NaN and infinities, out-of-range values, steps the
+//! simulator cannot resolve, derived quantities that overflow, and every [`PathError`] are
+//! reported as a [`ScenarioError`] whose message starts with the field at fault; what only the
+//! run can show (a trajectory that leaves the bounds of the proofs) [`Scenario::run`] reports: `gains.k`, `start.pose.theta`,
 //! `waypoints[3].velocity`, `simulation.step`. Waypoints are counted from 1, as p_i in the paper
 //! and in [`PathError`].
 
@@ -37,8 +39,8 @@ use crate::frame::error_frame;
 use crate::law::{Gains, GainsError, PointLaw};
 use crate::path::{Path, PathError, Waypoint};
 use crate::pose::{Pose, wrap_angle};
-use crate::sequencer::{Config, ConfigError, Sequencer};
 use crate::sequencer::Phase;
+use crate::sequencer::{Config, ConfigError, Sequencer};
 use crate::sim::{self, Mode, Noise, Outcome, Settings, SimError};
 
 /// The most integration steps or samples a scenario may ask for (duration / step); each is
@@ -777,8 +779,8 @@ impl Scenario {
             Mode::Sampled { .. } => None,
         };
         let k = self.gains.k();
-        let alpha_tol = ALPHA_BOUND_TOL
-            + self.gains.gamma() * core::f64::consts::PI * step.unwrap_or(0.0);
+        let alpha_tol =
+            ALPHA_BOUND_TOL + self.gains.gamma() * core::f64::consts::PI * step.unwrap_or(0.0);
         let stable_step = RK4_STABILITY / (self.gains.gamma() * b1_bound() * b1_bound()).max(k);
         let left = |t: f64, what: String| ScenarioError::LeftBounds {
             t,

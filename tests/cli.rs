@@ -1528,15 +1528,29 @@ fn check_and_simulate(text: &str) -> (Ran, Ran, tempfile::TempDir) {
 fn assert_both_reject(case: &str, text: &str, phrases: &[&str]) {
     let (check, simulate, dir) = check_and_simulate(text);
     for (name, r) in [("check", &check), ("simulate", &simulate)] {
-        assert_eq!(r.code, Some(2), "{case}: {name} exit code; stderr {:?}", r.stderr);
+        assert_eq!(
+            r.code,
+            Some(2),
+            "{case}: {name} exit code; stderr {:?}",
+            r.stderr
+        );
         let line = error_line(r);
         for phrase in phrases {
-            assert!(line.contains(phrase), "{case}: {name}: {line:?} does not say {phrase:?}");
+            assert!(
+                line.contains(phrase),
+                "{case}: {name}: {line:?} does not say {phrase:?}"
+            );
         }
         assert!(r.stdout.is_empty(), "{case}: {name} stdout {:?}", r.stdout);
     }
-    assert_eq!(check.stderr, simulate.stderr, "{case}: the two messages differ");
-    assert!(!dir.path().join("out").exists(), "{case}: the output directory was created");
+    assert_eq!(
+        check.stderr, simulate.stderr,
+        "{case}: the two messages differ"
+    );
+    assert!(
+        !dir.path().join("out").exists(),
+        "{case}: the output directory was created"
+    );
 }
 
 /// Checks proofs/cli.md §8: F1 of issue 17, the corridor with step = 0.02, is rejected by `check`
@@ -1547,7 +1561,11 @@ fn a_step_too_coarse_for_an_accuracy_is_rejected_by_check() {
     assert_both_reject(
         "F1",
         &text,
-        &["simulation: ", "step 0.02 s is too coarse for waypoint 2", "step <= 0.01 s"],
+        &[
+            "simulation: ",
+            "step 0.02 s is too coarse for waypoint 2",
+            "step <= 0.01 s",
+        ],
     );
 }
 
@@ -1562,7 +1580,11 @@ fn an_undrawable_run_is_rejected_by_check_and_simulate() {
         "pose = [0.7071067811865476, 0.7071067811865476, 1.5707963267948966]",
         "pose = [1e12, 0.0, 0.0]",
     );
-    assert_both_reject("start 1e12", &far, &["the run cannot be drawn", "velocities.svg"]);
+    assert_both_reject(
+        "start 1e12",
+        &far,
+        &["the run cannot be drawn", "velocities.svg"],
+    );
     let noisy = edit(
         &point,
         "mode = \"continuous\"",
@@ -1591,7 +1613,10 @@ fn a_numerical_blow_up_is_rejected_not_reported_as_arrived() {
         assert_both_reject(
             case,
             &text,
-            &["simulation.step: step 0.001 s is too coarse for the gains", "RK4 needs step <= "],
+            &[
+                "simulation.step: step 0.001 s is too coarse for the gains",
+                "RK4 needs step <= ",
+            ],
         );
     }
 }
@@ -1603,10 +1628,18 @@ fn a_numerical_blow_up_is_rejected_not_reported_as_arrived() {
 fn derived_infinities_are_rejected() {
     let corridor = shipped("corridor");
     let slow = edit_waypoint(&corridor, 2, "velocity = 0.5", "velocity = 5e-324");
-    assert_both_reject("velocity 5e-324", &slow, &["waypoints[2]: ", "tau_f of leg 2", "inf"]);
+    assert_both_reject(
+        "velocity 5e-324",
+        &slow,
+        &["waypoints[2]: ", "tau_f of leg 2", "inf"],
+    );
     let sampled = edit(&corridor, "mode = \"continuous\"", "mode = \"sampled\"");
     let sharp = edit_waypoint(&sampled, 2, "accuracy = 0.01", "accuracy = 5e-324");
-    assert_both_reject("accuracy 5e-324", &sharp, &["waypoints[2].accuracy: ", "inf"]);
+    assert_both_reject(
+        "accuracy 5e-324",
+        &sharp,
+        &["waypoints[2].accuracy: ", "inf"],
+    );
     let stiff = edit(&corridor, "k = 2.0", "k = 1.797e308");
     assert_both_reject("k 1.797e308", &stiff, &["gains: ", "on |omega| = inf"]);
 }
@@ -1741,7 +1774,11 @@ fn a_closed_stdout_exits_1() {
     };
     for args in [
         vec![OsStr::new("check"), point.as_os_str()],
-        vec![OsStr::new("eval"), OsStr::new("--pose"), OsStr::new("1,0,0")],
+        vec![
+            OsStr::new("eval"),
+            OsStr::new("--pose"),
+            OsStr::new("1,0,0"),
+        ],
         vec![
             OsStr::new("simulate"),
             point.as_os_str(),
@@ -1779,7 +1816,10 @@ fn a_full_stdout_replaces_no_output() {
         out.as_os_str(),
     ]);
     assert_eq!(first.code, Some(0), "{}", first.stderr);
-    let before: Vec<String> = SIMULATE_OUTPUTS.iter().map(|n| read(&out.join(n))).collect();
+    let before: Vec<String> = SIMULATE_OUTPUTS
+        .iter()
+        .map(|n| read(&out.join(n)))
+        .collect();
     let full = |out: &Path| {
         let file = fs::OpenOptions::new()
             .write(true)
@@ -1799,14 +1839,28 @@ fn a_full_stdout_replaces_no_output() {
     let o = full(&out);
     assert_eq!(o.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(stderr.starts_with("error: cannot write to stdout"), "{stderr}");
-    let after: Vec<String> = SIMULATE_OUTPUTS.iter().map(|n| read(&out.join(n))).collect();
+    assert!(
+        stderr.starts_with("error: cannot write to stdout"),
+        "{stderr}"
+    );
+    let after: Vec<String> = SIMULATE_OUTPUTS
+        .iter()
+        .map(|n| read(&out.join(n)))
+        .collect();
     assert_eq!(before, after, "an output was replaced");
-    assert_eq!(entries(&out).len(), SIMULATE_OUTPUTS.len(), "{:?}", entries(&out));
+    assert_eq!(
+        entries(&out).len(),
+        SIMULATE_OUTPUTS.len(),
+        "{:?}",
+        entries(&out)
+    );
     let nested = dir.path().join("new").join("a").join("b");
     let o = full(&nested);
     assert_eq!(o.status.code(), Some(1));
-    assert!(!dir.path().join("new").exists(), "the new directories were left behind");
+    assert!(
+        !dir.path().join("new").exists(),
+        "the new directories were left behind"
+    );
 }
 
 /// Checks proofs/cli.md §1: more than `MAX_WAYPOINTS` = 10⁵ waypoints, or a text longer than
@@ -1826,7 +1880,10 @@ fn the_waypoint_count_and_the_file_size_are_limited() {
         );
     }
     // The last entry has a pose only.
-    let text = text.trim_end().trim_end_matches("\nvelocity = 0.5\naccuracy = 0.01").to_owned();
+    let text = text
+        .trim_end()
+        .trim_end_matches("\nvelocity = 0.5\naccuracy = 0.01")
+        .to_owned();
     assert!(text.len() < MAX_TEXT_BYTES);
     let dir = tempdir();
     let file = dir.path().join("many.toml");
@@ -1842,7 +1899,11 @@ fn the_waypoint_count_and_the_file_size_are_limited() {
     fs::write(&file, long).expect("write");
     let r = sordalen([OsStr::new("check"), file.as_os_str()]);
     assert_eq!(r.code, Some(2), "{}", r.stderr);
-    assert!(error_line(&r).contains("more than the limit of 16777216 bytes"), "{}", r.stderr);
+    assert!(
+        error_line(&r).contains("more than the limit of 16777216 bytes"),
+        "{}",
+        r.stderr
+    );
 }
 
 /// Checks proofs/cli.md §2: error lines give numbers in their shortest round-trip form (`1e100`,
@@ -1859,11 +1920,18 @@ fn error_text_is_short_and_escaped() {
     let coarse = edit(&corridor, "step = 0.001", "step = 1e-300");
     let (check, _, _dir) = check_and_simulate(&coarse);
     assert!(!error_line(&check).contains("00000000"), "{}", check.stderr);
-    let control = edit(&shipped("point"), "gamma = 1.35", "gamma = 1.35\n\"a\\u001bb\\u0000\" = 1");
+    let control = edit(
+        &shipped("point"),
+        "gamma = 1.35",
+        "gamma = 1.35\n\"a\\u001bb\\u0000\" = 1",
+    );
     let (check, _, _dir) = check_and_simulate(&control);
     let line = error_line(&check);
     assert!(!line.contains('\u{1b}') && !line.contains('\0'), "{line:?}");
-    assert!(line.contains("gains.a\\u{1b}b\\u{0}: unknown field"), "{line:?}");
+    assert!(
+        line.contains("gains.a\\u{1b}b\\u{0}: unknown field"),
+        "{line:?}"
+    );
     let point = shipped("point");
     let limit = edit(
         &edit(&point, "duration = 30.0", "duration = 0.2"),
@@ -1874,5 +1942,9 @@ fn error_text_is_short_and_escaped() {
     assert!(Scenario::from_toml(&limit).is_ok());
     let over = edit(&limit, "step = 1e-7", "step = 0.99e-7");
     let e = Scenario::from_toml(&over).expect_err("above the limit");
-    assert!(e.to_string().starts_with("simulation.step: duration / step = "), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with("simulation.step: duration / step = "),
+        "{e}"
+    );
 }

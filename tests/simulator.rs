@@ -1358,10 +1358,12 @@ fn a_blow_up_is_rejected() {
     let point = Scenario::from_toml(&shipped_with("point", &[])).expect("valid file");
     let start = point.start();
     let fig4 = Gains::new(1.35, 4.60).expect("gains");
-    for (gains, h) in [(Gains::new(3000.0, 4.60).expect("gains"), 1e-3), (fig4, 0.7)] {
+    for (gains, h) in [
+        (Gains::new(3000.0, 4.60).expect("gains"), 1e-3),
+        (fig4, 0.7),
+    ] {
         let law = PointLaw::new(gains, point.goal());
-        let outcome =
-            run_point(law, Config::default(), start, &continuous(h, 30.0)).expect("runs");
+        let outcome = run_point(law, Config::default(), start, &continuous(h, 30.0)).expect("runs");
         match point.within_bounds(&outcome) {
             Err(ScenarioError::LeftBounds { t, .. }) => assert!(t <= 10.0 * h, "at {t} s"),
             other => panic!("γ = {}, h = {h}: {other:?}", gains.gamma()),

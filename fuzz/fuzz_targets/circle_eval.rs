@@ -24,6 +24,14 @@ fuzz_target!(|data: &[u8]| {
         "non-finite output {z:?} at ({x_e:e}, {y_e:e}, {theta_e:e})"
     );
     let pi = core::f64::consts::PI;
-    assert!(z.alpha > -pi && z.alpha <= pi, "alpha {} at {bits:?}", z.alpha);
-    assert!(z.theta_d > -pi && z.theta_d <= pi, "theta_d {} at {bits:?}", z.theta_d);
+    assert!(
+        z.alpha > -pi && z.alpha <= pi,
+        "alpha {} at {bits:?}",
+        z.alpha
+    );
+    assert!(
+        z.theta_d > -pi && z.theta_d <= pi,
+        "theta_d {} at {bits:?}",
+        z.theta_d
+    );
 });

@@ -38,9 +38,16 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(outcome) = scenario.run() {
         for s in &outcome.samples {
             assert!(
-                [s.t, s.pose.x, s.pose.y, s.pose.theta, s.command.v, s.command.omega]
-                    .iter()
-                    .all(|x| x.is_finite()),
+                [
+                    s.t,
+                    s.pose.x,
+                    s.pose.y,
+                    s.pose.theta,
+                    s.command.v,
+                    s.command.omega
+                ]
+                .iter()
+                .all(|x| x.is_finite()),
                 "non-finite sample {s:?}"
             );
         }

@@ -935,9 +935,32 @@ pub enum NumericEdit {
 /// the original number scaled by a power of ten in [10⁻⁶, 10⁶] or negated.
 pub fn numeric_edit() -> impl Strategy<Value = NumericEdit> {
     let tokens = [
-        "0", "-0.0", "5e-324", "2.2250738585072014e-308", "1e-300", "1e-9", "1e-7", "0.001",
-        "0.02", "0.2", "0.5", "1.5", "2", "10", "3000", "2000001", "1e6", "1e12", "-1e12",
-        "1e100", "1e302", "1e308", "1.797e308", "-1", "-0.5", "3.141592653589793",
+        "0",
+        "-0.0",
+        "5e-324",
+        "2.2250738585072014e-308",
+        "1e-300",
+        "1e-9",
+        "1e-7",
+        "0.001",
+        "0.02",
+        "0.2",
+        "0.5",
+        "1.5",
+        "2",
+        "10",
+        "3000",
+        "2000001",
+        "1e6",
+        "1e12",
+        "-1e12",
+        "1e100",
+        "1e302",
+        "1e308",
+        "1.797e308",
+        "-1",
+        "-0.5",
+        "3.141592653589793",
     ];
     prop_oneof![
         3 => proptest::sample::select(tokens.to_vec()).prop_map(NumericEdit::Token),
@@ -958,8 +981,11 @@ pub fn number_spans(text: &str) -> Vec<core::ops::Range<usize>> {
             let mut i = eq + 3;
             while i < b.len() {
                 let start = i;
-                let number = |c: u8| c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'E' | b'-' | b'+');
-                if (b[i].is_ascii_digit() || b[i] == b'-') && (i == eq + 3 || matches!(b[i - 1], b' ' | b'[' | b',')) {
+                let number =
+                    |c: u8| c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'E' | b'-' | b'+');
+                if (b[i].is_ascii_digit() || b[i] == b'-')
+                    && (i == eq + 3 || matches!(b[i - 1], b' ' | b'[' | b','))
+                {
                     while i < b.len() && number(b[i]) {
                         i += 1;
                     }
