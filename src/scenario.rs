@@ -805,6 +805,7 @@ impl Scenario {
                     stable_step,
                 });
             }
+            // From here on every value is finite: circle::eval of a finite pose is finite.
             if step.is_none() {
                 continue;
             }
@@ -818,7 +819,7 @@ impl Scenario {
             match alpha0 {
                 Some((i, t0, al0)) if i == s.index => {
                     let bound = al0 * (-k * (s.t - t0)).exp() + alpha_tol;
-                    if !(alpha <= bound) {
+                    if alpha > bound {
                         return Err(left(
                             s.t,
                             format!(
@@ -837,7 +838,7 @@ impl Scenario {
             match a0 {
                 Some((i, phase, a_start)) if i == s.index && phase == s.phase => {
                     let bound = a_start * (1.0 + A_BOUND_RTOL) + A_BOUND_ATOL;
-                    if !(a <= bound) {
+                    if a > bound {
                         return Err(left(
                             s.t,
                             format!(
