@@ -4,7 +4,7 @@
 //! Exit codes: 0 success; 2 invalid input (bad flags; a missing, unreadable, malformed or invalid
 //! scenario, or one whose run leaves the bounds of the proofs or cannot be drawn), with one line
 //! `error: …` on stderr; 1 any other failure (an output directory that cannot be written, stdout
-//! closed or full). `check` and `simulate` share one validation, [`prepare`] (proofs/cli.md §8).
+//! closed or full). `check` and `simulate` share one validation, `prepare` (proofs/cli.md §8).
 //! Outputs are built in memory first, staged, the summary printed, and only then moved into place
 //! (proofs/cli.md §3).
 

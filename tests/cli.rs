@@ -1704,16 +1704,27 @@ fn every_accepted_scenario_runs_or_leaves_the_bounds() {
         any::<proptest::sample::Index>(),
         numeric_edit(),
     );
+    // Rejected by validation, left the bounds, ran and did not arrive, arrived.
+    let counts = std::cell::Cell::new([0_u32; 4]);
+    let count = |i: usize| {
+        let mut c = counts.get();
+        c[i] += 1;
+        counts.set(c);
+    };
     runner
         .run(&strategy, |(base, at, change)| {
             let spans = number_spans(&bases[base]);
             let text = edit_number(&bases[base], spans[at.index(spans.len())].clone(), &change);
             let Ok(scenario) = Scenario::from_toml(&text) else {
+                count(0);
                 return Ok(());
             };
             let outcome = match scenario.run() {
                 Ok(outcome) => outcome,
-                Err(ScenarioError::LeftBounds { .. }) => return Ok(()),
+                Err(ScenarioError::LeftBounds { .. }) => {
+                    count(1);
+                    return Ok(());
+                }
                 Err(e) => {
                     prop_assert!(false, "{e}\n{text}");
                     unreachable!()
@@ -1746,9 +1757,15 @@ fn every_accepted_scenario_runs_or_leaves_the_bounds() {
                     outcome.max_abs_v()
                 );
             }
+            count(if outcome.arrival_time.is_some() { 3 } else { 2 });
             Ok(())
         })
         .expect("property");
+    let [invalid, left, ran, arrived] = counts.get();
+    eprintln!(
+        "every_accepted_scenario_runs_or_leaves_the_bounds: {invalid} rejected, {left} left the \
+         bounds, {ran} ran without arriving, {arrived} arrived"
+    );
 }
 
 /// Checks proofs/cli.md §2: with stdout closed, `check`, `eval` and `simulate` exit 1 with one
