@@ -28,6 +28,11 @@ pub const EVENT_TIME_TOL: f64 = 1e-12;
 /// rejected ([`SimError::TooManySteps`]), since every step is recorded (64 bytes each).
 pub const MAX_STEPS: f64 = 5.0e7;
 
+/// Step counts duration/step are compared with their limits with this relative tolerance, so
+/// that a quotient that rounds a few ulps above the limit (0.2/1e-7 = 2000000.0000000002) is the
+/// limit.
+pub const STEP_COUNT_RTOL: f64 = 1e-9;
+
 /// Samples reserved up front; the buffer grows past this only as the run needs.
 const RESERVE: usize = 1 << 20;
 
@@ -72,7 +77,7 @@ pub struct Settings {
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum SimError {
     /// A setting is NaN, infinite or out of range.
-    #[error("simulation setting {field} = {value} is out of range ({range})")]
+    #[error("simulation setting {field} = {value:?} is out of range ({range})")]
     OutOfRange {
         /// The setting.
         field: &'static str,
@@ -87,7 +92,7 @@ pub enum SimError {
     /// The continuous mode's step is too coarse to resolve the ε-neighbourhood of waypoint
     /// `index`: it needs step·max(|v_{index−1}|, |v_index|) ≤ ε_index/2.
     #[error(
-        "step {step} s is too coarse for waypoint {index}: RK4 needs step <= {limit} s to resolve its accuracy eps (or use the sampled mode)"
+        "step {step:?} s is too coarse for waypoint {index}: RK4 needs step <= {limit:?} s to resolve its accuracy eps (or use the sampled mode)"
     )]
     StepTooCoarse {
         /// The waypoint.
@@ -185,7 +190,8 @@ fn check(field: &'static str, value: f64, ok: bool, range: &'static str) -> Resu
 }
 
 impl Settings {
-    fn validate(&self) -> Result<f64, SimError> {
+    /// Checks the settings (proofs/simulator.md §5) and returns the step or period \[s\].
+    pub fn validate(&self) -> Result<f64, SimError> {
         check("duration", self.duration, self.duration > 0.0, "> 0")?;
         let h = match self.mode {
             Mode::Continuous { step } => {
@@ -202,7 +208,7 @@ impl Settings {
         };
         // Finite and > 0 both, so the quotient is > 0 and never NaN (+∞ on overflow).
         let steps = self.duration / h;
-        if steps > MAX_STEPS {
+        if steps > MAX_STEPS * (1.0 + STEP_COUNT_RTOL) {
             return Err(SimError::TooManySteps { steps });
         }
         if let Some(n) = self.noise {
@@ -323,22 +329,8 @@ pub fn run_path(
     settings: &Settings,
 ) -> Result<Outcome, SimError> {
     settings.validate()?;
+    check_step(seq.path(), settings)?;
     let path = seq.path();
-    if let Mode::Continuous { step } = settings.mode {
-        for i in 2..path.len() {
-            let (Some(leg), Some(eps)) = (path.leg(i), path.eps(i)) else {
-                continue;
-            };
-            let limit = eps / (2.0 * leg.v_prev.abs().max(leg.v_next.abs()));
-            if step > limit {
-                return Err(SimError::StepTooCoarse {
-                    index: i,
-                    step,
-                    limit,
-                });
-            }
-        }
-    }
     let origin = local_origin(&path.pose(1).unwrap_or(path.goal()));
     let local: Vec<Waypoint<f64>> = path
         .waypoints()
@@ -357,6 +349,27 @@ pub fn run_path(
     };
     let out = run(local_seq, translate(&start, origin, -1.0), settings)?;
     Ok(translate_outcome(out, origin))
+}
+
+/// The check of [`run_path`] on the continuous step: step·max(|v_{i−1}|, |v_i|) ≤ ε_i/2 for every
+/// intermediate waypoint i ([`SimError::StepTooCoarse`]); always `Ok` in sampled mode.
+pub fn check_step(path: &Path<'_, f64>, settings: &Settings) -> Result<(), SimError> {
+    if let Mode::Continuous { step } = settings.mode {
+        for i in 2..path.len() {
+            let (Some(leg), Some(eps)) = (path.leg(i), path.eps(i)) else {
+                continue;
+            };
+            let limit = eps / (2.0 * leg.v_prev.abs().max(leg.v_next.abs()));
+            if step > limit {
+                return Err(SimError::StepTooCoarse {
+                    index: i,
+                    step,
+                    limit,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Runs the point law of Section II from `start`, with its stop-and-align arrival at the

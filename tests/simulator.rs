@@ -1323,3 +1323,119 @@ fn point_runs_of_fig4_arrive_with_alpha_decaying_at_rate_k() {
         );
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// §8 Stability of the continuous mode and limits of the sampled mode (issue 17).
+
+/// The shipped scenario `name` with `from` replaced by `to` (once).
+#[cfg(feature = "scenario")]
+fn shipped_with(name: &str, edits: &[(&str, &str)]) -> String {
+    let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let mut text = std::fs::read_to_string(path).expect("shipped scenario");
+    for (from, to) in edits {
+        assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
+        text = text.replacen(from, to, 1);
+    }
+    text
+}
+
+/// Checks proofs/simulator.md §8: a continuous step beyond the fastest turn of the law
+/// (F3 of issue 17: the point scenario at γ = 3000, or k = 2 000 001, at 1 ms) is rejected by
+/// `Scenario::from_toml` with the largest admissible step; and the run-time check
+/// `Scenario::within_bounds` rejects the blown-up RK4 trajectories themselves (γ = 3000 at 1 ms,
+/// k h = 3.2), which the earlier code reported as arrived, while every shipped scenario and the
+/// Fig. 4 start at the largest admissible step stay inside the bounds and arrive.
+#[cfg(feature = "scenario")]
+#[test]
+fn a_blow_up_is_rejected() {
+    use sordalen::scenario::{MAX_TURN_PER_STEP, Scenario, ScenarioError};
+    let c = (1.0 + PI * PI / 4.0).sqrt();
+    for edits in [
+        [("gamma = 1.35", "gamma = 3000")],
+        [("\nk = 4.60\n", "\nk = 2000001\n")],
+    ] {
+        match Scenario::from_toml(&shipped_with("point", &edits)) {
+            Err(ScenarioError::TurnTooFast { step, omega, limit }) => {
+                assert_eq!(step, 1e-3);
+                assert!(step * omega > MAX_TURN_PER_STEP);
+                assert_eq!(limit, MAX_TURN_PER_STEP / omega);
+            }
+            other => panic!("{edits:?}: {other:?}"),
+        }
+    }
+    // The trajectories themselves, run by the simulator directly.
+    let point = Scenario::from_toml(&shipped_with("point", &[])).expect("valid file");
+    let start = point.start();
+    let fig4 = Gains::new(1.35, 4.60).expect("gains");
+    for (gains, h) in [
+        (Gains::new(3000.0, 4.60).expect("gains"), 1e-3),
+        (fig4, 0.7),
+    ] {
+        let law = PointLaw::new(gains, point.goal());
+        let outcome = run_point(law, Config::default(), start, &continuous(h, 30.0)).expect("runs");
+        match point.within_bounds(&outcome) {
+            Err(ScenarioError::LeftBounds { t, .. }) => assert!(t <= 10.0 * h, "at {t} s"),
+            other => panic!("γ = {}, h = {h}: {other:?}", gains.gamma()),
+        }
+    }
+    for name in ["corridor", "point", "cusp", "stand_still"] {
+        let scenario = Scenario::from_toml(&shipped_with(name, &[])).expect("valid file");
+        let outcome = scenario.run().expect("inside the bounds");
+        assert!(outcome.arrival_time.is_some(), "{name}");
+    }
+    let limit = MAX_TURN_PER_STEP / (1.35 * c * PI + 4.60 * PI);
+    let coarsest = shipped_with("point", &[("step = 0.001", &format!("step = {limit:?}"))]);
+    let outcome = Scenario::from_toml(&coarsest)
+        .expect("the largest admissible step")
+        .run()
+        .expect("inside the bounds");
+    assert!(outcome.arrival_time.is_some());
+}
+
+/// Checks proofs/simulator.md §8: the sampled mode is rejected where the loop provably cannot
+/// converge (γh ≥ 2 or kh ≥ 2, proofs/convergence.md §5), with the largest period in the
+/// message; between the proved sufficient h_max and those limits it runs with a warning (the
+/// corridor at h = 0.2 s arrives), and below h_max it has no warning.
+#[cfg(feature = "scenario")]
+#[test]
+fn sampled_periods_are_limited_by_the_necessary_conditions() {
+    use sordalen::scenario::{Scenario, ScenarioError};
+    let sampled = |step: &str| {
+        shipped_with(
+            "corridor",
+            &[
+                ("mode = \"continuous\"", "mode = \"sampled\""),
+                ("step = 0.001", step),
+            ],
+        )
+    };
+    // γ = k = 2: both limits are h < 1 s.
+    for step in ["step = 1.0", "step = 1.5"] {
+        match Scenario::from_toml(&sampled(step)) {
+            Err(e @ ScenarioError::SampledDiverges { .. }) => {
+                let text = e.to_string();
+                assert!(text.starts_with("simulation.step: "), "{text}");
+                assert!(text.contains("the period must be < 1.0 s"), "{text}");
+            }
+            other => panic!("{step}: {other:?}"),
+        }
+    }
+    let k_limit = shipped_with(
+        "point",
+        &[
+            ("mode = \"continuous\"", "mode = \"sampled\""),
+            ("step = 0.001", "step = 0.5"),
+        ],
+    );
+    match Scenario::from_toml(&k_limit) {
+        Err(ScenarioError::SampledDiverges { gain, .. }) => assert_eq!(gain, "k"),
+        other => panic!("k h = 2.3: {other:?}"),
+    }
+    let coarse = Scenario::from_toml(&sampled("step = 0.2")).expect("h = 0.2 s is accepted");
+    let warnings = coarse.warnings();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("exceeds h_max"), "{}", warnings[0]);
+    assert!(coarse.run().expect("runs").arrival_time.is_some());
+    let fine = Scenario::from_toml(&sampled("step = 0.05")).expect("accepted");
+    assert!(fine.warnings().is_empty(), "{:?}", fine.warnings());
+}
