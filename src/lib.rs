@@ -37,6 +37,8 @@ compile_error!(
 
 pub mod circle;
 pub mod frame;
+#[cfg(feature = "nalgebra")]
+pub mod interop;
 pub mod law;
 pub mod literal;
 pub mod path;
@@ -44,6 +46,8 @@ pub mod path;
 pub mod plot;
 pub mod pose;
 pub mod real;
+#[cfg(feature = "route")]
+pub mod route;
 #[cfg(feature = "scenario")]
 pub mod scenario;
 pub mod sequencer;

@@ -2,5 +2,7 @@
 #![allow(dead_code)]
 
 pub mod oracle;
+#[cfg(feature = "route")]
+pub mod route;
 pub mod strategies;
 pub mod theorem;

@@ -1,0 +1,845 @@
+//! Route planning (proofs/route.md): every planned route is a valid path with zero heading
+//! mismatch up to round-off, lies on the planner's curve with the planner's length, keeps its end
+//! points and route poses exactly, stops at every cusp, respects the speed limits and the terminal
+//! condition, and is followed to arrival in closed loop. Reeds–Shepp words are checked against the
+//! published `reeds_shepp` crate and by an independent integration.
+//!
+//! The pointwise properties run [`ROUTE_CASES`] cases (planning a route takes microseconds);
+//! the closed-loop property [`SIM_CASES`] per planner. `PROPTEST_CASES` sets the pointwise count
+//! (the deep run of proofs/route.md is `PROPTEST_CASES=10000`), `ROUTE_SIM_CASES` the closed-loop
+//! count (deep: 200).
+#![cfg(feature = "route")]
+
+mod common;
+
+use common::route::*;
+use core::cell::Cell;
+use core::f64::consts::{FRAC_PI_2, PI};
+use proptest::prelude::*;
+use proptest::test_runner::{TestCaseError, TestRunner};
+use sordalen::path::Profile;
+use sordalen::route::{
+    DEFAULT_EPS_PER_RADIUS, DEFAULT_MAX_ANGLE, MIN_SEGMENT_PER_RADIUS, Planner, Route, RouteError,
+    RoutePose, SegmentKind, TERMINAL_SPEED_FRACTION, reeds_shepp,
+};
+use sordalen::sequencer::Config;
+use sordalen::sim::{self, Mode, Settings};
+use sordalen::{Gains, Path, Pose, Sequencer, circle, error_frame, wrap_angle};
+
+const EPS: f64 = f64::EPSILON;
+
+/// Pointwise cases per property (see the module docs).
+const ROUTE_CASES: u32 = 2000;
+
+/// Closed-loop runs per planner (see the module docs).
+const SIM_CASES: u32 = 12;
+
+/// The sample period of the closed-loop runs [s]: 1 kHz.
+const H: f64 = 1e-3;
+
+/// Rounding of a position computed along the route, per unit of the coordinate scale C (the
+/// largest coordinate magnitude, ≥ 1 m), per segment passed. Derived: one arc step
+/// (`Pose::advance`, or the centre form of [`integrate`]) rounds a sine, a product and a sum of
+/// magnitude ≤ C + 2r: a few ε·C; 64ε per segment leaves a factor 8 of room.
+const ROUTE_ROUNDING: f64 = 64.0 * EPS;
+
+/// Relative agreement of the route length with the `dubins_paths` length: the requirement.
+const DUBINS_LENGTH_REL: f64 = 1e-9;
+
+/// A reference-crate path counts as reaching the goal when its integrated end is within this
+/// distance (in radii; and this angle) of it: the crate returns some words that do not reach the
+/// goal (formulas used outside their domains), which are far off, not by round-off.
+const REFERENCE_LANDING: f64 = 1e-6;
+
+fn cases(default: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(default)
+}
+
+fn sim_cases() -> u32 {
+    std::env::var("ROUTE_SIM_CASES")
+        .ok()
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(SIM_CASES)
+}
+
+fn runner(cases: u32) -> TestRunner {
+    TestRunner::new(ProptestConfig {
+        source_file: Some(file!()),
+        ..ProptestConfig::with_cases(cases)
+    })
+}
+
+/// Keeps the larger of the cell's value and `v`.
+fn max_in(c: &Cell<f64>, v: f64) {
+    c.set(c.get().max(v));
+}
+
+/// Dubins or Reeds–Shepp.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Dubins,
+    ReedsShepp,
+}
+
+fn plan(kind: Kind, planner: &Planner, route: &[RoutePose]) -> Result<Route, RouteError> {
+    match kind {
+        Kind::Dubins => planner.dubins(route),
+        Kind::ReedsShepp => planner.reeds_shepp(route),
+    }
+}
+
+/// The coordinate scale C [m]: the largest coordinate magnitude of the route's curve, ≥ 1.
+fn scale(route: &Route) -> f64 {
+    let r = route.segments().first().map_or(0.0, |s| s.radius);
+    route
+        .segments()
+        .iter()
+        .flat_map(|s| [s.start, s.end()])
+        .chain(route.waypoints().iter().map(|w| w.pose))
+        .fold(1.0_f64, |c, p| c.max(p.x.abs()).max(p.y.abs()))
+        + 2.0 * r
+}
+
+/// The pairs q_j → q_{j+1} the planner drives: all but those whose poses agree within the
+/// documented threshold (MIN_SEGMENT_PER_RADIUS·r_min in position, MIN_SEGMENT_PER_RADIUS rad).
+fn moving_pairs(route: &[RoutePose], r: f64) -> Vec<usize> {
+    (0..route.len() - 1)
+        .filter(|&j| {
+            let (a, b) = (route[j].pose, route[j + 1].pose);
+            (b.x - a.x).hypot(b.y - a.y) > MIN_SEGMENT_PER_RADIUS * r
+                || wrap_angle(b.theta - a.theta).abs() > MIN_SEGMENT_PER_RADIUS
+        })
+        .collect()
+}
+
+/// Drives a line or an arc of signed curvature `kappa` for `s` ≥ 0 metres in direction `sigma`
+/// from `q`, by the centre of the circle (an independent form of `Pose::advance`'s chord).
+fn integrate(q: Pose<f64>, kappa: f64, sigma: f64, s: f64) -> Pose<f64> {
+    if kappa == 0.0 {
+        let (sn, cs) = q.theta.sin_cos();
+        return Pose::new(q.x + sigma * s * cs, q.y + sigma * s * sn, q.theta);
+    }
+    let (sn, cs) = q.theta.sin_cos();
+    let (cx, cy) = (q.x - sn / kappa, q.y + cs / kappa);
+    let th = q.theta + sigma * kappa * s;
+    let (sn1, cs1) = th.sin_cos();
+    Pose::new(cx + sn1 / kappa, cy - cs1 / kappa, wrap_angle(th))
+}
+
+fn curvature(kind: SegmentKind, r: f64) -> f64 {
+    match kind {
+        SegmentKind::Left => 1.0 / r,
+        SegmentKind::Straight => 0.0,
+        SegmentKind::Right => -1.0 / r,
+    }
+}
+
+/// The pose at arc length `s` along the route's segments, each integrated by [`integrate`] from
+/// the end of the previous one (starting at q_0), not from the stored start poses.
+fn curve_at(route: &Route, q0: Pose<f64>, s: f64) -> Pose<f64> {
+    let mut q = q0;
+    let mut rest = s;
+    for seg in route.segments() {
+        let kappa = curvature(seg.kind, seg.radius);
+        if rest <= seg.length {
+            return integrate(q, kappa, seg.direction, rest);
+        }
+        q = integrate(q, kappa, seg.direction, seg.length);
+        rest -= seg.length;
+    }
+    q
+}
+
+fn position_gap(a: &Pose<f64>, b: &Pose<f64>) -> f64 {
+    (a.x - b.x).hypot(a.y - b.y)
+}
+
+fn heading_gap(a: &Pose<f64>, b: &Pose<f64>) -> f64 {
+    wrap_angle(a.theta - b.theta).abs()
+}
+
+/// Either planner's setting draw: the defaults with random r_min, speeds, gains and ω_max, or
+/// also a random maximum leg angle.
+fn any_planner() -> impl Strategy<Value = Planner> {
+    prop_oneof![3 => planner(), 1 => planner_any_angle()]
+}
+
+/// Checks proofs/route.md §1: every planned route, Dubins and Reeds–Shepp, passes `Path::new`,
+/// its arc legs turn by at most Δ_max, the accuracies keep the neighbourhoods at least half-way
+/// from the next y axis, and the heading mismatch is zero up to the round-off of the frames.
+#[test]
+fn every_planned_route_passes_path_new() {
+    let worst_mismatch = Cell::new(0.0_f64);
+    let clamps = Cell::new(0usize);
+    let legs = Cell::new(0usize);
+    for kind in [Kind::Dubins, Kind::ReedsShepp] {
+        runner(cases(ROUTE_CASES))
+            .run(&(any_planner(), route()), |(planner, route)| {
+                let planned = plan(kind, &planner, &route)
+                    .map_err(|e| TestCaseError::fail(format!("{kind:?}: {e}")))?;
+                let path = planned
+                    .path()
+                    .map_err(|e| TestCaseError::fail(format!("{kind:?}: {e}")))?;
+                let c = scale(&planned);
+                let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
+                let stations = planned.stations();
+                for i in 1..path.len() {
+                    let here = path.pose(i).unwrap();
+                    let next = path.pose(i + 1).unwrap();
+                    let q_e = error_frame(&here, &next);
+                    let eps = path.eps(i).unwrap();
+                    prop_assert!(
+                        eps <= 0.5 * q_e.x_e.abs(),
+                        "ε_{i} = {eps} against |x| = {}",
+                        q_e.x_e.abs()
+                    );
+                    let length = stations[i] - stations[i - 1];
+                    legs.set(legs.get() + 1);
+                    if eps < planner.eps().min(planner.leg_fraction() * length) {
+                        // Bound by the incoming leg or by |x|/2: count the latter only.
+                        let incoming = if i > 1 {
+                            stations[i - 1] - stations[i - 2]
+                        } else {
+                            f64::INFINITY
+                        };
+                        if eps < planner.leg_fraction() * incoming {
+                            clamps.set(clamps.get() + 1);
+                        }
+                    }
+                    let turn = heading_gap(&here, &next);
+                    prop_assert!(
+                        turn <= planner.max_angle() * (1.0 + 1e-12) + 1e-12,
+                        "leg {} turns by {turn} > Δ_max = {}",
+                        i + 1,
+                        planner.max_angle()
+                    );
+                    let mismatch = path.heading_mismatch(i).unwrap().abs();
+                    let tol = (ROUTE_ROUNDING * c * 8.0 + 8.0 * tiny) / length + 16.0 * EPS;
+                    max_in(&worst_mismatch, mismatch / tol);
+                    prop_assert!(
+                        mismatch <= tol,
+                        "{kind:?}: heading mismatch {mismatch} at p_{i} (tolerance {tol})"
+                    );
+                }
+                Ok(())
+            })
+            .unwrap();
+    }
+    println!(
+        "worst heading mismatch / tolerance {:.3e}; ε bound by |x|/2 on {} of {} legs",
+        worst_mismatch.get(),
+        clamps.get(),
+        legs.get()
+    );
+}
+
+/// Checks proofs/route.md §2: a Dubins route lies on the `dubins_paths` curve (every waypoint at
+/// its station), has that crate's length to 1e-9 relative, and its legs' arc lengths |d_{i−1}|
+/// add up to it.
+#[test]
+fn dubins_waypoints_lie_on_the_planner_curve() {
+    let worst_length = Cell::new(0.0_f64);
+    let worst_gap = Cell::new(0.0_f64);
+    runner(cases(ROUTE_CASES))
+        .run(&(planner(), route()), |(planner, route)| {
+            let planned = planner.dubins(&route).unwrap();
+            let r = planner.r_min();
+            let mut offsets = Vec::new();
+            let mut total = 0.0;
+            for j in moving_pairs(&route, r) {
+                let (a, b) = (route[j].pose, route[j + 1].pose);
+                let d = dubins_paths::f64::DubinsPath::shortest_from(
+                    [a.x, a.y, a.theta].into(),
+                    [b.x, b.y, b.theta].into(),
+                    r,
+                )
+                .unwrap();
+                offsets.push((total, d));
+                total += d.length();
+            }
+            let rel = (planned.length() - total).abs() / total;
+            max_in(&worst_length, rel);
+            prop_assert!(
+                rel <= DUBINS_LENGTH_REL,
+                "length {} against {total}",
+                planned.length()
+            );
+            let c = scale(&planned);
+            let path = planned.path().unwrap();
+            for (i, &s) in planned.stations().iter().enumerate() {
+                let q = path.pose(i + 1).unwrap();
+                // The pair whose curve holds the station (the later one at a junction).
+                let (off, d) = offsets
+                    .iter()
+                    .rev()
+                    .find(|(off, _)| *off <= s)
+                    .copied()
+                    .unwrap();
+                let p = d.sample((s - off).min(d.length()));
+                let oracle = Pose::new(p.x(), p.y(), p.rot());
+                let gap = position_gap(&q, &oracle);
+                let tol = ROUTE_ROUNDING * c * 16.0 + 4.0 * MIN_SEGMENT_PER_RADIUS * r;
+                max_in(&worst_gap, gap / tol);
+                prop_assert!(gap <= tol, "p_{}: {gap} m from the Dubins curve", i + 1);
+                prop_assert!(heading_gap(&q, &oracle) <= tol / r + 1e-12);
+            }
+            let legs: f64 = (2..=path.len()).map(|i| path.leg(i).unwrap().d.abs()).sum();
+            let tol = 1e-12 * total + 16.0 * MIN_SEGMENT_PER_RADIUS * r;
+            prop_assert!((legs - total).abs() <= tol, "Σ|d| = {legs} against {total}");
+            Ok(())
+        })
+        .unwrap();
+    println!(
+        "worst relative length error {:.3e}; worst waypoint gap / tolerance {:.3e}",
+        worst_length.get(),
+        worst_gap.get()
+    );
+}
+
+/// Checks proofs/route.md §2: every route's segments, integrated independently from q_0, pass
+/// every waypoint at its station and end at q_m, and the legs' arc lengths |d_{i−1}| add up to the
+/// route's length (both planners).
+#[test]
+fn waypoints_lie_on_the_integrated_curve() {
+    for kind in [Kind::Dubins, Kind::ReedsShepp] {
+        runner(cases(ROUTE_CASES))
+            .run(&(planner(), route()), |(planner, route)| {
+                let planned = plan(kind, &planner, &route).unwrap();
+                let r = planner.r_min();
+                let c = scale(&planned);
+                let n_seg = planned.segments().len() as f64;
+                let tol = ROUTE_ROUNDING * c * (n_seg + 4.0) + 4.0 * MIN_SEGMENT_PER_RADIUS * r;
+                let path = planned.path().unwrap();
+                for (i, &s) in planned.stations().iter().enumerate() {
+                    let q = path.pose(i + 1).unwrap();
+                    let oracle = curve_at(&planned, route[0].pose, s);
+                    prop_assert!(
+                        position_gap(&q, &oracle) <= tol,
+                        "{kind:?} p_{}: {} m off the curve (tolerance {tol})",
+                        i + 1,
+                        position_gap(&q, &oracle)
+                    );
+                    prop_assert!(heading_gap(&q, &oracle) <= tol / r + 1e-12);
+                }
+                let end = curve_at(&planned, route[0].pose, planned.length());
+                let goal = route.last().unwrap().pose;
+                prop_assert!(position_gap(&end, &goal) <= tol);
+                let total = planned.length();
+                let legs: f64 = (2..=path.len()).map(|i| path.leg(i).unwrap().d.abs()).sum();
+                let tol = 1e-12 * total + 16.0 * MIN_SEGMENT_PER_RADIUS * r;
+                prop_assert!((legs - total).abs() <= tol, "Σ|d| = {legs} against {total}");
+                Ok(())
+            })
+            .unwrap();
+    }
+}
+
+/// Checks proofs/route.md §3: a Reeds–Shepp route is never longer than the Dubins route through
+/// the same poses.
+#[test]
+fn reeds_shepp_is_never_longer_than_dubins() {
+    let shorter = Cell::new(0usize);
+    let all = Cell::new(0usize);
+    runner(cases(ROUTE_CASES))
+        .run(&(planner(), route()), |(planner, route)| {
+            let d = planner.dubins(&route).unwrap().length();
+            let rs = planner.reeds_shepp(&route).unwrap().length();
+            all.set(all.get() + 1);
+            if rs < d * (1.0 - 1e-9) {
+                shorter.set(shorter.get() + 1);
+            }
+            prop_assert!(
+                rs <= d * (1.0 + 1e-12) + 1e-12,
+                "Reeds–Shepp {rs} > Dubins {d}"
+            );
+            Ok(())
+        })
+        .unwrap();
+    println!(
+        "Reeds–Shepp strictly shorter on {} of {} routes",
+        shorter.get(),
+        all.get()
+    );
+}
+
+/// Drives the reference crate's path from the origin at unit radius (by [`integrate`]).
+fn reference_end(path: &[reeds_shepp_lib::PathElement]) -> (Pose<f64>, f64) {
+    let mut q = Pose::new(0.0, 0.0, 0.0);
+    let mut length = 0.0;
+    for e in path {
+        let kappa = match e.steering {
+            reeds_shepp_lib::Steering::Left => 1.0,
+            reeds_shepp_lib::Steering::Straight => 0.0,
+            reeds_shepp_lib::Steering::Right => -1.0,
+        };
+        let sigma = match e.gear {
+            reeds_shepp_lib::Gear::Forward => 1.0,
+            reeds_shepp_lib::Gear::Backwards => -1.0,
+        };
+        q = integrate(q, kappa, sigma, e.param);
+        length += e.param;
+    }
+    (q, length)
+}
+
+/// Checks proofs/route.md §4: the Reeds–Shepp word reaches the goal (integrated independently),
+/// is at least max(ρ, |φ|) long, and is never longer than the shortest path of the published
+/// `reeds_shepp` crate that reaches the goal.
+#[test]
+fn reeds_shepp_words_agree_with_the_reference_crate() {
+    let [equal, shorter, none, all] = [(); 4].map(|()| Cell::new(0usize));
+    let worst_excess = Cell::new(f64::NEG_INFINITY);
+    let goal = prop_oneof![
+        4 => (-8.0..=8.0, -8.0..=8.0, -PI..=PI),
+        1 => (-8.0..=8.0, Just(0.0), prop_oneof![Just(0.0), Just(PI)]),
+        1 => (Just(0.0), Just(0.0), -PI..=PI),
+    ];
+    runner(cases(ROUTE_CASES))
+        .run(&goal, |(x, y, phi)| {
+            let word = reeds_shepp::shortest(x, y, phi).unwrap();
+            let mut q = Pose::new(0.0, 0.0, 0.0);
+            for k in 0..word.len {
+                let t = word.lengths[k];
+                q = integrate(q, curvature(word.kinds[k], 1.0), t.signum(), t.abs());
+            }
+            let scale = 1.0 + x.abs() + y.abs();
+            prop_assert!(position_gap(&q, &Pose::new(x, y, phi)) <= 1e-12 * scale);
+            prop_assert!(wrap_angle(q.theta - phi).abs() <= 1e-12 * scale);
+            let lower = x.hypot(y).max(wrap_angle(phi).abs());
+            prop_assert!(word.length() >= lower * (1.0 - 1e-12));
+            all.set(all.get() + 1);
+            let start = reeds_shepp_lib::Pose {
+                x: 0.0,
+                y: 0.0,
+                theta_degree: 0.0,
+            };
+            let end = reeds_shepp_lib::Pose {
+                x,
+                y,
+                theta_degree: phi.to_degrees(),
+            };
+            let best = reeds_shepp_lib::get_all_paths(start, end)
+                .iter()
+                .map(|p| reference_end(p))
+                .filter(|(e, _)| {
+                    position_gap(e, &Pose::new(x, y, phi)) <= REFERENCE_LANDING * scale
+                        && wrap_angle(e.theta - phi).abs() <= REFERENCE_LANDING * scale
+                })
+                .map(|(_, l)| l)
+                .fold(f64::INFINITY, f64::min);
+            if best.is_infinite() {
+                none.set(none.get() + 1);
+                return Ok(());
+            }
+            let excess = word.length() - best;
+            max_in(&worst_excess, excess);
+            prop_assert!(
+                excess <= 1e-9 * (1.0 + best),
+                "ours {} against the crate's {best}",
+                word.length()
+            );
+            if excess.abs() <= 1e-9 * (1.0 + best) {
+                equal.set(equal.get() + 1);
+            } else {
+                shorter.set(shorter.get() + 1);
+            }
+            Ok(())
+        })
+        .unwrap();
+    println!(
+        "of {} goals: equal length {}, shorter than the crate {}, crate reaches none {}; worst excess {:.3e}",
+        all.get(),
+        equal.get(),
+        shorter.get(),
+        none.get(),
+        worst_excess.get()
+    );
+}
+
+/// Checks proofs/route.md §5: p_1 is q_0 and p_n is q_m bit for bit, v_1 = 0, and every route
+/// pose the cart drives to is a waypoint with its exact pose, in order.
+#[test]
+fn endpoints_are_exact_and_route_poses_are_waypoints() {
+    for kind in [Kind::Dubins, Kind::ReedsShepp] {
+        runner(cases(ROUTE_CASES))
+            .run(&(planner(), route()), |(planner, route)| {
+                let planned = plan(kind, &planner, &route).unwrap();
+                let w = planned.waypoints();
+                prop_assert_eq!(w[0].pose, route[0].pose);
+                prop_assert_eq!(w[0].v, 0.0);
+                prop_assert_eq!(planned.goal(), route.last().unwrap().pose);
+                let poses: Vec<Pose<f64>> =
+                    w.iter().map(|w| w.pose).chain([planned.goal()]).collect();
+                let mut at = 0;
+                for j in moving_pairs(&route, planner.r_min()) {
+                    let target = route[j + 1].pose;
+                    let found = poses[at..].iter().position(|p| *p == target);
+                    prop_assert!(found.is_some(), "{kind:?}: q_{} is not a waypoint", j + 1);
+                    at += found.unwrap();
+                }
+                Ok(())
+            })
+            .unwrap();
+    }
+}
+
+/// Checks proofs/route.md §6: at every change of direction the speed is 0, the speeds of a leg
+/// have its direction's sign or are 0, and a non-terminal leg never starts and ends at rest.
+#[test]
+fn cusps_are_stops_and_reversed_legs_reverse() {
+    let cusps = Cell::new(0usize);
+    runner(cases(ROUTE_CASES))
+        .run(&(planner(), route()), |(planner, route)| {
+            let planned = planner.reeds_shepp(&route).unwrap();
+            let path = planned.path().unwrap();
+            let n = path.len();
+            for i in 2..=n {
+                let leg = path.leg(i).unwrap();
+                prop_assert!(
+                    leg.v_prev * leg.direction >= 0.0 && leg.v_next * leg.direction >= 0.0
+                );
+                if i < n {
+                    prop_assert!(leg.v_prev != 0.0 || leg.v_next != 0.0 || leg.dwell > 0.0);
+                    let next = path.leg(i + 1).unwrap();
+                    if next.direction != leg.direction {
+                        cusps.set(cusps.get() + 1);
+                        prop_assert_eq!(
+                            leg.v_next,
+                            0.0,
+                            "cusp at p_{} with speed {}",
+                            i,
+                            leg.v_next
+                        );
+                    }
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    println!("{} cusps, all stops", cusps.get());
+}
+
+/// The kind of the segment that holds the middle of leg i (2 ≤ i ≤ n).
+fn leg_kind(route: &Route, i: usize) -> SegmentKind {
+    let s = route.stations();
+    let mid = 0.5 * (s[i - 2] + s[i - 1]);
+    let mut rest = mid;
+    for seg in route.segments() {
+        if rest <= seg.length {
+            return seg.kind;
+        }
+        rest -= seg.length;
+    }
+    SegmentKind::Straight
+}
+
+/// Checks proofs/route.md §7: |v_i| ≤ min(v_cruise, ω_max·R of an adjacent arc leg, the route
+/// pose's speed), ε_i ≤ ε, and the terminal leg has |v_{n−1}| ≤ γ|d_{n−1}|/2, so δ ≥ 1/2 and the
+/// terminal condition γ > −v_{n−1}/d_{n−1} holds with a factor 2.
+#[test]
+fn speeds_respect_the_limits_and_the_terminal_condition() {
+    for kind in [Kind::Dubins, Kind::ReedsShepp] {
+        runner(cases(ROUTE_CASES))
+            .run(&(planner(), route()), |(planner, route)| {
+                let planned = plan(kind, &planner, &route).unwrap();
+                let path = planned.path().unwrap();
+                let n = path.len();
+                let r = planner.r_min();
+                let cap = |i: usize| match (leg_kind(&planned, i), planner.omega_max()) {
+                    (SegmentKind::Straight, _) | (_, None) => f64::INFINITY,
+                    (_, Some(w)) => w * r,
+                };
+                for (k, w) in planned.waypoints().iter().enumerate() {
+                    let i = k + 1;
+                    prop_assert!(w.v.abs() <= planner.v_cruise());
+                    prop_assert!(w.eps <= planner.eps());
+                    if i >= 2 {
+                        prop_assert!(w.v.abs() <= cap(i), "v_{i} = {} above ω_max·R", w.v);
+                    }
+                    prop_assert!(w.v.abs() <= cap(i + 1), "v_{i} = {} above ω_max·R", w.v);
+                    if let Some(rp) = route.iter().find(|rp| rp.pose == w.pose && k > 0)
+                        && let Some(speed) = rp.speed
+                    {
+                        prop_assert!(w.v.abs() <= speed);
+                    }
+                }
+                let leg = path.leg(n).unwrap();
+                let gamma = planner.gains().gamma();
+                prop_assert!(
+                    leg.v_prev.abs()
+                        <= TERMINAL_SPEED_FRACTION * gamma * leg.d.abs() * (1.0 + 4.0 * EPS)
+                );
+                if let Profile::Terminal { delta, .. } = leg.profile {
+                    prop_assert!(delta >= 0.5 * (1.0 - 8.0 * EPS), "δ = {delta}");
+                }
+                Ok(())
+            })
+            .unwrap();
+    }
+}
+
+/// The distance of `q` from the nominal arc of leg i: the arc of p_i's circle (eq. (5)) through
+/// p_{i−1}, from p_{i−1} to p_i (the construction of tests/path_following.rs).
+fn distance_to_arc(q: &Pose<f64>, prev: &Pose<f64>, target: &Pose<f64>, d: f64) -> f64 {
+    let p0 = error_frame(prev, target);
+    let (x0, y0) = (p0.x_e, p0.y_e);
+    let kappa = 2.0 * y0 / (x0 * x0 + y0 * y0);
+    let e = error_frame(q, target);
+    let (x, y) = (e.x_e, e.y_e);
+    let s = if kappa == 0.0 {
+        x
+    } else {
+        (kappa * x).atan2(1.0 - kappa * y) / kappa
+    };
+    if s >= d.min(0.0) && s <= d.max(0.0) {
+        let w = (kappa * x).hypot(kappa * y - 1.0);
+        (kappa * (x * x + y * y) - 2.0 * y).abs() / (w + 1.0)
+    } else {
+        (x - x0).hypot(y - y0).min(x.hypot(y))
+    }
+}
+
+/// A time by which the run must have arrived [s]: twice the profile times τ_f of the legs, the
+/// overrun ℑ = 1 s per leg, and 60/γ + 60 s for the terminal law from |d_{n−1}| ≤ 40 m to the
+/// arrival distance 1.5e-8 m (it converges at a rate ≥ γ/2 once δe^{−λt} ≤ 1/2).
+fn run_time(path: &Path<'_, f64>, gamma: f64) -> f64 {
+    let legs: f64 = (2..path.len())
+        .map(|i| match path.leg(i).unwrap().profile {
+            Profile::Cubic { tau_f } => 2.0 * tau_f + 1.0,
+            _ => 60.0,
+        })
+        .sum();
+    legs + 60.0 / gamma + 60.0
+}
+
+/// Checks proofs/route.md §8: from q_0, the closed loop (sampled at 1 kHz, `sim::run_path`)
+/// arrives at q_m, stays within the corrected eq. (27) bound V|α(0)|/k + ε_{i−1} of every leg's
+/// nominal arc, and commands |v| ≤ v_cruise.
+#[test]
+fn planned_routes_arrive_in_closed_loop() {
+    let worst_ratio = Cell::new(0.0_f64);
+    let worst_omega = Cell::new(0.0_f64);
+    let arrived = [Cell::new(0usize), Cell::new(0usize)];
+    for (which, kind) in [Kind::Dubins, Kind::ReedsShepp].into_iter().enumerate() {
+        runner(sim_cases())
+            .run(&(planner(), route()), |(planner, route)| {
+                let planned = plan(kind, &planner, &route).unwrap();
+                let path = planned.path().unwrap();
+                let gains = planned.gains();
+                let seq = Sequencer::new(path, gains, Config::default()).unwrap();
+                let settings = Settings {
+                    duration: run_time(&path, gains.gamma()),
+                    mode: Mode::Sampled { period: H },
+                    noise: None,
+                };
+                let out = sim::run_path(seq, route[0].pose, &settings).unwrap();
+                prop_assert!(
+                    out.arrival_time.is_some(),
+                    "{kind:?}: no arrival in {} s",
+                    settings.duration
+                );
+                arrived[which].set(arrived[which].get() + 1);
+                let goal = planned.goal();
+                let end = out.final_pose();
+                prop_assert!(position_gap(&end, &goal) < 1e-6 && heading_gap(&end, &goal) < 1e-6);
+                let fastest = out
+                    .samples
+                    .iter()
+                    .max_by(|a, b| a.command.v.abs().total_cmp(&b.command.v.abs()))
+                    .unwrap();
+                prop_assert!(
+                    fastest.command.v.abs() <= planner.v_cruise() * (1.0 + 1e-9),
+                    "|v| = {} at t = {} on leg {} in {:?} (v_cruise {}); legs {:?}",
+                    fastest.command.v,
+                    fastest.t,
+                    fastest.index,
+                    fastest.phase,
+                    planner.v_cruise(),
+                    (2..=path.len())
+                        .map(|i| path.leg(i).unwrap())
+                        .collect::<Vec<_>>()
+                );
+                if let Some(w) = planner.omega_max() {
+                    max_in(&worst_omega, out.max_abs_omega() / w);
+                }
+                // Per leg: α(0) at the switch onto it, sup |v|, and the largest distance.
+                let n = path.len();
+                let k = gains.k();
+                let mut alpha0 = vec![0.0; n + 1];
+                for s in &out.switches {
+                    let target = path.pose(s.to_index).unwrap();
+                    alpha0[s.to_index] = circle::eval(&error_frame(&s.pose, &target)).alpha;
+                }
+                let mut v_sup = vec![0.0_f64; n + 1];
+                let mut dev = vec![0.0_f64; n + 1];
+                for smp in &out.samples {
+                    let i = smp.index;
+                    if i < 2 {
+                        continue;
+                    }
+                    let leg = path.leg(i).unwrap();
+                    let prev = path.pose(i - 1).unwrap();
+                    v_sup[i] = v_sup[i].max(smp.command.v.abs());
+                    dev[i] = dev[i].max(distance_to_arc(&smp.pose, &prev, &leg.target, leg.d));
+                }
+                let c = scale(&planned);
+                for i in 2..=n {
+                    let bound = v_sup[i] * alpha0[i].abs() / k * (k * H).exp()
+                        + path.eps(i - 1).unwrap()
+                        + 16.0 * EPS * c
+                        + v_sup[i] * H;
+                    max_in(&worst_ratio, dev[i] / bound);
+                    prop_assert!(
+                        dev[i] <= bound,
+                        "{kind:?} leg {i}: {} m from the nominal arc, bound {bound}",
+                        dev[i]
+                    );
+                }
+                Ok(())
+            })
+            .unwrap();
+    }
+    println!(
+        "arrived: Dubins {}, Reeds–Shepp {}; worst deviation / bound {:.3}; worst max|ω|/ω_max {:.3}",
+        arrived[0].get(),
+        arrived[1].get(),
+        worst_ratio.get(),
+        worst_omega.get()
+    );
+}
+
+fn gains() -> Gains<f64> {
+    Gains::new(2.0, 2.0).unwrap()
+}
+
+/// Checks proofs/route.md §7: the documented defaults: Δ_max = π/2, ε = r_min/100, c = 1/π, no
+/// angular-rate limit, no stand-still.
+#[test]
+fn defaults_are_the_documented_values() {
+    let p = Planner::new(0.5, 0.3, gains()).unwrap();
+    assert_eq!(p.max_angle(), DEFAULT_MAX_ANGLE);
+    assert_eq!(DEFAULT_MAX_ANGLE, FRAC_PI_2);
+    assert_eq!(p.eps(), DEFAULT_EPS_PER_RADIUS * 0.5);
+    assert!((p.leg_fraction() - 1.0 / PI).abs() < 1e-15);
+    assert_eq!(p.omega_max(), None);
+    assert_eq!(p.stop_dwell(), 0.0);
+    assert_eq!(TERMINAL_SPEED_FRACTION, 0.5);
+}
+
+/// Checks proofs/route.md §9: every route and setting error is reported, naming the route pose.
+#[test]
+fn route_errors_name_the_route_pose() {
+    let p = Planner::new(1.0, 0.5, gains()).unwrap();
+    let q = |x: f64| Pose::new(x, 0.0, 0.0);
+    assert_eq!(
+        p.dubins(&[q(0.0)]).unwrap_err(),
+        RouteError::TooFewPoses { count: 1 }
+    );
+    let e = p
+        .dubins(&[q(0.0), Pose::new(1.0, f64::NAN, 0.0)])
+        .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            RouteError::NonFinite {
+                index: 1,
+                field: "y",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("route pose 1"));
+    let e = p
+        .reeds_shepp(&[
+            q(0.0).into(),
+            RoutePose::new(q(1.0)).with_speed(-0.1),
+            q(2.0).into(),
+        ])
+        .unwrap_err();
+    assert_eq!(
+        e,
+        RouteError::Speed {
+            index: 1,
+            speed: -0.1
+        }
+    );
+    let e = p
+        .dubins(&[
+            RoutePose::new(q(0.0)),
+            RoutePose::new(q(2.0)).with_speed(0.2),
+        ])
+        .unwrap_err();
+    assert_eq!(
+        e,
+        RouteError::EndpointSpeed {
+            index: 1,
+            speed: 0.2
+        }
+    );
+    assert_eq!(
+        p.dubins(&[q(1.0), q(1.0), q(1.0)]).unwrap_err(),
+        RouteError::NoMotion
+    );
+    for (field, e) in [
+        ("r_min", Planner::new(0.0, 0.5, gains()).unwrap_err()),
+        (
+            "v_cruise",
+            Planner::new(1.0, f64::INFINITY, gains()).unwrap_err(),
+        ),
+        ("omega_max", p.with_omega_max(-1.0).unwrap_err()),
+        ("max_angle", p.with_max_angle(PI).unwrap_err()),
+        ("eps", p.with_eps(0.0).unwrap_err()),
+        ("dwell", p.with_stop_dwell(-1.0).unwrap_err()),
+    ] {
+        assert!(
+            matches!(e, RouteError::Setting { field: f, .. } if f == field),
+            "{e}"
+        );
+    }
+}
+
+/// Checks proofs/route.md §5: the same pose twice adds nothing; on one line a route is a single
+/// line leg each way (Reeds–Shepp reverses behind, at a negative speed); a pure turn in place is
+/// planned with r_min > 0 and arrives.
+#[test]
+fn degenerate_routes_plan_as_documented() {
+    let p = Planner::new(1.0, 0.5, gains()).unwrap();
+    let a = Pose::new(1.0, 2.0, 0.3);
+    let b = Pose::new(1.0 + 3.0 * 0.3f64.cos(), 2.0 + 3.0 * 0.3f64.sin(), 0.3);
+    let twice = p.dubins(&[a, a, b, b]).unwrap();
+    assert_eq!(twice, p.dubins(&[a, b]).unwrap());
+    // One line, cut in two so that the terminal leg is entered moving.
+    let ahead = p.dubins(&[a, b]).unwrap();
+    assert_eq!(ahead.segments().len(), 1);
+    assert_eq!(ahead.waypoints().len(), 2);
+    assert!((ahead.length() - 3.0).abs() < 1e-12);
+    assert!(ahead.waypoints()[1].v > 0.0);
+    let behind = p.reeds_shepp(&[b, a]).unwrap();
+    assert_eq!(behind.segments().len(), 1);
+    assert!((behind.length() - 3.0).abs() < 1e-12);
+    assert_eq!(behind.segments()[0].direction, -1.0);
+    assert!(behind.waypoints()[1].v < 0.0);
+    assert_eq!(behind.path().unwrap().leg(3).unwrap().direction, -1.0);
+    let turn = Pose::new(a.x, a.y, a.theta + 2.0);
+    for planned in [
+        p.dubins(&[a, turn]).unwrap(),
+        p.reeds_shepp(&[a, turn]).unwrap(),
+    ] {
+        assert!(planned.length() > 0.0);
+        let path = planned.path().unwrap();
+        let seq = Sequencer::new(path, gains(), Config::default()).unwrap();
+        let settings = Settings {
+            duration: run_time(&path, 2.0),
+            mode: Mode::Sampled { period: H },
+            noise: None,
+        };
+        let out = sim::run_path(seq, a, &settings).unwrap();
+        assert!(out.arrival_time.is_some());
+    }
+    let rs = p.reeds_shepp(&[a, turn]).unwrap();
+    assert!(rs.cusps() >= 1, "a turn in place by Reeds–Shepp reverses");
+}
