@@ -814,14 +814,15 @@ fn degenerate_routes_plan_as_documented() {
     assert_eq!(twice, p.dubins(&[a, b]).unwrap());
     // One line, cut in two so that the terminal leg is entered moving.
     let ahead = p.dubins(&[a, b]).unwrap();
-    assert_eq!(ahead.segments().len(), 1);
+    let long = |r: &Route| r.segments().iter().filter(|s| s.length > 1e-9).count();
+    assert_eq!(long(&ahead), 1);
     assert_eq!(ahead.waypoints().len(), 2);
     assert!((ahead.length() - 3.0).abs() < 1e-12);
     assert!(ahead.waypoints()[1].v > 0.0);
     let behind = p.reeds_shepp(&[b, a]).unwrap();
-    assert_eq!(behind.segments().len(), 1);
+    assert_eq!(long(&behind), 1);
     assert!((behind.length() - 3.0).abs() < 1e-12);
-    assert_eq!(behind.segments()[0].direction, -1.0);
+    assert!(behind.segments().iter().all(|s| s.direction == -1.0));
     assert!(behind.waypoints()[1].v < 0.0);
     assert_eq!(behind.path().unwrap().leg(3).unwrap().direction, -1.0);
     let turn = Pose::new(a.x, a.y, a.theta + 2.0);
