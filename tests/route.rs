@@ -198,14 +198,15 @@ fn every_planned_route_passes_path_new() {
                     );
                     let length = stations[i] - stations[i - 1];
                     legs.set(legs.get() + 1);
-                    if eps < planner.eps().min(planner.leg_fraction() * length) {
+                    // (Relative slack: the stations and the planner's piece lengths round apart.)
+                    if eps < (1.0 - 1e-9) * planner.eps().min(planner.leg_fraction() * length) {
                         // Bound by the incoming leg or by |x|/2: count the latter only.
                         let incoming = if i > 1 {
                             stations[i - 1] - stations[i - 2]
                         } else {
                             f64::INFINITY
                         };
-                        if eps < planner.leg_fraction() * incoming {
+                        if eps < (1.0 - 1e-9) * planner.leg_fraction() * incoming {
                             clamps.set(clamps.get() + 1);
                         }
                     }
@@ -843,4 +844,24 @@ fn degenerate_routes_plan_as_documented() {
     }
     let rs = p.reeds_shepp(&[a, turn]).unwrap();
     assert!(rs.cusps() >= 1, "a turn in place by Reeds–Shepp reverses");
+}
+
+/// Checks proofs/route.md §3: the shrunk case of `reeds_shepp_is_never_longer_than_dubins` that
+/// found the line missing from the Reeds–Shepp words: q_1 ahead of q_0 by 2.8e-6 m on its line up
+/// to the round-off of the coordinates (Reeds–Shepp 6.7e-6 m against Dubins 2.8e-6 m before the
+/// line was added as a candidate).
+#[test]
+fn reeds_shepp_takes_the_line_to_a_pose_just_ahead() {
+    let p = Planner::new(0.672_612_097_892_798_6, 0.2, Gains::new(0.5, 0.5).unwrap()).unwrap();
+    let route = [
+        Pose::new(0.0, 4.265_659_796_588_543, -2.651_067_252_728_646),
+        Pose::new(
+            -2.434_916_883_041_291_7e-6,
+            4.265_658_496_189_005,
+            -2.651_067_252_728_646,
+        ),
+    ];
+    let d = p.dubins(&route).unwrap().length();
+    let rs = p.reeds_shepp(&route).unwrap().length();
+    assert!(rs <= d * (1.0 + 1e-12), "Reeds–Shepp {rs} > Dubins {d}");
 }

@@ -24,7 +24,7 @@ pub struct Word {
     pub kinds: [SegmentKind; 5],
     /// The signed lengths: arc angle \[rad\] or line length, > 0 driving forwards.
     pub lengths: [f64; 5],
-    /// The number of segments, 3 to 5.
+    /// The number of segments, 1 (a line) or 3 to 5.
     pub len: usize,
 }
 
@@ -230,6 +230,11 @@ fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64) -> Option<(f64, f64, f64)> {
 /// a solution outside its family's domain, not round-off (≈ 1e-15 here).
 const LANDING: f64 = 1e-9;
 
+/// A goal counts as on the start's line when |y| ≤ this·(1 + |x|) and |φ| ≤ this: the round-off of
+/// the transformation into the start's frame (a few ulps of the coordinates, per unit of the
+/// radius).
+const STRAIGHT: f64 = 64.0 * f64::EPSILON;
+
 /// The end pose (x, y, θ) of the word's segments driven from the origin at heading 0.
 #[must_use]
 pub fn endpoint(word: &Word) -> (f64, f64, f64) {
@@ -263,7 +268,10 @@ struct Best {
 
 impl Best {
     fn offer(&mut self, ty: usize, lengths: &[f64]) {
-        let w = Word::new(TYPES[ty], lengths);
+        self.offer_word(Word::new(TYPES[ty], lengths));
+    }
+
+    fn offer_word(&mut self, w: Word) {
         if self.word.is_some_and(|b| w.length() >= b.length()) {
             return;
         }
@@ -378,5 +386,15 @@ pub fn shortest(x: f64, y: f64, phi: f64) -> Option<Word> {
     cccc(x, y, phi, &mut best);
     ccsc(x, y, phi, &mut best);
     ccscc(x, y, phi, &mut best);
+    // The line itself, for a goal on the start's line up to round-off: the families above find
+    // it only when the round-off of y leaves their first arc's length ≥ −ZERO, which it need not
+    // for a goal ahead by a millionth of the radius.
+    if y.abs() <= STRAIGHT * (1.0 + x.abs()) && mod2pi(phi).abs() <= STRAIGHT {
+        best.offer_word(Word {
+            kinds: [S; 5],
+            lengths: [x, 0.0, 0.0, 0.0, 0.0],
+            len: 1,
+        });
+    }
     best.word
 }
