@@ -863,5 +863,7 @@ fn reeds_shepp_takes_the_line_to_a_pose_just_ahead() {
     ];
     let d = p.dubins(&route).unwrap().length();
     let rs = p.reeds_shepp(&route).unwrap().length();
-    assert!(rs <= d * (1.0 + 1e-12), "Reeds–Shepp {rs} > Dubins {d}");
+    // Equal up to the round-off of the coordinates (5.6e-17 m here): the slack of the property.
+    assert!(rs <= d * (1.0 + 1e-12) + 1e-12, "Reeds–Shepp {rs} > Dubins {d}");
+    assert!((rs - d).abs() <= 16.0 * EPS * 4.3);
 }
