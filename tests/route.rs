@@ -817,14 +817,14 @@ fn degenerate_routes_plan_as_documented() {
     let ahead = p.dubins(&[a, b]).unwrap();
     let long = |r: &Route| r.segments().iter().filter(|s| s.length > 1e-9).count();
     assert_eq!(long(&ahead), 1);
-    assert_eq!(ahead.waypoints().len(), 2);
+    assert!(ahead.waypoints().len() >= 2);
     assert!((ahead.length() - 3.0).abs() < 1e-12);
-    assert!(ahead.waypoints()[1].v > 0.0);
+    assert!(ahead.waypoints()[1..].iter().all(|w| w.v > 0.0));
     let behind = p.reeds_shepp(&[b, a]).unwrap();
     assert_eq!(long(&behind), 1);
     assert!((behind.length() - 3.0).abs() < 1e-12);
     assert!(behind.segments().iter().all(|s| s.direction == -1.0));
-    assert!(behind.waypoints()[1].v < 0.0);
+    assert!(behind.waypoints()[1..].iter().all(|w| w.v < 0.0));
     assert_eq!(behind.path().unwrap().leg(3).unwrap().direction, -1.0);
     let turn = Pose::new(a.x, a.y, a.theta + 2.0);
     for planned in [
@@ -864,6 +864,36 @@ fn reeds_shepp_takes_the_line_to_a_pose_just_ahead() {
     let d = p.dubins(&route).unwrap().length();
     let rs = p.reeds_shepp(&route).unwrap().length();
     // Equal up to the round-off of the coordinates (5.6e-17 m here): the slack of the property.
-    assert!(rs <= d * (1.0 + 1e-12) + 1e-12, "Reeds–Shepp {rs} > Dubins {d}");
+    assert!(
+        rs <= d * (1.0 + 1e-12) + 1e-12,
+        "Reeds–Shepp {rs} > Dubins {d}"
+    );
     assert!((rs - d).abs() <= 16.0 * EPS * 4.3);
+}
+
+/// Checks proofs/route.md §8: the shrunk case of the deep run of
+/// `planned_routes_arrive_in_closed_loop` that did not arrive in 181 s: a 7.4e-6 m line before
+/// the last one held the terminal law's entry speed at 7.4e-5 m/s (the shortest leg time), where
+/// λ ≈ 4e-8 s⁻¹ lets it creep; the terminal leg is now cut from the end of the last piece.
+#[test]
+fn a_terminal_leg_after_a_tiny_leg_arrives() {
+    let p = Planner::new(1.0, 0.2, Gains::new(0.5, 0.5).unwrap()).unwrap();
+    let route = [
+        Pose::new(0.0, 0.0, 0.0),
+        Pose::new(0.0, 0.0, 0.0),
+        Pose::new(7.437_086_073_719_557e-6, 0.0, 0.0),
+        Pose::new(0.273_460_283_696_540_74, 0.0, 0.0),
+    ];
+    let planned = p.dubins(&route).unwrap();
+    let path = planned.path().unwrap();
+    let leg = path.leg(path.len()).unwrap();
+    assert!(leg.v_prev.abs() >= 0.4 * 0.5 * leg.d.abs(), "{leg:?}");
+    let seq = Sequencer::new(path, planned.gains(), Config::default()).unwrap();
+    let settings = Settings {
+        duration: run_time(&path, 0.5),
+        mode: Mode::Sampled { period: H },
+        noise: None,
+    };
+    let out = sim::run_path(seq, route[0], &settings).unwrap();
+    assert!(out.arrival_time.is_some());
 }

@@ -14,7 +14,9 @@
 //! - each cusp (a change between driving forwards and reversing) becomes a stop, v = 0, and the
 //!   reversed legs get negative speeds; a leg that would start and end at rest (between two stops,
 //!   the goal included) is cut in two, so that no stand-still is needed and every leg is driven on
-//!   the cubic profile or, the last, the terminal law entered moving;
+//!   the cubic profile or, the last, the terminal law entered moving; the terminal leg is the last
+//!   min(ℓ/2, 2·v_c/γ) of the last piece (ℓ its length, v_c its speed cap), so that the terminal law
+//!   starts near |v_{n−1}| = γ|d_{n−1}|/2 and converges at a rate of order γ;
 //! - speeds: |v_i| = min(v_cruise, ω_max·r_min on an adjacent arc, ℓ/T_min for either adjacent leg
 //!   of arc length ℓ, the route pose's speed), T_min the shortest leg time (default 0.1 s,
 //!   [`DEFAULT_MIN_LEG_TIME`]: a leg's profile lasts τ_f ≥ T_min, so a sampled controller sees it
@@ -566,7 +568,27 @@ impl Planner {
                 cut.push(*p);
             }
         }
-        let pieces = cut;
+        let mut pieces = cut;
+        // The terminal leg: the last ℓ_T = min(ℓ/2, 2·v_c/γ) of the last piece, v_c its speed cap,
+        // so that the terminal law is entered at |v_{n−1}| ≈ γ|d_{n−1}|/2, δ ≈ 1/2 and λ ≈ γ/2: it
+        // then converges at a rate of order γ. Entered much slower than γ|d_{n−1}| it would creep,
+        // λ = γc²/δ with c = |v_{n−1}|/(γ|d_{n−1}|) (proofs/route.md §7).
+        if let Some(&last) = pieces.last() {
+            let seg = &segments[last.seg];
+            let length = last.s1 - last.s0;
+            let v_c = self.v_cruise.min(self.cap(seg));
+            let l_t = (0.5 * length).min(2.0 * v_c / self.gains.gamma());
+            let at = last.s1 - l_t;
+            let n_pieces = pieces.len();
+            pieces[n_pieces - 1] = Piece {
+                s1: at,
+                end: seg.pose_at(at),
+                route_end: None,
+                station: last.station - l_t,
+                ..last
+            };
+            pieces.push(Piece { s0: at, ..last });
+        }
         let stop = stops(&pieces);
 
         // Waypoints w_0 = q_0, w_{k+1} = the end of piece k; w_N is the goal.
