@@ -12,9 +12,10 @@
 //! - each waypoint's heading is the exact tangent of the curve there, q_0 becomes p_1 with
 //!   v_1 = 0, q_m becomes p_n, and every route pose in between is a waypoint with its exact pose;
 //! - each cusp (a change between driving forwards and reversing) becomes a stop, v = 0, and the
-//!   reversed legs get negative speeds; a leg that would start and end at rest (between two stops,
-//!   the goal included) is cut in two, so that no stand-still is needed and every leg is driven on
-//!   the cubic profile or, the last, the terminal law entered moving; the terminal leg is the last
+//!   reversed legs get negative speeds; a leg whose speed caps at both ends are below half its own
+//!   cap (between two stops, the goal included, or two slow waypoints) is cut in two, so that no
+//!   stand-still is needed, every leg is driven on the cubic profile or, the last, the terminal law
+//!   entered moving, and no long leg crawls between two slow ends; the terminal leg is the last
 //!   min(ℓ/2, 2·v_c/γ) of the last piece (ℓ its length, v_c its speed cap), so that the terminal law
 //!   starts near |v_{n−1}| = γ|d_{n−1}|/2 and converges at a rate of order γ;
 //! - speeds: |v_i| = min(v_cruise, ω_max·r_min on an adjacent arc, ℓ/T_min for either adjacent leg
@@ -547,13 +548,32 @@ impl Planner {
             stop.push(true); // the goal
             stop
         };
-        // Cut every leg between two stops in two (proofs/route.md §1, §7): no leg starts and ends
-        // at rest, so none needs a stand-still (`PathError::RestToRest`) or the law of eq. (22),
-        // whose speed γ·b1·a the planner does not bound; the terminal leg is entered moving.
+        // Cut every slow leg in two (proofs/route.md §1, §7): a leg whose speed caps at both ends
+        // are below half its own cap `own` gets a waypoint at its middle, at its own cap. This
+        // covers every leg between two stops: no leg starts and ends at rest, so none needs a
+        // stand-still (`PathError::RestToRest`) or the law of eq. (22), whose speed γ·b1·a the
+        // planner does not bound, and the cubic of a long leg between two slow waypoints (after a
+        // short leg, or at a route pose with a low speed) does not crawl the whole leg.
+        let own = |p: &Piece| {
+            let seg = &segments[p.seg];
+            self.v_cruise
+                .min(self.cap(seg))
+                .min((p.s1 - p.s0) / self.min_leg_time)
+        };
         let stop = stops(&pieces);
+        let node = |k: usize| {
+            if stop[k] {
+                return 0.0;
+            }
+            let asked = pieces[k - 1]
+                .route_end
+                .and_then(|r| route[r].speed)
+                .unwrap_or(f64::INFINITY);
+            own(&pieces[k - 1]).min(own(&pieces[k])).min(asked)
+        };
         let mut cut = Vec::with_capacity(pieces.len() + 4);
         for (k, p) in pieces.iter().enumerate() {
-            if stop[k] && stop[k + 1] {
+            if node(k).max(node(k + 1)) < 0.5 * own(p) {
                 let seg = &segments[p.seg];
                 let mid = 0.5 * (p.s0 + p.s1);
                 cut.push(Piece {
