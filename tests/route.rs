@@ -497,6 +497,7 @@ fn cusps_are_stops_and_reversed_legs_reverse() {
             let planned = planner.reeds_shepp(&route).unwrap();
             let path = planned.path().unwrap();
             let n = path.len();
+            let mut here = 0;
             for i in 2..=n {
                 let leg = path.leg(i).unwrap();
                 prop_assert!(
@@ -506,6 +507,7 @@ fn cusps_are_stops_and_reversed_legs_reverse() {
                     prop_assert!(leg.v_prev != 0.0 || leg.v_next != 0.0 || leg.dwell > 0.0);
                     let next = path.leg(i + 1).unwrap();
                     if next.direction != leg.direction {
+                        here += 1;
                         cusps.set(cusps.get() + 1);
                         prop_assert_eq!(
                             leg.v_next,
@@ -517,6 +519,7 @@ fn cusps_are_stops_and_reversed_legs_reverse() {
                     }
                 }
             }
+            prop_assert_eq!(here, planned.cusps());
             Ok(())
         })
         .unwrap();
@@ -716,7 +719,7 @@ fn gains() -> Gains<f64> {
     Gains::new(2.0, 2.0).unwrap()
 }
 
-/// Checks proofs/route.md §7: the documented defaults: Δ_max = π/2, ε = r_min/100, c = 1/π, no
+/// Checks proofs/route.md §7: the documented defaults: Δ_max = π/2, ε = r_min/100, c = 1/(4π), no
 /// angular-rate limit, no stand-still.
 #[test]
 fn defaults_are_the_documented_values() {
@@ -724,7 +727,7 @@ fn defaults_are_the_documented_values() {
     assert_eq!(p.max_angle(), DEFAULT_MAX_ANGLE);
     assert_eq!(DEFAULT_MAX_ANGLE, FRAC_PI_2);
     assert_eq!(p.eps(), DEFAULT_EPS_PER_RADIUS * 0.5);
-    assert!((p.leg_fraction() - 1.0 / PI).abs() < 1e-15);
+    assert!((p.leg_fraction() - 0.25 / PI).abs() < 1e-15);
     assert_eq!(p.omega_max(), None);
     assert_eq!(p.stop_dwell(), 0.0);
     assert_eq!(TERMINAL_SPEED_FRACTION, 0.5);

@@ -27,10 +27,12 @@
 //!   (B = √(1 + π²/4)), the most the terminal law's first speed can exceed v_{n−1} by when the
 //!   switch onto it comes ε_{n−1} early;
 //! - accuracies: ε_i = min(ε, c·ℓ_i, c·ℓ_{i+1}, |x_i^{i+1}|/2), where ℓ_i, ℓ_{i+1} are the arc lengths
-//!   of the legs into and out of p_i, c = sinc(Δ_max)/2 ([`Planner::leg_fraction`]), and ε defaults
-//!   to r_min/100 ([`DEFAULT_EPS_PER_RADIUS`]). On an arc leg of angle Δ ≤ Δ_max,
-//!   |x_i^{i+1}| = R sin Δ ≥ sinc(Δ_max)·ℓ_{i+1} = 2c·ℓ_{i+1}: the ε-neighbourhood of p_i stays at
-//!   least half-way from the y axis of p_{i+1}, so [`PathError::CrossesYAxis`] cannot fire.
+//!   of the legs into and out of p_i, c = sinc(Δ_max)/8 ([`Planner::leg_fraction`], 1/(4π) for
+//!   Δ_max = π/2), and ε defaults to r_min/100 ([`DEFAULT_EPS_PER_RADIUS`]). On an arc leg of angle
+//!   Δ ≤ Δ_max, |x_i^{i+1}| = R sin Δ ≥ sinc(Δ_max)·ℓ_{i+1} = 8c·ℓ_{i+1}: the ε-neighbourhood of p_i
+//!   stays 7/8 of the way from the y axis of p_{i+1}, so [`PathError::CrossesYAxis`] cannot fire,
+//!   and on a short leg the cart switches close enough to p_i that the circles of p_{i+1}'s family
+//!   near it are those of the planned arc (proofs/route.md §7).
 //!
 //! Segments shorter than [`MIN_SEGMENT_PER_RADIUS`]·r_min (the round-off of a planner's closed forms
 //! on degenerate input: poses on one line, a segment of zero length) get no waypoint of their own;
@@ -402,10 +404,11 @@ impl Planner {
         self.dwell
     }
 
-    /// c = sinc(Δ_max)/2: ε_i ≤ c times the arc length of either leg at p_i (1/π for Δ_max = π/2).
+    /// c = sinc(Δ_max)/8: ε_i ≤ c times the arc length of either leg at p_i (1/(4π) for
+    /// Δ_max = π/2).
     #[must_use]
     pub fn leg_fraction(&self) -> f64 {
-        0.5 * sinc(self.max_angle)
+        0.125 * sinc(self.max_angle)
     }
 
     /// The cap ω_max·R on |v| for a leg on `seg`, or +∞.
@@ -655,7 +658,12 @@ impl Planner {
         let mut stations = Vec::with_capacity(n + 1);
         stations.push(0.0);
         stations.extend(pieces.iter().map(|p| p.station));
+        let cusps = pieces
+            .windows(2)
+            .filter(|w| segments[w[0].seg].direction != segments[w[1].seg].direction)
+            .count();
         let route = Route {
+            cusps,
             waypoints,
             goal: poses[n],
             gains: self.gains,
@@ -705,6 +713,7 @@ pub struct Route {
     segments: Vec<Segment>,
     stations: Vec<f64>,
     length: f64,
+    cusps: usize,
 }
 
 impl Route {
@@ -750,13 +759,11 @@ impl Route {
         self.length
     }
 
-    /// The number of cusps: the changes between driving forwards and reversing.
+    /// The number of cusps: the waypoints where the cart changes between driving forwards and
+    /// reversing (each a stop, v = 0).
     #[must_use]
     pub fn cusps(&self) -> usize {
-        self.segments
-            .windows(2)
-            .filter(|w| w[0].direction != w[1].direction)
-            .count()
+        self.cusps
     }
 
     /// The pose on the planned curve at arc length `s` \[m\] from its start, clamped to
