@@ -198,17 +198,9 @@ fn every_planned_route_passes_path_new() {
                     );
                     let length = stations[i] - stations[i - 1];
                     legs.set(legs.get() + 1);
-                    // (Relative slack: the stations and the planner's piece lengths round apart.)
-                    if eps < (1.0 - 1e-9) * planner.eps().min(planner.leg_fraction() * length) {
-                        // Bound by the incoming leg or by |x|/2: count the latter only.
-                        let incoming = if i > 1 {
-                            stations[i - 1] - stations[i - 2]
-                        } else {
-                            f64::INFINITY
-                        };
-                        if eps < (1.0 - 1e-9) * planner.leg_fraction() * incoming {
-                            clamps.set(clamps.get() + 1);
-                        }
+                    // The guard |x|/2 is the minimum that the planner took (bit for bit).
+                    if eps == 0.5 * q_e.x_e.abs() {
+                        clamps.set(clamps.get() + 1);
                     }
                     let turn = heading_gap(&here, &next);
                     prop_assert!(
