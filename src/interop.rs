@@ -96,7 +96,7 @@ impl<T: Real + RealField> CircleMap<T> {
     /// ```
     /// use nalgebra::Vector2;
     /// use sordalen::{ErrorPose, circle};
-    /// let z = circle::eval(&ErrorPose::new(-1.0, 0.2, 0.1));
+    /// let z = circle::eval(&ErrorPose::new(-1.0_f64, 0.2, 0.1));
     /// let rate = z.b_matrix() * Vector2::new(0.5, 0.2);
     /// assert!((rate.x - z.b1 * 0.5).abs() < 1e-15);
     /// assert!((rate.y - (z.b2 * 0.5 + 0.2)).abs() < 1e-15);
