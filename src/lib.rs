@@ -24,7 +24,9 @@
 //! Modules follow the paper: [`pose`] (eq. (1)), [`frame`] (eqs. (2)–(4)),
 //! [`circle`] (eqs. (5)–(13)), [`law`] (eqs. (14)–(16)). The core is `no_std`
 //! (build with `--no-default-features --features libm`), generic over `f32`
-//! and `f64`, and allocates nothing.
+//! and `f64`, and allocates nothing. On top of it: route planning from a few poses (module
+//! `route`, feature `route`: Dubins and Reeds–Shepp routes into validated, owned paths) and
+//! conversions to nalgebra's types (module `interop`, feature `nalgebra`).
 
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
