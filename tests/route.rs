@@ -8,7 +8,7 @@
 //! the closed-loop property [`SIM_CASES`] per planner. `PROPTEST_CASES` sets the pointwise count
 //! (the deep run of proofs/route.md is `PROPTEST_CASES=10000`), `ROUTE_SIM_CASES` the closed-loop
 //! count (deep: 200).
-#![cfg(feature = "route")]
+#![cfg(all(feature = "route", feature = "sim"))]
 
 mod common;
 
