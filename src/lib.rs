@@ -24,7 +24,9 @@
 //! Modules follow the paper: [`pose`] (eq. (1)), [`frame`] (eqs. (2)–(4)),
 //! [`circle`] (eqs. (5)–(13)), [`law`] (eqs. (14)–(16)). The core is `no_std`
 //! (build with `--no-default-features --features libm`), generic over `f32`
-//! and `f64`, and allocates nothing.
+//! and `f64`, and allocates nothing. On top of it: route planning from a few poses (module
+//! `route`, feature `route`: Dubins and Reeds–Shepp routes into validated, owned paths) and
+//! conversions to nalgebra's types (module `interop`, feature `nalgebra`).
 
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
@@ -37,6 +39,8 @@ compile_error!(
 
 pub mod circle;
 pub mod frame;
+#[cfg(feature = "nalgebra")]
+pub mod interop;
 pub mod law;
 pub mod literal;
 pub mod path;
@@ -44,6 +48,8 @@ pub mod path;
 pub mod plot;
 pub mod pose;
 pub mod real;
+#[cfg(feature = "route")]
+pub mod route;
 #[cfg(feature = "scenario")]
 pub mod scenario;
 pub mod sequencer;
