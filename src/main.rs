@@ -504,6 +504,8 @@ struct Summary<'a> {
     final_heading_error: f64,
     arrived: bool,
     arrival_time: Option<f64>,
+    arrival_measured_distance: Option<f64>,
+    arrival_measured_heading_error: Option<f64>,
     max_abs_v: f64,
     max_abs_omega: f64,
     switch_times: Vec<f64>,
@@ -557,6 +559,12 @@ fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
         final_heading_error,
         arrived: outcome.arrival_time.is_some(),
         arrival_time: outcome.arrival_time,
+        arrival_measured_distance: outcome
+            .arrival_measured
+            .map(|q| (q.x - goal.x).hypot(q.y - goal.y)),
+        arrival_measured_heading_error: outcome
+            .arrival_measured
+            .map(|q| wrap_angle(q.theta - goal.theta).abs()),
         max_abs_v: outcome.max_abs_v(),
         max_abs_omega: outcome.max_abs_omega(),
         switch_times: outcome.switches.iter().map(|s| s.t).collect(),

@@ -202,6 +202,9 @@ pub enum Profile<T> {
         v_cruise: T,
         /// The time of the ramp from V(0) to V \[s\], ≥ 0.
         tau_ramp: T,
+        /// |v(0)| \[m/s\]: |v| is held at most on the cubic from it to V over `tau_ramp` (at most
+        /// max(|v(0)|, V) without a ramp), whatever b1 is.
+        v_switch: T,
         /// w in (0, 1/2]: the half-width of the saturation's bend, at most x(0) − 1.
         w: T,
     },

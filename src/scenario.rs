@@ -19,6 +19,9 @@
 //! dwell = 0.0                     # stand-still T_i \[s\], optional
 //! [[waypoints]]                   # the last one, p_n, has a pose only
 //! pose = [1.0, 2.0, 1.5707963267948966]
+//! [arrival]                       # optional: the arrival tolerances at p_n
+//! distance = 1.5e-8               # \[m\] > 0, default √ε; raised to the floor at p_n's coordinates
+//! heading = 1.5e-8                # \[rad\] > 0, default √ε
 //! [simulation]
 //! duration = 40.0                 # \[s\]
 //! mode = "continuous"             # or "sampled"
@@ -324,7 +327,10 @@ impl Scenario {
             name: String::new(),
             table: &root,
         };
-        root.deny_unknown(&["gains", "start", "waypoints", "simulation"], ROOT_FIELDS)?;
+        root.deny_unknown(
+            &["gains", "start", "waypoints", "simulation", "arrival"],
+            ROOT_FIELDS,
+        )?;
 
         let g = root.table("gains")?;
         g.deny_unknown(
@@ -444,13 +450,27 @@ impl Scenario {
         )?;
         range(g.field("overrun"), overrun, overrun >= 0.0, ">= 0")?;
         range(g.field("stop_speed"), stop_speed, stop_speed >= 0.0, ">= 0")?;
+        let (mut arrival_distance, mut arrival_heading) =
+            (defaults.arrival_distance, defaults.arrival_heading);
+        if let Some(a) = root.optional_table("arrival")? {
+            a.deny_unknown(&["distance", "heading"], ARRIVAL_FIELDS)?;
+            if let Some(d) = a.optional_number("distance")? {
+                range(a.field("distance"), d, d > 0.0, "> 0")?;
+                arrival_distance = d;
+            }
+            if let Some(h) = a.optional_number("heading")? {
+                range(a.field("heading"), h, h > 0.0, "> 0")?;
+                arrival_heading = h;
+            }
+        }
         let config = Config {
             lambda_start,
             overrun,
             profile_from,
             terminal,
             stop_speed,
-            ..defaults
+            arrival_distance,
+            arrival_heading,
         };
         let target = if waypoints.is_empty() {
             Target::Point(goal)
@@ -905,7 +925,8 @@ impl Scenario {
     }
 }
 
-const ROOT_FIELDS: &str = "gains, start, waypoints, simulation";
+const ROOT_FIELDS: &str = "gains, start, waypoints, simulation, arrival";
+const ARRIVAL_FIELDS: &str = "distance, heading";
 const GAINS_FIELDS: &str = "gamma, k, lambda_start, overrun, profile_from, terminal, stop_speed";
 const START_FIELDS: &str = "pose";
 const WAYPOINT_FIELDS: &str = "pose, velocity, accuracy, dwell";

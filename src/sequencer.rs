@@ -219,6 +219,10 @@ pub struct Sequencer<'a, T> {
     /// feedback law at its switch: the law is given g·a·e^{−λτ} more, which makes up the jump
     /// and vanishes with a (proofs/profiles.md §2). 0 otherwise.
     bump: T,
+    /// Under [`ProfileFrom::Switch`], v(t⁻) − v(t⁺) for a leg that enters a feedback law at its
+    /// switch moving away from p_I: added back as bump_v·e^{−λτ} (proofs/profiles.md §2). 0
+    /// otherwise.
+    bump_v: T,
     /// direction·x_e about p_I at the previous sample, for the crossing rule.
     prev_along: Option<T>,
     /// The time of the last step \[s\].
@@ -229,7 +233,14 @@ pub struct Sequencer<'a, T> {
     aligning: bool,
     /// At p_n (latched).
     arrived: bool,
+    /// In sampled use on the terminal leg, within the final approach of [`NEAR_RADII`] arrival
+    /// distances of p_n and on its axis (proofs/noise.md §5), with hysteresis.
+    near: bool,
 }
+
+/// The final approach of the default rules in sampled use (proofs/noise.md §5) starts within
+/// this many arrival distances r of p_n, with |y_e| ≤ r/2, and ends if |y_e| exceeds r.
+pub const NEAR_RADII: f64 = 8.0;
 
 /// What the cart measured at a switch: the circle map about the new p_I, and the speed commanded
 /// just before the switch.
@@ -291,11 +302,13 @@ impl<'a, T: Real> Sequencer<'a, T> {
             leg: None,
             wait_for_rest: false,
             bump: zero,
+            bump_v: zero,
             prev_along: None,
             t_last: zero,
             v_last: zero,
             aligning: false,
             arrived: false,
+            near: false,
         };
         seq.wait_for_rest = seq.stop_needs_rest();
         Ok(seq)
@@ -356,7 +369,16 @@ impl<'a, T: Real> Sequencer<'a, T> {
         }
         match &self.leg {
             None => Phase::Start,
-            Some(leg) => leg_phase(leg, self.tau(t), self.tau(t), &self.config, self.bump).0,
+            Some(leg) => {
+                leg_phase(
+                    leg,
+                    self.tau(t),
+                    self.tau(t),
+                    &self.config,
+                    (self.bump, self.bump_v),
+                )
+                .0
+            }
         }
     }
 
@@ -418,10 +440,11 @@ impl<'a, T: Real> Sequencer<'a, T> {
         if let Some(eps) = self.path.eps(self.index) {
             let along = self.leg.as_ref().map(|leg| leg.direction * q_e.x_e);
             let inside = z.a.abs() <= eps;
-            // At a stop left only at rest the cart may pass p_I's y axis inside the
-            // ε-neighbourhood while it slows down; only a crossing outside it counts there.
+            // At a stop left only at rest the crossing rule is off: the cart slows down to rest
+            // on its profile and the feedback law brings it into the ε-neighbourhood, rather
+            // than the next leg starting from speed beside the stop (proofs/profiles.md §3).
             let crossed = matches!((self.prev_along, along), (Some(p), Some(c)) if p < zero && c >= zero)
-                && !(self.wait_for_rest && inside);
+                && !self.wait_for_rest;
             // The speed held until this sample is what the stand-still would cut to zero.
             let reached =
                 inside && (!self.wait_for_rest || self.v_last.abs() <= self.config.stop_speed);
@@ -445,8 +468,34 @@ impl<'a, T: Real> Sequencer<'a, T> {
             return step;
         }
         let mut step = self.evaluate(t, &z);
+        if self.final_approach(&q_e) {
+            // Along p_n's axis, towards its y axis, heading onto θ_n: no use of the direction of
+            // the measured error, which is noise this close (proofs/noise.md §5).
+            step.command = Command {
+                v: -(self.gains.gamma() * q_e.x_e).saturate(),
+                omega: -(self.gains.k() * q_e.theta_e).saturate(),
+            };
+        }
         step.switch = switch;
         step
+    }
+
+    /// Whether the sample `q_e` about p_n is on the final approach (proofs/noise.md §5): under
+    /// [`ProfileFrom::Switch`] on the terminal leg, entered within [`NEAR_RADII`]·r of p_n with
+    /// |y_e| ≤ r/2 and left when |y_e| > r, r the arrival distance.
+    fn final_approach(&mut self, q_e: &ErrorPose<T>) -> bool {
+        if self.config.profile_from != ProfileFrom::Switch || self.index != self.path.len() {
+            return false;
+        }
+        let r = self.arrival_distance;
+        let lateral = q_e.y_e.abs();
+        if self.near {
+            self.near = lateral <= r;
+        } else {
+            self.near =
+                lateral <= r * T::lit(0.5) && T::norm(q_e.x_e, q_e.y_e) <= T::lit(NEAR_RADII) * r;
+        }
+        self.near
     }
 
     /// Advances I by one at time `t`, with the cart at `q` (no-op at I = n). τ restarts from 0;
@@ -477,14 +526,55 @@ impl<'a, T: Real> Sequencer<'a, T> {
         self.prev_along = None;
         self.wait_for_rest = self.stop_needs_rest();
         self.bump = T::zero();
+        self.bump_v = T::zero();
         let feedback_first = self.leg.as_ref().is_some_and(|leg| {
             leg.dwell == T::zero()
                 && !matches!(leg.profile, Profile::Cubic { .. } | Profile::Cubics { .. })
         });
         if self.config.profile_from == ProfileFrom::Switch && feedback_first {
-            let g = (v - self.evaluate(t, &z).command.v) / z.a;
-            self.bump = if g.is_finite() { g } else { T::zero() };
+            // Towards p_I (v·a ≤ 0) the jump is taken back as g·a·e^{−λτ}, which vanishes with a
+            // and cannot carry the cart past p_I; away from it as a speed bump_v·e^{−λτ}, which
+            // moves it at most |bump_v|/λ further away (proofs/profiles.md §2).
+            let dv = v - self.evaluate(t, &z).command.v;
+            if v * z.a <= T::zero() {
+                let g = dv / z.a;
+                self.bump = if g.is_finite() { g } else { T::zero() };
+            } else {
+                self.bump_v = dv;
+            }
         }
+    }
+
+    /// Whether the sequencer has arrived at p_n. Arrival is latched: from then on `step`
+    /// commands exactly zero, whatever pose it is given, until [`Sequencer::reengage`] (a cart
+    /// pushed away after arrival is not driven back unless the caller asks for it).
+    #[must_use]
+    pub fn arrived(&self) -> bool {
+        self.arrived
+    }
+
+    /// Drives the cart to p_n again from time `t`, after an arrival or during the alignment:
+    /// the terminal leg restarts from rest (the law of eq. (22), with the smooth start of
+    /// profiles.md §2 under the default rules), and arrival is decided afresh at the next step.
+    /// A no-op before the terminal leg.
+    pub fn reengage(&mut self, t: T) {
+        if self.index < self.path.len() {
+            return;
+        }
+        self.arrived = false;
+        self.aligning = false;
+        self.near = false;
+        self.t_switch = t;
+        self.t_last = t;
+        self.v_last = T::zero();
+        self.leg = self.path.leg(self.index).map(|leg| Leg {
+            v_prev: T::zero(),
+            dwell: T::zero(),
+            profile: Profile::TerminalFromRest,
+            ..leg
+        });
+        self.bump = T::zero();
+        self.bump_v = T::zero();
     }
 
     fn within_distance(&self, q_e: &ErrorPose<T>) -> bool {
@@ -545,7 +635,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
                 self.tau(phase_time),
                 self.tau(t),
                 &self.config,
-                self.bump,
+                (self.bump, self.bump_v),
             ),
         };
         let k = self.gains.k();
@@ -554,14 +644,15 @@ impl<'a, T: Real> Sequencer<'a, T> {
             Speed::Profile(v) => profile_command(k, v, z),
             Speed::Feedback(f) => feedback_command(&self.gains, f, z),
             Speed::Blend { f, v, g } => add(feedback_command(&self.gains, f, z), v, g, z),
-            Speed::Cruise { v, w, g } => {
+            Speed::Cruise { v, w, g, u, vb } => {
                 let x = (self.gains.gamma() * z.a.abs() / v).saturate();
-                add(
-                    feedback_command(&self.gains, cruise_factor(x, w), z),
-                    T::zero(),
-                    g,
-                    z,
-                )
+                let mut f = cruise_factor(x, w);
+                // |v| = V·ψ_w(x)·|b1|, held at most u (proofs/profiles.md §5).
+                let speed = v * x * f * z.b1.abs();
+                if speed > u {
+                    f = f * (u / speed);
+                }
+                add(feedback_command(&self.gains, f, z), vb, g, z)
             }
         };
         Step {
@@ -624,21 +715,18 @@ impl<'a, T: Real> Sequencer<'a, T> {
     /// Continuous-time use: the crossing guard of the current leg, −direction·x_e about p_I for
     /// 1 < I < n: it reaches zero when the cart crosses the y axis of p_I in its direction of
     /// motion. A coarse integrator step can carry the cart across the whole ε-neighbourhood; the
-    /// crossing then counts as reaching p_I, as in sampled use (proofs/sequencer.md §5); at a
-    /// stop left only at rest, only a crossing outside the ε-neighbourhood counts (the larger of
-    /// the two functions). `None` where the rule does not apply.
+    /// crossing then counts as reaching p_I, as in sampled use (proofs/sequencer.md §5). `None`
+    /// where the rule does not apply, and at a stop left only at rest (proofs/profiles.md §3).
     #[must_use]
     pub fn crossing_guard(&self, q: &Pose<T>) -> Option<T> {
         if self.arrived || self.aligning || self.index >= self.path.len() {
             return None;
         }
+        if self.wait_for_rest {
+            return None;
+        }
         let leg = self.leg.as_ref()?;
-        let q_e = self.frame.error(q);
-        let g = -(leg.direction * q_e.x_e);
-        Some(match self.path.eps(self.index) {
-            Some(eps) if self.wait_for_rest => g.max(eps - circle::eval(&q_e).a.abs()),
-            _ => g,
-        })
+        Some(-(leg.direction * self.frame.error(q).x_e))
     }
 
     /// Continuous-time use: takes the event of the current mode at time `t` with the cart at `q`
@@ -759,13 +847,12 @@ fn live_leg<T: Real>(printed: Leg<T>, config: &Config<T>, gamma: T, at: &AtSwitc
     leg
 }
 
-/// The live cubics of a leg (proofs/profiles.md §1) from the start speed `v0`, through
-/// `v_mid` = v_{i−1} to `v_next` = v_i, over the measured arc length `a` in the direction
-/// `direction`: the first cubic, from v0 to v_{i−1}, covers the fraction
-/// φ = |v_{i−1} − v0|/(2(|v_{i−1}| + |v0|)) ∈ [0, 1/2] of |a| (none when v0 = v_{i−1}), the second
-/// the rest; at a stop-free start (v_{i−1} = 0) one cubic from v0 to v_i covers it all. A leg from
-/// rest to rest is [`Profile::Approach`]. `None` where no such profile moves the cart towards
-/// p_i.
+/// The live cubics of a leg (proofs/profiles.md §1) from the start speed `v0` to `v_next` = v_i
+/// over the measured arc length `a` in the direction `direction`: one cubic from v0 to v_i,
+/// unless `v_mid` = v_{i−1} is faster than both ends, when the first cubic, from v0 to v_{i−1},
+/// covers the fraction φ = |v_{i−1} − v0|/(2(|v_{i−1}| + |v0|)) ∈ (0, 1/2) of |a| and the second,
+/// from v_{i−1} to v_i, the rest. A leg from rest to rest is [`Profile::Approach`]. `None` where
+/// no such profile moves the cart towards p_i.
 fn cubics<T: Real>(v0: T, v_mid: T, v_next: T, a: T, direction: T) -> Option<Profile<T>> {
     let zero = T::zero();
     let two = T::lit(2.0);
@@ -774,7 +861,9 @@ fn cubics<T: Real>(v0: T, v_mid: T, v_next: T, a: T, direction: T) -> Option<Pro
     if a * direction > zero || dist == zero {
         return None;
     }
-    if v_mid == zero || v0 == v_mid {
+    // Two cubics only for a hump: v_{i−1} faster than both ends. Otherwise one cubic from v0 to
+    // v_i, which covers the arc at a mean speed of at least max(|v0|, |v_i|)/2 ≥ |v_{i−1}|/2.
+    if v_mid.abs() <= v0.abs().max(v_next.abs()) {
         if v0 == zero && v_next == zero {
             return Some(Profile::Approach);
         }
@@ -845,6 +934,7 @@ fn cruise<T: Real>(v: T, v_n: T, a: T, b1: T, gamma: T) -> Option<Profile<T>> {
         v_start,
         v_cruise,
         tau_ramp,
+        v_switch: v.abs(),
         w: T::lit(0.5).min(x0 - T::one()),
     })
 }
@@ -898,11 +988,13 @@ enum Speed<T> {
         v: T,
         g: T,
     },
-    /// The cruise law at V = `v` plus `g`·a.
+    /// The cruise law at V = `v`, its speed held at most `u`, plus `vb` + `g`·a.
     Cruise {
         v: T,
         w: T,
         g: T,
+        u: T,
+        vb: T,
     },
 }
 
@@ -911,15 +1003,16 @@ enum Speed<T> {
 /// The two times differ only inside a step of the continuous-time integrator, which is cut at
 /// every breakpoint and evaluates the whole step in the phase of its midpoint; elsewhere both
 /// are τ. The boundaries belong to the earlier phase (τ ≤ τ_f is on the cubic).
-/// `bump` is the jump at the switch taken back by the feedback laws (proofs/profiles.md §2), 0
-/// under [`ProfileFrom::Waypoint`].
+/// `bumps` = (g, bump_v) is the jump at the switch taken back by the feedback laws
+/// (proofs/profiles.md §2), (0, 0) under [`ProfileFrom::Waypoint`].
 fn leg_phase<T: Real>(
     leg: &Leg<T>,
     tau_phase: T,
     tau: T,
     config: &Config<T>,
-    bump: T,
+    bumps: (T, T),
 ) -> (Phase, Speed<T>) {
+    let (bump, bump_v) = bumps;
     if tau_phase < leg.dwell {
         return (Phase::StandStill, Speed::Profile(T::zero()));
     }
@@ -972,31 +1065,35 @@ fn leg_phase<T: Real>(
                 (Phase::Feedback, Speed::Feedback(T::one()))
             }
         }
-        Profile::Approach => (Phase::Approach, blend_in(tau, T::zero(), bump)),
+        Profile::Approach => (Phase::Approach, blend_in(tau, bump_v, bump)),
         Profile::Terminal { delta, lambda } => {
             let f = T::one() - delta * (-lambda * tau).exp();
-            let speed = if bump == T::zero() {
+            let speed = if bump == T::zero() && bump_v == T::zero() {
                 Speed::Feedback(f)
             } else {
                 Speed::Blend {
                     f,
-                    v: T::zero(),
+                    v: bump_v * decay(tau),
                     g: bump * decay(tau),
                 }
             };
             (Phase::Terminal, speed)
         }
-        Profile::TerminalFromRest => (Phase::Terminal, blend_in(tau, T::zero(), bump)),
+        Profile::TerminalFromRest => (Phase::Terminal, blend_in(tau, bump_v, bump)),
         Profile::Cruise {
             v_start,
             v_cruise,
             tau_ramp,
+            v_switch,
             w,
         } => {
-            let v = if tau < tau_ramp {
-                cubic(v_start, v_cruise, tau / tau_ramp)
+            let (v, u) = if tau < tau_ramp {
+                let s = tau / tau_ramp;
+                (cubic(v_start, v_cruise, s), cubic(v_switch, v_cruise, s))
+            } else if tau_ramp > T::zero() {
+                (v_cruise, v_cruise)
             } else {
-                v_cruise
+                (v_cruise, v_cruise.max(v_switch))
             };
             (
                 Phase::Terminal,
@@ -1004,6 +1101,8 @@ fn leg_phase<T: Real>(
                     v,
                     w,
                     g: bump * decay(tau),
+                    u,
+                    vb: bump_v * decay(tau),
                 },
             )
         }

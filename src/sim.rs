@@ -149,6 +149,9 @@ pub struct Outcome {
     pub switches: Vec<SwitchRecord>,
     /// The first time the controller reported `Arrived`.
     pub arrival_time: Option<f64>,
+    /// The pose the controller measured when it reported `Arrived` (with noise in sampled mode;
+    /// the true pose in continuous mode), to compare with the true final pose.
+    pub arrival_measured: Option<Pose<f64>>,
 }
 
 impl Outcome {
@@ -434,6 +437,7 @@ fn translate_outcome(mut out: Outcome, origin: (f64, f64)) -> Outcome {
         for s in &mut out.switches {
             s.pose = translate(&s.pose, origin, 1.0);
         }
+        out.arrival_measured = out.arrival_measured.map(|p| translate(&p, origin, 1.0));
     }
     out
 }
@@ -544,6 +548,7 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
         samples: Vec::with_capacity(((duration / h) as usize).min(RESERVE) + 16),
         switches: Vec::new(),
         arrival_time: None,
+        arrival_measured: None,
     };
     let (mut t, mut q) = (0.0, start);
     fire_pending(plant, t, &q, &mut out);
@@ -610,7 +615,10 @@ fn note_event<P: Plant>(
             });
         }
         Event::Aligning => {}
-        Event::Arrived => out.arrival_time = Some(t),
+        Event::Arrived => {
+            out.arrival_time = Some(t);
+            out.arrival_measured = Some(*q);
+        }
     }
 }
 
@@ -637,6 +645,7 @@ fn sampled<P: Plant>(
         samples: Vec::with_capacity(steps.min(RESERVE) + 1),
         switches: Vec::new(),
         arrival_time: None,
+        arrival_measured: None,
     };
     let mut rng = noise.map(|n| (ChaCha8Rng::seed_from_u64(n.seed), n));
     let mut q = start;
@@ -666,6 +675,7 @@ fn sampled<P: Plant>(
         }
         if phase == Phase::Arrived && out.arrival_time.is_none() {
             out.arrival_time = Some(t);
+            out.arrival_measured = Some(measured);
         }
         out.samples.push(Sample {
             t,

@@ -248,6 +248,7 @@ fn straight(n: usize) -> Outcome {
             .collect(),
         switches: vec![],
         arrival_time: None,
+        arrival_measured: None,
     }
 }
 
@@ -600,6 +601,7 @@ fn degenerate_cases_are_errors_or_figures() {
         samples: vec![],
         switches: vec![],
         arrival_time: None,
+        arrival_measured: None,
     };
     assert!(path_svg("", &[], &[]).is_err());
     assert!(
@@ -618,6 +620,7 @@ fn degenerate_cases_are_errors_or_figures() {
         samples: vec![sample(f64::NAN, f64::NAN, 0.0, 1)],
         switches: vec![],
         arrival_time: Some(f64::NAN),
+        arrival_measured: None,
     };
     assert!(
         path_svg(

@@ -765,6 +765,7 @@ pub fn plot_outcome() -> impl Strategy<Value = sordalen::sim::Outcome> {
             samples,
             switches,
             arrival_time,
+            arrival_measured: None,
         })
 }
 
