@@ -535,12 +535,22 @@ impl<'a, T: Real> Sequencer<'a, T> {
             // Towards p_I (v·a ≤ 0) the jump is taken back as g·a·e^{−λτ}, which vanishes with a
             // and cannot carry the cart past p_I; away from it as a speed bump_v·e^{−λτ}, which
             // moves it at most |bump_v|/λ further away (proofs/profiles.md §2).
+            // The gain of the bump is held to |g| ≤ 2γ, so that the law's rate γ f b1 − g e^{−λτ}
+            // stays within 3γB: a sampled loop that follows γ follows it (a faster cart over a
+            // shorter arc jumps to the capped speed instead).
             let dv = v - self.evaluate(t, &z).command.v;
             if v * z.a <= T::zero() {
                 let g = dv / z.a;
-                self.bump = if g.is_finite() { g } else { T::zero() };
+                let cap = T::lit(2.0) * self.gains.gamma();
+                self.bump = if g.is_finite() {
+                    g.max(-cap).min(cap)
+                } else {
+                    T::zero()
+                };
             } else {
-                self.bump_v = dv;
+                // At most λ|a| away, so that it moves the cart at most |a| further off.
+                let cap = self.config.lambda_start * z.a.abs();
+                self.bump_v = dv.max(-cap).min(cap);
             }
         }
     }

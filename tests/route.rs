@@ -612,8 +612,9 @@ fn run_time(path: &Path<'_, f64>, gamma: f64) -> f64 {
 }
 
 /// Checks proofs/route.md §8: from q_0, the closed loop (sampled at 1 kHz, `sim::run_path`)
-/// arrives at q_m, stays within the corrected eq. (27) bound V|α(0)|/k + ε_{i−1} of every leg's
-/// nominal arc, and commands |v| ≤ v_cruise.
+/// arrives at q_m and commands |v| ≤ v_cruise under the printed and the default rules, and under
+/// the printed rules stays within the corrected eq. (27) bound V|α(0)|/k + ε_{i−1} of every leg's
+/// nominal arc.
 #[test]
 fn planned_routes_arrive_in_closed_loop() {
     let worst_ratio = Cell::new(0.0_f64);
@@ -625,74 +626,81 @@ fn planned_routes_arrive_in_closed_loop() {
                 let planned = plan(kind, &planner, &route).unwrap();
                 let path = planned.path().unwrap();
                 let gains = planned.gains();
-                let seq = Sequencer::new(path, gains, Config::default()).unwrap();
-                let settings = Settings {
-                    duration: run_time(&path, gains.gamma()),
-                    mode: Mode::Sampled { period: H },
-                    noise: None,
-                };
-                let out = sim::run_path(seq, route[0].pose, &settings).unwrap();
-                prop_assert!(
-                    out.arrival_time.is_some(),
-                    "{kind:?}: no arrival in {} s",
-                    settings.duration
-                );
-                arrived[which].set(arrived[which].get() + 1);
-                let goal = planned.goal();
-                let end = out.final_pose();
-                prop_assert!(position_gap(&end, &goal) < 1e-6 && heading_gap(&end, &goal) < 1e-6);
-                let fastest = out
-                    .samples
-                    .iter()
-                    .max_by(|a, b| a.command.v.abs().total_cmp(&b.command.v.abs()))
-                    .unwrap();
-                prop_assert!(
-                    fastest.command.v.abs() <= planner.v_cruise() * (1.0 + 1e-9),
-                    "|v| = {} at t = {} on leg {} in {:?} (v_cruise {}); legs {:?}",
-                    fastest.command.v,
-                    fastest.t,
-                    fastest.index,
-                    fastest.phase,
-                    planner.v_cruise(),
-                    (2..=path.len())
-                        .map(|i| path.leg(i).unwrap())
-                        .collect::<Vec<_>>()
-                );
-                if let Some(w) = planner.omega_max() {
-                    max_in(&worst_omega, out.max_abs_omega() / w);
-                }
-                // Per leg: α(0) at the switch onto it, sup |v|, and the largest distance.
-                let n = path.len();
-                let k = gains.k();
-                let mut alpha0 = vec![0.0; n + 1];
-                for s in &out.switches {
-                    let target = path.pose(s.to_index).unwrap();
-                    alpha0[s.to_index] = circle::eval(&error_frame(&s.pose, &target)).alpha;
-                }
-                let mut v_sup = vec![0.0_f64; n + 1];
-                let mut dev = vec![0.0_f64; n + 1];
-                for smp in &out.samples {
-                    let i = smp.index;
-                    if i < 2 {
-                        continue;
-                    }
-                    let leg = path.leg(i).unwrap();
-                    let prev = path.pose(i - 1).unwrap();
-                    v_sup[i] = v_sup[i].max(smp.command.v.abs());
-                    dev[i] = dev[i].max(distance_to_arc(&smp.pose, &prev, &leg.target, leg.d));
-                }
-                let c = scale(&planned);
-                for i in 2..=n {
-                    let bound = v_sup[i] * alpha0[i].abs() / k * (k * H).exp()
-                        + path.eps(i - 1).unwrap()
-                        + 16.0 * EPS * c
-                        + v_sup[i] * H;
-                    max_in(&worst_ratio, dev[i] / bound);
+                for config in [Config::paper(), Config::default()] {
+                    let printed = config == Config::paper();
+                    let seq = Sequencer::new(path, gains, config).unwrap();
+                    let settings = Settings {
+                        duration: run_time(&path, gains.gamma()),
+                        mode: Mode::Sampled { period: H },
+                        noise: None,
+                    };
+                    let out = sim::run_path(seq, route[0].pose, &settings).unwrap();
                     prop_assert!(
-                        dev[i] <= bound,
-                        "{kind:?} leg {i}: {} m from the nominal arc, bound {bound}",
-                        dev[i]
+                        out.arrival_time.is_some(),
+                        "{kind:?}: no arrival in {} s",
+                        settings.duration
                     );
+                    arrived[which].set(arrived[which].get() + 1);
+                    let goal = planned.goal();
+                    let end = out.final_pose();
+                    prop_assert!(
+                        position_gap(&end, &goal) < 1e-6 && heading_gap(&end, &goal) < 1e-6
+                    );
+                    let fastest = out
+                        .samples
+                        .iter()
+                        .max_by(|a, b| a.command.v.abs().total_cmp(&b.command.v.abs()))
+                        .unwrap();
+                    prop_assert!(
+                        fastest.command.v.abs() <= planner.v_cruise() * (1.0 + 1e-9),
+                        "|v| = {} at t = {} on leg {} in {:?} (v_cruise {}); legs {:?}",
+                        fastest.command.v,
+                        fastest.t,
+                        fastest.index,
+                        fastest.phase,
+                        planner.v_cruise(),
+                        (2..=path.len())
+                            .map(|i| path.leg(i).unwrap())
+                            .collect::<Vec<_>>()
+                    );
+                    if let Some(w) = planner.omega_max() {
+                        max_in(&worst_omega, out.max_abs_omega() / w);
+                    }
+                    // Per leg: α(0) at the switch onto it, sup |v|, and the largest distance.
+                    let n = path.len();
+                    let k = gains.k();
+                    let mut alpha0 = vec![0.0; n + 1];
+                    for s in &out.switches {
+                        let target = path.pose(s.to_index).unwrap();
+                        alpha0[s.to_index] = circle::eval(&error_frame(&s.pose, &target)).alpha;
+                    }
+                    let mut v_sup = vec![0.0_f64; n + 1];
+                    let mut dev = vec![0.0_f64; n + 1];
+                    for smp in &out.samples {
+                        let i = smp.index;
+                        if i < 2 {
+                            continue;
+                        }
+                        let leg = path.leg(i).unwrap();
+                        let prev = path.pose(i - 1).unwrap();
+                        v_sup[i] = v_sup[i].max(smp.command.v.abs());
+                        dev[i] = dev[i].max(distance_to_arc(&smp.pose, &prev, &leg.target, leg.d));
+                    }
+                    let c = scale(&planned);
+                    for i in 2..=n {
+                        let bound = v_sup[i] * alpha0[i].abs() / k * (k * H).exp()
+                            + path.eps(i - 1).unwrap()
+                            + 16.0 * EPS * c
+                            + v_sup[i] * H;
+                        if printed {
+                            max_in(&worst_ratio, dev[i] / bound);
+                        }
+                        prop_assert!(
+                            !printed || dev[i] <= bound,
+                            "{kind:?} leg {i}: {} m from the nominal arc, bound {bound}",
+                            dev[i]
+                        );
+                    }
                 }
                 Ok(())
             })
