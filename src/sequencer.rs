@@ -424,7 +424,11 @@ impl<'a, T: Real> Sequencer<'a, T> {
     /// `t` is the time since the start, non-decreasing from one call to the next.
     pub fn step(&mut self, t: T, q: &Pose<T>) -> Step<T> {
         let step = self.step_inner(t, q);
-        self.v_last = step.command.v;
+        // A non-finite measurement gives a non-finite command, which is not the speed the
+        // next profile starts from.
+        if step.command.v.is_finite() {
+            self.v_last = step.command.v;
+        }
         step
     }
 

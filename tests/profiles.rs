@@ -596,3 +596,31 @@ fn stops_are_left_at_rest() {
         })
         .unwrap();
 }
+
+/// Checks proofs/profiles.md §1: a non-finite measurement (a NaN x at one sample, the case the
+/// `sequencer_step` fuzz target found) does not poison the speed the next profile starts from:
+/// the commands of the finite samples after it stay finite.
+#[test]
+fn a_nan_sample_does_not_poison_the_next_profile() {
+    let waypoints = [
+        Waypoint::new(Pose::new(1.0, 1.0, 1.615_727_110_710_23), 0.0, 0.001),
+        Waypoint::new(Pose::new(1.0, 2.0, core::f64::consts::FRAC_PI_2), 0.5, 0.01),
+    ];
+    let gains = Gains::new(2.0, 2.000_000_007_450_467).expect("valid");
+    let path = Path::new(&waypoints, Pose::new(2.0, 3.0, 0.0), &gains).expect("valid");
+    let mut seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+    let _ = seq.step(0.001, &Pose::new(f64::NAN, 0.949_999_816_715_717_1, 1.0));
+    let s = seq.step(0.002, &Pose::new(1.0, 1.0, core::f64::consts::FRAC_PI_2));
+    assert!(
+        s.command.v.is_finite() && s.command.omega.is_finite(),
+        "{s:?}"
+    );
+    let s = seq.step(
+        0.002,
+        &Pose::new(1.000_000_000_000_056, 1.84e-91, -1.92e-106),
+    );
+    assert!(
+        s.command.v.is_finite() && s.command.omega.is_finite(),
+        "{s:?}"
+    );
+}
