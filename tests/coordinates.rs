@@ -180,6 +180,19 @@ fn shift(p: &Pose<f64>, (dx, dy): (f64, f64)) -> Pose<f64> {
     Pose::new(p.x + dx, p.y + dy, p.theta)
 }
 
+/// The waypoints and the goal of `path` moved by `offset`.
+fn moved(path: &Path<'_, f64>, offset: (f64, f64)) -> (Vec<Waypoint<f64>>, Pose<f64>) {
+    let waypoints = path
+        .waypoints()
+        .iter()
+        .map(|w| Waypoint {
+            pose: shift(&w.pose, offset),
+            ..*w
+        })
+        .collect();
+    (waypoints, shift(&path.goal(), offset))
+}
+
 /// Checks proofs/coordinates.md §3: the corridor and the point scenario moved to UTM-like
 /// coordinates run in the simulator as the originals do: the corridor's switches within 1e-5 s
 /// of the original's, and both arrive with the final error within the original's arrival
@@ -192,15 +205,7 @@ fn simulator_runs_far_from_the_origin_as_near_it() {
     let original = run_path(seq, corridor.start(), &corridor.settings()).expect("runs");
     let config = corridor.config();
     for offset in OFFSETS {
-        let moved: Vec<Waypoint<f64>> = path
-            .waypoints()
-            .iter()
-            .map(|w| Waypoint {
-                pose: shift(&w.pose, offset),
-                ..*w
-            })
-            .collect();
-        let goal = shift(&path.goal(), offset);
+        let (moved, goal) = moved(&path, offset);
         let moved_path = Path::new(&moved, goal, &corridor.gains()).expect("valid");
         assert_ne!(local_origin(&moved[0].pose), (0.0, 0.0));
         let seq = Sequencer::new(moved_path, corridor.gains(), config).expect("valid");
@@ -266,15 +271,7 @@ fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
     let corridor = Scenario::from_toml(&shipped("corridor.toml")).expect("valid");
     let path = corridor.path().expect("a path");
     let run = |offset: (f64, f64)| {
-        let moved: Vec<Waypoint<f64>> = path
-            .waypoints()
-            .iter()
-            .map(|w| Waypoint {
-                pose: shift(&w.pose, offset),
-                ..*w
-            })
-            .collect();
-        let goal = shift(&path.goal(), offset);
+        let (moved, goal) = moved(&path, offset);
         let p = Path::new(&moved, goal, &corridor.gains()).expect("valid");
         let mut seq = Sequencer::new(p, corridor.gains(), Config::default()).expect("valid");
         let mut q = shift(&corridor.start(), offset);

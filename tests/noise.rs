@@ -149,70 +149,117 @@ fn arrival_is_latched_until_reengaged() {
     );
 }
 
-/// Checks proofs/noise.md §3: over seeds, noise levels σ_p ∈ [0.1, 10] mm and σ_θ ∈ [0.1, 10]
-/// mrad, and rates from 100 Hz to 1 kHz, the corridor with the tolerances of the rule (5σ) arrives
-/// every time and then commands exactly zero, and its true final pose is within twice the
-/// tolerances in at least 95 % of the runs (the rule's bound is 1 − 2·10⁻⁵ at 5σ). The paths of
-/// this property are the corridor's only.
-#[test]
-fn corridor_arrives_over_noise_levels_and_rates() {
+/// The noise of one run: seed, σ_p [m], σ_θ [rad], period h [s].
+type NoiseCase = (u64, f64, f64, f64);
+
+/// The noise domain of the properties: any seed, σ_p ∈ [0.1, 10] mm and σ_θ ∈ [0.1, 10] mrad
+/// log-uniform, and rates from 100 Hz to 1 kHz.
+fn noise_case() -> impl proptest::strategy::Strategy<Value = NoiseCase> {
     use proptest::prelude::*;
-    let scenario = Scenario::from_toml(&corridor_text()).expect("valid");
-    let path = scenario.path().expect("a path");
-    let goal = path.goal();
     let log = |lo: f64, hi: f64| (lo.ln()..=hi.ln()).prop_map(f64::exp);
-    let case = (
+    (
         any::<u64>(),
         log(1e-4, 1e-2),
         log(1e-4, 1e-2),
         log(1e-3, 1e-2),
-    );
-    let cases: u32 = std::env::var("PROPTEST_CASES")
+    )
+}
+
+/// `default` cases, or `PROPTEST_CASES` when set.
+fn runner(default: u32) -> proptest::test_runner::TestRunner {
+    let cases = std::env::var("PROPTEST_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(64);
-    let (runs, within) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
-    proptest::test_runner::TestRunner::new(ProptestConfig {
+        .unwrap_or(default);
+    proptest::test_runner::TestRunner::new(proptest::test_runner::Config {
         cases,
         source_file: Some(file!()),
-        ..ProptestConfig::default()
+        ..proptest::test_runner::Config::default()
     })
-    .run(&case, |(seed, sigma_p, sigma_th, h)| {
-        let config = Config {
-            arrival_distance: 5.0 * sigma_p,
-            arrival_heading: 5.0 * sigma_th,
-            ..Config::default()
-        };
-        let seq = Sequencer::new(path, scenario.gains(), config).expect("valid");
-        let settings = Settings {
-            duration: 120.0,
-            mode: Mode::Sampled { period: h },
-            noise: Some(Noise {
-                seed,
-                position: sigma_p,
-                heading: sigma_th,
-            }),
-        };
-        let out = run_path(seq, scenario.start(), &settings).expect("runs");
-        let arrival = out.arrival_time;
-        prop_assert!(
-            arrival.is_some(),
-            "no arrival (σ = {sigma_p}, {sigma_th}, h = {h})"
-        );
-        for s in out.samples.iter().filter(|s| Some(s.t) >= arrival) {
-            prop_assert_eq!((s.command.v, s.command.omega), (0.0, 0.0));
-        }
-        let e = error_frame(&out.final_pose(), &goal);
-        runs.set(runs.get() + 1);
-        if e.x_e.hypot(e.y_e) <= 10.0 * sigma_p && e.theta_e.abs() <= 10.0 * sigma_th {
-            within.set(within.get() + 1);
-        }
-        Ok(())
-    })
-    .unwrap();
-    let (runs, within) = (runs.get(), within.get());
-    eprintln!("{within} of {runs} runs within twice the tolerances");
-    assert!(within * 100 >= runs * 95, "{within} of {runs}");
+}
+
+/// One sampled run of `path` from `start` under the noise `case`, with the arrival tolerances at
+/// 5σ (the rule): it must arrive and then command exactly zero. Returns whether the true final
+/// pose is within twice the tolerances.
+fn noisy_run(
+    path: Path<'_, f64>,
+    gains: sordalen::Gains<f64>,
+    start: Pose<f64>,
+    duration: f64,
+    (seed, sigma_p, sigma_th, h): NoiseCase,
+) -> Result<bool, proptest::test_runner::TestCaseError> {
+    use proptest::prelude::*;
+    let config = Config {
+        arrival_distance: 5.0 * sigma_p,
+        arrival_heading: 5.0 * sigma_th,
+        ..Config::default()
+    };
+    let seq = Sequencer::new(path, gains, config).expect("valid");
+    let settings = Settings {
+        duration,
+        mode: Mode::Sampled { period: h },
+        noise: Some(Noise {
+            seed,
+            position: sigma_p,
+            heading: sigma_th,
+        }),
+    };
+    let out = run_path(seq, start, &settings).expect("runs");
+    let arrival = out.arrival_time;
+    prop_assert!(
+        arrival.is_some(),
+        "no arrival (σ = {sigma_p}, {sigma_th}, h = {h}); reached I = {}",
+        out.samples.last().map_or(0, |s| s.index)
+    );
+    for s in out.samples.iter().filter(|s| Some(s.t) >= arrival) {
+        prop_assert_eq!((s.command.v, s.command.omega), (0.0, 0.0));
+    }
+    let e = error_frame(&out.final_pose(), &path.goal());
+    Ok(e.x_e.hypot(e.y_e) <= 10.0 * sigma_p && e.theta_e.abs() <= 10.0 * sigma_th)
+}
+
+/// Counts the runs of a property and those within twice the tolerances, and checks ≥ 95 %.
+#[derive(Default)]
+struct Tally {
+    runs: std::cell::Cell<u32>,
+    within: std::cell::Cell<u32>,
+}
+
+impl Tally {
+    fn add(&self, within: bool) {
+        self.runs.set(self.runs.get() + 1);
+        self.within.set(self.within.get() + u32::from(within));
+    }
+
+    fn check(&self, what: &str) {
+        let (runs, within) = (self.runs.get(), self.within.get());
+        eprintln!("{what}: {within} of {runs} runs within twice the tolerances");
+        assert!(within * 100 >= runs * 95, "{within} of {runs}");
+    }
+}
+
+/// Checks proofs/noise.md §3: over seeds, noise levels σ_p ∈ [0.1, 10] mm and σ_θ ∈ [0.1, 10]
+/// mrad, and rates from 100 Hz to 1 kHz, the corridor with the tolerances of the rule (5σ) arrives
+/// every time and then commands exactly zero, and its true final pose is within twice the
+/// tolerances in at least 95 % of the runs (the rule's bound is 1 − 2·10⁻⁵ at 5σ).
+#[test]
+fn corridor_arrives_over_noise_levels_and_rates() {
+    let scenario = Scenario::from_toml(&corridor_text()).expect("valid");
+    let path = scenario.path().expect("a path");
+    let tally = Tally::default();
+    runner(64)
+        .run(&noise_case(), |case| {
+            tally.add(noisy_run(
+                path,
+                scenario.gains(),
+                scenario.start(),
+                120.0,
+                case,
+            )?);
+            Ok(())
+        })
+        .unwrap();
+    tally.check("corridor");
 }
 
 /// Checks proofs/noise.md §3: on generated paths (stops, cusps, stand-stills; tests/common), over
@@ -222,71 +269,24 @@ fn corridor_arrives_over_noise_levels_and_rates() {
 /// tolerances in at least 95 % of the runs.
 #[test]
 fn generated_paths_arrive_under_noise() {
-    use proptest::prelude::*;
-    let log = |lo: f64, hi: f64| (lo.ln()..=hi.ln()).prop_map(f64::exp);
-    let case = (
-        common::strategies::valid_path(),
-        any::<u64>(),
-        log(1e-4, 1e-2),
-        log(1e-4, 1e-2),
-        log(1e-3, 1e-2),
-    );
-    let cases: u32 = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(64);
-    let (runs, within) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
-    proptest::test_runner::TestRunner::new(ProptestConfig {
-        cases,
-        source_file: Some(file!()),
-        ..ProptestConfig::default()
-    })
-    .run(
-        &case,
-        |((waypoints, goal, gains), seed, sigma_p, sigma_th, h)| {
-            let waypoints: Vec<_> = waypoints
-                .into_iter()
-                .map(|w| Waypoint {
-                    eps: w.eps.max(5.0 * sigma_p),
-                    ..w
-                })
-                .collect();
-            let path = Path::new(&waypoints, goal, &gains).expect("still valid");
-            let config = Config {
-                arrival_distance: 5.0 * sigma_p,
-                arrival_heading: 5.0 * sigma_th,
-                ..Config::default()
-            };
-            let seq = Sequencer::new(path, gains, config).expect("valid");
-            let settings = Settings {
-                duration: 1200.0,
-                mode: Mode::Sampled { period: h },
-                noise: Some(Noise {
-                    seed,
-                    position: sigma_p,
-                    heading: sigma_th,
-                }),
-            };
-            let out = run_path(seq, waypoints[0].pose, &settings).expect("runs");
-            let arrival = out.arrival_time;
-            prop_assert!(
-                arrival.is_some(),
-                "no arrival (σ = {sigma_p}, {sigma_th}, h = {h}); reached I = {}",
-                out.samples.last().map_or(0, |s| s.index)
-            );
-            for s in out.samples.iter().filter(|s| Some(s.t) >= arrival) {
-                prop_assert_eq!((s.command.v, s.command.omega), (0.0, 0.0));
-            }
-            let e = error_frame(&out.final_pose(), &goal);
-            runs.set(runs.get() + 1);
-            if e.x_e.hypot(e.y_e) <= 10.0 * sigma_p && e.theta_e.abs() <= 10.0 * sigma_th {
-                within.set(within.get() + 1);
-            }
-            Ok(())
-        },
-    )
-    .unwrap();
-    let (runs, within) = (runs.get(), within.get());
-    eprintln!("{within} of {runs} generated runs within twice the tolerances");
-    assert!(within * 100 >= runs * 95, "{within} of {runs}");
+    let tally = Tally::default();
+    runner(64)
+        .run(
+            &(common::strategies::valid_path(), noise_case()),
+            |((waypoints, goal, gains), case)| {
+                let sigma_p = case.1;
+                let waypoints: Vec<_> = waypoints
+                    .into_iter()
+                    .map(|w| Waypoint {
+                        eps: w.eps.max(5.0 * sigma_p),
+                        ..w
+                    })
+                    .collect();
+                let path = Path::new(&waypoints, goal, &gains).expect("still valid");
+                tally.add(noisy_run(path, gains, waypoints[0].pose, 1200.0, case)?);
+                Ok(())
+            },
+        )
+        .unwrap();
+    tally.check("generated paths");
 }
