@@ -180,6 +180,28 @@ fn shift(p: &Pose<f64>, (dx, dy): (f64, f64)) -> Pose<f64> {
     Pose::new(p.x + dx, p.y + dy, p.theta)
 }
 
+/// The grid of the recorded poses at the offsets [m]: the simulator's local pose translated back
+/// is rounded to ulp/2 ≤ ε·|coordinate| of the largest coordinate of [`OFFSETS`].
+const OFFSET_GRID: f64 = 4_212_345.7 * f64::EPSILON;
+
+/// `end` is within the arrival tolerances of `config` at `goal`, up to [`OFFSET_GRID`].
+fn assert_arrived_within(
+    end: &Pose<f64>,
+    goal: &Pose<f64>,
+    config: &Config<f64>,
+    offset: (f64, f64),
+) {
+    let e = error_frame(end, goal);
+    assert!(
+        e.x_e.hypot(e.y_e) <= config.arrival_distance + OFFSET_GRID,
+        "{offset:?}: {e:?}"
+    );
+    assert!(
+        e.theta_e.abs() <= config.arrival_heading,
+        "{offset:?}: {e:?}"
+    );
+}
+
 /// The waypoints and the goal of `path` moved by `offset`.
 fn moved(path: &Path<'_, f64>, offset: (f64, f64)) -> (Vec<Waypoint<f64>>, Pose<f64>) {
     let waypoints = path
@@ -221,17 +243,7 @@ fn simulator_runs_far_from_the_origin_as_near_it() {
                 b.t
             );
         }
-        let e = error_frame(&run.final_pose(), &goal);
-        // The recorded pose is the local one translated back: rounded to the grid at the offset.
-        let grid = 4_212_345.7_f64.max(3e6) * f64::EPSILON;
-        assert!(
-            e.x_e.hypot(e.y_e) <= config.arrival_distance + grid,
-            "{offset:?}: {e:?}"
-        );
-        assert!(
-            e.theta_e.abs() <= config.arrival_heading,
-            "{offset:?}: {e:?}"
-        );
+        assert_arrived_within(&run.final_pose(), &goal, &config, offset);
     }
     // The point scenario: arrival at the original's tolerances. (Its arrival time is not
     // compared: rounding the moved goal and start to the grid at the offset, ~1e-9 m, turns the
@@ -248,17 +260,7 @@ fn simulator_runs_far_from_the_origin_as_near_it() {
         )
         .expect("runs");
         assert!(run.arrival_time.is_some(), "{offset:?}: no arrival");
-        let e = error_frame(&run.final_pose(), &goal);
-        let grid = 4_212_345.7_f64 * f64::EPSILON;
-        let config = point.config();
-        assert!(
-            e.x_e.hypot(e.y_e) <= config.arrival_distance + grid,
-            "{offset:?}: {e:?}"
-        );
-        assert!(
-            e.theta_e.abs() <= config.arrival_heading,
-            "{offset:?}: {e:?}"
-        );
+        assert_arrived_within(&run.final_pose(), &goal, &point.config(), offset);
     }
 }
 

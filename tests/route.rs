@@ -12,6 +12,7 @@
 
 mod common;
 
+use common::arc::distance_to_arc;
 use common::route::*;
 use core::cell::Cell;
 use core::f64::consts::{FRAC_PI_2, PI};
@@ -574,27 +575,6 @@ fn speeds_respect_the_limits_and_the_terminal_condition() {
                 Ok(())
             })
             .unwrap();
-    }
-}
-
-/// The distance of `q` from the nominal arc of leg i: the arc of p_i's circle (eq. (5)) through
-/// p_{i−1}, from p_{i−1} to p_i (the construction of tests/path_following.rs).
-fn distance_to_arc(q: &Pose<f64>, prev: &Pose<f64>, target: &Pose<f64>, d: f64) -> f64 {
-    let p0 = error_frame(prev, target);
-    let (x0, y0) = (p0.x_e, p0.y_e);
-    let kappa = 2.0 * y0 / (x0 * x0 + y0 * y0);
-    let e = error_frame(q, target);
-    let (x, y) = (e.x_e, e.y_e);
-    let s = if kappa == 0.0 {
-        x
-    } else {
-        (kappa * x).atan2(1.0 - kappa * y) / kappa
-    };
-    if s >= d.min(0.0) && s <= d.max(0.0) {
-        let w = (kappa * x).hypot(kappa * y - 1.0);
-        (kappa * (x * x + y * y) - 2.0 * y).abs() / (w + 1.0)
-    } else {
-        (x - x0).hypot(y - y0).min(x.hypot(y))
     }
 }
 

@@ -1,6 +1,7 @@
 //! Shared test support: input domains and independent oracles. Each test binary uses part of it.
 #![allow(dead_code)]
 
+pub mod arc;
 pub mod oracle;
 #[cfg(feature = "route")]
 pub mod route;
