@@ -2,6 +2,7 @@
 
 use crate::circle::{self, CircleMap};
 use crate::frame::Frame;
+use crate::limits::{Limited, Limits};
 use crate::pose::{Command, Pose};
 use crate::real::Real;
 
@@ -150,6 +151,7 @@ pub struct PointLaw<T> {
     frame: Frame<T>,
     arrival_distance: T,
     arrival_heading: T,
+    limits: Limits<T>,
 }
 
 impl<T: Real> PointLaw<T> {
@@ -164,7 +166,42 @@ impl<T: Real> PointLaw<T> {
             frame: Frame::new(reference),
             arrival_distance: tol.max(arrival_floor(&reference)),
             arrival_heading: tol,
+            limits: Limits::none(),
         }
+    }
+
+    /// The same law with actuator `limits` (proofs/limits.md §1, §3). [`PointLaw::command`] then
+    /// scales its command by s = [`Limits::scale`] ∈ (0, 1], which keeps the curvature: the law
+    /// is autonomous, so the cart traces the same curve, only slower, with |a| and |α| still
+    /// decaying monotonically. Acceleration limits need the previous command:
+    /// [`PointLaw::limited_command`]. With [`Limits::none`] the law is bit for bit the
+    /// unlimited one.
+    ///
+    /// ```
+    /// use sordalen::{Gains, Limits, PointLaw, Pose};
+    /// let limits = Limits::none().with_v_max(0.5)?.with_omega_max(1.0)?;
+    /// let law = PointLaw::new(Gains::new(1.35, 4.60)?, Pose::new(0.0, 0.0, 0.0)).with_limits(limits);
+    /// let u = law.command(&Pose::new(-2.0, 0.0, 0.0)); // 2.7 m/s unlimited
+    /// assert_eq!((u.v, u.omega), (0.5, 0.0));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn with_limits(self, limits: Limits<T>) -> Self {
+        Self { limits, ..self }
+    }
+
+    /// The actuator limits.
+    #[must_use]
+    pub const fn limits(&self) -> &Limits<T> {
+        &self.limits
+    }
+
+    /// The command at `q` after all the limits, when `previous` was applied over the last `h`
+    /// seconds: [`Limits::apply`] of the unlimited [`PointLaw::command`]. Call it at every sample
+    /// with the command it returned last (zero at the first, from rest).
+    #[must_use]
+    pub fn limited_command(&self, q: &Pose<T>, previous: Command<T>, h: T) -> Limited<T> {
+        self.limits.apply(self.unlimited(q), previous, h)
     }
 
     /// The same law with arrival tolerances `distance` \[m\] (raised to [`arrival_floor`] of the
@@ -221,8 +258,20 @@ impl<T: Real> PointLaw<T> {
     /// The command at the pose `q`: eqs. (14)–(15) outside the arrival distance; inside it
     /// v = 0 and ω = −k·θ_e, and exactly zero once |θ_e| ≤ the arrival heading
     /// (proofs/point-arrival.md §1).
+    ///
+    /// Under [`PointLaw::with_limits`] the command is scaled to the velocity limits.
     #[must_use]
     pub fn command(&self, q: &Pose<T>) -> Command<T> {
+        let u = self.unlimited(q);
+        if self.limits.is_none() {
+            u
+        } else {
+            self.limits.limit_velocity(u).command
+        }
+    }
+
+    /// [`PointLaw::command`] without the limits.
+    fn unlimited(&self, q: &Pose<T>) -> Command<T> {
         let q_e = self.frame.error(q);
         if T::norm(q_e.x_e, q_e.y_e) > self.arrival_distance {
             return point_command(&self.gains, &circle::eval(&q_e));

@@ -42,6 +42,7 @@ pub mod frame;
 #[cfg(feature = "nalgebra")]
 pub mod interop;
 pub mod law;
+pub mod limits;
 pub mod literal;
 pub mod path;
 #[cfg(feature = "plot")]
@@ -59,6 +60,7 @@ pub mod sim;
 pub use circle::CircleMap;
 pub use frame::{ErrorPose, error_frame};
 pub use law::{ArrivalError, Gains, GainsError, PointLaw};
+pub use limits::Limits;
 pub use path::{Path, PathError, Waypoint};
 pub use pose::{Command, Pose, wrap_angle};
 pub use real::Real;

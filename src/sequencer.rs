@@ -8,6 +8,7 @@
 use crate::circle::{self, CircleMap};
 use crate::frame::{ErrorPose, Frame};
 use crate::law::{Gains, arrival_floor, feedback_command};
+use crate::limits::Limits;
 use crate::path::{Leg, Path, Profile};
 use crate::pose::{Command, Pose};
 use crate::real::Real;
@@ -175,6 +176,10 @@ pub struct Step<T> {
     pub alpha: T,
     /// Whether, and why, the index advanced at this step.
     pub switch: Option<Switch>,
+    /// The time scale s ∈ \[0, 1\] of the limits ([`Sequencer::with_limits`]): the command is
+    /// s times the law's, and the sequencer's clock advances by s times the time to the next
+    /// step. 1 without limits.
+    pub scale: T,
 }
 
 /// The path-following controller of Section III.
@@ -236,6 +241,17 @@ pub struct Sequencer<'a, T> {
     /// In sampled use on the terminal leg, within the final approach of [`NEAR_RADII`] arrival
     /// distances of p_n and on its axis (proofs/noise.md §5), with hysteresis.
     near: bool,
+    /// The actuator limits (proofs/limits.md); none by default.
+    limits: Limits<T>,
+    /// Under limits, the time \[s\] by which the sequencer's clock σ is behind the caller's t
+    /// at the last step: the sum of (1 − s)·Δt over the steps so far (exactly 0 without limits).
+    lag: T,
+    /// The caller's time of the last step \[s\].
+    wall_last: T,
+    /// The time scale of the last command (1 before the first).
+    scale_last: T,
+    /// The last command applied, after the limits (zero before the first: the cart at rest).
+    applied: Command<T>,
 }
 
 /// The final approach of the default rules in sampled use (proofs/noise.md §5) starts within
@@ -309,9 +325,68 @@ impl<'a, T: Real> Sequencer<'a, T> {
             aligning: false,
             arrived: false,
             near: false,
+            limits: Limits::none(),
+            lag: zero,
+            wall_last: zero,
+            scale_last: T::one(),
+            applied: Command::default(),
         };
         seq.wait_for_rest = seq.stop_needs_rest();
         Ok(seq)
+    }
+
+    /// The same sequencer with actuator `limits` (proofs/limits.md). A command that exceeds a
+    /// velocity limit is scaled by one factor s ∈ (0, 1], which keeps its curvature, and the
+    /// sequencer's own clock σ (the τ of every profile, the λ-terms, the overrun) advances by
+    /// s·Δt instead of Δt, so that the limited loop traces the curve of the unlimited one, only
+    /// slower. Acceleration limits keep the command within a_max·h and α_max·h of the last one
+    /// ([`Limits::apply`]); the first step starts from rest. With [`Limits::none`] the
+    /// sequencer is bit for bit the unlimited one.
+    ///
+    /// [`Sequencer::step`] takes the caller's time t and keeps σ itself. The continuous-time
+    /// entry points ([`Sequencer::command_at`], [`Sequencer::guard`], [`Sequencer::fire`],
+    /// [`Sequencer::next_breakpoint`]) take σ, and return the unlimited command: the integrator
+    /// scales it by [`Limits::scale`] and advances σ at the rate s (proofs/limits.md §2).
+    ///
+    /// ```
+    /// use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, limits::Limits, sequencer::Config};
+    /// let gains = Gains::new(2.0, 2.0)?;
+    /// let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.001)];
+    /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), &gains)?;
+    /// let limits = Limits::none().with_v_max(0.3)?.with_omega_max(0.5)?.with_accel_max(0.5)?;
+    /// let mut seq = Sequencer::new(path, gains, Config::default())?.with_limits(limits);
+    /// let (mut q, h, mut last) = (Pose::new(0.0, -0.2, 0.0), 0.02, 0.0);
+    /// for k in 0..3_000 {
+    ///     let u = seq.step(k as f64 * h, &q).command;
+    ///     assert!(u.v.abs() <= 0.3 && u.omega.abs() <= 0.5);
+    ///     assert!((u.v - last).abs() <= 0.5 * h * (1.0 + 1e-12));
+    ///     last = u.v;
+    ///     q = q.advance(u, h);
+    /// }
+    /// assert!(seq.arrived() && (q.x - 3.0).hypot(q.y) < 1e-6);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn with_limits(self, limits: Limits<T>) -> Self {
+        Self { limits, ..self }
+    }
+
+    /// The actuator limits.
+    #[must_use]
+    pub fn limits(&self) -> &Limits<T> {
+        &self.limits
+    }
+
+    /// The sequencer's clock σ \[s\] at the caller's time `t` (the time of a step to come, or
+    /// of the last one): t itself without limits; under limits t less the time lost to scaling,
+    /// Σ(1 − s)·Δt, with the last command's scale held from the last step to `t`.
+    #[must_use]
+    pub fn clock(&self, t: T) -> T {
+        if self.limits.is_none() {
+            return t;
+        }
+        let dt = (t - self.wall_last).max(T::zero());
+        t - (self.lag + (T::one() - self.scale_last) * dt)
     }
 
     /// The path.
@@ -422,13 +497,37 @@ impl<'a, T: Real> Sequencer<'a, T> {
     /// at p_n, and return the command for the pose `q` at time `t` \[s\].
     ///
     /// `t` is the time since the start, non-decreasing from one call to the next.
+    ///
+    /// Under [`Sequencer::with_limits`] the command is within the limits, and the phase, τ and
+    /// [`Sequencer::switch_time`] are on the sequencer's clock ([`Sequencer::clock`]).
     pub fn step(&mut self, t: T, q: &Pose<T>) -> Step<T> {
-        let step = self.step_inner(t, q);
-        // A non-finite measurement gives a non-finite command, which is not the speed the
-        // next profile starts from.
+        if self.limits.is_none() {
+            let step = self.step_inner(t, q);
+            // A non-finite measurement gives a non-finite command, which is not the speed the
+            // next profile starts from.
+            if step.command.v.is_finite() {
+                self.v_last = step.command.v;
+            }
+            return step;
+        }
+        // Over the last interval the cart moved at s times the law's command: the clock moved
+        // s·Δt (proofs/limits.md §2).
+        let dt = (t - self.wall_last).max(T::zero());
+        self.lag = self.lag + (T::one() - self.scale_last) * dt;
+        self.wall_last = t;
+        let sigma = t - self.lag;
+        let mut step = self.step_inner(sigma, q);
+        // The law's own speed, in the sequencer's clock, is what the next profile starts from.
         if step.command.v.is_finite() {
             self.v_last = step.command.v;
         }
+        let limited = self.limits.apply(step.command, self.applied, dt);
+        if limited.command.v.is_finite() && limited.command.omega.is_finite() {
+            self.applied = limited.command;
+        }
+        self.scale_last = limited.scale;
+        step.command = limited.command;
+        step.scale = limited.scale;
         step
     }
 
@@ -575,6 +674,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         if self.index < self.path.len() {
             return;
         }
+        let t = self.clock(t);
         self.arrived = false;
         self.aligning = false;
         self.near = false;
@@ -614,6 +714,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             a: z.a,
             alpha: z.alpha,
             switch: None,
+            scale: T::one(),
         }
     }
 
@@ -626,6 +727,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             a: z.a,
             alpha: z.alpha,
             switch: None,
+            scale: T::one(),
         }
     }
 
@@ -676,6 +778,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             a: z.a,
             alpha: z.alpha,
             switch: None,
+            scale: T::one(),
         }
     }
 

@@ -17,6 +17,7 @@ use rand_distr::{Distribution, Normal};
 
 use crate::frame::error_frame;
 use crate::law::{ArrivalError, PointLaw};
+use crate::limits::{Limited, Limits};
 use crate::path::{Path, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
 use crate::sequencer::{Config, Event, Phase, Sequencer};
@@ -89,6 +90,10 @@ pub enum SimError {
     /// Noise was asked for in continuous mode.
     #[error("measurement noise needs the sampled mode")]
     NoiseNeedsSampled,
+    /// An acceleration limit was asked for in continuous mode, where the command has no previous
+    /// sample to be limited against.
+    #[error("the acceleration limits accel_max and alpha_max need the sampled mode")]
+    AccelerationNeedsSampled,
     /// The continuous mode's step is too coarse to resolve the ε-neighbourhood of waypoint
     /// `index`: it needs step·max(|v_{index−1}|, |v_index|) ≤ ε_index/2.
     #[error(
@@ -115,6 +120,9 @@ pub enum SimError {
 pub struct Sample {
     /// Time \[s\].
     pub t: f64,
+    /// The controller's clock σ \[s\]: `t`, except for the sequencer under limits, whose clock
+    /// advances by s·Δt (proofs/limits.md §2).
+    pub clock: f64,
     /// The true pose.
     pub pose: Pose<f64>,
     /// The command applied from this instant.
@@ -224,7 +232,21 @@ impl Settings {
 
 /// A controller the simulator can close the loop with.
 trait Plant {
+    /// The law's command at the controller's clock `t` (no limits applied).
     fn command(&self, phase_time: f64, t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase);
+    /// The velocity limits applied to a command of the law, in continuous time.
+    fn applied(&self, u: Command<f64>) -> Limited<f64> {
+        Limits::none().limit_velocity(u)
+    }
+    /// Whether the controller has a clock that the limits slow down (the sequencer under
+    /// limits): then the continuous mode integrates the clock with the pose (proofs/limits.md §2).
+    fn clocked(&self) -> bool {
+        false
+    }
+    /// The controller's clock at the time `t` of the last sample.
+    fn clock(&self, t: f64) -> f64 {
+        t
+    }
     fn guard(&self, t: f64, q: &Pose<f64>) -> Option<f64>;
     /// A second event function whose zero also fires the event (the crossing rule).
     fn crossing_guard(&self, _q: &Pose<f64>) -> Option<f64> {
@@ -239,6 +261,15 @@ impl Plant for Sequencer<'_, f64> {
     fn command(&self, phase_time: f64, t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase) {
         let s = self.command_at(phase_time, t, q);
         (s.command, s.index, s.phase)
+    }
+    fn applied(&self, u: Command<f64>) -> Limited<f64> {
+        self.limits().limit_velocity(u)
+    }
+    fn clocked(&self) -> bool {
+        !self.limits().is_none()
+    }
+    fn clock(&self, t: f64) -> f64 {
+        Sequencer::clock(self, t)
     }
     fn guard(&self, t: f64, q: &Pose<f64>) -> Option<f64> {
         Sequencer::guard(self, t, q)
@@ -263,9 +294,27 @@ struct PointPlant {
     law: PointLaw<f64>,
     aligning: bool,
     arrived: bool,
+    /// The last command applied, after the limits, and the time of its sample.
+    applied: Command<f64>,
+    t_last: f64,
+    /// Under limits, the clock σ at the last sample and the scale applied from it: the law has
+    /// no clock of its own, but σ measures how far along its curve the cart is (proofs/limits.md
+    /// §1).
+    sigma: f64,
+    scale_last: f64,
 }
 
 impl Plant for PointPlant {
+    // The point law is autonomous: scaling its command keeps the curve with no clock to slow.
+    fn applied(&self, u: Command<f64>) -> Limited<f64> {
+        self.law.limits().limit_velocity(u)
+    }
+    fn clocked(&self) -> bool {
+        !self.law.limits().is_none()
+    }
+    fn clock(&self, _t: f64) -> f64 {
+        self.sigma
+    }
     fn command(&self, _phase_time: f64, _t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase) {
         if self.arrived {
             return (Command::default(), 1, Phase::Arrived);
@@ -311,7 +360,18 @@ impl Plant for PointPlant {
             self.fire(t, measured);
         }
         let (u, i, p) = self.command(t, t, measured);
-        (u, i, p, false)
+        let limited = self.law.limits().apply(u, self.applied, t - self.t_last);
+        if !self.law.limits().is_none() {
+            self.sigma += self.scale_last * (t - self.t_last);
+            self.scale_last = limited.scale;
+        } else {
+            self.sigma = t;
+        }
+        self.t_last = t;
+        if limited.command.v.is_finite() && limited.command.omega.is_finite() {
+            self.applied = limited.command;
+        }
+        (limited.command, i, p, false)
     }
 }
 
@@ -333,6 +393,7 @@ pub fn run_path(
 ) -> Result<Outcome, SimError> {
     settings.validate()?;
     check_step(seq.path(), settings)?;
+    check_limits(seq.limits(), settings)?;
     let path = seq.path();
     let origin = local_origin(&path.pose(1).unwrap_or(path.goal()));
     let local: Vec<Waypoint<f64>> = path
@@ -346,7 +407,8 @@ pub fn run_path(
     // The translation is exact, so the local path passes the same checks as the given one.
     let local_seq = Path::new(&local, translate(&path.goal(), origin, -1.0), seq.gains())
         .ok()
-        .and_then(|p| Sequencer::new(p, *seq.gains(), *seq.config()).ok());
+        .and_then(|p| Sequencer::new(p, *seq.gains(), *seq.config()).ok())
+        .map(|s| s.with_limits(*seq.limits()));
     let Some(local_seq) = local_seq else {
         return run(seq, start, settings);
     };
@@ -375,17 +437,28 @@ pub fn check_step(path: &Path<'_, f64>, settings: &Settings) -> Result<(), SimEr
     Ok(())
 }
 
+/// The check of [`run_path`] and [`run_point`] on the limits: acceleration limits need the
+/// sampled mode ([`SimError::AccelerationNeedsSampled`]).
+pub fn check_limits(limits: &Limits<f64>, settings: &Settings) -> Result<(), SimError> {
+    if matches!(settings.mode, Mode::Continuous { .. }) && limits.limits_acceleration() {
+        return Err(SimError::AccelerationNeedsSampled);
+    }
+    Ok(())
+}
+
 /// Runs the point law of Section II from `start`, with its stop-and-align arrival at the
 /// tolerances of `config` (latched: once `Arrived`, the command is zero), in a frame local to the
-/// reference as [`run_path`] does.
+/// reference as [`run_path`] does, and with the law's limits ([`PointLaw::with_limits`]).
 pub fn run_point(
     law: PointLaw<f64>,
     config: Config<f64>,
     start: Pose<f64>,
     settings: &Settings,
 ) -> Result<Outcome, SimError> {
+    check_limits(law.limits(), settings)?;
     let origin = local_origin(law.reference());
     let local = PointLaw::new(*law.gains(), translate(law.reference(), origin, -1.0))
+        .with_limits(*law.limits())
         .with_arrival(config.arrival_distance, config.arrival_heading)
         .map_err(|e| match e {
             ArrivalError::Distance { distance } => SimError::OutOfRange {
@@ -404,6 +477,10 @@ pub fn run_point(
             law: local,
             aligning: false,
             arrived: false,
+            applied: Command::default(),
+            t_last: 0.0,
+            sigma: 0.0,
+            scale_last: 1.0,
         },
         translate(&start, origin, -1.0),
         settings,
@@ -445,6 +522,9 @@ fn translate_outcome(mut out: Outcome, origin: (f64, f64)) -> Outcome {
 fn run<P: Plant>(mut plant: P, start: Pose<f64>, settings: &Settings) -> Result<Outcome, SimError> {
     let h = settings.validate()?;
     match settings.mode {
+        Mode::Continuous { .. } if plant.clocked() => {
+            Ok(continuous_clocked(&mut plant, start, settings.duration, h))
+        }
         Mode::Continuous { .. } => Ok(continuous(&mut plant, start, settings.duration, h)),
         Mode::Sampled { .. } => Ok(sampled(
             &mut plant,
@@ -459,7 +539,8 @@ fn run<P: Plant>(mut plant: P, start: Pose<f64>, settings: &Settings) -> Result<
 /// One classical RK4 step of q̇ = G(q)u(t, q) of length `h` from (t, q), in the phase of
 /// `phase_time`.
 fn rk4<P: Plant>(plant: &P, phase_time: f64, t: f64, q: &Pose<f64>, h: f64) -> Pose<f64> {
-    let f = |t: f64, q: &Pose<f64>| q.rate(plant.command(phase_time, t, q).0);
+    let f =
+        |t: f64, q: &Pose<f64>| q.rate(plant.applied(plant.command(phase_time, t, q).0).command);
     let at = |q: &Pose<f64>, k: &Pose<f64>, c: f64| {
         Pose::new(q.x + c * k.x, q.y + c * k.y, q.theta + c * k.theta)
     };
@@ -551,8 +632,8 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
         arrival_measured: None,
     };
     let (mut t, mut q) = (0.0, start);
-    fire_pending(plant, t, &q, &mut out);
-    record(plant, t, &q, &mut out);
+    fire_pending(plant, (t, t), &q, &mut out);
+    record(plant, (t, t), &q, &mut out);
     while t < duration && out.arrival_time.is_none() {
         let mut step = h.min(duration - t);
         let mut t_next = if step < h { duration } else { t + step };
@@ -566,17 +647,17 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
             Some(s) => {
                 q = rk4(plant, mid, t, &q, s);
                 t += s;
-                let v_before = plant.command(t, t, &q).0.v;
+                let v_before = plant.applied(plant.command(t, t, &q).0).command.v;
                 let event = plant.fire(t, &q);
-                note_event(event, t, v_before, plant, &q, &mut out);
-                fire_pending(plant, t, &q, &mut out);
+                note_event(event, (t, t), v_before, plant, &q, &mut out);
+                fire_pending(plant, (t, t), &q, &mut out);
             }
             None => {
                 q = q1;
                 t = t_next;
             }
         }
-        record(plant, t, &q, &mut out);
+        record(plant, (t, t), &q, &mut out);
     }
     if out.arrival_time.is_some() && t < duration {
         let mut last = *out.samples.last().expect("at least the initial sample");
@@ -586,18 +667,125 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
     out
 }
 
-/// Takes every event whose guard is already ≤ 0 at (t, q) (bounded: each advances the mode).
-fn fire_pending<P: Plant>(plant: &mut P, t: f64, q: &Pose<f64>, out: &mut Outcome) {
-    while plant.guard(t, q).is_some_and(|g| g <= 0.0) {
-        let v_before = plant.command(t, t, q).0.v;
-        let event = plant.fire(t, q);
-        note_event(event, t, v_before, plant, q, out);
+/// One classical RK4 step of length `h` from (σ, q) of the limited system in the caller's time:
+/// q̇ = s·G(q)u(σ, q), σ̇ = s, with s = [`Limits::scale`] of the law's command u at the clock σ,
+/// in the phase of `phase_time` (proofs/limits.md §2). Returns (σ, q) at the end.
+fn rk4_clocked<P: Plant>(
+    plant: &P,
+    phase_time: f64,
+    sigma: f64,
+    q: &Pose<f64>,
+    h: f64,
+) -> (f64, Pose<f64>) {
+    let f = |sigma: f64, q: &Pose<f64>| {
+        let limited = plant.applied(plant.command(phase_time, sigma, q).0);
+        (limited.scale, q.rate(limited.command))
+    };
+    let at = |q: &Pose<f64>, k: &Pose<f64>, c: f64| {
+        Pose::new(q.x + c * k.x, q.y + c * k.y, q.theta + c * k.theta)
+    };
+    let (s1, k1) = f(sigma, q);
+    let (s2, k2) = f(sigma + h / 2.0 * s1, &at(q, &k1, h / 2.0));
+    let (s3, k3) = f(sigma + h / 2.0 * s2, &at(q, &k2, h / 2.0));
+    let (s4, k4) = f(sigma + h * s3, &at(q, &k3, h));
+    (
+        sigma + h / 6.0 * (s1 + 2.0 * s2 + 2.0 * s3 + s4),
+        Pose::new(
+            q.x + h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
+            q.y + h / 6.0 * (k1.y + 2.0 * k2.y + 2.0 * k3.y + k4.y),
+            wrap_angle(q.theta + h / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta)),
+        ),
+    )
+}
+
+/// The continuous mode for the sequencer under limits (proofs/limits.md §2): the state is the
+/// pose and the sequencer's clock σ, integrated together in the caller's time t with
+/// [`rk4_clocked`]. The clock's breakpoints are events on σ, located like the state events.
+fn continuous_clocked<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) -> Outcome {
+    let mut out = Outcome {
+        samples: Vec::with_capacity(((duration / h) as usize).min(RESERVE) + 16),
+        switches: Vec::new(),
+        arrival_time: None,
+        arrival_measured: None,
+    };
+    let (mut t, mut sigma, mut q) = (0.0, 0.0, start);
+    fire_pending(plant, (t, sigma), &q, &mut out);
+    record(plant, (t, sigma), &q, &mut out);
+    while t < duration && out.arrival_time.is_none() {
+        let step = h.min(duration - t);
+        let t_next = if step < h { duration } else { t + step };
+        let breakpoint = plant.next_breakpoint(sigma);
+        // The phase of the step: at the clock half a step ahead, and before the next breakpoint,
+        // at which the step is cut.
+        let s0 = plant.applied(plant.command(sigma, sigma, &q).0).scale;
+        let mut mid = sigma + 0.5 * s0 * step;
+        if let Some(b) = breakpoint {
+            mid = mid.min(0.5 * (sigma + b));
+        }
+        let (sigma1, q1) = rk4_clocked(plant, mid, sigma, &q, step);
+        let along = |s: f64| rk4_clocked(plant, mid, sigma, &q, s);
+        let crossing =
+            |g: &dyn Fn(f64, &Pose<f64>) -> Option<f64>| match (g(sigma, &q), g(sigma1, &q1)) {
+                (Some(g0), Some(g1)) if g0 > 0.0 && g1 <= 0.0 => {
+                    let g_at = |s: f64| {
+                        let (sg, p) = along(s);
+                        g(sg, &p).unwrap_or(0.0)
+                    };
+                    Some(locate(g_at, step, g0, g1))
+                }
+                _ => None,
+            };
+        let event = [
+            crossing(&|sg, p| plant.guard(sg, p)),
+            crossing(&|_, p| plant.crossing_guard(p)),
+        ]
+        .into_iter()
+        .flatten()
+        .reduce(f64::min);
+        let clock = breakpoint.and_then(|b| crossing(&|sg, _| Some(b - sg)));
+        match (event, clock) {
+            (Some(s), c) if c.is_none_or(|c| s <= c) => {
+                (sigma, q) = along(s);
+                t += s;
+                let v_before = plant.applied(plant.command(sigma, sigma, &q).0).command.v;
+                let event = plant.fire(sigma, &q);
+                note_event(event, (t, sigma), v_before, plant, &q, &mut out);
+                fire_pending(plant, (t, sigma), &q, &mut out);
+            }
+            (_, Some(c)) => {
+                (sigma, q) = along(c);
+                t += c;
+            }
+            _ => {
+                (sigma, q) = (sigma1, q1);
+                t = t_next;
+            }
+        }
+        record(plant, (t, sigma), &q, &mut out);
+    }
+    if out.arrival_time.is_some() && t < duration {
+        let mut last = *out.samples.last().expect("at least the initial sample");
+        last.t = duration;
+        out.samples.push(last);
+    }
+    out
+}
+
+/// Takes every event whose guard is already ≤ 0 at `q` and the controller's clock (bounded: each
+/// advances the mode). `at` = (t, σ): the time and the controller's clock, equal but for the
+/// sequencer under limits.
+fn fire_pending<P: Plant>(plant: &mut P, at: (f64, f64), q: &Pose<f64>, out: &mut Outcome) {
+    let sigma = at.1;
+    while plant.guard(sigma, q).is_some_and(|g| g <= 0.0) {
+        let v_before = plant.applied(plant.command(sigma, sigma, q).0).command.v;
+        let event = plant.fire(sigma, q);
+        note_event(event, at, v_before, plant, q, out);
     }
 }
 
 fn note_event<P: Plant>(
     event: Event,
-    t: f64,
+    (t, sigma): (f64, f64),
     v_before: f64,
     plant: &P,
     q: &Pose<f64>,
@@ -605,7 +793,7 @@ fn note_event<P: Plant>(
 ) {
     match event {
         Event::Switched { to } => {
-            let v_after = plant.command(t, t, q).0.v;
+            let v_after = plant.applied(plant.command(sigma, sigma, q).0).command.v;
             out.switches.push(SwitchRecord {
                 t,
                 to_index: to,
@@ -622,10 +810,12 @@ fn note_event<P: Plant>(
     }
 }
 
-fn record<P: Plant>(plant: &P, t: f64, q: &Pose<f64>, out: &mut Outcome) {
-    let (command, index, phase) = plant.command(t, t, q);
+fn record<P: Plant>(plant: &P, (t, sigma): (f64, f64), q: &Pose<f64>, out: &mut Outcome) {
+    let (command, index, phase) = plant.command(sigma, sigma, q);
+    let command = plant.applied(command).command;
     out.samples.push(Sample {
         t,
+        clock: sigma,
         pose: *q,
         command,
         index,
@@ -679,6 +869,7 @@ fn sampled<P: Plant>(
         }
         out.samples.push(Sample {
             t,
+            clock: plant.clock(t),
             pose: q,
             command,
             index,

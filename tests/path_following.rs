@@ -1048,6 +1048,7 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
                     a: z.a,
                     alpha: z.alpha,
                     switch: None,
+                    scale: 1.0,
                 };
                 check_theorem_1(
                     path.leg(s.index).as_ref(),

@@ -227,6 +227,7 @@ fn fig4(n: usize, period: f64) -> Vec<Outcome> {
 fn sample(t: f64, x: f64, y: f64, index: usize) -> Sample {
     Sample {
         t,
+        clock: t,
         pose: Pose::new(x, y, 0.0),
         command: Command {
             v: t.sin(),

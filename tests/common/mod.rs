@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod arc;
+pub mod curve;
 pub mod oracle;
 #[cfg(feature = "route")]
 pub mod route;

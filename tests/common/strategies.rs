@@ -741,6 +741,7 @@ pub fn plot_outcome() -> impl Strategy<Value = sordalen::sim::Outcome> {
     )
         .prop_map(|(t, x, y, theta, v, omega, index, phase)| Sample {
             t,
+            clock: t,
             pose: Pose::new(x, y, theta),
             command: sordalen::Command { v, omega },
             index,

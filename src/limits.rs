@@ -1,0 +1,306 @@
+//! Actuator limits that keep the proofs (proofs/limits.md): |v| ≤ v_max, |ω| ≤ ω_max, and in
+//! sampled use |Δv| ≤ a_max·h, |Δω| ≤ α_max·h between samples.
+//!
+//! A velocity limit is met by **time scaling**: the whole command u = (v, ω) is multiplied by
+//! one factor s ∈ (0, 1] ([`Limits::scale`]), so that the curvature ω/v is kept, and the
+//! controller's own clock advances by s·Δt instead of Δt. The limited loop then traces the
+//! unlimited loop's curve, only slower (proofs/limits.md §1). Per-axis clipping, which the
+//! peers use, bends the path instead.
+//!
+//! An acceleration limit is met by the largest s along the same ray that keeps the command
+//! within a_max·h and α_max·h of the previous one; where no point of the ray is within reach
+//! (a curvature jump at a line-to-arc switch makes ω jump by v·Δκ) the limits win and the
+//! command is the nearest reachable one, per axis ([`Limits::apply`], proofs/limits.md §3).
+//! All four limits are hard at every sample.
+//!
+//! ```
+//! use sordalen::{Command, limits::Limits};
+//! let limits = Limits::none().with_v_max(0.5)?.with_omega_max(1.0)?;
+//! // 2 m/s and 1 rad/s: v binds, both are scaled by 1/4 and the curvature ω/v = 0.5 is kept.
+//! let u = limits.apply(Command { v: 2.0, omega: 1.0 }, Command::default(), 0.02);
+//! assert_eq!(u.scale, 0.25);
+//! assert_eq!(u.command, Command { v: 0.5, omega: 0.25 });
+//! # Ok::<(), sordalen::limits::LimitsError>(())
+//! ```
+
+use crate::pose::Command;
+use crate::real::Real;
+
+/// Why a limit was rejected.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum LimitsError {
+    /// A limit is NaN, infinite or not > 0.
+    #[error("limit {field} must be finite and > 0, got {value}")]
+    OutOfRange {
+        /// The limit: `v_max`, `omega_max`, `accel_max` or `alpha_max`.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+}
+
+/// Actuator limits, each optional: speed v_max \[m/s\], turn rate ω_max \[rad/s\], linear
+/// acceleration a_max \[m/s²\] and angular acceleration α_max \[rad/s²\]. [`Limits::none`], the
+/// default, limits nothing, and a controller given it behaves bit for bit as one without limits.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Limits<T> {
+    v_max: Option<T>,
+    omega_max: Option<T>,
+    accel_max: Option<T>,
+    alpha_max: Option<T>,
+}
+
+/// A command after the limits ([`Limits::apply`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limited<T> {
+    /// The command to apply, within every limit.
+    pub command: Command<T>,
+    /// The time scale s ∈ \[0, 1\]: the command is s times the desired one where the curvature
+    /// is kept; the controller's clock advances by s·Δt over the next sample.
+    pub scale: T,
+    /// Whether the command is s times the desired one (false only where an acceleration limit
+    /// and the curvature conflict, and the limits won).
+    pub curvature_kept: bool,
+}
+
+impl<T> Limited<T> {
+    /// Whether any limit changed the command.
+    #[must_use]
+    pub fn is_active(&self) -> bool
+    where
+        T: Real,
+    {
+        self.scale < T::one() || !self.curvature_kept
+    }
+}
+
+impl<T: Real> Limits<T> {
+    /// No limits.
+    #[must_use]
+    pub const fn none() -> Self {
+        Self {
+            v_max: None,
+            omega_max: None,
+            accel_max: None,
+            alpha_max: None,
+        }
+    }
+
+    fn checked(field: &'static str, value: T) -> Result<Option<T>, LimitsError> {
+        if value.is_finite() && value > T::zero() {
+            Ok(Some(value))
+        } else {
+            Err(LimitsError::OutOfRange {
+                field,
+                value: value.to_f64().unwrap_or(f64::NAN),
+            })
+        }
+    }
+
+    /// These limits with |v| ≤ `v_max` \[m/s\], finite and > 0.
+    pub fn with_v_max(self, v_max: T) -> Result<Self, LimitsError> {
+        Ok(Self {
+            v_max: Self::checked("v_max", v_max)?,
+            ..self
+        })
+    }
+
+    /// These limits with |ω| ≤ `omega_max` \[rad/s\], finite and > 0.
+    pub fn with_omega_max(self, omega_max: T) -> Result<Self, LimitsError> {
+        Ok(Self {
+            omega_max: Self::checked("omega_max", omega_max)?,
+            ..self
+        })
+    }
+
+    /// These limits with |Δv| ≤ `accel_max`·h between samples h apart \[m/s²\], finite and > 0.
+    pub fn with_accel_max(self, accel_max: T) -> Result<Self, LimitsError> {
+        Ok(Self {
+            accel_max: Self::checked("accel_max", accel_max)?,
+            ..self
+        })
+    }
+
+    /// These limits with |Δω| ≤ `alpha_max`·h between samples h apart \[rad/s²\], finite and > 0.
+    pub fn with_alpha_max(self, alpha_max: T) -> Result<Self, LimitsError> {
+        Ok(Self {
+            alpha_max: Self::checked("alpha_max", alpha_max)?,
+            ..self
+        })
+    }
+
+    /// v_max \[m/s\], if limited.
+    #[must_use]
+    pub const fn v_max(&self) -> Option<T> {
+        self.v_max
+    }
+
+    /// ω_max \[rad/s\], if limited.
+    #[must_use]
+    pub const fn omega_max(&self) -> Option<T> {
+        self.omega_max
+    }
+
+    /// a_max \[m/s²\], if limited.
+    #[must_use]
+    pub const fn accel_max(&self) -> Option<T> {
+        self.accel_max
+    }
+
+    /// α_max \[rad/s²\], if limited.
+    #[must_use]
+    pub const fn alpha_max(&self) -> Option<T> {
+        self.alpha_max
+    }
+
+    /// Whether nothing is limited.
+    #[must_use]
+    pub fn is_none(&self) -> bool {
+        self.v_max.is_none()
+            && self.omega_max.is_none()
+            && self.accel_max.is_none()
+            && self.alpha_max.is_none()
+    }
+
+    /// Whether an acceleration limit is set (these need the previous command: sampled use).
+    #[must_use]
+    pub fn limits_acceleration(&self) -> bool {
+        self.accel_max.is_some() || self.alpha_max.is_some()
+    }
+
+    /// The time scale of the velocity limits for the command `u`:
+    /// s = min(1, v_max/|v|, ω_max/|ω|) ∈ (0, 1] (proofs/limits.md §1). 1 for a non-finite
+    /// command, which no scale makes finite.
+    #[must_use]
+    pub fn scale(&self, u: Command<T>) -> T {
+        let one = T::one();
+        let axis = |x: T, max: Option<T>| match max {
+            Some(m) if x.abs() > m => m / x.abs(),
+            _ => one,
+        };
+        let s = axis(u.v, self.v_max).min(axis(u.omega, self.omega_max));
+        if s.is_finite() && s > T::zero() {
+            s
+        } else {
+            one
+        }
+    }
+
+    /// The velocity limits alone, for continuous-time use: s·`desired` with s =
+    /// [`Limits::scale`]`(desired)`. A non-finite command (from a non-finite pose) passes
+    /// unchanged, here and in [`Limits::apply`].
+    #[must_use]
+    pub fn limit_velocity(&self, desired: Command<T>) -> Limited<T> {
+        let s = self.scale(desired);
+        let command = if s == T::one() {
+            desired
+        } else {
+            self.clamp_velocity(Command {
+                v: desired.v * s,
+                omega: desired.omega * s,
+            })
+        };
+        Limited {
+            command,
+            scale: s,
+            curvature_kept: true,
+        }
+    }
+
+    /// `u` held within the velocity limits, per axis: the last guard that makes them hard
+    /// whatever rounding did before.
+    fn clamp_velocity(&self, u: Command<T>) -> Command<T> {
+        let clamp = |x: T, max: Option<T>| match max {
+            Some(m) => x.max(-m).min(m),
+            None => x,
+        };
+        Command {
+            v: clamp(u.v, self.v_max),
+            omega: clamp(u.omega, self.omega_max),
+        }
+    }
+
+    /// The command to apply for the `desired` one when `previous` was applied over the last `h`
+    /// seconds (proofs/limits.md §1, §3).
+    ///
+    /// The scale is the largest s ≤ [`Limits::scale`]`(desired)` that keeps s·desired within
+    /// a_max·h and α_max·h of `previous`. Where no s ∈ \[0, 1\] does, the command is s·desired
+    /// with the velocity scale, moved per axis to the nearest value within reach of `previous`,
+    /// and `curvature_kept` is false; its `scale` is then the ratio of the applied to the
+    /// desired speed (of the turn rate for a turn on the spot), in \[0, 1\]. Without acceleration
+    /// limits `previous` and `h` are not used; an `h` that is NaN or ≤ 0 allows no change. The
+    /// result is within v_max and ω_max always, and within reach of a `previous` that was itself
+    /// within them.
+    #[must_use]
+    pub fn apply(&self, desired: Command<T>, previous: Command<T>, h: T) -> Limited<T> {
+        let zero = T::zero();
+        let s_vel = self.scale(desired);
+        let scaled = |s: T| Command {
+            v: desired.v * s,
+            omega: desired.omega * s,
+        };
+        if !(self.limits_acceleration() && desired.v.is_finite() && desired.omega.is_finite()) {
+            return self.limit_velocity(desired);
+        }
+        // No time (or a NaN or negative period): no change.
+        let h = if h > zero { h } else { zero };
+        let reach = |max: Option<T>| max.map(|m| m * h);
+        let (dv, dw) = (reach(self.accel_max), reach(self.alpha_max));
+        // The scales s with |s·d − p| ≤ r on one axis: an interval, or none.
+        let interval = |d: T, p: T, r: Option<T>| -> Option<(T, T)> {
+            let Some(r) = r else {
+                return Some((T::neg_infinity(), T::infinity()));
+            };
+            if d == zero {
+                return (p.abs() <= r).then_some((T::neg_infinity(), T::infinity()));
+            }
+            let (a, b) = ((p - r) / d, (p + r) / d);
+            Some((a.min(b), a.max(b)))
+        };
+        let feasible = interval(desired.v, previous.v, dv)
+            .zip(interval(desired.omega, previous.omega, dw))
+            .map(|((a0, b0), (a1, b1))| (a0.max(a1).max(zero), b0.min(b1).min(s_vel)))
+            .filter(|(lo, hi)| lo <= hi);
+        if let Some((_, s)) = feasible {
+            let command = self.clamp_velocity(self.clamp_reach(scaled(s), previous, dv, dw));
+            return Limited {
+                command,
+                scale: s,
+                curvature_kept: true,
+            };
+        }
+        let command = self.clamp_velocity(self.clamp_reach(scaled(s_vel), previous, dv, dw));
+        let ratio = |applied: T, wanted: T| (applied / wanted).max(zero).min(T::one());
+        let scale = if desired.v != zero {
+            ratio(command.v, desired.v)
+        } else if desired.omega != zero {
+            ratio(command.omega, desired.omega)
+        } else {
+            T::one()
+        };
+        Limited {
+            command,
+            scale: if scale.is_finite() { scale } else { T::one() },
+            curvature_kept: false,
+        }
+    }
+
+    /// `u` moved per axis to within `dv` and `dw` of `previous` (the rounding of s·d can leave it
+    /// an ulp outside).
+    fn clamp_reach(
+        &self,
+        u: Command<T>,
+        previous: Command<T>,
+        dv: Option<T>,
+        dw: Option<T>,
+    ) -> Command<T> {
+        let clamp = |x: T, p: T, r: Option<T>| match r {
+            Some(r) => x.max(p - r).min(p + r),
+            None => x,
+        };
+        Command {
+            v: clamp(u.v, previous.v, dv),
+            omega: clamp(u.omega, previous.omega, dw),
+        }
+    }
+}
