@@ -225,9 +225,12 @@ pub struct Sequencer<'a, T> {
     /// and vanishes with a (proofs/profiles.md §2). 0 otherwise.
     bump: T,
     /// Under [`ProfileFrom::Switch`], v(t⁻) − v(t⁺) for a leg that enters a feedback law at its
-    /// switch moving away from p_I: added back as bump_v·e^{−λτ} (proofs/profiles.md §2). 0
+    /// switch moving away from p_I: added back as bump_v·e^{−μτ} (proofs/profiles.md §2). 0
     /// otherwise.
     bump_v: T,
+    /// μ = max(λ, |bump_v|/|a(t⁺)|) \[1/s\], the decay rate of `bump_v`: the bump then moves the
+    /// cart at most |bump_v|/μ ≤ |a(t⁺)| further away.
+    bump_rate: T,
     /// direction·x_e about p_I at the previous sample, for the crossing rule.
     prev_along: Option<T>,
     /// The time of the last step \[s\].
@@ -252,6 +255,16 @@ pub struct Sequencer<'a, T> {
     scale_last: T,
     /// The last command applied, after the limits (zero before the first: the cart at rest).
     applied: Command<T>,
+    /// Under [`ProfileFrom::Switch`], the turn cap W of the current leg \[rad/s\]: a speed term
+    /// that does not vanish with a (a profile, the overrun, a blend from speed) is held to
+    /// |b2·v| ≤ W, so that a cart beside p_I does not circle it (proofs/profiles.md §8). +MAX
+    /// (no cap) otherwise.
+    turn_cap: T,
+}
+
+/// The bound B = √(1 + π²/4) on |b1| (proofs/circle-map.md §3).
+fn b1_bound<T: Real>() -> T {
+    (T::one() + T::PI() * T::PI() / T::lit(4.0)).sqrt()
 }
 
 /// The final approach of the default rules in sampled use (proofs/noise.md §5) starts within
@@ -319,6 +332,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             wait_for_rest: false,
             bump: zero,
             bump_v: zero,
+            bump_rate: config.lambda_start,
             prev_along: None,
             t_last: zero,
             v_last: zero,
@@ -330,6 +344,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             wall_last: zero,
             scale_last: T::one(),
             applied: Command::default(),
+            turn_cap: T::max_value(),
         };
         seq.wait_for_rest = seq.stop_needs_rest();
         Ok(seq)
@@ -450,7 +465,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
                     self.tau(t),
                     self.tau(t),
                     &self.config,
-                    (self.bump, self.bump_v),
+                    (self.bump, self.bump_v, self.bump_rate),
                 )
                 .0
             }
@@ -628,16 +643,19 @@ impl<'a, T: Real> Sequencer<'a, T> {
             .map(|leg| live_leg(leg, &self.config, self.gains.gamma(), &at));
         self.prev_along = None;
         self.wait_for_rest = self.stop_needs_rest();
+        self.turn_cap = self.leg_turn_cap();
         self.bump = T::zero();
         self.bump_v = T::zero();
+        self.bump_rate = self.config.lambda_start;
         let feedback_first = self.leg.as_ref().is_some_and(|leg| {
             leg.dwell == T::zero()
                 && !matches!(leg.profile, Profile::Cubic { .. } | Profile::Cubics { .. })
         });
         if self.config.profile_from == ProfileFrom::Switch && feedback_first {
             // Towards p_I (v·a ≤ 0) the jump is taken back as g·a·e^{−λτ}, which vanishes with a
-            // and cannot carry the cart past p_I; away from it as a speed bump_v·e^{−λτ}, which
-            // moves it at most |bump_v|/λ further away (proofs/profiles.md §2).
+            // and cannot carry the cart past p_I; away from it as a speed bump_v·e^{−μτ} with
+            // μ = max(λ, |bump_v|/|a|), which moves it at most |a| further away
+            // (proofs/profiles.md §2).
             // The gain of the bump is held to |g| ≤ 2γ, so that the law's rate γ f b1 − g e^{−λτ}
             // stays within 3γB: a sampled loop that follows γ follows it (a faster cart over a
             // shorter arc jumps to the capped speed instead).
@@ -651,11 +669,41 @@ impl<'a, T: Real> Sequencer<'a, T> {
                     T::zero()
                 };
             } else {
-                // At most λ|a| away, so that it moves the cart at most |a| further off.
-                let cap = self.config.lambda_start * z.a.abs();
-                self.bump_v = dv.max(-cap).min(cap);
+                let rate = (dv / z.a).abs();
+                if rate.is_finite() && dv.is_finite() {
+                    self.bump_v = dv;
+                    self.bump_rate = self.config.lambda_start.max(rate);
+                }
             }
         }
+    }
+
+    /// The turn cap W of the current leg (proofs/profiles.md §8): under [`ProfileFrom::Switch`],
+    /// W = max((B + 2)·γ·π, 2·v̂·κ), with B = √(1 + π²/4), v̂ the largest |speed| of the live leg
+    /// (its start speed, v_{I−1} and v_I) and κ = |b2| of p_{I−1} about p_I, the curvature of the
+    /// nominal arc. On the nominal arc |b2·v| = κ|v| ≤ W/2, so the cap is idle there; the
+    /// feedback laws' own turn term is within (B + 2)γπ. +MAX (no cap) under
+    /// [`ProfileFrom::Waypoint`] and before the first switch.
+    fn leg_turn_cap(&self) -> T {
+        let Some(leg) = self.leg.as_ref() else {
+            return T::max_value();
+        };
+        if self.config.profile_from != ProfileFrom::Switch {
+            return T::max_value();
+        }
+        let kappa = self
+            .path
+            .pose(self.index - 1)
+            .map_or(T::zero(), |p| circle::eval(&self.frame.error(&p)).b2.abs());
+        let v_hat = leg.v_prev.abs().max(leg.v_next.abs()).max(
+            self.path
+                .waypoints()
+                .get(self.index - 2)
+                .map_or(T::zero(), |w| w.v.abs()),
+        );
+        let floor = (b1_bound::<T>() + T::lit(2.0)) * self.gains.gamma() * T::PI();
+        let cap = floor.max(T::lit(2.0) * v_hat * kappa);
+        if cap.is_finite() { cap } else { T::max_value() }
     }
 
     /// Whether the sequencer has arrived at p_n. Arrival is latched: from then on `step`
@@ -689,6 +737,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         });
         self.bump = T::zero();
         self.bump_v = T::zero();
+        self.bump_rate = self.config.lambda_start;
     }
 
     fn within_distance(&self, q_e: &ErrorPose<T>) -> bool {
@@ -751,15 +800,25 @@ impl<'a, T: Real> Sequencer<'a, T> {
                 self.tau(phase_time),
                 self.tau(t),
                 &self.config,
-                (self.bump, self.bump_v),
+                (self.bump, self.bump_v, self.bump_rate),
             ),
         };
         let k = self.gains.k();
+        // A speed term that does not vanish with a turns at b2·v, unbounded beside p_I: held to
+        // the leg's turn cap (proofs/profiles.md §8).
+        let cap = |v: T| {
+            let turn = (z.b2 * v).abs();
+            if turn > self.turn_cap && self.turn_cap < T::max_value() {
+                v * (self.turn_cap / turn)
+            } else {
+                v
+            }
+        };
         // The feedback family uses the bounded product b2·a (circle-map.md §3).
         let command = match law {
-            Speed::Profile(v) => profile_command(k, v, z),
+            Speed::Profile(v) => profile_command(k, cap(v), z),
             Speed::Feedback(f) => feedback_command(&self.gains, f, z),
-            Speed::Blend { f, v, g } => add(feedback_command(&self.gains, f, z), v, g, z),
+            Speed::Blend { f, v, g } => add(feedback_command(&self.gains, f, z), cap(v), g, z),
             Speed::Cruise { v, w, g, u, vb } => {
                 let x = (self.gains.gamma() * z.a.abs() / v).saturate();
                 let mut f = cruise_factor(x, w);
@@ -768,7 +827,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
                 if speed > u {
                     f = f * (u / speed);
                 }
-                add(feedback_command(&self.gains, f, z), vb, g, z)
+                add(feedback_command(&self.gains, f, z), cap(vb), g, z)
             }
         };
         Step {
@@ -1120,26 +1179,29 @@ enum Speed<T> {
 /// The two times differ only inside a step of the continuous-time integrator, which is cut at
 /// every breakpoint and evaluates the whole step in the phase of its midpoint; elsewhere both
 /// are τ. The boundaries belong to the earlier phase (τ ≤ τ_f is on the cubic).
-/// `bumps` = (g, bump_v) is the jump at the switch taken back by the feedback laws
+/// `bumps` = (g, bump_v, μ) is the jump at the switch taken back by the feedback laws, with the
+/// decay rate μ of bump_v
 /// (proofs/profiles.md §2), (0, 0) under [`ProfileFrom::Waypoint`].
 fn leg_phase<T: Real>(
     leg: &Leg<T>,
     tau_phase: T,
     tau: T,
     config: &Config<T>,
-    bumps: (T, T),
+    bumps: (T, T, T),
 ) -> (Phase, Speed<T>) {
-    let (bump, bump_v) = bumps;
+    let (bump, bump_v, bump_rate) = bumps;
     if tau_phase < leg.dwell {
         return (Phase::StandStill, Speed::Profile(T::zero()));
     }
     let tau_phase = tau_phase - leg.dwell;
     let tau = (tau - leg.dwell).max(T::zero());
     let decay = |tau: T| (-config.lambda_start * tau).exp();
+    let decay_v = |tau: T| (-bump_rate * tau).exp();
     // The feedback law blended in (proofs/profiles.md §2): from the speed v0 ≠ 0 it takes over,
     // v = −γ b1 a (1 − e^{−λτ}) + v0 e^{−λτ}; from rest, v = −γ b1 a f(τ) with the ramp f of
     // [`from_rest`]; either with the bump g·a·e^{−λτ} of the switch.
-    let blend_in = |tau: T, v0: T, g: T| {
+    // The speed v0 decays at the rate μ (λ for the overrun speed v_I).
+    let blend_in = |tau: T, v0: T, g: T, mu: T| {
         let e = decay(tau);
         let f = if v0 == T::zero() {
             from_rest(tau, config)
@@ -1151,7 +1213,11 @@ fn leg_phase<T: Real>(
         } else {
             Speed::Blend {
                 f,
-                v: v0 * e,
+                v: if mu == config.lambda_start {
+                    v0 * e
+                } else {
+                    v0 * (-mu * tau).exp()
+                },
                 g: g * e,
             }
         }
@@ -1176,13 +1242,18 @@ fn leg_phase<T: Real>(
             } else if config.profile_from == ProfileFrom::Switch {
                 (
                     Phase::Feedback,
-                    blend_in((tau - tau_f - hold).max(T::zero()), leg.v_next, T::zero()),
+                    blend_in(
+                        (tau - tau_f - hold).max(T::zero()),
+                        leg.v_next,
+                        T::zero(),
+                        config.lambda_start,
+                    ),
                 )
             } else {
                 (Phase::Feedback, Speed::Feedback(T::one()))
             }
         }
-        Profile::Approach => (Phase::Approach, blend_in(tau, bump_v, bump)),
+        Profile::Approach => (Phase::Approach, blend_in(tau, bump_v, bump, bump_rate)),
         Profile::Terminal { delta, lambda } => {
             let f = T::one() - delta * (-lambda * tau).exp();
             let speed = if bump == T::zero() && bump_v == T::zero() {
@@ -1190,13 +1261,13 @@ fn leg_phase<T: Real>(
             } else {
                 Speed::Blend {
                     f,
-                    v: bump_v * decay(tau),
+                    v: bump_v * decay_v(tau),
                     g: bump * decay(tau),
                 }
             };
             (Phase::Terminal, speed)
         }
-        Profile::TerminalFromRest => (Phase::Terminal, blend_in(tau, bump_v, bump)),
+        Profile::TerminalFromRest => (Phase::Terminal, blend_in(tau, bump_v, bump, bump_rate)),
         Profile::Cruise {
             v_start,
             v_cruise,
@@ -1219,7 +1290,7 @@ fn leg_phase<T: Real>(
                     w,
                     g: bump * decay(tau),
                     u,
-                    vb: bump_v * decay(tau),
+                    vb: bump_v * decay_v(tau),
                 },
             )
         }

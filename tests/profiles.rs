@@ -517,6 +517,129 @@ fn printed_rule_jumps_at_switches_and_phase_changes() {
 }
 
 // ---------------------------------------------------------------------------------------------
+// §8 The turn cap.
+
+/// The bound Ω_I of proofs/profiles.md §8 on |ω| while p_I is the point of attraction, for the run
+/// `out` of `path` with gains `gains`: (B + 2)γπ + kπ at I = 1, and
+/// W_I + (B + 2)γπ + kπ after, W_I = max((B + 2)γπ, 2·v̂_I·κ_I) with κ_I = |b2| of p_{I−1} about
+/// p_I and v̂_I = max(|v(t⁻)| at the switch to I, |v_{I−1}|, |v_I|).
+fn turn_bound(
+    path: &Path<'_, f64>,
+    gains: &Gains<f64>,
+    out: &sordalen::sim::Outcome,
+    i: usize,
+) -> f64 {
+    let b = (1.0 + PI * PI / 4.0).sqrt();
+    let floor = (b + 2.0) * gains.gamma() * PI;
+    let base = floor + gains.k() * PI;
+    if i < 2 {
+        return base;
+    }
+    let (Some(p), Some(target)) = (path.pose(i - 1), path.pose(i).or(Some(path.goal()))) else {
+        return base;
+    };
+    let kappa = circle::eval(&error_frame(&p, &target)).b2.abs();
+    let v_s = out
+        .switches
+        .iter()
+        .filter(|s| s.to_index == i)
+        .map(|s| s.v_before.abs())
+        .fold(0.0, f64::max);
+    let v_hat = v_s
+        .max(path.waypoints()[i - 2].v.abs())
+        .max(path.waypoints().get(i - 1).map_or(0.0, |w| w.v.abs()));
+    floor.max(2.0 * v_hat * kappa) + base
+}
+
+/// Checks proofs/profiles.md §8: on generated paths with stops, cusps and stand-stills, from
+/// starts at and near p_1, in continuous time and sampled at 1–20 ms, the default rules keep
+/// |ω| ≤ Ω_I ([`turn_bound`]) at every sample: no cart circles a waypoint it passes beside. (Before
+/// the cap, 12 of 201 such continuous runs turned at 7e3 to 4e5 rad/s beside a stop.)
+#[test]
+fn turn_rate_is_bounded_everywhere() {
+    runner(64)
+        .run(
+            &(path_and_start(), 1e-3..=2e-2),
+            |(((waypoints, goal, gains), start), h)| {
+                let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+                let seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+                let step = (2..path.len())
+                    .filter_map(|i| {
+                        let (leg, eps) = (path.leg(i)?, path.eps(i)?);
+                        Some(eps / (2.0 * leg.v_prev.abs().max(leg.v_next.abs())))
+                    })
+                    .fold(H, f64::min);
+                for mode in [Mode::Continuous { step }, Mode::Sampled { period: h }] {
+                    let settings = Settings {
+                        duration: T_MAX,
+                        mode,
+                        noise: None,
+                    };
+                    let out = run_path(seq, start, &settings).expect("valid settings");
+                    for s in &out.samples {
+                        let bound = turn_bound(&path, &gains, &out, s.index);
+                        prop_assert!(
+                            s.command.omega.abs() <= bound * (1.0 + 1e-12),
+                            "{:?}: |ω| = {} > {} at t = {} ({:?}, I = {})",
+                            mode,
+                            s.command.omega.abs(),
+                            bound,
+                            s.t,
+                            s.phase,
+                            s.index
+                        );
+                    }
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+}
+
+/// Checks proofs/profiles.md §8 on the run that showed the spin: a cart 1.4 cm from p_1 enters
+/// the leg into the stop p_2 against its direction and reaches p_2 before its cubic ends; it
+/// passed 8 µm beside p_2 at 0.018 m/s and circled it at up to 6.6e4 rad/s (continuous, before the
+/// cap). Now |ω| ≤ Ω_2 and it arrives.
+#[test]
+fn a_cart_beside_a_stop_does_not_circle_it() {
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), -0.1, 0.010000000000000004),
+        Waypoint::new(
+            Pose::new(-0.3926806261120429, 0.2614243690222784, -1.174725706816494),
+            0.0,
+            0.010000000000000004,
+        ),
+    ];
+    let goal = Pose::new(
+        -0.1997825527907948,
+        -0.19986765704033455,
+        -1.174725706816494,
+    );
+    let gains = Gains::new(0.5, 0.5).expect("valid gains");
+    let path = Path::new(&waypoints, goal, &gains).expect("valid path");
+    let seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+    let start = Pose::new(
+        -0.01275461493335673,
+        0.006766923568557496,
+        -0.031080908888908024,
+    );
+    let settings = Settings {
+        duration: T_MAX,
+        mode: Mode::Continuous { step: H },
+        noise: None,
+    };
+    let out = run_path(seq, start, &settings).expect("valid settings");
+    assert!(out.arrival_time.is_some(), "no arrival");
+    let worst = out
+        .samples
+        .iter()
+        .map(|s| s.command.omega.abs() / turn_bound(&path, &gains, &out, s.index))
+        .fold(0.0, f64::max);
+    assert!(worst <= 1.0, "|ω| reached {worst} times its bound");
+    println!("max |ω| = {} rad/s", out.max_abs_omega());
+}
+
+// ---------------------------------------------------------------------------------------------
 // §6 The printed rule stays selectable.
 
 /// Checks proofs/profiles.md §6: `profile_from = "waypoint"` with `terminal = "eq24"` in a

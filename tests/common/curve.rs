@@ -49,3 +49,29 @@ pub fn max_gap_at_clock(free: &[sordalen::sim::Sample], limited: &[sordalen::sim
         })
         .fold(0.0, f64::max)
 }
+
+/// The running maximum over σ' ≤ σ of the gap between `run` and `other` at equal clocks, one
+/// value per sample of `run` (0 before the first comparable sample). With `other` the same run at
+/// half the step it is the step-halving estimate of `run`'s integration error (proofs/limits.md
+/// §2): RK4's error at h/2 is 1/16 of that at h, so |q_h − q_{h/2}| is 15/16 of q_h's error.
+pub fn running_gap(run: &[sordalen::sim::Sample], other: &[sordalen::sim::Sample]) -> Vec<f64> {
+    let mut running = 0.0_f64;
+    run.iter()
+        .map(|s| {
+            if let Some((x, y)) = position_at_clock(other, s.clock) {
+                running = running.max((s.pose.x - x).hypot(s.pose.y - y));
+            }
+            running
+        })
+        .collect()
+}
+
+/// The value of the per-sample series `values` of `run` at the clock `sigma`: that of the last
+/// sample at or before it (0 before the first).
+pub fn at_clock(run: &[sordalen::sim::Sample], values: &[f64], sigma: f64) -> f64 {
+    let j = run.partition_point(|s| s.clock <= sigma);
+    j.checked_sub(1)
+        .and_then(|j| values.get(j))
+        .copied()
+        .unwrap_or(0.0)
+}

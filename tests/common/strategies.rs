@@ -602,7 +602,14 @@ fn build_path(
 /// ε_i log-uniform in [`PATH_EPS`]; γ, k in [`PATH_GAIN`]. Every heading mismatch is zero (up to
 /// rounding): the cart that starts at p_1 on p_1's heading follows the nominal arcs.
 pub fn valid_path() -> impl Strategy<Value = PathData> {
-    paths(false)
+    paths(false, false)
+}
+
+/// A valid path as [`valid_path`] makes, with every leg forward and no stop: the cart never has to
+/// come to rest before p_n, so every switch is made at speed, across the boundary of an
+/// ε-neighbourhood or an axis.
+pub fn valid_moving_path() -> impl Strategy<Value = PathData> {
+    paths(false, true)
 }
 
 /// A valid path as [`valid_path`] makes, with every leg straight: all poses on one line with one
@@ -610,11 +617,12 @@ pub fn valid_path() -> impl Strategy<Value = PathData> {
 /// early (at |a| ≤ ε_i before it) is still on the next leg's line, so a run from p_1 stays on the
 /// nominal path.
 pub fn valid_line_path() -> impl Strategy<Value = PathData> {
-    paths(true)
+    paths(true, false)
 }
 
-/// The strategy of [`valid_path`], or of [`valid_line_path`] when `straight`.
-fn paths(straight: bool) -> impl Strategy<Value = PathData> {
+/// The strategy of [`valid_path`], of [`valid_line_path`] when `straight`, of
+/// [`valid_moving_path`] when `moving`.
+fn paths(straight: bool, moving: bool) -> impl Strategy<Value = PathData> {
     let side = -PATH_START_HALF_SIDE..=PATH_START_HALF_SIDE;
     let start = (side.clone(), side, -PI..=PI).prop_map(|(x, y, th)| Pose::new(x, y, th));
     let leg = move || {
@@ -623,10 +631,19 @@ fn paths(straight: bool) -> impl Strategy<Value = PathData> {
         } else {
             prop_oneof![1 => Just(0.0), 4 => -LEG_TURN_MAX..=LEG_TURN_MAX].boxed()
         };
-        (sign(), LEG_LENGTH, turn)
+        let direction = if moving {
+            Just(1.0).boxed()
+        } else {
+            sign().boxed()
+        };
+        (direction, LEG_LENGTH, turn)
     };
-    let choice = || {
-        let stop = prop_oneof![3 => Just(false), 1 => Just(true)];
+    let choice = move || {
+        let stop = if moving {
+            Just(false).boxed()
+        } else {
+            prop_oneof![3 => Just(false), 1 => Just(true)].boxed()
+        };
         (
             PATH_SPEED,
             stop,
@@ -887,11 +904,21 @@ pub struct NearStart {
 /// [0, [`NEAR_START_DISTANCE`]], β any direction (so behind, beside and ahead of p_1, and next to
 /// p_1's set 𝒟), Δθ uniform in ±[`NEAR_START_HEADING`]; with weight 1/8 exactly p_1.
 pub fn valid_path_near_start() -> impl Strategy<Value = NearStart> {
+    near_start(valid_path())
+}
+
+/// A [`valid_moving_path`] with a start as [`valid_path_near_start`] makes.
+pub fn valid_moving_path_near_start() -> impl Strategy<Value = NearStart> {
+    near_start(valid_moving_path())
+}
+
+/// `paths` with starts near p_1 as [`valid_path_near_start`] describes.
+fn near_start(paths: impl Strategy<Value = PathData>) -> impl Strategy<Value = NearStart> {
     let offset = prop_oneof![
         1 => Just((0.0, 0.0, 0.0)),
         7 => (0.0..=NEAR_START_DISTANCE, -PI..=PI, -NEAR_START_HEADING..=NEAR_START_HEADING),
     ];
-    (valid_path(), offset).prop_map(|(path, (r, beta, dth))| {
+    (paths, offset).prop_map(|(path, (r, beta, dth))| {
         let p1 = path.0[0].pose;
         let q_e = ErrorPose::new(r * beta.cos(), r * beta.sin(), dth);
         let start = sordalen::frame::from_error_frame(&q_e, &p1);
