@@ -239,7 +239,8 @@ pub struct Sequencer<'a, T> {
 }
 
 /// The final approach of the default rules in sampled use (proofs/noise.md §5) starts within
-/// this many arrival distances r of p_n, with |y_e| ≤ r/2, and ends if |y_e| exceeds r.
+/// this many arrival distances r of p_n, with |y_e| ≤ r/2, and ends if |y_e| exceeds 2r, or r at
+/// p_n's y axis (|x_e| ≤ r).
 pub const NEAR_RADII: f64 = 8.0;
 
 /// What the cart measured at a switch: the circle map about the new p_I, and the speed commanded
@@ -486,7 +487,8 @@ impl<'a, T: Real> Sequencer<'a, T> {
 
     /// Whether the sample `q_e` about p_n is on the final approach (proofs/noise.md §5): under
     /// [`ProfileFrom::Switch`] on the terminal leg, entered within [`NEAR_RADII`]·r of p_n with
-    /// |y_e| ≤ r/2 and left when |y_e| > r, r the arrival distance.
+    /// |y_e| ≤ r/2, and left when |y_e| > 2r, or when |y_e| > r with |x_e| ≤ r (the approach,
+    /// which holds y_e, cannot reach the arrival distance from there); r the arrival distance.
     fn final_approach(&mut self, q_e: &ErrorPose<T>) -> bool {
         if self.config.profile_from != ProfileFrom::Switch || self.index != self.path.len() {
             return false;
@@ -494,7 +496,11 @@ impl<'a, T: Real> Sequencer<'a, T> {
         let r = self.arrival_distance;
         let lateral = q_e.y_e.abs();
         if self.near {
-            self.near = lateral <= r;
+            // A single sample's noise must not end the approach: at the tolerances of the rule
+            // (r ≥ 3σ_p) leaving from |y_e| ≤ r/2 takes a lateral error of more than 1.5r ≥ 4.5σ_p,
+            // except at the y axis of p_n, where the approach has done its part.
+            let stalled = lateral > r && q_e.x_e.abs() <= r;
+            self.near = lateral <= T::lit(2.0) * r && !stalled;
         } else {
             self.near =
                 lateral <= r * T::lit(0.5) && T::norm(q_e.x_e, q_e.y_e) <= T::lit(NEAR_RADII) * r;

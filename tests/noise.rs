@@ -55,18 +55,18 @@ const OMEGA_REQUIRED: f64 = 1.5;
 /// Checks proofs/noise.md §3: the corridor at 1 kHz with σ = 1 mm and 1 mrad and arrival
 /// tolerances of 5 mm and 5 mrad, over 20 seeds: every run arrives and then commands exactly
 /// zero; after the last switch |v| ≤ 0.5 m/s; the true final pose is within 1 cm and 10 mrad in
-/// at least 19 of 20 runs (20 measured); and after the last switch |ω| ≤ 1.5 rad/s (0.74 measured,
-/// with the final approach of §5).
+/// at least 19 of 20 runs (20 measured); and after the last switch |ω| ≤ 1.5 rad/s (the bound of
+/// §6 is 1.27 rad/s here; 0.74 measured).
 #[test]
 fn corridor_arrives_under_odometry_noise() {
-    let scenario = Scenario::from_toml(&corridor_text()).expect("valid");
+    let text = format!(
+        "{}\n[arrival]\ndistance = {TOLERANCE}\nheading = {TOLERANCE}\n",
+        corridor_text()
+    );
+    let scenario = Scenario::from_toml(&text).expect("valid");
     let path = scenario.path().expect("a path");
     let goal = path.goal();
-    let config = Config {
-        arrival_distance: TOLERANCE,
-        arrival_heading: TOLERANCE,
-        ..Config::default()
-    };
+    let config = scenario.config();
     let mut within = 0;
     let mut omega_max = 0.0_f64;
     for seed in 0..20 {
@@ -289,4 +289,177 @@ fn generated_paths_arrive_under_noise() {
         )
         .unwrap();
     tally.check("generated paths");
+}
+
+/// The noise bound n̄ = 6σ on each component of one sample's noise: P(|n| > 6σ) = 2·10⁻⁹ for a
+/// Gaussian component, so over the ≤ 10⁶ samples of a run it is exceeded with probability ≤ 2·10⁻³.
+const NOISE_BOUND_SIGMAS: f64 = 6.0;
+
+/// The noise part of the bound of proofs/noise.md §6 on |ω| after the last switch:
+/// (2k + 2γ)·n̄_p/(`NEAR_RADII`·r) + (k + 2γ)·n̄_θ with n̄ = 6σ and r the arrival distance.
+fn omega_noise_bound(gains: &sordalen::Gains<f64>, r: f64, sigma_p: f64, sigma_th: f64) -> f64 {
+    let (k, g) = (gains.k(), gains.gamma());
+    (2.0 * k + 2.0 * g) * NOISE_BOUND_SIGMAS * sigma_p / (sordalen::sequencer::NEAR_RADII * r)
+        + (k + 2.0 * g) * NOISE_BOUND_SIGMAS * sigma_th
+}
+
+/// What a user's noisy loop saw after the last switch.
+struct AfterLastSwitch {
+    /// max |ω| of the noisy loop after the last switch [rad/s].
+    noisy: f64,
+    /// max |ω| of the same sequencer continued without noise from the true pose at that switch.
+    nominal: f64,
+    arrived: bool,
+}
+
+/// A user's own loop at period `h` with the noise `case` and the tolerances of the rule (5σ):
+/// at each sample the measured pose is the true one plus Gaussian noise, the command is held
+/// for h. At the last switch a copy of the sequencer continues without noise from the true pose.
+fn loop_after_last_switch(
+    path: Path<'_, f64>,
+    gains: sordalen::Gains<f64>,
+    start: Pose<f64>,
+    duration: f64,
+    (seed, sigma_p, sigma_th, h): NoiseCase,
+) -> AfterLastSwitch {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    let config = Config {
+        arrival_distance: 5.0 * sigma_p,
+        arrival_heading: 5.0 * sigma_th,
+        ..Config::default()
+    };
+    let mut seq = Sequencer::new(path, gains, config).expect("valid");
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let (noise_p, noise_th) = (
+        Normal::new(0.0, sigma_p).expect("σ > 0"),
+        Normal::new(0.0, sigma_th).expect("σ > 0"),
+    );
+    let steps = (duration / h).ceil() as usize;
+    let mut out = AfterLastSwitch {
+        noisy: 0.0,
+        nominal: 0.0,
+        arrived: false,
+    };
+    let mut q = start;
+    for i in 0..=steps {
+        let t = i as f64 * h;
+        let measured = Pose::new(
+            q.x + noise_p.sample(&mut rng),
+            q.y + noise_p.sample(&mut rng),
+            sordalen::wrap_angle(q.theta + noise_th.sample(&mut rng)),
+        );
+        let step = seq.step(t, &measured);
+        if seq.index() == path.len() {
+            if step.switch.is_some() {
+                let mut nominal = seq;
+                let mut q_n = q.advance(step.command, h);
+                for j in i + 1..=steps {
+                    let u = nominal.step(j as f64 * h, &q_n).command;
+                    out.nominal = out.nominal.max(u.omega.abs());
+                    if nominal.arrived() {
+                        break;
+                    }
+                    q_n = q_n.advance(u, h);
+                }
+            } else {
+                out.noisy = out.noisy.max(step.command.omega.abs());
+            }
+        }
+        if seq.arrived() {
+            out.arrived = true;
+            break;
+        }
+        q = q.advance(step.command, h);
+    }
+    out
+}
+
+/// Checks proofs/noise.md §6: after the last switch, under noise σ_p ∈ [0.1, 10] mm and σ_θ ∈
+/// [0.1, 10] mrad at 100 Hz to 1 kHz with the tolerances of the rule (5σ, and every ε_i ≥ 5σ_p),
+/// |ω| stays within the nominal continuation's maximum plus (2k + 2γ)·6σ_p/(8r) + (k + 2γ)·6σ_θ,
+/// on the corridor and on generated paths, in a user's own loop, per case.
+#[test]
+fn omega_after_the_last_switch_is_within_the_noise_bound() {
+    let scenario = Scenario::from_toml(&corridor_text()).expect("valid");
+    let corridor = scenario.path().expect("a path");
+    let worst = std::cell::Cell::new(0.0_f64);
+    runner(64)
+        .run(
+            &(
+                common::strategies::valid_path(),
+                noise_case(),
+                proptest::bool::ANY,
+            ),
+            |((waypoints, goal, gains), case, on_corridor)| {
+                use proptest::prelude::*;
+                let (waypoints, goal, gains, start, duration) = if on_corridor {
+                    let w = corridor.waypoints().to_vec();
+                    (w, corridor.goal(), scenario.gains(), scenario.start(), 120.0)
+                } else {
+                    let start = waypoints[0].pose;
+                    (waypoints, goal, gains, start, 1200.0)
+                };
+                let sigma_p = case.1;
+                let waypoints: Vec<_> = waypoints
+                    .into_iter()
+                    .map(|w| Waypoint {
+                        eps: w.eps.max(5.0 * sigma_p),
+                        ..w
+                    })
+                    .collect();
+                let path = Path::new(&waypoints, goal, &gains).expect("still valid");
+                let run = loop_after_last_switch(path, gains, start, duration, case);
+                prop_assert!(run.arrived, "no arrival: {case:?}");
+                let noise = omega_noise_bound(&gains, 5.0 * sigma_p, sigma_p, case.2);
+                worst.set(worst.get().max((run.noisy - run.nominal) / noise));
+                prop_assert!(
+                    run.noisy <= run.nominal + noise,
+                    "|ω| = {} > {} + {noise} ({case:?})",
+                    run.noisy,
+                    run.nominal
+                );
+                Ok(())
+            },
+        )
+        .unwrap();
+    eprintln!(
+        "|ω| after the last switch: at most {:.2} of the noise bound above the nominal",
+        worst.get()
+    );
+}
+
+/// Checks proofs/noise.md §6: the case that found the final approach's old exit rule (leave when
+/// |y_e| > r): a slow approach (γ = 0.52, k = 3.78) that the noise, σ = 2.1 mm and 0.79 mrad at
+/// 3.5 ms, carried out of the approach at a lateral error of 0.4r, where the terminal law then
+/// spun at up to 4.7 rad/s, 4.4× the noise bound, in 111 of 200 seeds. Over 50 seeds |ω| after the
+/// last switch stays within the bound of §6.
+#[test]
+fn noise_does_not_end_a_slow_final_approach() {
+    let waypoints = [Waypoint::new(
+        Pose::new(-2.5135107446617817, -3.175739460546439, 0.7908928335029709),
+        0.24149784919121106,
+        0.010442406666290632,
+    )];
+    let goal = Pose::new(-1.9818429527001205, -2.9755050011862934, -0.07051991913262035);
+    let gains = sordalen::Gains::new(0.52, 3.78).expect("valid");
+    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let (sigma_p, sigma_th, h) = (2.1e-3, 7.9e-4, 3.5e-3);
+    let noise = omega_noise_bound(&gains, 5.0 * sigma_p, sigma_p, sigma_th);
+    for seed in 0..50 {
+        let run = loop_after_last_switch(
+            path,
+            gains,
+            waypoints[0].pose,
+            1200.0,
+            (seed, sigma_p, sigma_th, h),
+        );
+        assert!(run.arrived, "seed {seed}");
+        assert!(
+            run.noisy <= run.nominal + noise,
+            "seed {seed}: |ω| = {} > {} + {noise}",
+            run.noisy,
+            run.nominal
+        );
+    }
 }
