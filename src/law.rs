@@ -126,9 +126,11 @@ pub enum ArrivalError {
 /// giving the closed loop ȧ = −γ·b1²·a, α̇ = −k·α of eq. (16), with a stateless arrival rule at
 /// q_r (proofs/point-arrival.md).
 ///
-/// [`PointLaw::command`] is eqs. (14)–(15) until the cart is within the arrival distance of q_r;
-/// there it stops translating (v = 0) and turns onto θ_r with ω = −k·θ_e, and once the heading
-/// is within the arrival heading it commands exactly zero. [`PointLaw::raw_command`] is
+/// [`PointLaw::command`] is eqs. (14)–(15) until the cart is close to q_r: near q_r's axis within
+/// [`crate::sequencer::NEAR_RADII`] arrival distances it drives along the axis (v = −γ·x_e,
+/// ω = −k·θ_e, proofs/noise.md §7); within the arrival distance it stops translating (v = 0) and
+/// turns onto θ_r with ω = −k·θ_e, and once the heading is within the arrival heading it commands
+/// exactly zero. [`PointLaw::raw_command`] is
 /// eqs. (14)–(15) everywhere.
 ///
 /// ```
@@ -218,14 +220,37 @@ impl<T: Real> PointLaw<T> {
         circle::eval(&self.frame.error(q))
     }
 
-    /// The command at the pose `q`: eqs. (14)–(15) outside the arrival distance; inside it
-    /// v = 0 and ω = −k·θ_e, and exactly zero once |θ_e| ≤ the arrival heading
-    /// (proofs/point-arrival.md §1).
+    /// The command at the pose `q`: eqs. (14)–(15) beyond [`crate::sequencer::NEAR_RADII`]
+    /// arrival distances r of q_r; within that, near q_r's axis (|y_e| ≤ r, or ≤ 2r while
+    /// |x_e| > r) the final approach v = −γ·x_e, ω = −k·θ_e, which does not use the direction of
+    /// the position error, and off it eqs. (14)–(15) scaled by ρ/(NEAR_RADII·r)
+    /// (proofs/noise.md §7); inside r, v = 0 and ω = −k·θ_e, and exactly zero once |θ_e| ≤ the
+    /// arrival heading (proofs/point-arrival.md §2).
     #[must_use]
     pub fn command(&self, q: &Pose<T>) -> Command<T> {
         let q_e = self.frame.error(q);
-        if T::norm(q_e.x_e, q_e.y_e) > self.arrival_distance {
-            return point_command(&self.gains, &circle::eval(&q_e));
+        let r = self.arrival_distance;
+        let rho = T::norm(q_e.x_e, q_e.y_e);
+        if rho > r {
+            let near = T::lit(crate::sequencer::NEAR_RADII) * r;
+            if rho > near {
+                return point_command(&self.gains, &circle::eval(&q_e));
+            }
+            if self.on_final_approach(&q_e) {
+                return Command {
+                    v: -(self.gains.gamma * q_e.x_e).saturate(),
+                    omega: -(self.gains.k * q_e.theta_e).saturate(),
+                };
+            }
+            // Off the axis within NEAR_RADII·r: eqs. (14)–(15) with both gains scaled by
+            // ρ/(NEAR_RADII·r), so that the noise of the measured direction, of order 1/ρ, enters
+            // ω no more than at NEAR_RADII·r (proofs/noise.md §7).
+            let scale = rho / near;
+            let u = point_command(&self.gains, &circle::eval(&q_e));
+            return Command {
+                v: u.v * scale,
+                omega: u.omega * scale,
+            };
         }
         let omega = if q_e.theta_e.abs() <= self.arrival_heading {
             T::zero()
@@ -236,6 +261,16 @@ impl<T: Real> PointLaw<T> {
             v: T::zero(),
             omega,
         }
+    }
+
+    /// Whether `q_e`, within [`crate::sequencer::NEAR_RADII`]·r of q_r, is on the stateless final
+    /// approach (proofs/noise.md §7): |y_e| ≤ r, or |y_e| ≤ 2r while |x_e| > r. Without hysteresis
+    /// it takes the sequencer's exit rule as its region: off the axis by more than r at q_r's y
+    /// axis the approach, which holds y_e, cannot reach r.
+    fn on_final_approach(&self, q_e: &crate::frame::ErrorPose<T>) -> bool {
+        let r = self.arrival_distance;
+        let lateral = q_e.y_e.abs();
+        lateral <= r || (lateral <= T::lit(2.0) * r && q_e.x_e.abs() > r)
     }
 
     /// The command u = (v, ω) of eqs. (14)–(15) at the pose `q`, without the arrival rule: at

@@ -135,12 +135,18 @@ fn raw_point_law_drifts_at_the_goal() {
     }
 }
 
+/// The scaled raw law of noise.md §7 against the raw law times ρ/(NEAR_RADII·r) in f64: three
+/// roundings (the norm, the quotient, the product) and a hypot of up to 1 ulp, 4 ulps.
+const SCALED_RAW_ULPS: f64 = 4.0;
+
 /// Checks proofs/point-arrival.md §1: inside the arrival distance the command is v = 0 and
-/// ω = −k·θ_e, exactly zero once |θ_e| ≤ the arrival heading; outside it is the raw law; and the
-/// arrival distance is √ε, or the floor 2¹⁰·ε·max(|x_r|, |y_r|) where that is larger.
+/// ω = −k·θ_e, exactly zero once |θ_e| ≤ the arrival heading; beyond NEAR_RADII arrival distances
+/// it is the raw law, and between them the final approach of noise.md §7 (v = −γ·x_e, ω = −k·θ_e
+/// near the axis, the raw law scaled by ρ/(NEAR_RADII·r) off it); and the arrival distance is √ε,
+/// or the floor 2¹⁰·ε·max(|x_r|, |y_r|) where that is larger.
 #[test]
 fn point_law_stops_and_aligns_inside_its_tolerances() {
-    proptest!(|(q_r in pose_in_box(), scale in 0.0..=7.0_f64, r in 0.0..=2.0_f64, dir in -PI..=PI, th in heading(), gains in gains())| {
+    proptest!(|(q_r in pose_in_box(), scale in 0.0..=7.0_f64, r in 0.0..=10.0_f64, dir in -PI..=PI, th in heading(), gains in gains())| {
         let q_r = Pose::new(q_r.x * 10f64.powf(scale), q_r.y * 10f64.powf(scale), q_r.theta);
         let law = PointLaw::new(gains, q_r);
         let d = law.arrival_distance();
@@ -155,8 +161,17 @@ fn point_law_stops_and_aligns_inside_its_tolerances() {
             } else {
                 prop_assert_eq!(u.omega, -gains.k() * e.theta_e);
             }
-        } else {
+        } else if e.x_e.hypot(e.y_e) > sordalen::sequencer::NEAR_RADII * d {
             prop_assert_eq!(u, law.raw_command(&q));
+        } else if e.y_e.abs() <= d || (e.y_e.abs() <= 2.0 * d && e.x_e.abs() > d) {
+            prop_assert_eq!(u.v, -(gains.gamma() * e.x_e));
+            prop_assert_eq!(u.omega, -(gains.k() * e.theta_e));
+        } else {
+            let s = e.x_e.hypot(e.y_e) / (sordalen::sequencer::NEAR_RADII * d);
+            let raw = law.raw_command(&q);
+            // The scale's norm and quotient and the product are each rounded once.
+            let close = |a: f64, b: f64| (a - b).abs() <= SCALED_RAW_ULPS * f64::EPSILON * b.abs();
+            prop_assert!(close(u.v, raw.v * s) && close(u.omega, raw.omega * s), "{:?} vs {:?}·{}", u, raw, s);
         }
     });
 }

@@ -463,3 +463,81 @@ fn noise_does_not_end_a_slow_final_approach() {
         );
     }
 }
+
+/// A user's own loop with `law` at period `h` from `start`, under Gaussian noise σ_p, σ_θ with
+/// `seed` (none if σ_p = 0), for `duration` seconds. Returns max |ω| over the samples whose true
+/// distance to the reference is within `radius`, and the true final pose.
+fn point_law_loop(
+    law: &sordalen::PointLaw<f64>,
+    start: Pose<f64>,
+    (seed, sigma_p, sigma_th, h): NoiseCase,
+    duration: f64,
+    radius: f64,
+) -> (f64, Pose<f64>) {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut draw = |sigma: f64| {
+        Normal::new(0.0, sigma).map_or(0.0, |n: Normal<f64>| n.sample(&mut rng))
+    };
+    let mut q = start;
+    let mut omega_max = 0.0_f64;
+    for _ in 0..(duration / h).ceil() as usize {
+        let measured = Pose::new(
+            q.x + draw(sigma_p),
+            q.y + draw(sigma_p),
+            sordalen::wrap_angle(q.theta + draw(sigma_th)),
+        );
+        let u = law.command(&measured);
+        let e = error_frame(&q, law.reference());
+        if e.x_e.hypot(e.y_e) <= radius {
+            omega_max = omega_max.max(u.omega.abs());
+        }
+        q = q.advance(u, h);
+    }
+    (omega_max, q)
+}
+
+/// Checks proofs/noise.md §7: `PointLaw::command` in a user's own loop at 50 Hz and 1 kHz under
+/// noise σ = 1 mm / 1 mrad, with arrival tolerances of 5σ, over 20 seeds and three starts: within
+/// 16r of the reference |ω| stays within the noise-free loop's maximum there plus the noise bound
+/// of §6, and the true final pose is within twice the tolerances in at least 95 % of the runs.
+#[test]
+fn point_law_does_not_spin_under_noise() {
+    let gains = sordalen::Gains::new(1.35, 4.6).expect("valid");
+    let reference = Pose::new(2.0, 1.0, core::f64::consts::FRAC_PI_2);
+    let (sigma_p, sigma_th) = (1e-3, 1e-3);
+    let r = 5.0 * sigma_p;
+    let law = sordalen::PointLaw::new(gains, reference)
+        .with_arrival(r, 5.0 * sigma_th)
+        .expect("valid");
+    let noise = omega_noise_bound(&gains, r, sigma_p, sigma_th);
+    let (mut runs, mut within, mut worst) = (0, 0, 0.0_f64);
+    for start in [
+        Pose::new(0.0, 0.0, 0.0),
+        Pose::new(-1.0, 3.0, -2.0),
+        Pose::new(3.5, 1.2, 3.0),
+    ] {
+        for h in [1e-3, 2e-2] {
+            let (nominal, _) = point_law_loop(&law, start, (0, 0.0, 0.0, h), 60.0, 16.0 * r);
+            for seed in 0..20 {
+                let case = (seed, sigma_p, sigma_th, h);
+                let (omega, q) = point_law_loop(&law, start, case, 60.0, 16.0 * r);
+                worst = worst.max((omega - nominal) / noise);
+                assert!(
+                    omega <= nominal + noise,
+                    "{start:?}, h = {h}, seed {seed}: |ω| = {omega} > {nominal} + {noise}"
+                );
+                let e = error_frame(&q, &reference);
+                runs += 1;
+                within += u32::from(
+                    e.x_e.hypot(e.y_e) <= 2.0 * r && e.theta_e.abs() <= 10.0 * sigma_th,
+                );
+            }
+        }
+    }
+    eprintln!(
+        "point law under noise: {within} of {runs} within twice the tolerances; |ω| at most {worst:.2} of the noise bound above the nominal"
+    );
+    assert!(within * 100 >= runs * 95, "{within} of {runs}");
+}
