@@ -31,6 +31,7 @@ use crate::real::Real;
 
 /// The circle map at one error q_e: z = F(q_e) = (a, α) of eq. (9), the
 /// tangent angle θ_d, and the rows b1, b2 of B(q_e), eq. (11).
+/// Proof: [`proofs::circle_map`](crate::proofs::circle_map) (eqs. (6)–(13)).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CircleMap<T> {
     /// Tangent angle θ_d(x_e, y_e) of the circle at the cart, eq. (6), in
@@ -63,6 +64,7 @@ pub struct CircleMap<T> {
 /// assert!(z.alpha.abs() < 1e-15); // heading along the tangent
 /// assert!((z.b1 - 1.0).abs() < 1e-15); // then a grows at the rate v
 /// ```
+/// Proof: [`proofs::circle_map`](crate::proofs::circle_map) (and [`proofs::singular_sets`](crate::proofs::singular_sets)).
 #[must_use]
 pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
     let ErrorPose {

@@ -8,6 +8,7 @@ use crate::real::Real;
 ///
 /// x_e \[m\] is along the reference heading, y_e \[m\] to its left, θ_e \[rad\] is
 /// the heading relative to θ_r, in (−π, π] when built by [`error_frame`].
+/// Proof: [`proofs::kinematics`](crate::proofs::kinematics) (the error frame, eq. (4)).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ErrorPose<T> {
     /// x_e \[m\].
@@ -46,6 +47,7 @@ impl<T: Real> ErrorPose<T> {
 
 /// A reference configuration q_r with T(θ_r) of eq. (3) precomputed: the frame in which errors
 /// are measured. Building it costs one `sin_cos`; each [`Frame::error`] then costs none.
+/// Proof: [`proofs::coordinates`](crate::proofs::coordinates) (the exact error frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame<T> {
     reference: Pose<T>,
@@ -99,6 +101,7 @@ impl<T: Real> Frame<T> {
 /// assert!((q_e.x_e - 1.0).abs() < 1e-15 && (q_e.y_e + 2.0).abs() < 1e-15);
 /// assert_eq!(q_e.theta_e, 0.0);
 /// ```
+/// Proof: [`proofs::kinematics`](crate::proofs::kinematics) (eq. (4)).
 #[must_use]
 pub fn error_frame<T: Real>(q: &Pose<T>, q_r: &Pose<T>) -> ErrorPose<T> {
     Frame::new(*q_r).error(q)

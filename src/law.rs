@@ -73,6 +73,7 @@ impl<T: Real> Gains<T> {
 /// ω is formed from the bounded product b2·a, so the command is finite
 /// wherever z is, the origin and 𝒟 included; on a finite overflow (for
 /// example γ near the largest float) it saturates at ±`MAX`.
+/// Proof: [`proofs::closed_loop`](crate::proofs::closed_loop) (eqs. (14)–(16)).
 #[must_use]
 pub fn point_command<T: Real>(gains: &Gains<T>, z: &CircleMap<T>) -> Command<T> {
     feedback_command(gains, T::one(), z)
@@ -146,6 +147,7 @@ pub enum ArrivalError {
 /// assert_eq!(law.command(&Pose::new(0.0, 0.0, 0.0)), Default::default());
 /// # Ok::<(), sordalen::GainsError>(())
 /// ```
+/// Proof: [`proofs::point_arrival`](crate::proofs::point_arrival) (arrival; under noise [`proofs::noise`](crate::proofs::noise) §7).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointLaw<T> {
     gains: Gains<T>,

@@ -31,6 +31,7 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!(
@@ -47,6 +48,8 @@ pub mod path;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod pose;
+#[cfg(doc)]
+pub mod proofs;
 pub mod real;
 #[cfg(feature = "route")]
 pub mod route;

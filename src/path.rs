@@ -235,6 +235,7 @@ pub struct Leg<T> {
 }
 
 /// A validated path p_1..p_n (Section III); borrows its waypoints, allocates nothing.
+/// Proof: [`proofs::sequencer`](crate::proofs::sequencer) (path validation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Path<'a, T> {
     waypoints: &'a [Waypoint<T>],

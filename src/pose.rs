@@ -9,6 +9,7 @@ use crate::real::Real;
 ///
 /// θ may be any finite real; functions that need a representative in
 /// (−π, π] wrap it with [`wrap_angle`].
+/// Proof: [`proofs::kinematics`](crate::proofs::kinematics) (angle wrap, eq. (1)).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pose<T> {
     /// x \[m\].
@@ -106,6 +107,7 @@ pub(crate) fn sinc<T: Real>(x: T) -> T {
 /// assert_eq!(wrap_angle(-PI), PI);
 /// assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
 /// ```
+/// Proof: [`proofs::kinematics`](crate::proofs::kinematics) (§1).
 #[must_use]
 #[inline]
 pub fn wrap_angle<T: Real>(angle: T) -> T {

@@ -198,6 +198,7 @@ pub struct Step<T> {
 /// assert!((q.x - 2.0).hypot(q.y - 3.0) < 1e-6);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+/// Proof: [`proofs::sequencer`](crate::proofs::sequencer) (Section III; the default rules [`proofs::profiles`](crate::proofs::profiles); noise [`proofs::noise`](crate::proofs::noise)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sequencer<'a, T> {
     path: Path<'a, T>,

@@ -395,7 +395,13 @@ fn omega_after_the_last_switch_is_within_the_noise_bound() {
                 use proptest::prelude::*;
                 let (waypoints, goal, gains, start, duration) = if on_corridor {
                     let w = corridor.waypoints().to_vec();
-                    (w, corridor.goal(), scenario.gains(), scenario.start(), 120.0)
+                    (
+                        w,
+                        corridor.goal(),
+                        scenario.gains(),
+                        scenario.start(),
+                        120.0,
+                    )
                 } else {
                     let start = waypoints[0].pose;
                     (waypoints, goal, gains, start, 1200.0)
@@ -441,7 +447,11 @@ fn noise_does_not_end_a_slow_final_approach() {
         0.24149784919121106,
         0.010442406666290632,
     )];
-    let goal = Pose::new(-1.9818429527001205, -2.9755050011862934, -0.07051991913262035);
+    let goal = Pose::new(
+        -1.9818429527001205,
+        -2.9755050011862934,
+        -0.07051991913262035,
+    );
     let gains = sordalen::Gains::new(0.52, 3.78).expect("valid");
     let path = Path::new(&waypoints, goal, &gains).expect("valid");
     let (sigma_p, sigma_th, h) = (2.1e-3, 7.9e-4, 3.5e-3);
@@ -477,9 +487,8 @@ fn point_law_loop(
     use rand::SeedableRng;
     use rand_distr::{Distribution, Normal};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut draw = |sigma: f64| {
-        Normal::new(0.0, sigma).map_or(0.0, |n: Normal<f64>| n.sample(&mut rng))
-    };
+    let mut draw =
+        |sigma: f64| Normal::new(0.0, sigma).map_or(0.0, |n: Normal<f64>| n.sample(&mut rng));
     let mut q = start;
     let mut omega_max = 0.0_f64;
     for _ in 0..(duration / h).ceil() as usize {
@@ -530,9 +539,8 @@ fn point_law_does_not_spin_under_noise() {
                 );
                 let e = error_frame(&q, &reference);
                 runs += 1;
-                within += u32::from(
-                    e.x_e.hypot(e.y_e) <= 2.0 * r && e.theta_e.abs() <= 10.0 * sigma_th,
-                );
+                within +=
+                    u32::from(e.x_e.hypot(e.y_e) <= 2.0 * r && e.theta_e.abs() <= 10.0 * sigma_th);
             }
         }
     }

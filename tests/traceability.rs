@@ -184,3 +184,25 @@ fn every_test_names_its_proof() {
         problems.join("\n")
     );
 }
+
+/// Checks proofs/README.md §index: every proof file is in the API docs: `src/proofs.rs` includes
+/// each `proofs/*.md` with `include_str!`, and includes nothing else.
+#[test]
+fn every_proof_is_in_the_api_docs() {
+    let module = read(&Path::new(ROOT).join("src/proofs.rs"));
+    let included: Vec<String> = module
+        .split("include_str!(\"../proofs/")
+        .skip(1)
+        .filter_map(|s| s.split_once('"').map(|(f, _)| f.to_owned()))
+        .collect();
+    let proofs: Vec<String> = files("proofs", "md")
+        .iter()
+        .map(|p| {
+            p.file_name()
+                .expect("file name")
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    assert_eq!(included, proofs, "src/proofs.rs against proofs/");
+}
