@@ -22,6 +22,11 @@
 //! [arrival]                       # optional: the arrival tolerances at p_n
 //! distance = 1.5e-8               # \[m\] > 0, default √ε; raised to the floor at p_n's coordinates
 //! heading = 1.5e-8                # \[rad\] > 0, default √ε
+//! [limits]                       # optional: actuator limits (proofs/limits.md), each optional
+//! v_max = 0.3                     # |v| <= v_max \[m/s\] > 0
+//! omega_max = 0.5                 # |omega| <= omega_max \[rad/s\] > 0
+//! accel_max = 0.5                 # |dv| <= accel_max*h \[m/s^2\] > 0, sampled mode only
+//! alpha_max = 2.0                 # |d omega| <= alpha_max*h \[rad/s^2\] > 0, sampled mode only
 //! [simulation]
 //! duration = 40.0                 # \[s\]
 //! mode = "continuous"             # or "sampled"
@@ -43,6 +48,7 @@
 use crate::circle;
 use crate::frame::error_frame;
 use crate::law::{Gains, GainsError, PointLaw};
+use crate::limits::Limits;
 use crate::path::{Path, PathError, Waypoint};
 use crate::pose::{Pose, wrap_angle};
 use crate::sequencer::{Config, ConfigError, Phase, ProfileFrom, Sequencer, TerminalLaw};
@@ -154,6 +160,13 @@ pub enum ScenarioError {
     /// Noise needs the sampled mode.
     #[error("simulation.noise: measurement noise needs mode = \"sampled\"")]
     NoiseNeedsSampled,
+    /// An acceleration limit needs the sampled mode: in continuous time the command has no
+    /// previous sample to be limited against ([`SimError::AccelerationNeedsSampled`]).
+    #[error("{field}: an acceleration limit needs mode = \"sampled\"")]
+    AccelerationNeedsSampled {
+        /// `limits.accel_max` or `limits.alpha_max`.
+        field: &'static str,
+    },
     /// A gain was rejected by [`Gains::new`].
     #[error("{field}: {error}")]
     Gains {
@@ -285,6 +298,7 @@ pub struct Scenario {
     start: Pose<f64>,
     target: Target,
     settings: Settings,
+    limits: Limits<f64>,
 }
 
 impl core::str::FromStr for Scenario {
@@ -328,7 +342,7 @@ impl Scenario {
             table: &root,
         };
         root.deny_unknown(
-            &["gains", "start", "waypoints", "simulation", "arrival"],
+            &["gains", "start", "waypoints", "simulation", "arrival", "limits"],
             ROOT_FIELDS,
         )?;
 
@@ -463,6 +477,28 @@ impl Scenario {
                 arrival_heading = h;
             }
         }
+        let mut limits = Limits::none();
+        if let Some(l) = root.optional_table("limits")? {
+            l.deny_unknown(&LIMITS_KEYS, LIMITS_FIELDS)?;
+            for key in LIMITS_KEYS {
+                let Some(x) = l.optional_number(key)? else {
+                    continue;
+                };
+                range(l.field(key), x, x > 0.0, "> 0")?;
+                let set = match key {
+                    "v_max" => Limits::with_v_max,
+                    "omega_max" => Limits::with_omega_max,
+                    "accel_max" => Limits::with_accel_max,
+                    _ => Limits::with_alpha_max,
+                };
+                // Finite and > 0, so `set` cannot fail; its error is mapped all the same.
+                limits = set(limits, x).map_err(|_| ScenarioError::OutOfRange {
+                    field: l.field(key),
+                    value: x,
+                    range: "> 0",
+                })?;
+            }
+        }
         let config = Config {
             lambda_start,
             overrun,
@@ -517,6 +553,7 @@ impl Scenario {
                 mode,
                 noise,
             },
+            limits,
         };
         if let Some(path) = scenario.path() {
             Sequencer::new(path, gains, config).map_err(|error| ScenarioError::Config { error })?;
@@ -547,6 +584,12 @@ impl Scenario {
     #[must_use]
     pub fn settings(&self) -> Settings {
         self.settings
+    }
+
+    /// The actuator limits of the `[limits]` table ([`Limits::none`] without it).
+    #[must_use]
+    pub fn limits(&self) -> Limits<f64> {
+        self.limits
     }
 
     /// Whether this is point stabilisation (one `[[waypoints]]` entry, Section II).
@@ -603,7 +646,7 @@ impl Scenario {
         let sim_error = |error| ScenarioError::Sim { error };
         match &self.target {
             Target::Point(goal) => sim::run_point(
-                PointLaw::new(self.gains, *goal),
+                PointLaw::new(self.gains, *goal).with_limits(self.limits),
                 self.config,
                 self.start,
                 &self.settings,
@@ -613,7 +656,8 @@ impl Scenario {
                 let path = Path::new(waypoints, *goal, &self.gains)
                     .map_err(|e| path_error(e, waypoints.len() + 1))?;
                 let seq = Sequencer::new(path, self.gains, self.config)
-                    .map_err(|error| ScenarioError::Config { error })?;
+                    .map_err(|error| ScenarioError::Config { error })?
+                    .with_limits(self.limits);
                 sim::run_path(seq, self.start, &self.settings).map_err(sim_error)
             }
         }
@@ -669,6 +713,18 @@ impl Scenario {
     pub fn validate(&self) -> Result<()> {
         let sim_error = |error| ScenarioError::Sim { error };
         self.settings.validate().map_err(sim_error)?;
+        if matches!(self.settings.mode, Mode::Continuous { .. }) {
+            let field = if self.limits.accel_max().is_some() {
+                Some("limits.accel_max")
+            } else if self.limits.alpha_max().is_some() {
+                Some("limits.alpha_max")
+            } else {
+                None
+            };
+            if let Some(field) = field {
+                return Err(ScenarioError::AccelerationNeedsSampled { field });
+            }
+        }
         if let Some(path) = self.path() {
             sim::check_step(&path, &self.settings).map_err(sim_error)?;
         }
@@ -834,8 +890,9 @@ impl Scenario {
 
     /// Whether a run stayed inside the bounds that the proofs give for it (proofs/simulator.md
     /// §8). Every sample must be finite. In continuous mode, while the point of attraction p_I
-    /// stays the same and the cart is not aligning, |α| ≤ |α(t₀)|e^{−k(t − t₀)} + tol
-    /// (closed-loop.md §2: α̇ = −kα in every phase), and on each phase of the feedback family
+    /// stays the same and the cart is not aligning, |α| ≤ |α(σ₀)|e^{−k(σ − σ₀)} + tol in the
+    /// controller's clock σ ([`sim::Sample::clock`], t without limits; closed-loop.md §2: α̇ = −kα
+    /// in every phase, and under limits dα/dσ = −kα, proofs/limits.md), and on each phase of the feedback family
     /// (eqs. (14), (21), (22), (24); and a stand-still, v = 0) |a| does not grow beyond its
     /// value at the start of the phase by more than the margin (closed-loop.md §1:
     /// d|a|/dt = −γ f b1²|a| ≤ 0). The sampled mode is the exact zero-order hold, whose runs are
@@ -858,7 +915,7 @@ impl Scenario {
             step: step.unwrap_or(0.0),
             stable_step,
         };
-        // (index, t0, |α(t0)|) and (index, phase, |a(t0)|) of the current stretch.
+        // (index, σ0, |α(σ0)|) and (index, phase, |a(t0)|) of the current stretch.
         let mut alpha0: Option<(usize, f64, f64)> = None;
         let mut a0: Option<(usize, Phase, f64)> = None;
         for s in &outcome.samples {
@@ -888,18 +945,19 @@ impl Scenario {
             let (a, alpha) = (z.a.abs(), z.alpha.abs());
             match alpha0 {
                 Some((i, t0, al0)) if i == s.index => {
-                    let bound = al0 * (-k * (s.t - t0)).exp() + alpha_tol;
+                    let bound = al0 * (-k * (s.clock - t0)).exp() + alpha_tol;
                     if alpha > bound {
                         return Err(left(
                             s.t,
                             format!(
                                 "|alpha| about p_{i} is {alpha:?} rad, above \
-                                 |alpha({t0:?})|*exp(-k*t) + tol = {bound:?} rad"
+                                 |alpha(clock {t0:?} s)|*exp(-k*(clock - {t0:?} s)) + tol = \
+                                 {bound:?} rad"
                             ),
                         ));
                     }
                 }
-                _ => alpha0 = Some((s.index, s.t, alpha)),
+                _ => alpha0 = Some((s.index, s.clock, alpha)),
             }
             if matches!(s.phase, Phase::Transit | Phase::Overrun) {
                 a0 = None;
@@ -925,8 +983,10 @@ impl Scenario {
     }
 }
 
-const ROOT_FIELDS: &str = "gains, start, waypoints, simulation, arrival";
+const ROOT_FIELDS: &str = "gains, start, waypoints, simulation, arrival, limits";
 const ARRIVAL_FIELDS: &str = "distance, heading";
+const LIMITS_KEYS: [&str; 4] = ["v_max", "omega_max", "accel_max", "alpha_max"];
+const LIMITS_FIELDS: &str = "v_max, omega_max, accel_max, alpha_max";
 const GAINS_FIELDS: &str = "gamma, k, lambda_start, overrun, profile_from, terminal, stop_speed";
 const START_FIELDS: &str = "pose";
 const WAYPOINT_FIELDS: &str = "pose, velocity, accuracy, dwell";

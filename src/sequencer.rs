@@ -180,6 +180,9 @@ pub struct Step<T> {
     /// s times the law's, and the sequencer's clock advances by s times the time to the next
     /// step. 1 without limits.
     pub scale: T,
+    /// Whether the command is s times the law's ([`crate::limits::Limited::curvature_kept`]):
+    /// false only where an acceleration limit and the curvature conflicted. True without limits.
+    pub curvature_kept: bool,
 }
 
 /// The path-following controller of Section III.
@@ -528,6 +531,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         self.scale_last = limited.scale;
         step.command = limited.command;
         step.scale = limited.scale;
+        step.curvature_kept = limited.curvature_kept;
         step
     }
 
@@ -715,6 +719,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             alpha: z.alpha,
             switch: None,
             scale: T::one(),
+            curvature_kept: true,
         }
     }
 
@@ -728,6 +733,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             alpha: z.alpha,
             switch: None,
             scale: T::one(),
+            curvature_kept: true,
         }
     }
 
@@ -779,6 +785,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             alpha: z.alpha,
             switch: None,
             scale: T::one(),
+            curvature_kept: true,
         }
     }
 

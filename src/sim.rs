@@ -127,10 +127,25 @@ pub struct Sample {
     pub pose: Pose<f64>,
     /// The command applied from this instant.
     pub command: Command<f64>,
+    /// The time scale s ∈ \[0, 1\] of the limits at this instant ([`Limited::scale`]): the command
+    /// is s times the law's where the curvature is kept. 1 without limits.
+    pub scale: f64,
+    /// Whether the command is s times the law's ([`Limited::curvature_kept`]; false only where an
+    /// acceleration limit and the curvature conflicted, sampled mode).
+    pub curvature_kept: bool,
     /// I, the 1-based point of attraction (1 for the point law).
     pub index: usize,
     /// The phase (`Start` … `Arrived`; the point law reports `Start` until it aligns).
     pub phase: Phase,
+}
+
+impl Sample {
+    /// Whether a limit changed the law's command at this instant: s < 1 or the curvature not
+    /// kept ([`Limited::is_active`]).
+    #[must_use]
+    pub fn is_limited(&self) -> bool {
+        self.scale < 1.0 || !self.curvature_kept
+    }
 }
 
 /// One switch of the index.
@@ -254,7 +269,8 @@ trait Plant {
     }
     fn fire(&mut self, t: f64, q: &Pose<f64>) -> Event;
     fn next_breakpoint(&self, t: f64) -> Option<f64>;
-    fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, Phase, bool);
+    /// The command after the limits, I, the phase, and whether the index switched.
+    fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Limited<f64>, usize, Phase, bool);
 }
 
 impl Plant for Sequencer<'_, f64> {
@@ -283,9 +299,14 @@ impl Plant for Sequencer<'_, f64> {
     fn next_breakpoint(&self, t: f64) -> Option<f64> {
         Sequencer::next_breakpoint(self, t)
     }
-    fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, Phase, bool) {
+    fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Limited<f64>, usize, Phase, bool) {
         let s = self.step(t, measured);
-        (s.command, s.index, s.phase, s.switch.is_some())
+        let limited = Limited {
+            command: s.command,
+            scale: s.scale,
+            curvature_kept: s.curvature_kept,
+        };
+        (limited, s.index, s.phase, s.switch.is_some())
     }
 }
 
@@ -355,7 +376,7 @@ impl Plant for PointPlant {
     fn next_breakpoint(&self, _t: f64) -> Option<f64> {
         None
     }
-    fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, Phase, bool) {
+    fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Limited<f64>, usize, Phase, bool) {
         while self.guard(t, measured).is_some_and(|g| g <= 0.0) {
             self.fire(t, measured);
         }
@@ -371,7 +392,7 @@ impl Plant for PointPlant {
         if limited.command.v.is_finite() && limited.command.omega.is_finite() {
             self.applied = limited.command;
         }
-        (limited.command, i, p, false)
+        (limited, i, p, false)
     }
 }
 
@@ -812,12 +833,14 @@ fn note_event<P: Plant>(
 
 fn record<P: Plant>(plant: &P, (t, sigma): (f64, f64), q: &Pose<f64>, out: &mut Outcome) {
     let (command, index, phase) = plant.command(sigma, sigma, q);
-    let command = plant.applied(command).command;
+    let limited = plant.applied(command);
     out.samples.push(Sample {
         t,
         clock: sigma,
         pose: *q,
-        command,
+        command: limited.command,
+        scale: limited.scale,
+        curvature_kept: limited.curvature_kept,
         index,
         phase,
     });
@@ -853,7 +876,8 @@ fn sampled<P: Plant>(
                 )
             }
         };
-        let (command, index, phase, switched) = plant.sample(t, &measured);
+        let (limited, index, phase, switched) = plant.sample(t, &measured);
+        let command = limited.command;
         if switched {
             out.switches.push(SwitchRecord {
                 t,
@@ -872,6 +896,8 @@ fn sampled<P: Plant>(
             clock: plant.clock(t),
             pose: q,
             command,
+            scale: limited.scale,
+            curvature_kept: limited.curvature_kept,
             index,
             phase,
         });

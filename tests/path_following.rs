@@ -1049,6 +1049,7 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
                     alpha: z.alpha,
                     switch: None,
                     scale: 1.0,
+                    curvature_kept: true,
                 };
                 check_theorem_1(
                     path.leg(s.index).as_ref(),

@@ -233,6 +233,8 @@ fn sample(t: f64, x: f64, y: f64, index: usize) -> Sample {
             v: t.sin(),
             omega: t.cos(),
         },
+        scale: 1.0,
+        curvature_kept: true,
         index,
         phase: Phase::Transit,
     }

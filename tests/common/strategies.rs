@@ -744,6 +744,8 @@ pub fn plot_outcome() -> impl Strategy<Value = sordalen::sim::Outcome> {
             clock: t,
             pose: Pose::new(x, y, theta),
             command: sordalen::Command { v, omega },
+            scale: 1.0,
+            curvature_kept: true,
             index,
             phase,
         });
