@@ -510,6 +510,49 @@ struct Summary<'a> {
     max_abs_omega: f64,
     switch_times: Vec<f64>,
     samples: usize,
+    /// The `[limits]` table, or null without one.
+    limits: Option<LimitsSummary>,
+    /// The fraction of the time up to arrival (or the end) during which a limit changed the
+    /// law's command; null without limits.
+    limited_fraction: Option<f64>,
+    /// The smallest time scale s over the samples up to arrival (or the end); null without
+    /// limits.
+    min_scale: Option<f64>,
+}
+
+/// The `[limits]` of summary.json: each limit, null where not set.
+#[derive(Serialize)]
+struct LimitsSummary {
+    v_max: Option<f64>,
+    omega_max: Option<f64>,
+    accel_max: Option<f64>,
+    alpha_max: Option<f64>,
+}
+
+/// The fraction of [0, T] during which a limit changed the law's command, and the smallest time
+/// scale s over the samples in [0, T], with T the arrival time or the last sample's time
+/// (proofs/cli.md §4). Each sample's command is taken to hold until the next sample: exact for
+/// the sampled mode, the left-point rule over each RK4 step in the continuous one.
+fn limit_activity(outcome: &Outcome) -> (f64, f64) {
+    let samples = &outcome.samples;
+    let end = outcome
+        .arrival_time
+        .or_else(|| samples.last().map(|s| s.t))
+        .unwrap_or(0.0);
+    let mut active = 0.0;
+    let mut min_scale = 1.0_f64;
+    for (k, s) in samples.iter().enumerate() {
+        if s.t > end {
+            break;
+        }
+        min_scale = min_scale.min(s.scale);
+        let next = samples.get(k + 1).map_or(end, |n| n.t.min(end));
+        if s.is_limited() {
+            active += next - s.t;
+        }
+    }
+    let fraction = if end > 0.0 { active / end } else { 0.0 };
+    (fraction, min_scale)
 }
 
 /// A scenario that passed every check `simulate` makes, run, with its outputs in memory.
@@ -547,6 +590,8 @@ fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
         Mode::Sampled { period } => ("sampled", period),
     };
     let (final_distance, final_heading_error) = final_error(&outcome, &goal);
+    let limits = scenario.limits();
+    let activity = (!limits.is_none()).then(|| limit_activity(&outcome));
     let summary = Summary {
         scenario: name.clone(),
         kind: if scenario.is_point() { "point" } else { "path" },
@@ -569,6 +614,15 @@ fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
         max_abs_omega: outcome.max_abs_omega(),
         switch_times: outcome.switches.iter().map(|s| s.t).collect(),
         samples: outcome.samples.len(),
+        limits: (!limits.is_none()).then(|| LimitsSummary {
+            v_max: limits.v_max(),
+            omega_max: limits.omega_max(),
+            accel_max: limits.accel_max(),
+            alpha_max: limits.alpha_max(),
+        }),
+        limited_fraction: activity.map(|a| a.0),
+        // `+ 0.0` prints a scale of −0.0 (0 from rest under an acceleration limit) as 0.0.
+        min_scale: activity.map(|a| a.1 + 0.0),
     };
     let json = serde_json::to_string_pretty(&summary).map_err(other)? + "\n";
     let path_title = format!("{name}: path");
@@ -588,7 +642,8 @@ fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
         ),
         output(
             "velocities.svg",
-            plot::commands_svg(&velocity_title, &outcome).map_err(undrawable("velocities.svg"))?,
+            plot::commands_svg_with_limits(&velocity_title, &outcome, &limits)
+                .map_err(undrawable("velocities.svg"))?,
         ),
     ];
     let arrival = outcome.arrival_time.map_or_else(
@@ -652,6 +707,7 @@ fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
     let n = poses.len();
     let a0 = scenario.start_arc_length();
     let feedback_b2v = gamma * c * PI;
+    let limits = scenario.limits();
     let _ = writeln!(s, "{name}: valid");
     let _ = writeln!(
         s,
@@ -673,6 +729,12 @@ fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
             gamma * c * a0.abs(),
             feedback_b2v + k * PI
         );
+        limited_bounds(
+            &mut s,
+            &limits,
+            Some(gamma * c * a0.abs()),
+            feedback_b2v + k * PI,
+        );
         return (s, warnings);
     };
     let legs: Vec<_> = (2..=n).filter_map(|i| path.leg(i)).collect();
@@ -690,6 +752,12 @@ fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
         gamma * c,
         gamma * c * a0.abs(),
         feedback_b2v + k * PI
+    );
+    limited_bounds(
+        &mut s,
+        &limits,
+        Some(gamma * c * a0.abs()),
+        feedback_b2v + k * PI,
     );
     for leg in &legs {
         let i = leg.index;
@@ -752,6 +820,7 @@ fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
                 leg.eps,
                 b2v + k * PI
             );
+            limited_bounds(&mut s, &limits, Some(v_max), b2v + k * PI);
         }
         let _ = writeln!(
             s,
@@ -762,7 +831,11 @@ fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
             i - 1,
             feedback_b2v + k * PI
         );
+        // |v| <= gamma*sqrt(1+pi^2/4)*|a| on the feedback phases has no fixed bound: |a| at the
+        // phase's start depends on the trajectory.
+        limited_bounds(&mut s, &limits, None, feedback_b2v + k * PI);
     }
+    limits_line(&mut s, &limits, scenario.settings().mode);
     for i in 1..n {
         if let Some(alpha) = path
             .heading_mismatch(i)
@@ -776,6 +849,80 @@ fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
         }
     }
     (s, warnings)
+}
+
+/// The line `  limited: …` under a phase's bounds (proofs/cli.md §6): with velocity limits, |v|
+/// and |ω| are bounded by the smaller of the law's bound (`v_law`, `None` where it has no fixed
+/// value) and the limit, and the line says which one binds. Under an acceleration limit the
+/// command may lag the law's (where the limits win over the curvature), so there only the limits
+/// are claimed. Nothing without velocity limits.
+fn limited_bounds(s: &mut String, limits: &sordalen::Limits<f64>, v_law: Option<f64>, w_law: f64) {
+    let lagging = limits.limits_acceleration();
+    let one = |name: &str, max: Option<f64>, law: Option<f64>, unit: &str| {
+        let max = max?;
+        Some(match law {
+            _ if lagging => format!("|{name}| <= {max:?} {unit} ({name}_max)"),
+            Some(law) if law <= max => format!(
+                "|{name}| <= {law:?} {unit} (the law's bound binds; {name}_max = {max:?} {unit})"
+            ),
+            Some(law) => format!(
+                "|{name}| <= {max:?} {unit} ({name}_max binds; the law's bound is {law:?} {unit})"
+            ),
+            None => format!("|{name}| <= {max:?} {unit} ({name}_max binds)"),
+        })
+    };
+    let parts: Vec<String> = [
+        one("v", limits.v_max(), v_law, "m/s"),
+        one("omega", limits.omega_max(), Some(w_law), "rad/s"),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if !parts.is_empty() {
+        let note = if lagging {
+            "; the law's bounds hold where the curvature is kept"
+        } else {
+            ""
+        };
+        let _ = writeln!(s, "  limited:   {}{note}", parts.join(", "));
+    }
+}
+
+/// The line `limits: …` of `check` (proofs/cli.md §6): the limits of the `[limits]` table and the
+/// bounds they make hard at every sample; nothing without limits.
+fn limits_line(s: &mut String, limits: &sordalen::Limits<f64>, mode: Mode) {
+    if limits.is_none() {
+        return;
+    }
+    let mut hard = Vec::new();
+    if let Some(v) = limits.v_max() {
+        hard.push(format!("|v| <= v_max = {v:?} m/s"));
+    }
+    if let Some(w) = limits.omega_max() {
+        hard.push(format!("|omega| <= omega_max = {w:?} rad/s"));
+    }
+    if let Mode::Sampled { period } = mode {
+        if let Some(a) = limits.accel_max() {
+            hard.push(format!(
+                "|dv| <= accel_max*h = {a:?}*{period:?} = {:?} m/s",
+                a * period
+            ));
+        }
+        if let Some(al) = limits.alpha_max() {
+            hard.push(format!(
+                "|d omega| <= alpha_max*h = {al:?}*{period:?} = {:?} rad/s",
+                al * period
+            ));
+        }
+    }
+    let _ = writeln!(
+        s,
+        "limits (proofs/limits.md): at every sample {}; where a limit binds the command is the \
+         law's scaled by one factor s, which keeps its curvature (where an acceleration limit \
+         and the curvature conflict, the limits win), and the controller's clock advances by \
+         s*dt",
+        hard.join(", ")
+    );
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -13,6 +13,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use crate::limits::Limits;
 use crate::pose::Pose;
 use crate::sim::{self, Sample};
 
@@ -106,6 +107,8 @@ const GRID: RGBColor = RGBColor(225, 225, 225);
 const FRAME: RGBColor = RGBColor(180, 180, 180);
 const SWITCH_GREY: RGBColor = RGBColor(150, 150, 150);
 const ARRIVAL_RED: RGBColor = RGBColor(200, 30, 30);
+/// The horizontal lines at ±v_max and ±ω_max ([`commands_svg_with_limits`]).
+const LIMIT_GOLD: RGBColor = RGBColor(190, 140, 0);
 
 /// A displayed length in document units.
 const fn px(v: i32) -> i32 {
@@ -855,6 +858,18 @@ pub fn path_svg(
 /// samples, the extremes of each of [`COMMAND_BUCKETS`] buckets. Non-finite samples are skipped; an
 /// error is returned when no sample has a finite time or a value is beyond ±[`LIMIT`].
 pub fn commands_svg(title: &str, outcome: &sim::Outcome) -> Result<String, PlotError> {
+    commands_svg_with_limits(title, outcome, &Limits::none())
+}
+
+/// [`commands_svg`] with the velocity limits of `limits` drawn as horizontal lines across the
+/// panels, at ±v_max in the v panel and ±ω_max in the ω panel (each only when set), with the
+/// legend entry `limits ±v_max, ±ω_max`; both values are inside the value ranges. Without
+/// velocity limits the figure is [`commands_svg`]'s.
+pub fn commands_svg_with_limits(
+    title: &str,
+    outcome: &sim::Outcome,
+    limits: &Limits<f64>,
+) -> Result<String, PlotError> {
     let samples = &outcome.samples;
     let (mut et, mut ev, mut ew) = (Extent::EMPTY, Extent::EMPTY, Extent::EMPTY);
     for s in samples {
@@ -874,6 +889,14 @@ pub fn commands_svg(title: &str, outcome: &sim::Outcome) -> Result<String, PlotE
     let t1 = t1.max(t0 + 1e-9 * t0.abs().max(1.0));
     ev.add(0.0, "v")?;
     ew.add(0.0, "omega")?;
+    let bounds = [limits.v_max(), limits.omega_max()];
+    for (extent, bound, what) in [(&mut ev, bounds[0], "v_max"), (&mut ew, bounds[1], "omega_max")]
+    {
+        if let Some(b) = bound {
+            extent.add(b, what)?;
+            extent.add(-b, what)?;
+        }
+    }
     let v_range = ev.range(0.08, 1e-3);
     let w_range = ew.range(0.08, 1e-3);
     let in_time = |t: &f64| t.is_finite() && (t0..=t1).contains(t);
@@ -888,6 +911,12 @@ pub fn commands_svg(title: &str, outcome: &sim::Outcome) -> Result<String, PlotE
     }
     if arrival.is_some() {
         legend.push((Symbol::Line(ARRIVAL_RED.mix(1.0), 2), "arrival".into()));
+    }
+    if bounds.iter().any(Option::is_some) {
+        legend.push((
+            Symbol::Line(LIMIT_GOLD.mix(1.0), 1),
+            "limits ±v_max, ±ω_max".into(),
+        ));
     }
     let legend_col = if legend.is_empty() {
         0
@@ -971,6 +1000,13 @@ pub fn commands_svg(title: &str, outcome: &sim::Outcome) -> Result<String, PlotE
                 .map_err(draw_err)?;
             chart
                 .draw_series(arrival.map(|t| vline(t, ARRIVAL_RED.stroke_width(upx(2)))))
+                .map_err(draw_err)?;
+            chart
+                .draw_series(bounds[which].into_iter().flat_map(|b| {
+                    [b, -b].map(|u| {
+                        PathElement::new(vec![(t0, u), (t1, u)], LIMIT_GOLD.stroke_width(upx(1)))
+                    })
+                }))
                 .map_err(draw_err)?;
             let value = |s: &Sample| {
                 if which == 0 {
