@@ -20,7 +20,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// The shipped scenarios and whether each must arrive within its duration.
-const SHIPPED: [&str; 4] = ["corridor", "point", "cusp", "stand_still"];
+const SHIPPED: [&str; 5] = ["corridor", "point", "cusp", "stand_still", "limited"];
 
 /// The outputs of `simulate`, in the order they are written.
 const SIMULATE_OUTPUTS: [&str; 5] = [
@@ -1964,4 +1964,238 @@ fn error_text_is_short_and_escaped() {
             .starts_with("simulation.step: duration / step = "),
         "{e}"
     );
+}
+
+// -------------------------------------------------------------------------------------------
+// §9 Limits
+
+/// The limits of scenarios/limited.toml: v_max [m/s], ω_max [rad/s], a_max [m/s²], α_max [rad/s²].
+const LIMITED: [f64; 4] = [0.3, 0.5, 0.5, 2.0];
+
+/// Checks proofs/cli.md §9: every value of a `[limits]` entry that is not a finite number > 0 is
+/// rejected with exit 2 naming the entry (zero, negative, NaN, infinite, a string), an unknown
+/// key is rejected naming it, and an acceleration limit in continuous mode is rejected naming
+/// the limit.
+#[test]
+fn bad_limits_are_rejected_naming_the_field() {
+    let limited = shipped("limited");
+    for key in ["v_max", "omega_max", "accel_max", "alpha_max"] {
+        let line = limited
+            .lines()
+            .find(|l| l.starts_with(&format!("{key} = ")))
+            .expect("the key in limited.toml");
+        let field = format!("limits.{key}");
+        for (value, phrase) in [
+            ("0.0", "out of range"),
+            ("-0.3", "out of range"),
+            ("nan", "not a finite number"),
+            ("inf", "not a finite number"),
+            ("\"fast\"", "expected a number"),
+        ] {
+            let text = edit(&limited, line, &format!("{key} = {value}"));
+            assert_rejected(&format!("{field} = {value}"), &text, &field, phrase);
+        }
+    }
+    assert_rejected(
+        "limits.v_mx",
+        &edit(&limited, "v_max = 0.3", "v_mx = 0.3"),
+        "limits.v_mx",
+        "unknown field",
+    );
+    assert_rejected(
+        "limits = 1",
+        &(String::from("limits = 1\n") + &shipped("corridor")),
+        "limits",
+        "expected a table",
+    );
+    let continuous = edit(
+        &edit(&limited, "mode = \"sampled\"", "mode = \"continuous\""),
+        "step = 0.02",
+        "step = 0.001",
+    );
+    assert_rejected(
+        "accel_max in continuous mode",
+        &continuous,
+        "limits.accel_max",
+        "needs mode = \"sampled\"",
+    );
+    let alpha_only = edit(&continuous, "accel_max = 0.5  # m/s²\n", "");
+    assert_rejected(
+        "alpha_max in continuous mode",
+        &alpha_only,
+        "limits.alpha_max",
+        "needs mode = \"sampled\"",
+    );
+    // Without the acceleration limits the continuous run is accepted.
+    let velocity_only = edit(&alpha_only, "alpha_max = 2.0  # rad/s²\n", "");
+    let dir = tempdir();
+    let file = dir.path().join("velocity_only.toml");
+    fs::write(&file, velocity_only).expect("write");
+    let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+}
+
+/// Checks proofs/cli.md §9: scenarios/limited.toml arrives, and every sample of trajectory.csv is
+/// within its four limits: |v| ≤ v_max, |ω| ≤ ω_max, and each command within a_max·Δt and
+/// α_max·Δt of the one before (evaluated in f64, as the limits clamp it); the summary reports the
+/// limits, and the fraction of time a limit was active and the smallest s as the library's
+/// samples give them.
+#[test]
+fn the_limited_scenario_arrives_within_its_four_limits() {
+    let dir = tempdir();
+    let out = dir.path().join("out");
+    let r = sordalen([
+        OsStr::new("simulate"),
+        shipped_path("limited").as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    let [v_max, omega_max, a_max, alpha_max] = LIMITED;
+    let trajectory = read(&out.join("trajectory.csv"));
+    let rows: Vec<[f64; 3]> = trajectory
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            [parse_f64(f[0]), parse_f64(f[4]), parse_f64(f[5])]
+        })
+        .collect();
+    assert!(rows.len() > 1000);
+    // From rest: the command before the first sample is zero.
+    let mut previous = [0.0, 0.0, 0.0];
+    for &[t, v, omega] in &rows {
+        assert!(v.abs() <= v_max && omega.abs() <= omega_max, "t = {t}: {v}, {omega}");
+        let dt = t - previous[0];
+        let (rv, rw) = (a_max * dt, alpha_max * dt);
+        assert!(
+            v >= previous[1] - rv && v <= previous[1] + rv,
+            "t = {t}: v = {v} from {}",
+            previous[1]
+        );
+        assert!(
+            omega >= previous[2] - rw && omega <= previous[2] + rw,
+            "t = {t}: omega = {omega} from {}",
+            previous[2]
+        );
+        previous = [t, v, omega];
+    }
+    // The limits bind: the speed reaches v_max on the legs and ω reaches ω_max.
+    assert!(rows.iter().any(|r| r[1] == v_max));
+    assert!(rows.iter().any(|r| r[2].abs() == omega_max));
+
+    let summary = json(&read(&out.join("summary.json")));
+    assert_eq!(summary["arrived"], serde_json::Value::Bool(true));
+    assert!(summary["final_distance"].as_f64().expect("number") < ARRIVAL_TOL);
+    assert!(summary["final_heading_error"].as_f64().expect("number") < ARRIVAL_TOL);
+    let limits = &summary["limits"];
+    for (key, value) in ["v_max", "omega_max", "accel_max", "alpha_max"]
+        .iter()
+        .zip(LIMITED)
+    {
+        assert_eq!(limits[key].as_f64(), Some(value), "{key}");
+    }
+    let outcome = Scenario::from_toml(&shipped("limited"))
+        .expect("valid")
+        .run()
+        .expect("runs");
+    let end = outcome.arrival_time.expect("arrives");
+    let mut active = 0.0;
+    for w in outcome.samples.windows(2) {
+        if w[0].t < end && (w[0].scale < 1.0 || !w[0].curvature_kept) {
+            active += w[1].t.min(end) - w[0].t;
+        }
+    }
+    let fraction = summary["limited_fraction"].as_f64().expect("a number");
+    assert_abs_diff_eq!(fraction, active / end, epsilon = 1e-12);
+    assert!(fraction > 0.5 && fraction <= 1.0, "{fraction}");
+    let min_scale = outcome
+        .samples
+        .iter()
+        .filter(|s| s.t <= end)
+        .map(|s| s.scale)
+        .fold(1.0, f64::min);
+    assert_eq!(summary["min_scale"].as_f64(), Some(min_scale));
+    // The corridor has no [limits]: the three keys are null.
+    let plain = tempdir();
+    let r = sordalen([
+        OsStr::new("simulate"),
+        shipped_path("corridor").as_os_str(),
+        OsStr::new("--out"),
+        plain.path().as_os_str(),
+    ]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let summary = json(&read(&plain.path().join("summary.json")));
+    for key in ["limits", "limited_fraction", "min_scale"] {
+        assert!(summary[key].is_null(), "{key}: {}", summary[key]);
+    }
+}
+
+/// Checks proofs/cli.md §9: `check` prints the bounds that hold with the limits: the hard limits
+/// of limited.toml (the acceleration limits as a_max·h and α_max·h), and under each phase's bounds
+/// the smaller of the law's bound and the limit, saying which one binds (velocity limits only:
+/// v_max = 0.3 binds on leg 1 against 1.586 m/s, ω_max = 100 binds on the profile phases against
+/// 163.4 rad/s, and the feedback bound 17.98 rad/s binds against it); nothing of it without limits.
+#[test]
+fn check_prints_the_bounds_with_the_limits() {
+    let r = sordalen([OsStr::new("check"), shipped_path("limited").as_os_str()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    for phrase in [
+        "at every sample |v| <= v_max = 0.3 m/s, |omega| <= omega_max = 0.5 rad/s, \
+         |dv| <= accel_max*h = 0.5*0.02 = 0.01 m/s, |d omega| <= alpha_max*h = 2.0*0.02 = 0.04 rad/s",
+        "  limited:   |v| <= 0.3 m/s (v_max), |omega| <= 0.5 rad/s (omega_max); the law's bounds \
+         hold where the curvature is kept",
+    ] {
+        assert!(r.stdout.contains(phrase), "{phrase:?} not in {}", r.stdout);
+    }
+    // Leg 1, four cubic legs with a profile and a feedback line, the terminal leg.
+    assert_eq!(r.stdout.matches("  limited:   ").count(), 10, "{}", r.stdout);
+
+    let corridor = shipped("corridor");
+    let text = corridor.clone() + "\n[limits]\nv_max = 0.3\nomega_max = 100.0\n";
+    let dir = tempdir();
+    let file = dir.path().join("velocity_limits.toml");
+    fs::write(&file, text).expect("write");
+    let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let c = (1.0 + PI * PI / 4.0).sqrt();
+    let s = Scenario::from_toml(&corridor).expect("valid");
+    let leg1 = 2.0 * c * s.start_arc_length().abs();
+    let lines: Vec<&str> = r
+        .stdout
+        .lines()
+        .filter(|l| l.starts_with("  limited:   "))
+        .collect();
+    assert_eq!(lines.len(), 10);
+    let feedback = 2.0 * c * PI + 2.0 * PI;
+    let profile = PI * 0.5 / 0.01 + 2.0 * PI;
+    assert_eq!(
+        lines[0],
+        format!(
+            "  limited:   |v| <= 0.3 m/s (v_max binds; the law's bound is {leg1:?} m/s), \
+             |omega| <= {feedback:?} rad/s (the law's bound binds; omega_max = 100.0 rad/s)"
+        )
+    );
+    assert_eq!(
+        lines[1],
+        format!(
+            "  limited:   |v| <= 0.3 m/s (v_max binds; the law's bound is 0.5 m/s), \
+             |omega| <= 100.0 rad/s (omega_max binds; the law's bound is {:?} rad/s)",
+            numbers_after(&r.stdout, "|omega| < ")[0]
+        )
+    );
+    assert_abs_diff_eq!(numbers_after(&r.stdout, "|omega| < ")[0], profile, epsilon = 1e-12);
+    assert_eq!(
+        lines[2],
+        format!(
+            "  limited:   |v| <= 0.3 m/s (v_max binds), |omega| <= {feedback:?} rad/s (the law's \
+             bound binds; omega_max = 100.0 rad/s)"
+        )
+    );
+    assert!(r.stdout.contains("limits (proofs/limits.md): at every sample |v| <= v_max = 0.3 m/s"));
+
+    let r = sordalen([OsStr::new("check"), shipped_path("corridor").as_os_str()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(!r.stdout.contains("limited:") && !r.stdout.contains("limits ("));
 }

@@ -11,7 +11,7 @@ use proptest::prelude::*;
 use sordalen::plot::{self, Run, commands_svg, downsample, path_svg};
 use sordalen::sequencer::Config;
 use sordalen::sim::{Mode, Outcome, Sample, Settings, SwitchRecord, run_path, run_point};
-use sordalen::{Command, Gains, Path, Phase, PointLaw, Pose, Sequencer, Waypoint};
+use sordalen::{Command, Gains, Limits, Path, Phase, PointLaw, Pose, Sequencer, Waypoint};
 
 /// Fill of the waypoint markers (black), and the stroke colours of the first run (Tableau blue),
 /// of the switch lines and of the arrival line, as `src/plot.rs` writes them.
@@ -19,6 +19,9 @@ const WAYPOINT_FILL: &str = "#000000";
 const FIRST_RUN: &str = "#1F77B4";
 const SWITCH_GREY: &str = "#969696";
 const ARRIVAL_RED: &str = "#C81E1E";
+/// The stroke of the second run (Tableau orange: the ω curve) and of the limit lines.
+const SECOND_RUN: &str = "#FF7F0E";
+const LIMIT_GOLD: &str = "#BE8C00";
 /// Displayed length of the heading arrows and distance of the waypoint labels from their markers
 /// [px] (`ARROW_LEN`, `LABEL_OFFSET` in src/plot.rs).
 const ARROW_LEN: f64 = 30.0;
@@ -734,4 +737,58 @@ fn switch_lines_sit_at_the_switch_times() {
     for i in 2..=4 {
         assert!(svg.has_text(&format!("p{i}")));
     }
+}
+
+/// Checks proofs/plot.md §7: the velocity limits are horizontal lines at ±v_max in the v panel
+/// and ±ω_max in the ω panel: a command held at v = v_max and ω = −ω_max is drawn on the upper
+/// line of the v panel and on the lower line of the ω panel, with one legend entry; without
+/// limits the figure is `commands_svg`'s, with no such line.
+#[test]
+fn velocity_limits_are_drawn_as_horizontal_lines() {
+    let (v_max, omega_max) = (0.5, 1.0);
+    let mut out = straight(0);
+    out.samples = (0..=500)
+        .map(|i| {
+            let t = i as f64 * 0.02;
+            let mut s = sample(t, t, 0.0, 1);
+            s.command = Command {
+                v: v_max,
+                omega: -omega_max,
+            };
+            s
+        })
+        .collect();
+    let limits = Limits::none()
+        .with_v_max(v_max)
+        .and_then(|l| l.with_omega_max(omega_max))
+        .expect("limits");
+    let svg = parse(&plot::commands_svg_with_limits("", &out, &limits).expect("figure"));
+    let gold = svg.lines(LIMIT_GOLD);
+    let horizontal = |l: &&&Vec<(f64, f64)>| l.len() == 2 && l[0].1 == l[1].1;
+    assert!(gold.iter().all(|l| horizontal(&l)), "{gold:?}");
+    // Two lines per panel across the plotting area, then the legend's short one.
+    assert_eq!(gold.len(), 5, "{gold:?}");
+    let y = |l: &Vec<(f64, f64)>| l[0].1;
+    let (v_top, v_bottom, w_top, w_bottom) = (y(gold[0]), y(gold[1]), y(gold[2]), y(gold[3]));
+    assert!(v_top < v_bottom && v_bottom < w_top && w_top < w_bottom);
+    let curve_y = |stroke: &str| {
+        let lines = svg.lines(stroke);
+        assert_eq!(lines.len(), 1, "one curve of {stroke}");
+        lines[0].iter().map(|p| p.1).collect::<Vec<f64>>()
+    };
+    // The curve and the line go through the same affine map, each rounded once.
+    for (stroke, line) in [(FIRST_RUN, v_top), (SECOND_RUN, w_bottom)] {
+        for cy in curve_y(stroke) {
+            assert!((cy - line).abs() <= 2.0 * ROUNDING, "{stroke}: {cy} vs {line}");
+        }
+    }
+    assert!(svg.has_text("limits ±v_max, ±ω_max"));
+    let plain = commands_svg("", &out).expect("figure");
+    assert_eq!(
+        plot::commands_svg_with_limits("", &out, &Limits::none()).expect("figure"),
+        plain
+    );
+    let plain = parse(&plain);
+    assert!(plain.lines(LIMIT_GOLD).is_empty());
+    assert!(!plain.has_text("limits ±v_max, ±ω_max"));
 }
