@@ -66,7 +66,9 @@ fn deviation(run: &[(f64, f64)], reference: &[(f64, f64)]) -> f64 {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let gains = Gains::new(1.35, 4.60)?;
     let origin = Pose::new(0.0, 0.0, 0.0);
-    let limits = Limits::none().with_v_max(V_MAX)?.with_omega_max(OMEGA_MAX)?;
+    let limits = Limits::none()
+        .with_v_max(V_MAX)?
+        .with_omega_max(OMEGA_MAX)?;
     let law = PointLaw::new(gains, origin);
     let scaled_law = law.with_limits(limits);
     let mut runs = Vec::new();
@@ -84,7 +86,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 omega: u.omega.clamp(-OMEGA_MAX, OMEGA_MAX),
             }
         });
-        let (ds, dc) = (deviation(&scaled, &unlimited), deviation(&clipped, &unlimited));
+        let (ds, dc) = (
+            deviation(&scaled, &unlimited),
+            deviation(&clipped, &unlimited),
+        );
         worst_scaled = worst_scaled.max(ds);
         worst_clipped = worst_clipped.max(dc);
         println!("{j:>3}  {:>11.1}  {ds:>51.2e}  {dc:>8.3}", phi.to_degrees());
@@ -121,7 +126,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let series = [
             (clipped, red.stroke_width(2), label("clipped per axis")),
             (unlimited, grey.stroke_width(5), label("unlimited")),
-            (scaled, blue.stroke_width(1), label("time-scaled (sordalen::limits)")),
+            (
+                scaled,
+                blue.stroke_width(1),
+                label("time-scaled (sordalen::limits)"),
+            ),
         ];
         for (points, style, name) in series {
             let drawn = chart.draw_series(LineSeries::new(points.iter().copied(), style))?;

@@ -890,8 +890,10 @@ pub fn commands_svg_with_limits(
     ev.add(0.0, "v")?;
     ew.add(0.0, "omega")?;
     let bounds = [limits.v_max(), limits.omega_max()];
-    for (extent, bound, what) in [(&mut ev, bounds[0], "v_max"), (&mut ew, bounds[1], "omega_max")]
-    {
+    for (extent, bound, what) in [
+        (&mut ev, bounds[0], "v_max"),
+        (&mut ew, bounds[1], "omega_max"),
+    ] {
         if let Some(b) = bound {
             extent.add(b, what)?;
             extent.add(-b, what)?;

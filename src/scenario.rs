@@ -342,7 +342,14 @@ impl Scenario {
             table: &root,
         };
         root.deny_unknown(
-            &["gains", "start", "waypoints", "simulation", "arrival", "limits"],
+            &[
+                "gains",
+                "start",
+                "waypoints",
+                "simulation",
+                "arrival",
+                "limits",
+            ],
             ROOT_FIELDS,
         )?;
 

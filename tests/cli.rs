@@ -2066,7 +2066,10 @@ fn the_limited_scenario_arrives_within_its_four_limits() {
     // From rest: the command before the first sample is zero.
     let mut previous = [0.0, 0.0, 0.0];
     for &[t, v, omega] in &rows {
-        assert!(v.abs() <= v_max && omega.abs() <= omega_max, "t = {t}: {v}, {omega}");
+        assert!(
+            v.abs() <= v_max && omega.abs() <= omega_max,
+            "t = {t}: {v}, {omega}"
+        );
         let dt = t - previous[0];
         let (rv, rw) = (a_max * dt, alpha_max * dt);
         assert!(
@@ -2150,7 +2153,12 @@ fn check_prints_the_bounds_with_the_limits() {
         assert!(r.stdout.contains(phrase), "{phrase:?} not in {}", r.stdout);
     }
     // Leg 1, four cubic legs with a profile and a feedback line, the terminal leg.
-    assert_eq!(r.stdout.matches("  limited:   ").count(), 10, "{}", r.stdout);
+    assert_eq!(
+        r.stdout.matches("  limited:   ").count(),
+        10,
+        "{}",
+        r.stdout
+    );
 
     let corridor = shipped("corridor");
     let text = corridor.clone() + "\n[limits]\nv_max = 0.3\nomega_max = 100.0\n";
@@ -2185,7 +2193,11 @@ fn check_prints_the_bounds_with_the_limits() {
             numbers_after(&r.stdout, "|omega| < ")[0]
         )
     );
-    assert_abs_diff_eq!(numbers_after(&r.stdout, "|omega| < ")[0], profile, epsilon = 1e-12);
+    assert_abs_diff_eq!(
+        numbers_after(&r.stdout, "|omega| < ")[0],
+        profile,
+        epsilon = 1e-12
+    );
     assert_eq!(
         lines[2],
         format!(
@@ -2193,7 +2205,10 @@ fn check_prints_the_bounds_with_the_limits() {
              bound binds; omega_max = 100.0 rad/s)"
         )
     );
-    assert!(r.stdout.contains("limits (proofs/limits.md): at every sample |v| <= v_max = 0.3 m/s"));
+    assert!(
+        r.stdout
+            .contains("limits (proofs/limits.md): at every sample |v| <= v_max = 0.3 m/s")
+    );
 
     let r = sordalen([OsStr::new("check"), shipped_path("corridor").as_os_str()]);
     assert_eq!(r.code, Some(0), "{}", r.stderr);

@@ -779,7 +779,10 @@ fn velocity_limits_are_drawn_as_horizontal_lines() {
     // The curve and the line go through the same affine map, each rounded once.
     for (stroke, line) in [(FIRST_RUN, v_top), (SECOND_RUN, w_bottom)] {
         for cy in curve_y(stroke) {
-            assert!((cy - line).abs() <= 2.0 * ROUNDING, "{stroke}: {cy} vs {line}");
+            assert!(
+                (cy - line).abs() <= 2.0 * ROUNDING,
+                "{stroke}: {cy} vs {line}"
+            );
         }
     }
     assert!(svg.has_text("limits ±v_max, ±ω_max"));
