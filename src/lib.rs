@@ -48,6 +48,8 @@ pub mod path;
 pub mod plot;
 pub mod pose;
 pub mod real;
+#[cfg(feature = "robustness")]
+pub mod robustness;
 #[cfg(feature = "route")]
 pub mod route;
 #[cfg(feature = "scenario")]

@@ -23,6 +23,7 @@ use serde::Serialize;
 
 use sordalen::path::Profile;
 use sordalen::plot::{self, Run};
+use sordalen::robustness::{self as rob, Header, Report, RunRecord, Shard, Study};
 use sordalen::scenario::{self, Scenario, ScenarioError};
 use sordalen::sequencer::Config;
 use sordalen::sim::{self, Mode, Outcome, Settings};
@@ -73,6 +74,39 @@ enum Command {
         /// k > 0 \[1/s\] (default: Fig. 4 of the paper).
         #[arg(long, value_name = "K", default_value_t = FIG4_K, allow_hyphen_values = true)]
         k: f64,
+    },
+    /// Monte Carlo over the `[robustness]` sweep of a scenario: runs.csv, cells.json,
+    /// robustness.svg and a table (proofs/robustness.md); `robustness merge DIR...` combines shards.
+    #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+    Robustness {
+        #[command(subcommand)]
+        merge: Option<RobustnessCommand>,
+        /// The scenario file (TOML) with a `[robustness]` table.
+        #[arg(required = true)]
+        scenario: Option<PathBuf>,
+        /// Directory for the outputs.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+        /// Runs per cell, in place of the file's `robustness.runs`.
+        #[arg(long, value_name = "N")]
+        runs: Option<usize>,
+        /// Run only shard K of N (1 <= K <= N): the runs whose index j = cell*runs + run has
+        /// j mod N = K - 1.
+        #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+        shard: Option<Shard>,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum RobustnessCommand {
+    /// Combine the output directories of shards into the report of the whole sweep.
+    Merge {
+        /// The shards' output directories.
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Directory for the merged outputs.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
     },
 }
 
@@ -256,7 +290,7 @@ fn clap_failure(e: &clap::Error) -> ExitCode {
         e.kind(),
         ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand
     ) {
-        "a command is required: demo, simulate, check or eval (see --help)"
+        "a command is required: demo, simulate, check, eval or robustness (see --help)"
     } else {
         message
     };
@@ -275,7 +309,42 @@ fn run(cli: Cli) -> Result<(), Failure> {
             gamma,
             k,
         } => eval(pose, reference, gamma, k),
+        Command::Robustness {
+            merge: Some(RobustnessCommand::Merge { dirs, out }),
+            ..
+        } => robustness_merge(&dirs, &out),
+        Command::Robustness {
+            scenario,
+            out,
+            runs,
+            shard,
+            ..
+        } => robustness(
+            scenario.as_deref().unwrap_or(FsPath::new("")),
+            &out,
+            runs,
+            shard,
+        ),
     }
+}
+
+/// `K/N` with 1 <= K <= N.
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    let (k, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("expected K/N, got {s:?}"))?;
+    let k: usize = k
+        .trim()
+        .parse()
+        .map_err(|_| format!("K = {k:?} is not a positive integer"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("N = {n:?} is not a positive integer"))?;
+    if n == 0 || k == 0 || k > n {
+        return Err(format!("{k}/{n}: need 1 <= K <= N"));
+    }
+    Ok(Shard { k, n })
 }
 
 /// `X,Y,THETA`: three finite numbers.
@@ -1001,5 +1070,159 @@ fn demo(out: &FsPath) -> Result<(), Failure> {
             .join(", "),
         out.display()
     );
+    write_outputs(out, &outputs, &table)
+}
+
+// ---------------------------------------------------------------------------------------------
+// robustness
+
+/// The outputs of `robustness` and `robustness merge` from the sorted records of a sweep.
+fn robustness_outputs(
+    header: &Header,
+    shard: Option<Shard>,
+    records: &[RunRecord],
+    out: &FsPath,
+) -> Result<(Vec<Output>, String), Failure> {
+    let cells = header.axes.cells();
+    let report = Report::new(header.clone(), shard, records);
+    let json = serde_json::to_string_pretty(&report).map_err(other)? + "\n";
+    let svg = rob::figure::svg(&report).map_err(|e| {
+        input(anyhow!(
+            "{}: the sweep cannot be drawn: {e}",
+            header.scenario
+        ))
+    })?;
+    let outputs = vec![
+        output("runs.csv", rob::runs_csv(&cells, records)),
+        output("cells.json", json),
+        output("robustness.svg", svg),
+    ];
+    let mut table = rob::table(header, records);
+    let shard_note = shard.map_or_else(String::new, |s| format!(" (shard {}/{})", s.k, s.n));
+    let _ = writeln!(
+        table,
+        "{}: {} runs in {} cells{shard_note}; h_max = {:?} s; wrote runs.csv, cells.json, robustness.svg to {}",
+        header.scenario,
+        records.len(),
+        cells.len(),
+        header.h_max,
+        out.display()
+    );
+    Ok((outputs, table))
+}
+
+fn robustness(
+    file: &FsPath,
+    out: &FsPath,
+    runs: Option<usize>,
+    shard: Option<Shard>,
+) -> Result<(), Failure> {
+    let scenario = load(file)?;
+    let Some(sweep) = scenario.robustness() else {
+        return Err(input(anyhow!(
+            "{}: robustness: missing (a [robustness] table is required)",
+            file.display()
+        )));
+    };
+    let mut sweep = sweep.clone();
+    if let Some(n) = runs {
+        if n == 0 || n > scenario::MAX_RUNS_PER_CELL {
+            return Err(input(anyhow!(
+                "--runs: {n} is out of range (an integer from 1 to {})",
+                scenario::MAX_RUNS_PER_CELL
+            )));
+        }
+        sweep.runs = n;
+    }
+    let name = file.file_name().map_or_else(
+        || file.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let header = Header::new(&name, &scenario, &sweep);
+    let study = Study::new(&scenario, &sweep);
+    let cells = header.axes.cells();
+    let total = (0..cells.len() * sweep.runs)
+        .filter(|&j| shard.is_none_or(|s| s.contains(j)))
+        .count();
+    let bar = progress(total);
+    let records = rob::run_sweep(&study, &cells, sweep.runs, sweep.seed, shard, &|| {
+        bar.inc(1)
+    });
+    bar.finish_and_clear();
+    let (outputs, table) = robustness_outputs(&header, shard, &records, out)?;
+    write_outputs(out, &outputs, &table)
+}
+
+/// Reads one shard's directory: its report's header and shard, and its records.
+fn read_shard(dir: &FsPath) -> Result<(Header, Option<Shard>, Vec<RunRecord>), Failure> {
+    let read = |name: &str| {
+        let p = dir.join(name);
+        fs::read_to_string(&p).map_err(|e| input(anyhow!("cannot read {}: {e}", p.display())))
+    };
+    let cells_json = read("cells.json")?;
+    let report: Report = serde_json::from_str(&cells_json)
+        .map_err(|e| input(anyhow!("{}: {e}", dir.join("cells.json").display())))?;
+    let records = rob::parse_runs_csv(&read("runs.csv")?)
+        .map_err(|e| input(anyhow!("{}: {e}", dir.join("runs.csv").display())))?;
+    Ok((report.header, report.shard, records))
+}
+
+fn robustness_merge(dirs: &[PathBuf], out: &FsPath) -> Result<(), Failure> {
+    let mut header: Option<Header> = None;
+    let mut seen: Vec<Option<Shard>> = Vec::new();
+    let mut records = Vec::new();
+    for dir in dirs {
+        let (h, shard, rs) = read_shard(dir)?;
+        if let Some(first) = &header {
+            if *first != h {
+                return Err(input(anyhow!(
+                    "{}: cells.json describes another sweep than {}",
+                    dir.display(),
+                    dirs[0].display()
+                )));
+            }
+        }
+        if seen.contains(&shard) {
+            return Err(input(anyhow!(
+                "{}: shard {} given twice",
+                dir.display(),
+                shard.map_or_else(|| "(whole)".to_owned(), |s| format!("{}/{}", s.k, s.n))
+            )));
+        }
+        header = Some(h);
+        seen.push(shard);
+        records.extend(rs);
+    }
+    let Some(header) = header else {
+        return Err(input(anyhow!("merge: no directories given")));
+    };
+    // Either one whole sweep, or shards 1..N of one N, each once.
+    let n = seen.first().copied().flatten().map_or(1, |s| s.n);
+    let complete = if n == 1 {
+        seen.len() == 1
+    } else {
+        seen.len() == n && seen.iter().all(|s| s.is_some_and(|s| s.n == n))
+    };
+    if !complete {
+        return Err(input(anyhow!(
+            "merge: the directories are not the shards 1/{n} to {n}/{n} of one sweep"
+        )));
+    }
+    records.sort_by_key(|r| (r.cell, r.run));
+    let cells = header.axes.cells().len();
+    let runs = header.runs_per_cell;
+    let whole = records.len() == cells * runs
+        && records
+            .iter()
+            .enumerate()
+            .all(|(j, r)| r.cell == j / runs && r.run == j % runs);
+    if !whole {
+        return Err(input(anyhow!(
+            "merge: the shards hold {} runs, not each of the {} runs of the sweep once",
+            records.len(),
+            cells * runs
+        )));
+    }
+    let (outputs, table) = robustness_outputs(&header, None, &records, out)?;
     write_outputs(out, &outputs, &table)
 }

@@ -285,6 +285,8 @@ pub struct Scenario {
     start: Pose<f64>,
     target: Target,
     settings: Settings,
+    /// The `[robustness]` sweep, if the file has one.
+    robustness: Option<Sweep>,
 }
 
 impl core::str::FromStr for Scenario {
@@ -328,7 +330,14 @@ impl Scenario {
             table: &root,
         };
         root.deny_unknown(
-            &["gains", "start", "waypoints", "simulation", "arrival"],
+            &[
+                "gains",
+                "start",
+                "waypoints",
+                "simulation",
+                "arrival",
+                "robustness",
+            ],
             ROOT_FIELDS,
         )?;
 
@@ -517,12 +526,26 @@ impl Scenario {
                 mode,
                 noise,
             },
+            robustness: None,
         };
         if let Some(path) = scenario.path() {
             Sequencer::new(path, gains, config).map_err(|error| ScenarioError::Config { error })?;
         }
         scenario.validate()?;
-        Ok(scenario)
+        let robustness = root
+            .optional_table("robustness")?
+            .map(|t| Sweep::parse(&t, &scenario))
+            .transpose()?;
+        Ok(Self {
+            robustness,
+            ..scenario
+        })
+    }
+
+    /// The `[robustness]` sweep of the file (proofs/robustness.md), `None` if it has none.
+    #[must_use]
+    pub fn robustness(&self) -> Option<&Sweep> {
+        self.robustness.as_ref()
     }
 
     /// The gains γ, k.
@@ -925,7 +948,7 @@ impl Scenario {
     }
 }
 
-const ROOT_FIELDS: &str = "gains, start, waypoints, simulation, arrival";
+const ROOT_FIELDS: &str = "gains, start, waypoints, simulation, arrival, robustness";
 const ARRIVAL_FIELDS: &str = "distance, heading";
 const GAINS_FIELDS: &str = "gamma, k, lambda_start, overrun, profile_from, terminal, stop_speed";
 const START_FIELDS: &str = "pose";
@@ -1171,5 +1194,500 @@ impl<'a> Fields<'a> {
             coordinate("y", y)?,
             wrap_angle(Self::finite(at("theta"), theta)?),
         ))
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The `[robustness]` table: a sweep over plant imperfections (proofs/robustness.md).
+
+/// The most cells a `[robustness]` sweep may have (the product of its axes' lengths).
+pub const MAX_CELLS: usize = 100_000;
+
+/// The most runs per cell of a `[robustness]` sweep.
+pub const MAX_RUNS_PER_CELL: usize = 10_000_000;
+
+/// The longest command latency of a `[robustness]` sweep \[samples\].
+pub const MAX_LATENCY: usize = 64;
+
+/// The most values a range `{ from, to, steps }` of a `[robustness]` axis may give.
+pub const MAX_RANGE_STEPS: usize = 1_000;
+
+/// An axis of a `[robustness]` sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Axis {
+    /// The sampling period h \[s\].
+    Period,
+    /// The measurement noise (σ_p \[m\], σ_θ \[rad\]), one axis of pairs.
+    Noise,
+    /// The command latency d \[samples\].
+    Latency,
+    /// The speed factor s_v of the actuators.
+    SV,
+    /// The turn-rate factor s_ω of the actuators.
+    SOmega,
+    /// The time constant τ_a of the first-order actuator lag \[s\].
+    TauA,
+}
+
+impl Axis {
+    /// Every axis, in the order of the cell index (the last varies fastest).
+    pub const ALL: [Axis; 6] = [
+        Axis::Period,
+        Axis::Noise,
+        Axis::Latency,
+        Axis::SV,
+        Axis::SOmega,
+        Axis::TauA,
+    ];
+
+    /// Its key in the `[robustness]` table.
+    #[must_use]
+    pub fn key(self) -> &'static str {
+        match self {
+            Axis::Period => "period",
+            Axis::Noise => "noise",
+            Axis::Latency => "latency",
+            Axis::SV => "s_v",
+            Axis::SOmega => "s_omega",
+            Axis::TauA => "tau_a",
+        }
+    }
+
+    fn from_key(key: &str) -> Option<Axis> {
+        Axis::ALL.into_iter().find(|a| a.key() == key)
+    }
+}
+
+/// The distribution of the initial pose about the file's start (proofs/robustness.md §1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StartSpread {
+    /// Every run starts at the file's start pose.
+    Fixed,
+    /// Uniform in the box start ± `half` (x \[m\], y \[m\], θ \[rad\]), each half-width ≥ 0.
+    Box {
+        /// Half-widths in x, y, θ.
+        half: [f64; 3],
+    },
+    /// Independent Gaussians about the start with standard deviations `sigma` (x, y, θ), ≥ 0.
+    Gaussian {
+        /// Standard deviations in x, y, θ.
+        sigma: [f64; 3],
+    },
+}
+
+/// A validated `[robustness]` sweep: a list of values per axis, the runs per cell and the master
+/// seed (proofs/robustness.md). The cells are the Cartesian product of the axes in the order of
+/// [`Axis::ALL`].
+///
+/// ```toml
+/// [robustness]
+/// runs = 200                        # per cell, >= 1
+/// seed = 1                          # master seed, an integer >= 0
+/// period = [0.001, 0.01, 0.1]       # h [s]; or { from = 0.001, to = 0.1, steps = 3, scale = "log" }
+/// noise = [[0.0, 0.0], [0.001, 0.001]]  # pairs [sigma_position m, sigma_heading rad]
+/// latency = { from = 0, to = 2 }    # d [samples], or a list of integers
+/// s_v = [0.9, 1.0, 1.1]             # actuator speed factor, > 0
+/// s_omega = [0.9, 1.0, 1.1]         # actuator turn-rate factor, > 0
+/// tau_a = [0.0]                     # actuator lag time constant [s], >= 0 (0: none)
+/// arrival_sigmas = 5.0              # arrival tolerances at least this many sigma, >= 0
+/// heatmap = ["period", "noise"]     # the two axes of the success-rate map
+/// start = { distribution = "box", spread = [0.01, 0.01, 0.05] }  # or "gaussian"
+/// ```
+///
+/// Every key but `runs` is optional: an axis defaults to the one value of the scenario (its
+/// sampling step, its `[simulation].noise`, no latency, factors 1, no lag), `seed` to 0,
+/// `arrival_sigmas` to 5 (proofs/noise.md §2), `heatmap` to the first two axes with more than one
+/// value, `start` to the file's start pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// Runs per cell, ≥ 1.
+    pub runs: usize,
+    /// The master seed.
+    pub seed: u64,
+    /// Sampling periods h \[s\], each > 0 with γh < 2 and kh < 2.
+    pub period: Vec<f64>,
+    /// Noise pairs (σ_p \[m\], σ_θ \[rad\]), each ≥ 0.
+    pub noise: Vec<[f64; 2]>,
+    /// Latencies d \[samples\], each ≤ [`MAX_LATENCY`].
+    pub latency: Vec<usize>,
+    /// Speed factors s_v, each > 0.
+    pub s_v: Vec<f64>,
+    /// Turn-rate factors s_ω, each > 0.
+    pub s_omega: Vec<f64>,
+    /// Actuator time constants τ_a \[s\], each ≥ 0.
+    pub tau_a: Vec<f64>,
+    /// The arrival tolerances of a cell are at least this many σ of its noise, ≥ 0.
+    pub arrival_sigmas: f64,
+    /// The distribution of the initial pose.
+    pub start: StartSpread,
+    /// The two axes of the success-rate map.
+    pub heatmap: [Axis; 2],
+}
+
+const ROBUSTNESS_FIELDS: &str = "runs, seed, period, noise, latency, s_v, s_omega, tau_a, \
+                                 arrival_sigmas, heatmap, start";
+const RANGE_FIELDS: &str = "from, to, steps, scale";
+const INT_RANGE_FIELDS: &str = "from, to";
+const SPREAD_FIELDS: &str = "distribution, spread";
+
+impl Sweep {
+    /// The length of an axis.
+    #[must_use]
+    pub fn len(&self, axis: Axis) -> usize {
+        match axis {
+            Axis::Period => self.period.len(),
+            Axis::Noise => self.noise.len(),
+            Axis::Latency => self.latency.len(),
+            Axis::SV => self.s_v.len(),
+            Axis::SOmega => self.s_omega.len(),
+            Axis::TauA => self.tau_a.len(),
+        }
+    }
+
+    /// The number of cells: the product of the axes' lengths.
+    #[must_use]
+    pub fn cells(&self) -> usize {
+        Axis::ALL.iter().map(|&a| self.len(a)).product()
+    }
+
+    fn parse(t: &Fields<'_>, scenario: &Scenario) -> Result<Sweep> {
+        t.deny_unknown(
+            &[
+                "runs",
+                "seed",
+                "period",
+                "noise",
+                "latency",
+                "s_v",
+                "s_omega",
+                "tau_a",
+                "arrival_sigmas",
+                "heatmap",
+                "start",
+            ],
+            ROBUSTNESS_FIELDS,
+        )?;
+        let runs = t.count("runs", 1, MAX_RUNS_PER_CELL)?;
+        let seed = if t.table.contains_key("seed") {
+            t.seed("seed")?
+        } else {
+            0
+        };
+        let settings = scenario.settings();
+        let file_step = match settings.mode {
+            Mode::Continuous { step } => step,
+            Mode::Sampled { period } => period,
+        };
+        let (gamma, k) = (scenario.gains.gamma(), scenario.gains.k());
+        let period = t.axis("period", file_step, |field, h| {
+            range(field.clone(), h, h > 0.0, "> 0")?;
+            for (gain, value) in [("gamma", gamma), ("k", k)] {
+                if value * h >= 2.0 {
+                    return Err(ScenarioError::OutOfRange {
+                        field,
+                        value: h,
+                        range: if gain == "gamma" {
+                            "gamma*h < 2: the sampled loop cannot converge beyond (proofs/convergence.md §5)"
+                        } else {
+                            "k*h < 2: the sampled loop cannot converge beyond (proofs/convergence.md §5)"
+                        },
+                    });
+                }
+            }
+            let steps = settings.duration / h;
+            if steps > MAX_STEPS * (1.0 + STEP_COUNT_RTOL) {
+                return Err(ScenarioError::OutOfRange {
+                    field,
+                    value: h,
+                    range: "duration / h <= 2e6 samples",
+                });
+            }
+            Ok(())
+        })?;
+        let file_noise = settings
+            .noise
+            .map_or([0.0, 0.0], |n| [n.position, n.heading]);
+        let noise = t.noise_axis("noise", file_noise)?;
+        let latency = t.latency_axis("latency")?;
+        let s_v = t.axis("s_v", 1.0, |f, s| range(f, s, s > 0.0, "> 0"))?;
+        let s_omega = t.axis("s_omega", 1.0, |f, s| range(f, s, s > 0.0, "> 0"))?;
+        let tau_a = t.axis("tau_a", 0.0, |f, s| range(f, s, s >= 0.0, ">= 0"))?;
+        let arrival_sigmas = t.optional_number("arrival_sigmas")?.unwrap_or(5.0);
+        range(
+            t.field("arrival_sigmas"),
+            arrival_sigmas,
+            arrival_sigmas >= 0.0,
+            ">= 0",
+        )?;
+        let start = match t.optional_table("start")? {
+            None => StartSpread::Fixed,
+            Some(s) => {
+                s.deny_unknown(&["distribution", "spread"], SPREAD_FIELDS)?;
+                let kind = s.string("distribution")?;
+                let v = s.required("spread")?;
+                let expected = "an array of three numbers [x, y, theta]";
+                let toml::Value::Array(items) = v else {
+                    return Err(s.type_error("spread", expected, v));
+                };
+                if items.len() != 3 {
+                    return Err(ScenarioError::Type {
+                        field: s.field("spread"),
+                        expected,
+                        found: "an array of another length",
+                    });
+                }
+                let mut w = [0.0; 3];
+                for (j, (item, c)) in items.iter().zip(["x", "y", "theta"]).enumerate() {
+                    let field = format!("{}.{c}", s.field("spread"));
+                    let x = Fields::finite(field.clone(), item)?;
+                    range(field, x, x >= 0.0, ">= 0")?;
+                    w[j] = x;
+                }
+                match kind {
+                    "box" => StartSpread::Box { half: w },
+                    "gaussian" => StartSpread::Gaussian { sigma: w },
+                    other => {
+                        return Err(ScenarioError::Choice {
+                            field: s.field("distribution"),
+                            value: other.to_owned(),
+                            expected: "\"box\", \"gaussian\"",
+                        });
+                    }
+                }
+            }
+        };
+        let mut sweep = Sweep {
+            runs,
+            seed,
+            period,
+            noise,
+            latency,
+            s_v,
+            s_omega,
+            tau_a,
+            arrival_sigmas,
+            start,
+            heatmap: [Axis::Period, Axis::Noise],
+        };
+        let cells = Axis::ALL
+            .iter()
+            .try_fold(1usize, |acc, &a| acc.checked_mul(sweep.len(a)))
+            .filter(|&c| c <= MAX_CELLS);
+        if cells.is_none() {
+            return Err(ScenarioError::OutOfRange {
+                field: t.name.clone(),
+                value: Axis::ALL.iter().map(|&a| sweep.len(a) as f64).product(),
+                range: "at most 100000 cells (the product of the axes' lengths)",
+            });
+        }
+        sweep.heatmap = match t.table.get("heatmap") {
+            None => {
+                let mut many = Axis::ALL.into_iter().filter(|&a| sweep.len(a) > 1);
+                let first = many.next().unwrap_or(Axis::Period);
+                let second = many.next().unwrap_or(if first == Axis::Period {
+                    Axis::Noise
+                } else {
+                    Axis::Period
+                });
+                [first, second]
+            }
+            Some(v) => {
+                let expected = "an array of two axis names";
+                let toml::Value::Array(items) = v else {
+                    return Err(t.type_error("heatmap", expected, v));
+                };
+                let names: Vec<&str> = items.iter().filter_map(toml::Value::as_str).collect();
+                let axes: Vec<Axis> = names.iter().filter_map(|n| Axis::from_key(n)).collect();
+                match axes.as_slice() {
+                    [a, b] if items.len() == 2 && a != b => [*a, *b],
+                    _ => {
+                        return Err(ScenarioError::Choice {
+                            field: t.field("heatmap"),
+                            value: format!("{v}"),
+                            expected: "two different names of \"period\", \"noise\", \"latency\", \"s_v\", \"s_omega\", \"tau_a\"",
+                        });
+                    }
+                }
+            }
+        };
+        Ok(sweep)
+    }
+}
+
+impl Fields<'_> {
+    /// An integer in [lo, hi] at `key`.
+    fn count(&self, key: &str, lo: usize, hi: usize) -> Result<usize> {
+        match self.required(key)? {
+            toml::Value::Integer(i) => usize::try_from(*i)
+                .ok()
+                .filter(|n| (lo..=hi).contains(n))
+                .ok_or_else(|| ScenarioError::OutOfRange {
+                    field: self.field(key),
+                    value: *i as f64,
+                    range: "an integer from 1 to 10000000",
+                }),
+            other => Err(self.type_error(key, "an integer", other)),
+        }
+    }
+
+    /// A scalar axis at `key`: absent (`[default]`), a non-empty array of numbers, or a range
+    /// `{ from, to, steps, scale }` (`scale` "linear", the default, or "log"); each value is
+    /// checked by `check` with its field name `key[i]` (1-based).
+    fn axis(
+        &self,
+        key: &str,
+        default: f64,
+        check: impl Fn(String, f64) -> Result<()>,
+    ) -> Result<Vec<f64>> {
+        let values = match self.table.get(key) {
+            None => vec![default],
+            Some(toml::Value::Array(items)) => {
+                if items.is_empty() {
+                    return Err(ScenarioError::Type {
+                        field: self.field(key),
+                        expected: "a non-empty array of numbers or a range { from, to, steps }",
+                        found: "an empty array",
+                    });
+                }
+                items
+                    .iter()
+                    .enumerate()
+                    .map(|(j, v)| Self::finite(format!("{}[{}]", self.field(key), j + 1), v))
+                    .collect::<Result<Vec<f64>>>()?
+            }
+            Some(v @ toml::Value::Table(_)) => {
+                let r = self.sub(key, v)?;
+                r.deny_unknown(&["from", "to", "steps", "scale"], RANGE_FIELDS)?;
+                let from = r.number("from")?;
+                let to = r.number("to")?;
+                let steps = r.count("steps", 1, MAX_RANGE_STEPS)?;
+                let log = match r.optional_string("scale")? {
+                    None | Some("linear") => false,
+                    Some("log") => true,
+                    Some(other) => {
+                        return Err(ScenarioError::Choice {
+                            field: r.field("scale"),
+                            value: other.to_owned(),
+                            expected: "\"linear\", \"log\"",
+                        });
+                    }
+                };
+                if log {
+                    range(r.field("from"), from, from > 0.0, "> 0 on a log scale")?;
+                    range(r.field("to"), to, to > 0.0, "> 0 on a log scale")?;
+                }
+                (0..steps)
+                    .map(|j| {
+                        let s = if steps == 1 {
+                            0.0
+                        } else {
+                            j as f64 / (steps - 1) as f64
+                        };
+                        if j + 1 == steps {
+                            to
+                        } else if log {
+                            from * (to / from).powf(s)
+                        } else {
+                            from + (to - from) * s
+                        }
+                    })
+                    .collect()
+            }
+            Some(other) => {
+                return Err(self.type_error(
+                    key,
+                    "an array of numbers or a range { from, to, steps }",
+                    other,
+                ));
+            }
+        };
+        for (j, &x) in values.iter().enumerate() {
+            check(format!("{}[{}]", self.field(key), j + 1), x)?;
+        }
+        Ok(values)
+    }
+
+    /// The noise axis: absent (`[default]`) or a non-empty array of pairs [σ_p, σ_θ], each ≥ 0.
+    fn noise_axis(&self, key: &str, default: [f64; 2]) -> Result<Vec<[f64; 2]>> {
+        let expected = "a non-empty array of pairs [sigma_position, sigma_heading]";
+        let items = match self.table.get(key) {
+            None => return Ok(vec![default]),
+            Some(toml::Value::Array(items)) if !items.is_empty() => items,
+            Some(other) => return Err(self.type_error(key, expected, other)),
+        };
+        items
+            .iter()
+            .enumerate()
+            .map(|(j, item)| {
+                let field = format!("{}[{}]", self.field(key), j + 1);
+                let pair = match item {
+                    toml::Value::Array(p) if p.len() == 2 => p,
+                    other => {
+                        return Err(ScenarioError::Type {
+                            field,
+                            expected: "a pair [sigma_position, sigma_heading]",
+                            found: kind(other),
+                        });
+                    }
+                };
+                let mut out = [0.0; 2];
+                for (c, (v, name)) in pair.iter().zip(["position", "heading"]).enumerate() {
+                    let f = format!("{field}.{name}");
+                    let x = Self::finite(f.clone(), v)?;
+                    range(f, x, x >= 0.0, ">= 0")?;
+                    out[c] = x;
+                }
+                Ok(out)
+            })
+            .collect()
+    }
+
+    /// The latency axis: absent (`[0]`), a non-empty array of integers, or `{ from, to }`
+    /// (inclusive); each in 0..=[`MAX_LATENCY`].
+    fn latency_axis(&self, key: &str) -> Result<Vec<usize>> {
+        let int = |field: String, v: &toml::Value| -> Result<usize> {
+            match v {
+                toml::Value::Integer(i) => usize::try_from(*i)
+                    .ok()
+                    .filter(|&d| d <= MAX_LATENCY)
+                    .ok_or(ScenarioError::OutOfRange {
+                        field,
+                        value: *i as f64,
+                        range: "an integer from 0 to 64 samples",
+                    }),
+                other => Err(ScenarioError::Type {
+                    field,
+                    expected: "an integer",
+                    found: kind(other),
+                }),
+            }
+        };
+        match self.table.get(key) {
+            None => Ok(vec![0]),
+            Some(toml::Value::Array(items)) if !items.is_empty() => items
+                .iter()
+                .enumerate()
+                .map(|(j, v)| int(format!("{}[{}]", self.field(key), j + 1), v))
+                .collect(),
+            Some(v @ toml::Value::Table(_)) => {
+                let r = self.sub(key, v)?;
+                r.deny_unknown(&["from", "to"], INT_RANGE_FIELDS)?;
+                let from = int(r.field("from"), r.required("from")?)?;
+                let to = int(r.field("to"), r.required("to")?)?;
+                if to < from {
+                    return Err(ScenarioError::OutOfRange {
+                        field: r.field("to"),
+                        value: to as f64,
+                        range: ">= from",
+                    });
+                }
+                Ok((from..=to).collect())
+            }
+            Some(other) => Err(self.type_error(
+                key,
+                "a non-empty array of integers or a range { from, to }",
+                other,
+            )),
+        }
     }
 }
