@@ -189,6 +189,32 @@ fn monte_carlo(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
+    #[cfg(feature = "robustness")]
+    g.bench_function("robustness_corridor_64_runs_sampled_1khz", |b| {
+        use sordalen::robustness::{self, Axes, Study};
+        use sordalen::scenario::Scenario;
+        // The corridor of the paper at 1 kHz for 30 s, the ideal plant, starts drawn in a box
+        // about q_0 and the default arrival tolerances (as the group's other bench): the
+        // robustness loop, which records only the statistics of a run.
+        let text = include_str!("../scenarios/corridor.toml")
+            .replace("duration = 40.0", "duration = 30.0")
+            .replace("mode = \"continuous\"", "mode = \"sampled\"")
+            + "[robustness]\nruns = 64\nstart = { distribution = \"box\", spread = [0.1, 0.1, 1.5] }\n";
+        let scenario = Scenario::from_toml(&text).expect("valid scenario");
+        let sweep = scenario.robustness().expect("a sweep").clone();
+        let study = Study::new(&scenario, &sweep);
+        let cells = Axes::of(&sweep).cells();
+        b.iter(|| {
+            robustness::run_sweep(
+                &study,
+                black_box(&cells),
+                RUNS,
+                black_box(7),
+                None,
+                &|| {},
+            )
+        })
+    });
     g.finish();
 }
 

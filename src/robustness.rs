@@ -3,8 +3,8 @@
 //! statistics a robot engineer asks for (proofs/robustness.md).
 //!
 //! The plant of a run ([`Imperfections`], each off by default):
-//! - pose-measurement noise, the model of [`crate::sim::Noise`]: ChaCha8, independent Gaussians
-//!   on x, y and θ at every sample, drawn in that order;
+//! - pose-measurement noise, the model of [`crate::sim::Noise`] with the run seed: ChaCha8,
+//!   independent Gaussians on x, y and θ at every sample, drawn in that order;
 //! - a command latency of d samples: the command computed at sample k is applied from sample
 //!   k + d (zero before the first);
 //! - a first-order actuator lag τ_a: u̇_a = (u_c − u_a)/τ_a, u_a(0) = 0, solved exactly for the
@@ -27,7 +27,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::circle;
-use crate::frame::error_frame;
+use crate::frame::{Frame, error_frame};
 use crate::law::{Gains, PointLaw};
 use crate::path::{Path, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
@@ -248,7 +248,8 @@ impl RunRecord {
 /// The nominal arc of leg i, in the frame of p_i (the circle of p_i's family through p_{i−1}).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegArc {
-    target: Pose<f64>,
+    /// The frame of p_i (its rotation computed once).
+    frame: Frame<f64>,
     /// p_{i−1} in the frame of p_i.
     x0: f64,
     y0: f64,
@@ -263,7 +264,7 @@ impl LegArc {
         let p = error_frame(prev, target);
         let rho2 = p.x_e * p.x_e + p.y_e * p.y_e;
         Self {
-            target: *target,
+            frame: Frame::new(*target),
             x0: p.x_e,
             y0: p.y_e,
             kappa: 2.0 * p.y_e / rho2,
@@ -277,7 +278,7 @@ impl LegArc {
     /// then the distance is the radial one |κρ² − 2y|/(|(κx, κy − 1)| + 1), else the nearer end's.
     #[must_use]
     pub fn distance(&self, q: &Pose<f64>) -> f64 {
-        let e = error_frame(q, &self.target);
+        let e = self.frame.error(q);
         let (x, y, k) = (e.x_e, e.y_e, self.kappa);
         let (x0, y0) = (self.x0, self.y0);
         let in_sector = x * x0 >= 0.0 && x0 * (x * (k * y0 - 1.0) - x0 * (k * y - 1.0)) >= 0.0;
@@ -359,8 +360,9 @@ struct RunSetup<'a> {
     n: usize,
 }
 
-/// The per-run draws: ChaCha8 seeded with the run seed, the start offset first, then the noise of
-/// every sample (x, y, θ).
+/// The start of a run, drawn from its own ChaCha8 stream, seeded with mix64 of the run seed; the
+/// noise of every sample (x, y, θ) comes from the stream seeded with the run seed itself, which is
+/// the simulator's `Noise` with that seed.
 fn draw_start(rng: &mut ChaCha8Rng, start: &Pose<f64>, spread: &StartSpread) -> Pose<f64> {
     let mut offset = [0.0; 3];
     match spread {
@@ -482,8 +484,12 @@ fn simulate_with<C: Controller>(
     spread: &StartSpread,
 ) -> (Pose<f64>, Pose<f64>, RunOutcome) {
     let imp = &setup.imperfections;
+    let start = draw_start(
+        &mut ChaCha8Rng::seed_from_u64(mix64(seed)),
+        &setup.start,
+        spread,
+    );
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let start = draw_start(&mut rng, &setup.start, spread);
     let noisy = imp.noise_position > 0.0 || imp.noise_heading > 0.0;
     let noise_p = Normal::new(0.0, imp.noise_position).ok();
     let noise_h = Normal::new(0.0, imp.noise_heading).ok();
@@ -537,8 +543,9 @@ fn simulate_with<C: Controller>(
                 all_reached &= reached;
                 leg_dev = 0.0;
                 leg_v = 0.0;
-                let target = setup.legs[i - 2].target;
-                leg_alpha0 = circle::eval(&error_frame(&q, &target)).alpha.abs();
+                leg_alpha0 = circle::eval(&setup.legs[i - 2].frame.error(&q))
+                    .alpha
+                    .abs();
             }
             if index >= 2 {
                 let d = setup.legs[index - 2].distance(&q);

@@ -1,0 +1,412 @@
+//! The robustness sweep (proofs/robustness.md): the plant model against the simulator and an
+//! independent transcription, the seeds, the distance to the path, the delay margin, the
+//! sampling bound, eq. (27), and `sordalen robustness` with its shards.
+#![cfg(feature = "cli")]
+
+mod common;
+use common::arc::distance_to_arc;
+use common::strategies::*;
+
+use std::fs;
+use std::path::Path as FsPath;
+use std::process::Command;
+
+use proptest::prelude::*;
+use sordalen::robustness::{
+    self, Axes, Cell, Imperfections, LegArc, RunRecord, Shard, Study, delay_margin, h_max,
+    run_seed,
+};
+use sordalen::scenario::Scenario;
+use sordalen::sequencer::Phase;
+use sordalen::sim::{self, Mode, Noise, Settings};
+use sordalen::{Pose, Sequencer, circle, error_frame, wrap_angle};
+
+const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// The corridor of Fig. 5 (scenarios/corridor.toml) sampled for 30 s, with `extra` appended
+/// (a `[robustness]` table, an `[arrival]` table).
+fn corridor(extra: &str) -> Scenario {
+    let text = fs::read_to_string(FsPath::new(ROOT).join("scenarios/corridor.toml"))
+        .expect("shipped corridor")
+        .replace("duration = 40.0", "duration = 30.0")
+        .replace("mode = \"continuous\"", "mode = \"sampled\"");
+    Scenario::from_toml(&format!("{text}\n{extra}")).expect("valid scenario")
+}
+
+/// Point stabilisation to the origin with the gains γ, k, from `start`, for `duration` at `step`.
+fn point(gamma: f64, k: f64, start: [f64; 3], duration: f64, step: f64, extra: &str) -> Scenario {
+    let text = format!(
+        "gains = {{ gamma = {gamma:?}, k = {k:?} }}\n\
+         start = {{ pose = [{:?}, {:?}, {:?}] }}\n\
+         waypoints = [{{ pose = [0.0, 0.0, 0.0] }}]\n\
+         simulation = {{ duration = {duration:?}, mode = \"sampled\", step = {step:?} }}\n{extra}",
+        start[0], start[1], start[2]
+    );
+    Scenario::from_toml(&text).unwrap_or_else(|e| panic!("{e}\n{text}"))
+}
+
+/// Every record of the sweep of `scenario`.
+fn sweep(scenario: &Scenario) -> (Vec<Cell>, Vec<RunRecord>) {
+    let sweep = scenario.robustness().expect("a [robustness] table");
+    let study = Study::new(scenario, sweep);
+    let cells = Axes::of(sweep).cells();
+    let records = robustness::run_sweep(&study, &cells, sweep.runs, sweep.seed, None, &|| {});
+    (cells, records)
+}
+
+/// Distances to a leg from the two formulas (the sector test by cross products against the
+/// oracle's angle about the centre) agree to this \[m\] in the 20 m box: measured 3.6e-15 over
+/// 4096 cases; both are the same radial formula inside the arc and the same end-point distances
+/// outside, so only rounding at the sector's edges differs, where the two are continuous.
+const DISTANCE_TOL: f64 = 1e-12;
+
+/// The deviation and the eq. (27) ratio from the simulator's samples against the loop's own: the
+/// two distance formulas differ by at most [`DISTANCE_TOL`], so the ratio by that over the bound
+/// (≥ ε = 1 mm): 1e-9 relative.
+const RATIO_RTOL: f64 = 1e-9;
+
+/// Checks proofs/robustness.md §1: with the ideal plant (no latency, factors 1, no lag) and the
+/// simulator's noise model, a run of the sweep is the simulator's sampled run with the same seed,
+/// bit for bit: the arrival time, the final pose, max |v|, max |ω|; its deviation from the path
+/// and its eq. (27) ratio are those of the simulator's samples, recomputed with the test's arc
+/// oracle. Over 3 noise levels × 4 runs of the corridor at 1 kHz and 20 ms, with starts drawn in a
+/// box.
+#[test]
+fn ideal_plant_is_the_simulators_sampled_run() {
+    let scenario = corridor(
+        "[arrival]\ndistance = 0.001\nheading = 0.001\n\
+         [robustness]\nruns = 4\nseed = 11\nperiod = [0.001, 0.02]\n\
+         noise = [[0.0, 0.0], [0.001, 0.001], [0.003, 0.002]]\n\
+         start = { distribution = \"box\", spread = [0.02, 0.02, 0.2] }\n",
+    );
+    let sw = scenario.robustness().expect("sweep");
+    let study = Study::new(&scenario, sw);
+    let path = scenario.path().expect("a path");
+    let poses = scenario.poses();
+    let k = scenario.gains().k();
+    let (cells, records) = sweep(&scenario);
+    assert_eq!(records.len(), 6 * 4);
+    for r in &records {
+        let cell = &cells[r.cell];
+        let imp = &cell.imperfections;
+        let config = study.config(imp);
+        let seq = Sequencer::new(path, scenario.gains(), config).expect("valid");
+        let settings = Settings {
+            duration: 30.0,
+            mode: Mode::Sampled {
+                period: cell.period,
+            },
+            noise: (imp.noise_position > 0.0).then_some(Noise {
+                seed: r.seed,
+                position: imp.noise_position,
+                heading: imp.noise_heading,
+            }),
+        };
+        let out = sim::run_path(seq, r.start, &settings).expect("runs");
+        let goal = scenario.goal();
+        let q = out.final_pose();
+        assert_eq!(r.arrival_time, out.arrival_time, "{r:?}");
+        assert_eq!(r.final_distance, (q.x - goal.x).hypot(q.y - goal.y));
+        assert_eq!(r.final_heading_error, wrap_angle(q.theta - goal.theta).abs());
+        assert_eq!(r.max_abs_v, out.max_abs_v());
+        assert_eq!(r.max_abs_omega, out.max_abs_omega());
+        let end = out.arrival_time.unwrap_or(f64::INFINITY);
+        let on_path: Vec<_> = out
+            .samples
+            .iter()
+            .filter(|s| s.index >= 2 && s.t <= end)
+            .collect();
+        let leg_distance = |q: &Pose<f64>, i: usize| {
+            let d = path.leg(i).expect("leg").d;
+            distance_to_arc(q, &poses[i - 2], &poses[i - 1], d)
+        };
+        let deviation = on_path
+            .iter()
+            .map(|s| {
+                (2..=poses.len())
+                    .map(|i| leg_distance(&s.pose, i))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max);
+        let got = r.max_deviation.expect("the corridor switches");
+        assert!((got - deviation).abs() <= DISTANCE_TOL, "{got} vs {deviation}");
+        let mut ratio = 0.0_f64;
+        for i in 2..=poses.len() {
+            let leg: Vec<_> = on_path.iter().filter(|s| s.index == i).collect();
+            let Some(first) = leg.first() else { continue };
+            let dev = leg
+                .iter()
+                .map(|s| leg_distance(&s.pose, i))
+                .fold(0.0, f64::max);
+            let v = leg
+                .iter()
+                .filter(|s| s.t < end)
+                .map(|s| s.command.v.abs())
+                .fold(0.0, f64::max);
+            let alpha0 = circle::eval(&error_frame(&first.pose, &poses[i - 1]))
+                .alpha
+                .abs();
+            let eps = path.eps(i - 1).expect("eps");
+            ratio = ratio.max(dev / (v * alpha0 / k + eps));
+        }
+        let got = r.eq27_ratio.expect("legs driven");
+        assert!((got - ratio).abs() <= RATIO_RTOL * ratio, "{got} vs {ratio}");
+    }
+}
+
+
+/// Checks proofs/robustness.md §2: the run seed changes with each of (master, cell, run), and the
+/// seeds of 200 cells × 500 runs under one master seed are all different.
+#[test]
+fn run_seed_depends_on_every_argument() {
+    let base = run_seed(7, 3, 5);
+    assert_ne!(base, run_seed(8, 3, 5));
+    assert_ne!(base, run_seed(7, 4, 5));
+    assert_ne!(base, run_seed(7, 3, 6));
+    assert_ne!(run_seed(0, 1, 0), run_seed(0, 0, 1));
+    let mut seeds: Vec<u64> = (0..200)
+        .flat_map(|c| (0..500).map(move |r| run_seed(1993, c, r)))
+        .collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    assert_eq!(seeds.len(), 200 * 500);
+}
+
+/// A small noisy sweep with every imperfection and a Gaussian start: 2 × 2 × 2 × 1 × 2 × 2 cells.
+fn small_sweep() -> Scenario {
+    corridor(
+        "[arrival]\ndistance = 0.001\nheading = 0.001\n\
+         [robustness]\nruns = 3\nseed = 5\nperiod = [0.01, 0.05]\n\
+         noise = [[0.0, 0.0], [0.002, 0.002]]\nlatency = [0, 1]\n\
+         s_omega = [0.9, 1.1]\ntau_a = [0.0, 0.03]\n\
+         start = { distribution = \"gaussian\", spread = [0.01, 0.01, 0.05] }\n",
+    )
+}
+
+/// Checks proofs/robustness.md §2: the records of a sweep (every imperfection on, noise and a
+/// drawn start) are the same, field for field and as runs.csv, on a rayon pool of one thread and
+/// of two, and the shards 1/3, 2/3, 3/3 hold every run once, with the same records.
+#[test]
+fn records_do_not_depend_on_threads_or_shards() {
+    let scenario = small_sweep();
+    let sw = scenario.robustness().expect("sweep");
+    let study = Study::new(&scenario, sw);
+    let cells = Axes::of(sw).cells();
+    let on = |threads: usize, shard: Option<Shard>| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool")
+            .install(|| robustness::run_sweep(&study, &cells, sw.runs, sw.seed, shard, &|| {}))
+    };
+    let one = on(1, None);
+    let two = on(2, None);
+    assert_eq!(one.len(), cells.len() * sw.runs);
+    assert_eq!(one, two);
+    assert_eq!(
+        robustness::runs_csv(&cells, &one),
+        robustness::runs_csv(&cells, &two)
+    );
+    let mut merged: Vec<RunRecord> = (1..=3)
+        .flat_map(|k| on(2, Some(Shard { k, n: 3 })))
+        .collect();
+    merged.sort_by_key(|r| (r.cell, r.run));
+    assert_eq!(merged, one);
+    // The sweep is not trivial: the imperfections change the outcome.
+    let finals: std::collections::BTreeSet<u64> =
+        one.iter().map(|r| r.final_distance.to_bits()).collect();
+    assert!(finals.len() > one.len() / 2);
+}
+
+/// Checks proofs/robustness.md §2: runs.csv reads back into the same records (every number in its
+/// round-trip form, empty fields for what does not apply).
+#[test]
+fn runs_csv_reads_back_exactly() {
+    let (cells, records) = sweep(&small_sweep());
+    let text = robustness::runs_csv(&cells, &records);
+    assert_eq!(robustness::parse_runs_csv(&text).expect("parses"), records);
+    assert!(robustness::parse_runs_csv(&text.replacen("cell,", "cel,", 1)).is_err());
+}
+
+/// Checks proofs/robustness.md §2: percentiles are nearest-rank: the smallest value with at least
+/// p % of the sample at or below it.
+#[test]
+fn percentiles_are_nearest_rank() {
+    let p = robustness::Percentiles::of((1..=200).rev().map(f64::from).collect()).expect("some");
+    assert_eq!((p.p50, p.p90, p.p99, p.max), (100.0, 180.0, 198.0, 200.0));
+    let p = robustness::Percentiles::of(vec![3.0]).expect("one");
+    assert_eq!((p.p50, p.p99, p.max), (3.0, 3.0, 3.0));
+    let p = robustness::Percentiles::of(vec![2.0, 1.0, 4.0, 3.0]).expect("four");
+    assert_eq!((p.p50, p.p90), (2.0, 4.0));
+    assert!(robustness::Percentiles::of(Vec::new()).is_none());
+}
+
+proptest! {
+    /// Checks proofs/robustness.md §3: the distance from a pose to the nominal arc of a leg, by the
+    /// sweep's sector test, is the test oracle's (the angle about the centre), to
+    /// [`DISTANCE_TOL`], for legs and poses in the 20 m box, straight legs included.
+    #[test]
+    fn distance_to_leg_matches_the_arc_oracle(
+        prev in pose_in_box(),
+        target in pose_in_box(),
+        q in pose_in_box(),
+        straight in proptest::bool::weighted(0.2),
+    ) {
+        let prev = if straight {
+            // On the x axis of the target's frame: the leg is a segment.
+            let e = error_frame(&prev, &target);
+            let (s, c) = target.theta.sin_cos();
+            Pose::new(target.x + c * e.x_e, target.y + s * e.x_e, prev.theta)
+        } else {
+            prev
+        };
+        let d = circle::eval(&error_frame(&prev, &target)).a;
+        let want = distance_to_arc(&q, &prev, &target, d);
+        let got = LegArc::new(&prev, &target).distance(&q);
+        prop_assert!((got - want).abs() <= DISTANCE_TOL, "{} vs {}", got, want);
+        // At the end points the distance is zero up to rounding.
+        prop_assert!(LegArc::new(&prev, &target).distance(&target) <= DISTANCE_TOL);
+        prop_assert!(LegArc::new(&prev, &target).distance(&prev) <= DISTANCE_TOL);
+    }
+}
+
+/// The alignment of the point law at its reference, from θ_e(0) = `theta0`, by the recursion of
+/// proofs/robustness.md §1 written out here: the command ω_j = −kθ_j until |θ_j| ≤ tol (then 0),
+/// delayed by `d` samples, lagged with τ (the exact mean over a sample and the exact end value),
+/// times s_ω; after the last non-zero command the lag's tail τ·s_ω·ω_a(1 − e^{−Δ/τ}). Returns
+/// the sample of arrival and the final θ.
+fn alignment(
+    theta0: f64,
+    k: f64,
+    h: f64,
+    steps: usize,
+    imp: &Imperfections,
+    tol: f64,
+) -> (Option<usize>, f64) {
+    let mut theta = theta0;
+    let mut commands: Vec<f64> = Vec::new();
+    let mut arrived = None;
+    let mut lagged = 0.0_f64;
+    let tau = imp.tau_a;
+    for j in 0..steps {
+        if arrived.is_none() && theta.abs() <= tol {
+            arrived = Some(j);
+        }
+        commands.push(if arrived.is_some() { 0.0 } else { -k * theta });
+        let target = if j >= imp.latency {
+            commands[j - imp.latency]
+        } else {
+            0.0
+        };
+        let mean = if tau > 0.0 {
+            let e = (-h / tau).exp();
+            let m = target + (lagged - target) * tau / h * (1.0 - e);
+            lagged = target + (lagged - target) * e;
+            m
+        } else {
+            target
+        };
+        theta = wrap_angle(theta + imp.s_omega * mean * h);
+        if let Some(a) = arrived {
+            if j >= a + imp.latency {
+                let left = (steps - j - 1) as f64 * h;
+                theta = wrap_angle(theta + imp.s_omega * lagged * tau * (1.0 - (-left / tau).exp()));
+                if tau == 0.0 {
+                    theta = wrap_angle(theta);
+                }
+                break;
+            }
+        }
+    }
+    (arrived, theta)
+}
+
+/// The heading of an alignment run agrees with [`alignment`] to this \[rad\]: the same arithmetic
+/// in another order, over up to 3000 samples; measured ≤ 2e-16 on the cases below.
+const ALIGNMENT_TOL: f64 = 1e-12;
+
+/// Checks proofs/robustness.md §1: latency, the turn-rate factor and the lag act on the commands
+/// as modelled: a point-law run that starts at its reference with a heading error is the linear
+/// alignment loop, and its arrival sample and final heading are those of the recursion written
+/// out in the test, for d ∈ {0, 1, 3}, s_ω ∈ {0.8, 1.2} and τ_a ∈ {0, 40 ms} at h = 10 ms.
+#[test]
+fn alignment_follows_the_plant_model() {
+    let (k, h) = (2.0, 0.01);
+    let (tol, duration) = (1e-3, 30.0);
+    let scenario = point(
+        1.0,
+        k,
+        [0.0, 0.0, 0.4],
+        duration,
+        h,
+        &format!(
+            "[arrival]\ndistance = 1e-6\nheading = {tol:?}\n\
+             [robustness]\nruns = 1\nlatency = [0, 1, 3]\ns_omega = [0.8, 1.2]\ntau_a = [0.0, 0.04]\n"
+        ),
+    );
+    let (cells, records) = sweep(&scenario);
+    let steps = (duration / h).ceil() as usize;
+    for r in &records {
+        let imp = cells[r.cell].imperfections;
+        let (arrived, theta) = alignment(0.4, k, h, steps, &imp, tol);
+        let t = arrived.map(|j| (j as f64 * h).min(duration));
+        assert_eq!(r.arrival_time, t, "{imp:?}");
+        assert!(t.is_some(), "{imp:?}: these cases are stable");
+        assert!(
+            (r.final_heading_error - theta.abs()).abs() <= ALIGNMENT_TOL,
+            "{imp:?}: {} vs {theta}",
+            r.final_heading_error
+        );
+        assert_eq!(r.final_distance, 0.0);
+    }
+}
+
+/// Checks proofs/robustness.md §6: the delay margin is sharp: with d samples of latency the
+/// alignment at its reference converges to the default tolerance √ε for kh = 0.95·c_d and does
+/// not for kh = 1.05·c_d, c_d = 2 sin(π/(2(2d + 1))), for d = 1..4 (at d = 0, c_0 = 2 is
+/// proofs/convergence.md §5), within 20000 samples. (With a coarse tolerance the unstable loop
+/// can "arrive" when a sample of its growing oscillation passes within it: at 1e-3 rad it does
+/// for d = 1, §6.)
+#[test]
+fn delay_margin_of_the_alignment_is_sharp() {
+    let k = 1.0;
+    for d in 1..=4 {
+        let c = delay_margin(k, d);
+        let (stable, unstable) = (0.95 * c, 1.05 * c);
+        let scenario = point(
+            0.1,
+            k,
+            [0.0, 0.0, 0.3],
+            20000.0 * stable,
+            stable,
+            &format!(
+                "[arrival]\ndistance = 1e-6\n\
+                 [robustness]\nruns = 1\nperiod = [{stable:?}, {unstable:?}]\nlatency = [{d}]\n"
+            ),
+        );
+        let (_, records) = sweep(&scenario);
+        assert!(records[0].arrived(), "d = {d}, kh = {stable}");
+        assert!(!records[1].arrived(), "d = {d}, kh = {unstable}");
+    }
+}
+
+/// Checks proofs/robustness.md §6: at a tolerance of 1e-3 rad the unstable alignment with d = 1,
+/// kh = 1.05·c_1, reports arrival (a sample passes within the tolerance; the arrival latches),
+/// and ends further from θ_n than it started.
+#[test]
+fn unstable_alignment_can_latch_arrival_at_a_coarse_tolerance() {
+    let k = 1.0;
+    let h = 1.05 * delay_margin(k, 1);
+    let scenario = point(
+        0.1,
+        k,
+        [0.0, 0.0, 0.3],
+        3000.0 * h,
+        h,
+        "[arrival]\ndistance = 1e-6\nheading = 1e-3\n[robustness]\nruns = 1\nlatency = [1]\n",
+    );
+    let (_, records) = sweep(&scenario);
+    assert!(records[0].arrived());
+    assert!(records[0].final_heading_error > 1e-3, "{:?}", records[0]);
+}
