@@ -543,9 +543,7 @@ fn simulate_with<C: Controller>(
                 all_reached &= reached;
                 leg_dev = 0.0;
                 leg_v = 0.0;
-                leg_alpha0 = circle::eval(&setup.legs[i - 2].frame.error(&q))
-                    .alpha
-                    .abs();
+                leg_alpha0 = circle::eval(&setup.legs[i - 2].frame.error(&q)).alpha.abs();
             }
             if index >= 2 {
                 let d = setup.legs[index - 2].distance(&q);

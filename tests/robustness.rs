@@ -13,11 +13,9 @@ use std::process::Command;
 
 use proptest::prelude::*;
 use sordalen::robustness::{
-    self, Axes, Cell, Imperfections, LegArc, RunRecord, Shard, Study, delay_margin, h_max,
-    run_seed,
+    self, Axes, Cell, Imperfections, LegArc, RunRecord, Shard, Study, delay_margin, h_max, run_seed,
 };
 use sordalen::scenario::Scenario;
-use sordalen::sequencer::Phase;
 use sordalen::sim::{self, Mode, Noise, Settings};
 use sordalen::{Pose, Sequencer, circle, error_frame, wrap_angle};
 
@@ -108,7 +106,10 @@ fn ideal_plant_is_the_simulators_sampled_run() {
         let q = out.final_pose();
         assert_eq!(r.arrival_time, out.arrival_time, "{r:?}");
         assert_eq!(r.final_distance, (q.x - goal.x).hypot(q.y - goal.y));
-        assert_eq!(r.final_heading_error, wrap_angle(q.theta - goal.theta).abs());
+        assert_eq!(
+            r.final_heading_error,
+            wrap_angle(q.theta - goal.theta).abs()
+        );
         assert_eq!(r.max_abs_v, out.max_abs_v());
         assert_eq!(r.max_abs_omega, out.max_abs_omega());
         let end = out.arrival_time.unwrap_or(f64::INFINITY);
@@ -130,7 +131,10 @@ fn ideal_plant_is_the_simulators_sampled_run() {
             })
             .fold(0.0, f64::max);
         let got = r.max_deviation.expect("the corridor switches");
-        assert!((got - deviation).abs() <= DISTANCE_TOL, "{got} vs {deviation}");
+        assert!(
+            (got - deviation).abs() <= DISTANCE_TOL,
+            "{got} vs {deviation}"
+        );
         let mut ratio = 0.0_f64;
         for i in 2..=poses.len() {
             let leg: Vec<_> = on_path.iter().filter(|s| s.index == i).collect();
@@ -151,10 +155,12 @@ fn ideal_plant_is_the_simulators_sampled_run() {
             ratio = ratio.max(dev / (v * alpha0 / k + eps));
         }
         let got = r.eq27_ratio.expect("legs driven");
-        assert!((got - ratio).abs() <= RATIO_RTOL * ratio, "{got} vs {ratio}");
+        assert!(
+            (got - ratio).abs() <= RATIO_RTOL * ratio,
+            "{got} vs {ratio}"
+        );
     }
 }
-
 
 /// Checks proofs/robustness.md §2: the run seed changes with each of (master, cell, run), and the
 /// seeds of 200 cells × 500 runs under one master seed are all different.
@@ -311,7 +317,8 @@ fn alignment(
         if let Some(a) = arrived {
             if j >= a + imp.latency {
                 let left = (steps - j - 1) as f64 * h;
-                theta = wrap_angle(theta + imp.s_omega * lagged * tau * (1.0 - (-left / tau).exp()));
+                theta =
+                    wrap_angle(theta + imp.s_omega * lagged * tau * (1.0 - (-left / tau).exp()));
                 if tau == 0.0 {
                     theta = wrap_angle(theta);
                 }
@@ -409,4 +416,377 @@ fn unstable_alignment_can_latch_arrival_at_a_coarse_tolerance() {
     let (_, records) = sweep(&scenario);
     assert!(records[0].arrived());
     assert!(records[0].final_heading_error > 1e-3, "{:?}", records[0]);
+}
+
+/// Checks proofs/robustness.md §7: the ideal point law (the gains of Fig. 4, 200 starts in a box
+/// of ±1 m about (1, 1) with any heading, 60 s) arrives in every run at h_max, 2h_max, 3h_max and
+/// 3.1h_max, and not in every run at 3.2h_max: the measured failure boundary lies between 3.1 and
+/// 3.2 times the proved h_max.
+#[test]
+fn point_law_fails_first_between_3_1_and_3_2_h_max() {
+    let (gamma, k) = (1.35, 4.60);
+    let hm = h_max(&sordalen::Gains::new(gamma, k).expect("gains"));
+    let factors = [1.0, 2.0, 3.0, 3.1, 3.2];
+    let periods: Vec<String> = factors.iter().map(|f| format!("{:?}", f * hm)).collect();
+    let scenario = point(
+        gamma,
+        k,
+        [1.0, 1.0, 0.0],
+        60.0,
+        hm,
+        &format!(
+            "[robustness]\nruns = 200\nseed = 4\nperiod = [{}]\n\
+             start = {{ distribution = \"box\", spread = [1.0, 1.0, 3.14159] }}\n",
+            periods.join(", ")
+        ),
+    );
+    let (cells, records) = sweep(&scenario);
+    for (c, f) in cells.iter().zip(factors) {
+        let arrived = records
+            .iter()
+            .filter(|r| r.cell == c.index && r.arrived())
+            .count();
+        if f <= 3.1 {
+            assert_eq!(arrived, 200, "{f} h_max");
+        } else {
+            assert!(arrived < 200, "{f} h_max: {arrived} of 200 arrive");
+        }
+    }
+}
+
+/// Checks proofs/robustness.md §7: the ideal corridor (the shipped robustness scenario's start
+/// box and tolerances, 50 runs) arrives in every run up to h = 0.48 s = 6.7h_max and in none at
+/// 0.5 s: the measured boundary lies between 6.7 and 6.9 times the proved h_max = 72.1 ms.
+#[test]
+fn corridor_fails_first_between_6_7_and_6_9_h_max() {
+    let scenario = corridor(
+        "[arrival]\ndistance = 0.001\nheading = 0.001\n\
+         [robustness]\nruns = 50\nseed = 4\nperiod = [0.0721, 0.144, 0.288, 0.36, 0.48, 0.5]\n\
+         start = { distribution = \"box\", spread = [0.02, 0.02, 0.1] }\n",
+    );
+    let hm = h_max(&scenario.gains());
+    assert!((hm - 0.0721).abs() < 1e-4);
+    let (cells, records) = sweep(&scenario);
+    for c in &cells {
+        let arrived = records
+            .iter()
+            .filter(|r| r.cell == c.index && r.arrived())
+            .count();
+        if c.period <= 0.48 {
+            assert_eq!(arrived, 50, "h = {}", c.period);
+        } else {
+            assert_eq!(arrived, 0, "h = {}", c.period);
+        }
+    }
+}
+
+/// Checks proofs/robustness.md §8: on the ideal plant (no noise, no latency, factors 1) the
+/// deviation from every leg of the corridor stays within the corrected eq. (27) bound
+/// V|α(0)|/k + ε_{i−1} (proofs/ERRATA.md §E5), with α(0) and V measured on the true trajectory,
+/// at h = 1, 10, 50, 100 and 200 ms, 40 drawn starts each; the largest ratio measured is 0.80.
+#[test]
+fn deviation_is_within_eq_27_on_the_ideal_plant() {
+    let scenario = corridor(
+        "[arrival]\ndistance = 0.001\nheading = 0.001\n\
+         [robustness]\nruns = 40\nseed = 27\nperiod = [0.001, 0.01, 0.05, 0.1, 0.2]\n\
+         start = { distribution = \"box\", spread = [0.02, 0.02, 0.1] }\n",
+    );
+    let (_, records) = sweep(&scenario);
+    let worst = records
+        .iter()
+        .map(|r| r.eq27_ratio.expect("legs"))
+        .fold(0.0, f64::max);
+    assert!(worst <= 1.0, "deviation / bound = {worst}");
+    assert!(worst > 0.3, "the bound is exercised: {worst}");
+}
+
+/// Checks proofs/robustness.md §8: the bound is not claimed off the ideal plant: an actuator
+/// mismatch (s_v, s_ω ∈ {0.9, 1.1}) breaks α̇ = −kα, on which it rests, and the corridor at 1 kHz
+/// then deviates beyond it in some run (measured up to 1.42 times).
+#[test]
+fn eq_27_bound_fails_under_actuator_mismatch() {
+    let scenario = corridor(
+        "[arrival]\ndistance = 0.001\nheading = 0.001\n\
+         [robustness]\nruns = 40\nseed = 27\nperiod = [0.001]\n\
+         s_v = [0.9, 1.1]\ns_omega = [0.9, 1.1]\n\
+         start = { distribution = \"box\", spread = [0.02, 0.02, 0.1] }\n",
+    );
+    let (_, records) = sweep(&scenario);
+    let worst = records
+        .iter()
+        .map(|r| r.eq27_ratio.expect("legs"))
+        .fold(0.0, f64::max);
+    assert!(worst > 1.0, "deviation / bound = {worst}");
+}
+
+/// Checks proofs/robustness.md §2: the `[robustness]` table: lists, ranges (linear, log, the
+/// latency's integers), defaults from the scenario, and errors that name the field.
+#[test]
+fn robustness_table_parses_and_names_bad_fields() {
+    let ok = corridor(
+        "[robustness]\nruns = 3\nperiod = { from = 0.001, to = 0.1, steps = 3, scale = \"log\" }\n\
+         latency = { from = 1, to = 3 }\ns_v = { from = 0.9, to = 1.1, steps = 3 }\n",
+    );
+    let sw = ok.robustness().expect("sweep");
+    assert_eq!(sw.latency, vec![1, 2, 3]);
+    assert_eq!(sw.period.len(), 3);
+    assert!((sw.period[1] - 0.01).abs() < 1e-15 && sw.period[2] == 0.1);
+    assert_eq!(sw.s_v, vec![0.9, 1.0, 1.1]);
+    assert_eq!(sw.s_omega, vec![1.0]);
+    assert_eq!(sw.noise, vec![[0.0, 0.0]]);
+    assert_eq!(sw.cells(), 27);
+    assert_eq!(
+        sw.heatmap,
+        [
+            sordalen::scenario::Axis::Period,
+            sordalen::scenario::Axis::Latency
+        ]
+    );
+    let text = fs::read_to_string(FsPath::new(ROOT).join("scenarios/robustness_corridor.toml"))
+        .expect("shipped");
+    for (bad, field) in [
+        ("runs = 200", "robustness.runs"),
+        (
+            "period = [0.001, 0.01, 0.05, 0.1, 0.2]",
+            "robustness.period[2]",
+        ),
+        (
+            "noise = [[0.0, 0.0], [0.001, 0.001], [0.01, 0.01]]",
+            "robustness.noise[1].heading",
+        ),
+        ("latency = { from = 0, to = 2 }", "robustness.latency.to"),
+        ("s_v = [0.9, 1.0, 1.1]", "robustness.s_v[1]"),
+        ("heatmap = [\"period\", \"noise\"]", "robustness.heatmap"),
+        ("seed = 1993", "robustness.sede"),
+    ] {
+        let replacement = match field {
+            "robustness.runs" => "runs = 0",
+            "robustness.period[2]" => "period = [0.001, 1.0]",
+            "robustness.noise[1].heading" => "noise = [[0.0, -1.0]]",
+            "robustness.latency.to" => "latency = { from = 0, to = 65 }",
+            "robustness.s_v[1]" => "s_v = [0.0]",
+            "robustness.heatmap" => "heatmap = [\"period\", \"period\"]",
+            _ => "sede = 1993",
+        };
+        let e = Scenario::from_toml(&text.replace(bad, replacement))
+            .expect_err(field)
+            .to_string();
+        assert!(e.starts_with(&format!("{field}: ")), "{e}");
+    }
+}
+
+/// The result of one run of the binary: exit code, stdout, stderr.
+fn sordalen(args: &[&std::ffi::OsStr]) -> (Option<i32>, String, String) {
+    let out = Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A small sweep of the corridor as a file: 2 periods × 2 noise levels × 2 latencies, 4 runs.
+const SMALL: &str = "[arrival]\ndistance = 0.001\nheading = 0.001\n\
+    [robustness]\nruns = 4\nseed = 9\nperiod = [0.02, 0.1]\n\
+    noise = [[0.0, 0.0], [0.002, 0.002]]\nlatency = [0, 1]\n\
+    start = { distribution = \"box\", spread = [0.02, 0.02, 0.1] }\n";
+
+fn small_file(dir: &FsPath) -> std::path::PathBuf {
+    let text = fs::read_to_string(FsPath::new(ROOT).join("scenarios/corridor.toml"))
+        .expect("shipped corridor")
+        .replace("duration = 40.0", "duration = 30.0")
+        .replace("mode = \"continuous\"", "mode = \"sampled\"");
+    let file = dir.join("small.toml");
+    fs::write(&file, format!("{text}\n{SMALL}")).expect("written");
+    file
+}
+
+/// The outputs of `sordalen robustness`.
+const OUTPUTS: [&str; 3] = ["runs.csv", "cells.json", "robustness.svg"];
+
+/// Checks proofs/robustness.md §2: `sordalen robustness` writes runs.csv (one line per run),
+/// cells.json and robustness.svg and prints the table; the shards 1/3, 2/3 and 3/3, merged in any
+/// order, give the three files byte for byte, and the same table.
+#[test]
+fn merged_shards_equal_the_whole_sweep_byte_for_byte() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let file = small_file(tmp.path());
+    let dir = |name: &str| tmp.path().join(name);
+    let run = |args: &[&str]| {
+        let mut all: Vec<&std::ffi::OsStr> = vec!["robustness".as_ref()];
+        all.extend(args.iter().map(|a| std::ffi::OsStr::new(*a)));
+        let (code, stdout, stderr) = sordalen(&all);
+        assert_eq!(code, Some(0), "{stderr}");
+        stdout
+    };
+    let f = file.to_str().expect("utf-8");
+    let whole = dir("whole");
+    let table = run(&[f, "--out", whole.to_str().expect("utf-8")]);
+    for k in 1..=3 {
+        let d = dir(&format!("s{k}"));
+        run(&[
+            f,
+            "--out",
+            d.to_str().expect("utf-8"),
+            "--shard",
+            &format!("{k}/3"),
+        ]);
+    }
+    let merged = dir("merged");
+    let (s1, s2, s3) = (dir("s1"), dir("s2"), dir("s3"));
+    let merged_table = run(&[
+        "merge",
+        s3.to_str().expect("utf-8"),
+        s1.to_str().expect("utf-8"),
+        s2.to_str().expect("utf-8"),
+        "--out",
+        merged.to_str().expect("utf-8"),
+    ]);
+    for name in OUTPUTS {
+        let a = fs::read(whole.join(name)).expect("whole output");
+        let b = fs::read(merged.join(name)).expect("merged output");
+        assert!(a == b, "{name} differs after the merge");
+    }
+    assert_eq!(
+        table.replace(whole.to_str().expect("utf-8"), "DIR"),
+        merged_table.replace(merged.to_str().expect("utf-8"), "DIR")
+    );
+    let csv = fs::read_to_string(whole.join("runs.csv")).expect("runs.csv");
+    assert_eq!(csv.lines().count(), 1 + 8 * 4);
+    let shard_lines: usize = (1..=3)
+        .map(|k| {
+            fs::read_to_string(dir(&format!("s{k}")).join("runs.csv"))
+                .expect("shard csv")
+                .lines()
+                .count()
+                - 1
+        })
+        .sum();
+    assert_eq!(shard_lines, 8 * 4);
+    let report: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(whole.join("cells.json")).expect("json"))
+            .expect("valid json");
+    assert_eq!(report["cells"].as_array().expect("cells").len(), 8);
+    assert!(report["shard"].is_null());
+    assert!(table.contains("success") && table.contains("32 runs in 8 cells"));
+}
+
+/// Checks proofs/robustness.md §2: bad input exits with code 2 and one line naming the field, and
+/// writes nothing: no `[robustness]` table, `--runs 0`, `--shard 4/3`, a bad value in the table;
+/// a merge of an incomplete set of shards, of shards of another sweep, or of a directory without
+/// cells.json.
+#[test]
+fn bad_robustness_input_exits_2_naming_the_field_and_writes_nothing() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let file = small_file(tmp.path());
+    let f = file.to_str().expect("utf-8");
+    let plain = FsPath::new(ROOT).join("scenarios/corridor.toml");
+    let bad_table = tmp.path().join("bad.toml");
+    fs::write(
+        &bad_table,
+        fs::read_to_string(&file)
+            .expect("small")
+            .replace("latency = [0, 1]", "latency = [0, -1]"),
+    )
+    .expect("written");
+    let out = tmp.path().join("never");
+    let o = out.to_str().expect("utf-8");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![plain.to_str().expect("utf-8"), "--out", o],
+            "robustness: missing",
+        ),
+        (vec![f, "--runs", "0", "--out", o], "--runs"),
+        (vec![f, "--shard", "4/3", "--out", o], "--shard"),
+        (
+            vec![bad_table.to_str().expect("utf-8"), "--out", o],
+            "robustness.latency[2]: ",
+        ),
+    ];
+    for (args, needle) in cases {
+        let mut all: Vec<&std::ffi::OsStr> = vec!["robustness".as_ref()];
+        all.extend(args.iter().map(|a| std::ffi::OsStr::new(*a)));
+        let (code, _, stderr) = sordalen(&all);
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(needle) && stderr.lines().count() == 1,
+            "{stderr}"
+        );
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+    // Shards: 1/3 and 2/3 of the sweep, and 3/3 of a sweep with another seed.
+    let shard = |k: usize, file: &str, name: &str| {
+        let d = tmp.path().join(name);
+        let args = [
+            "robustness",
+            file,
+            "--out",
+            d.to_str().expect("utf-8"),
+            "--shard",
+            &format!("{k}/3"),
+        ];
+        let (code, _, stderr) = sordalen(&args.map(std::ffi::OsStr::new));
+        assert_eq!(code, Some(0), "{stderr}");
+        d
+    };
+    let other = tmp.path().join("other.toml");
+    fs::write(
+        &other,
+        fs::read_to_string(&file)
+            .expect("small")
+            .replace("seed = 9", "seed = 10"),
+    )
+    .expect("written");
+    let s1 = shard(1, f, "s1");
+    let s2 = shard(2, f, "s2");
+    let foreign = shard(3, other.to_str().expect("utf-8"), "s3");
+    let empty = tmp.path().join("empty");
+    fs::create_dir(&empty).expect("dir");
+    for (dirs, needle) in [
+        (vec![&s1, &s2], "not the shards"),
+        (vec![&s1, &s2, &foreign], "another sweep"),
+        (vec![&s1, &s1, &s2], "given twice"),
+        (vec![&s1, &empty], "cells.json"),
+    ] {
+        let mut all: Vec<&std::ffi::OsStr> = vec!["robustness".as_ref(), "merge".as_ref()];
+        all.extend(dirs.iter().map(|d| d.as_os_str()));
+        all.extend(["--out".as_ref(), out.as_os_str()]);
+        let (code, _, stderr) = sordalen(&all);
+        assert_eq!(code, Some(2), "{stderr}");
+        assert!(stderr.contains(needle), "{stderr}");
+        assert!(!out.exists());
+    }
+}
+
+/// Checks proofs/robustness.md §5: robustness.svg is one SVG document with the success rate of
+/// every pair of the heat map's axes written in its square, the proved h_max marked when the
+/// period is an axis, and the two distribution panels.
+#[test]
+fn figure_labels_every_map_square_and_marks_h_max() {
+    let scenario = small_sweep();
+    let sw = scenario.robustness().expect("sweep");
+    let study = Study::new(&scenario, sw);
+    let cells = Axes::of(sw).cells();
+    let records = robustness::run_sweep(&study, &cells, sw.runs, sw.seed, None, &|| {});
+    let header = robustness::Header::new("small.toml", &scenario, sw);
+    let report = robustness::Report::new(header, None, &records);
+    let svg = robustness::figure::svg(&report).expect("drawn");
+    let doc = roxmltree::Document::parse(&svg).expect("valid XML");
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or("").trim().to_owned())
+        .collect();
+    // period × noise: 2 × 2 squares, each labelled with its rate.
+    let rates = texts.iter().filter(|t| t.ends_with(" %")).count();
+    assert_eq!(rates, 4, "{texts:?}");
+    assert!(
+        texts.iter().any(|t| t.starts_with("h_max = 72.1 ms")),
+        "{texts:?}"
+    );
+    assert!(texts.iter().any(|t| t.starts_with("final distance")));
+    assert!(texts.iter().any(|t| t.starts_with("arrival time")));
 }

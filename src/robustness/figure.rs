@@ -47,7 +47,11 @@ fn text(area: &Area<'_>, s: &str, at: (i32, i32), size: f64, pos: Pos) -> Result
 
 /// The colour of a success rate r in [0, 1]: red, through yellow, to green.
 fn ramp(r: f64) -> RGBColor {
-    let stops = [(215.0, 48.0, 39.0), (254.0, 224.0, 139.0), (26.0, 152.0, 80.0)];
+    let stops = [
+        (215.0, 48.0, 39.0),
+        (254.0, 224.0, 139.0),
+        (26.0, 152.0, 80.0),
+    ];
     let r = r.clamp(0.0, 1.0) * 2.0;
     let (a, b, f) = if r <= 1.0 {
         (stops[0], stops[1], r)
@@ -119,8 +123,8 @@ pub fn svg(report: &Report) -> Result<String, FigureError> {
     let height = panel2_top + PANEL_HEIGHT + 80;
     let mut buf = String::new();
     {
-        let root = SVGBackend::with_string(&mut buf, (WIDTH as u32, height as u32))
-            .into_drawing_area();
+        let root =
+            SVGBackend::with_string(&mut buf, (WIDTH as u32, height as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         text(
             &root,
@@ -190,8 +194,11 @@ fn heat_map(root: &Area<'_>, report: &Report, [a, b]: [Axis; 2]) -> Result<(), F
             };
             root.draw(&Rectangle::new([(x0, y0), (x1, y0 + ROW)], color.filled()))
                 .map_err(err)?;
-            root.draw(&Rectangle::new([(x0, y0), (x1, y0 + ROW)], WHITE.stroke_width(2)))
-                .map_err(err)?;
+            root.draw(&Rectangle::new(
+                [(x0, y0), (x1, y0 + ROW)],
+                WHITE.stroke_width(2),
+            ))
+            .map_err(err)?;
             text(
                 root,
                 &label,
@@ -214,7 +221,11 @@ fn heat_map(root: &Area<'_>, report: &Report, [a, b]: [Axis; 2]) -> Result<(), F
     }
     text(
         root,
-        &format!("{} (columns); cells: runs that arrived within {} s", axis_title(a), h.duration),
+        &format!(
+            "{} (columns); cells: runs that arrived within {} s",
+            axis_title(a),
+            h.duration
+        ),
         ((MAP_LEFT + MAP_RIGHT) / 2, bottom + 40),
         16.0,
         Pos::new(HPos::Center, VPos::Center),
@@ -240,7 +251,10 @@ fn heat_map(root: &Area<'_>, report: &Report, [a, b]: [Axis; 2]) -> Result<(), F
             dashed(root, x, MAP_TOP - 8, bottom + 4, HMAX)?;
             text(
                 root,
-                &format!("h_max = {:.1} ms (proved, convergence.md §5)", h.h_max * 1e3),
+                &format!(
+                    "h_max = {:.1} ms (proved, convergence.md §5)",
+                    h.h_max * 1e3
+                ),
                 (x + 6, MAP_TOP - 14),
                 15.0,
                 Pos::new(HPos::Left, VPos::Center),
