@@ -790,3 +790,73 @@ fn figure_labels_every_map_square_and_marks_h_max() {
     assert!(texts.iter().any(|t| t.starts_with("final distance")));
     assert!(texts.iter().any(|t| t.starts_with("arrival time")));
 }
+
+/// One sample of the lagged actuators from u_a(0) = `u0` towards the held `uc` over `h`, by the
+/// sweep's step: the arc of the mean of u_a over the sample.
+fn mean_arc_step(q: Pose<f64>, u0: (f64, f64), uc: (f64, f64), tau: f64, h: f64) -> Pose<f64> {
+    let (_, mean) = robustness::lag_factors(tau, h);
+    let u = sordalen::Command {
+        v: uc.0 + (u0.0 - uc.0) * mean,
+        omega: uc.1 + (u0.1 - uc.1) * mean,
+    };
+    q.advance(u, h)
+}
+
+/// The same sample by 2¹⁶ substeps, each the arc of its own exact mean: the exact solution to
+/// O(h²/2¹⁶).
+fn fine_step(q: Pose<f64>, u0: (f64, f64), uc: (f64, f64), tau: f64, h: f64) -> Pose<f64> {
+    let n = 1 << 16;
+    let dt = h / n as f64;
+    let mut q = q;
+    let mut u = u0;
+    let (decay, _) = robustness::lag_factors(tau, dt);
+    for _ in 0..n {
+        q = mean_arc_step(q, u, uc, tau, dt);
+        u = (uc.0 + (u.0 - uc.0) * decay, uc.1 + (u.1 - uc.1) * decay);
+    }
+    q
+}
+
+/// Checks proofs/robustness.md §1: the lag's step between samples is exact in θ (to the rounding
+/// of the reference) and its position error against the exact solution is below
+/// [`LAG_POSITION_RTOL`]·(V|Δω| + W|Δv|)·h², V and W the largest |v| and |ω| of the sample, over
+/// the cases below (τ from h/10 to 10h, |v| ≤ 1 m/s, |ω| ≤ 3 rad/s, h = 1 ms to 0.2 s).
+#[test]
+fn lag_step_is_exact_in_heading_with_a_second_order_position_error() {
+    let mut worst = 0.0_f64;
+    for &h in &[1e-3, 1e-2, 0.2] {
+        for &tau in &[0.1 * h, h, 10.0 * h] {
+            for &(u0, uc) in &[
+                ((0.0, 0.0), (0.5, 2.0)),
+                ((1.0, -3.0), (-0.5, 3.0)),
+                ((0.3, 1.0), (0.3, -1.0)),
+                ((-1.0, 0.5), (1.0, 0.5)),
+            ] {
+                let q = Pose::new(0.3, -0.2, 0.7);
+                let a = mean_arc_step(q, u0, uc, tau, h);
+                let b = fine_step(q, u0, uc, tau, h);
+                assert!(
+                    (a.theta - b.theta).abs() <= FINE_THETA_TOL,
+                    "θ: {a:?} vs {b:?}"
+                );
+                let v = f64::max(u0.0.abs(), uc.0.abs());
+                let w = f64::max(u0.1.abs(), uc.1.abs());
+                let scale = (v * (uc.1 - u0.1).abs() + w * (uc.0 - u0.0).abs()) * h * h;
+                let err = (a.x - b.x).hypot(a.y - b.y);
+                worst = worst.max(err / scale);
+                assert!(
+                    err <= LAG_POSITION_RTOL * scale,
+                    "h = {h}, τ = {tau}: {err:e}"
+                );
+            }
+        }
+    }
+    assert!(worst > 0.0);
+}
+
+/// The rounding of the reference's heading: 2¹⁶ additions to |θ| < 4, each rounded by ε/2·4.
+const FINE_THETA_TOL: f64 = 65536.0 * 2.0 * f64::EPSILON;
+
+/// The position error of the lag's step over (V|Δω| + W|Δv|)h²: measured up to 0.052 over the 36
+/// cases of the test; twice that.
+const LAG_POSITION_RTOL: f64 = 0.1;
