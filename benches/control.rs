@@ -193,10 +193,11 @@ fn monte_carlo(c: &mut Criterion) {
     g.bench_function("robustness_corridor_64_runs_sampled_1khz", |b| {
         use sordalen::robustness::{self, Axes, Study};
         use sordalen::scenario::Scenario;
-        // The corridor of the paper at 1 kHz for 30 s, the ideal plant, starts drawn in a box
-        // about q_0 and the default arrival tolerances (as the group's other bench): the
-        // robustness loop, which records only the statistics of a run.
+        // The corridor of the paper at 1 kHz for 30 s, the ideal plant, the default arrival
+        // tolerances and starts drawn in the box of the group's other bench (x, y in [0.8, 1.0],
+        // θ in [−1.5, 1.5]): the robustness loop, which records only the statistics of a run.
         let text = include_str!("../scenarios/corridor.toml")
+            .replace("pose = [0.9, 0.9, 0.5]", "pose = [0.9, 0.9, 0.0]")
             .replace("duration = 40.0", "duration = 30.0")
             .replace("mode = \"continuous\"", "mode = \"sampled\"")
             + "[robustness]\nruns = 64\nstart = { distribution = \"box\", spread = [0.1, 0.1, 1.5] }\n";

@@ -282,11 +282,14 @@ impl LegArc {
         let (x, y, k) = (e.x_e, e.y_e, self.kappa);
         let (x0, y0) = (self.x0, self.y0);
         let in_sector = x * x0 >= 0.0 && x0 * (x * (k * y0 - 1.0) - x0 * (k * y - 1.0)) >= 0.0;
+        // Square roots rather than `hypot`: every term is bounded by the path's and the pose's
+        // coordinates (|x|, |y| ≤ 1e12 m after saturation, κ ≤ 2/ρ₀), far from overflow.
         if in_sector {
-            let w = (k * x).hypot(k * y - 1.0);
+            let w = ((k * x) * (k * x) + (k * y - 1.0) * (k * y - 1.0)).sqrt();
             (k * (x * x + y * y) - 2.0 * y).abs() / (w + 1.0)
         } else {
-            (x - x0).hypot(y - y0).min(x.hypot(y))
+            let (dx, dy) = (x - x0, y - y0);
+            (dx * dx + dy * dy).min(x * x + y * y).sqrt()
         }
     }
 }
@@ -388,6 +391,8 @@ fn draw_start(rng: &mut ChaCha8Rng, start: &Pose<f64>, spread: &StartSpread) -> 
 /// The state of the actuators: the delay line and the lag.
 struct Actuators {
     line: [Command<f64>; MAX_LATENCY + 1],
+    /// The slot the next command goes to.
+    head: usize,
     latency: usize,
     /// The lag state u_a (before the factors s_v, s_ω).
     lagged: Command<f64>,
@@ -405,6 +410,7 @@ impl Actuators {
         let (decay, mean) = lag_factors(imp.tau_a, period);
         Self {
             line: [Command::default(); MAX_LATENCY + 1],
+            head: 0,
             latency: imp.latency.min(MAX_LATENCY),
             lagged: Command::default(),
             tau: imp.tau_a,
@@ -418,10 +424,15 @@ impl Actuators {
 
     /// Takes the command of sample `k` and returns the command the cart executes until the next
     /// sample, over `dt` \[s\]: the mean over the sample of the lag's output, times the factors.
-    fn apply(&mut self, k: usize, u: Command<f64>, dt: f64) -> Command<f64> {
-        let size = self.latency + 1;
-        self.line[k % size] = u;
-        let delayed = self.line[(k + 1) % size];
+    fn apply(&mut self, u: Command<f64>, dt: f64) -> Command<f64> {
+        // Slot j mod (d + 1) takes u_j; the next slot, (j − d) mod (d + 1), holds u_{j−d}.
+        self.line[self.head] = u;
+        self.head = if self.head == self.latency {
+            0
+        } else {
+            self.head + 1
+        };
+        let delayed = self.line[self.head];
         let held = if self.tau > 0.0 {
             let (decay, mean) = if dt == self.period {
                 (self.decay, self.mean)
@@ -550,12 +561,21 @@ fn simulate_with<C: Controller>(
                 leg_dev = leg_dev.max(d);
                 let m = out.max_deviation.unwrap_or(0.0);
                 if d > m || out.max_deviation.is_none() {
-                    // The distance to the whole path is at most d: only then can it raise m.
-                    let whole = setup
-                        .legs
-                        .iter()
-                        .map(|l| l.distance(&q))
-                        .fold(f64::INFINITY, f64::min);
+                    // The distance to the whole path is at most d, so only then can it raise m;
+                    // it does not once any leg is within m (the neighbours first).
+                    let i = index - 2;
+                    let order = [i + 1, i.wrapping_sub(1)]
+                        .into_iter()
+                        .chain((0..setup.legs.len()).filter(|&j| j + 1 < i || j > i + 1));
+                    let mut whole = d;
+                    for j in order {
+                        if let Some(leg) = setup.legs.get(j) {
+                            whole = whole.min(leg.distance(&q));
+                            if whole <= m {
+                                break;
+                            }
+                        }
+                    }
                     out.max_deviation = Some(m.max(whole));
                 }
             }
@@ -569,7 +589,7 @@ fn simulate_with<C: Controller>(
             break;
         }
         let dt = ((k + 1) as f64 * h).min(setup.duration) - t;
-        let exec = act.apply(k, command, dt);
+        let exec = act.apply(command, dt);
         if index >= 2 && arrived_at.is_none() {
             leg_v = leg_v.max(exec.v.abs());
         }
