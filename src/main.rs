@@ -1126,10 +1126,14 @@ fn robustness(
     };
     let mut sweep = sweep.clone();
     if let Some(n) = runs {
-        if n == 0 || n > scenario::MAX_RUNS_PER_CELL {
+        let cells = sweep.cells();
+        if n == 0 || n > scenario::MAX_RUNS_PER_CELL || n.saturating_mul(cells) > scenario::MAX_RUNS
+        {
             return Err(input(anyhow!(
-                "--runs: {n} is out of range (an integer from 1 to {})",
-                scenario::MAX_RUNS_PER_CELL
+                "--runs: {n} is out of range (an integer from 1 to {}, and at most {:e} runs \
+                 in all: the sweep has {cells} cells)",
+                scenario::MAX_RUNS_PER_CELL,
+                scenario::MAX_RUNS as f64
             )));
         }
         sweep.runs = n;
@@ -1141,9 +1145,7 @@ fn robustness(
     let header = Header::new(&name, &scenario, &sweep);
     let study = Study::new(&scenario, &sweep);
     let cells = header.axes.cells();
-    let total = (0..cells.len() * sweep.runs)
-        .filter(|&j| shard.is_none_or(|s| s.contains(j)))
-        .count();
+    let total = rob::shard_len(cells.len() * sweep.runs, shard);
     let bar = progress(total);
     let records = rob::run_sweep(&study, &cells, sweep.runs, sweep.seed, shard, &|| {
         bar.inc(1)
@@ -1173,14 +1175,12 @@ fn robustness_merge(dirs: &[PathBuf], out: &FsPath) -> Result<(), Failure> {
     let mut records = Vec::new();
     for dir in dirs {
         let (h, shard, rs) = read_shard(dir)?;
-        if let Some(first) = &header {
-            if *first != h {
-                return Err(input(anyhow!(
-                    "{}: cells.json describes another sweep than {}",
-                    dir.display(),
-                    dirs[0].display()
-                )));
-            }
+        if header.as_ref().is_some_and(|first| *first != h) {
+            return Err(input(anyhow!(
+                "{}: cells.json describes another sweep than {}",
+                dir.display(),
+                dirs[0].display()
+            )));
         }
         if seen.contains(&shard) {
             return Err(input(anyhow!(

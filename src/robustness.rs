@@ -804,6 +804,18 @@ impl Shard {
     }
 }
 
+/// The first global run index of `shard` (all runs if `None`) and the stride between its runs.
+fn first_and_stride(shard: Option<Shard>) -> (usize, usize) {
+    shard.map_or((0, 1), |s| (s.k - 1, s.n))
+}
+
+/// How many of `total` runs `shard` (all if `None`) holds.
+#[must_use]
+pub fn shard_len(total: usize, shard: Option<Shard>) -> usize {
+    let (first, stride) = first_and_stride(shard);
+    total.saturating_sub(first).div_ceil(stride)
+}
+
 /// Runs every run of `cells` (of this shard, if any), in parallel on the current rayon pool, and
 /// returns the records in the order (cell, run), whatever the number of threads. `tick` is called
 /// once per finished run (for a progress bar).
@@ -816,16 +828,13 @@ pub fn run_sweep(
     shard: Option<Shard>,
     tick: &(dyn Fn() + Sync),
 ) -> Vec<RunRecord> {
-    let jobs: Vec<(usize, usize)> = cells
-        .iter()
-        .enumerate()
-        .flat_map(|(c, _)| (0..runs).map(move |r| (c, r)))
-        .filter(|&(c, r)| shard.is_none_or(|s| s.contains(c * runs + r)))
-        .collect();
-    jobs.par_iter()
-        .with_min_len(1)
-        .map(|&(c, r)| {
-            let rec = simulate(study, &cells[c], master, r);
+    let total = cells.len() * runs;
+    let (first, stride) = first_and_stride(shard);
+    (0..shard_len(total, shard))
+        .into_par_iter()
+        .map(|m| {
+            let j = first + m * stride;
+            let rec = simulate(study, &cells[j / runs], master, j % runs);
             tick();
             rec
         })

@@ -32,6 +32,9 @@
 //! with the law of Section II ([`sim::run_point`]). Sampled runs may add measurement noise:
 //! `noise = { seed = 1, position = 0.001, heading = 0.001 }` under `[simulation]`.
 //!
+//! An optional `[robustness]` table describes a Monte Carlo sweep over plant imperfections for
+//! the `robustness` module ([`Sweep`], proofs/robustness.md).
+//!
 //! Validation is complete at [`Scenario::from_toml`] (which ends with [`Scenario::validate`]):
 //! unknown fields, missing fields, wrong types, NaN and infinities, out-of-range values, steps the
 //! simulator cannot resolve, derived quantities that overflow, and every [`PathError`] are
@@ -1206,6 +1209,10 @@ pub const MAX_CELLS: usize = 100_000;
 /// The most runs per cell of a `[robustness]` sweep.
 pub const MAX_RUNS_PER_CELL: usize = 10_000_000;
 
+/// The most runs a `[robustness]` sweep may have in all (cells × runs per cell): a million-run
+/// study is a thousandth of it; each run's record is about 250 bytes of runs.csv.
+pub const MAX_RUNS: usize = 1_000_000_000;
+
 /// The longest command latency of a `[robustness]` sweep \[samples\].
 pub const MAX_LATENCY: usize = 64;
 
@@ -1478,6 +1485,13 @@ impl Sweep {
                 field: t.name.clone(),
                 value: Axis::ALL.iter().map(|&a| sweep.len(a) as f64).product(),
                 range: "at most 100000 cells (the product of the axes' lengths)",
+            });
+        }
+        if runs.saturating_mul(sweep.cells()) > MAX_RUNS {
+            return Err(ScenarioError::OutOfRange {
+                field: t.field("runs"),
+                value: runs as f64,
+                range: "at most 1e9 runs in all (runs times the number of cells)",
             });
         }
         sweep.heatmap = match t.table.get("heatmap") {

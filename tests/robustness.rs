@@ -314,16 +314,13 @@ fn alignment(
             target
         };
         theta = wrap_angle(theta + imp.s_omega * mean * h);
-        if let Some(a) = arrived {
-            if j >= a + imp.latency {
+        if arrived.is_some_and(|a| j >= a + imp.latency) {
+            if tau > 0.0 {
                 let left = (steps - j - 1) as f64 * h;
                 theta =
                     wrap_angle(theta + imp.s_omega * lagged * tau * (1.0 - (-left / tau).exp()));
-                if tau == 0.0 {
-                    theta = wrap_angle(theta);
-                }
-                break;
             }
+            break;
         }
     }
     (arrived, theta)

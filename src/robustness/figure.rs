@@ -92,7 +92,7 @@ fn dashed(area: &Area<'_>, x: i32, y0: i32, y1: i32, color: RGBColor) -> Result<
 /// The x position of h_max among the columns of the sorted periods `hs` (column j centred at
 /// `left + (j + 1/2)·w`), interpolated in log h between neighbours, clamped to the map's edges.
 fn h_max_position(hs: &[f64], h_max: f64, left: i32, w: f64) -> Option<i32> {
-    if hs.len() < 2 || !hs.windows(2).all(|p| p[0] < p[1]) || !(h_max > 0.0) {
+    if hs.len() < 2 || !hs.windows(2).all(|p| p[0] < p[1]) || h_max.is_nan() || h_max <= 0.0 {
         return None;
     }
     let n = hs.len();
@@ -246,20 +246,21 @@ fn heat_map(root: &Area<'_>, report: &Report, [a, b]: [Axis; 2]) -> Result<(), F
         15.0,
         Pos::new(HPos::Right, VPos::Center),
     )?;
-    if a == Axis::Period {
-        if let Some(x) = h_max_position(&axes.period, h.h_max, MAP_LEFT, w) {
-            dashed(root, x, MAP_TOP - 8, bottom + 4, HMAX)?;
-            text(
-                root,
-                &format!(
-                    "h_max = {:.1} ms (proved, convergence.md §5)",
-                    h.h_max * 1e3
-                ),
-                (x + 6, MAP_TOP - 14),
-                15.0,
-                Pos::new(HPos::Left, VPos::Center),
-            )?;
-        }
+    let marked = (a == Axis::Period)
+        .then(|| h_max_position(&axes.period, h.h_max, MAP_LEFT, w))
+        .flatten();
+    if let Some(x) = marked {
+        dashed(root, x, MAP_TOP - 8, bottom + 4, HMAX)?;
+        text(
+            root,
+            &format!(
+                "h_max = {:.1} ms (proved, convergence.md §5)",
+                h.h_max * 1e3
+            ),
+            (x + 6, MAP_TOP - 14),
+            15.0,
+            Pos::new(HPos::Left, VPos::Center),
+        )?;
     }
     Ok(())
 }
