@@ -1161,8 +1161,15 @@ fn read_shard(dir: &FsPath) -> Result<(Header, Option<Shard>, Vec<RunRecord>), F
         let p = dir.join(name);
         fs::read_to_string(&p).map_err(|e| input(anyhow!("cannot read {}: {e}", p.display())))
     };
+    /// What a merge needs of cells.json: the sweep and the shard, not the statistics.
+    #[derive(serde::Deserialize)]
+    struct ShardHeader {
+        #[serde(flatten)]
+        header: Header,
+        shard: Option<Shard>,
+    }
     let cells_json = read("cells.json")?;
-    let report: Report = serde_json::from_str(&cells_json)
+    let report: ShardHeader = serde_json::from_str(&cells_json)
         .map_err(|e| input(anyhow!("{}: {e}", dir.join("cells.json").display())))?;
     let records = rob::parse_runs_csv(&read("runs.csv")?)
         .map_err(|e| input(anyhow!("{}: {e}", dir.join("runs.csv").display())))?;
