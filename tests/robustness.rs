@@ -857,3 +857,34 @@ const FINE_THETA_TOL: f64 = 65536.0 * 2.0 * f64::EPSILON;
 /// The position error of the lag's step over (V|Δω| + W|Δv|)h²: measured up to 0.052 over the 36
 /// cases of the test; twice that.
 const LAG_POSITION_RTOL: f64 = 0.1;
+
+/// Checks proofs/robustness.md §9: the shipped sweeps are valid scenario files whose own runs
+/// arrive (`sordalen simulate` on them), with the grids the proofs describe: the corridor's 405
+/// cells of 200 runs (5 periods, 3 noise levels, latencies 0–2, s_v and s_ω at 0.9, 1.0 and 1.1),
+/// and the point law's 8 periods from h_max/2 to 4h_max.
+#[test]
+fn shipped_sweeps_are_the_described_grids() {
+    let load = |name: &str| {
+        let text =
+            fs::read_to_string(FsPath::new(ROOT).join("scenarios").join(name)).expect("shipped");
+        Scenario::from_toml(&text).expect("valid")
+    };
+    let corridor = load("robustness_corridor.toml");
+    assert!(corridor.run().expect("runs").arrival_time.is_some());
+    let sw = corridor.robustness().expect("sweep");
+    assert_eq!(sw.period, vec![0.001, 0.01, 0.05, 0.1, 0.2]);
+    assert_eq!(sw.noise, vec![[0.0, 0.0], [0.001, 0.001], [0.01, 0.01]]);
+    assert_eq!(sw.latency, vec![0, 1, 2]);
+    assert_eq!(sw.s_v, vec![0.9, 1.0, 1.1]);
+    assert_eq!(sw.s_omega, vec![0.9, 1.0, 1.1]);
+    assert_eq!((sw.cells(), sw.runs), (405, 200));
+    let point = load("robustness_point.toml");
+    assert!(point.is_point() && point.run().expect("runs").arrival_time.is_some());
+    let sw = point.robustness().expect("sweep");
+    let hm = h_max(&point.gains());
+    let factors: Vec<f64> = sw.period.iter().map(|h| h / hm).collect();
+    assert!(
+        (factors[0] - 0.5).abs() < 1e-3 && (factors[7] - 4.0).abs() < 1e-3,
+        "{factors:?}"
+    );
+}
