@@ -888,3 +888,85 @@ fn shipped_sweeps_are_the_described_grids() {
         "{factors:?}"
     );
 }
+
+/// The point law's approach along its reference's x axis from x_0 < 0 heading at it (θ_e = 0,
+/// y_e = 0: b1 = 1, ω = 0, v = −γx), by the recursion of proofs/robustness.md §1 written out
+/// here: v_j = −γx_j until |x_j| ≤ r (then 0), delayed by d samples, lagged with τ, times s_v,
+/// then the lag's tail. Returns the sample of arrival and the final x.
+fn approach(
+    x0: f64,
+    gamma: f64,
+    h: f64,
+    steps: usize,
+    imp: &Imperfections,
+    r: f64,
+) -> (Option<usize>, f64) {
+    let mut x = x0;
+    let mut commands: Vec<f64> = Vec::new();
+    let mut arrived = None;
+    let mut lagged = 0.0_f64;
+    let tau = imp.tau_a;
+    for j in 0..steps {
+        if arrived.is_none() && x.abs() <= r {
+            arrived = Some(j);
+        }
+        commands.push(if arrived.is_some() { 0.0 } else { -gamma * x });
+        let target = if j >= imp.latency {
+            commands[j - imp.latency]
+        } else {
+            0.0
+        };
+        let mean = if tau > 0.0 {
+            let e = (-h / tau).exp();
+            let m = target + (lagged - target) * tau / h * (1.0 - e);
+            lagged = target + (lagged - target) * e;
+            m
+        } else {
+            target
+        };
+        x += imp.s_v * mean * h;
+        if arrived.is_some_and(|a| j >= a + imp.latency) {
+            if tau > 0.0 {
+                let left = (steps - j - 1) as f64 * h;
+                x += imp.s_v * lagged * tau * (1.0 - (-left / tau).exp());
+            }
+            break;
+        }
+    }
+    (arrived, x)
+}
+
+/// Checks proofs/robustness.md §1: latency, the speed factor and the lag act on v as modelled: a
+/// point-law run from 1 m behind its reference on its axis is the linear loop x_{j+1} =
+/// x_j + h·s_v·v̄_j, and its arrival sample and final distance are those of the recursion
+/// written out in the test, for d ∈ {0, 2}, s_v ∈ {0.8, 1.2} and τ_a ∈ {0, 40 ms} at h = 10 ms,
+/// γ = 1.
+#[test]
+fn approach_follows_the_plant_model() {
+    let (gamma, h, r, duration) = (1.0, 0.01, 1e-3, 30.0);
+    let scenario = point(
+        gamma,
+        2.0,
+        [-1.0, 0.0, 0.0],
+        duration,
+        h,
+        &format!(
+            "[arrival]\ndistance = {r:?}\nheading = 1e-3\n\
+             [robustness]\nruns = 1\nlatency = [0, 2]\ns_v = [0.8, 1.2]\ntau_a = [0.0, 0.04]\n"
+        ),
+    );
+    let (cells, records) = sweep(&scenario);
+    let steps = (duration / h).ceil() as usize;
+    for r_ in &records {
+        let imp = cells[r_.cell].imperfections;
+        let (arrived, x) = approach(-1.0, gamma, h, steps, &imp, r);
+        assert_eq!(r_.arrival_time, arrived.map(|j| j as f64 * h), "{imp:?}");
+        assert!(arrived.is_some(), "{imp:?}: these cases are stable");
+        assert!(
+            (r_.final_distance - x.abs()).abs() <= ALIGNMENT_TOL,
+            "{imp:?}: {} vs {x}",
+            r_.final_distance
+        );
+        assert_eq!(r_.final_heading_error, 0.0);
+    }
+}
