@@ -52,6 +52,8 @@ pub mod pose;
 #[cfg(doc)]
 pub mod proofs;
 pub mod real;
+#[cfg(feature = "robustness")]
+pub mod robustness;
 #[cfg(feature = "route")]
 pub mod route;
 #[cfg(feature = "scenario")]
