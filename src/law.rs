@@ -27,8 +27,8 @@ pub enum GainsError {
 /// length a decays, k > 0 \[1/s\] the rate at which the heading error α decays.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gains<T> {
-    gamma: T,
-    k: T,
+    pub(crate) gamma: T,
+    pub(crate) k: T,
 }
 
 impl<T: Real> Gains<T> {
@@ -285,19 +285,21 @@ impl<T: Real> PointLaw<T> {
         if rho > r {
             let near = T::lit(crate::sequencer::NEAR_RADII) * r;
             if rho > near {
-                return point_command(&self.gains, &circle::eval(&q_e));
+                let z = circle::eval(&q_e);
+                return point_command(&self.shaped(z.alpha), &z);
             }
             if self.on_final_approach(&q_e) {
                 return Command {
                     v: -(self.gains.gamma * q_e.x_e).saturate(),
-                    omega: -(self.gains.k * q_e.theta_e).saturate(),
+                    omega: -(self.shaped(q_e.theta_e).k * q_e.theta_e).saturate(),
                 };
             }
             // Off the axis within NEAR_RADII·r: eqs. (14)–(15) with both gains scaled by
             // ρ/(NEAR_RADII·r), so that the noise of the measured direction, of order 1/ρ, enters
             // ω no more than at NEAR_RADII·r (proofs/noise.md §7).
             let scale = rho / near;
-            let u = point_command(&self.gains, &circle::eval(&q_e));
+            let z = circle::eval(&q_e);
+            let u = point_command(&self.shaped(z.alpha), &z);
             return Command {
                 v: u.v * scale,
                 omega: u.omega * scale,
@@ -306,11 +308,20 @@ impl<T: Real> PointLaw<T> {
         let omega = if q_e.theta_e.abs() <= self.arrival_heading {
             T::zero()
         } else {
-            -(self.gains.k * q_e.theta_e).saturate()
+            -(self.shaped(q_e.theta_e).k * q_e.theta_e).saturate()
         };
         Command {
             v: T::zero(),
             omega,
+        }
+    }
+
+    /// The gains with k shaped for the heading error `e` under an angular acceleration limit
+    /// ([`Limits::heading_gain`]); the gains themselves without one.
+    fn shaped(&self, e: T) -> Gains<T> {
+        Gains {
+            gamma: self.gains.gamma,
+            k: self.limits.heading_gain(self.gains.k, e),
         }
     }
 
@@ -330,5 +341,20 @@ impl<T: Real> PointLaw<T> {
     #[must_use]
     pub fn raw_command(&self, q: &Pose<T>) -> Command<T> {
         point_command(&self.gains, &self.circle_map(q))
+    }
+
+    /// [`PointLaw::raw_command`] with the heading term shaped under an angular acceleration
+    /// limit ([`Limits::heading_gain`]); `raw_command` itself without one.
+    #[must_use]
+    pub fn shaped_raw_command(&self, q: &Pose<T>) -> Command<T> {
+        let z = self.circle_map(q);
+        point_command(&self.shaped(z.alpha), &z)
+    }
+
+    /// The heading gain for the heading error `e` \[rad\]: k, shaped under an angular
+    /// acceleration limit ([`Limits::heading_gain`]).
+    #[must_use]
+    pub fn heading_gain(&self, e: T) -> T {
+        self.limits.heading_gain(self.gains.k, e)
     }
 }

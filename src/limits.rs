@@ -168,6 +168,22 @@ impl<T: Real> Limits<T> {
         self.accel_max.is_some() || self.alpha_max.is_some()
     }
 
+    /// The heading gain to use for a heading error `e` \[rad\] with the gain `k` \[1/s\]: k, or
+    /// under an angular acceleration limit min(k, √(α_max/|e|)), so that the turn k_eff·|e| it asks
+    /// for is at most √(α_max|e|), the rate from which α_max/2 brakes it to rest exactly at
+    /// e = 0 (proofs/limits.md §3). Without the limit a slow slew lags a fast heading loop into a
+    /// limit cycle: with k = 3.65 s⁻¹ and α_max = 0.5 rad/s² a cart at its goal swung by ±2.2 rad
+    /// for ever. k itself without α_max, for e = 0, and for a non-finite e.
+    #[must_use]
+    pub fn heading_gain(&self, k: T, e: T) -> T {
+        match self.alpha_max {
+            Some(a) if e != T::zero() && e.is_finite() && k * k * e.abs() > a => {
+                (a / e.abs()).sqrt().min(k)
+            }
+            _ => k,
+        }
+    }
+
     /// The time scale of the velocity limits for the command `u`:
     /// s = min(1, v_max/|v|, ω_max/|ω|) ∈ (0, 1] (proofs/limits.md §1). 1 for a non-finite
     /// command, which no scale makes finite.

@@ -29,6 +29,9 @@ pub mod interop {}
 #[doc = include_str!("../proofs/kinematics.md")]
 pub mod kinematics {}
 
+#[doc = include_str!("../proofs/limits.md")]
+pub mod limits {}
+
 #[doc = include_str!("../proofs/mutation.md")]
 pub mod mutation {}
 
@@ -49,6 +52,9 @@ pub mod point_arrival {}
 
 #[doc = include_str!("../proofs/profiles.md")]
 pub mod profiles {}
+
+#[doc = include_str!("../proofs/robustness.md")]
+pub mod robustness {}
 
 #[doc = include_str!("../proofs/route.md")]
 pub mod route {}

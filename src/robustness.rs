@@ -29,6 +29,7 @@ use serde::{Deserialize, Serialize};
 use crate::circle;
 use crate::frame::{Frame, error_frame};
 use crate::law::{Gains, PointLaw};
+use crate::limits::Limits;
 use crate::path::{Path, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
 use crate::scenario::{Axis, MAX_LATENCY, Scenario, StartSpread, Sweep};
@@ -320,10 +321,29 @@ struct PointController {
     law: PointLaw<f64>,
     aligning: bool,
     arrived: bool,
+    /// The last command applied after the law's limits, and the time of its sample.
+    applied: Command<f64>,
+    t_last: f64,
 }
 
 impl Controller for PointController {
-    fn sample(&mut self, _t: f64, q: &Pose<f64>) -> (Command<f64>, usize, bool, bool, bool) {
+    fn sample(&mut self, t: f64, q: &Pose<f64>) -> (Command<f64>, usize, bool, bool, bool) {
+        let (u, i, arrived, switched, reached) = self.unlimited(q);
+        if self.law.limits().is_none() {
+            return (u, i, arrived, switched, reached);
+        }
+        let limited = self.law.limits().apply(u, self.applied, t - self.t_last);
+        self.t_last = t;
+        if limited.command.v.is_finite() && limited.command.omega.is_finite() {
+            self.applied = limited.command;
+        }
+        (limited.command, i, arrived, switched, reached)
+    }
+}
+
+impl PointController {
+    /// The command of the law before its limits.
+    fn unlimited(&mut self, q: &Pose<f64>) -> (Command<f64>, usize, bool, bool, bool) {
         if !self.arrived {
             let q_e = error_frame(q, self.law.reference());
             if !self.aligning && q_e.x_e.hypot(q_e.y_e) <= self.law.arrival_distance() {
@@ -336,10 +356,10 @@ impl Controller for PointController {
                 let u = if self.aligning {
                     Command {
                         v: 0.0,
-                        omega: -self.law.gains().k() * q_e.theta_e,
+                        omega: -self.law.heading_gain(q_e.theta_e) * q_e.theta_e,
                     }
                 } else {
-                    self.law.raw_command(q)
+                    self.law.shaped_raw_command(q)
                 };
                 return (u, 1, false, false, false);
             }
@@ -647,6 +667,8 @@ pub struct Study {
     eps_prev: Vec<f64>,
     spread: StartSpread,
     arrival_sigmas: f64,
+    /// The scenario's actuator limits (proofs/limits.md), none without `[limits]`.
+    limits: Limits<f64>,
 }
 
 impl Study {
@@ -689,6 +711,7 @@ impl Study {
             eps_prev,
             spread: sweep.start,
             arrival_sigmas: sweep.arrival_sigmas,
+            limits: scenario.limits(),
         }
     }
 
@@ -726,18 +749,22 @@ impl Study {
         let (start, q, out) = if self.waypoints.is_empty() {
             let law = PointLaw::new(self.gains, self.goal)
                 .with_arrival(config.arrival_distance, config.arrival_heading)
-                .unwrap_or_else(|_| PointLaw::new(self.gains, self.goal));
+                .unwrap_or_else(|_| PointLaw::new(self.gains, self.goal))
+                .with_limits(self.limits);
             let ctl = PointController {
                 law,
                 aligning: false,
                 arrived: false,
+                applied: Command::default(),
+                t_last: 0.0,
             };
             simulate_with(ctl, &setup, seed, &self.spread)
         } else {
             // Validated by the scenario: the translation is exact, so both succeed.
             let seq = Path::new(&self.waypoints, self.goal, &self.gains)
                 .ok()
-                .and_then(|p| Sequencer::new(p, self.gains, config).ok());
+                .and_then(|p| Sequencer::new(p, self.gains, config).ok())
+                .map(|s| s.with_limits(self.limits));
             match seq {
                 Some(seq) => simulate_with(seq, &setup, seed, &self.spread),
                 None => unreachable_run(&setup),

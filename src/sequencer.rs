@@ -597,7 +597,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
             // the measured error, which is noise this close (proofs/noise.md §5).
             step.command = Command {
                 v: -(self.gains.gamma() * q_e.x_e).saturate(),
-                omega: -(self.gains.k() * q_e.theta_e).saturate(),
+                omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
             };
         }
         step.switch = switch;
@@ -717,6 +717,12 @@ impl<'a, T: Real> Sequencer<'a, T> {
         if cap.is_finite() { cap } else { T::max_value() }
     }
 
+    /// The heading gain for the heading error `e`: k, shaped under an angular acceleration limit
+    /// ([`Limits::heading_gain`]).
+    fn heading_gain(&self, e: T) -> T {
+        self.limits.heading_gain(self.gains.k(), e)
+    }
+
     /// Whether the sequencer has arrived at p_n. Arrival is latched: from then on `step`
     /// commands exactly zero, whatever pose it is given, until [`Sequencer::reengage`] (a cart
     /// pushed away after arrival is not driven back unless the caller asks for it).
@@ -762,7 +768,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         let omega = if done {
             T::zero()
         } else {
-            -self.gains.k() * q_e.theta_e
+            -self.heading_gain(q_e.theta_e) * q_e.theta_e
         };
         Step {
             command: Command {
@@ -816,7 +822,13 @@ impl<'a, T: Real> Sequencer<'a, T> {
                 (self.bump, self.bump_v, self.bump_rate),
             ),
         };
-        let k = self.gains.k();
+        let k = self.heading_gain(z.alpha);
+        // Under an angular acceleration limit the heading term is shaped (Limits::heading_gain).
+        let gains = Gains {
+            gamma: self.gains.gamma(),
+            k,
+        };
+        let gains = &gains;
         // A speed term that does not vanish with a turns at b2·v, unbounded beside p_I: held to
         // the leg's turn cap (proofs/profiles.md §8).
         let cap = |v: T| {
@@ -830,8 +842,8 @@ impl<'a, T: Real> Sequencer<'a, T> {
         // The feedback family uses the bounded product b2·a (circle-map.md §3).
         let command = match law {
             Speed::Profile(v) => profile_command(k, cap(v), z),
-            Speed::Feedback(f) => feedback_command(&self.gains, f, z),
-            Speed::Blend { f, v, g } => add(feedback_command(&self.gains, f, z), cap(v), g, z),
+            Speed::Feedback(f) => feedback_command(gains, f, z),
+            Speed::Blend { f, v, g } => add(feedback_command(gains, f, z), cap(v), g, z),
             Speed::Cruise { v, w, g, u, vb } => {
                 let x = (self.gains.gamma() * z.a.abs() / v).saturate();
                 let mut f = cruise_factor(x, w);
@@ -840,7 +852,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
                 if speed > u {
                     f = f * (u / speed);
                 }
-                add(feedback_command(&self.gains, f, z), cap(vb), g, z)
+                add(feedback_command(gains, f, z), cap(vb), g, z)
             }
         };
         Step {
@@ -869,7 +881,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
         if self.aligning {
             let mut step = self.align(&q_e, &z);
             step.phase = Phase::Align;
-            step.command.omega = -self.gains.k() * q_e.theta_e;
+            step.command.omega = -self.heading_gain(q_e.theta_e) * q_e.theta_e;
             return step;
         }
         self.evaluate_in(phase_time, t, &z)

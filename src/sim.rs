@@ -345,13 +345,13 @@ impl Plant for PointPlant {
             return (
                 Command {
                     v: 0.0,
-                    omega: -self.law.gains().k() * theta_e,
+                    omega: -self.law.heading_gain(theta_e) * theta_e,
                 },
                 1,
                 Phase::Align,
             );
         }
-        (self.law.raw_command(q), 1, Phase::Start)
+        (self.law.shaped_raw_command(q), 1, Phase::Start)
     }
     fn guard(&self, _t: f64, q: &Pose<f64>) -> Option<f64> {
         if self.arrived {

@@ -724,3 +724,81 @@ fn clipping_bends_the_path_scaling_does_not() {
     assert!(bent >= 8, "clipping bent only {bent} of 16 runs");
     assert!(alpha_grew >= 1, "clipping never made |α| grow");
 }
+
+/// ◇ How far the corridor's acceleration-limited run may lie from the curve of the unlimited loop
+/// [m]: measured 3.8 mm (the test prints it) at 50 Hz with |v| ≤ 0.3 m/s, |ω| ≤ 0.5 rad/s,
+/// 0.5 m/s² and 2 rad/s² from (0.7, 0.8, 0), where ω must jump by v·Δκ at the line-to-arc
+/// switches and the angular limit wins; twice that. The 50 Hz loop itself lies 0.36 mm (unlimited)
+/// and 0.54 mm (velocity limits only) from the continuous curve.
+const ACCELERATION_BEND: f64 = 7.6e-3;
+
+/// Checks proofs/limits.md §3 (◇ measured on the corridor at 50 Hz from (0.7, 0.8, 0)): with all
+/// four limits of `scenarios/limited.toml` every sample is within them, the run arrives, and it
+/// stays within [`ACCELERATION_BEND`] of the curve of the velocity-limited continuous run (the
+/// unlimited curve, §2).
+#[test]
+fn acceleration_limits_bend_the_corridor_a_little() {
+    let (waypoints, goal) = corridor();
+    let path = Path::new(&waypoints, goal, &corridor_gains()).expect("valid path");
+    let velocity = Limits::none()
+        .with_v_max(0.3)
+        .and_then(|l| l.with_omega_max(0.5))
+        .expect("valid limits");
+    let all = velocity
+        .with_accel_max(0.5)
+        .and_then(|l| l.with_alpha_max(2.0))
+        .expect("valid limits");
+    let start = Pose::new(0.7, 0.8, 0.0);
+    let seq = corridor_sequencer(path);
+    let curve: Vec<Pose<f64>> =
+        run_path(seq.with_limits(velocity), start, &continuous(200.0, 1e-3))
+            .expect("runs")
+            .samples
+            .iter()
+            .map(|s| s.pose)
+            .collect();
+    let poses = |o: &Outcome| o.samples.iter().map(|s| s.pose).collect::<Vec<_>>();
+    let limited = run_path(seq.with_limits(all), start, &sampled(200.0, 0.02)).expect("runs");
+    check_velocity_limits(&limited, &all).expect("within the velocity limits");
+    check_acceleration_limits(&limited, &all).expect("within the acceleration limits");
+    assert!(limited.arrival_time.is_some(), "no arrival");
+    let bend = max_distance_to_polygon(&curve, &poses(&limited));
+    let free = run_path(seq, start, &sampled(200.0, 0.02)).expect("runs");
+    let scaled = run_path(seq.with_limits(velocity), start, &sampled(200.0, 0.02)).expect("runs");
+    let d_free = max_distance_to_polygon(&curve, &poses(&free));
+    let d_scaled = max_distance_to_polygon(&curve, &poses(&scaled));
+    println!(
+        "all four limits {bend:.2e} m, velocity limits {d_scaled:.2e} m, unlimited {d_free:.2e} m \
+         off the curve"
+    );
+    assert!(bend <= ACCELERATION_BEND, "{bend:e} m");
+}
+
+/// Checks proofs/limits.md §3 on the case a fresh property run found: a cart at p_1 turned by
+/// 0.29 rad, γ = 2.9, k = 3.65, α_max = 0.5 rad/s² (1 kHz). The slew-limited heading loop lagged
+/// into a limit cycle of ±2.2 rad at the goal, for ever; with the heading gain shaped to
+/// min(k, √(α_max/|α|)) it arrives, and every sample is within the four limits.
+#[test]
+fn a_slow_angular_limit_does_not_swing_at_the_goal() {
+    use sordalen::Waypoint;
+    let waypoints = [Waypoint::new(
+        Pose::new(0.0, 0.0, 0.0),
+        0.1,
+        0.010000000000000004,
+    )];
+    let gains = Gains::new(2.9152593853328606, 3.6509292262797524).expect("valid gains");
+    let path = Path::new(&waypoints, Pose::new(0.5, 0.0, 0.0), &gains).expect("valid path");
+    let limits = Limits::none()
+        .with_v_max(0.9021984433252753)
+        .and_then(|l| l.with_omega_max(1.7626138500923514))
+        .and_then(|l| l.with_accel_max(1.3025005518869965))
+        .and_then(|l| l.with_alpha_max(0.5))
+        .expect("valid limits");
+    let seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+    let start = Pose::new(0.0, 0.0, -0.2927330021377556);
+    let out = run_path(seq.with_limits(limits), start, &sampled(60.0, 1e-3)).expect("runs");
+    check_velocity_limits(&out, &limits).expect("within the velocity limits");
+    check_acceleration_limits(&out, &limits).expect("within the acceleration limits");
+    let t = out.arrival_time.expect("arrives");
+    println!("arrives at {t} s");
+}

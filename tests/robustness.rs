@@ -179,6 +179,30 @@ fn run_seed_depends_on_every_argument() {
     assert_eq!(seeds.len(), 200 * 500);
 }
 
+/// Checks proofs/robustness.md §1: the controller of a sweep has the scenario's `[limits]`: on the
+/// corridor at |v| ≤ 0.3 m/s, |ω| ≤ 0.5 rad/s, 0.5 m/s², 2 rad/s², over two periods and two noise
+/// levels, every run's largest commands are within the velocity limits, and every run arrives.
+#[test]
+fn the_scenarios_limits_hold_in_every_run() {
+    let text = fs::read_to_string(FsPath::new(ROOT).join("scenarios/corridor.toml"))
+        .expect("shipped corridor")
+        .replace("duration = 40.0", "duration = 90.0")
+        .replace("mode = \"continuous\"", "mode = \"sampled\"");
+    let scenario = Scenario::from_toml(&format!(
+        "{text}\n[arrival]\ndistance = 0.005\nheading = 0.005\n\
+         [limits]\nv_max = 0.3\nomega_max = 0.5\naccel_max = 0.5\nalpha_max = 2.0\n\
+         [robustness]\nruns = 2\nseed = 3\nperiod = [0.01, 0.02]\n\
+         noise = [[0.0, 0.0], [0.001, 0.001]]\n"
+    ))
+    .expect("valid scenario");
+    let (_, records) = sweep(&scenario);
+    assert_eq!(records.len(), 8);
+    for r in &records {
+        assert!(r.max_abs_v <= 0.3 && r.max_abs_omega <= 0.5, "{r:?}");
+        assert!(r.arrival_time.is_some(), "no arrival: {r:?}");
+    }
+}
+
 /// A small noisy sweep with every imperfection and a Gaussian start: 2 × 2 × 2 × 1 × 2 × 2 cells.
 fn small_sweep() -> Scenario {
     corridor(
