@@ -278,6 +278,8 @@ impl<T: Real> Limits<T> {
             .map(|((a0, b0), (a1, b1))| (a0.max(a1).max(zero), b0.min(b1).min(s_vel)))
             .filter(|(lo, hi)| lo <= hi);
         if let Some((_, s)) = feasible {
+            // (p + r)/d can be −0.0: the scale is reported as +0.
+            let s = if s == zero { zero } else { s };
             let command = self.clamp_velocity(self.clamp_reach(scaled(s), previous, dv, dw));
             return Limited {
                 command,

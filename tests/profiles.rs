@@ -552,15 +552,22 @@ fn turn_bound(
 }
 
 /// Checks proofs/profiles.md §8: on generated paths with stops, cusps and stand-stills, from
-/// starts at and near p_1, in continuous time and sampled at 1–20 ms, the default rules keep
-/// |ω| ≤ Ω_I ([`turn_bound`]) at every sample: no cart circles a waypoint it passes beside. (Before
-/// the cap, 12 of 201 such continuous runs turned at 7e3 to 4e5 rad/s beside a stop.)
+/// starts at and near p_1, in continuous time, sampled at 1–20 ms, and sampled with measurement
+/// noise of 0.1–10 mm and mrad, the default rules keep |ω| ≤ Ω_I ([`turn_bound`]) at every sample:
+/// no cart circles a waypoint it passes beside, and no noise makes it (the bound holds for every
+/// measured pose). (Before the cap, 12 of 201 such continuous runs turned at 7e3 to 4e5 rad/s
+/// beside a stop, and noise near intermediate waypoints drew up to 890 rad/s.)
 #[test]
 fn turn_rate_is_bounded_everywhere() {
     runner(64)
         .run(
-            &(path_and_start(), 1e-3..=2e-2),
-            |(((waypoints, goal, gains), start), h)| {
+            &(
+                path_and_start(),
+                1e-3..=2e-2,
+                log_uniform(1e-4..=1e-2),
+                any::<u64>(),
+            ),
+            |(((waypoints, goal, gains), start), h, sigma, seed)| {
                 let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
                 let seq = Sequencer::new(path, gains, Config::default()).expect("valid");
                 let step = (2..path.len())
@@ -569,11 +576,23 @@ fn turn_rate_is_bounded_everywhere() {
                         Some(eps / (2.0 * leg.v_prev.abs().max(leg.v_next.abs())))
                     })
                     .fold(H, f64::min);
-                for mode in [Mode::Continuous { step }, Mode::Sampled { period: h }] {
+                let noise = sordalen::sim::Noise {
+                    seed,
+                    position: sigma,
+                    heading: sigma,
+                };
+                let runs = [
+                    (Mode::Continuous { step }, None),
+                    (Mode::Sampled { period: h }, None),
+                    (Mode::Sampled { period: h }, Some(noise)),
+                ];
+                for (mode, noise) in runs {
+                    // A noisy run need not arrive at the default tolerances: a minute of it.
+                    let duration = if noise.is_some() { 60.0 } else { T_MAX };
                     let settings = Settings {
-                        duration: T_MAX,
+                        duration,
                         mode,
-                        noise: None,
+                        noise,
                     };
                     let out = run_path(seq, start, &settings).expect("valid settings");
                     for s in &out.samples {
