@@ -206,3 +206,33 @@ fn every_proof_is_in_the_api_docs() {
         .collect();
     assert_eq!(included, proofs, "src/proofs.rs against proofs/");
 }
+
+/// Checks proofs/README.md §index: the item links that `src/proofs.rs` appends to a proof's module
+/// in the API docs name only items that the proof's own table names (a stale link fails here; a
+/// broken one fails the docs build, which CI runs with `-D warnings`).
+#[test]
+fn proof_item_links_name_items_of_their_tables() {
+    let module = read(&Path::new(ROOT).join("src/proofs.rs"));
+    for block in module.split("#[doc = include_str!(\"../proofs/").skip(1) {
+        let Some((file, rest)) = block.split_once('"') else {
+            continue;
+        };
+        let Some((_, links)) = rest.split_once("## The items of this proof") else {
+            continue;
+        };
+        let links = links.split("pub mod").next().unwrap_or("");
+        let text = read(&Path::new(ROOT).join("proofs").join(file));
+        let table: String = text
+            .lines()
+            .filter(|l| l.starts_with("| §"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        for name in links.split("- [`").skip(1) {
+            let name = name.split('`').next().unwrap_or("");
+            assert!(
+                table.contains(&format!("`{name}`")),
+                "src/proofs.rs links {name} for proofs/{file}, whose table does not name it"
+            );
+        }
+    }
+}
