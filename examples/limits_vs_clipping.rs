@@ -5,7 +5,7 @@
 //! `PointLaw::with_limits` at |v| ≤ 0.5 m/s, |ω| ≤ 1 rad/s (one factor s scales both, which keeps
 //! the curvature); and clipped, the unlimited command with v and ω each clamped on its own.
 //! Prints, per run, the largest distance of each limited trajectory from the unlimited one as a
-//! curve, and writes `docs/limits_vs_clipping.svg`.
+//! curve, and writes `docs/limits_vs_clipping.svg` (or the path given as its argument).
 //!
 //! ```sh
 //! cargo run --release --example limits_vs_clipping
@@ -97,8 +97,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     println!("worst: scaled {worst_scaled:.2e} m, clipped {worst_clipped:.3} m");
 
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/limits_vs_clipping.svg");
-    let root = SVGBackend::new(file, (900, 720)).into_drawing_area();
+    // The figure goes to the path given as the first argument, by default the README's.
+    let file = std::env::args().nth(1).unwrap_or_else(|| {
+        concat!(env!("CARGO_MANIFEST_DIR"), "/docs/limits_vs_clipping.svg").to_owned()
+    });
+    let root = SVGBackend::new(&file, (900, 720)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
         .caption(
