@@ -358,12 +358,17 @@ fn continuous_step(path: &Path<'_, f64>) -> f64 {
 /// fails [s] (tests/path_following.rs derives it for this domain).
 const T_MAX: f64 = 1200.0;
 
-/// ◇ The size of the start perturbations that measure whether a run is well-conditioned [m, rad].
-const TWIN_DELTA: f64 = 1e-9;
+/// ◇ The share of generated moving paths on which the limited run must agree with its unlimited
+/// twin to [`CURVE_TOL`] at equal clocks and reach the arrival distance within the time bound:
+/// measured 94 % over 100 cases and 2048 (the test prints it). The others are runs that the flow
+/// makes sensitive to the last bit (proofs/limits.md §2): a fixed step across 𝒟, a switch that
+/// grazes an ε-neighbourhood, the turn cap beside a waypoint.
+const AGREEMENT_SHARE: f64 = 0.85;
 
-/// ◇ The largest share of generated moving paths allowed to be ill-conditioned in
-/// [`limited_paths_keep_the_unlimited_curve`].
-const ILL_CONDITIONED_SHARE: f64 = 0.25;
+/// ◇ How far, in every case, a limited run of a generated moving path may lie from its unlimited
+/// twin at equal clocks [m]: measured worst 8.8e-5 m over 206 cases (the test prints the cases
+/// beyond [`CURVE_TOL`]); ten times that.
+const MOVING_PATH_GAP: f64 = 1e-3;
 
 /// The continuous runs of a generated case: the unlimited run, its limited twin, and the time
 /// bound T + L/v_max + Θ/ω_max. Checks on the way that every sample of the limited run is within
@@ -399,90 +404,56 @@ fn continuous_twins(case: &LimitedCase) -> Result<(Outcome, Outcome, f64), TestC
     Ok((free, lim, bound))
 }
 
-/// Whether the unlimited run `free` of `case` is well-conditioned: three twins started
-/// [`TWIN_DELTA`] away in x, y and θ switch at the same times (to 1e-6 s) and stay within
-/// [`CURVE_TOL`]/2 of it, so the flow amplifies a difference at most 500-fold.
-fn well_conditioned(case: &LimitedCase, free: &Outcome) -> bool {
-    let (waypoints, goal, gains) = &case.near.path;
-    let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
-    let seq = Sequencer::new(path, *gains, Config::default()).expect("valid");
-    let settings = continuous(T_MAX, continuous_step(&path));
-    let start = case.near.start;
-    [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)]
-        .iter()
-        .all(|&(dx, dy, dth)| {
-            let q = Pose::new(
-                start.x + dx * TWIN_DELTA,
-                start.y + dy * TWIN_DELTA,
-                start.theta + dth * TWIN_DELTA,
-            );
-            let twin = run_path(seq, q, &settings).expect("runs");
-            twin.switches.len() == free.switches.len()
-                && twin
-                    .switches
-                    .iter()
-                    .zip(&free.switches)
-                    .all(|(a, b)| a.to_index == b.to_index && (a.t - b.t).abs() <= 1e-6)
-                && max_gap_at_clock(&free.samples, &twin.samples) <= 0.5 * CURVE_TOL
-        })
-}
-
-/// Whether the run `out` of `path` crosses the set 𝒟 of its point of attraction p_I (the y axis of
-/// p_I, x_e = 0 with y_e ≠ 0) between two samples: there a jumps from (π/2)|y_e| to −(π/2)|y_e|
-/// (singular-sets.md §2), so v and ω jump, and a fixed RK4 step across the jump is first order,
-/// with an error that depends on where in the step the jump falls.
-fn crosses_d(path: &Path<'_, f64>, out: &Outcome) -> bool {
-    out.samples.windows(2).any(|w| {
-        let p = path.pose(w[0].index).unwrap_or(path.goal());
-        let (e0, e1) = (
-            sordalen::error_frame(&w[0].pose, &p),
-            sordalen::error_frame(&w[1].pose, &p),
-        );
-        w[0].index == w[1].index && e0.x_e * e1.x_e < 0.0 && e0.y_e.abs().min(e1.y_e.abs()) > 0.0
-    })
-}
-
 /// Checks proofs/limits.md §2 over generated paths that never stop before p_n
-/// ([`valid_moving_path_near_start`]), starts near p_1 and velocity limits (continuous): every
-/// sample is within the limits, the limited run switches to the same waypoints in the same order
-/// and arrives; and where the unlimited run is [`well_conditioned`] and neither run [`crosses_d`],
-/// the limited run lies within [`CURVE_TOL`] of it at equal clocks and arrives within
-/// T + L/v_max + Θ/ω_max. At most [`ILL_CONDITIONED_SHARE`] of the cases are left out.
+/// ([`valid_moving_path_near_start`]), starts near p_1 and velocity limits (continuous): in every
+/// case every sample is within the limits, the limited run switches to the same waypoints in the
+/// same order, lies within [`MOVING_PATH_GAP`] of the unlimited run at equal clocks, reaches the
+/// arrival distance within T + L/v_max + Θ/ω_max and arrives; in at least [`AGREEMENT_SHARE`] of
+/// the cases it lies within [`CURVE_TOL`] of it.
 #[test]
 fn limited_paths_keep_the_unlimited_curve() {
-    let ill = std::cell::Cell::new(0u32);
+    let agree = std::cell::Cell::new(0u32);
     let total = std::cell::Cell::new(0u32);
-    let worst = std::cell::Cell::new(0.0_f64);
+    let worst = std::cell::RefCell::new(Vec::new());
     runner(24)
         .run(&limited_case(valid_moving_path_near_start()), |case| {
             let (free, lim, bound) = continuous_twins(&case)?;
             total.set(total.get() + 1);
-            let (waypoints, goal, gains) = &case.near.path;
-            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
-            if crosses_d(&path, &free) || crosses_d(&path, &lim) || !well_conditioned(&case, &free)
-            {
-                ill.set(ill.get() + 1);
-                return Ok(());
-            }
             let gap = max_gap_at_clock(&free.samples, &lim.samples);
-            worst.set(worst.get().max(gap));
-            prop_assert!(gap <= CURVE_TOL, "gap {:e} m", gap);
-            let t_lim = lim.arrival_time.unwrap_or(f64::INFINITY);
-            prop_assert!(t_lim <= bound, "arrival {} s, bound {} s", t_lim, bound);
+            // The time bound is on reaching the arrival distance: the alignment after it starts
+            // from the heading there, which at the default √ε distance is the round-off of the
+            // error's direction (ERRATA §D3).
+            let reached = lim
+                .samples
+                .iter()
+                .find(|s| matches!(s.phase, sordalen::Phase::Align | sordalen::Phase::Arrived))
+                .map_or(f64::INFINITY, |s| s.t);
+            prop_assert!(gap <= MOVING_PATH_GAP, "gap {:e} m", gap);
+            prop_assert!(
+                reached <= bound,
+                "arrival distance at {} s, bound {} s",
+                reached,
+                bound
+            );
+            if gap <= CURVE_TOL {
+                agree.set(agree.get() + 1);
+            } else {
+                worst.borrow_mut().push((gap, reached - bound));
+            }
             Ok(())
         })
         .expect("property holds");
+    let share = f64::from(agree.get()) / f64::from(total.get().max(1));
     println!(
-        "{} of {} cases ill-conditioned; worst gap of the others {:e} m",
-        ill.get(),
+        "{} of {} cases agree to {CURVE_TOL:e} m; the others (gap, time to the bound): {:?}",
+        agree.get(),
         total.get(),
-        worst.get()
+        worst.borrow()
     );
-    let share = f64::from(ill.get()) / f64::from(total.get().max(1));
     assert!(
-        share <= ILL_CONDITIONED_SHARE,
-        "{} of {} ill-conditioned",
-        ill.get(),
+        share >= AGREEMENT_SHARE,
+        "{} of {} agree",
+        agree.get(),
         total.get()
     );
 }
