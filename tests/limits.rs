@@ -360,14 +360,14 @@ const T_MAX: f64 = 1200.0;
 
 /// ◇ The share of generated moving paths on which the limited run must agree with its unlimited
 /// twin to [`CURVE_TOL`] at equal clocks and reach the arrival distance within the time bound:
-/// measured 94 % over 100 cases and 2048 (the test prints it). The others are runs that the flow
+/// measured 96 % over 206 cases and 98 % over 2054 (the test prints it). The others are runs that the flow
 /// makes sensitive to the last bit (proofs/limits.md §2): a fixed step across 𝒟, a switch that
 /// grazes an ε-neighbourhood, the turn cap beside a waypoint.
 const AGREEMENT_SHARE: f64 = 0.85;
 
 /// ◇ How far, in every case, a limited run of a generated moving path may lie from its unlimited
-/// twin at equal clocks [m]: measured worst 8.8e-5 m over 206 cases (the test prints the cases
-/// beyond [`CURVE_TOL`]); ten times that.
+/// twin at equal clocks [m]: measured worst 8.8e-5 m over 206 cases and 3.1e-4 m over 2054 (the
+/// test prints the cases beyond [`CURVE_TOL`]); about three times the latter.
 const MOVING_PATH_GAP: f64 = 1e-3;
 
 /// The continuous runs of a generated case: the unlimited run, its limited twin, and the time
