@@ -706,7 +706,12 @@ fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
         output("summary.json", json),
         output(
             "path.svg",
-            plot::path_svg(&path_title, &scenario.poses(), &runs)
+            plot::path_svg_with_curve(
+                &path_title,
+                &scenario.poses(),
+                &scenario.planned_curve(),
+                &runs,
+            )
                 .map_err(undrawable("path.svg"))?,
         ),
         output(

@@ -109,6 +109,8 @@ const SWITCH_GREY: RGBColor = RGBColor(150, 150, 150);
 const ARRIVAL_RED: RGBColor = RGBColor(200, 30, 30);
 /// The horizontal lines at ±v_max and ±ω_max ([`commands_svg_with_limits`]).
 const LIMIT_GOLD: RGBColor = RGBColor(190, 140, 0);
+/// The planned curve of a route, drawn under the trajectories.
+const CURVE_GREY: RGBColor = RGBColor(170, 170, 170);
 
 /// A displayed length in document units.
 const fn px(v: i32) -> i32 {
@@ -632,10 +634,26 @@ pub fn path_svg(
     waypoints: &[Pose<f64>],
     runs: &[Run<'_>],
 ) -> Result<String, PlotError> {
+    path_svg_with_curve(title, waypoints, &[], runs)
+}
+
+/// [`path_svg`] with a planned curve (a route's segments, sampled densely, in order) drawn in
+/// grey under the trajectories, with the legend entry "planned curve". With an empty `curve` the
+/// document is [`path_svg`]'s, byte for byte. The curve's points count for the axes' ranges.
+pub fn path_svg_with_curve(
+    title: &str,
+    waypoints: &[Pose<f64>],
+    curve: &[Pose<f64>],
+    runs: &[Run<'_>],
+) -> Result<String, PlotError> {
     let (mut ex, mut ey) = (Extent::EMPTY, Extent::EMPTY);
     for p in waypoints.iter().filter(|p| finite_point(p)) {
         ex.add(p.x, "waypoint x")?;
         ey.add(p.y, "waypoint y")?;
+    }
+    for p in curve.iter().filter(|p| finite_point(p)) {
+        ex.add(p.x, "curve x")?;
+        ey.add(p.y, "curve y")?;
     }
     for run in runs {
         for s in run.outcome.samples.iter().filter(|s| finite_point(&s.pose)) {
@@ -705,6 +723,9 @@ pub fn path_svg(
                 "start".into(),
             ));
         }
+    }
+    if !curve.is_empty() {
+        entries.push((Symbol::Line(CURVE_GREY.mix(1.0), 2), "planned curve".into()));
     }
     match waypoints.len() {
         0 => {}
@@ -788,6 +809,13 @@ pub fn path_svg(
 
         let frame = Frame::new(chart.plotting_area().get_pixel_range(), (x0, x1), (y0, y1));
         let to_doc = |p: &Pose<f64>| frame.map(p.x, p.y);
+        if !curve.is_empty() {
+            draw_curve(
+                &root,
+                curve.iter().map(|p| to_doc(p).map(|q| (q, false))),
+                CURVE_GREY.stroke_width(upx(2)),
+            )?;
+        }
         let per_run = (MAX_PATH_POINTS / runs.len().max(1)).max(MIN_POINTS_PER_RUN);
         for (i, run) in runs.iter().enumerate() {
             let samples = &run.outcome.samples;

@@ -54,6 +54,7 @@ use crate::law::{Gains, GainsError, PointLaw};
 use crate::limits::Limits;
 use crate::path::{Path, PathError, Waypoint};
 use crate::pose::{Pose, wrap_angle};
+use crate::route::{Planner, Route, RouteError, RoutePose};
 use crate::sequencer::{Config, ConfigError, Phase, ProfileFrom, Sequencer, TerminalLaw};
 use crate::sim::{self, Mode, Noise, Outcome, Settings, SimError};
 
@@ -187,6 +188,24 @@ pub enum ScenarioError {
         /// The path error, whose message names the waypoint and the leg.
         error: PathError,
     },
+    /// The `[[route]]` could not be planned by [`Planner`], or a `[planner]` setting was rejected.
+    #[error("{field}: {error}")]
+    Route {
+        /// The route pose or planner setting at fault: `route[2].pose`, `route[1].velocity`,
+        /// `planner.radius`, or `route` for the route as a whole.
+        field: String,
+        /// The planner's error, whose message names the route pose (counted from 0, q_0..q_m).
+        error: RouteError,
+    },
+    /// The file gives both `[[waypoints]]` and `[[route]]`, or a `[planner]` without a route, or a
+    /// route without a planner.
+    #[error("{field}: {message}")]
+    RouteOrWaypoints {
+        /// `route`, `planner` or `waypoints`.
+        field: &'static str,
+        /// What is wrong, in words.
+        message: &'static str,
+    },
     /// The sequencer configuration was rejected by [`Sequencer::new`].
     #[error("gains: {error}")]
     Config {
@@ -293,6 +312,19 @@ enum Target {
     },
 }
 
+/// The `[planner]` table, read before the gains it validates for are known.
+#[derive(Debug, Clone, Copy)]
+struct PlannerFields {
+    reeds_shepp: bool,
+    radius: f64,
+    cruise: f64,
+    omega_max: Option<f64>,
+    max_angle: Option<f64>,
+    accuracy: Option<f64>,
+    dwell: Option<f64>,
+    min_leg_time: Option<f64>,
+}
+
 /// A validated scenario: building its path, its sequencer and running it cannot fail.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -302,6 +334,8 @@ pub struct Scenario {
     target: Target,
     settings: Settings,
     limits: Limits<f64>,
+    /// The planned route of a `[[route]]` scenario, whose waypoints are the path's.
+    route: Option<Route>,
     /// The `[robustness]` sweep, if the file has one.
     robustness: Option<Sweep>,
 }
@@ -355,6 +389,8 @@ impl Scenario {
                 "arrival",
                 "limits",
                 "robustness",
+                "route",
+                "planner",
             ],
             ROOT_FIELDS,
         )?;
@@ -405,13 +441,23 @@ impl Scenario {
             .optional_number("stop_speed")?
             .unwrap_or(defaults.stop_speed);
 
-        let s = root.table("start")?;
-        s.deny_unknown(&["pose"], START_FIELDS)?;
-        let start = s.pose("pose")?;
+        let has_route = root.table.contains_key("route");
+        let start = if has_route && !root.table.contains_key("start") {
+            None
+        } else {
+            let s = root.table("start")?;
+            s.deny_unknown(&["pose"], START_FIELDS)?;
+            Some(s.pose("pose")?)
+        };
 
-        let entries = root.array_of_tables("waypoints")?;
+        let (route_poses, planner_fields) = Self::route_fields(&root)?;
+        let entries = if has_route {
+            Vec::new()
+        } else {
+            root.array_of_tables("waypoints")?
+        };
         let n = entries.len();
-        if n == 0 {
+        if n == 0 && !has_route {
             return Err(ScenarioError::NoWaypoints);
         }
         if n > MAX_WAYPOINTS {
@@ -420,7 +466,7 @@ impl Scenario {
                 limit: MAX_WAYPOINTS,
             });
         }
-        let mut waypoints = Vec::with_capacity(n - 1);
+        let mut waypoints = Vec::with_capacity(n.saturating_sub(1));
         let mut goal = Pose::default();
         for (j, w) in entries.iter().enumerate() {
             let index = j + 1;
@@ -521,12 +567,23 @@ impl Scenario {
             arrival_distance,
             arrival_heading,
         };
-        let target = if waypoints.is_empty() {
+        let route = match planner_fields {
+            Some(fields) => Some(Self::plan(&route_poses, fields, gains, &limits)?),
+            None => None,
+        };
+        let target = if let Some(route) = &route {
+            Target::Path {
+                waypoints: route.waypoints().to_vec(),
+                goal: route.goal(),
+            }
+        } else if waypoints.is_empty() {
             Target::Point(goal)
         } else {
             Path::new(&waypoints, goal, &gains).map_err(|e| path_error(e, n))?;
             Target::Path { waypoints, goal }
         };
+        // A route scenario starts at the route's first pose unless `[start]` says otherwise.
+        let start = start.unwrap_or_else(|| route_poses[0].pose);
         range(sim.field("duration"), duration, duration > 0.0, "> 0")?;
         let mode = match mode {
             "continuous" => Mode::Continuous { step },
@@ -567,6 +624,7 @@ impl Scenario {
                 noise,
             },
             limits,
+            route,
             robustness: None,
         };
         if let Some(path) = scenario.path() {
@@ -581,6 +639,143 @@ impl Scenario {
             robustness,
             ..scenario
         })
+    }
+
+    /// Reads the `[[route]]` poses and the `[planner]` table, if the file has them: both or
+    /// neither, and never together with `[[waypoints]]`.
+    fn route_fields(root: &Fields<'_>) -> Result<(Vec<RoutePose>, Option<PlannerFields>)> {
+        let has_route = root.table.contains_key("route");
+        let has_planner = root.table.contains_key("planner");
+        if !has_route {
+            if has_planner {
+                return Err(ScenarioError::RouteOrWaypoints {
+                    field: "planner",
+                    message: "a [planner] table needs [[route]] poses",
+                });
+            }
+            return Ok((Vec::new(), None));
+        }
+        if root.table.contains_key("waypoints") {
+            return Err(ScenarioError::RouteOrWaypoints {
+                field: "waypoints",
+                message: "give either [[waypoints]] or [[route]] with a [planner], not both",
+            });
+        }
+        // Route poses are counted from 0, as q_0..q_m of proofs/route.md and in `RouteError`.
+        let entries = root.array_of_tables_from("route", 0)?;
+        if entries.len() > MAX_WAYPOINTS {
+            return Err(ScenarioError::TooManyWaypoints {
+                count: entries.len(),
+                limit: MAX_WAYPOINTS,
+            });
+        }
+        let mut poses = Vec::with_capacity(entries.len());
+        for r in &entries {
+            r.deny_unknown(&["pose", "velocity"], ROUTE_FIELDS)?;
+            let mut q = RoutePose::new(r.pose("pose")?);
+            if let Some(v) = r.optional_number("velocity")? {
+                q = q.with_speed(v);
+            }
+            poses.push(q);
+        }
+        if poses.len() < 2 {
+            return Err(ScenarioError::Route {
+                field: "route".to_owned(),
+                error: RouteError::TooFewPoses { count: poses.len() },
+            });
+        }
+        if !has_planner {
+            return Err(ScenarioError::Missing {
+                field: "planner".to_owned(),
+            });
+        }
+        let p = root.table("planner")?;
+        p.deny_unknown(&PLANNER_KEYS, PLANNER_FIELDS)?;
+        let reeds_shepp = match p.string("kind")? {
+            "dubins" => false,
+            "reeds_shepp" => true,
+            other => {
+                return Err(ScenarioError::Choice {
+                    field: p.field("kind"),
+                    value: other.to_owned(),
+                    expected: "\"dubins\", \"reeds_shepp\"",
+                });
+            }
+        };
+        let fields = PlannerFields {
+            reeds_shepp,
+            radius: p.number("radius")?,
+            cruise: p.number("cruise")?,
+            omega_max: p.optional_number("omega_max")?,
+            max_angle: p.optional_number("max_angle")?,
+            accuracy: p.optional_number("accuracy")?,
+            dwell: p.optional_number("dwell")?,
+            min_leg_time: p.optional_number("min_leg_time")?,
+        };
+        Ok((poses, Some(fields)))
+    }
+
+    /// Plans the route with the planner of `fields` for `gains`; the planner's ω_max is the
+    /// table's `omega_max`, else that of `[limits]`.
+    fn plan(
+        route: &[RoutePose],
+        fields: PlannerFields,
+        gains: Gains<f64>,
+        limits: &Limits<f64>,
+    ) -> Result<Route> {
+        let err = |error: RouteError| ScenarioError::Route {
+            field: route_field(&error),
+            error,
+        };
+        let mut planner = Planner::new(fields.radius, fields.cruise, gains).map_err(err)?;
+        if let Some(w) = fields.omega_max.or(limits.omega_max()) {
+            planner = planner.with_omega_max(w).map_err(err)?;
+        }
+        if let Some(a) = fields.max_angle {
+            planner = planner.with_max_angle(a).map_err(err)?;
+        }
+        if let Some(e) = fields.accuracy {
+            planner = planner.with_eps(e).map_err(err)?;
+        }
+        if let Some(t) = fields.dwell {
+            planner = planner.with_stop_dwell(t).map_err(err)?;
+        }
+        if let Some(t) = fields.min_leg_time {
+            planner = planner.with_min_leg_time(t).map_err(err)?;
+        }
+        if fields.reeds_shepp {
+            planner.reeds_shepp(route)
+        } else {
+            planner.dubins(route)
+        }
+        .map_err(err)
+    }
+
+    /// The planned route of a `[[route]]` scenario (`None` for `[[waypoints]]`).
+    #[must_use]
+    pub fn route(&self) -> Option<&Route> {
+        self.route.as_ref()
+    }
+
+    /// The planned curve of a `[[route]]` scenario sampled for drawing: each arc every
+    /// [`CURVE_SAMPLE_TURN`] rad of turn or less, each line at its ends; empty without a route.
+    #[must_use]
+    pub fn planned_curve(&self) -> Vec<Pose<f64>> {
+        let Some(route) = &self.route else {
+            return Vec::new();
+        };
+        let mut curve = Vec::new();
+        for seg in route.segments() {
+            if curve.is_empty() {
+                curve.push(seg.start);
+            }
+            // At least one step; the ratio is finite and >= 0.
+            let steps = (seg.turn() / CURVE_SAMPLE_TURN).ceil().max(1.0) as usize;
+            for i in 1..=steps {
+                curve.push(seg.pose_at(seg.length * i as f64 / steps as f64));
+            }
+        }
+        curve
     }
 
     /// The `[robustness]` sweep of the file (proofs/robustness.md), `None` if it has none.
@@ -1010,7 +1205,48 @@ impl Scenario {
     }
 }
 
-const ROOT_FIELDS: &str = "gains, start, waypoints, simulation, arrival, limits, robustness";
+const ROOT_FIELDS: &str =
+    "gains, start, waypoints, route, planner, simulation, arrival, limits, robustness";
+const ROUTE_FIELDS: &str = "pose, velocity";
+const PLANNER_KEYS: [&str; 8] = [
+    "kind",
+    "radius",
+    "cruise",
+    "omega_max",
+    "max_angle",
+    "accuracy",
+    "dwell",
+    "min_leg_time",
+];
+const PLANNER_FIELDS: &str =
+    "kind, radius, cruise, omega_max, max_angle, accuracy, dwell, min_leg_time";
+
+/// The largest turn between two samples of [`Scenario::planned_curve`] on an arc \[rad\] (1°).
+pub const CURVE_SAMPLE_TURN: f64 = core::f64::consts::PI / 180.0;
+
+/// The field of a [`RouteError`]: the route pose (counted from 0, q_0..q_m) or its field, the
+/// `[planner]` setting, or `route` for the route as a whole.
+fn route_field(error: &RouteError) -> String {
+    match *error {
+        RouteError::Setting { field, .. } => format!(
+            "planner.{}",
+            match field {
+                "r_min" => "radius",
+                "v_cruise" => "cruise",
+                "eps" => "accuracy",
+                other => other,
+            }
+        ),
+        RouteError::NonFinite { index, field, .. } => format!("route[{index}].pose.{field}"),
+        RouteError::Speed { index, .. } | RouteError::EndpointSpeed { index, .. } => {
+            format!("route[{index}].velocity")
+        }
+        RouteError::NoPath { index } => format!("route[{}].pose", index + 1),
+        RouteError::TooFewPoses { .. } | RouteError::NoMotion | RouteError::Invalid(_) => {
+            "route".to_owned()
+        }
+    }
+}
 const ARRIVAL_FIELDS: &str = "distance, heading";
 const LIMITS_KEYS: [&str; 4] = ["v_max", "omega_max", "accel_max", "alpha_max"];
 const LIMITS_FIELDS: &str = "v_max, omega_max, accel_max, alpha_max";
@@ -1147,6 +1383,11 @@ impl<'a> Fields<'a> {
     }
 
     fn array_of_tables(&self, key: &str) -> Result<Vec<Fields<'a>>> {
+        self.array_of_tables_from(key, 1)
+    }
+
+    /// An array of tables whose entries are named `key[first]`, `key[first + 1]`, …
+    fn array_of_tables_from(&self, key: &str, first: usize) -> Result<Vec<Fields<'a>>> {
         let v = self.required(key)?;
         let toml::Value::Array(items) = v else {
             return Err(self.type_error(key, "an array of tables ([[waypoints]])", v));
@@ -1156,11 +1397,11 @@ impl<'a> Fields<'a> {
             .enumerate()
             .map(|(k, item)| match item {
                 toml::Value::Table(table) => Ok(Fields {
-                    name: format!("{}[{}]", self.field(key), k + 1),
+                    name: format!("{}[{}]", self.field(key), k + first),
                     table,
                 }),
                 other => Err(ScenarioError::Type {
-                    field: format!("{}[{}]", self.field(key), k + 1),
+                    field: format!("{}[{}]", self.field(key), k + first),
                     expected: "a table",
                     found: kind(other),
                 }),
