@@ -20,7 +20,15 @@ const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// The shipped scenarios and whether each must arrive within its duration.
-const SHIPPED: [&str; 5] = ["corridor", "point", "cusp", "stand_still", "limited"];
+const SHIPPED: [&str; 7] = [
+    "corridor",
+    "point",
+    "cusp",
+    "stand_still",
+    "limited",
+    "route_dubins",
+    "route_reeds_shepp",
+];
 
 /// The outputs of `simulate`, in the order they are written.
 const SIMULATE_OUTPUTS: [&str; 5] = [
@@ -2213,4 +2221,234 @@ fn check_prints_the_bounds_with_the_limits() {
     let r = sordalen([OsStr::new("check"), shipped_path("corridor").as_os_str()]);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     assert!(!r.stdout.contains("limited:") && !r.stdout.contains("limits ("));
+}
+
+// -------------------------------------------------------------------------------------------
+// §10 Routes
+
+
+/// Checks proofs/cli.md §10: each shipped route scenario is planned at load into exactly the
+/// waypoints of `route::Planner` called with the file's poses and settings, starts at q_0 when it
+/// has no `[start]`, and `simulate` arrives at q_m; the Reeds–Shepp one has a cusp; path.svg
+/// draws the planned curve (the route's segments), and for a waypoint scenario it is
+/// `plot::path_svg`'s figure byte for byte.
+#[test]
+fn route_scenarios_are_planned_at_load_and_arrive() {
+    use sordalen::route::{Planner, RoutePose};
+    let gains = Gains::new(2.0, 2.0).expect("gains");
+    for (name, planned) in [
+        (
+            "route_dubins",
+            Planner::new(1.0, 0.5, gains).expect("planner").dubins(&[
+                RoutePose::new(Pose::new(0.0, 0.0, 0.0)),
+                RoutePose::new(Pose::new(4.0, 2.0, FRAC_PI_2)).with_speed(0.3),
+                RoutePose::new(Pose::new(1.0, 4.0, PI)),
+                RoutePose::new(Pose::new(-2.0, 1.0, -FRAC_PI_2)),
+            ]),
+        ),
+        (
+            "route_reeds_shepp",
+            Planner::new(1.0, 0.4, gains)
+                .expect("planner")
+                .reeds_shepp(&[Pose::new(0.0, 0.0, 0.0), Pose::new(0.0, 1.0, 0.0)]),
+        ),
+    ] {
+        let planned = planned.expect("the route plans");
+        let scenario = Scenario::from_toml(&shipped(name)).expect("valid");
+        let route = scenario.route().expect("a route scenario");
+        assert_eq!(route, &planned, "{name}");
+        assert_eq!(scenario.waypoints(), planned.waypoints(), "{name}");
+        assert_eq!(scenario.goal(), planned.goal(), "{name}");
+        assert_eq!(scenario.start(), planned.waypoints()[0].pose, "{name}");
+        if name == "route_reeds_shepp" {
+            assert!(route.cusps() >= 1, "{name}: no cusp");
+        }
+        let curve = scenario.planned_curve();
+        let end = route.segments().last().expect("segments").end();
+        let last = curve.last().expect("a curve");
+        assert!(
+            (last.x - end.x).abs() < 1e-12 && (last.y - end.y).abs() < 1e-12,
+            "{name}: the curve ends at {last:?}, not at the last segment's end {end:?}"
+        );
+
+        let dir = tempdir();
+        let out = dir.path().join("out");
+        let r = sordalen([
+            OsStr::new("simulate"),
+            shipped_path(name).as_os_str(),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ]);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        let summary = json(&read(&out.join("summary.json")));
+        assert_eq!(summary["arrived"], true, "{name}");
+        assert!(
+            summary["final_distance"].as_f64().expect("a number") <= ARRIVAL_TOL,
+            "{name}"
+        );
+        let outcome = scenario.run().expect("runs");
+        let runs = [sordalen::plot::Run {
+            label: &format!("{name}.toml"),
+            outcome: &outcome,
+        }];
+        let title = format!("{name}.toml: path");
+        let with_curve =
+            sordalen::plot::path_svg_with_curve(&title, &scenario.poses(), &curve, &runs)
+                .expect("draws");
+        assert_eq!(read(&out.join("path.svg")), with_curve, "{name}");
+        assert!(with_curve.contains("planned curve"), "{name}");
+        let without = sordalen::plot::path_svg(&title, &scenario.poses(), &runs).expect("draws");
+        assert_ne!(with_curve, without, "{name}: the curve is not drawn");
+    }
+    let corridor = Scenario::from_toml(&shipped("corridor")).expect("valid");
+    assert!(corridor.route().is_none() && corridor.planned_curve().is_empty());
+    let outcome = corridor.run().expect("runs");
+    let runs = [sordalen::plot::Run {
+        label: "corridor.toml",
+        outcome: &outcome,
+    }];
+    assert_eq!(
+        sordalen::plot::path_svg_with_curve("t", &corridor.poses(), &[], &runs).expect("draws"),
+        sordalen::plot::path_svg("t", &corridor.poses(), &runs).expect("draws")
+    );
+}
+
+/// Checks proofs/cli.md §10: bad route input (a pose, a speed, a planner setting, a missing or
+/// unknown field, waypoints and a route together, a route that does not move) is rejected by
+/// `simulate` and `check` with exit 2 and one line naming the route pose (counted from 0) or the
+/// planner field, and nothing is written.
+#[test]
+fn bad_route_input_is_rejected_naming_the_pose_or_setting() {
+    let dubins = shipped("route_dubins");
+    let rs = shipped("route_reeds_shepp");
+    let q2 = "pose = [1.0, 4.0, 3.141592653589793]";
+    let cases: Vec<(&str, String, &str, &str)> = vec![
+        (
+            "a NaN coordinate",
+            edit(&dubins, q2, "pose = [nan, 4.0, 3.141592653589793]"),
+            "route[2].pose.x",
+            "not a finite number",
+        ),
+        (
+            "a pose of two numbers",
+            edit(&dubins, q2, "pose = [1.0, 4.0]"),
+            "route[2].pose",
+            "expected an array of three numbers",
+        ),
+        (
+            "a negative speed",
+            edit(&dubins, "velocity = 0.3", "velocity = -0.3"),
+            "route[1].velocity",
+            "speed must be finite and >= 0",
+        ),
+        (
+            "a speed at the start",
+            edit(
+                &dubins,
+                "pose = [0.0, 0.0, 0.0]",
+                "pose = [0.0, 0.0, 0.0]\nvelocity = 0.2",
+            ),
+            "route[0].velocity",
+            "at rest at the first and the last pose",
+        ),
+        (
+            "a speed at the goal",
+            edit(
+                &dubins,
+                "pose = [-2.0, 1.0, -1.5707963267948966]",
+                "pose = [-2.0, 1.0, -1.5707963267948966]\nvelocity = 0.2",
+            ),
+            "route[3].velocity",
+            "at rest at the first and the last pose",
+        ),
+        (
+            "an unknown route field",
+            edit(&dubins, "velocity = 0.3", "speed = 0.3"),
+            "route[1].speed",
+            "unknown field",
+        ),
+        (
+            "a zero radius",
+            edit(&dubins, "radius = 1.0", "radius = 0.0"),
+            "planner.radius",
+            "out of range",
+        ),
+        (
+            "a negative cruise speed",
+            edit(&rs, "cruise = 0.4", "cruise = -0.4"),
+            "planner.cruise",
+            "out of range",
+        ),
+        (
+            "a leg angle of π or more",
+            edit(&rs, "cruise = 0.4", "cruise = 0.4\nmax_angle = 3.2"),
+            "planner.max_angle",
+            "in (0, pi)",
+        ),
+        (
+            "a zero accuracy",
+            edit(&rs, "cruise = 0.4", "cruise = 0.4\naccuracy = 0.0"),
+            "planner.accuracy",
+            "out of range",
+        ),
+        (
+            "an unknown kind",
+            edit(&dubins, "kind = \"dubins\"", "kind = \"rrt\""),
+            "planner.kind",
+            "is not one of \"dubins\", \"reeds_shepp\"",
+        ),
+        (
+            "no radius",
+            edit(&dubins, "radius = 1.0\n", ""),
+            "planner.radius",
+            "missing",
+        ),
+        (
+            "an unknown planner field",
+            edit(&dubins, "radius = 1.0", "rmin = 1.0"),
+            "planner.rmin",
+            "unknown field",
+        ),
+        (
+            "no planner",
+            edit(
+                &dubins,
+                "[planner]\nkind = \"dubins\"\nradius = 1.0\ncruise = 0.5\n",
+                "",
+            ),
+            "planner",
+            "missing",
+        ),
+        (
+            "waypoints and a route",
+            dubins.clone() + "\n[[waypoints]]\npose = [0.0, 0.0, 0.0]\n",
+            "waypoints",
+            "not both",
+        ),
+        (
+            "a planner without a route",
+            shipped("corridor") + "\n[planner]\nkind = \"dubins\"\nradius = 1.0\ncruise = 0.5\n",
+            "planner",
+            "needs [[route]] poses",
+        ),
+        (
+            "one route pose",
+            edit(
+                &rs,
+                "[[route]] # q_1, the goal\npose = [0.0, 1.0, 0.0]\n",
+                "",
+            ),
+            "route",
+            "at least two poses",
+        ),
+        (
+            "a route that does not move",
+            edit(&rs, "pose = [0.0, 1.0, 0.0]", "pose = [0.0, 0.0, 0.0]"),
+            "route",
+            "does not move",
+        ),
+    ];
+    for (case, text, field, phrase) in cases {
+        assert_rejected(case, &text, field, phrase);
+    }
 }
