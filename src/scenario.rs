@@ -33,6 +33,25 @@
 //! step = 0.001                    # RK4 step or sampling period \[s\]
 //! ```
 //!
+//! Instead of `[[waypoints]]`, a file may give a route, planned at load by [`Planner`]
+//! ([`Scenario::route`]); `[start]` is then optional (default q_0), and the planner's ω_max
+//! defaults to `[limits].omega_max`:
+//!
+//! ```toml
+//! [planner]
+//! kind = "dubins"                  # or "reeds_shepp"
+//! radius = 1.0                     # r_min \[m\]
+//! cruise = 0.5                     # v_cruise \[m/s\]
+//! # omega_max, max_angle, accuracy, dwell, min_leg_time: optional, as `Planner::with_*`
+//! [[route]]                        # q_0 (route poses are counted from 0)
+//! pose = [0.0, 0.0, 0.0]
+//! [[route]]                        # q_1
+//! pose = [4.0, 2.0, 1.5707963267948966]
+//! velocity = 0.3                   # optional: the speed to pass it at \[m/s\] >= 0
+//! [[route]]                        # q_2, the goal
+//! pose = [1.0, 4.0, 3.141592653589793]
+//! ```
+//!
 //! A file with exactly one `[[waypoints]]` entry (a pose only) is point stabilisation to that pose
 //! with the law of Section II ([`sim::run_point`]). Sampled runs may add measurement noise:
 //! `noise = { seed = 1, position = 0.001, heading = 0.001 }` under `[simulation]`.
