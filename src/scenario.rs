@@ -34,8 +34,8 @@
 //! ```
 //!
 //! Instead of `[[waypoints]]`, a file may give a route, planned at load by [`Planner`]
-//! ([`Scenario::route`]); `[start]` is then optional (default q_0), and the planner's ω_max
-//! defaults to `[limits].omega_max`:
+//! ([`Scenario::route`]); `[start]` is then optional (default q_0), and the planner takes the
+//! velocity limits of `[limits]` (cruise at most v_max, ω_max by default):
 //!
 //! ```toml
 //! [planner]
@@ -734,8 +734,9 @@ impl Scenario {
         Ok((poses, Some(fields)))
     }
 
-    /// Plans the route with the planner of `fields` for `gains`; the planner's ω_max is the
-    /// table's `omega_max`, else that of `[limits]`.
+    /// Plans the route with the planner of `fields` for `gains` and the velocity limits of
+    /// `[limits]` (`Planner::with_limits`: the cruise speed lowered to v_max, ω_max from the
+    /// limits); the table's `omega_max`, if given, replaces the limits' ω_max for planning.
     fn plan(
         route: &[RoutePose],
         fields: PlannerFields,
@@ -746,8 +747,10 @@ impl Scenario {
             field: route_field(&error),
             error,
         };
-        let mut planner = Planner::new(fields.radius, fields.cruise, gains).map_err(err)?;
-        if let Some(w) = fields.omega_max.or(limits.omega_max()) {
+        let mut planner = Planner::new(fields.radius, fields.cruise, gains)
+            .and_then(|p| p.with_limits(limits))
+            .map_err(err)?;
+        if let Some(w) = fields.omega_max {
             planner = planner.with_omega_max(w).map_err(err)?;
         }
         if let Some(a) = fields.max_angle {
@@ -1253,6 +1256,7 @@ fn route_field(error: &RouteError) -> String {
                 "r_min" => "radius",
                 "v_cruise" => "cruise",
                 "eps" => "accuracy",
+                "v_max" => return "limits.v_max".to_owned(),
                 other => other,
             }
         ),

@@ -35,6 +35,11 @@ const ROUTE_CASES: u32 = 2000;
 /// Closed-loop runs per planner (see the module docs).
 const SIM_CASES: u32 = 12;
 
+/// |v| ≤ v_max up to this relative rounding: the speeds are v_cruise·min(…) ≤ v_max and the
+/// cubic stays between its end speeds (sequencer.md §1), evaluated in a few flops: a few ε;
+/// measured max |v|/v_max = 1 exactly over 414 runs.
+const V_MAX_ROUNDING: f64 = 1e-12;
+
 /// The sample period of the closed-loop runs [s]: 1 kHz.
 const H: f64 = 1e-3;
 
@@ -879,4 +884,64 @@ fn a_terminal_leg_after_a_tiny_leg_arrives() {
     };
     let out = sim::run_path(seq, route[0], &settings).unwrap();
     assert!(out.arrival_time.is_some());
+}
+
+/// Checks proofs/route.md §10: a route planned for velocity limits (`Planner::with_limits`) and
+/// run nominally (sampled at 1 kHz, from q_0) arrives without limits and with
+/// `Sequencer::with_limits` given the same limits, and without limits commands |v| ≤ v_max at
+/// every sample, so the v_max limit never binds. The ω_max limit is measured only (printed):
+/// route.md §10 says why it binds near stops and on tiny legs.
+#[test]
+fn a_nominal_run_of_a_limited_plan_never_needs_v_max() {
+    let worst_scale = Cell::new(1.0_f64);
+    let worst_v = Cell::new(0.0_f64);
+    let worst_omega = Cell::new(0.0_f64);
+    let limited_runs = Cell::new(0usize);
+    let runs = Cell::new(0usize);
+    for kind in [Kind::Dubins, Kind::ReedsShepp] {
+        runner(sim_cases())
+            .run(&(limited_planner(), route()), |((planner, limits), route)| {
+                let planned = plan(kind, &planner, &route).unwrap();
+                let path = planned.path().unwrap();
+                let gains = planned.gains();
+                let (omega_max, v_max) = (limits.omega_max().unwrap(), limits.v_max());
+                let settings = Settings {
+                    duration: run_time(&path, gains.gamma()),
+                    mode: Mode::Sampled { period: H },
+                    noise: None,
+                };
+                let free = Sequencer::new(path, gains, Config::default()).unwrap();
+                let out = sim::run_path(free, route[0].pose, &settings).unwrap();
+                prop_assert!(out.arrival_time.is_some(), "{kind:?}: no arrival");
+                if let Some(v_max) = v_max {
+                    max_in(&worst_v, out.max_abs_v() / v_max);
+                    prop_assert!(
+                        out.max_abs_v() <= v_max * (1.0 + V_MAX_ROUNDING),
+                        "{kind:?}: |v| = {} above v_max = {v_max}",
+                        out.max_abs_v()
+                    );
+                }
+                max_in(&worst_omega, out.max_abs_omega() / omega_max);
+                let seq = free.with_limits(limits);
+                let out = sim::run_path(seq, route[0].pose, &settings).unwrap();
+                prop_assert!(out.arrival_time.is_some(), "{kind:?}: no arrival with limits");
+                runs.set(runs.get() + 1);
+                let s_min = out.samples.iter().map(|s| s.scale).fold(1.0, f64::min);
+                if s_min < 1.0 {
+                    limited_runs.set(limited_runs.get() + 1);
+                }
+                worst_scale.set(worst_scale.get().min(s_min));
+                Ok(())
+            })
+            .unwrap();
+    }
+    eprintln!(
+        "a_nominal_run_of_a_limited_plan_never_needs_v_max: {} runs, {} slowed by a limit, \
+         smallest scale {}, max |v|/v_max {}, max |omega|/omega_max {} (unlimited)",
+        runs.get(),
+        limited_runs.get(),
+        worst_scale.get(),
+        worst_v.get(),
+        worst_omega.get()
+    );
 }

@@ -64,6 +64,7 @@ use core::f64::consts::FRAC_PI_2;
 use crate::circle;
 use crate::frame::error_frame;
 use crate::law::Gains;
+use crate::limits::Limits;
 use crate::path::{Path, PathError, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
 
@@ -319,6 +320,22 @@ impl Planner {
             omega_max: Some(omega_max),
             ..self
         })
+    }
+
+    /// The same planner for the velocity limits of `limits` (proofs/route.md §10): the cruise
+    /// speed lowered to v_max, and ω_max (a leg on an arc of radius R at |v| ≤ ω_max·R) taken from
+    /// the limits where they set it. The acceleration limits are not used. Give the same limits to
+    /// `Sequencer::with_limits`.
+    pub fn with_limits(self, limits: &Limits<f64>) -> Result<Self, RouteError> {
+        let mut planner = self;
+        if let Some(v_max) = limits.v_max() {
+            setting("v_max", v_max, v_max > 0.0, "> 0")?;
+            planner.v_cruise = planner.v_cruise.min(v_max);
+        }
+        match limits.omega_max() {
+            Some(w) => planner.with_omega_max(w),
+            None => Ok(planner),
+        }
     }
 
     /// The same planner with the maximum arc leg angle `max_angle` \[rad\] in (0, π).

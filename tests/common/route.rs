@@ -9,6 +9,7 @@ use core::ops::RangeInclusive;
 
 use proptest::prelude::*;
 use sordalen::route::{Planner, RoutePose};
+use sordalen::limits::Limits;
 use sordalen::{Gains, Pose};
 
 use super::strategies::log_uniform;
@@ -172,4 +173,31 @@ pub fn planner() -> impl Strategy<Value = Planner> {
 /// A planner with a maximum leg angle anywhere in [0.2, 0.95π] instead of the default.
 pub fn planner_any_angle() -> impl Strategy<Value = Planner> {
     (planner(), 0.2..=0.95 * PI).prop_map(|(p, a)| p.with_max_angle(a).expect("in (0, π)"))
+}
+
+/// A planner for velocity limits ([`Planner::with_limits`]) and those limits: the planner of
+/// [`planner`] without its own ω_max, ω_max in [`ROUTE_OMEGA_MAX`] always, v_max in
+/// [`ROUTE_CRUISE`] half of the time (so that it binds on the cruise speed or not).
+pub fn limited_planner() -> impl Strategy<Value = (Planner, Limits<f64>)> {
+    (
+        log_uniform(ROUTE_RADIUS),
+        ROUTE_CRUISE,
+        ROUTE_GAIN,
+        ROUTE_GAIN,
+        ROUTE_OMEGA_MAX,
+        prop::option::of(ROUTE_CRUISE),
+    )
+        .prop_map(|(r, v, gamma, k, omega_max, v_max)| {
+            let gains = Gains::new(gamma, k).expect("ROUTE_GAIN is a valid domain");
+            let mut limits = Limits::none()
+                .with_omega_max(omega_max)
+                .expect("ROUTE_OMEGA_MAX is valid");
+            if let Some(v_max) = v_max {
+                limits = limits.with_v_max(v_max).expect("ROUTE_CRUISE is valid");
+            }
+            let p = Planner::new(r, v, gains)
+                .and_then(|p| p.with_limits(&limits))
+                .expect("the domains are valid settings");
+            (p, limits)
+        })
 }
