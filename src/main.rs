@@ -59,6 +59,15 @@ enum Command {
         /// The scenario file (TOML).
         scenario: PathBuf,
     },
+    /// Plan the `[[route]]` of a scenario file and write the equivalent `[[waypoints]]`
+    /// scenario (to stdout, or to FILE with --out).
+    Plan {
+        /// The scenario file (TOML) with `[[route]]` poses and a `[planner]` table.
+        scenario: PathBuf,
+        /// The scenario file to write; stdout if not given.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
     /// Evaluate the circle map and the point law (eqs. (2)–(15)) at one pose, as JSON.
     Eval {
         /// The pose q = x,y,θ [m, m, rad].
@@ -290,7 +299,7 @@ fn clap_failure(e: &clap::Error) -> ExitCode {
         e.kind(),
         ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand
     ) {
-        "a command is required: demo, simulate, check, eval or robustness (see --help)"
+        "a command is required: demo, simulate, check, plan, eval or robustness (see --help)"
     } else {
         message
     };
@@ -303,6 +312,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Command::Demo { out } => demo(&out),
         Command::Simulate { scenario, out } => simulate(&scenario, &out),
         Command::Check { scenario } => check(&scenario),
+        Command::Plan { scenario, out } => plan(&scenario, out.as_deref()),
         Command::Eval {
             pose,
             reference,
@@ -413,13 +423,13 @@ fn load(file: &FsPath) -> Result<Scenario, Failure> {
 
 /// One output file: its name in the output directory and its bytes.
 struct Output {
-    name: &'static str,
+    name: String,
     bytes: Vec<u8>,
 }
 
-fn output(name: &'static str, text: String) -> Output {
+fn output(name: &str, text: String) -> Output {
     Output {
-        name,
+        name: name.to_owned(),
         bytes: text.into_bytes(),
     }
 }
@@ -461,7 +471,7 @@ fn write_outputs(dir: &FsPath, outputs: &[Output], summary: &str) -> Result<(), 
     };
     for o in outputs {
         let tmp = dir.join(format!(".{}.{pid}.tmp", o.name));
-        let dest = dir.join(o.name);
+        let dest = dir.join(&o.name);
         written.push((tmp.clone(), dest.clone()));
         let result = (|| -> io::Result<()> {
             let mut f = fs::File::create(&tmp)?;
@@ -491,7 +501,7 @@ fn write_outputs(dir: &FsPath, outputs: &[Output], summary: &str) -> Result<(), 
             for (tmp, _) in &written[k..] {
                 let _ = fs::remove_file(tmp);
             }
-            let done: Vec<&str> = outputs[..k].iter().map(|o| o.name).collect();
+            let done: Vec<&str> = outputs[..k].iter().map(|o| o.name.as_str()).collect();
             return Err(fail(
                 format!(
                     "cannot move {} onto {} (already replaced: [{}])",
@@ -712,7 +722,7 @@ fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
                 &scenario.planned_curve(),
                 &runs,
             )
-                .map_err(undrawable("path.svg"))?,
+            .map_err(undrawable("path.svg"))?,
         ),
         output(
             "velocities.svg",
@@ -750,6 +760,47 @@ fn simulate(file: &FsPath, out: &FsPath) -> Result<(), Failure> {
     let prepared = prepare(file, out)?;
     warn(&prepared.scenario.warnings());
     write_outputs(out, &prepared.outputs, &prepared.summary)
+}
+
+// ---------------------------------------------------------------------------------------------
+// plan
+
+/// Loads a route scenario and writes its `[[waypoints]]` form (`Scenario::to_waypoints_toml`),
+/// which `simulate` runs as the route scenario (proofs/cli.md §10): to stdout, or to `out`
+/// through a temporary file in its directory and a rename, so a failure leaves no file.
+fn plan(file: &FsPath, out: Option<&FsPath>) -> Result<(), Failure> {
+    let scenario = load(file)?;
+    if scenario.route().is_none() {
+        return Err(input(anyhow!(
+            "{}: route: the scenario has no [[route]] to plan",
+            file.display()
+        )));
+    }
+    let text = format!(
+        "# Planned by `sordalen plan` from {}.\n\n{}",
+        file.file_name().map_or_else(
+            || file.display().to_string(),
+            |n| n.to_string_lossy().into_owned()
+        ),
+        scenario.to_waypoints_toml()
+    );
+    let Some(out) = out else {
+        return print(&text);
+    };
+    let Some(name) = out.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        return Err(input(anyhow!("--out {}: not a file name", out.display())));
+    };
+    let dir = out
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(FsPath::new("."));
+    let summary = format!(
+        "{}: {} waypoints, wrote {}\n",
+        file.display(),
+        scenario.waypoints().len() + 1,
+        out.display()
+    );
+    write_outputs(dir, &[output(&name, text)], &summary)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1217,7 +1268,7 @@ fn demo(out: &FsPath) -> Result<(), Failure> {
         "wrote {} to {}",
         outputs
             .iter()
-            .map(|o| o.name)
+            .map(|o| o.name.as_str())
             .collect::<Vec<_>>()
             .join(", "),
         out.display()

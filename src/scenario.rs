@@ -773,6 +773,84 @@ impl Scenario {
         .map_err(err)
     }
 
+    /// The scenario as a TOML text with `[[waypoints]]` in place of a route: the planned
+    /// waypoints, the goal, and every other table as loaded (numbers in Rust's shortest
+    /// round-trip form, so the text reads back bit for bit), without the `[robustness]` table.
+    /// `Scenario::from_toml` of the text gives the same gains, configuration, start, waypoints,
+    /// goal, settings and limits (proofs/cli.md §10). For a point scenario the one entry is the
+    /// target.
+    #[must_use]
+    pub fn to_waypoints_toml(&self) -> String {
+        use core::fmt::Write as _;
+        let mut t = String::new();
+        let c = &self.config;
+        let _ = writeln!(t, "[gains]");
+        let _ = writeln!(t, "gamma = {:?}", self.gains.gamma());
+        let _ = writeln!(t, "k = {:?}", self.gains.k());
+        let _ = writeln!(t, "lambda_start = {:?}", c.lambda_start);
+        let _ = writeln!(t, "overrun = {:?}", c.overrun);
+        let profile = match c.profile_from {
+            ProfileFrom::Switch => "switch",
+            ProfileFrom::Waypoint => "waypoint",
+        };
+        let terminal = match c.terminal {
+            TerminalLaw::Cruise => "cruise",
+            TerminalLaw::Eq24 => "eq24",
+        };
+        let _ = writeln!(t, "profile_from = \"{profile}\"");
+        let _ = writeln!(t, "terminal = \"{terminal}\"");
+        let _ = writeln!(t, "stop_speed = {:?}", c.stop_speed);
+        let _ = writeln!(t, "\n[arrival]");
+        let _ = writeln!(t, "distance = {:?}", c.arrival_distance);
+        let _ = writeln!(t, "heading = {:?}", c.arrival_heading);
+        let pose = |p: &Pose<f64>| format!("[{:?}, {:?}, {:?}]", p.x, p.y, p.theta);
+        let _ = writeln!(t, "\n[start]\npose = {}", pose(&self.start));
+        for (i, w) in self.waypoints().iter().enumerate() {
+            let _ = writeln!(t, "\n[[waypoints]] # p_{}", i + 1);
+            let _ = writeln!(t, "pose = {}", pose(&w.pose));
+            let _ = writeln!(t, "velocity = {:?}", w.v);
+            let _ = writeln!(t, "accuracy = {:?}", w.eps);
+            if w.dwell != 0.0 {
+                let _ = writeln!(t, "dwell = {:?}", w.dwell);
+            }
+        }
+        let _ = writeln!(
+            t,
+            "\n[[waypoints]] # p_{}, the goal\npose = {}",
+            self.waypoints().len() + 1,
+            pose(&self.goal())
+        );
+        if !self.limits.is_none() {
+            let _ = writeln!(t, "\n[limits]");
+            for (key, value) in [
+                ("v_max", self.limits.v_max()),
+                ("omega_max", self.limits.omega_max()),
+                ("accel_max", self.limits.accel_max()),
+                ("alpha_max", self.limits.alpha_max()),
+            ] {
+                if let Some(x) = value {
+                    let _ = writeln!(t, "{key} = {x:?}");
+                }
+            }
+        }
+        let (mode, step) = match self.settings.mode {
+            Mode::Continuous { step } => ("continuous", step),
+            Mode::Sampled { period } => ("sampled", period),
+        };
+        let _ = writeln!(t, "\n[simulation]");
+        let _ = writeln!(t, "duration = {:?}", self.settings.duration);
+        let _ = writeln!(t, "mode = \"{mode}\"");
+        let _ = writeln!(t, "step = {step:?}");
+        if let Some(n) = self.settings.noise {
+            let _ = writeln!(
+                t,
+                "noise = {{ seed = {}, position = {:?}, heading = {:?} }}",
+                n.seed, n.position, n.heading
+            );
+        }
+        t
+    }
+
     /// The planned route of a `[[route]]` scenario (`None` for `[[waypoints]]`).
     #[must_use]
     pub fn route(&self) -> Option<&Route> {

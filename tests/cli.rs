@@ -2226,7 +2226,6 @@ fn check_prints_the_bounds_with_the_limits() {
 // -------------------------------------------------------------------------------------------
 // §10 Routes
 
-
 /// Checks proofs/cli.md §10: each shipped route scenario is planned at load into exactly the
 /// waypoints of `route::Planner` called with the file's poses and settings, starts at q_0 when it
 /// has no `[start]`, and `simulate` arrives at q_m; the Reeds–Shepp one has a cusp; path.svg
@@ -2451,4 +2450,81 @@ fn bad_route_input_is_rejected_naming_the_pose_or_setting() {
     for (case, text, field, phrase) in cases {
         assert_rejected(case, &text, field, phrase);
     }
+}
+
+/// Checks proofs/cli.md §10: `plan` writes, for each shipped route scenario (and one with
+/// `[limits]`), a `[[waypoints]]` scenario that loads with the same waypoints, goal, start,
+/// gains, configuration, settings and limits, bit for bit, and that `simulate` runs to the same
+/// trajectory.csv byte for byte; without `--out` it prints the same text; on a scenario without a
+/// route it exits 2 naming `route` and writes nothing.
+#[test]
+fn plan_writes_a_waypoints_scenario_that_runs_as_the_route() {
+    let limited = shipped("route_reeds_shepp") + "\n[limits]\nv_max = 0.3\nomega_max = 1.0\n";
+    for (name, text) in [
+        ("route_dubins", shipped("route_dubins")),
+        ("route_reeds_shepp", shipped("route_reeds_shepp")),
+        ("limited route", limited),
+    ] {
+        let dir = tempdir();
+        let route_file = dir.path().join("route.toml");
+        fs::write(&route_file, &text).expect("write scenario");
+        let planned_file = dir.path().join("planned.toml");
+        let r = sordalen([
+            OsStr::new("plan"),
+            route_file.as_os_str(),
+            OsStr::new("--out"),
+            planned_file.as_os_str(),
+        ]);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        let planned_text = read(&planned_file);
+        let stdout = sordalen([OsStr::new("plan"), route_file.as_os_str()]);
+        assert_eq!(stdout.code, Some(0), "{name}: {}", stdout.stderr);
+        assert_eq!(stdout.stdout, planned_text, "{name}");
+        assert!(!planned_text.contains("[[route]]") && !planned_text.contains("[planner]"));
+
+        let route = Scenario::from_toml(&text).expect("valid");
+        let planned = Scenario::from_toml(&planned_text).expect("the planned scenario loads");
+        assert!(planned.route().is_none(), "{name}");
+        assert_eq!(planned.waypoints(), route.waypoints(), "{name}");
+        assert_eq!(planned.goal(), route.goal(), "{name}");
+        assert_eq!(planned.start(), route.start(), "{name}");
+        assert_eq!(planned.gains(), route.gains(), "{name}");
+        assert_eq!(planned.config(), route.config(), "{name}");
+        assert_eq!(planned.settings(), route.settings(), "{name}");
+        assert_eq!(planned.limits(), route.limits(), "{name}");
+
+        if name != "limited route" {
+            let mut trajectories = Vec::new();
+            for file in [&route_file, &planned_file] {
+                let out = dir.path().join("out");
+                let r = sordalen([
+                    OsStr::new("simulate"),
+                    file.as_os_str(),
+                    OsStr::new("--out"),
+                    out.as_os_str(),
+                ]);
+                assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+                trajectories.push(read(&out.join("trajectory.csv")));
+            }
+            assert!(
+                trajectories[0] == trajectories[1],
+                "{name}: the runs differ"
+            );
+        }
+    }
+    let dir = tempdir();
+    let out = dir.path().join("planned.toml");
+    let r = sordalen([
+        OsStr::new("plan"),
+        shipped_path("corridor").as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    assert!(error_line(&r).contains("route: "), "{}", r.stderr);
+    assert!(
+        entries(dir.path()).is_empty(),
+        "plan wrote {:?}",
+        entries(dir.path())
+    );
 }

@@ -900,39 +900,45 @@ fn a_nominal_run_of_a_limited_plan_never_needs_v_max() {
     let runs = Cell::new(0usize);
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         runner(sim_cases())
-            .run(&(limited_planner(), route()), |((planner, limits), route)| {
-                let planned = plan(kind, &planner, &route).unwrap();
-                let path = planned.path().unwrap();
-                let gains = planned.gains();
-                let (omega_max, v_max) = (limits.omega_max().unwrap(), limits.v_max());
-                let settings = Settings {
-                    duration: run_time(&path, gains.gamma()),
-                    mode: Mode::Sampled { period: H },
-                    noise: None,
-                };
-                let free = Sequencer::new(path, gains, Config::default()).unwrap();
-                let out = sim::run_path(free, route[0].pose, &settings).unwrap();
-                prop_assert!(out.arrival_time.is_some(), "{kind:?}: no arrival");
-                if let Some(v_max) = v_max {
-                    max_in(&worst_v, out.max_abs_v() / v_max);
+            .run(
+                &(limited_planner(), route()),
+                |((planner, limits), route)| {
+                    let planned = plan(kind, &planner, &route).unwrap();
+                    let path = planned.path().unwrap();
+                    let gains = planned.gains();
+                    let (omega_max, v_max) = (limits.omega_max().unwrap(), limits.v_max());
+                    let settings = Settings {
+                        duration: run_time(&path, gains.gamma()),
+                        mode: Mode::Sampled { period: H },
+                        noise: None,
+                    };
+                    let free = Sequencer::new(path, gains, Config::default()).unwrap();
+                    let out = sim::run_path(free, route[0].pose, &settings).unwrap();
+                    prop_assert!(out.arrival_time.is_some(), "{kind:?}: no arrival");
+                    if let Some(v_max) = v_max {
+                        max_in(&worst_v, out.max_abs_v() / v_max);
+                        prop_assert!(
+                            out.max_abs_v() <= v_max * (1.0 + V_MAX_ROUNDING),
+                            "{kind:?}: |v| = {} above v_max = {v_max}",
+                            out.max_abs_v()
+                        );
+                    }
+                    max_in(&worst_omega, out.max_abs_omega() / omega_max);
+                    let seq = free.with_limits(limits);
+                    let out = sim::run_path(seq, route[0].pose, &settings).unwrap();
                     prop_assert!(
-                        out.max_abs_v() <= v_max * (1.0 + V_MAX_ROUNDING),
-                        "{kind:?}: |v| = {} above v_max = {v_max}",
-                        out.max_abs_v()
+                        out.arrival_time.is_some(),
+                        "{kind:?}: no arrival with limits"
                     );
-                }
-                max_in(&worst_omega, out.max_abs_omega() / omega_max);
-                let seq = free.with_limits(limits);
-                let out = sim::run_path(seq, route[0].pose, &settings).unwrap();
-                prop_assert!(out.arrival_time.is_some(), "{kind:?}: no arrival with limits");
-                runs.set(runs.get() + 1);
-                let s_min = out.samples.iter().map(|s| s.scale).fold(1.0, f64::min);
-                if s_min < 1.0 {
-                    limited_runs.set(limited_runs.get() + 1);
-                }
-                worst_scale.set(worst_scale.get().min(s_min));
-                Ok(())
-            })
+                    runs.set(runs.get() + 1);
+                    let s_min = out.samples.iter().map(|s| s.scale).fold(1.0, f64::min);
+                    if s_min < 1.0 {
+                        limited_runs.set(limited_runs.get() + 1);
+                    }
+                    worst_scale.set(worst_scale.get().min(s_min));
+                    Ok(())
+                },
+            )
             .unwrap();
     }
     eprintln!(

@@ -8,8 +8,8 @@ use core::f64::consts::PI;
 use core::ops::RangeInclusive;
 
 use proptest::prelude::*;
-use sordalen::route::{Planner, RoutePose};
 use sordalen::limits::Limits;
+use sordalen::route::{Planner, RoutePose};
 use sordalen::{Gains, Pose};
 
 use super::strategies::log_uniform;
