@@ -15,6 +15,11 @@ use sordalen::{ErrorPose, circle};
 /// b1 4.7e-16, b2 4.4e-16: about 2 ulps, so the bound holds with a margin of 2000.
 const TOL: f64 = 1e-12;
 
+/// ◇ The tight guard on the same errors: 16ε of the scale (3.6e-15), 7.6 times the worst measured
+/// (b1, 4.7e-16 = 2.1ε), so that a tenfold loss of accuracy fails even though [`TOL`], the
+/// requirement, would still hold.
+const GUARD: f64 = 16.0 * f64::EPSILON;
+
 /// The absolute floor of the metric: four units of the least subnormal. A subnormal result
 /// has an absolute, not a relative, precision of 2⁻¹⁰⁷⁴ (proofs/circle-map.md §5).
 const FLOOR: f64 = 4.0 * f64::from_bits(1);
@@ -62,13 +67,18 @@ fn check(q_e: &ErrorPose<f64>) -> Result<(), TestCaseError> {
             "{name}: scaled error {err:e} at {q_e:?}; exact {e:?}; got {:?}",
             circle::eval(q_e)
         );
+        prop_assert!(
+            err <= GUARD,
+            "{name}: scaled error {err:e} above the tight guard {GUARD:e} at {q_e:?}",
+        );
     }
     Ok(())
 }
 
 proptest! {
     /// Checks proofs/circle-map.md §5: θ_d, a, α, b1, b2 are within 1e-12 of the exact values,
-    /// relative to their scales, over the whole accuracy domain.
+    /// relative to their scales, over the whole accuracy domain, and within the tight guard of
+    /// 16ε.
     #[test]
     fn circle_map_matches_high_precision_oracle(q_e in error_pose()) {
         check(&q_e)?;
