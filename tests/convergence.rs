@@ -466,11 +466,17 @@ fn predicted_time_is_attained_on_the_reference_axis() {
     );
 }
 
+/// ◇ The sampled point law arrives by this multiple of T*_arrival (T* and the alignment's
+/// ln(π/tol_θ)/k, both of the exact loop) at every h ≤ h_max: measured worst 0.984
+/// (proofs/convergence.md §5).
+const SAMPLED_ARRIVAL_RATIO: f64 = 1.0;
+
 proptest! {
     /// Checks proofs/convergence.md §5: sampled with a zero-order hold at any period h ≤ h_max =
     /// 1/(2·max(γ(1 + π²/4), k)), the point law from the 20 m box (also exactly on 𝒟, the x axis,
     /// ℰ about the origin) towards the origin or a reference in the box arrives within the default
-    /// arrival tolerances (1.5e-8 m and rad, far above the rounding floor ε·20 m) by 2T*_arrival.
+    /// arrival tolerances (1.5e-8 m and rad, far above the rounding floor ε·20 m), ◇ by
+    /// [`SAMPLED_ARRIVAL_RATIO`]·T*_arrival + h (the run is given twice that).
     #[test]
     fn sampled_point_law_converges_up_to_h_max(
         start in convergence_start(),
@@ -483,9 +489,11 @@ proptest! {
         let h = fraction * h_max(&gains);
         let duration = 2.0 * t_star_arrival(&law, &start, &config) + 2.0 * h;
         let out = run_point(law, config, start, &sampled(h, duration)).expect("valid settings");
+        let bound = SAMPLED_ARRIVAL_RATIO * t_star_arrival(&law, &start, &config) + h;
         prop_assert!(
-            out.arrival_time.is_some(),
-            "h = {h} ({fraction} h_max) has not arrived in {duration} s: {:?}",
+            out.arrival_time.is_some_and(|t| t <= bound),
+            "h = {h} ({fraction} h_max) arrived at {:?}, bound {bound} s: {:?}",
+            out.arrival_time,
             out.final_pose()
         );
         let q_e = error_frame(&out.final_pose(), &reference);
