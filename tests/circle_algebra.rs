@@ -159,6 +159,37 @@ fn b1_takes_m_on_the_branch_of_x_e_next_to_d() {
 }
 
 proptest! {
+    /// Checks proofs/circle-map.md §3: |b2·a| ≤ π, |b2| ≤ 2/ρ and |b1| ≤ √(1 + π²/4) at every
+    /// pose of the plane and next to the singular sets, to the rounding of each (4 ulps of the
+    /// bound), and the product the law uses, `b2_a`, is b2·a to 16ε·π (each is accurate to a few
+    /// ulps of its scale, and the scale of b2·a is at most π) where b2 does not saturate and a is
+    /// normal.
+    #[test]
+    fn b2_a_and_b2_and_b1_are_bounded(
+        q_e in prop_oneof![error_pose(), axis_error_pose(), edge_error_pose()],
+    ) {
+        let z = circle::eval(&q_e);
+        let round = 1.0 + 4.0 * f64::EPSILON;
+        prop_assert!(z.b2_a.abs() <= PI * round, "|b2·a| = {} at {q_e:?}", z.b2_a.abs());
+        let rho = q_e.x_e.hypot(q_e.y_e);
+        if rho > 0.0 && (2.0 / rho).is_finite() {
+            prop_assert!(z.b2.abs() <= 2.0 / rho * round, "|b2| = {:e}, 2/ρ = {:e}", z.b2.abs(), 2.0 / rho);
+        }
+        let b1_max = (1.0 + PI * PI / 4.0).sqrt();
+        prop_assert!(z.b1.abs() <= b1_max * round, "|b1| = {} at {q_e:?}", z.b1.abs());
+        // Where b2 saturates (2/ρ beyond the float range) or a is subnormal, b2·a in floating point
+        // is not the product the law needs; b2_a is formed without either (singular-sets.md §5).
+        let product = z.b2 * z.a;
+        let normal = z.b2.abs() < f64::MAX && z.a.abs() >= f64::MIN_POSITIVE;
+        if normal && product.is_finite() && product.abs() > 1e-300 {
+            prop_assert!(
+                (z.b2_a - product).abs() <= 16.0 * f64::EPSILON * PI,
+                "b2_a = {:e}, b2·a = {product:e} at {q_e:?}",
+                z.b2_a
+            );
+        }
+    }
+
     /// Checks proofs/circle-map.md §1: for x_e ≠ 0 the arc length a is nonzero and
     /// has the sign of x_e (an exact statement about signs: no tolerance), down
     /// to subnormal x_e next to 𝒟.
