@@ -9,17 +9,17 @@
 mod common;
 use common::curve::max_gap_at_clock;
 use common::strategies::{
-    NearStart, corridor, corridor_gains, valid_moving_path_near_start, valid_path_near_start,
+    NearStart, corridor, corridor_gains, fig4_law, fig4_starts, valid_moving_path_near_start,
+    valid_path_near_start,
 };
 
-use core::f64::consts::{FRAC_PI_2, PI};
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config as ProptestConfig, TestCaseError, TestRunner};
+use proptest::test_runner::{TestCaseError, TestRunner};
 use sordalen::limits::Limits;
 use sordalen::sequencer::Config;
 use sordalen::sim::{Mode, Outcome, Sample, Settings, run_path, run_point};
-use sordalen::{Command, Gains, Path, PointLaw, Pose, Sequencer, wrap_angle};
+use sordalen::{Command, Gains, Path, Pose, Sequencer, wrap_angle};
 
 /// How far a limited continuous run may lie from its unlimited twin at equal clocks [m]: the
 /// requirement of the limits issue. Both are RK4 solutions (1 ms or finer) of one differential
@@ -41,35 +41,9 @@ fn reach_rounding(previous: f64, reach: f64) -> f64 {
     4.0 * f64::EPSILON * previous.abs().max(reach)
 }
 
-/// `default` cases, or `PROPTEST_CASES` when set.
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|c| c.parse().ok())
-        .unwrap_or(default)
-}
-
+/// A runner of `default` cases (`PROPTEST_CASES` overrides) recording failures beside this file.
 fn runner(default: u32) -> TestRunner {
-    TestRunner::new(ProptestConfig {
-        source_file: Some(file!()),
-        ..ProptestConfig::with_cases(cases(default))
-    })
-}
-
-/// The law of Fig. 4: γ = 1.35, k = 4.60, to the origin.
-fn fig4_law() -> PointLaw<f64> {
-    PointLaw::new(
-        Gains::new(1.35, 4.60).expect("valid gains"),
-        Pose::new(0.0, 0.0, 0.0),
-    )
-}
-
-/// The 16 starts of Fig. 4: on the unit circle every 22.5°, heading π/2.
-fn fig4_starts() -> impl Iterator<Item = Pose<f64>> {
-    (0..16).map(|j| {
-        let phi = 2.0 * PI * f64::from(j) / 16.0;
-        Pose::new(phi.cos(), phi.sin(), FRAC_PI_2)
-    })
+    common::runner(default, file!())
 }
 
 /// The limits of the issue's Fig. 4 check: |v| ≤ 0.5 m/s, |ω| ≤ 1 rad/s.

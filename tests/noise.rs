@@ -165,17 +165,9 @@ fn noise_case() -> impl proptest::strategy::Strategy<Value = NoiseCase> {
     )
 }
 
-/// `default` cases, or `PROPTEST_CASES` when set.
+/// A runner of `default` cases (`PROPTEST_CASES` overrides) recording failures beside this file.
 fn runner(default: u32) -> proptest::test_runner::TestRunner {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default);
-    proptest::test_runner::TestRunner::new(proptest::test_runner::Config {
-        cases,
-        source_file: Some(file!()),
-        ..proptest::test_runner::Config::default()
-    })
+    common::runner(default, file!())
 }
 
 /// One sampled run of `path` from `start` under the noise `case`, with the arrival tolerances at
@@ -275,13 +267,7 @@ fn generated_paths_arrive_under_noise() {
             &(common::strategies::valid_path(), noise_case()),
             |((waypoints, goal, gains), case)| {
                 let sigma_p = case.1;
-                let waypoints: Vec<_> = waypoints
-                    .into_iter()
-                    .map(|w| Waypoint {
-                        eps: w.eps.max(5.0 * sigma_p),
-                        ..w
-                    })
-                    .collect();
+                let waypoints = accuracies_at_least(waypoints, 5.0 * sigma_p);
                 let path = Path::new(&waypoints, goal, &gains).expect("still valid");
                 tally.add(noisy_run(path, gains, waypoints[0].pose, 1200.0, case)?);
                 Ok(())
@@ -289,6 +275,17 @@ fn generated_paths_arrive_under_noise() {
         )
         .unwrap();
     tally.check("generated paths");
+}
+
+/// `waypoints` with every accuracy ε_i raised to at least `eps` [m] (the tolerance rule at 5σ).
+fn accuracies_at_least(waypoints: Vec<Waypoint<f64>>, eps: f64) -> Vec<Waypoint<f64>> {
+    waypoints
+        .into_iter()
+        .map(|w| Waypoint {
+            eps: w.eps.max(eps),
+            ..w
+        })
+        .collect()
 }
 
 /// The noise bound n̄ = 6σ on each component of one sample's noise: P(|n| > 6σ) = 2·10⁻⁹ for a
@@ -407,13 +404,7 @@ fn omega_after_the_last_switch_is_within_the_noise_bound() {
                     (waypoints, goal, gains, start, 1200.0)
                 };
                 let sigma_p = case.1;
-                let waypoints: Vec<_> = waypoints
-                    .into_iter()
-                    .map(|w| Waypoint {
-                        eps: w.eps.max(5.0 * sigma_p),
-                        ..w
-                    })
-                    .collect();
+                let waypoints = accuracies_at_least(waypoints, 5.0 * sigma_p);
                 let path = Path::new(&waypoints, goal, &gains).expect("still valid");
                 let run = loop_after_last_switch(path, gains, start, duration, case);
                 prop_assert!(run.arrived, "no arrival: {case:?}");

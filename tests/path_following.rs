@@ -57,21 +57,9 @@ fn config() -> Config<f64> {
     Config::paper()
 }
 
-/// `default` cases, or `PROPTEST_CASES` when set.
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|c| c.parse().ok())
-        .unwrap_or(default)
-}
-
-/// A runner of `default` cases (see [`cases`]) that records failures in
-/// tests/path_following.proptest-regressions, as the `proptest!` macro does.
+/// A runner of `default` cases (`PROPTEST_CASES` overrides) recording failures beside this file.
 fn runner(default: u32) -> TestRunner {
-    TestRunner::new(ProptestConfig {
-        source_file: Some(file!()),
-        ..ProptestConfig::with_cases(cases(default))
-    })
+    common::runner(default, file!())
 }
 
 /// The circle map of the pose `q` about `target` (the sequencer's own frame computation).

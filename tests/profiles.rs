@@ -45,19 +45,9 @@ const T_MAX: f64 = 1200.0;
 /// After arrival the loop runs on for this long, to see that the command stays zero [s].
 const AFTER_ARRIVAL: f64 = 5.0;
 
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
-}
-
+/// A runner of `default` cases (`PROPTEST_CASES` overrides) recording failures beside this file.
 fn runner(default: u32) -> TestRunner {
-    TestRunner::new(ProptestConfig {
-        cases: cases(default),
-        source_file: Some(file!()),
-        ..ProptestConfig::default()
-    })
+    common::runner(default, file!())
 }
 
 /// One sample of a user's loop.

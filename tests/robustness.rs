@@ -301,29 +301,32 @@ proptest! {
     }
 }
 
-/// The alignment of the point law at its reference, from θ_e(0) = `theta0`, by the recursion of
-/// proofs/robustness.md §1 written out here: the command ω_j = −kθ_j until |θ_j| ≤ tol (then 0),
-/// delayed by `d` samples, lagged with τ (the exact mean over a sample and the exact end value),
-/// times s_ω; after the last non-zero command the lag's tail τ·s_ω·ω_a(1 − e^{−Δ/τ}). Returns
-/// the sample of arrival and the final θ.
-fn alignment(
-    theta0: f64,
-    k: f64,
+/// The first-order loop x_{j+1} = x_j ⊕ h·factor·ū_j of proofs/robustness.md §1 written out: the
+/// command u_j = −gain·x_j until |x_j| ≤ `tol` (then 0), delayed by `imp.latency` samples, lagged
+/// with τ = `imp.tau_a` (the exact mean ū over a sample and the exact end value), times `factor`;
+/// after the last non-zero command the lag's tail τ·factor·u_a(1 − e^{−Δ/τ}). `add` is x ⊕ dx.
+/// Returns the sample of arrival and the final x.
+#[allow(clippy::too_many_arguments)]
+fn modelled_loop(
+    x0: f64,
+    gain: f64,
+    factor: f64,
     h: f64,
     steps: usize,
     imp: &Imperfections,
     tol: f64,
+    add: impl Fn(f64, f64) -> f64,
 ) -> (Option<usize>, f64) {
-    let mut theta = theta0;
+    let mut x = x0;
     let mut commands: Vec<f64> = Vec::new();
     let mut arrived = None;
     let mut lagged = 0.0_f64;
     let tau = imp.tau_a;
     for j in 0..steps {
-        if arrived.is_none() && theta.abs() <= tol {
+        if arrived.is_none() && x.abs() <= tol {
             arrived = Some(j);
         }
-        commands.push(if arrived.is_some() { 0.0 } else { -k * theta });
+        commands.push(if arrived.is_some() { 0.0 } else { -gain * x });
         let target = if j >= imp.latency {
             commands[j - imp.latency]
         } else {
@@ -337,17 +340,32 @@ fn alignment(
         } else {
             target
         };
-        theta = wrap_angle(theta + imp.s_omega * mean * h);
+        x = add(x, factor * mean * h);
         if arrived.is_some_and(|a| j >= a + imp.latency) {
             if tau > 0.0 {
                 let left = (steps - j - 1) as f64 * h;
-                theta =
-                    wrap_angle(theta + imp.s_omega * lagged * tau * (1.0 - (-left / tau).exp()));
+                x = add(x, factor * lagged * tau * (1.0 - (-left / tau).exp()));
             }
             break;
         }
     }
-    (arrived, theta)
+    (arrived, x)
+}
+
+/// The alignment of the point law at its reference, from θ_e(0) = `theta0`: [`modelled_loop`]
+/// on θ with the gain k, the factor s_ω and the angle wrapped. Returns the sample of arrival and
+/// the final θ.
+fn alignment(
+    theta0: f64,
+    k: f64,
+    h: f64,
+    steps: usize,
+    imp: &Imperfections,
+    tol: f64,
+) -> (Option<usize>, f64) {
+    modelled_loop(theta0, k, imp.s_omega, h, steps, imp, tol, |a, b| {
+        wrap_angle(a + b)
+    })
 }
 
 /// The heading of an alignment run agrees with [`alignment`] to this \[rad\]: the same arithmetic
@@ -914,9 +932,8 @@ fn shipped_sweeps_are_the_described_grids() {
 }
 
 /// The point law's approach along its reference's x axis from x_0 < 0 heading at it (θ_e = 0,
-/// y_e = 0: b1 = 1, ω = 0, v = −γx), by the recursion of proofs/robustness.md §1 written out
-/// here: v_j = −γx_j until |x_j| ≤ r (then 0), delayed by d samples, lagged with τ, times s_v,
-/// then the lag's tail. Returns the sample of arrival and the final x.
+/// y_e = 0: b1 = 1, ω = 0, v = −γx): [`modelled_loop`] on x with the gain γ and the factor s_v.
+/// Returns the sample of arrival and the final x.
 fn approach(
     x0: f64,
     gamma: f64,
@@ -925,39 +942,7 @@ fn approach(
     imp: &Imperfections,
     r: f64,
 ) -> (Option<usize>, f64) {
-    let mut x = x0;
-    let mut commands: Vec<f64> = Vec::new();
-    let mut arrived = None;
-    let mut lagged = 0.0_f64;
-    let tau = imp.tau_a;
-    for j in 0..steps {
-        if arrived.is_none() && x.abs() <= r {
-            arrived = Some(j);
-        }
-        commands.push(if arrived.is_some() { 0.0 } else { -gamma * x });
-        let target = if j >= imp.latency {
-            commands[j - imp.latency]
-        } else {
-            0.0
-        };
-        let mean = if tau > 0.0 {
-            let e = (-h / tau).exp();
-            let m = target + (lagged - target) * tau / h * (1.0 - e);
-            lagged = target + (lagged - target) * e;
-            m
-        } else {
-            target
-        };
-        x += imp.s_v * mean * h;
-        if arrived.is_some_and(|a| j >= a + imp.latency) {
-            if tau > 0.0 {
-                let left = (steps - j - 1) as f64 * h;
-                x += imp.s_v * lagged * tau * (1.0 - (-left / tau).exp());
-            }
-            break;
-        }
-    }
-    (arrived, x)
+    modelled_loop(x0, gamma, imp.s_v, h, steps, imp, r, |a, b| a + b)
 }
 
 /// Checks proofs/robustness.md §1: latency, the speed factor and the lag act on v as modelled: a

@@ -57,13 +57,6 @@ const DUBINS_LENGTH_REL: f64 = 1e-9;
 /// goal (formulas used outside their domains), which are far off, not by round-off.
 const REFERENCE_LANDING: f64 = 1e-6;
 
-fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|c| c.parse().ok())
-        .unwrap_or(default)
-}
-
 fn sim_cases() -> u32 {
     std::env::var("ROUTE_SIM_CASES")
         .ok()
@@ -182,7 +175,7 @@ fn every_planned_route_passes_path_new() {
     let clamps = Cell::new(0usize);
     let legs = Cell::new(0usize);
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
-        runner(cases(ROUTE_CASES))
+        runner(common::cases(ROUTE_CASES))
             .run(&(any_planner(), route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route)
                     .map_err(|e| TestCaseError::fail(format!("{kind:?}: {e}")))?;
@@ -242,7 +235,7 @@ fn every_planned_route_passes_path_new() {
 fn dubins_waypoints_lie_on_the_planner_curve() {
     let worst_length = Cell::new(0.0_f64);
     let worst_gap = Cell::new(0.0_f64);
-    runner(cases(ROUTE_CASES))
+    runner(common::cases(ROUTE_CASES))
         .run(&(planner(), route()), |(planner, route)| {
             let planned = planner.dubins(&route).unwrap();
             let r = planner.r_min();
@@ -304,7 +297,7 @@ fn dubins_waypoints_lie_on_the_planner_curve() {
 #[test]
 fn waypoints_lie_on_the_integrated_curve() {
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
-        runner(cases(ROUTE_CASES))
+        runner(common::cases(ROUTE_CASES))
             .run(&(planner(), route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route).unwrap();
                 let r = planner.r_min();
@@ -342,7 +335,7 @@ fn waypoints_lie_on_the_integrated_curve() {
 fn reeds_shepp_is_never_longer_than_dubins() {
     let shorter = Cell::new(0usize);
     let all = Cell::new(0usize);
-    runner(cases(ROUTE_CASES))
+    runner(common::cases(ROUTE_CASES))
         .run(&(planner(), route()), |(planner, route)| {
             let d = planner.dubins(&route).unwrap().length();
             let rs = planner.reeds_shepp(&route).unwrap().length();
@@ -396,7 +389,7 @@ fn reeds_shepp_words_agree_with_the_reference_crate() {
         1 => (-8.0..=8.0, Just(0.0), prop_oneof![Just(0.0), Just(PI)]),
         1 => (Just(0.0), Just(0.0), -PI..=PI),
     ];
-    runner(cases(ROUTE_CASES))
+    runner(common::cases(ROUTE_CASES))
         .run(&goal, |(x, y, phi)| {
             let word = reeds_shepp::shortest(x, y, phi).unwrap();
             let mut q = Pose::new(0.0, 0.0, 0.0);
@@ -463,7 +456,7 @@ fn reeds_shepp_words_agree_with_the_reference_crate() {
 #[test]
 fn endpoints_are_exact_and_route_poses_are_waypoints() {
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
-        runner(cases(ROUTE_CASES))
+        runner(common::cases(ROUTE_CASES))
             .run(&(planner(), route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route).unwrap();
                 let w = planned.waypoints();
@@ -490,7 +483,7 @@ fn endpoints_are_exact_and_route_poses_are_waypoints() {
 #[test]
 fn cusps_are_stops_and_reversed_legs_reverse() {
     let cusps = Cell::new(0usize);
-    runner(cases(ROUTE_CASES))
+    runner(common::cases(ROUTE_CASES))
         .run(&(planner(), route()), |(planner, route)| {
             let planned = planner.reeds_shepp(&route).unwrap();
             let path = planned.path().unwrap();
@@ -544,7 +537,7 @@ fn leg_kind(route: &Route, i: usize) -> SegmentKind {
 #[test]
 fn speeds_respect_the_limits_and_the_terminal_condition() {
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
-        runner(cases(ROUTE_CASES))
+        runner(common::cases(ROUTE_CASES))
             .run(&(planner(), route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route).unwrap();
                 let path = planned.path().unwrap();

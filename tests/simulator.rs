@@ -157,22 +157,6 @@ fn run_corridor(settings: &Settings) -> Outcome {
     run_path(corridor(), CORRIDOR_START, settings).expect("valid settings")
 }
 
-/// The Section II law of Fig. 4: γ = 1.35, k = 4.60, to the origin.
-fn fig4_law() -> PointLaw<f64> {
-    PointLaw::new(
-        Gains::new(1.35, 4.60).expect("valid gains"),
-        Pose::new(0.0, 0.0, 0.0),
-    )
-}
-
-/// The 16 starts of Fig. 4: on the unit circle every 22.5°, heading θ_0 = π/2.
-fn fig4_starts() -> impl Iterator<Item = Pose<f64>> {
-    (0..16).map(|j| {
-        let phi = 2.0 * PI * f64::from(j) / 16.0;
-        Pose::new(phi.cos(), phi.sin(), FRAC_PI_2)
-    })
-}
-
 /// |Δx|, |Δy| of two positions, the larger one [m].
 fn position_gap(a: &Pose<f64>, b: &Pose<f64>) -> f64 {
     (a.x - b.x).abs().max((a.y - b.y).abs())

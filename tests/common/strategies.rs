@@ -1043,3 +1043,22 @@ pub fn edit_number(text: &str, span: core::ops::Range<usize>, edit: &NumericEdit
     };
     format!("{}{new}{}", &text[..span.start], &text[span.end..])
 }
+
+// ---------------------------------------------------------------------------
+// The point-stabilisation runs of Fig. 4 (Section II), shared by the simulator and limits tests.
+
+/// The Section II law of Fig. 4: γ = 1.35, k = 4.60, to the origin.
+pub fn fig4_law() -> sordalen::PointLaw<f64> {
+    sordalen::PointLaw::new(
+        Gains::new(1.35, 4.60).expect("valid gains"),
+        Pose::new(0.0, 0.0, 0.0),
+    )
+}
+
+/// The 16 starts of Fig. 4: on the unit circle every 22.5°, heading θ_0 = π/2.
+pub fn fig4_starts() -> impl Iterator<Item = Pose<f64>> {
+    (0..16).map(|j| {
+        let phi = 2.0 * PI * f64::from(j) / 16.0;
+        Pose::new(phi.cos(), phi.sin(), FRAC_PI_2)
+    })
+}
