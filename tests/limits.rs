@@ -13,7 +13,6 @@ use common::strategies::{
     valid_path_near_start,
 };
 
-
 use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
 use sordalen::limits::Limits;
