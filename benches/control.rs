@@ -115,7 +115,7 @@ fn law(c: &mut Criterion) {
 fn sequencer_step(c: &mut Criterion) {
     let (legs, goal, gains) = corridor();
     let path = Path::new(&legs, goal, &gains).expect("valid corridor");
-    let mut seq = Sequencer::new(path, gains, Config::default()).expect("valid config");
+    let mut seq = Sequencer::new(path, Config::default()).expect("valid config");
     // Snapshots of the sequencer before every 32nd sample of a 1 kHz corridor run (1024 of the
     // 32768 samples, 300 kB, so that they stay in cache as a robot's single sequencer would).
     let (h, mut q) = (1e-3, START);
@@ -142,7 +142,7 @@ fn sequencer_step(c: &mut Criterion) {
 fn simulation(c: &mut Criterion) {
     let (legs, goal, gains) = corridor();
     let path = Path::new(&legs, goal, &gains).expect("valid corridor");
-    let seq = Sequencer::new(path, gains, Config::default()).expect("valid config");
+    let seq = Sequencer::new(path, Config::default()).expect("valid config");
     let mut g = c.benchmark_group("sim");
     g.sample_size(30);
     for (name, mode) in [
@@ -165,7 +165,7 @@ fn monte_carlo(c: &mut Criterion) {
     const RUNS: usize = 64;
     let (legs, goal, gains) = corridor();
     let path = Path::new(&legs, goal, &gains).expect("valid corridor");
-    let seq = Sequencer::new(path, gains, Config::default()).expect("valid config");
+    let seq = Sequencer::new(path, Config::default()).expect("valid config");
     let mut next = uniform(0xC0FF_EE00_0000_0001);
     let starts: Vec<Pose<f64>> = (0..RUNS)
         .map(|_| Pose::new(0.8 + 0.2 * next(), 0.8 + 0.2 * next(), 3.0 * next() - 1.5))

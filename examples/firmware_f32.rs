@@ -1,18 +1,20 @@
-//! The f32 core as firmware calls it: the path lives in a static array, the sequencer is built
-//! once, and a fixed-rate control interrupt calls `step` with the measured pose. Nothing here
-//! allocates (`Sequencer::step` never does: tests/alloc.rs), and the same code builds for
+//! The f32 core as firmware calls it: the controller owns its path in a fixed-size array (no
+//! allocator, no borrow, no lifetime), the sequencer is built once, and a fixed-rate control
+//! interrupt calls `step` with the measured pose. Nothing here allocates (`Sequencer::step` never does: tests/alloc.rs), and the same code builds for
 //! `no_std` with `--no-default-features --features libm`.
 //!
 //! Run with `cargo run --example firmware_f32`.
 
+use sordalen::path::PathBase;
 use sordalen::sequencer::Config;
-use sordalen::{Gains, Path, Pose, Sequencer, Waypoint};
+use sordalen::sequencer::SequencerBase;
+use sordalen::{Gains, Pose, Waypoint};
 
 /// The control rate [Hz] of the interrupt.
 const RATE: f32 = 200.0;
 
 /// The path, fixed at build time: p_1, p_2 (the goal is separate).
-static WAYPOINTS: [Waypoint<f32>; 2] = [
+const WAYPOINTS: [Waypoint<f32>; 2] = [
     Waypoint {
         pose: Pose {
             x: 0.0,
@@ -35,28 +37,35 @@ static WAYPOINTS: [Waypoint<f32>; 2] = [
     },
 ];
 
+/// The state the firmware keeps between interrupts: the sequencer and, inside it, its path.
+struct Controller {
+    seq: SequencerBase<[Waypoint<f32>; 2], f32>,
+}
+
 /// The control interrupt: one sample in, one command out, in constant time.
-fn on_tick(seq: &mut Sequencer<'_, f32>, tick: u32, measured: &Pose<f32>) -> (f32, f32) {
-    let step = seq.step(tick as f32 / RATE, measured);
+fn on_tick(c: &mut Controller, tick: u32, measured: &Pose<f32>) -> (f32, f32) {
+    let step = c.seq.step(tick as f32 / RATE, measured);
     (step.command.v, step.command.omega)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let gains = Gains::new(2.0_f32, 2.0)?;
     let goal = Pose::new(2.0_f32, 0.5, 0.0);
-    let path = Path::new(&WAYPOINTS, goal, &gains)?;
+    let path = PathBase::new(WAYPOINTS, goal, &gains)?;
     // f32 resolves about 1e-3 m here; the defaults (√ε of f32) would be below the float grid.
     let config = Config {
         arrival_distance: 1e-3,
         arrival_heading: 1e-3,
         ..Config::default()
     };
-    let mut seq = Sequencer::new(path, gains, config)?;
+    let mut c = Controller {
+        seq: SequencerBase::new(path, config)?,
+    };
     // The plant, simulated in f32 as the firmware's own odometry would integrate it.
     let mut q = Pose::new(-0.05_f32, 0.02, 0.1);
     let mut tick = 0_u32;
-    while !seq.arrived() {
-        let (v, omega) = on_tick(&mut seq, tick, &q);
+    while !c.seq.arrived() {
+        let (v, omega) = on_tick(&mut c, tick, &q);
         q = q.advance(sordalen::Command { v, omega }, 1.0 / RATE);
         tick += 1;
         if tick > 60 * RATE as u32 {

@@ -27,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .with_omega_max(0.8)?
         .with_accel_max(1.0)?
         .with_alpha_max(4.0)?;
-    let mut seq = Sequencer::new(path, route.gains(), Config::default())?.with_limits(limits);
+    let mut seq = Sequencer::new(path, Config::default())?.with_limits(limits);
     let h = 0.01; // 100 Hz
     let mut q = path.waypoints()[0].pose;
     let mut k = 0;

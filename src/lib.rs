@@ -33,6 +33,9 @@
 #![warn(missing_docs)]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!(
     "sordalen needs the `std` feature or the `libm` feature for its floating-point functions"
@@ -66,10 +69,14 @@ pub use circle::CircleMap;
 pub use frame::{ErrorPose, error_frame};
 pub use law::{ArrivalError, Gains, GainsError, PointLaw};
 pub use limits::Limits;
-pub use path::{Path, PathError, Waypoint};
+#[cfg(feature = "alloc")]
+pub use path::OwnedPath;
+pub use path::{Path, PathBase, PathError, Waypoint};
 pub use pose::{Command, Pose, wrap_angle};
 pub use real::Real;
-pub use sequencer::{Phase, Sequencer, Step};
+#[cfg(feature = "alloc")]
+pub use sequencer::OwnedSequencer;
+pub use sequencer::{Phase, Sequencer, SequencerBase, Step};
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

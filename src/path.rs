@@ -234,20 +234,46 @@ pub struct Leg<T> {
     pub profile: Profile<T>,
 }
 
-/// A validated path p_1..p_n (Section III); borrows its waypoints, allocates nothing.
+/// A validated path p_1..p_n (Section III), validated for the gains it carries, over any storage
+/// `S` of its waypoints p_1..p_{n−1}: a borrowed slice ([`Path`], allocation-free), an owned
+/// `Vec` ([`OwnedPath`], feature `alloc`), or a fixed-size array `[Waypoint<T>; N]` for firmware
+/// without an allocator. Its gains are the only source of γ and k for a
+/// [`Sequencer`](crate::sequencer::SequencerBase) on it, so that the gains a path was checked
+/// with (the terminal condition γ > −v_{n−1}/d_{n−1}) are the gains it is driven with.
+///
+/// ```
+/// use sordalen::{Gains, Pose, Waypoint, path::PathBase};
+/// use core::f64::consts::FRAC_PI_2;
+/// // A path that owns its waypoints in an array: no borrow, no allocation.
+/// let legs = [
+///     Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
+///     Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
+/// ];
+/// let path = PathBase::new(legs, Pose::new(2.0, 3.0, 0.0), &Gains::new(2.0, 2.0)?)?;
+/// assert_eq!((path.len(), path.gains().gamma()), (3, 2.0));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 /// Proof: [`proofs::sequencer`](crate::proofs::sequencer) (path validation).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Path<'a, T> {
-    waypoints: &'a [Waypoint<T>],
+pub struct PathBase<S, T> {
+    waypoints: S,
     goal: Pose<T>,
-    gamma: T,
+    gains: Gains<T>,
 }
+
+/// A path that borrows its waypoints and allocates nothing.
+pub type Path<'a, T> = PathBase<&'a [Waypoint<T>], T>;
+
+/// A path that owns its waypoints (feature `alloc`): a struct can hold it, or a
+/// [`OwnedSequencer`](crate::sequencer::OwnedSequencer) on it, without a lifetime.
+#[cfg(feature = "alloc")]
+pub type OwnedPath<T> = PathBase<alloc::vec::Vec<Waypoint<T>>, T>;
 
 fn to_f64<T: Real>(x: T) -> f64 {
     x.to_f64().unwrap_or(f64::NAN)
 }
 
-impl<'a, T: Real> Path<'a, T> {
+impl<S: AsRef<[Waypoint<T>]>, T: Real> PathBase<S, T> {
     /// The path through `waypoints` (p_1..p_{n−1}, each with v_i, ε_i, T_i) to `goal` (p_n),
     /// validated for the gains `gains` (the terminal law needs γ > −v_{n−1}/d_{n−1}).
     ///
@@ -263,21 +289,17 @@ impl<'a, T: Real> Path<'a, T> {
     /// assert!((path.leg(2).unwrap().d + 1.0).abs() < 1e-15); // d_1 = −1
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn new(
-        waypoints: &'a [Waypoint<T>],
-        goal: Pose<T>,
-        gains: &Gains<T>,
-    ) -> Result<Self, PathError> {
-        if waypoints.is_empty() {
+    pub fn new(waypoints: S, goal: Pose<T>, gains: &Gains<T>) -> Result<Self, PathError> {
+        if waypoints.as_ref().is_empty() {
             return Err(PathError::TooFewWaypoints { count: 1 });
         }
         let path = Self {
             waypoints,
             goal,
-            gamma: gains.gamma(),
+            gains: *gains,
         };
         let n = path.len();
-        for (k, w) in waypoints.iter().enumerate() {
+        for (k, w) in path.waypoints().iter().enumerate() {
             Self::check_waypoint(k + 1, w)?;
         }
         Self::check_pose(n, &goal)?;
@@ -334,14 +356,14 @@ impl<'a, T: Real> Path<'a, T> {
     }
 
     fn check_leg(&self, i: usize) -> Result<(), PathError> {
-        let prev = &self.waypoints[i - 2];
+        let prev = &self.waypoints()[i - 2];
         let target = self.pose(i).unwrap_or(self.goal);
         let last = i == self.len();
         let v_prev = prev.v;
         let v_next = if last {
             T::zero()
         } else {
-            self.waypoints[i - 1].v
+            self.waypoints()[i - 1].v
         };
         let zero = T::zero();
         if v_prev * v_next < zero {
@@ -379,10 +401,10 @@ impl<'a, T: Real> Path<'a, T> {
         }
         if last && v_prev != zero {
             let bound = -v_prev / d;
-            if self.gamma <= bound {
+            if self.gains.gamma <= bound {
                 return Err(PathError::TerminalGain {
                     index: i,
-                    gamma: to_f64(self.gamma),
+                    gamma: to_f64(self.gains.gamma),
                     bound: to_f64(bound),
                     v: to_f64(v_prev),
                     d: to_f64(d),
@@ -395,7 +417,7 @@ impl<'a, T: Real> Path<'a, T> {
     /// n, the number of poses p_1..p_n.
     #[must_use]
     pub fn len(&self) -> usize {
-        self.waypoints.len() + 1
+        self.waypoints().len() + 1
     }
 
     /// Always false: a path has at least two poses.
@@ -406,7 +428,29 @@ impl<'a, T: Real> Path<'a, T> {
 
     /// The waypoints p_1..p_{n−1}.
     #[must_use]
-    pub fn waypoints(&self) -> &'a [Waypoint<T>] {
+    pub fn waypoints(&self) -> &[Waypoint<T>] {
+        self.waypoints.as_ref()
+    }
+
+    /// The gains the path was validated for, and that a sequencer on it drives it with.
+    #[must_use]
+    pub fn gains(&self) -> Gains<T> {
+        self.gains
+    }
+
+    /// The same path, borrowing its waypoints.
+    #[must_use]
+    pub fn view(&self) -> Path<'_, T> {
+        PathBase {
+            waypoints: self.waypoints.as_ref(),
+            goal: self.goal,
+            gains: self.gains,
+        }
+    }
+
+    /// The storage of the waypoints, given back.
+    #[must_use]
+    pub fn into_waypoints(self) -> S {
         self.waypoints
     }
 
@@ -421,7 +465,7 @@ impl<'a, T: Real> Path<'a, T> {
     pub fn pose(&self, i: usize) -> Option<Pose<T>> {
         match i {
             0 => None,
-            i if i < self.len() => Some(self.waypoints[i - 1].pose),
+            i if i < self.len() => Some(self.waypoints()[i - 1].pose),
             i if i == self.len() => Some(self.goal),
             _ => None,
         }
@@ -431,7 +475,7 @@ impl<'a, T: Real> Path<'a, T> {
     #[must_use]
     pub fn eps(&self, i: usize) -> Option<T> {
         i.checked_sub(1)
-            .and_then(|k| self.waypoints.get(k))
+            .and_then(|k| self.waypoints().get(k))
             .map(|w| w.eps)
     }
 
@@ -441,13 +485,13 @@ impl<'a, T: Real> Path<'a, T> {
         if i < 2 || i > self.len() {
             return None;
         }
-        let prev = self.waypoints[i - 2];
+        let prev = self.waypoints()[i - 2];
         let target = self.pose(i)?;
         let last = i == self.len();
         let (v_next, eps) = if last {
             (T::zero(), T::zero())
         } else {
-            (self.waypoints[i - 1].v, self.waypoints[i - 1].eps)
+            (self.waypoints()[i - 1].v, self.waypoints()[i - 1].eps)
         };
         let d = circle::eval(&error_frame(&prev.pose, &target)).a;
         let v_prev = prev.v;
@@ -469,8 +513,8 @@ impl<'a, T: Real> Path<'a, T> {
             // v² or d² would.
             let r = v_prev / d;
             Profile::Terminal {
-                delta: T::one() + r / self.gamma,
-                lambda: r * (r / (self.gamma + r)),
+                delta: T::one() + r / self.gains.gamma,
+                lambda: r * (r / (self.gains.gamma + r)),
             }
         };
         let direction = if d > zero { -T::one() } else { T::one() };

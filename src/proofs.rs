@@ -85,3 +85,7 @@ pub mod simulator {}
 #[doc = include_str!("../proofs/singular-sets.md")]
 #[doc = "\n## The items of this proof\n\n- [`circle::eval`](crate::circle::eval)\n- [`law::point_command`](crate::law::point_command)\n"]
 pub mod singular_sets {}
+
+#[doc = include_str!("../proofs/storage.md")]
+#[doc = "\n## The items of this proof\n\n- [`PathBase`](crate::path::PathBase)\n- [`Path`](crate::path::Path)\n- [`OwnedPath`](crate::path::OwnedPath)\n- [`SequencerBase`](crate::sequencer::SequencerBase)\n- [`Sequencer`](crate::sequencer::Sequencer)\n- [`OwnedSequencer`](crate::sequencer::OwnedSequencer)\n- [`SequencerBase::new`](crate::sequencer::SequencerBase::new)\n- [`PathBase::gains`](crate::path::PathBase::gains)\n"]
+pub mod storage {}

@@ -763,7 +763,7 @@ impl Study {
             // Validated by the scenario: the translation is exact, so both succeed.
             let seq = Path::new(&self.waypoints, self.goal, &self.gains)
                 .ok()
-                .and_then(|p| Sequencer::new(p, self.gains, config).ok())
+                .and_then(|p| Sequencer::new(p, config).ok())
                 .map(|s| s.with_limits(self.limits));
             match seq {
                 Some(seq) => simulate_with(seq, &setup, seed, &self.spread),

@@ -647,7 +647,7 @@ impl Scenario {
             robustness: None,
         };
         if let Some(path) = scenario.path() {
-            Sequencer::new(path, gains, config).map_err(|error| ScenarioError::Config { error })?;
+            Sequencer::new(path, config).map_err(|error| ScenarioError::Config { error })?;
         }
         scenario.validate()?;
         let robustness = root
@@ -977,7 +977,7 @@ impl Scenario {
             Target::Path { waypoints, goal } => {
                 let path = Path::new(waypoints, *goal, &self.gains)
                     .map_err(|e| path_error(e, waypoints.len() + 1))?;
-                let seq = Sequencer::new(path, self.gains, self.config)
+                let seq = Sequencer::new(path, self.config)
                     .map_err(|error| ScenarioError::Config { error })?
                     .with_limits(self.limits);
                 sim::run_path(seq, self.start, &self.settings).map_err(sim_error)

@@ -9,7 +9,7 @@ use crate::circle::{self, CircleMap};
 use crate::frame::{ErrorPose, Frame};
 use crate::law::{Gains, arrival_floor, feedback_command};
 use crate::limits::Limits;
-use crate::path::{Leg, Path, Profile};
+use crate::path::{Leg, PathBase, Profile, Waypoint};
 use crate::pose::{Command, Pose};
 use crate::real::Real;
 
@@ -196,7 +196,7 @@ pub struct Step<T> {
 ///     Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
 /// ];
 /// let path = Path::new(&legs, Pose::new(2.0, 3.0, 0.0), &gains)?;
-/// let mut seq = Sequencer::new(path, gains, Config::default())?;
+/// let mut seq = Sequencer::new(path, Config::default())?;
 /// let (mut q, h) = (Pose::new(0.9, 0.9, 0.5), 1e-3);
 /// for k in 0..60_000 {
 ///     let step = seq.step(k as f64 * h, &q);
@@ -208,8 +208,9 @@ pub struct Step<T> {
 /// ```
 /// Proof: [`proofs::sequencer`](crate::proofs::sequencer) (Section III; the default rules [`proofs::profiles`](crate::proofs::profiles); noise [`proofs::noise`](crate::proofs::noise)).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sequencer<'a, T> {
-    path: Path<'a, T>,
+pub struct SequencerBase<S, T> {
+    path: PathBase<S, T>,
+    /// The path's gains, copied: the path is their only source.
     gains: Gains<T>,
     config: Config<T>,
     /// The arrival distance in use: `config.arrival_distance`, or the floor of p_n if larger.
@@ -285,9 +286,32 @@ struct AtSwitch<T> {
     v: T,
 }
 
-impl<'a, T: Real> Sequencer<'a, T> {
-    /// The sequencer at I = 1, t = 0.
-    pub fn new(path: Path<'a, T>, gains: Gains<T>, config: Config<T>) -> Result<Self, ConfigError> {
+/// A sequencer on a path that borrows its waypoints: allocation-free, for any storage the caller
+/// keeps alive.
+pub type Sequencer<'a, T> = SequencerBase<&'a [Waypoint<T>], T>;
+
+/// A sequencer that owns its path (feature `alloc`), so that a controller struct can hold it.
+///
+/// ```
+/// use sordalen::{Gains, Pose, Waypoint, path::OwnedPath, sequencer::{Config, OwnedSequencer}};
+/// struct Controller {
+///     seq: OwnedSequencer<f64>, // no lifetime: the struct owns the waypoints
+/// }
+/// let gains = Gains::new(2.0, 2.0)?;
+/// let legs = vec![Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.001)];
+/// let path = OwnedPath::new(legs, Pose::new(1.0, 0.0, 0.0), &gains)?;
+/// let mut c = Controller { seq: OwnedSequencer::new(path, Config::default())? };
+/// assert_eq!(c.seq.gains().gamma(), 2.0);
+/// let _ = c.seq.step(0.0, &Pose::new(0.0, 0.0, 0.0));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[cfg(feature = "alloc")]
+pub type OwnedSequencer<T> = SequencerBase<alloc::vec::Vec<Waypoint<T>>, T>;
+
+impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
+    /// The sequencer at I = 1, t = 0, driving `path` with the gains it was validated for.
+    pub fn new(path: PathBase<S, T>, config: Config<T>) -> Result<Self, ConfigError> {
+        let gains = path.gains();
         let check = |field: &'static str, value: T, ok: bool, range: &'static str| {
             if value.is_finite() && ok {
                 Ok(())
@@ -325,13 +349,15 @@ impl<'a, T: Real> Sequencer<'a, T> {
             config.stop_speed >= zero,
             ">= 0",
         )?;
+        let arrival_distance = config.arrival_distance.max(arrival_floor(&path.goal()));
+        let frame = Frame::new(path.pose(1).unwrap_or(path.goal()));
         let mut seq = Self {
             path,
             gains,
             config,
-            arrival_distance: config.arrival_distance.max(arrival_floor(&path.goal())),
+            arrival_distance,
             index: 1,
-            frame: Frame::new(path.pose(1).unwrap_or(path.goal())),
+            frame,
             t_switch: zero,
             leg: None,
             wait_for_rest: false,
@@ -374,7 +400,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
     /// let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.001)];
     /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), &gains)?;
     /// let limits = Limits::none().with_v_max(0.3)?.with_omega_max(0.5)?.with_accel_max(0.5)?;
-    /// let mut seq = Sequencer::new(path, gains, Config::default())?.with_limits(limits);
+    /// let mut seq = Sequencer::new(path, Config::default())?.with_limits(limits);
     /// let (mut q, h, mut last) = (Pose::new(0.0, -0.2, 0.0), 0.02, 0.0);
     /// for k in 0..3_000 {
     ///     let u = seq.step(k as f64 * h, &q).command;
@@ -411,7 +437,7 @@ impl<'a, T: Real> Sequencer<'a, T> {
 
     /// The path.
     #[must_use]
-    pub fn path(&self) -> &Path<'a, T> {
+    pub fn path(&self) -> &PathBase<S, T> {
         &self.path
     }
 

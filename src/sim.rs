@@ -428,7 +428,7 @@ pub fn run_path(
     // The translation is exact, so the local path passes the same checks as the given one.
     let local_seq = Path::new(&local, translate(&path.goal(), origin, -1.0), seq.gains())
         .ok()
-        .and_then(|p| Sequencer::new(p, *seq.gains(), *seq.config()).ok())
+        .and_then(|p| Sequencer::new(p, *seq.config()).ok())
         .map(|s| s.with_limits(*seq.limits()));
     let Some(local_seq) = local_seq else {
         return run(seq, start, settings);

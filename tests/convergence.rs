@@ -666,7 +666,7 @@ proptest! {
         let corridor_gains = Gains::new(2.0, 2.0).expect("valid gains");
         let waypoints = corridor_waypoints();
         let path = Path::new(&waypoints, CORRIDOR_GOAL, &corridor_gains).expect("valid corridor");
-        let mut seq = Sequencer::new(path, corridor_gains, Config::default()).expect("valid config");
+        let mut seq = Sequencer::new(path, Config::default()).expect("valid config");
         let mut t = 0.0f64;
         for (dt, pose) in probes {
             t = (t + dt).min(f64::MAX);

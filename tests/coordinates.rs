@@ -238,14 +238,14 @@ fn moved(path: &Path<'_, f64>, offset: (f64, f64)) -> (Vec<Waypoint<f64>>, Pose<
 fn simulator_runs_far_from_the_origin_as_near_it() {
     let corridor = Scenario::from_toml(&shipped("corridor.toml")).expect("valid");
     let path = corridor.path().expect("a path");
-    let seq = Sequencer::new(path, corridor.gains(), corridor.config()).expect("valid");
+    let seq = Sequencer::new(path, corridor.config()).expect("valid");
     let original = run_path(seq, corridor.start(), &corridor.settings()).expect("runs");
     let config = corridor.config();
     for offset in OFFSETS {
         let (moved, goal) = moved(&path, offset);
         let moved_path = Path::new(&moved, goal, &corridor.gains()).expect("valid");
         assert_ne!(local_origin(&moved[0].pose), (0.0, 0.0));
-        let seq = Sequencer::new(moved_path, corridor.gains(), config).expect("valid");
+        let seq = Sequencer::new(moved_path, config).expect("valid");
         let run =
             run_path(seq, shift(&corridor.start(), offset), &corridor.settings()).expect("runs");
         assert!(run.arrival_time.is_some(), "{offset:?}: no arrival");
@@ -290,7 +290,7 @@ fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
     let run = |offset: (f64, f64)| {
         let (moved, goal) = moved(&path, offset);
         let p = Path::new(&moved, goal, &corridor.gains()).expect("valid");
-        let mut seq = Sequencer::new(p, corridor.gains(), Config::default()).expect("valid");
+        let mut seq = Sequencer::new(p, Config::default()).expect("valid");
         let mut q = shift(&corridor.start(), offset);
         let (mut switches, mut arrived, mut after) = (Vec::new(), None, 0.0_f64);
         for k in 0..60_000 {

@@ -237,7 +237,7 @@ fn fig4_runs_with_limits_keep_their_curves() {
 
 /// The corridor's sequencer under the default rules.
 fn corridor_sequencer(path: Path<'_, f64>) -> Sequencer<'_, f64> {
-    Sequencer::new(path, corridor_gains(), Config::default()).expect("valid configuration")
+    Sequencer::new(path, Config::default()).expect("valid configuration")
 }
 
 /// Checks proofs/limits.md §2 on the corridor (continuous, 1 ms) at |v| ≤ 0.3 m/s,
@@ -354,7 +354,7 @@ fn continuous_twins(case: &LimitedCase) -> Result<(Outcome, Outcome, f64), TestC
         .with_v_max(case.v_max)
         .and_then(|l| l.with_omega_max(case.omega_max))
         .expect("valid limits");
-    let seq = Sequencer::new(path, *gains, Config::default()).expect("valid");
+    let seq = Sequencer::new(path, Config::default()).expect("valid");
     let step = continuous_step(&path);
     let free = run_path(seq, case.near.start, &continuous(T_MAX, step)).expect("runs");
     let Some(t_free) = free.arrival_time else {
@@ -464,7 +464,7 @@ fn sampled_limits_are_hard_and_runs_arrive() {
                 .and_then(|l| l.with_accel_max(case.accel_max))
                 .and_then(|l| l.with_alpha_max(case.alpha_max))
                 .expect("valid limits");
-            let seq = Sequencer::new(path, *gains, Config::default()).expect("valid");
+            let seq = Sequencer::new(path, Config::default()).expect("valid");
             let free = run_path(seq, case.near.start, &sampled(T_MAX, case.period)).expect("runs");
             let Some(t_free) = free.arrival_time else {
                 return Err(TestCaseError::fail("the unlimited run does not arrive"));
@@ -738,7 +738,7 @@ fn a_slow_angular_limit_does_not_swing_at_the_goal() {
         .and_then(|l| l.with_accel_max(1.3025005518869965))
         .and_then(|l| l.with_alpha_max(0.5))
         .expect("valid limits");
-    let seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+    let seq = Sequencer::new(path, Config::default()).expect("valid");
     let start = Pose::new(0.0, 0.0, -0.2927330021377556);
     let out = run_path(seq.with_limits(limits), start, &sampled(60.0, 1e-3)).expect("runs");
     check_velocity_limits(&out, &limits).expect("within the velocity limits");

@@ -70,7 +70,7 @@ fn corridor_arrives_under_odometry_noise() {
     let mut within = 0;
     let mut omega_max = 0.0_f64;
     for seed in 0..20 {
-        let seq = Sequencer::new(path, scenario.gains(), config).expect("valid");
+        let seq = Sequencer::new(path, config).expect("valid");
         let settings = Settings {
             duration: 60.0,
             mode: Mode::Sampled { period: 1e-3 },
@@ -114,7 +114,7 @@ fn arrival_is_latched_until_reengaged() {
     let scenario = Scenario::from_toml(&corridor_text()).expect("valid");
     let path = scenario.path().expect("a path");
     let goal = path.goal();
-    let mut seq = Sequencer::new(path, scenario.gains(), Config::default()).expect("valid");
+    let mut seq = Sequencer::new(path, Config::default()).expect("valid");
     let h = 1e-3;
     let mut q = scenario.start();
     let mut k = 0;
@@ -175,7 +175,6 @@ fn runner(default: u32) -> proptest::test_runner::TestRunner {
 /// pose is within twice the tolerances.
 fn noisy_run(
     path: Path<'_, f64>,
-    gains: sordalen::Gains<f64>,
     start: Pose<f64>,
     duration: f64,
     (seed, sigma_p, sigma_th, h): NoiseCase,
@@ -186,7 +185,7 @@ fn noisy_run(
         arrival_heading: 5.0 * sigma_th,
         ..Config::default()
     };
-    let seq = Sequencer::new(path, gains, config).expect("valid");
+    let seq = Sequencer::new(path, config).expect("valid");
     let settings = Settings {
         duration,
         mode: Mode::Sampled { period: h },
@@ -241,13 +240,7 @@ fn corridor_arrives_over_noise_levels_and_rates() {
     let tally = Tally::default();
     runner(64)
         .run(&noise_case(), |case| {
-            tally.add(noisy_run(
-                path,
-                scenario.gains(),
-                scenario.start(),
-                120.0,
-                case,
-            )?);
+            tally.add(noisy_run(path, scenario.start(), 120.0, case)?);
             Ok(())
         })
         .unwrap();
@@ -269,7 +262,7 @@ fn generated_paths_arrive_under_noise() {
                 let sigma_p = case.1;
                 let waypoints = accuracies_at_least(waypoints, 5.0 * sigma_p);
                 let path = Path::new(&waypoints, goal, &gains).expect("still valid");
-                tally.add(noisy_run(path, gains, waypoints[0].pose, 1200.0, case)?);
+                tally.add(noisy_run(path, waypoints[0].pose, 1200.0, case)?);
                 Ok(())
             },
         )
@@ -314,7 +307,6 @@ struct AfterLastSwitch {
 /// for h. At the last switch a copy of the sequencer continues without noise from the true pose.
 fn loop_after_last_switch(
     path: Path<'_, f64>,
-    gains: sordalen::Gains<f64>,
     start: Pose<f64>,
     duration: f64,
     (seed, sigma_p, sigma_th, h): NoiseCase,
@@ -326,7 +318,7 @@ fn loop_after_last_switch(
         arrival_heading: 5.0 * sigma_th,
         ..Config::default()
     };
-    let mut seq = Sequencer::new(path, gains, config).expect("valid");
+    let mut seq = Sequencer::new(path, config).expect("valid");
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let (noise_p, noise_th) = (
         Normal::new(0.0, sigma_p).expect("σ > 0"),
@@ -406,7 +398,7 @@ fn omega_after_the_last_switch_is_within_the_noise_bound() {
                 let sigma_p = case.1;
                 let waypoints = accuracies_at_least(waypoints, 5.0 * sigma_p);
                 let path = Path::new(&waypoints, goal, &gains).expect("still valid");
-                let run = loop_after_last_switch(path, gains, start, duration, case);
+                let run = loop_after_last_switch(path, start, duration, case);
                 prop_assert!(run.arrived, "no arrival: {case:?}");
                 let noise = omega_noise_bound(&gains, 5.0 * sigma_p, sigma_p, case.2);
                 worst.set(worst.get().max((run.noisy - run.nominal) / noise));
@@ -450,7 +442,6 @@ fn noise_does_not_end_a_slow_final_approach() {
     for seed in 0..50 {
         let run = loop_after_last_switch(
             path,
-            gains,
             waypoints[0].pose,
             1200.0,
             (seed, sigma_p, sigma_th, h),

@@ -104,13 +104,11 @@ struct End {
 /// sample.
 fn sampled<'a>(
     path: Path<'a, f64>,
-    gains: Gains<f64>,
     q0: Pose<f64>,
     h: f64,
     mut visit: impl FnMut(&Visit<'_, 'a>) -> Result<(), TestCaseError>,
 ) -> Result<End, TestCaseError> {
-    let mut seq =
-        Sequencer::new(path, gains, config()).expect("the default configuration is valid");
+    let mut seq = Sequencer::new(path, config()).expect("the default configuration is valid");
     let mut q = q0;
     let mut j: u32 = 0;
     loop {
@@ -155,8 +153,8 @@ fn continuous_step(path: &Path<'_, f64>) -> f64 {
 }
 
 /// The continuous run of `path` from `q0` for [`T_MAX`] (it stops at arrival).
-fn continuous(path: Path<'_, f64>, gains: Gains<f64>, q0: Pose<f64>) -> Outcome {
-    let seq = Sequencer::new(path, gains, config()).expect("the default configuration is valid");
+fn continuous(path: Path<'_, f64>, q0: Pose<f64>) -> Outcome {
+    let seq = Sequencer::new(path, config()).expect("the default configuration is valid");
     let settings = Settings {
         duration: T_MAX,
         mode: Mode::Continuous {
@@ -203,7 +201,7 @@ fn every_waypoint_is_visited_in_order() {
             let n = path.len();
 
             let mut indices = vec![1];
-            let end = sampled(path, *gains, case.start, H_FINE, |s| {
+            let end = sampled(path, case.start, H_FINE, |s| {
                 let (old, new) = (s.before.index(), s.after.index());
                 match s.step.switch {
                     None => {
@@ -235,7 +233,7 @@ fn every_waypoint_is_visited_in_order() {
             prop_assert_eq!(&indices, &(1..=n).collect::<Vec<_>>());
             check_arrived(&path, &end.q)?;
 
-            let out = continuous(path, *gains, case.start);
+            let out = continuous(path, case.start);
             prop_assert!(out.arrival_time.is_some(), "continuous run did not arrive");
             let to: Vec<usize> = out.switches.iter().map(|r| r.to_index).collect();
             prop_assert_eq!(&to, &(2..=n).collect::<Vec<_>>());
@@ -290,7 +288,7 @@ fn no_overshoot_before_each_switch() {
             let n = path.len();
             // |α| about p_n when the last leg starts: the premise of the check on that leg.
             let mut last_leg_alpha: Option<f64> = None;
-            sampled(path, *gains, case.start, H_FINE, |s| {
+            sampled(path, case.start, H_FINE, |s| {
                 let i = s.before.index();
                 if s.after.index() == n && last_leg_alpha.is_none() {
                     last_leg_alpha = Some(s.step.alpha.abs());
@@ -316,7 +314,7 @@ fn no_overshoot_before_each_switch() {
                 }
                 Ok(())
             })?;
-            let out = continuous(path, *gains, case.start);
+            let out = continuous(path, case.start);
             for r in &out.switches {
                 let old = r.to_index - 1;
                 let a = map_about(&r.pose, &pose(&path, old)).a;
@@ -376,13 +374,12 @@ struct LegDeviation {
 /// Per-leg deviation statistics of a sampled run at period `h`.
 fn sampled_deviations(
     path: Path<'_, f64>,
-    gains: Gains<f64>,
     q0: Pose<f64>,
     h: f64,
 ) -> Result<Vec<LegDeviation>, TestCaseError> {
     let mut legs: Vec<LegDeviation> = Vec::new();
     let mut integral = 0.0;
-    let end = sampled(path, gains, q0, h, |s| {
+    let end = sampled(path, q0, h, |s| {
         let i = s.after.index();
         if s.step.switch.is_some() {
             legs.push(LegDeviation {
@@ -412,12 +409,8 @@ fn sampled_deviations(
 }
 
 /// Per-leg deviation statistics of a continuous run (the geometric ratio is not computed).
-fn continuous_deviations(
-    path: Path<'_, f64>,
-    gains: Gains<f64>,
-    q0: Pose<f64>,
-) -> Vec<LegDeviation> {
-    let out = continuous(path, gains, q0);
+fn continuous_deviations(path: Path<'_, f64>, q0: Pose<f64>) -> Vec<LegDeviation> {
+    let out = continuous(path, q0);
     let mut legs: Vec<LegDeviation> = out
         .switches
         .iter()
@@ -509,7 +502,7 @@ fn deviation_bound_of_eq_27_holds() {
                 );
             }
             let (mut legs, mut off_profile, mut worst, mut worst_geo) = stats.get();
-            let sampled_legs = sampled_deviations(path, *gains, case.start, H_FINE)?;
+            let sampled_legs = sampled_deviations(path, case.start, H_FINE)?;
             for dev in &sampled_legs {
                 let (bound, within) = deviation_bound(&path, k, dev, (k * H_FINE).exp());
                 prop_assert!(
@@ -523,7 +516,7 @@ fn deviation_bound_of_eq_27_holds() {
                 worst = worst.max(dev.deviation / bound);
                 worst_geo = worst_geo.max(dev.geometric_ratio);
             }
-            for dev in &continuous_deviations(path, *gains, case.start) {
+            for dev in &continuous_deviations(path, case.start) {
                 let (bound, _) = deviation_bound(&path, k, dev, 1.0);
                 prop_assert!(
                     dev.deviation <= bound,
@@ -563,7 +556,7 @@ fn deviation_bound_with_the_waypoint_speeds_fails_on_a_leg_from_rest() {
         Profile::TerminalFromRest
     );
     let q0 = Pose::new(-1.0, 0.0, 0.5);
-    for dev in continuous_deviations(path, gains, q0) {
+    for dev in continuous_deviations(path, q0) {
         let leg = path.leg(dev.index).expect("leg 2");
         let v_m = leg.v_prev.abs().max(leg.v_next.abs());
         assert_eq!(v_m, 0.0);
@@ -612,7 +605,7 @@ fn geometric_step_of_eq_27_fails_on_a_strong_turn() {
     let leg = path.leg(2).expect("leg 2");
     approx::assert_abs_diff_eq!(path.heading_mismatch(1).expect("p_1"), 0.0, epsilon = 1e-12);
     let q0 = Pose::new(p1.x, p1.y, p1.theta - 1.04);
-    let out = continuous(path, gains, q0);
+    let out = continuous(path, q0);
     assert!(out.arrival_time.is_some());
     let on_leg: Vec<_> = out
         .samples
@@ -711,7 +704,7 @@ fn check_switch_speeds(
 ) -> Result<(), TestCaseError> {
     let (gamma, k) = (gains.gamma(), gains.k());
     let lambda_start = config().lambda_start;
-    let mut replay = Sequencer::new(*path, *gains, config()).expect("valid configuration");
+    let mut replay = Sequencer::new(*path, config()).expect("valid configuration");
     // |a| and α about p_i at the switch onto leg i.
     let mut entry: Option<(f64, f64)> = None;
     for r in &out.switches {
@@ -867,7 +860,7 @@ fn speed_is_continuous_at_switches_within_the_derived_bound() {
         .run(&valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
             let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
-            let out = continuous(path, *gains, case.start);
+            let out = continuous(path, case.start);
             let mut s = stats.get();
             check_switch_speeds(&path, gains, &out, &mut s)?;
             stats.set(s);
@@ -956,7 +949,7 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
             let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
             let n = path.len();
             let index = 1 + pick % n;
-            let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
+            let mut seq = Sequencer::new(path, config()).expect("valid configuration");
             for _ in 1..index {
                 seq.advance_index(0.0, &seq.target());
             }
@@ -1014,7 +1007,7 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
         .run(&valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
             let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
-            sampled(path, *gains, case.start, H_FINE, |s| {
+            sampled(path, case.start, H_FINE, |s| {
                 let i = s.after.index();
                 let z = map_about(&s.q, &pose(&path, i));
                 check_theorem_1(
@@ -1026,7 +1019,7 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
                 )?;
                 Ok(())
             })?;
-            let out = continuous(path, *gains, case.start);
+            let out = continuous(path, case.start);
             for s in &out.samples {
                 let z = map_about(&s.pose, &pose(&path, s.index));
                 let step = Step {
@@ -1093,9 +1086,8 @@ fn path_following_moves_with_a_rigid_motion() {
                 let moved_goal = move_pose(goal, motion);
                 let moved_path = Path::new(&moved_waypoints, moved_goal, gains)
                     .expect("a rigid motion keeps a path valid");
-                let mut a = Sequencer::new(path, *gains, config()).expect("valid configuration");
-                let mut b =
-                    Sequencer::new(moved_path, *gains, config()).expect("valid configuration");
+                let mut a = Sequencer::new(path, config()).expect("valid configuration");
+                let mut b = Sequencer::new(moved_path, config()).expect("valid configuration");
                 let (mut qa, mut qb) = (case.start, move_pose(&case.start, motion));
                 let (mut pos_worst, mut head_worst) = worst.get();
                 let mut j: u32 = 0;
@@ -1190,7 +1182,6 @@ struct CoarseStats {
 /// Checks §7 on one run of `path` from `q0` at period `h`.
 fn check_coarse_run(
     path: Path<'_, f64>,
-    gains: Gains<f64>,
     q0: Pose<f64>,
     h: f64,
     stats: &mut CoarseStats,
@@ -1216,7 +1207,7 @@ fn check_coarse_run(
             stats.moved_back += moved_back;
         }
     };
-    let end = sampled(path, gains, q0, h, |s| {
+    let end = sampled(path, q0, h, |s| {
         let (old, new) = (s.before.index(), s.after.index());
         match s.step.switch {
             None => prop_assert_eq!(new, old),
@@ -1303,7 +1294,7 @@ fn no_waypoint_is_skipped_at_coarse_rates() {
             let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
             let mut s = stats.get();
             for h in H_COARSE {
-                check_coarse_run(path, *gains, case.start, h, &mut s)?;
+                check_coarse_run(path, case.start, h, &mut s)?;
             }
             stats.set(s);
             Ok(())
@@ -1332,7 +1323,7 @@ fn start_switch_accepts_any_heading() {
     let path = Path::new(&waypoints, Pose::new(2.0, 0.0, 0.0), &gains).expect("a valid path");
     let q0 = Pose::new(-1e-4, 2.5e-3, 0.0);
     let (mut alpha_at_switch, mut back, mut start_x) = (None, 0.0_f64, None);
-    let end = sampled(path, gains, q0, H_FINE, |s| {
+    let end = sampled(path, q0, H_FINE, |s| {
         if s.step.switch.is_some() && s.after.index() == 2 {
             alpha_at_switch = Some(s.step.alpha);
             start_x = Some(s.q.x);

@@ -191,7 +191,7 @@ fn corridor() -> (Vec<Pose<f64>>, Outcome) {
     ];
     let goal = Pose::new(5.0, 1.0, -FRAC_PI_2);
     let path = Path::new(&legs, goal, &gains).expect("the corridor is a valid path");
-    let seq = Sequencer::new(path, gains, Config::default()).expect("sequencer");
+    let seq = Sequencer::new(path, Config::default()).expect("sequencer");
     let settings = Settings {
         duration: 40.0,
         mode: Mode::Sampled { period: 1e-3 },

@@ -191,7 +191,7 @@ fn shipped_paths_are_robot_ready() {
         let scenario = shipped(name);
         let path = scenario.path().expect("a path scenario");
         let goal = path.goal();
-        let seq = Sequencer::new(path, scenario.gains(), scenario.config()).expect("valid");
+        let seq = Sequencer::new(path, scenario.config()).expect("valid");
         let samples = user_loop(seq, scenario.start(), H, T_MAX);
         if let Err(e) = robot_ready(&samples, &goal) {
             panic!("{name}, user's loop at 1 kHz: {e}");
@@ -227,7 +227,7 @@ fn generated_paths_are_robot_ready() {
     runner(TRAJECTORY_CASES)
         .run(&path_and_start(), |((waypoints, goal, gains), start)| {
             let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
-            let seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+            let seq = Sequencer::new(path, Config::default()).expect("valid");
             let samples = user_loop(seq, start, H, T_MAX);
             robot_ready(&samples, &goal).map_err(TestCaseError::fail)
         })
@@ -245,7 +245,7 @@ fn cubic_starts_at_the_switch_speed_and_covers_the_measured_arc() {
     runner(TRAJECTORY_CASES)
         .run(&path_and_start(), |((waypoints, goal, gains), start)| {
             let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
-            let mut seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+            let mut seq = Sequencer::new(path, Config::default()).expect("valid");
             let mut q = start;
             let mut v_last = 0.0;
             for k in 0..(T_MAX / H) as usize {
@@ -363,7 +363,7 @@ fn terminal_ratio(
 ) -> f64 {
     let (waypoints, goal) = last_leg_path(v, eps, len, turn);
     let path = Path::new(&waypoints, goal, &gains).expect("a valid last leg");
-    let seq = Sequencer::new(path, gains, config).expect("valid");
+    let seq = Sequencer::new(path, config).expect("valid");
     let samples = user_loop(seq, waypoints[0].pose, H, 2000.0);
     let switch = samples
         .iter()
@@ -452,7 +452,7 @@ fn printed_rule_stalls_short_of_a_stop() {
     let path = scenario.path().expect("a path");
     // The scenario's own run: continuous time, RK4 at 1 ms.
     let stall = |config: Config<f64>| {
-        let seq = Sequencer::new(path, scenario.gains(), config).expect("valid");
+        let seq = Sequencer::new(path, config).expect("valid");
         let out = run_path(seq, scenario.start(), &scenario.settings()).expect("runs");
         let mut longest = 0.0_f64;
         let mut since = None;
@@ -487,7 +487,7 @@ fn printed_rule_jumps_at_switches_and_phase_changes() {
     let worst = |name: &str, config: Config<f64>| {
         let scenario = shipped(name);
         let path = scenario.path().expect("a path");
-        let seq = Sequencer::new(path, scenario.gains(), config).expect("valid");
+        let seq = Sequencer::new(path, config).expect("valid");
         let samples = user_loop(seq, scenario.start(), H, T_MAX);
         samples
             .windows(2)
@@ -559,7 +559,7 @@ fn turn_rate_is_bounded_everywhere() {
             ),
             |(((waypoints, goal, gains), start), h, sigma, seed)| {
                 let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
-                let seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+                let seq = Sequencer::new(path, Config::default()).expect("valid");
                 let step = (2..path.len())
                     .filter_map(|i| {
                         let (leg, eps) = (path.leg(i)?, path.eps(i)?);
@@ -626,7 +626,7 @@ fn a_cart_beside_a_stop_does_not_circle_it() {
     );
     let gains = Gains::new(0.5, 0.5).expect("valid gains");
     let path = Path::new(&waypoints, goal, &gains).expect("valid path");
-    let seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+    let seq = Sequencer::new(path, Config::default()).expect("valid");
     let start = Pose::new(
         -0.01275461493335673,
         0.006766923568557496,
@@ -717,7 +717,7 @@ fn stops_are_left_at_rest() {
         .run(&path_and_start(), |((waypoints, goal, gains), start)| {
             let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
             let config = Config::default();
-            let seq = Sequencer::new(path, gains, config).expect("valid");
+            let seq = Sequencer::new(path, config).expect("valid");
             let samples = user_loop(seq, start, H, T_MAX);
             for w in samples.windows(2) {
                 if w[1].index != w[0].index && w[1].phase == Phase::StandStill {
@@ -740,7 +740,7 @@ fn a_nan_sample_does_not_poison_the_next_profile() {
     ];
     let gains = Gains::new(2.0, 2.000_000_007_450_467).expect("valid");
     let path = Path::new(&waypoints, Pose::new(2.0, 3.0, 0.0), &gains).expect("valid");
-    let mut seq = Sequencer::new(path, gains, Config::default()).expect("valid");
+    let mut seq = Sequencer::new(path, Config::default()).expect("valid");
     let _ = seq.step(0.001, &Pose::new(f64::NAN, 0.949_999_816_715_717_1, 1.0));
     let s = seq.step(0.002, &Pose::new(1.0, 1.0, core::f64::consts::FRAC_PI_2));
     assert!(

@@ -89,7 +89,7 @@ fn ideal_plant_is_the_simulators_sampled_run() {
         let cell = &cells[r.cell];
         let imp = &cell.imperfections;
         let config = study.config(imp);
-        let seq = Sequencer::new(path, scenario.gains(), config).expect("valid");
+        let seq = Sequencer::new(path, config).expect("valid");
         let settings = Settings {
             duration: 30.0,
             mode: Mode::Sampled {

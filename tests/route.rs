@@ -606,7 +606,7 @@ fn planned_routes_arrive_in_closed_loop() {
                 let gains = planned.gains();
                 for config in [Config::paper(), Config::default()] {
                     let printed = config == Config::paper();
-                    let seq = Sequencer::new(path, gains, config).unwrap();
+                    let seq = Sequencer::new(path, config).unwrap();
                     let settings = Settings {
                         duration: run_time(&path, gains.gamma()),
                         mode: Mode::Sampled { period: H },
@@ -814,7 +814,7 @@ fn degenerate_routes_plan_as_documented() {
     ] {
         assert!(planned.length() > 0.0);
         let path = planned.path().unwrap();
-        let seq = Sequencer::new(path, gains(), Config::default()).unwrap();
+        let seq = Sequencer::new(path, Config::default()).unwrap();
         let settings = Settings {
             duration: run_time(&path, 2.0),
             mode: Mode::Sampled { period: H },
@@ -869,7 +869,7 @@ fn a_terminal_leg_after_a_tiny_leg_arrives() {
     let path = planned.path().unwrap();
     let leg = path.leg(path.len()).unwrap();
     assert!(leg.v_prev.abs() >= 0.4 * 0.5 * leg.d.abs(), "{leg:?}");
-    let seq = Sequencer::new(path, planned.gains(), Config::default()).unwrap();
+    let seq = Sequencer::new(path, Config::default()).unwrap();
     let settings = Settings {
         duration: run_time(&path, 0.5),
         mode: Mode::Sampled { period: H },
@@ -905,7 +905,7 @@ fn a_nominal_run_of_a_limited_plan_never_needs_v_max() {
                         mode: Mode::Sampled { period: H },
                         noise: None,
                     };
-                    let free = Sequencer::new(path, gains, Config::default()).unwrap();
+                    let free = Sequencer::new(path, Config::default()).unwrap();
                     let out = sim::run_path(free, route[0].pose, &settings).unwrap();
                     prop_assert!(out.arrival_time.is_some(), "{kind:?}: no arrival");
                     if let Some(v_max) = v_max {

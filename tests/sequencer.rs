@@ -81,15 +81,13 @@ struct RunEnd<'a> {
 /// command for h, and calls `visit` at every sample.
 fn run<'a>(
     path: Path<'a, f64>,
-    gains: Gains<f64>,
     q0: Pose<f64>,
     h: f64,
     t_end: f64,
     until_arrived: bool,
     mut visit: impl FnMut(&Sample<'_, 'a>) -> Result<(), TestCaseError>,
 ) -> Result<RunEnd<'a>, TestCaseError> {
-    let mut seq =
-        Sequencer::new(path, gains, config()).expect("the default configuration is valid");
+    let mut seq = Sequencer::new(path, config()).expect("the default configuration is valid");
     let mut q = q0;
     let mut j: u64 = 0;
     loop {
@@ -318,7 +316,7 @@ fn terminal_law_starts_at_v_prev_with_zero_slope() {
         let cond = 1.0 / delta + 1.0 / (1.0 - delta);
 
         // v(0) from the sequencer at the start of the leg, on the nominal arc.
-        let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
+        let mut seq = Sequencer::new(path, config()).expect("valid configuration");
         seq.advance_index(0.0, &seq.target());
         let v0 = seq.evaluate(0.0, &on_axis(d)).command.v;
         prop_assert!((v0 - v).abs() <= 4.0 * EPS * cond * v.abs(), "v(0) = {v0} ≠ v_(n−1) = {v}");
@@ -501,7 +499,7 @@ fn stand_still_holds_then_leaves() {
     let mut approach_samples = 0;
     let mut terminal_samples = 0;
     let mut last_phase = Phase::Start;
-    let end = run(path, gains, CORRIDOR_START, h, T_MAX, true, |s| {
+    let end = run(path, CORRIDOR_START, h, T_MAX, true, |s| {
         let index = s.step.index;
         if last_phase == Phase::StandStill
             && s.step.phase != Phase::StandStill
@@ -615,7 +613,6 @@ fn corridor_arrives_and_stays_without_spin() {
     let mut prev_theta: Option<f64> = None;
     let end = run(
         path,
-        gains,
         CORRIDOR_START,
         H_FINE,
         10.0 * CORRIDOR_SETTLING,
@@ -728,7 +725,6 @@ struct SwitchLog {
 /// |x_e| shrinks below |y|/π, so a falls while the cart moves forward.)
 fn check_sampled_run(
     path: Path<'_, f64>,
-    gains: Gains<f64>,
     q0: Pose<f64>,
     h: f64,
 ) -> Result<SwitchLog, TestCaseError> {
@@ -741,7 +737,7 @@ fn check_sampled_run(
     let mut prev_along: Option<f64> = None;
     // σ·x_e about p_{I−1} at the switch away from it.
     let mut at_switch: Option<f64> = None;
-    let end = run(path, gains, q0, h, T_MAX, true, |s| {
+    let end = run(path, q0, h, T_MAX, true, |s| {
         let (old, new) = (s.before.index(), s.after.index());
         match s.step.switch {
             None => prop_assert_eq!(new, old, "the index moved without a switch at t = {}", s.t),
@@ -831,7 +827,7 @@ fn no_waypoint_is_skipped_at_coarse_rates() {
     let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
     let mut crossed = 0;
     for h in H_COARSE {
-        let log = check_sampled_run(path, gains, CORRIDOR_START, h).unwrap();
+        let log = check_sampled_run(path, CORRIDOR_START, h).unwrap();
         crossed += log.crossed;
     }
     assert!(
@@ -843,7 +839,7 @@ fn no_waypoint_is_skipped_at_coarse_rates() {
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
         for h in H_COARSE {
-            crossed.set(crossed.get() + check_sampled_run(path, gains, first_pose(&path), h)?.crossed);
+            crossed.set(crossed.get() + check_sampled_run(path, first_pose(&path), h)?.crossed);
         }
     });
     assert!(crossed.get() > 0, "no Crossed switch on generated paths");
@@ -866,10 +862,10 @@ fn each_switch_happens_once_when_a_is_within_eps() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
     let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
-    let log = check_sampled_run(path, gains, CORRIDOR_START, H_FINE).unwrap();
+    let log = check_sampled_run(path, CORRIDOR_START, H_FINE).unwrap();
     assert_eq!((log.reached, log.crossed), (5, 0), "{log:?}");
     // `advance_index` moves I by one up to n and is a no-op there: n − 1 calls from I = 1 reach n.
-    let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
+    let mut seq = Sequencer::new(path, config()).expect("valid configuration");
     for i in 1..path.len() {
         assert_eq!(seq.index(), i);
         seq.advance_index(f64::from(u32::try_from(i).expect("small")), &seq.target());
@@ -884,7 +880,7 @@ fn each_switch_happens_once_when_a_is_within_eps() {
 
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
-        let log = check_sampled_run(path, gains, first_pose(&path), H_FINE)?;
+        let log = check_sampled_run(path, first_pose(&path), H_FINE)?;
         prop_assert_eq!((log.reached, log.crossed), (path.len() - 1, 0), "{:?}", log);
     });
 }
@@ -900,7 +896,7 @@ fn check_theorem_1_along(
     h: f64,
 ) -> Result<usize, TestCaseError> {
     let mut checked = 0;
-    run(path, gains, q0, h, T_MAX, true, |s| {
+    run(path, q0, h, T_MAX, true, |s| {
         let index = s.after.index();
         let target = path.pose(index).expect("p_I");
         let z = map_about(&s.q, &target);
@@ -972,7 +968,7 @@ fn speeds_follow_the_path_signs_and_bounds() {
     // Directly over the region: one evaluation per case, so the default number of cases.
     proptest!(|(((waypoints, goal, gains), index, tau, q_e) in theorem_1_state())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
-        let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
+        let mut seq = Sequencer::new(path, config()).expect("valid configuration");
         for _ in 1..index {
             seq.advance_index(0.0, &seq.target());
         }
@@ -1016,16 +1012,12 @@ const H_SWITCH: f64 = 1e-4;
 /// shifts the schedule by up to ~m·v_m|α(0)|/k: the premise "on the nominal arc" of §8 no longer
 /// holds. Leg 2 from exactly p_1 (heading mismatch 0) is nominal on every generated path; on
 /// straight paths every leg is.
-fn check_switch_speeds(
-    path: Path<'_, f64>,
-    gains: Gains<f64>,
-    only_first: bool,
-) -> Result<usize, TestCaseError> {
+fn check_switch_speeds(path: Path<'_, f64>, only_first: bool) -> Result<usize, TestCaseError> {
     let n = path.len();
     let mut checked = 0;
     // ℓ of the current leg.
     let mut start_lead = 0.0_f64;
-    run(path, gains, first_pose(&path), H_SWITCH, T_MAX, true, |s| {
+    run(path, first_pose(&path), H_SWITCH, T_MAX, true, |s| {
         let Some(_) = s.step.switch else {
             return Ok(());
         };
@@ -1105,13 +1097,13 @@ fn speed_is_continuous_at_intermediate_switches() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
     let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
-    assert_eq!(check_switch_speeds(path, gains, false).unwrap(), 3);
+    assert_eq!(check_switch_speeds(path, false).unwrap(), 3);
 
     // Lines and arcs: the switch at p_2.
     let checked = core::cell::Cell::new(0);
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
-        checked.set(checked.get() + check_switch_speeds(path, gains, true)?);
+        checked.set(checked.get() + check_switch_speeds(path, true)?);
     });
     assert!(
         checked.get() > 0,
@@ -1121,7 +1113,7 @@ fn speed_is_continuous_at_intermediate_switches() {
     checked.set(0);
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_line_path())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_line_path is valid");
-        checked.set(checked.get() + check_switch_speeds(path, gains, false)?);
+        checked.set(checked.get() + check_switch_speeds(path, false)?);
     });
     assert!(
         checked.get() > 0,
@@ -1140,7 +1132,7 @@ fn printed_theorem_1_bound_fails_beside_the_target() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
     let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
-    let mut seq = Sequencer::new(path, gains, config()).expect("valid configuration");
+    let mut seq = Sequencer::new(path, config()).expect("valid configuration");
     seq.advance_index(0.0, &seq.target()); // I = 2: the cubic from 0 to 0.5 m/s towards p_2.
     let Profile::Cubic { tau_f } = seq.leg().unwrap().profile else {
         panic!("leg 2 is a cubic")
@@ -1208,7 +1200,7 @@ fn printed_deviation_bound_is_negative_when_reversing() {
     let (mut deviation, mut integral) = (0.0_f64, 0.0);
     let mut alpha_start = None;
     let h = H_FINE;
-    run(path, gains, q0, h, T_MAX, true, |s| {
+    run(path, q0, h, T_MAX, true, |s| {
         if s.after.index() == 2 {
             alpha_start.get_or_insert(s.step.alpha);
             deviation = deviation.max(s.q.y.abs());
@@ -1255,7 +1247,7 @@ fn terminal_law_is_finite_where_v_squared_overflows() {
     };
     assert!(delta > 0.0 && delta < 1.0, "δ = {delta}");
     assert!(lambda.is_finite() && lambda > 0.0, "λ = {lambda}");
-    let mut seq = Sequencer::new(path, gains, Config::default()).expect("sequencer");
+    let mut seq = Sequencer::new(path, Config::default()).expect("sequencer");
     let s = seq.step(1.5964e-319, &Pose::new(0.0, 0.0, 7.980_144_215_886_996e66));
     assert!(
         s.command.v.is_finite() && s.command.omega.is_finite(),

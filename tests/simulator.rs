@@ -83,7 +83,7 @@ fn stop_and_go() -> Sequencer<'static, f64> {
         overrun: STOP_AND_GO_OVERRUN,
         ..Config::paper()
     };
-    Sequencer::new(path, gains, config).expect("a valid configuration")
+    Sequencer::new(path, config).expect("a valid configuration")
 }
 
 /// A continuous-time test case: the sequencer, the start, the goal, and the events it takes.
@@ -134,7 +134,7 @@ fn corridor_gains() -> Gains<f64> {
 fn corridor() -> Sequencer<'static, f64> {
     let gains = corridor_gains();
     let path = Path::new(&CORRIDOR, CORRIDOR_GOAL, &gains).expect("the corridor is a valid path");
-    Sequencer::new(path, gains, Config::default()).expect("the default configuration is valid")
+    Sequencer::new(path, Config::default()).expect("the default configuration is valid")
 }
 
 fn continuous(step: f64, duration: f64) -> Settings {
@@ -807,9 +807,9 @@ fn no_switch_is_missed_at_coarse_steps() {
         );
     }
     // The limit is ε_i/(2·max(|v_{i−1}|, |v_i|)): 0.05/(2·1) on the line of `line_beside`.
-    let (path, gains) = line_beside();
+    let path = line_beside();
     let run_line = |h: f64| {
-        let seq = Sequencer::new(path, gains, Config::default()).expect("valid configuration");
+        let seq = Sequencer::new(path, Config::default()).expect("valid configuration");
         run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(h, 1.0))
     };
     assert!(run_line(0.025).is_ok());
@@ -825,14 +825,13 @@ fn no_switch_is_missed_at_coarse_steps() {
 
 /// The line p_1 = (0, 0, 0) (ε_1 = 1 m) → p_2 = (2, 0, 0) (ε_2 = 5 cm) → p_3 = (4, 0, 0) at 1 m/s,
 /// with γ = 1, k = 0.05.
-fn line_beside() -> (Path<'static, f64>, Gains<f64>) {
+fn line_beside() -> Path<'static, f64> {
     const LINE: [Waypoint<f64>; 2] = [
         waypoint(0.0, 0.0, 0.0, 1.0, 1.0),
         waypoint(2.0, 0.0, 0.0, 1.0, 0.05),
     ];
     let gains = Gains::new(1.0, 0.05).expect("valid gains");
-    let path = Path::new(&LINE, Pose::new(4.0, 0.0, 0.0), &gains).expect("a valid line");
-    (path, gains)
+    Path::new(&LINE, Pose::new(4.0, 0.0, 0.0), &gains).expect("a valid line")
 }
 
 /// Checks proofs/simulator.md §2: the crossing rule is an event of the continuous mode too. On a
@@ -847,10 +846,10 @@ fn line_beside() -> (Path<'static, f64>, Gains<f64>) {
 /// goal's y axis beside it goes on and arrives.
 #[test]
 fn crossing_rule_fires_in_continuous_mode() {
-    let (path, gains) = line_beside();
+    let path = line_beside();
     let p_2 = path.pose(2).expect("p_2");
     for h in [1e-3, 4e-3] {
-        let seq = Sequencer::new(path, gains, Config::paper()).expect("valid configuration");
+        let seq = Sequencer::new(path, Config::paper()).expect("valid configuration");
         let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(h, 600.0)).expect("valid");
         let goal = path.goal();
         assert!(out.arrival_time.is_some(), "h = {h}: no arrival");
@@ -902,7 +901,7 @@ fn crossing_rule_fires_in_continuous_mode() {
     let gains = Gains::new(1.0, 0.1).expect("valid gains");
     let goal = Pose::new(2.0, 0.0, 0.0);
     let path = Path::new(&waypoints, goal, &gains).expect("a valid line");
-    let seq = Sequencer::new(path, gains, Config::paper()).expect("valid configuration");
+    let seq = Sequencer::new(path, Config::paper()).expect("valid configuration");
     let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(H, 300.0)).expect("valid");
     let beside = out.samples.windows(2).any(|w| {
         let (e0, e1) = (

@@ -44,7 +44,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(path) = Path::new(&waypoints, Pose::new(x, y, th), &gains) else {
         return;
     };
-    let Ok(mut seq) = Sequencer::new(path, gains, Config::default()) else {
+    let Ok(mut seq) = Sequencer::new(path, Config::default()) else {
         return;
     };
     let mut t = 0.0_f64;

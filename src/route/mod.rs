@@ -48,7 +48,7 @@
 //!     Pose::new(2.0, 1.0, 1.5),
 //!     Pose::new(0.0, 1.0, 0.0), // behind the previous pose: reached by reversing
 //! ])?;
-//! let mut seq = Sequencer::new(route.path()?, gains, Config::default())?;
+//! let mut seq = Sequencer::new(route.path()?, Config::default())?;
 //! let (mut q, h) = (Pose::new(0.0, 0.0, 0.0), 1e-3);
 //! for k in 0..200_000 {
 //!     q = q.advance(seq.step(k as f64 * h, &q).command, h);
@@ -65,7 +65,7 @@ use crate::circle;
 use crate::frame::error_frame;
 use crate::law::Gains;
 use crate::limits::Limits;
-use crate::path::{Path, PathError, Waypoint};
+use crate::path::{OwnedPath, Path, PathError, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
 
 /// The default maximum angle Δ_max of an arc leg \[rad\]: π/2.
@@ -740,6 +740,24 @@ impl Route {
         Path::new(&self.waypoints, self.goal, &self.gains)
     }
 
+    /// The path that owns the route's waypoints, for a sequencer that a struct can hold
+    /// ([`OwnedSequencer`](crate::sequencer::OwnedSequencer)); validated as [`Route::path`].
+    ///
+    /// ```
+    /// use sordalen::{Gains, OwnedSequencer, Pose, route::Planner, sequencer::Config};
+    /// struct Robot {
+    ///     seq: OwnedSequencer<f64>, // owns its path: no lifetime, no borrow of the route
+    /// }
+    /// let planner = Planner::new(0.5, 0.4, Gains::new(2.0, 2.0)?)?;
+    /// let route = planner.dubins(&[Pose::new(0.0, 0.0, 0.0), Pose::new(2.0, 1.0, 1.5)])?;
+    /// let robot = Robot { seq: OwnedSequencer::new(route.into_path()?, Config::default())? };
+    /// assert_eq!(robot.seq.gains().gamma(), 2.0); // the planner's gains, carried by the path
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn into_path(self) -> Result<OwnedPath<f64>, PathError> {
+        OwnedPath::new(self.waypoints, self.goal, &self.gains)
+    }
+
     /// The waypoints p_1..p_{n−1}.
     #[must_use]
     pub fn waypoints(&self) -> &[Waypoint<f64>] {
@@ -752,7 +770,7 @@ impl Route {
         self.goal
     }
 
-    /// The gains the path was validated for; give the same to `Sequencer::new`.
+    /// The gains the path was validated for; the path carries them to the sequencer.
     #[must_use]
     pub fn gains(&self) -> Gains<f64> {
         self.gains

@@ -1,0 +1,120 @@
+//! A path over any storage is the same path, and its gains are the sequencer's
+//! (proofs/storage.md).
+#![cfg(feature = "route")]
+
+mod common;
+
+use common::route::{planner, route};
+use proptest::prelude::*;
+use sordalen::path::PathError;
+use sordalen::sequencer::{Config, SequencerBase};
+use sordalen::{Gains, OwnedPath, OwnedSequencer, Path, PathBase, Pose, Sequencer, Waypoint};
+
+/// Sample period of the lockstep runs [s].
+const H: f64 = 5e-3;
+/// Samples per lockstep run: 60 s at 200 Hz, long enough for the short routes to arrive and stay.
+const SAMPLES: u32 = 12_000;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(common::cases(256)))]
+
+    /// Checks proofs/storage.md §1: on a planned route, sequencers on the borrowed slice, on a
+    /// `Vec` (`OwnedSequencer`, from `Route::into_path`), on a `Box<[Waypoint]>` and on a
+    /// fixed-size array give the same legs and the same `Step` at every sample, bit for bit, from a
+    /// start beside p_1, for 60 s at 200 Hz (through arrival and after it).
+    #[test]
+    fn every_storage_gives_the_same_steps(
+        planner in planner(),
+        route in route(),
+        offset in (-0.2..=0.2f64, -0.2..=0.2f64, -0.5..=0.5f64),
+    ) {
+        let planned = planner.reeds_shepp(&route).expect("a valid route plans");
+        let goal = planned.goal();
+        let gains = planned.gains();
+        let legs: Vec<Waypoint<f64>> = planned.waypoints().to_vec();
+        let borrowed = Path::new(&legs, goal, &gains).expect("a planned route validates");
+        let boxed = PathBase::new(legs.clone().into_boxed_slice(), goal, &gains)
+            .expect("the same waypoints validate");
+        let owned = planned.clone().into_path().expect("the same waypoints validate");
+        for i in 1..=borrowed.len() + 1 {
+            prop_assert_eq!(borrowed.leg(i), owned.leg(i));
+            prop_assert_eq!(borrowed.leg(i), boxed.leg(i));
+            prop_assert_eq!(borrowed.pose(i), owned.pose(i));
+            prop_assert_eq!(borrowed.eps(i), boxed.eps(i));
+        }
+        prop_assert_eq!(owned.view(), borrowed);
+        let mut a = Sequencer::new(borrowed, Config::default()).expect("default config");
+        let mut b = OwnedSequencer::new(owned, Config::default()).expect("default config");
+        let mut c = SequencerBase::new(boxed, Config::default()).expect("default config");
+        let p1 = legs[0].pose;
+        let mut q = Pose::new(p1.x + offset.0, p1.y + offset.1, p1.theta + offset.2);
+        for j in 0..SAMPLES {
+            let t = f64::from(j) * H;
+            let (sa, sb, sc) = (a.step(t, &q), b.step(t, &q), c.step(t, &q));
+            prop_assert_eq!(sa, sb, "Vec storage differs at t = {}", t);
+            prop_assert_eq!(sa, sc, "Box storage differs at t = {}", t);
+            q = q.advance(sa.command, H);
+        }
+    }
+}
+
+/// Checks proofs/storage.md §1: the corridor to its first corner on a fixed-size array (the
+/// firmware's form, no allocator) steps bit for bit as on the borrowed slice, through arrival.
+#[test]
+fn array_storage_steps_as_the_slice() {
+    use core::f64::consts::FRAC_PI_2;
+    let gains = Gains::new(2.0, 2.0).expect("valid gains");
+    let legs = [
+        Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
+        Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
+    ];
+    let goal = Pose::new(2.0, 3.0, 0.0);
+    let slice = Path::new(&legs, goal, &gains).expect("valid path");
+    let array = PathBase::new(legs, goal, &gains).expect("valid path");
+    let mut a = Sequencer::new(slice, Config::default()).expect("default config");
+    let mut b = SequencerBase::new(array, Config::default()).expect("default config");
+    let (h, mut q) = (1e-3, Pose::new(0.9, 0.9, 0.5));
+    for k in 0..60_000 {
+        let t = f64::from(k) * h;
+        let (sa, sb) = (a.step(t, &q), b.step(t, &q));
+        assert_eq!(sa, sb, "t = {t}");
+        q = q.advance(sa.command, h);
+    }
+    assert!(a.arrived() && b.arrived());
+}
+
+/// Checks proofs/storage.md §2: the sequencer drives with the gains its path was validated for,
+/// the only gains it has; and a terminal leg that needs γ > −v_{n−1}/d_{n−1} = 0.5/1 is refused for
+/// γ = 0.1, so no sequencer can drive it with that γ (the case of a path checked with γ = 2 and
+/// driven with γ = 0.1, which did not arrive in 200 s).
+#[test]
+fn a_sequencer_has_only_its_paths_gains() {
+    let legs = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.001),
+        Waypoint::new(Pose::new(1.0, 0.0, 0.0), 0.5, 0.01),
+    ];
+    let goal = Pose::new(2.0, 0.0, 0.0);
+    for (gamma, k) in [(2.0, 2.0), (0.6, 4.6), (9.0, 0.3)] {
+        let gains = Gains::new(gamma, k).expect("valid gains");
+        let path = Path::new(&legs, goal, &gains).expect("γ > 0.5 validates");
+        let seq = Sequencer::new(path, Config::default()).expect("default config");
+        assert_eq!(*seq.gains(), gains);
+        assert_eq!(seq.path().gains(), gains);
+        let owned = OwnedPath::new(legs.to_vec(), goal, &gains).expect("γ > 0.5 validates");
+        assert_eq!(
+            *OwnedSequencer::new(owned, Config::default())
+                .expect("config")
+                .gains(),
+            gains
+        );
+    }
+    let slow = Gains::new(0.1, 2.0).expect("valid gains");
+    assert!(matches!(
+        Path::new(&legs, goal, &slow),
+        Err(PathError::TerminalGain { index: 3, .. })
+    ));
+    assert!(matches!(
+        OwnedPath::new(legs.to_vec(), goal, &slow),
+        Err(PathError::TerminalGain { index: 3, .. })
+    ));
+}
