@@ -9,6 +9,8 @@
 //! (arc length a, heading error α); the law of eqs. (14)–(15) then gives the
 //! closed loop ȧ = −γ·b1²·a, α̇ = −k·α of eq. (16).
 //!
+//! **The point law**, to a pose:
+//!
 //! ```
 //! use sordalen::{Gains, PointLaw, Pose};
 //!
@@ -21,12 +23,54 @@
 //! # Ok::<(), sordalen::GainsError>(())
 //! ```
 //!
+//! **Path following** (Section III): waypoints p_1..p_{n−1} with a speed v_i and an accuracy ε_i
+//! each, and a goal p_n, followed by the [`Sequencer`], which switches targets, shapes the speed
+//! and arrives at rest:
+//!
+//! ```
+//! use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, sequencer::Config};
+//! use core::f64::consts::FRAC_PI_2;
+//!
+//! let legs = [
+//!     Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001), // pose, v_i, ε_i
+//!     Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
+//! ];
+//! let path = Path::new(&legs, Pose::new(2.0, 3.0, 0.0), &Gains::new(2.0, 2.0)?)?;
+//! let mut seq = Sequencer::new(path, Config::default())?; // the gains are the path's
+//! let mut q = Pose::new(0.9, 0.9, 0.5);
+//! for k in 0..60_000 {
+//!     q = q.advance(seq.step(k as f64 * 1e-3, &q).command, 1e-3);
+//! }
+//! assert!(seq.arrived() && (q.x - 2.0).hypot(q.y - 3.0) < 1e-6);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! **Route planning** (feature `route`, on by default): a few poses and a turning radius become a
+//! validated path, here one that a controller struct owns ([`OwnedSequencer`], feature `alloc`):
+//!
+//! ```
+//! # #[cfg(feature = "route")] {
+//! use sordalen::{Gains, OwnedSequencer, Pose, route::Planner, sequencer::Config};
+//!
+//! let planner = Planner::new(0.5, 0.4, Gains::new(2.0, 2.0)?)?; // r_min [m], v_cruise [m/s]
+//! let poses = [Pose::new(0.0, 0.0, 0.0), Pose::new(2.0, 1.0, 1.5), Pose::new(0.0, 2.0, 3.1)];
+//! let mut seq = OwnedSequencer::new(planner.reeds_shepp(&poses)?.into_path()?, Config::default())?;
+//! let mut q = poses[0];
+//! for k in 0..100_000 {
+//!     q = q.advance(seq.step(k as f64 * 1e-3, &q).command, 1e-3);
+//! }
+//! assert!(seq.arrived());
+//! # }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! Modules follow the paper: [`pose`] (eq. (1)), [`frame`] (eqs. (2)–(4)),
-//! [`circle`] (eqs. (5)–(13)), [`law`] (eqs. (14)–(16)). The core is `no_std`
-//! (build with `--no-default-features --features libm`), generic over `f32`
-//! and `f64`, and allocates nothing. On top of it: route planning from a few poses (module
-//! `route`, feature `route`: Dubins and Reeds–Shepp routes into validated, owned paths) and
-//! conversions to nalgebra's types (module `interop`, feature `nalgebra`).
+//! [`circle`] (eqs. (5)–(13)), [`law`] (eqs. (14)–(16)), [`path`] and [`sequencer`]
+//! (Section III). The core is `no_std` (build with `--no-default-features --features libm`),
+//! generic over `f32` and `f64`, and allocates nothing. Extending it: [`limits`] (actuator limits
+//! by time scaling), `route` (route planning, feature `route`) and `interop` (nalgebra's types,
+//! feature `nalgebra`). On top: `sim`, `scenario`, `plot` and `robustness` (features of the same
+//! names), which the command-line tool `sordalen` (package `sordalen-cli`) uses.
 
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]

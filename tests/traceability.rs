@@ -1,7 +1,7 @@
 //! Proofs and tests point at each other (STYLE.md, "Proofs and tests point at each other").
 //!
 //! - Every `tests/<file>.rs::<name>` cited in `proofs/*.md` is a test function in that file.
-//! - Every test function in `tests/*.rs` has a doc comment that starts
+//! - Every test function in `tests/*.rs` and `cli/tests/*.rs` has a doc comment that starts
 //!   `/// Checks proofs/<file>.md §<n>`, naming a proof file that exists and a section that file
 //!   has, and is cited by that proof file.
 
@@ -100,8 +100,14 @@ fn citations() -> Vec<(String, String, String)> {
     out
 }
 
+/// The test directories: the library's, and the command-line tool's (its tests need its binary).
+const TEST_DIRS: [&str; 2] = ["tests", "cli/tests"];
+
 fn all_tests() -> BTreeMap<(String, String), TestFn> {
-    files("tests", "rs")
+    TEST_DIRS
+        .iter()
+        .flat_map(|dir| files(dir, "rs"))
+        .collect::<Vec<_>>()
         .iter()
         .flat_map(|p| test_fns(p))
         .map(|t| ((t.file.clone(), t.name.clone()), t))

@@ -4,7 +4,6 @@
 pub mod arc;
 pub mod curve;
 pub mod oracle;
-#[cfg(feature = "route")]
 pub mod route;
 pub mod strategies;
 pub mod theorem;

@@ -667,7 +667,7 @@ fn paths(straight: bool, moving: bool) -> impl Strategy<Value = PathData> {
         })
 }
 
-/// A TOML value to put in place of a scenario field (tests/cli.rs): each kind of bad input the
+/// A TOML value to put in place of a scenario field (cli/tests/cli.rs): each kind of bad input the
 /// schema must reject — `nan`, `inf`, zero, negatives, huge and tiny magnitudes, coordinates past
 /// `scenario::MAX_COORDINATE`, wrong types (string, boolean, datetime, table, arrays of the wrong
 /// length or with a NaN) — and valid poses and numbers, among them any finite f64 ([`any_finite`]).
@@ -711,7 +711,6 @@ pub fn toml_value() -> impl Strategy<Value = String> {
 
 /// A number for plot input (tests/plot.rs): NaN, ±∞, zero, huge (±1e13, beyond `plot::LIMIT`),
 /// tiny, and ordinary values, among them any finite f64 ([`any_finite`]).
-#[cfg(feature = "plot")]
 pub fn plot_value() -> impl Strategy<Value = f64> {
     let specials = [
         f64::NAN,
@@ -736,7 +735,6 @@ pub fn plot_value() -> impl Strategy<Value = f64> {
 /// A simulated outcome for plot input (tests/plot.rs): 0 to 40 samples whose times, poses and
 /// commands are drawn from [`plot_value`] (so possibly unsorted, repeated or non-finite), with
 /// random index and phase changes, 0 to 3 switches and an optional arrival time.
-#[cfg(feature = "plot")]
 pub fn plot_outcome() -> impl Strategy<Value = sordalen::sim::Outcome> {
     use sordalen::Phase;
     use sordalen::sim::{Outcome, Sample, SwitchRecord};
@@ -790,7 +788,6 @@ pub fn plot_outcome() -> impl Strategy<Value = sordalen::sim::Outcome> {
 }
 
 /// Waypoints for plot input (tests/plot.rs): 0 to 4 poses with coordinates from [`plot_value`].
-#[cfg(feature = "plot")]
 pub fn plot_waypoints() -> impl Strategy<Value = Vec<Pose<f64>>> {
     proptest::collection::vec(
         (plot_value(), plot_value(), plot_value()).prop_map(|(x, y, theta)| Pose::new(x, y, theta)),
@@ -950,7 +947,7 @@ pub fn corridor_gains() -> Gains<f64> {
     Gains::new(2.0, 2.0).expect("γ = k = 2 are valid gains")
 }
 
-/// One edit of one number of a scenario file (tests/cli.rs, proofs/cli.md §8).
+/// One edit of one number of a scenario file (cli/tests/cli.rs, proofs/cli.md §8).
 #[derive(Debug, Clone)]
 pub enum NumericEdit {
     /// Replace the number by this literal.

@@ -1,11 +1,15 @@
 //! The robustness sweep (proofs/robustness.md): the plant model against the simulator and an
 //! independent transcription, the seeds, the distance to the path, the delay margin, the
 //! sampling bound, eq. (27), and `sordalen robustness` with its shards.
-#![cfg(feature = "cli")]
 
-mod common;
-use common::arc::distance_to_arc;
-use common::strategies::*;
+// The shared parts of the library's tests (tests/common) that these tests use.
+#[allow(dead_code)]
+#[path = "../../tests/common/arc.rs"]
+mod arc;
+#[path = "../../tests/common/strategies.rs"]
+mod strategies;
+use arc::distance_to_arc;
+use strategies::*;
 
 use std::fs;
 use std::path::Path as FsPath;
@@ -20,7 +24,8 @@ use sordalen::sim::{self, Mode, Noise, Settings};
 use sordalen::{Pose, Sequencer, circle, error_frame, wrap_angle};
 
 const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+/// The repository root: the scenarios and proofs the tests read are there.
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 /// The corridor of Fig. 5 (scenarios/corridor.toml) sampled for 30 s, with `extra` appended
 /// (a `[robustness]` table, an `[arrival]` table).

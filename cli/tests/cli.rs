@@ -1,9 +1,10 @@
 //! The `sordalen` binary run as a user would run it (proofs/cli.md): scenario files good and bad,
 //! the exit codes and the one-line errors, the all-or-nothing outputs, and the four commands.
-#![cfg(feature = "cli")]
 
-mod common;
-use common::strategies::*;
+// The shared parts of the library's tests (tests/common) that these tests use.
+#[path = "../../tests/common/strategies.rs"]
+mod strategies;
+use strategies::*;
 
 use std::ffi::OsStr;
 use std::fs;
@@ -17,7 +18,8 @@ use sordalen::scenario::Scenario;
 use sordalen::{Gains, Pose, Waypoint, circle, error_frame, law};
 
 const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+/// The repository root: the scenarios and proofs the tests read are there.
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 /// The shipped scenarios and whether each must arrive within its duration.
 const SHIPPED: [&str; 7] = [

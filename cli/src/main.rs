@@ -135,7 +135,7 @@ const FIG4_CSV_POINTS: usize = 1_000;
 /// At most this many samples of the corridor go to fig5.csv and fig6.csv.
 const CORRIDOR_CSV_POINTS: usize = 5_000;
 /// The corridor of Fig. 5, the shipped scenario file.
-const CORRIDOR: &str = include_str!("../scenarios/corridor.toml");
+const CORRIDOR: &str = include_str!("../../scenarios/corridor.toml");
 /// A heading mismatch above this \[rad\] is reported by `check` (the corridor's are below 1e-15).
 const HEADING_MISMATCH_TOL: f64 = 1e-9;
 
