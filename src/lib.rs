@@ -85,29 +85,55 @@ compile_error!(
     "sordalen needs the `std` feature or the `libm` feature for its floating-point functions"
 );
 
+// The source tree shows the layers: `core/` is the paper (Sections II and III, with the default
+// rules that the sequencer adds to it), `ext/` what extends it for a robot, `tools/` what sits on
+// top. The module paths stay flat (`sordalen::law`, `sordalen::limits`, `sordalen::sim`).
+
+// The paper's core: eqs. (1)–(27), no_std, allocation-free.
+#[path = "core/circle.rs"]
 pub mod circle;
+#[path = "core/frame.rs"]
 pub mod frame;
-#[cfg(feature = "nalgebra")]
-pub mod interop;
+#[path = "core/law.rs"]
 pub mod law;
-pub mod limits;
+#[path = "core/literal.rs"]
 pub mod literal;
+#[path = "core/path.rs"]
 pub mod path;
-#[cfg(feature = "plot")]
-pub mod plot;
+#[path = "core/pose.rs"]
 pub mod pose;
+#[path = "core/real.rs"]
+pub mod real;
+#[path = "core/sequencer.rs"]
+pub mod sequencer;
+
+// What extends it: actuator limits (no_std), route planning and nalgebra's types.
+#[cfg(feature = "nalgebra")]
+#[path = "ext/interop.rs"]
+pub mod interop;
+#[path = "ext/limits.rs"]
+pub mod limits;
+#[cfg(feature = "route")]
+#[path = "ext/route/mod.rs"]
+pub mod route;
+
+// The tools on top, with std: the simulator, scenario files, figures and Monte Carlo sweeps.
+#[cfg(feature = "plot")]
+#[path = "tools/plot.rs"]
+pub mod plot;
+#[cfg(feature = "robustness")]
+#[path = "tools/robustness/mod.rs"]
+pub mod robustness;
+#[cfg(feature = "scenario")]
+#[path = "tools/scenario.rs"]
+pub mod scenario;
+#[cfg(feature = "sim")]
+#[path = "tools/sim.rs"]
+pub mod sim;
+
+// The proofs of `proofs/`, in the API docs.
 #[cfg(doc)]
 pub mod proofs;
-pub mod real;
-#[cfg(feature = "robustness")]
-pub mod robustness;
-#[cfg(feature = "route")]
-pub mod route;
-#[cfg(feature = "scenario")]
-pub mod scenario;
-pub mod sequencer;
-#[cfg(feature = "sim")]
-pub mod sim;
 
 pub use circle::CircleMap;
 pub use frame::{ErrorPose, error_frame};

@@ -14,7 +14,7 @@ use sordalen::sim::{Mode, Outcome, Sample, Settings, SwitchRecord, run_path, run
 use sordalen::{Command, Gains, Limits, Path, Phase, PointLaw, Pose, Sequencer, Waypoint};
 
 /// Fill of the waypoint markers (black), and the stroke colours of the first run (Tableau blue),
-/// of the switch lines and of the arrival line, as `src/plot.rs` writes them.
+/// of the switch lines and of the arrival line, as `src/tools/plot.rs` writes them.
 const WAYPOINT_FILL: &str = "#000000";
 const FIRST_RUN: &str = "#1F77B4";
 const SWITCH_GREY: &str = "#969696";
@@ -23,7 +23,7 @@ const ARRIVAL_RED: &str = "#C81E1E";
 const SECOND_RUN: &str = "#FF7F0E";
 const LIMIT_GOLD: &str = "#BE8C00";
 /// Displayed length of the heading arrows and distance of the waypoint labels from their markers
-/// [px] (`ARROW_LEN`, `LABEL_OFFSET` in src/plot.rs).
+/// [px] (`ARROW_LEN`, `LABEL_OFFSET` in src/tools/plot.rs).
 const ARROW_LEN: f64 = 30.0;
 const LABEL_OFFSET: f64 = 17.0;
 

@@ -366,7 +366,7 @@ fn rk4_step(
 }
 
 /// The step the simulator takes from `t`: `h`, cut at the end of the run and at the next clock
-/// breakpoint (src/sim.rs, `continuous`).
+/// breakpoint (src/tools/sim.rs, `continuous`).
 fn planned_step(seq: &Sequencer<'static, f64>, t: f64, h: f64, duration: f64) -> f64 {
     let step = h.min(duration - t);
     let t_next = if step < h { duration } else { t + step };
