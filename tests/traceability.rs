@@ -4,6 +4,8 @@
 //! - Every test function in `tests/*.rs` and `cli/tests/*.rs` has a doc comment that starts
 //!   `/// Checks proofs/<file>.md §<n>`, naming a proof file that exists and a section that file
 //!   has, and is cited by that proof file.
+//! - Every numbered equation of the paper and Theorem 1 has one row in `proofs/README.md` §eqs,
+//!   whose proof sections exist and whose tests are listed by those sections.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -75,6 +77,23 @@ fn test_fns(path: &Path) -> Vec<TestFn> {
     out
 }
 
+/// Every `tests/<file>.rs::<name>` cited in `text`, as (file, name).
+fn test_citations(text: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("tests/") {
+        rest = &rest[at + "tests/".len()..];
+        let cite: String = rest
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || "_.:/".contains(*c))
+            .collect();
+        if let Some((file, name)) = cite.split_once("::") {
+            out.push((file.to_owned(), name.to_owned()));
+        }
+    }
+    out
+}
+
 /// Every `tests/<file>.rs::<name>` cited in a proof, with the proof that cites it.
 fn citations() -> Vec<(String, String, String)> {
     let mut out = Vec::new();
@@ -85,16 +104,8 @@ fn citations() -> Vec<(String, String, String)> {
             .expect("file name")
             .to_string_lossy()
             .into_owned();
-        let mut rest = text.as_str();
-        while let Some(at) = rest.find("tests/") {
-            rest = &rest[at + "tests/".len()..];
-            let cite: String = rest
-                .chars()
-                .take_while(|c| c.is_alphanumeric() || "_.:/".contains(*c))
-                .collect();
-            if let Some((file, name)) = cite.split_once("::") {
-                out.push((proof_name.clone(), file.to_owned(), name.to_owned()));
-            }
+        for (file, name) in test_citations(&text) {
+            out.push((proof_name.clone(), file, name));
         }
     }
     out
@@ -241,4 +252,158 @@ fn proof_item_links_name_items_of_their_tables() {
             );
         }
     }
+}
+
+/// The number of the paper's last numbered equation: it numbers eqs. (1)–(27).
+const LAST_EQUATION: u32 = 27;
+
+/// The lines of the section of `text` that starts with the heading `heading`, up to the next
+/// `## ` heading.
+fn section<'a>(text: &'a str, heading: &str) -> Vec<&'a str> {
+    text.lines()
+        .skip_while(|l| !l.starts_with(heading))
+        .skip(1)
+        .take_while(|l| !l.starts_with("## "))
+        .collect()
+}
+
+/// The cells of a table row `| a | b | … |`, trimmed (`\|` inside a cell is not a separator).
+fn cells(row: &str) -> Vec<String> {
+    let inner = row.trim().trim_start_matches('|').trim_end_matches('|');
+    inner
+        .replace("\\|", "\u{0}")
+        .split('|')
+        .map(|c| c.trim().replace('\u{0}', "\\|"))
+        .collect()
+}
+
+/// The rows of the table of `text` whose Step cell is `step` (`| §2 |`, `| §5 ◇ |`).
+fn step_rows<'a>(text: &'a str, step: &str) -> Vec<&'a str> {
+    text.lines()
+        .filter(|l| {
+            l.strip_prefix("| ")
+                .is_some_and(|r| r.split_whitespace().next() == Some(step))
+        })
+        .collect()
+}
+
+/// Whether a proof file with the text `text` has the step `step`: a row of its table or a
+/// heading (`### §7 Deviation`, `## §E1 Eq. (12)`).
+fn has_step(text: &str, step: &str) -> bool {
+    !step_rows(text, step).is_empty()
+        || text.lines().any(|l| {
+            l.starts_with('#') && l.trim_start_matches('#').split_whitespace().next() == Some(step)
+        })
+}
+
+/// Every section that `cell` names, `<file>.md §<n>` or `ERRATA §<n>`, as (file, §n).
+fn section_refs(cell: &str) -> Vec<(String, String)> {
+    let words: Vec<&str> = cell.split_whitespace().collect();
+    let mut out = Vec::new();
+    for pair in words.windows(2) {
+        let word = pair[0].trim_start_matches(['[', '(']);
+        let file = if word == "ERRATA" {
+            "ERRATA.md"
+        } else if word.ends_with(".md") {
+            word
+        } else {
+            continue;
+        };
+        let Some(rest) = pair[1].strip_prefix('§') else {
+            continue;
+        };
+        let n: String = rest.chars().take_while(|c| c.is_alphanumeric()).collect();
+        out.push((file.to_owned(), format!("§{n}")));
+    }
+    out
+}
+
+/// Checks proofs/README.md §eqs: each of eqs. (1)–(27) and Theorem 1 has exactly one row of six
+/// cells; its Code item names no file; its Proof cell links `[<file>.md §<n>](<file>.md)`, at least
+/// one, for proof files that exist and steps they have; every other section it names (in the
+/// Printed form: ERRATA, the default rules) exists; its Test cell is "none" or cites tests, each
+/// listed in the table row of one of its proof sections. That the cited tests exist is
+/// `proofs_cite_only_existing_tests`, which reads every `proofs/*.md`, this file included.
+#[test]
+fn every_equation_has_a_row() {
+    let proofs = Path::new(ROOT).join("proofs");
+    let readme = read(&proofs.join("README.md"));
+    let rows = section(&readme, "## §eqs");
+    assert!(!rows.is_empty(), "proofs/README.md has no section §eqs");
+    let mut problems = Vec::new();
+    let mut count: BTreeMap<String, usize> = BTreeMap::new();
+    let table = rows
+        .iter()
+        .filter(|l| l.starts_with('|') && !l.starts_with("| Eq.") && !l.starts_with("|---"));
+    for row in table {
+        let cells = cells(row);
+        let [eq, _what, code, proof, tests, printed] = cells.as_slice() else {
+            problems.push(format!("not six cells: {row}"));
+            continue;
+        };
+        *count.entry(eq.clone()).or_default() += 1;
+        if code.is_empty() || code.contains("src/") || code.contains(".rs") {
+            problems.push(format!(
+                "{eq}: the Code item is empty or names a file: {code}"
+            ));
+        }
+        let proof_refs = section_refs(proof);
+        if proof_refs.is_empty() {
+            problems.push(format!("{eq}: the Proof cell names no section"));
+        }
+        for (file, step) in &proof_refs {
+            if !proof.contains(&format!("[{file} {step}]({file})")) {
+                problems.push(format!(
+                    "{eq}: {file} {step} is not linked as [{file} {step}]({file})"
+                ));
+            }
+        }
+        for (file, step) in proof_refs.iter().chain(&section_refs(printed)) {
+            let path = proofs.join(file);
+            if !path.exists() {
+                problems.push(format!("{eq} names {file}, which does not exist"));
+            } else if !has_step(&read(&path), step) {
+                problems.push(format!("{eq} names {file} {step}, which it does not have"));
+            }
+        }
+        let cited = test_citations(tests);
+        if cited.is_empty() && tests != "none" {
+            problems.push(format!(
+                "{eq}: the Test cell is neither \"none\" nor a test: {tests}"
+            ));
+        }
+        for (file, name) in cited {
+            let needle = format!("tests/{file}::{name}`");
+            let listed = proof_refs.iter().any(|(proof_file, step)| {
+                let path = proofs.join(proof_file);
+                path.exists()
+                    && step_rows(&read(&path), step)
+                        .iter()
+                        .any(|r| r.contains(&needle))
+            });
+            if !listed {
+                problems.push(format!(
+                    "{eq} cites tests/{file}::{name}, which no table row of its proof sections lists"
+                ));
+            }
+        }
+    }
+    let want: Vec<String> = (1..=LAST_EQUATION)
+        .map(|n| format!("({n})"))
+        .chain(std::iter::once("Thm 1".to_owned()))
+        .collect();
+    for eq in &want {
+        let n = count.get(eq).copied().unwrap_or(0);
+        if n != 1 {
+            problems.push(format!("{eq} has {n} rows, not 1"));
+        }
+    }
+    for eq in count.keys().filter(|eq| !want.contains(eq)) {
+        problems.push(format!("a row for {eq}, which the paper does not number"));
+    }
+    assert!(
+        problems.is_empty(),
+        "proofs/README.md §eqs:\n{}",
+        problems.join("\n")
+    );
 }
