@@ -5,61 +5,19 @@
 //! with `black_box` on every input. `floor/atan2_sin_cos` measures the arithmetic the step cannot
 //! avoid, in the same binary.
 
+mod common;
+
 use std::hint::black_box;
 
-use core::f64::consts::FRAC_PI_2;
+use common::{N_STATES, START, corridor, corridor_snapshots, states, uniform};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use rayon::prelude::*;
 use sordalen::sequencer::Config;
 use sordalen::sim::{self, Mode, Settings};
-use sordalen::{ErrorPose, Gains, Path, PointLaw, Pose, Sequencer, Waypoint, circle, literal};
-
-/// Deterministic uniform numbers in [0, 1): a 64-bit LCG (Knuth's MMIX constants).
-fn uniform(seed: u64) -> impl FnMut() -> f64 {
-    let mut s = seed;
-    move || {
-        s = s
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// Poses in the 20 m box with any heading.
-fn states(n: usize) -> Vec<Pose<f64>> {
-    let mut next = uniform(0x5EED_0000_0000_0001);
-    (0..n)
-        .map(|_| {
-            let x = 20.0 * next() - 10.0;
-            let y = 20.0 * next() - 10.0;
-            let th = (2.0 * next() - 1.0) * core::f64::consts::PI;
-            Pose::new(x, y, th)
-        })
-        .collect()
-}
-
-/// The corridor of the paper's Fig. 5 (Section III), gains γ = k = 2.
-fn corridor() -> (Vec<Waypoint<f64>>, Pose<f64>, Gains<f64>) {
-    let w = |x, y, th, v, eps| Waypoint::new(Pose::new(x, y, th), v, eps);
-    let legs = vec![
-        w(1.0, 1.0, FRAC_PI_2, 0.0, 0.001),
-        w(1.0, 2.0, FRAC_PI_2, 0.5, 0.01),
-        w(2.0, 3.0, 0.0, 0.5, 0.01),
-        w(4.0, 3.0, 0.0, 0.5, 0.01),
-        w(5.0, 2.0, -FRAC_PI_2, 0.5, 0.01),
-    ];
-    let gains = Gains::new(2.0, 2.0).expect("valid gains");
-    (legs, Pose::new(5.0, 1.0, -FRAC_PI_2), gains)
-}
-
-const START: Pose<f64> = Pose {
-    x: 0.9,
-    y: 0.9,
-    theta: 0.5,
-};
+use sordalen::{ErrorPose, Gains, Path, PointLaw, Pose, Sequencer, circle, literal};
 
 fn floor(c: &mut Criterion) {
-    let inputs = states(1024);
+    let inputs = states(N_STATES);
     let mut g = c.benchmark_group("floor");
     let mut i = 0;
     g.bench_function("atan2_sin_cos", |b| {
@@ -75,7 +33,7 @@ fn floor(c: &mut Criterion) {
 }
 
 fn circle_eval(c: &mut Criterion) {
-    let inputs: Vec<ErrorPose<f64>> = states(1024)
+    let inputs: Vec<ErrorPose<f64>> = states(N_STATES)
         .iter()
         .map(|q| ErrorPose::new(q.x, q.y, q.theta))
         .collect();
@@ -91,7 +49,7 @@ fn circle_eval(c: &mut Criterion) {
 }
 
 fn law(c: &mut Criterion) {
-    let inputs = states(1024);
+    let inputs = states(N_STATES);
     let gains = Gains::new(1.35, 4.60).expect("valid gains");
     let reference = Pose::new(0.0, 0.0, 0.0);
     let law = PointLaw::new(gains, reference);
@@ -114,19 +72,7 @@ fn law(c: &mut Criterion) {
 
 fn sequencer_step(c: &mut Criterion) {
     let (legs, goal, gains) = corridor();
-    let path = Path::new(&legs, goal, &gains).expect("valid corridor");
-    let mut seq = Sequencer::new(path, gains, Config::default()).expect("valid config");
-    // Snapshots of the sequencer before every 32nd sample of a 1 kHz corridor run (1024 of the
-    // 32768 samples, 300 kB, so that they stay in cache as a robot's single sequencer would).
-    let (h, mut q) = (1e-3, START);
-    let mut snaps = Vec::new();
-    for k in 0..(1 << 15) {
-        let t = k as f64 * h;
-        if k % 32 == 0 {
-            snaps.push((seq, t, q));
-        }
-        q = q.advance(seq.step(t, &q).command, h);
-    }
+    let snaps = corridor_snapshots(&legs, goal, &gains);
     let mut g = c.benchmark_group("sequencer");
     let mut i = 0;
     g.bench_function("step", |b| {
