@@ -66,12 +66,28 @@ pub struct CircleMap<T> {
 /// ```
 /// Proof: [`proofs::circle_map`](crate::proofs::circle_map) (and [`proofs::singular_sets`](crate::proofs::singular_sets)).
 #[must_use]
+#[inline(always)]
 pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
     let ErrorPose {
         x_e: x,
         y_e: y,
         theta_e,
     } = *q_e;
+    // The generic case, inlined into the caller: both components in the range where their
+    // squares are safely normal and finite. Off it (the axes, the origin, tiny and huge
+    // distances, NaN) the exact forms, out of line.
+    let (ax, ay) = (x.abs(), y.abs());
+    if ax >= T::NORM_SMALL && ay >= T::NORM_SMALL && ax <= T::NORM_BIG && ay <= T::NORM_BIG {
+        generic(x, y, theta_e)
+    } else {
+        exact(x, y, theta_e)
+    }
+}
+
+/// The circle map in the forms that are exact on the singular sets and scale tiny and huge
+/// distances (proofs/circle-map.md §5, proofs/singular-sets.md).
+#[inline(never)]
+fn exact<T: Real>(x: T, y: T, theta_e: T) -> CircleMap<T> {
     let zero = T::zero();
     let one = T::one();
     let two = T::lit(2.0);
@@ -131,6 +147,49 @@ pub fn eval<T: Real>(q_e: &ErrorPose<T>) -> CircleMap<T> {
     }
 }
 
+/// The circle map where 2⁻⁴⁸⁰ ≤ |x_e|, |y_e| ≤ 2⁵⁰⁰ in f64 (2⁻⁵⁰ and 2⁶⁰ in f32), in the forms
+/// of proofs/circle-map.md §5 that need no square root: with ρ² = x_e² + y_e², φ = arctan(y_e/x_e)
+/// and t = φ/y_e = s·q/ρ, a = t·ρ², sin θ_d = 2x_e y_e/ρ², cos θ_d = (x_e − y_e)(x_e + y_e)/ρ²,
+/// 1/(2 sin²φ) = ρ²/(2y_e²), q² = t²ρ², b2 = 2w/ρ² and b2·a = 2t·w with w = y_e cos θ_e − x_e sin θ_e.
+/// The two divisions, 1/ρ² and 1/y_e, do not wait for the `atan2`; nothing after it divides.
+#[inline(always)]
+fn generic<T: Real>(x: T, y: T, theta_e: T) -> CircleMap<T> {
+    let one = T::one();
+    let two = T::lit(2.0);
+    let r2 = x * x + y * y;
+    let inv_r2 = one / r2;
+    let inv_y = one / y;
+    // φ = arctan(y_e/x_e) in (−π/2, π/2), and t = φ/y_e. The quotient is normal, and `atan`
+    // (condition ≤ 1) passes on its rounding as at most half an ulp; it costs half of `atan2`.
+    let phi = (y / x).atan();
+    let t = phi * inv_y;
+    let (sin_e, cos_e) = theta_e.sin_cos();
+
+    // θ_d = 2φ (eq. 6), its sine and cosine without a trig call.
+    let u = two * phi;
+    let sin_u = two * x * y * inv_r2;
+    let cos_u = (x - y) * (x + y) * inv_r2;
+    let m = if u.abs() >= one {
+        // (θ_d − sin θ_d)/(2 sin²φ), the quotient of `tangent_normal_slope`.
+        (u - sin_u) * (r2 * inv_y * inv_y) * T::lit(0.5)
+    } else {
+        two * u * slope_series(u) * (t * t * r2)
+    };
+
+    let a_x = cos_u + m * sin_u;
+    let a_y = sin_u - m * cos_u;
+    let w = y * cos_e - x * sin_e;
+    let theta_d = if u == -T::PI() { T::PI() } else { u };
+    CircleMap {
+        theta_d,
+        a: t * r2,
+        alpha: wrap_angle(theta_e - theta_d),
+        b1: a_x * cos_e + a_y * sin_e,
+        b2: two * w * inv_r2,
+        b2_a: two * t * w,
+    }
+}
+
 /// b2 = 2(y_e cos θ_e − x_e sin θ_e)/ρ², eq. (13), from the inputs scaled by `up` (so that ρ² is
 /// safely normal); the result is for the unscaled inputs. `cross` = ŷ cos θ_e − x̂ sin θ_e.
 ///
@@ -175,6 +234,12 @@ fn tangent_normal_slope<T: Real>(u: T, sin_u: T, sin_phi: T, q: T) -> T {
     if u.abs() >= T::one() {
         return (u - sin_u) / (two * sin_phi * sin_phi);
     }
+    two * u * slope_series(u) * q * q
+}
+
+/// S(u²) = (u − sin u)/u³ for |u| < 1, the series of [`tangent_normal_slope`] below 1.
+#[inline]
+fn slope_series<T: Real>(u: T) -> T {
     // (u − sin u)/u³ = Σ_{j≥0} (−1)^j u^{2j}/(2j+3)!, truncated after u¹⁴:
     // the first omitted term is below 6/19! < 5e-17 of the sum for |u| < 1.
     const C: [f64; 8] = [
@@ -196,6 +261,5 @@ fn tangent_normal_slope<T: Real>(u: T, sin_u: T, sin_phi: T, q: T) -> T {
     let p23 = c(2) + c(3) * w;
     let p45 = c(4) + c(5) * w;
     let p67 = c(6) + c(7) * w;
-    let series = (p01 + w2 * p23) + w4 * (p45 + w2 * p67);
-    two * u * series * q * q
+    (p01 + w2 * p23) + w4 * (p45 + w2 * p67)
 }

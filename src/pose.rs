@@ -116,6 +116,14 @@ pub fn wrap_angle<T: Real>(angle: T) -> T {
         return angle;
     }
     let two_pi = pi + pi;
+    // Within a turn, as the difference of two angles in (−π, π] is, the remainder below is the
+    // angle itself: the same result without the division.
+    if angle > pi && angle < two_pi {
+        return angle - two_pi;
+    }
+    if angle <= -pi && angle > -two_pi {
+        return angle + two_pi;
+    }
     let r = angle % two_pi; // exact; in (−2π, 2π) with the sign of `angle`
     if r > pi {
         r - two_pi

@@ -55,11 +55,10 @@ pub trait Real:
     #[must_use]
     #[inline]
     fn saturate(self) -> Self {
-        if self.is_infinite() {
-            Self::max_value().copysign(self)
-        } else {
-            self
-        }
+        // Two selects on comparisons that are false for NaN: a min and a max instruction.
+        let max = Self::max_value();
+        let below = if self > max { max } else { self };
+        if below < -max { -max } else { below }
     }
 }
 

@@ -1162,7 +1162,11 @@ pub fn cruise_factor<T: Real>(x: T, w: T) -> T {
 /// also starts with zero slope, so that v̇(0⁺) = 0 (proofs/profiles.md §2).
 fn from_rest<T: Real>(tau: T, config: &Config<T>) -> T {
     let l = config.lambda_start * tau;
-    let e = (-l).exp();
+    from_rest_at(l, (-l).exp(), config)
+}
+
+/// [`from_rest`] at λτ = `l`, given e = e^{−l}.
+fn from_rest_at<T: Real>(l: T, e: T, config: &Config<T>) -> T {
     match config.profile_from {
         ProfileFrom::Waypoint => T::one() - e,
         ProfileFrom::Switch => T::one() - (T::one() + l) * e,
@@ -1221,16 +1225,25 @@ fn leg_phase<T: Real>(
     }
     let tau_phase = tau_phase - leg.dwell;
     let tau = (tau - leg.dwell).max(T::zero());
-    let decay = |tau: T| (-config.lambda_start * tau).exp();
-    let decay_v = |tau: T| (-bump_rate * tau).exp();
+    // x·e^{−μτ}; a term that is zero (no jump at the switch, the usual case) is x itself, to the
+    // sign of zero, because τ ≥ 0 is never NaN and e^{−μτ} ∈ [0, 1].
+    let fade = |x: T, mu: T, tau: T| {
+        if x == T::zero() {
+            x
+        } else {
+            x * (-mu * tau).exp()
+        }
+    };
     // The feedback law blended in (proofs/profiles.md §2): from the speed v0 ≠ 0 it takes over,
     // v = −γ b1 a (1 − e^{−λτ}) + v0 e^{−λτ}; from rest, v = −γ b1 a f(τ) with the ramp f of
     // [`from_rest`]; either with the bump g·a·e^{−λτ} of the switch.
     // The speed v0 decays at the rate μ (λ for the overrun speed v_I).
+    // One exponential e^{−λτ} serves the ramp, the bump and, at the rate λ, the speed.
     let blend_in = |tau: T, v0: T, g: T, mu: T| {
-        let e = decay(tau);
+        let l = config.lambda_start * tau;
+        let e = (-l).exp();
         let f = if v0 == T::zero() {
-            from_rest(tau, config)
+            from_rest_at(l, e, config)
         } else {
             T::one() - e
         };
@@ -1242,7 +1255,7 @@ fn leg_phase<T: Real>(
                 v: if mu == config.lambda_start {
                     v0 * e
                 } else {
-                    v0 * (-mu * tau).exp()
+                    fade(v0, mu, tau)
                 },
                 g: g * e,
             }
@@ -1287,8 +1300,8 @@ fn leg_phase<T: Real>(
             } else {
                 Speed::Blend {
                     f,
-                    v: bump_v * decay_v(tau),
-                    g: bump * decay(tau),
+                    v: fade(bump_v, bump_rate, tau),
+                    g: fade(bump, config.lambda_start, tau),
                 }
             };
             (Phase::Terminal, speed)
@@ -1314,9 +1327,9 @@ fn leg_phase<T: Real>(
                 Speed::Cruise {
                     v,
                     w,
-                    g: bump * decay(tau),
+                    g: fade(bump, config.lambda_start, tau),
                     u,
-                    vb: bump_v * decay_v(tau),
+                    vb: fade(bump_v, bump_rate, tau),
                 },
             )
         }
