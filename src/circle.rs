@@ -11,8 +11,11 @@
 //! y_e axis and lose all precision near y_e = 0. This module evaluates the same
 //! functions through the half-angle φ = arctan(y_e/x_e) and the unit vector
 //! (x_e, y_e)/ρ instead (derivation: proofs/circle-map.md), which is accurate
-//! over the whole plane and needs one `atan2` and, for α, b1 and b2, one
-//! `sin_cos` of θ_e.
+//! over the whole plane and needs one arctangent and, for α, b1 and b2, one
+//! `sin_cos` of θ_e. Where both components are in the range where their squares
+//! are safely normal (every state a cart visits off the axes) a shorter form in
+//! ρ² and 1/y_e, without a square root, is evaluated inline; the exact forms sit
+//! out of line behind that one well-predicted branch (proofs/circle-map.md §5).
 //!
 //! # Conventions on the singular sets (proofs/singular-sets.md)
 //! - y_e = 0, x_e ≠ 0: a = x_e, θ_d = 0; the functions are smooth there.
@@ -151,7 +154,8 @@ fn exact<T: Real>(x: T, y: T, theta_e: T) -> CircleMap<T> {
 /// of proofs/circle-map.md §5 that need no square root: with ρ² = x_e² + y_e², φ = arctan(y_e/x_e)
 /// and t = φ/y_e = s·q/ρ, a = t·ρ², sin θ_d = 2x_e y_e/ρ², cos θ_d = (x_e − y_e)(x_e + y_e)/ρ²,
 /// 1/(2 sin²φ) = ρ²/(2y_e²), q² = t²ρ², b2 = 2w/ρ² and b2·a = 2t·w with w = y_e cos θ_e − x_e sin θ_e.
-/// The two divisions, 1/ρ² and 1/y_e, do not wait for the `atan2`; nothing after it divides.
+/// The three divisions, y_e/x_e, 1/ρ² and 1/y_e, are independent of each other; nothing after the
+/// arctangent divides.
 #[inline(always)]
 fn generic<T: Real>(x: T, y: T, theta_e: T) -> CircleMap<T> {
     let one = T::one();
@@ -160,7 +164,8 @@ fn generic<T: Real>(x: T, y: T, theta_e: T) -> CircleMap<T> {
     let inv_r2 = one / r2;
     let inv_y = one / y;
     // φ = arctan(y_e/x_e) in (−π/2, π/2), and t = φ/y_e. The quotient is normal, and `atan`
-    // (condition ≤ 1) passes on its rounding as at most half an ulp; it costs half of `atan2`.
+    // (condition ≤ 1) passes on its rounding as at most half an ulp; it costs half of `atan2`
+    // (proofs/circle-map.md §5).
     let phi = (y / x).atan();
     let t = phi * inv_y;
     let (sin_e, cos_e) = theta_e.sin_cos();
