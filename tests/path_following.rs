@@ -274,8 +274,8 @@ const ALPHA_NO_CROSSING: f64 = 0.566_911_504_941_009_4;
 /// not the crossing guard, that fires); and on the last leg, entered with |α| ≤ arctan(2/π) about
 /// p_n, the cart does not pass p_n before it is within the arrival distance. (The last leg is
 /// driven by the feedback law, which crosses p_n's 𝒟 only where |tan α| > 2/π, and |α| only
-/// decays: proofs/convergence.md §1. Entered with a larger |α| it may pass p_n once, beside it:
-/// the shrunk case in the regression file does at 0.21 m, entered at α = 1.52.)
+/// decays: proofs/convergence.md §1. Entered with a larger |α| it may pass p_n once, beside it,
+/// which is not claimed: proofs/path-following.md N1.)
 #[test]
 fn no_overshoot_before_each_switch() {
     runner(TRAJECTORY_CASES)
@@ -295,7 +295,10 @@ fn no_overshoot_before_each_switch() {
                 if s.after.index() == n && last_leg_alpha.is_none() {
                     last_leg_alpha = Some(s.step.alpha.abs());
                 }
-                if i == n && last_leg_alpha.is_some_and(|a| a > ALPHA_NO_CROSSING) {
+                // The last leg is claimed only inside the premise |α(0)| ≤ arctan(2/π)
+                // (outside it: Not claimed N1); every other leg always.
+                let claimed = i < n || last_leg_alpha.is_some_and(|a| a <= ALPHA_NO_CROSSING);
+                if !claimed {
                     return Ok(());
                 }
                 if let Some(kind) = s.step.switch {
@@ -350,6 +353,96 @@ fn no_overshoot_before_each_switch() {
             Ok(())
         })
         .unwrap();
+}
+
+/// Rounding allowed in the jump of b1·a across 𝒟, per unit of its scale (π/2)|y_e|·B
+/// (B = √(1 + π²/4) ≥ |b1|). Derived: a and b1 are each accurate to a few ulps
+/// (proofs/circle-map.md §6, measured ≤ 2 ulps), each product b1·a rounds once and the difference
+/// once, so the error is < 16ε of the scale; the factor 4 is room. The points evaluated are
+/// f64::MIN_POSITIVE off 𝒟, which moves the limits by O(MIN_POSITIVE/|y_e|), far below that.
+const D_JUMP_ROUNDING: f64 = 64.0 * EPS;
+
+/// Checks proofs/path-following.md N1: the withdrawn claim "on the last leg the cart never passes
+/// p_n" fails on the case kept in the regression file (p_1 = 0 at rest, p_2 beside a tight turn,
+/// γ = 3.13, k = 0.5, from 2 cm beside p_1), sampled at 1 kHz under the printed rules: the last
+/// leg is entered with |α(0)| > arctan(2/π) (outside the premise of §2), the cart crosses p_2's
+/// y axis while farther than the arrival distance from p_2, i.e. across p_2's 𝒟, and it still
+/// arrives. At the crossing the sequencer's own law, evaluated at the error poses on the two sides
+/// of 𝒟 (x_e = ±MIN_POSITIVE, the cart's y_e and θ_e), gives limits of b1·a that differ by
+/// π|y_e||cos θ_e| and speeds that differ by γfπ|y_e||cos θ_e|, f = v/(−γ b1 a) the law's factor:
+/// the jump is the point law's (§2 of the proof), not a rule of the sequencer.
+#[test]
+fn last_leg_can_cross_the_goal_s_set_d_with_a_speed_jump() {
+    let waypoints = [Waypoint::new(
+        Pose::new(0.0, 0.0, 0.0),
+        0.0,
+        0.010_000_000_000_000_004,
+    )];
+    let goal = Pose::new(
+        0.196_779_295_991_181_7,
+        -0.359_573_981_646_220_73,
+        -2.140_123_362_909_093_4,
+    );
+    let gains = Gains::new(3.130_073_000_217_335_4, 0.5).expect("valid gains");
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let q0 = Pose::new(-0.006_676_693_331_665_842, -0.019_495_002_082_947_858, 0.0);
+    let n = path.len();
+    let arrival = config().arrival_distance;
+    let (mut alpha0, mut prev_along, mut prev_v, mut crossings) = (None, None::<f64>, 0.0, 0_u32);
+    let end = sampled(path, gains, q0, H_FINE, |s| {
+        if s.after.index() != n || matches!(s.step.phase, Phase::Align | Phase::Arrived) {
+            return Ok(());
+        }
+        let leg = *s.after.leg().expect("the last leg");
+        alpha0.get_or_insert(s.step.alpha.abs());
+        let e = error_frame(&s.q, &leg.target);
+        let along = leg.direction * e.x_e;
+        if prev_along.is_some_and(|p| p < 0.0) && along >= 0.0 && e.x_e.hypot(e.y_e) > arrival {
+            crossings += 1;
+            let side = |x: f64| circle::eval(&ErrorPose::new(x, e.y_e, e.theta_e));
+            let (plus, minus) = (side(f64::MIN_POSITIVE), side(-f64::MIN_POSITIVE));
+            let law = |z: &circle::CircleMap<f64>| s.after.evaluate(s.t, z).command.v;
+            let (v_plus, v_minus) = (law(&plus), law(&minus));
+            let ba_jump = (plus.b1 * plus.a - minus.b1 * minus.a).abs();
+            let predicted = PI * e.y_e.abs() * e.theta_e.cos().abs();
+            let scale = FRAC_PI_2 * e.y_e.abs() * B1_MAX;
+            prop_assert!(
+                (ba_jump - predicted).abs() <= D_JUMP_ROUNDING * scale,
+                "jump of b1·a {ba_jump:e} against π|y_e||cos θ_e| = {predicted:e}"
+            );
+            let f = v_plus / (-gains.gamma() * plus.b1 * plus.a);
+            let v_predicted = gains.gamma() * f * predicted;
+            prop_assert!(
+                ((v_plus - v_minus).abs() - v_predicted).abs()
+                    <= gains.gamma() * f * 2.0 * D_JUMP_ROUNDING * scale,
+                "speed jump {:e} against γfπ|y_e||cos θ_e| = {v_predicted:e}",
+                (v_plus - v_minus).abs()
+            );
+            eprintln!(
+                "N1: crossed p_n's 𝒟 at t = {:.3} s, |y_e| = {:.3} m, v {v_plus:.3} | {v_minus:.3} m/s \
+                 (jump {:.3}, predicted {v_predicted:.3}), sampled v {:.3} → {:.3}",
+                s.t,
+                e.y_e.abs(),
+                (v_plus - v_minus).abs(),
+                prev_v,
+                s.step.command.v
+            );
+        }
+        prev_along = Some(along);
+        prev_v = s.step.command.v;
+        Ok(())
+    })
+    .unwrap();
+    assert!(end.arrived, "did not arrive by t = {}", end.t);
+    let alpha0 = alpha0.expect("reached the last leg");
+    assert!(
+        alpha0 > ALPHA_NO_CROSSING,
+        "|α(0)| = {alpha0} is inside the premise of §2"
+    );
+    assert!(
+        crossings >= 1,
+        "the cart did not pass p_n beside it: N1 would hold here"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1162,29 +1255,11 @@ fn path_following_moves_with_a_rigid_motion() {
 /// and at 0.5 s 68 of 300 did not.
 const H_COARSE: [f64; 5] = [0.002, 0.02, 0.05, 0.1, 0.2];
 
-/// How far σ·x_e about a passed waypoint may fall below its value at the switch, per unit of the
-/// coordinate scale: rounding only (as in tests/sequencer.rs, 8ε·C per difference, ×4).
-const NEVER_BACK_ROUNDING: f64 = 32.0 * EPS;
-
-/// The largest period at which legs are counted for the never-back measurement [s]. Never moving
-/// back is not claimed: it held over the runs of proofs/path-following.md §7 up to 0.2 s, but the
-/// mutation-testing runs (which run this suite afresh, with new cases, for every mutant) found
-/// legs inside the premise that move back, 2 cm towards p_3 at h = 0.2 s and 1.5 µm at
-/// h = 0.002 s (both shrunk cases are in the regression file). The legs are counted and reported.
-const NEVER_BACK_H_MAX: f64 = 0.1;
-
 /// What the coarse runs saw.
 #[derive(Debug, Default, Clone, Copy)]
 struct CoarseStats {
     crossed: usize,
     reached: usize,
-    /// Legs checked for never moving back, and legs outside the premise of that check.
-    checked: usize,
-    excluded: usize,
-    /// Of the excluded legs, those that did move back.
-    moved_back: usize,
-    /// Of the checked legs, those that did move back.
-    checked_moved_back: usize,
 }
 
 /// Checks §7 on one run of `path` from `q0` at period `h`.
@@ -1198,24 +1273,6 @@ fn check_coarse_run(
     let n = path.len();
     let mut indices = vec![1];
     let mut prev_along: Option<f64> = None;
-    // On the current leg: σ·x_e about p_{I−1} at the switch, whether the premise of the
-    // never-back check holds so far, and the largest fall below the switch value.
-    let mut leg_state: Option<(f64, bool, f64)> = None;
-    // Counts a finished leg: inside or outside the premise, and whether it moved back.
-    let close_leg = |state: Option<(f64, bool, f64)>, stats: &mut CoarseStats| {
-        let Some((_, premise, fall)) = state else {
-            return;
-        };
-        let moved_back = usize::from(fall > 0.0);
-        if premise {
-            // Measured, not asserted: see [`NEVER_BACK_H_MAX`].
-            stats.checked += 1;
-            stats.checked_moved_back += moved_back;
-        } else {
-            stats.excluded += 1;
-            stats.moved_back += moved_back;
-        }
-    };
     let end = sampled(path, gains, q0, h, |s| {
         let (old, new) = (s.before.index(), s.after.index());
         match s.step.switch {
@@ -1248,38 +1305,16 @@ fn check_coarse_run(
                         );
                     }
                 }
-                close_leg(leg_state.take(), stats);
             }
         }
         if new >= 2 {
             let leg = s.after.leg().expect("leg I");
             prev_along = Some(leg.direction * error_frame(&s.q, &leg.target).x_e);
-            let passed = pose(&path, new - 1);
-            let c = scale(&[s.q, passed]);
-            let progress = leg.direction * error_frame(&s.q, &passed).x_e;
-            let state = leg_state.get_or_insert_with(|| {
-                // The premise (◇): the leg is entered with |α(0)| ≤ π/2 (the cart heads along its
-                // circle, not against it) ...
-                (
-                    progress,
-                    h <= NEVER_BACK_H_MAX && s.step.alpha.abs() <= FRAC_PI_2,
-                    0.0,
-                )
-            });
-            // ... and the speed never opposes the leg's direction (the feedback law reverses
-            // where b1 < 0, at large |α|).
-            if !matches!(s.step.phase, Phase::Align | Phase::Arrived)
-                && s.step.command.v * leg.direction < 0.0
-            {
-                state.1 = false;
-            }
-            state.2 = state.2.max(state.0 - progress - NEVER_BACK_ROUNDING * c);
         } else {
             prev_along = None;
         }
         Ok(())
     })?;
-    close_leg(leg_state.take(), stats);
     prop_assert!(end.arrived, "did not arrive by t = {} at h = {h}", end.t);
     prop_assert_eq!(&indices, &(1..=n).collect::<Vec<_>>());
     check_arrived(&path, &end.q)?;
@@ -1290,10 +1325,10 @@ fn check_coarse_run(
 /// 2ε_min) to 0.2 s, from starts near p_1 on generated paths, the index takes every value 1..n by
 /// steps of +1, every `Crossed` switch has the cart past the waypoint's y axis where it was before
 /// it at the previous sample, every `Reached` one |a| ≤ ε_I, and the cart arrives within the
-/// arrival tolerances (◇ for h above the derived limits). Legs on which the cart moves back
-/// towards the waypoint it has passed (σ·x_e about it falls below its value at the switch) are
-/// counted, not asserted: inside the premise (h ≤ [`NEVER_BACK_H_MAX`], entered with
-/// |α(0)| ≤ π/2, speed never opposing the direction) and outside it (proofs/path-following.md §7).
+/// arrival tolerances (◇ for h above the derived limits); all of it per case and per period.
+/// (That the cart never moves back towards a passed waypoint is withdrawn, proofs/path-following.md
+/// N2.) The one aggregate check, that some `Crossed` switch happened, is a coverage guard: it
+/// fails if the crossing branch above was never exercised.
 #[test]
 fn no_waypoint_is_skipped_at_coarse_rates() {
     let stats = core::cell::Cell::new(CoarseStats::default());
@@ -1311,7 +1346,10 @@ fn no_waypoint_is_skipped_at_coarse_rates() {
         .unwrap();
     let s = stats.get();
     eprintln!("§7: {s:?}");
-    assert!(s.crossed > 0 && s.checked > 0, "{s:?}");
+    assert!(
+        s.crossed > 0,
+        "the crossing rule was never exercised: {s:?}"
+    );
 }
 
 /// Checks proofs/path-following.md §7 (finding): the switch of the Start phase asks only
