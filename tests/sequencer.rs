@@ -889,6 +889,135 @@ fn each_switch_happens_once_when_a_is_within_eps() {
     });
 }
 
+/// The largest |x_e| about p_I at a located crossing event [m]: the event is located to 1e-12 s
+/// (src/sim.rs) at |v| ≤ 1 m/s, plus rounding of x_e (< 8ε·C at coordinates ≤ 8 m); 1e-9 m
+/// leaves a factor of several hundred, as in tests/simulator.rs.
+const CROSSING_X_TOL: f64 = 1e-9;
+
+/// A line p_1 = (0, 0, 0) (ε_1 = 1 m, so a start within it switches at t = 0) → p_2 = (L, 0, 0)
+/// → p_3 = (2L, 0, 0), L in [1.5, 3] m (`Path::new` needs L > ε_1), at speed v ≤ 0.8γL (its
+/// terminal gain condition), with the gains and ε_2 drawn, and a start up to 0.5 m off the
+/// line with any heading: with a small k the heading error decays slowly, and the cart reaches
+/// p_2's y axis either inside its neighbourhood or beside it, so both rules fire over the cases.
+fn line_with_offset_start()
+-> impl Strategy<Value = (Vec<Waypoint<f64>>, Pose<f64>, Gains<f64>, Pose<f64>)> {
+    (
+        1.5..=3.0_f64,
+        0.2..=1.0_f64,
+        log_uniform(1e-3..=5e-2),
+        log_uniform(0.1..=10.0),
+        prop_oneof![log_uniform(0.01..=0.1), log_uniform(0.1..=2.0)],
+        (0.0..=0.5_f64, -0.5..=0.5_f64, -PI..=PI),
+    )
+        .prop_map(|(l, v, eps_2, gamma, k, (x0, y0, th0))| {
+            // The terminal gain of `Path::new`: |v_2| below γ·L (here 0.8 of it).
+            let v = v.min(0.8 * gamma * l);
+            let waypoints = vec![
+                Waypoint::new(Pose::new(0.0, 0.0, 0.0), v, 1.0),
+                Waypoint::new(Pose::new(l, 0.0, 0.0), v, eps_2),
+            ];
+            let gains = Gains::new(gamma, k).expect("positive gains");
+            (
+                waypoints,
+                Pose::new(2.0 * l, 0.0, 0.0),
+                gains,
+                Pose::new(x0, y0, th0),
+            )
+        })
+}
+
+/// Checks proofs/sequencer.md §5: in continuous time (`sim::run_path`, RK4 with located events)
+/// the crossing rule never fires before the paper's rule would have. At every switch away from
+/// p_I (1 < I < n) of a run from an off-line start: if |a| ≤ ε_I at the switch pose it is the
+/// paper's rule, and at every recorded step of the leg before it the cart was before p_I's y axis
+/// (σ·x_e < 0: the crossing guard had not fired); otherwise it is the crossing rule, the cart is
+/// on p_I's y axis (|x_e| ≤ [`CROSSING_X_TOL`], plus h·γπ|y_e| when a feedback law's jump across
+/// the axis falls inside the RK4 step) beside p_I with (π/2)|y_e| ≈ |a| > ε_I, and at
+/// every recorded step of the leg before it |a| > ε_I (the paper's rule had not fired, and the
+/// cart crossed the axis outside the neighbourhood, where that rule never fires). Per case; over
+/// the cases both rules must have fired (a coverage guard).
+#[test]
+fn crossing_rule_never_fires_before_the_paper_s_rule_in_continuous_time() {
+    let kinds = core::cell::Cell::new((0_usize, 0_usize));
+    proptest!(trajectory_config(), |((waypoints, goal, gains, q0) in line_with_offset_start())| {
+        let path = Path::new(&waypoints, goal, &gains).expect("a valid line");
+        let seq = Sequencer::new(path, gains, config()).expect("valid configuration");
+        let h = (path.eps(2).expect("ε_2") / (2.0 * waypoints[1].v)).min(H_FINE);
+        let settings = sordalen::sim::Settings {
+            duration: 120.0,
+            mode: sordalen::sim::Mode::Continuous { step: h },
+            noise: None,
+        };
+        let out = sordalen::sim::run_path(seq, q0, &settings).expect("the step is accepted");
+        let (mut reached, mut crossed) = kinds.get();
+        let mut leg_start = 0.0;
+        for r in &out.switches {
+            let old = r.to_index - 1;
+            let (p_old, eps) = (path.pose(old).expect("p_I"), path.eps(old).expect("ε_I"));
+            if old >= 2 {
+                let leg = path.leg(old).expect("leg I");
+                let before: Vec<_> = out
+                    .samples
+                    .iter()
+                    .filter(|s| s.index == old && s.t >= leg_start && s.t < r.t)
+                    .collect();
+                let e = error_frame(&r.pose, &p_old);
+                let a = circle::eval(&e).a;
+                if a.abs() <= eps {
+                    reached += 1;
+                    for s in &before {
+                        let along = leg.direction * error_frame(&s.pose, &p_old).x_e;
+                        prop_assert!(
+                            along < 0.0,
+                            "past p_{old}'s axis at t = {} before the paper's switch at t = {}",
+                            s.t,
+                            r.t
+                        );
+                    }
+                } else {
+                    crossed += 1;
+                    // In a feedback phase v = −γ b1 a·f (f ≤ 1) jumps by up to γπ|y_e| across
+                    // the axis, p_I's set 𝒟 (proofs/path-following.md §2): an RK4 step whose
+                    // stages straddle it is discontinuous in its length, and the located end
+                    // lies up to h·γπ|y_e| past the axis (simulator.md, Assumptions). On the
+                    // profile phases v does not depend on the pose and the field is continuous.
+                    let feedback = before.last().is_some_and(|s| {
+                        !matches!(s.phase, Phase::Transit | Phase::Overrun | Phase::StandStill)
+                    });
+                    let jump = if feedback {
+                        h * gains.gamma() * PI * e.y_e.abs()
+                    } else {
+                        0.0
+                    };
+                    prop_assert!(
+                        e.x_e.abs() <= CROSSING_X_TOL + jump,
+                        "a switch at |a| = {a:e} > ε = {eps} off the axis (x_e = {:e}, feedback {feedback})",
+                        e.x_e
+                    );
+                    prop_assert!(FRAC_PI_2 * e.y_e.abs() > eps, "|y_e| = {:e}", e.y_e);
+                    for s in &before {
+                        let a_s = map_about(&s.pose, &p_old).a.abs();
+                        prop_assert!(
+                            a_s > eps,
+                            "|a| = {a_s:e} ≤ ε at t = {} but the switch came at t = {} by crossing",
+                            s.t,
+                            r.t
+                        );
+                    }
+                }
+            }
+            leg_start = r.t;
+        }
+        kinds.set((reached, crossed));
+    });
+    let (reached, crossed) = kinds.get();
+    eprintln!("§5 continuous: {reached} switches by the paper's rule, {crossed} by crossing");
+    assert!(
+        reached > 0 && crossed > 0,
+        "not both rules exercised: {reached}, {crossed}"
+    );
+}
+
 // ---------------------------------------------------------------------------------------------
 // §6 Theorem 1.
 
