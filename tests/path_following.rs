@@ -362,8 +362,8 @@ fn no_overshoot_before_each_switch() {
 /// f64::MIN_POSITIVE off 𝒟, which moves the limits by O(MIN_POSITIVE/|y_e|), far below that.
 const D_JUMP_ROUNDING: f64 = 64.0 * EPS;
 
-/// Checks proofs/path-following.md N1: the withdrawn claim "on the last leg the cart never passes
-/// p_n" fails on the case kept in the regression file (p_1 = 0 at rest, p_2 beside a tight turn,
+/// Checks proofs/path-following.md §2 (Not claimed N1): the withdrawn claim "on the last leg
+/// the cart never passes p_n" fails on the case kept in the regression file (p_1 = 0 at rest, p_2 beside a tight turn,
 /// γ = 3.13, k = 0.5, from 2 cm beside p_1), sampled at 1 kHz under the printed rules: the last
 /// leg is entered with |α(0)| > arctan(2/π) (outside the premise of §2), the cart crosses p_2's
 /// y axis while farther than the arrival distance from p_2, i.e. across p_2's 𝒟, and it still
@@ -1386,4 +1386,119 @@ fn start_switch_accepts_any_heading() {
     assert!(alpha.abs() > FRAC_PI_2, "α(0) on leg 2 = {alpha}");
     assert!(back > 1e-3, "moved back by only {back:e} m");
     eprintln!("start beside p_1: α(0) on leg 2 = {alpha:.4} rad, moved back {back:e} m");
+}
+
+/// How far σ·x_e about a passed waypoint may fall below its value at the switch from rounding
+/// alone, per unit of the coordinate scale C: a difference of two frame coordinates, each < 4ε·C
+/// (as in tests/sequencer.rs), < 8ε·C; 32ε·C leaves a factor 4.
+const MOVE_BACK_ROUNDING: f64 = 32.0 * EPS;
+
+/// The largest fall of σ·x_e about p_{i−1} below its value at the switch onto leg i, over the legs
+/// inside the premise of the withdrawn claim N2 (entered with |α(0)| ≤ π/2, the speed never
+/// opposing σ before the alignment), of a sampled run at period `h`, less the rounding allowance:
+/// > 0 means the cart moved back towards the waypoint it had passed.
+fn largest_move_back(path: Path<'_, f64>, gains: Gains<f64>, q0: Pose<f64>, h: f64) -> f64 {
+    // σ·x_e about p_{I−1} at the switch, whether the premise holds so far, the largest fall.
+    let mut leg: Option<(f64, bool, f64)> = None;
+    let mut worst = f64::NEG_INFINITY;
+    let end = sampled(path, gains, q0, h, |s| {
+        if s.step.switch.is_some() {
+            if let Some((_, true, fall)) = leg.take() {
+                worst = worst.max(fall);
+            }
+        }
+        let i = s.after.index();
+        if i < 2 || matches!(s.step.phase, Phase::Align | Phase::Arrived) {
+            return Ok(());
+        }
+        let l = s.after.leg().expect("leg I");
+        let passed = pose(&path, i - 1);
+        let progress = l.direction * error_frame(&s.q, &passed).x_e;
+        let state =
+            leg.get_or_insert((progress, s.step.alpha.abs() <= FRAC_PI_2, f64::NEG_INFINITY));
+        state.1 &= s.step.command.v * l.direction >= 0.0;
+        state.2 = state
+            .2
+            .max(state.0 - progress - MOVE_BACK_ROUNDING * scale(&[s.q, passed]));
+        Ok(())
+    })
+    .expect("the visitor does not fail");
+    assert!(end.arrived, "did not arrive at h = {h}");
+    if let Some((_, true, fall)) = leg {
+        worst = worst.max(fall);
+    }
+    worst
+}
+
+/// Checks proofs/path-following.md §7 (Not claimed N2): the withdrawn claim "on a leg entered
+/// with |α(0)| ≤ π/2 whose speed never opposes its direction the cart never moves back towards
+/// the waypoint it has passed" fails on the two cases kept in the regression file (found by the mutation-testing
+/// runs): at one of the coarse periods of §7 some leg inside that premise moves back by more
+/// than rounding, and both runs still arrive with the index advancing by +1 (§7).
+#[test]
+fn cart_can_move_back_towards_a_passed_waypoint_inside_the_old_premise() {
+    let w = |x: f64, y: f64, theta: f64, v: f64, eps: f64, dwell: f64| {
+        Waypoint::new(Pose::new(x, y, theta), v, eps).with_dwell(dwell)
+    };
+    let eps = 0.010_000_000_000_000_004;
+    let stop_and_reverse = [
+        w(0.0, 0.0, 0.0, 0.1, eps, 0.0),
+        w(0.5, 0.0, 0.0, 0.0, eps, 1.667_764_062_184_375_7),
+        w(
+            -1.793_788_527_311_676_7,
+            0.0,
+            0.0,
+            -0.982_521_861_080_746_5,
+            eps,
+            0.0,
+        ),
+        w(
+            -1.922_668_351_846_326_1,
+            -0.388_273_725_628_501_2,
+            2.500_618_019_079_922_8,
+            0.0,
+            0.004_743_308_953_630_975,
+            0.0,
+        ),
+    ];
+    let through_p_1 = [
+        w(0.0, 0.0, 0.0, -0.1, 0.009_439_504_819_773_83, 0.0),
+        w(-0.5, 0.0, 0.0, 0.0, eps, 0.0),
+        w(0.0, 0.0, 0.0, 0.1, eps, 0.0),
+        w(0.5, 0.0, 0.0, 0.1, eps, 0.0),
+    ];
+    let cases = [
+        (
+            &stop_and_reverse[..],
+            Pose::new(
+                -2.323_425_016_711_235_4,
+                -0.089_285_271_727_092_33,
+                2.500_618_019_079_922_8,
+            ),
+            Gains::new(0.5, 0.5).expect("valid gains"),
+            Pose::new(0.0, 0.0, 0.0),
+        ),
+        (
+            &through_p_1[..],
+            Pose::new(1.0, 0.0, 0.0),
+            Gains::new(1.682_253_810_268_167_4, 2.258_781_069_705_635).expect("valid gains"),
+            Pose::new(0.000_510_066_173_975_073_8, -0.024_811_121_572_420_335, 0.0),
+        ),
+    ];
+    for (j, (waypoints, goal, gains, q0)) in cases.into_iter().enumerate() {
+        let path = Path::new(waypoints, goal, &gains).expect("a valid path");
+        let falls: Vec<f64> = H_COARSE
+            .iter()
+            .map(|&h| largest_move_back(path, gains, q0, h))
+            .collect();
+        eprintln!("N2 case {j}: largest move back inside the old premise per period {falls:?} m");
+        assert!(
+            falls.iter().any(|&f| f > 0.0),
+            "case {j} no longer moves back inside the old premise: {falls:?}"
+        );
+        for h in H_COARSE {
+            let mut stats = CoarseStats::default();
+            check_coarse_run(path, gains, q0, h, &mut stats).expect("§7 holds on the case");
+        }
+    }
 }
