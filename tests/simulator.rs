@@ -5,6 +5,7 @@
 #![cfg(feature = "sim")]
 
 mod common;
+use common::oracle;
 use common::strategies::*;
 
 use core::f64::consts::{FRAC_PI_2, PI};
@@ -337,6 +338,495 @@ fn reference(
         let event = seq.fire(t, &pose_of(&y));
         out.events.push((t, event, pose_of(&y)));
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// §1 An independent right-hand side: the printed rules transcribed from the paper.
+//
+// The reference above integrates the crate's own `Sequencer::command_at`, `guard` and `fire`, so
+// it checks the integrator, not the law. The transcription below shares no code with the crate's
+// law: the error frame is eqs. (2)–(4) written out, (a, α, b1, b2) come from the high-precision
+// oracle (tests/common/oracle.rs, ≥ 256 bits, correctly rounded), the phases are those the paper
+// prints (proofs/sequencer.md §1–§4, ERRATA.md §E2), and the unicycle is eq. (1) written out.
+
+/// The circle map about `r` at `q`: the error frame of eqs. (2)–(4), then the oracle.
+fn literal_map(q: &Pose<f64>, r: &Pose<f64>) -> oracle::Exact {
+    let (dx, dy) = (q.x - r.x, q.y - r.y);
+    let (s, c) = r.theta.sin_cos();
+    oracle::exact(
+        c * dx + s * dy,
+        -s * dx + c * dy,
+        wrap_angle(q.theta - r.theta),
+    )
+}
+
+/// A mode of the printed scheme (Section III).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum LitMode {
+    /// I = 1, eq. (22): v = −γ b1 a (1 − e^{−λt}).
+    Start,
+    /// I = i < n since t_s: the cubic of eqs. (19)–(20) for τ_f = −2d_{i−1}/(v_{i−1} + v_i), v_i
+    /// for ℑ, then v = −γ b1 a (eq. (21)).
+    Leg { i: usize, t_s: f64, tau_f: f64 },
+    /// I = n since t_s, eq. (24) with δ = 1 + v_{n−1}/(d_{n−1}γ) and
+    /// λ = v_{n−1}²/((d_{n−1}γ + v_{n−1})d_{n−1}).
+    Terminal { t_s: f64, delta: f64, lambda: f64 },
+    /// Within the arrival distance of p_n: v = 0, ω = −kθ_e (proofs/sequencer.md §4).
+    Align,
+    /// |θ_e| within the arrival heading: zero.
+    Arrived,
+}
+
+/// The printed scheme for one path without stand-stills or legs from rest: p_1..p_n (p_n the
+/// goal), v_1..v_{n−1}, ε_1..ε_{n−1}, the gains, and the constants of `Config::paper()`.
+struct Literal {
+    poses: Vec<Pose<f64>>,
+    v: Vec<f64>,
+    eps: Vec<f64>,
+    gamma: f64,
+    k: f64,
+    lambda: f64,
+    overrun: f64,
+    arrival_distance: f64,
+    arrival_heading: f64,
+}
+
+impl Literal {
+    /// The corridor of Fig. 5 with γ = k = 2 and `Config::paper()`.
+    fn corridor() -> Self {
+        let c = Config::<f64>::paper();
+        Self {
+            poses: CORRIDOR
+                .iter()
+                .map(|w| w.pose)
+                .chain([CORRIDOR_GOAL])
+                .collect(),
+            v: CORRIDOR.iter().map(|w| w.v).collect(),
+            eps: CORRIDOR.iter().map(|w| w.eps).collect(),
+            gamma: 2.0,
+            k: 2.0,
+            lambda: c.lambda_start,
+            overrun: c.overrun,
+            arrival_distance: c.arrival_distance,
+            arrival_heading: c.arrival_heading,
+        }
+    }
+
+    /// n.
+    fn n(&self) -> usize {
+        self.poses.len()
+    }
+
+    /// p_i, 1-based.
+    fn p(&self, i: usize) -> Pose<f64> {
+        self.poses[i - 1]
+    }
+
+    /// d_{i−1}: the arc length a of p_{i−1} about p_i (< 0 for a forward leg).
+    fn d(&self, i: usize) -> f64 {
+        literal_map(&self.p(i - 1), &self.p(i)).a
+    }
+
+    /// The point of attraction of a mode.
+    fn target(&self, m: LitMode) -> Pose<f64> {
+        match m {
+            LitMode::Start => self.p(1),
+            LitMode::Leg { i, .. } => self.p(i),
+            _ => self.p(self.n()),
+        }
+    }
+
+    /// The mode entered at time `t` when the guard of `m` crosses zero.
+    fn next(&self, m: LitMode, t: f64) -> LitMode {
+        let leg = |i: usize| {
+            if i < self.n() {
+                let tau_f = -2.0 * self.d(i) / (self.v[i - 2] + self.v[i - 1]);
+                LitMode::Leg { i, t_s: t, tau_f }
+            } else {
+                let (v, d, g) = (self.v[self.n() - 2], self.d(self.n()), self.gamma);
+                LitMode::Terminal {
+                    t_s: t,
+                    delta: 1.0 + v / (d * g),
+                    lambda: v * v / ((d * g + v) * d),
+                }
+            }
+        };
+        match m {
+            LitMode::Start => leg(2),
+            LitMode::Leg { i, .. } => leg(i + 1),
+            LitMode::Terminal { .. } => LitMode::Align,
+            LitMode::Align | LitMode::Arrived => LitMode::Arrived,
+        }
+    }
+
+    /// The guard of `m` at `q`, whose crossing of zero from above ends the mode: |a| − ε_I while
+    /// I < n, the distance to p_n less the arrival distance on the terminal leg, |θ_e| less the
+    /// arrival heading while aligning.
+    fn guard(&self, m: LitMode, q: &Pose<f64>) -> Option<f64> {
+        let r = self.target(m);
+        match m {
+            LitMode::Start => Some(literal_map(q, &r).a.abs() - self.eps[0]),
+            LitMode::Leg { i, .. } => Some(literal_map(q, &r).a.abs() - self.eps[i - 1]),
+            LitMode::Terminal { .. } => Some((q.x - r.x).hypot(q.y - r.y) - self.arrival_distance),
+            LitMode::Align => Some(wrap_angle(q.theta - r.theta).abs() - self.arrival_heading),
+            LitMode::Arrived => None,
+        }
+    }
+
+    /// The times at which the speed law of `m` changes form: τ_f and τ_f + ℑ of a leg.
+    fn breakpoints(&self, m: LitMode) -> [f64; 2] {
+        match m {
+            LitMode::Leg { t_s, tau_f, .. } => [t_s + tau_f, t_s + tau_f + self.overrun],
+            _ => [f64::INFINITY; 2],
+        }
+    }
+
+    /// (v, ω) of mode `m` at (t, q), the leg's phase taken at `phase_time`; ω = −b2 v − kα
+    /// (eq. (17)) in every phase but the alignment.
+    fn command(&self, m: LitMode, phase_time: f64, t: f64, q: &Pose<f64>) -> (f64, f64) {
+        let r = self.target(m);
+        let z = literal_map(q, &r);
+        let feedback = -self.gamma * z.b1 * z.a;
+        let v = match m {
+            LitMode::Start => feedback * (1.0 - (-self.lambda * t).exp()),
+            LitMode::Leg { i, t_s, tau_f } => {
+                let (v_prev, v_i) = (self.v[i - 2], self.v[i - 1]);
+                let tau = t - t_s;
+                if phase_time - t_s < tau_f {
+                    let s = tau / tau_f;
+                    v_prev + (v_i - v_prev) * (3.0 * s * s - 2.0 * s * s * s)
+                } else if phase_time - t_s < tau_f + self.overrun {
+                    v_i
+                } else {
+                    feedback
+                }
+            }
+            LitMode::Terminal { t_s, delta, lambda } => {
+                feedback * (1.0 - delta * (-lambda * (t - t_s)).exp())
+            }
+            LitMode::Align => return (0.0, -self.k * wrap_angle(q.theta - r.theta)),
+            LitMode::Arrived => return (0.0, 0.0),
+        };
+        (v, -z.b2 * v - self.k * z.alpha)
+    }
+}
+
+/// One mode of the transcription as an ODE: eq. (1), q̇ = (v cos θ, v sin θ, ω).
+struct LiteralRhs<'l> {
+    lit: &'l Literal,
+    mode: LitMode,
+    phase_time: f64,
+}
+
+impl ODE<f64, State> for LiteralRhs<'_> {
+    fn diff(&self, t: f64, y: &State, dydt: &mut State) {
+        let q = pose_of(y);
+        let (v, omega) = self.lit.command(self.mode, self.phase_time, t, &q);
+        *dydt = [v * y[2].cos(), v * y[2].sin(), omega];
+    }
+}
+
+/// Event detection of the transcription on DOP853's accepted step ends (as [`GuardBracket`]).
+struct LiteralBracket<'l> {
+    lit: &'l Literal,
+    mode: LitMode,
+    end: State,
+    bracket: Option<(f64, State, f64)>,
+}
+
+impl Solout<f64, State> for LiteralBracket<'_> {
+    fn solout<I>(
+        &mut self,
+        t_curr: f64,
+        t_prev: f64,
+        y_curr: &State,
+        y_prev: &State,
+        _interpolator: &mut I,
+        _solution: &mut Solution<f64, State>,
+    ) -> ControlFlag<f64, State>
+    where
+        I: Interpolation<f64, State> + ?Sized,
+    {
+        self.end = *y_curr;
+        let guard = |y: &State| self.lit.guard(self.mode, &pose_of(y));
+        let crossed = t_curr > t_prev
+            && guard(y_prev).is_some_and(|g| g > 0.0)
+            && guard(y_curr).is_some_and(|g| g <= 0.0);
+        if crossed {
+            self.bracket = Some((t_prev, *y_prev, t_curr));
+            return ControlFlag::Terminate;
+        }
+        ControlFlag::Continue
+    }
+}
+
+/// y(t_f) of one mode of the transcription from (t_0, y_0) with DOP853.
+fn integrate_literal(rhs: &LiteralRhs<'_>, t0: f64, y0: &State, tf: f64, tol: f64) -> State {
+    let sol = solve_ode(&mut dop853(tol), rhs, t0, tf, y0, &mut DefaultSolout::new())
+        .expect("DOP853 integrates one mode");
+    *sol.y.last().expect("a solve records its end point")
+}
+
+/// The transcription integrated with DOP853 at rtol = atol = `tol` from `start` to `t_end`, event
+/// by event as [`reference`] does (bisection on the re-integrated state to 1e-14 relative); the
+/// events are labelled with the crate's [`Event`] names for the comparison.
+fn literal_reference(
+    lit: &Literal,
+    start: Pose<f64>,
+    t_end: f64,
+    at: &[f64],
+    tol: f64,
+) -> Reference {
+    let mut out = Reference::default();
+    let (mut t, mut y, mut mode) = (0.0, state_of(&start), LitMode::Start);
+    let fire = |t: f64, y: &State, mode: &mut LitMode, out: &mut Reference| {
+        let next = lit.next(*mode, t);
+        let event = match next {
+            LitMode::Leg { i, .. } => Event::Switched { to: i },
+            LitMode::Terminal { .. } => Event::Switched { to: lit.n() },
+            LitMode::Align => Event::Aligning,
+            LitMode::Start | LitMode::Arrived => Event::Arrived,
+        };
+        out.events.push((t, event, pose_of(y)));
+        *mode = next;
+    };
+    loop {
+        while lit.guard(mode, &pose_of(&y)).is_some_and(|g| g <= 0.0) {
+            fire(t, &y, &mut mode, &mut out);
+        }
+        if t >= t_end || mode == LitMode::Arrived {
+            return out;
+        }
+        let mut t_stop = t_end;
+        for b in lit.breakpoints(mode) {
+            if b > t {
+                t_stop = t_stop.min(b);
+            }
+        }
+        if let Some(&o) = at.iter().find(|&&o| o > t) {
+            t_stop = t_stop.min(o);
+        }
+        let rhs = LiteralRhs {
+            lit,
+            mode,
+            phase_time: 0.5 * (t + t_stop),
+        };
+        let mut detect = LiteralBracket {
+            lit,
+            mode,
+            end: y,
+            bracket: None,
+        };
+        let sol = solve_ode(&mut dop853(tol), &rhs, t, t_stop, &y, &mut detect)
+            .expect("DOP853 integrates one mode");
+        out.steps += sol.steps.accepted;
+        let Some((t_a, y_a, t_b)) = detect.bracket else {
+            (t, y) = (t_stop, detect.end);
+            if at.contains(&t_stop) {
+                out.at.push((t, pose_of(&y)));
+            }
+            continue;
+        };
+        let (mut lo, mut hi, mut y_hi) = (t_a, t_b, integrate_literal(&rhs, t_a, &y_a, t_b, tol));
+        while hi - lo > 1e-14 * hi.max(1.0) {
+            let mid = 0.5 * (lo + hi);
+            let y_mid = integrate_literal(&rhs, t_a, &y_a, mid, tol);
+            if lit.guard(mode, &pose_of(&y_mid)).is_some_and(|g| g > 0.0) {
+                lo = mid;
+            } else {
+                (hi, y_hi) = (mid, y_mid);
+            }
+        }
+        (t, y) = (hi, y_hi);
+        fire(t, &y, &mut mode, &mut out);
+    }
+}
+
+/// The corridor under the printed rules, as [`Literal::corridor`] transcribes them.
+fn corridor_paper() -> Sequencer<'static, f64> {
+    let gains = corridor_gains();
+    let path = Path::new(&CORRIDOR, CORRIDOR_GOAL, &gains).expect("the corridor is valid");
+    Sequencer::new(path, gains, Config::paper()).expect("a valid configuration")
+}
+
+/// The duration of the printed-rules corridor runs [s]: they arrive at ≈ 34 s.
+const PAPER_CORRIDOR_DURATION: f64 = 60.0;
+
+/// The end of the transcription's runs [s]: after the five switches (the last at ≈ 17.7 s) and
+/// the last of [`FIXED_TIMES`], in the terminal approach. Its last metres to the arrival distance,
+/// where b2 ~ 2/ρ grows without bound, take DOP853 on the ≥ 256-bit oracle about 70 s; the
+/// alignment is compared with the crate-driven reference instead (it is ill-conditioned anyway,
+/// see [`ALIGN_TIME_TOL`]).
+const TRANSCRIPTION_END: f64 = 26.0;
+
+/// Checks proofs/simulator.md §1: the crate's continuous mode (RK4 at h = 1 ms, events located)
+/// on the corridor under the printed rules agrees with an independent right-hand side, DOP853
+/// (rtol = atol = 1e-13) on a transcription of the paper's scheme that shares no code with the
+/// crate's law (the error frame written out, the circle map from the ≥ 256-bit oracle, the phases
+/// of eqs. (19)–(24) transcribed, eq. (1) written out): the same five switches in order, their
+/// times and poses, and the poses at the fixed times (one in each leg and two on the terminal
+/// leg), within the tolerances of the crate-driven reference above; the RK4 run goes on to align
+/// and arrive. The transcription is checked against itself at 10× its tolerance.
+#[test]
+fn continuous_matches_an_independent_transcription_of_the_printed_rules() {
+    let lit = Literal::corridor();
+    let exact = literal_reference(
+        &lit,
+        CORRIDOR_START,
+        TRANSCRIPTION_END,
+        &FIXED_TIMES,
+        REF_TOL,
+    );
+    let coarse = literal_reference(&lit, CORRIDOR_START, TRANSCRIPTION_END, &[], 10.0 * REF_TOL);
+    let n = lit.n() - 1;
+    let switches: Vec<Event> = (2..=lit.n()).map(|to| Event::Switched { to }).collect();
+    let kinds: Vec<Event> = exact.events.iter().map(|e| e.1).collect();
+    assert_eq!(kinds, switches, "transcription events");
+    for (e, c) in exact.events.iter().zip(&coarse.events) {
+        assert!(
+            (e.0 - c.0).abs() < SWITCH_TIME_TOL / 10.0,
+            "transcription switch at {} vs {} (tol ×10)",
+            e.0,
+            c.0
+        );
+    }
+
+    let run = |duration: f64| {
+        run_path(corridor_paper(), CORRIDOR_START, &continuous(H, duration))
+            .expect("valid settings")
+    };
+    let out = run(PAPER_CORRIDOR_DURATION);
+    let rk4 = events_of(&out);
+    let kinds: Vec<Event> = rk4.iter().map(|e| e.1).collect();
+    let expected: Vec<Event> = switches
+        .iter()
+        .copied()
+        .chain([Event::Aligning, Event::Arrived])
+        .collect();
+    assert_eq!(kinds, expected, "RK4 events");
+    assert!(
+        at_goal(&out.final_pose(), &CORRIDOR_GOAL),
+        "{:?}",
+        out.final_pose()
+    );
+    assert_eq!(out.switches.len(), n);
+    let (mut dt, mut dq, mut dth) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for (s, r) in out.switches.iter().zip(&exact.events) {
+        let what = format!("switch to {} at {} vs {}", s.to_index, s.t, r.0);
+        dt = dt.max((s.t - r.0).abs());
+        dq = dq.max(position_gap(&s.pose, &r.2));
+        dth = dth.max(heading_gap(&s.pose, &r.2));
+        assert!((s.t - r.0).abs() <= SWITCH_TIME_TOL, "{what}");
+        assert!(
+            position_gap(&s.pose, &r.2) <= POSITION_TOL,
+            "{what}: {:?} vs {:?}",
+            s.pose,
+            r.2
+        );
+        assert!(
+            heading_gap(&s.pose, &r.2) <= HEADING_TOL,
+            "{what}: {:?} vs {:?}",
+            s.pose,
+            r.2
+        );
+    }
+    assert_eq!(exact.at.len(), FIXED_TIMES.len());
+    for &(t, q_ref) in &exact.at {
+        let q = run(t).final_pose();
+        dq = dq.max(position_gap(&q, &q_ref));
+        dth = dth.max(heading_gap(&q, &q_ref));
+        assert!(
+            position_gap(&q, &q_ref) <= POSITION_TOL,
+            "t = {t}: {q:?} vs {q_ref:?}"
+        );
+        assert!(
+            heading_gap(&q, &q_ref) <= HEADING_TOL,
+            "t = {t}: {q:?} vs {q_ref:?}"
+        );
+    }
+    eprintln!(
+        "transcription vs RK4: switch times {dt:e} s, positions {dq:e} m, headings {dth:e} rad; \
+         {} DOP853 steps",
+        exact.steps
+    );
+}
+
+/// The times at which the point runs are compared [s]: before any of the Fig. 4 runs comes
+/// within the arrival distance (the first does at ≈ 13 s).
+const POINT_TIMES: [f64; 3] = [0.5, 1.0, 2.0];
+
+/// How close to π a start's |α(0)| counts as on the set ℰ [rad]: far above the rounding of α
+/// (a few ulps of π) and far below the distance of any other Fig. 4 start from ℰ.
+const ON_E: f64 = 1e-9;
+
+/// Checks proofs/simulator.md §1: `sim::run_point` (continuous, RK4 at 1 ms) on the Fig. 4 set
+/// (γ = 1.35, k = 4.60, every other start on the unit circle but those on ℰ, where the solution
+/// is not unique) agrees with DOP853 (rtol = atol = 1e-13) on
+/// eqs. (14)–(15) transcribed (the error frame written out, the circle map from the oracle),
+/// at the times of [`POINT_TIMES`], within the position and heading tolerances of the path runs.
+#[test]
+fn run_point_matches_an_independent_transcription_of_the_point_law() {
+    let law = fig4_law();
+    let (gamma, k) = (law.gains().gamma(), law.gains().k());
+    let goal = *law.reference();
+    struct PointRhs {
+        gamma: f64,
+        k: f64,
+        goal: Pose<f64>,
+    }
+    impl ODE<f64, State> for PointRhs {
+        fn diff(&self, _t: f64, y: &State, dydt: &mut State) {
+            let z = literal_map(&pose_of(y), &self.goal);
+            let v = -self.gamma * z.b1 * z.a;
+            *dydt = [v * y[2].cos(), v * y[2].sin(), -z.b2 * v - self.k * z.alpha];
+        }
+    }
+    let rhs = PointRhs { gamma, k, goal };
+    let (mut dq, mut dth, mut compared) = (0.0_f64, 0.0_f64, 0);
+    for start in fig4_starts().step_by(2) {
+        // A start on ℰ (α = ±π, here exactly in real arithmetic) has no unique solution: the law
+        // turns one way for α = π and the other for α = −π, and the rounding of the inputs picks
+        // one (singular-sets.md); the oracle and the crate may round to different sides.
+        if PI - literal_map(&start, &goal).alpha.abs() < ON_E {
+            continue;
+        }
+        compared += 1;
+        let (mut t, mut y) = (0.0, state_of(&start));
+        for &t_at in &POINT_TIMES {
+            let sol = solve_ode(
+                &mut dop853(REF_TOL),
+                &rhs,
+                t,
+                t_at,
+                &y,
+                &mut DefaultSolout::new(),
+            )
+            .expect("DOP853 integrates the point law");
+            (t, y) = (t_at, *sol.y.last().expect("an end point"));
+            let q_ref = pose_of(&y);
+            let out = run_point(law, Config::default(), start, &continuous(H, t_at))
+                .expect("valid settings");
+            assert!(
+                out.arrival_time.is_none(),
+                "{start:?} arrived before t = {t_at}"
+            );
+            let q = out.final_pose();
+            dq = dq.max(position_gap(&q, &q_ref));
+            dth = dth.max(heading_gap(&q, &q_ref));
+            assert!(
+                position_gap(&q, &q_ref) <= POSITION_TOL,
+                "{start:?}, t = {t_at}: {q:?} vs {q_ref:?}"
+            );
+            assert!(
+                heading_gap(&q, &q_ref) <= HEADING_TOL,
+                "{start:?}, t = {t_at}: {q:?} vs {q_ref:?}"
+            );
+        }
+    }
+    assert!(compared >= 6, "only {compared} of the 8 starts are off ℰ");
+    eprintln!(
+        "run_point vs transcription, {compared} starts: positions {dq:e} m, headings {dth:e} rad"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
