@@ -1502,3 +1502,103 @@ fn cart_can_move_back_towards_a_passed_waypoint_inside_the_old_premise() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// The wide domain.
+
+/// Proptest cases of the wide-domain property: each case is a path of up to 12 legs run at two
+/// periods, up to [`T_MAX_WIDE`] of simulated time (≈ 0.1–1 s per case in the test profile).
+const WIDE_CASES: u32 = 64;
+
+/// The sample periods of the wide-domain property [s]: the paper's 1 kHz (where one step at
+/// 1 m/s already crosses a neighbourhood of ε < 0.5 mm), and 0.05 s (one step of 5 cm at 1 m/s
+/// crosses every neighbourhood of ε < 2.5 cm).
+const H_WIDE: [f64; 2] = [H_FINE, 0.05];
+
+/// The simulated time after which a wide-domain run that has not arrived fails [s]. Derived as
+/// [`T_MAX`] for the wide domain: the Start phase from ≤ (π/2)·1 m to ε_1 ≥ 1e-4 m at the rate
+/// ≥ γ ≥ 0.1 after 1/λ = 1 s: < 100 s; each of ≤ 11 intermediate legs < dwell 2 s + τ_f ≤ 60 s
+/// + ℑ 1 s + a feedback tail ln(4.7/1e-4)/0.1 < 110 s: < 175 s; the terminal leg at the rate
+/// ≥ |v_{n−1}|/|d_{n−1}| ≥ 0.04/3 s⁻¹ (|v_{n−1}| ≥ min(0.1, 0.8·γ·L) ≥ 0.04) from 3 m to 1.5e-8 m:
+/// < 1440 s. 4000 s covers the sum (3465 s).
+const T_MAX_WIDE: f64 = 4000.0;
+
+/// Checks proofs/path-following.md §1: on the wide domain ([`wide_path_near_start`]: up to 12
+/// legs, ε_i from 0.1 mm to 5 cm, γ and k from 0.1 to 10, starts up to 1 m and any heading off
+/// p_1), sampled at 1 kHz and at 0.05 s, per case and period: the index changes only at a switch
+/// and then by +1, never at I = n; a `Reached` switch has |a| ≤ ε_I about the p_I it leaves, a
+/// `Crossed` one has the cart past p_I's y axis where it was before it at the previous sample
+/// (proved, proofs/sequencer.md §5); the bounds of Theorem 1 (proofs/sequencer.md §6) hold at every
+/// sample in its region (proved); and ◇ the cart arrives within the arrival tolerances by
+/// [`T_MAX_WIDE`].
+#[test]
+fn index_theorem_1_and_arrival_hold_on_the_wide_domain() {
+    let stats = core::cell::Cell::new((0_usize, 0_usize, 0.0_f64));
+    runner(WIDE_CASES)
+        .run(&wide_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("wide_valid_path is valid");
+            let n = path.len();
+            let (mut reached, mut crossed, mut t_last) = stats.get();
+            for h in H_WIDE {
+                let mut indices = vec![1];
+                let mut prev_along: Option<f64> = None;
+                let mut seq =
+                    Sequencer::new(path, *gains, config()).expect("the configuration is valid");
+                let mut q = case.start;
+                let mut j: u32 = 0;
+                let end = loop {
+                    let t = f64::from(j) * h;
+                    prop_assert!(t <= T_MAX_WIDE, "h = {h}: did not arrive by t = {t}");
+                    let before = seq;
+                    let step = seq.step(t, &q);
+                    let (old, new) = (before.index(), seq.index());
+                    match step.switch {
+                        None => prop_assert_eq!(new, old, "h = {}: moved at t = {}", h, t),
+                        Some(kind) => {
+                            prop_assert!(old < n && new == old + 1, "h = {h}: {old} → {new}");
+                            indices.push(new);
+                            let p_old = pose(&path, old);
+                            match kind {
+                                Switch::Reached => {
+                                    reached += 1;
+                                    let a = map_about(&q, &p_old).a.abs();
+                                    let eps = path.eps(old).expect("ε_I");
+                                    prop_assert!(a <= eps, "h = {h}: Reached at |a| = {a:e}");
+                                }
+                                Switch::Crossed => {
+                                    crossed += 1;
+                                    let leg = before.leg().expect("crossing needs a leg");
+                                    let along = leg.direction * error_frame(&q, &p_old).x_e;
+                                    prop_assert!(
+                                        along >= 0.0 && prev_along.is_some_and(|p| p < 0.0),
+                                        "h = {h}: Crossed without crossing at t = {t}"
+                                    );
+                                }
+                            }
+                        }
+                    }
+                    prev_along = seq
+                        .leg()
+                        .map(|leg| leg.direction * error_frame(&q, &leg.target).x_e);
+                    let z = map_about(&q, &pose(&path, new));
+                    check_theorem_1(seq.leg(), gains, &step, &z, path.eps(new).unwrap_or(0.0))?;
+                    if step.phase == Phase::Arrived {
+                        break (t, q);
+                    }
+                    q = q.advance(step.command, h);
+                    j += 1;
+                };
+                prop_assert_eq!(&indices, &(1..=n).collect::<Vec<_>>(), "h = {}", h);
+                check_arrived(&path, &end.1)?;
+                t_last = t_last.max(end.0);
+            }
+            stats.set((reached, crossed, t_last));
+            Ok(())
+        })
+        .unwrap();
+    let (reached, crossed, t_last) = stats.get();
+    eprintln!(
+        "wide domain: {reached} Reached and {crossed} Crossed switches, latest arrival {t_last:.1} s"
+    );
+}

@@ -1149,9 +1149,9 @@ fn check_switch_speeds(
     path: Path<'_, f64>,
     gains: Gains<f64>,
     only_first: bool,
-) -> Result<usize, TestCaseError> {
+) -> Result<(usize, usize), TestCaseError> {
     let n = path.len();
-    let mut checked = 0;
+    let (mut checked, mut late_stops) = (0, 0);
     // ℓ of the current leg.
     let mut start_lead = 0.0_f64;
     run(path, gains, first_pose(&path), H_SWITCH, T_MAX, true, |s| {
@@ -1163,22 +1163,34 @@ fn check_switch_speeds(
             start_lead = (leg.d.abs() - map_about(&s.q, &leg.target).a.abs()).max(0.0);
         }
         let old = s.before.index();
-        // Intermediate: away from p_i, 2 ≤ i ≤ n − 1, reached on the cubic of leg i.
-        // (On the overrun v⁻ = v_i, the cubic's end value.)
-        if old < 2
-            || (only_first && old > 2)
-            || !matches!(s.before.phase_at(s.t), Phase::Transit | Phase::Overrun)
-        {
+        // Intermediate: away from p_i, 2 ≤ i ≤ n − 1 (with `only_first`, i = 2).
+        if old < 2 || (only_first && old > 2) {
             return Ok(());
         }
         let leg = *s.before.leg().expect("leg i");
+        let new_leg = *s.after.leg().expect("leg i + 1");
+        // Outside §8 by its statement, and predictable from the path alone (see
+        // [`switch_speed_cases`]): a leg that is not a cubic (a rest-to-rest `Approach`), and a
+        // switch into the terminal law, which starts at −γ b1 a (1 − δ), v_{n−1} only at
+        // a = d_{n−1}.
         let Profile::Cubic { tau_f } = leg.profile else {
             return Ok(());
         };
-        let new_leg = *s.after.leg().expect("leg i + 1");
-        // The terminal law starts at −γ b1 a (1 − δ), which is v_{n−1} only at a = d_{n−1}: not
-        // a cubic start, outside §8.
         if matches!(new_leg.profile, Profile::Terminal { .. }) {
+            return Ok(());
+        }
+        // Reached on the cubic or the overrun (where v⁻ = v_i, the cubic's end value). The only
+        // other way is into a stop: the printed cubic can end at rest short of it (ERRATA.md
+        // §D1), the feedback law then brings the cart in, outside §8's premise "on time". Any
+        // other late switch fails here.
+        let phase = s.before.phase_at(s.t);
+        if !matches!(phase, Phase::Transit | Phase::Overrun) {
+            prop_assert!(
+                leg.v_next == 0.0,
+                "the switch from the moving p_{old} came in phase {phase:?} at t = {}",
+                s.t
+            );
+            late_stops += 1;
             return Ok(());
         }
         let v_minus = s
@@ -1218,6 +1230,49 @@ fn check_switch_speeds(
         checked += 1;
         Ok(())
     })?;
+    Ok((checked, late_stops))
+}
+
+/// The intermediate switches of `path` (with `only_first`, the one at p_2) that §8 covers by its
+/// statement: away from p_i at the end of a cubic leg i (not a rest-to-rest `Approach`) into a
+/// leg that is not the terminal law. Each is either checked by [`check_switch_speeds`] or, into a
+/// stop, reached late (ERRATA.md §D1); a run from p_1 reaches p_2 on time.
+fn switch_speed_cases(path: &Path<'_, f64>, only_first: bool) -> usize {
+    let last = if only_first {
+        2.min(path.len() - 1)
+    } else {
+        path.len() - 1
+    };
+    (2..=last)
+        .filter(|&i| {
+            let (leg, next) = (path.leg(i), path.leg(i + 1));
+            matches!(leg.map(|l| l.profile), Some(Profile::Cubic { .. }))
+                && !matches!(next.map(|l| l.profile), Some(Profile::Terminal { .. }))
+        })
+        .count()
+}
+
+/// Runs [`check_switch_speeds`] and asserts, per case, that every switch §8 covers
+/// ([`switch_speed_cases`]) was checked, except a late one into a stop after the first; returns
+/// how many were checked.
+fn check_every_switch_speed(
+    path: Path<'_, f64>,
+    gains: Gains<f64>,
+    only_first: bool,
+) -> Result<usize, TestCaseError> {
+    let (checked, late_stops) = check_switch_speeds(path, gains, only_first)?;
+    let covered = switch_speed_cases(&path, only_first);
+    prop_assert_eq!(
+        checked + late_stops,
+        covered,
+        "{} switches checked and {} late into a stop, of {} covered by §8",
+        checked,
+        late_stops,
+        covered
+    );
+    if only_first {
+        prop_assert_eq!(late_stops, 0, "the switch at p_2 from p_1 came late");
+    }
     Ok(checked)
 }
 
@@ -1228,29 +1283,32 @@ fn check_switch_speeds(
 /// Nominal runs at 10 kHz started exactly at p_1: the corridor (the switches at p_2, p_3, p_4; the
 /// one at p_5 enters the terminal law), the switch at p_2 of generated paths of lines and arcs,
 /// and every intermediate switch of generated straight paths (see `check_switch_speeds` for why
-/// not every switch of a curved path, and for the sampled-data and reversal allowances).
+/// not every switch of a curved path, and for the sampled-data and reversal allowances). Per
+/// case: every switch the statement covers ([`switch_speed_cases`], from the path alone) is
+/// checked, except one into a stop that the printed cubic reaches late (ERRATA.md §D1).
 #[test]
 fn speed_is_continuous_at_intermediate_switches() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
     let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
-    assert_eq!(check_switch_speeds(path, gains, false).unwrap(), 3);
+    assert_eq!(check_every_switch_speed(path, gains, false).unwrap(), 3);
 
-    // Lines and arcs: the switch at p_2.
+    // Lines and arcs: the switch at p_2; every case checks the one §8 covers, if its path has one.
     let checked = core::cell::Cell::new(0);
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
-        checked.set(checked.get() + check_switch_speeds(path, gains, true)?);
+        checked.set(checked.get() + check_every_switch_speed(path, gains, true)?);
     });
+    // A coverage guard over the cases (most paths have such a switch).
     assert!(
         checked.get() > 0,
         "no switch at p_2 on the cubic was checked"
     );
-    // Straight paths: every intermediate switch.
+    // Straight paths: every intermediate switch §8 covers, per case.
     checked.set(0);
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_line_path())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_line_path is valid");
-        checked.set(checked.get() + check_switch_speeds(path, gains, false)?);
+        checked.set(checked.get() + check_every_switch_speed(path, gains, false)?);
     });
     assert!(
         checked.get() > 0,

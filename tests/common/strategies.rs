@@ -502,6 +502,15 @@ pub const TERMINAL_SPEED_RATIO: f64 = 0.8;
 /// Half the side of the box of start positions p_1 [m].
 pub const PATH_START_HALF_SIDE: f64 = 5.0;
 
+/// Legs per path of the wide domain ([`wide_valid_path`]): paths of n = 2 to 13 poses.
+pub const WIDE_PATH_LEGS: RangeInclusive<usize> = 1..=12;
+/// Accuracies ε_i [m] of the wide domain, log-uniform: 0.1 mm (where one 1 kHz step at 1 m/s
+/// crosses the whole neighbourhood) to 5 cm, still below the smallest |x_{i−1}^i| (0.117 m), so
+/// `PathError::CrossesYAxis` cannot occur.
+pub const WIDE_PATH_EPS: RangeInclusive<f64> = 1e-4..=5e-2;
+/// Gains γ and k [1/s] of the wide domain, log-uniform.
+pub const WIDE_PATH_GAIN: RangeInclusive<f64> = 0.1..=10.0;
+
 /// The poses p_1..p_n of a path of lines and arcs: p_1 = `start`, and p_j is reached from p_{j−1}
 /// by driving in the direction σ (+1 forward, −1 backward) along the arc of length L on which the
 /// heading turns by ψ (a line for ψ = 0), one `(σ, L, ψ)` per leg.
@@ -605,6 +614,18 @@ pub fn valid_path() -> impl Strategy<Value = PathData> {
     paths(false, false)
 }
 
+/// A valid path as [`valid_path`] makes, on the wide domain: [`WIDE_PATH_LEGS`] legs, ε_i
+/// log-uniform in [`WIDE_PATH_EPS`], γ and k log-uniform in [`WIDE_PATH_GAIN`].
+pub fn wide_valid_path() -> impl Strategy<Value = PathData> {
+    paths_in(
+        WIDE_PATH_LEGS,
+        WIDE_PATH_EPS,
+        log_uniform(WIDE_PATH_GAIN).boxed(),
+        false,
+        false,
+    )
+}
+
 /// A valid path as [`valid_path`] makes, with every leg forward and no stop: the cart never has to
 /// come to rest before p_n, so every switch is made at speed, across the boundary of an
 /// ε-neighbourhood or an axis.
@@ -623,6 +644,17 @@ pub fn valid_line_path() -> impl Strategy<Value = PathData> {
 /// The strategy of [`valid_path`], of [`valid_line_path`] when `straight`, of
 /// [`valid_moving_path`] when `moving`.
 fn paths(straight: bool, moving: bool) -> impl Strategy<Value = PathData> {
+    paths_in(PATH_LEGS, PATH_EPS, PATH_GAIN.boxed(), straight, moving)
+}
+
+/// [`paths`] with `legs` legs, ε_i log-uniform in `eps`, and each gain drawn from `gain`.
+fn paths_in(
+    legs: RangeInclusive<usize>,
+    eps: RangeInclusive<f64>,
+    gain: BoxedStrategy<f64>,
+    straight: bool,
+    moving: bool,
+) -> impl Strategy<Value = PathData> {
     let side = -PATH_START_HALF_SIDE..=PATH_START_HALF_SIDE;
     let start = (side.clone(), side, -PI..=PI).prop_map(|(x, y, th)| Pose::new(x, y, th));
     let leg = move || {
@@ -649,22 +681,21 @@ fn paths(straight: bool, moving: bool) -> impl Strategy<Value = PathData> {
             stop,
             any::<bool>(),
             PATH_DWELL,
-            log_uniform(PATH_EPS),
+            log_uniform(eps.clone()),
         )
     };
-    PATH_LEGS
-        .prop_flat_map(move |count| {
-            (
-                start.clone(),
-                proptest::collection::vec(leg(), count),
-                proptest::collection::vec(choice(), count),
-                PATH_GAIN,
-                PATH_GAIN,
-            )
-        })
-        .prop_map(|(start, legs, choices, gamma, k): PathChoice| {
-            build_path(start, &legs, &choices, gamma, k)
-        })
+    legs.prop_flat_map(move |count| {
+        (
+            start.clone(),
+            proptest::collection::vec(leg(), count),
+            proptest::collection::vec(choice(), count),
+            gain.clone(),
+            gain.clone(),
+        )
+    })
+    .prop_map(|(start, legs, choices, gamma, k): PathChoice| {
+        build_path(start, &legs, &choices, gamma, k)
+    })
 }
 
 /// A TOML value to put in place of a scenario field (tests/cli.rs): each kind of bad input the
@@ -909,6 +940,19 @@ pub fn valid_path_near_start() -> impl Strategy<Value = NearStart> {
     near_start(valid_path())
 }
 
+/// The largest distance of a start of the wide domain from p_1 [m].
+pub const WIDE_START_DISTANCE: f64 = 1.0;
+/// The largest heading offset of a start of the wide domain from θ_1 [rad]: any heading.
+pub const WIDE_START_HEADING: f64 = PI;
+
+/// A [`wide_valid_path`] with a start q_0 = p_1 ⊕ (r cos β, r sin β, Δθ): r uniform in
+/// [0, [`WIDE_START_DISTANCE`]], β any direction, Δθ uniform in ±[`WIDE_START_HEADING`]; with
+/// weight 1/8 exactly p_1. A start that far may lie past p_2's y axis: the Start phase brings the
+/// cart to p_1 first.
+pub fn wide_path_near_start() -> impl Strategy<Value = NearStart> {
+    near_start_within(wide_valid_path(), WIDE_START_DISTANCE, WIDE_START_HEADING)
+}
+
 /// A [`valid_moving_path`] with a start as [`valid_path_near_start`] makes.
 pub fn valid_moving_path_near_start() -> impl Strategy<Value = NearStart> {
     near_start(valid_moving_path())
@@ -916,9 +960,19 @@ pub fn valid_moving_path_near_start() -> impl Strategy<Value = NearStart> {
 
 /// `paths` with starts near p_1 as [`valid_path_near_start`] describes.
 fn near_start(paths: impl Strategy<Value = PathData>) -> impl Strategy<Value = NearStart> {
+    near_start_within(paths, NEAR_START_DISTANCE, NEAR_START_HEADING)
+}
+
+/// `paths` with starts within `distance` and `heading` of p_1 as [`valid_path_near_start`]
+/// describes.
+fn near_start_within(
+    paths: impl Strategy<Value = PathData>,
+    distance: f64,
+    heading: f64,
+) -> impl Strategy<Value = NearStart> {
     let offset = prop_oneof![
         1 => Just((0.0, 0.0, 0.0)),
-        7 => (0.0..=NEAR_START_DISTANCE, -PI..=PI, -NEAR_START_HEADING..=NEAR_START_HEADING),
+        7 => (0.0..=distance, -PI..=PI, -heading..=heading),
     ];
     (paths, offset).prop_map(|(path, (r, beta, dth))| {
         let p1 = path.0[0].pose;
