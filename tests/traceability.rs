@@ -4,6 +4,10 @@
 //! - Every test function in `tests/*.rs` has a doc comment that starts
 //!   `/// Checks proofs/<file>.md §<n>`, naming a proof file that exists and a section that file
 //!   has, and is cited by that proof file.
+//! - Every numbered Statement item and every "Not claimed" entry of a proof has a table row, and
+//!   every row names what checks it.
+//! - Every row of the README's "What is verified" table links a proof whose table cites the test
+//!   files the row lists.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -235,4 +239,161 @@ fn proof_item_links_name_items_of_their_tables() {
             );
         }
     }
+}
+
+/// The text of the section `## <title>` of a markdown file, up to the next `## ` heading.
+fn section<'t>(text: &'t str, title: &str) -> Option<&'t str> {
+    let head = format!("## {title}\n");
+    let start = text.find(&head)? + head.len();
+    let rest = &text[start..];
+    Some(rest.find("\n## ").map_or(rest, |end| &rest[..end]))
+}
+
+/// The numbers n of the items `n. ` that start a line of `text`.
+fn numbered_items(text: &str) -> Vec<String> {
+    text.lines()
+        .filter_map(|l| {
+            let (n, rest) = l.split_once(". ")?;
+            (!n.is_empty() && n.chars().all(|c| c.is_ascii_digit()) && !rest.is_empty())
+                .then(|| n.to_owned())
+        })
+        .collect()
+}
+
+/// The rows of a proof's table: the lines that start `| §` or `| N` (a withdrawn claim).
+fn table_rows(text: &str) -> Vec<&str> {
+    text.lines()
+        .filter(|l| l.starts_with("| §") || l.starts_with("| N"))
+        .collect()
+}
+
+/// Whether a table row is for step `step` (`§3`, `§3 ◇`, `N1`; not `§31`).
+fn row_is_for(row: &str, step: &str) -> bool {
+    row.strip_prefix("| ")
+        .and_then(|r| r.strip_prefix(step))
+        .is_some_and(|r| r.starts_with(' ') || r.starts_with('|'))
+}
+
+/// Whether the last column of a table row names what checks its claim: a test
+/// (`tests/<file>.rs::<name>` or a `src/` unit test), an entry of ERRATA.md (each names its own
+/// test), or the mutation run (`the whole suite`, `see each entry`); a ◇ row (measured only) may
+/// instead name the bench or the command that measures it (`benches`, `(measured: …)`).
+fn row_names_a_check(row: &str) -> bool {
+    let cols: Vec<&str> = row.split('|').map(str::trim).collect();
+    let step = cols.get(1).copied().unwrap_or("");
+    let test = cols
+        .get(cols.len().saturating_sub(2))
+        .copied()
+        .unwrap_or("");
+    let code = cols
+        .get(cols.len().saturating_sub(3))
+        .copied()
+        .unwrap_or("");
+    let measured =
+        step.contains('◇') && (test.contains("benches") || test.starts_with("(measured:"));
+    (test.contains("tests/") && test.contains("::"))
+        || test.contains("`src/")
+        || test.contains("ERRATA.md §")
+        || test.contains("the whole suite")
+        || code.contains("see each entry")
+        || measured
+}
+
+/// Checks proofs/README.md §index: a claim is never stated without a table row. Every numbered
+/// item n of a proof's Statement has a row `| §n` in that file's table, every entry `N<k>` of a
+/// "Not claimed" list has a row `| N<k>` (its counterexample's test), and every row names what
+/// checks it (`row_names_a_check`).
+#[test]
+fn every_statement_has_a_table_row_that_names_its_test() {
+    let mut problems = Vec::new();
+    for proof in files("proofs", "md") {
+        let text = read(&proof);
+        let name = proof
+            .file_name()
+            .expect("file name")
+            .to_string_lossy()
+            .into_owned();
+        let rows = table_rows(&text);
+        if let Some(statement) = section(&text, "Statement") {
+            for n in numbered_items(statement) {
+                let step = format!("§{n}");
+                if !rows.iter().any(|r| row_is_for(r, &step)) {
+                    problems.push(format!("{name}: Statement {n} has no row `| {step}`"));
+                }
+            }
+        }
+        if let Some(withdrawn) = section(&text, "Not claimed") {
+            for entry in withdrawn.lines().filter_map(|l| l.strip_prefix("- **N")) {
+                let k: String = entry.chars().take_while(char::is_ascii_digit).collect();
+                let step = format!("N{k}");
+                if !rows.iter().any(|r| row_is_for(r, &step)) {
+                    problems.push(format!("{name}: not-claimed entry {step} has no row"));
+                }
+            }
+        }
+        for row in &rows {
+            if !row_names_a_check(row) {
+                problems.push(format!("{name}: the row `{row}` names no test"));
+            }
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "claims without a test row:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// Checks proofs/README.md §index: the README's "What is verified" table lists a claim only with
+/// a proof row. Each of its rows links a proof file that exists, and every `tests/<file>.rs` the
+/// row lists is cited in that proof's table, so no test file is listed against a proof that does
+/// not name it.
+#[test]
+fn readme_lists_only_claims_with_a_proof_row() {
+    let readme = read(&Path::new(ROOT).join("README.md"));
+    let table = section(&readme, "What is verified").expect("README has `## What is verified`");
+    let mut problems = Vec::new();
+    let mut rows = 0;
+    for row in table
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| Claim"))
+    {
+        rows += 1;
+        let Some(link) = row
+            .split("](proofs/")
+            .nth(1)
+            .and_then(|r| r.split(')').next())
+        else {
+            problems.push(format!("README row links no proof: {row}"));
+            continue;
+        };
+        let path = Path::new(ROOT).join("proofs").join(link);
+        if !path.exists() {
+            problems.push(format!("README links proofs/{link}, which does not exist"));
+            continue;
+        }
+        let proof = read(&path);
+        let cited: String = proof
+            .lines()
+            .filter(|l| l.starts_with("| "))
+            .collect::<Vec<_>>()
+            .join("\n");
+        for file in row
+            .split("`tests/")
+            .skip(1)
+            .filter_map(|r| r.split('`').next())
+        {
+            if !cited.contains(&format!("tests/{file}::")) {
+                problems.push(format!(
+                    "README lists tests/{file} with proofs/{link}, whose table cites none of its tests"
+                ));
+            }
+        }
+    }
+    assert!(rows > 0, "the README's table has no rows");
+    assert!(
+        problems.is_empty(),
+        "README rows without a proof row:\n{}",
+        problems.join("\n")
+    );
 }
