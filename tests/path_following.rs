@@ -272,8 +272,8 @@ const ALPHA_NO_CROSSING: f64 = 0.566_911_504_941_009_4;
 /// not the crossing guard, that fires); and on the last leg, entered with |α| ≤ arctan(2/π) about
 /// p_n, the cart does not pass p_n before it is within the arrival distance. (The last leg is
 /// driven by the feedback law, which crosses p_n's 𝒟 only where |tan α| > 2/π, and |α| only
-/// decays: proofs/convergence.md §1. Entered with a larger |α| it may pass p_n once, beside it:
-/// the shrunk case in the regression file does at 0.21 m, entered at α = 1.52.)
+/// decays: proofs/convergence.md §1. Entered with a larger |α| it may pass p_n once, beside it,
+/// which is not claimed: proofs/path-following.md N1.)
 #[test]
 fn no_overshoot_before_each_switch() {
     runner(TRAJECTORY_CASES)
@@ -293,7 +293,10 @@ fn no_overshoot_before_each_switch() {
                 if s.after.index() == n && last_leg_alpha.is_none() {
                     last_leg_alpha = Some(s.step.alpha.abs());
                 }
-                if i == n && last_leg_alpha.is_some_and(|a| a > ALPHA_NO_CROSSING) {
+                // The last leg is claimed only inside the premise |α(0)| ≤ arctan(2/π)
+                // (outside it: Not claimed N1); every other leg always.
+                let claimed = i < n || last_leg_alpha.is_some_and(|a| a <= ALPHA_NO_CROSSING);
+                if !claimed {
                     return Ok(());
                 }
                 if let Some(kind) = s.step.switch {
@@ -348,6 +351,96 @@ fn no_overshoot_before_each_switch() {
             Ok(())
         })
         .unwrap();
+}
+
+/// Rounding allowed in the jump of b1·a across 𝒟, per unit of its scale (π/2)|y_e|·B
+/// (B = √(1 + π²/4) ≥ |b1|). Derived: a and b1 are each accurate to a few ulps
+/// (proofs/circle-map.md §6, measured ≤ 2 ulps), each product b1·a rounds once and the difference
+/// once, so the error is < 16ε of the scale; the factor 4 is room. The points evaluated are
+/// f64::MIN_POSITIVE off 𝒟, which moves the limits by O(MIN_POSITIVE/|y_e|), far below that.
+const D_JUMP_ROUNDING: f64 = 64.0 * EPS;
+
+/// Checks proofs/path-following.md §2 (Not claimed N1): the withdrawn claim "on the last leg
+/// the cart never passes p_n" fails on the case kept in the regression file (p_1 = 0 at rest, p_2 beside a tight turn,
+/// γ = 3.13, k = 0.5, from 2 cm beside p_1), sampled at 1 kHz under the printed rules: the last
+/// leg is entered with |α(0)| > arctan(2/π) (outside the premise of §2), the cart crosses p_2's
+/// y axis while farther than the arrival distance from p_2, i.e. across p_2's 𝒟, and it still
+/// arrives. At the crossing the sequencer's own law, evaluated at the error poses on the two sides
+/// of 𝒟 (x_e = ±MIN_POSITIVE, the cart's y_e and θ_e), gives limits of b1·a that differ by
+/// π|y_e||cos θ_e| and speeds that differ by γfπ|y_e||cos θ_e|, f = v/(−γ b1 a) the law's factor:
+/// the jump is the point law's (§2 of the proof), not a rule of the sequencer.
+#[test]
+fn last_leg_can_cross_the_goal_s_set_d_with_a_speed_jump() {
+    let waypoints = [Waypoint::new(
+        Pose::new(0.0, 0.0, 0.0),
+        0.0,
+        0.010_000_000_000_000_004,
+    )];
+    let goal = Pose::new(
+        0.196_779_295_991_181_7,
+        -0.359_573_981_646_220_73,
+        -2.140_123_362_909_093_4,
+    );
+    let gains = Gains::new(3.130_073_000_217_335_4, 0.5).expect("valid gains");
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let q0 = Pose::new(-0.006_676_693_331_665_842, -0.019_495_002_082_947_858, 0.0);
+    let n = path.len();
+    let arrival = config().arrival_distance;
+    let (mut alpha0, mut prev_along, mut prev_v, mut crossings) = (None, None::<f64>, 0.0, 0_u32);
+    let end = sampled(path, q0, H_FINE, |s| {
+        if s.after.index() != n || matches!(s.step.phase, Phase::Align | Phase::Arrived) {
+            return Ok(());
+        }
+        let leg = *s.after.leg().expect("the last leg");
+        alpha0.get_or_insert(s.step.alpha.abs());
+        let e = error_frame(&s.q, &leg.target);
+        let along = leg.direction * e.x_e;
+        if prev_along.is_some_and(|p| p < 0.0) && along >= 0.0 && e.x_e.hypot(e.y_e) > arrival {
+            crossings += 1;
+            let side = |x: f64| circle::eval(&ErrorPose::new(x, e.y_e, e.theta_e));
+            let (plus, minus) = (side(f64::MIN_POSITIVE), side(-f64::MIN_POSITIVE));
+            let law = |z: &circle::CircleMap<f64>| s.after.evaluate(s.t, z).command.v;
+            let (v_plus, v_minus) = (law(&plus), law(&minus));
+            let ba_jump = (plus.b1 * plus.a - minus.b1 * minus.a).abs();
+            let predicted = PI * e.y_e.abs() * e.theta_e.cos().abs();
+            let scale = FRAC_PI_2 * e.y_e.abs() * B1_MAX;
+            prop_assert!(
+                (ba_jump - predicted).abs() <= D_JUMP_ROUNDING * scale,
+                "jump of b1·a {ba_jump:e} against π|y_e||cos θ_e| = {predicted:e}"
+            );
+            let f = v_plus / (-gains.gamma() * plus.b1 * plus.a);
+            let v_predicted = gains.gamma() * f * predicted;
+            prop_assert!(
+                ((v_plus - v_minus).abs() - v_predicted).abs()
+                    <= gains.gamma() * f * 2.0 * D_JUMP_ROUNDING * scale,
+                "speed jump {:e} against γfπ|y_e||cos θ_e| = {v_predicted:e}",
+                (v_plus - v_minus).abs()
+            );
+            eprintln!(
+                "N1: crossed p_n's 𝒟 at t = {:.3} s, |y_e| = {:.3} m, v {v_plus:.3} | {v_minus:.3} m/s \
+                 (jump {:.3}, predicted {v_predicted:.3}), sampled v {:.3} → {:.3}",
+                s.t,
+                e.y_e.abs(),
+                (v_plus - v_minus).abs(),
+                prev_v,
+                s.step.command.v
+            );
+        }
+        prev_along = Some(along);
+        prev_v = s.step.command.v;
+        Ok(())
+    })
+    .unwrap();
+    assert!(end.arrived, "did not arrive by t = {}", end.t);
+    let alpha0 = alpha0.expect("reached the last leg");
+    assert!(
+        alpha0 > ALPHA_NO_CROSSING,
+        "|α(0)| = {alpha0} is inside the premise of §2"
+    );
+    assert!(
+        crossings >= 1,
+        "the cart did not pass p_n beside it: N1 would hold here"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1154,29 +1247,11 @@ fn path_following_moves_with_a_rigid_motion() {
 /// and at 0.5 s 68 of 300 did not.
 const H_COARSE: [f64; 5] = [0.002, 0.02, 0.05, 0.1, 0.2];
 
-/// How far σ·x_e about a passed waypoint may fall below its value at the switch, per unit of the
-/// coordinate scale: rounding only (as in tests/sequencer.rs, 8ε·C per difference, ×4).
-const NEVER_BACK_ROUNDING: f64 = 32.0 * EPS;
-
-/// The largest period at which legs are counted for the never-back measurement [s]. Never moving
-/// back is not claimed: it held over the runs of proofs/path-following.md §7 up to 0.2 s, but the
-/// mutation-testing runs (which run this suite afresh, with new cases, for every mutant) found
-/// legs inside the premise that move back, 2 cm towards p_3 at h = 0.2 s and 1.5 µm at
-/// h = 0.002 s (both shrunk cases are in the regression file). The legs are counted and reported.
-const NEVER_BACK_H_MAX: f64 = 0.1;
-
 /// What the coarse runs saw.
 #[derive(Debug, Default, Clone, Copy)]
 struct CoarseStats {
     crossed: usize,
     reached: usize,
-    /// Legs checked for never moving back, and legs outside the premise of that check.
-    checked: usize,
-    excluded: usize,
-    /// Of the excluded legs, those that did move back.
-    moved_back: usize,
-    /// Of the checked legs, those that did move back.
-    checked_moved_back: usize,
 }
 
 /// Checks §7 on one run of `path` from `q0` at period `h`.
@@ -1189,24 +1264,6 @@ fn check_coarse_run(
     let n = path.len();
     let mut indices = vec![1];
     let mut prev_along: Option<f64> = None;
-    // On the current leg: σ·x_e about p_{I−1} at the switch, whether the premise of the
-    // never-back check holds so far, and the largest fall below the switch value.
-    let mut leg_state: Option<(f64, bool, f64)> = None;
-    // Counts a finished leg: inside or outside the premise, and whether it moved back.
-    let close_leg = |state: Option<(f64, bool, f64)>, stats: &mut CoarseStats| {
-        let Some((_, premise, fall)) = state else {
-            return;
-        };
-        let moved_back = usize::from(fall > 0.0);
-        if premise {
-            // Measured, not asserted: see [`NEVER_BACK_H_MAX`].
-            stats.checked += 1;
-            stats.checked_moved_back += moved_back;
-        } else {
-            stats.excluded += 1;
-            stats.moved_back += moved_back;
-        }
-    };
     let end = sampled(path, q0, h, |s| {
         let (old, new) = (s.before.index(), s.after.index());
         match s.step.switch {
@@ -1239,38 +1296,16 @@ fn check_coarse_run(
                         );
                     }
                 }
-                close_leg(leg_state.take(), stats);
             }
         }
         if new >= 2 {
             let leg = s.after.leg().expect("leg I");
             prev_along = Some(leg.direction * error_frame(&s.q, &leg.target).x_e);
-            let passed = pose(&path, new - 1);
-            let c = scale(&[s.q, passed]);
-            let progress = leg.direction * error_frame(&s.q, &passed).x_e;
-            let state = leg_state.get_or_insert_with(|| {
-                // The premise (◇): the leg is entered with |α(0)| ≤ π/2 (the cart heads along its
-                // circle, not against it) ...
-                (
-                    progress,
-                    h <= NEVER_BACK_H_MAX && s.step.alpha.abs() <= FRAC_PI_2,
-                    0.0,
-                )
-            });
-            // ... and the speed never opposes the leg's direction (the feedback law reverses
-            // where b1 < 0, at large |α|).
-            if !matches!(s.step.phase, Phase::Align | Phase::Arrived)
-                && s.step.command.v * leg.direction < 0.0
-            {
-                state.1 = false;
-            }
-            state.2 = state.2.max(state.0 - progress - NEVER_BACK_ROUNDING * c);
         } else {
             prev_along = None;
         }
         Ok(())
     })?;
-    close_leg(leg_state.take(), stats);
     prop_assert!(end.arrived, "did not arrive by t = {} at h = {h}", end.t);
     prop_assert_eq!(&indices, &(1..=n).collect::<Vec<_>>());
     check_arrived(&path, &end.q)?;
@@ -1281,10 +1316,10 @@ fn check_coarse_run(
 /// 2ε_min) to 0.2 s, from starts near p_1 on generated paths, the index takes every value 1..n by
 /// steps of +1, every `Crossed` switch has the cart past the waypoint's y axis where it was before
 /// it at the previous sample, every `Reached` one |a| ≤ ε_I, and the cart arrives within the
-/// arrival tolerances (◇ for h above the derived limits). Legs on which the cart moves back
-/// towards the waypoint it has passed (σ·x_e about it falls below its value at the switch) are
-/// counted, not asserted: inside the premise (h ≤ [`NEVER_BACK_H_MAX`], entered with
-/// |α(0)| ≤ π/2, speed never opposing the direction) and outside it (proofs/path-following.md §7).
+/// arrival tolerances (◇ for h above the derived limits); all of it per case and per period.
+/// (That the cart never moves back towards a passed waypoint is withdrawn, proofs/path-following.md
+/// N2.) The one aggregate check, that some `Crossed` switch happened, is a coverage guard: it
+/// fails if the crossing branch above was never exercised.
 #[test]
 fn no_waypoint_is_skipped_at_coarse_rates() {
     let stats = core::cell::Cell::new(CoarseStats::default());
@@ -1302,7 +1337,10 @@ fn no_waypoint_is_skipped_at_coarse_rates() {
         .unwrap();
     let s = stats.get();
     eprintln!("§7: {s:?}");
-    assert!(s.crossed > 0 && s.checked > 0, "{s:?}");
+    assert!(
+        s.crossed > 0,
+        "the crossing rule was never exercised: {s:?}"
+    );
 }
 
 /// Checks proofs/path-following.md §7 (finding): the switch of the Start phase asks only
@@ -1339,4 +1377,218 @@ fn start_switch_accepts_any_heading() {
     assert!(alpha.abs() > FRAC_PI_2, "α(0) on leg 2 = {alpha}");
     assert!(back > 1e-3, "moved back by only {back:e} m");
     eprintln!("start beside p_1: α(0) on leg 2 = {alpha:.4} rad, moved back {back:e} m");
+}
+
+/// How far σ·x_e about a passed waypoint may fall below its value at the switch from rounding
+/// alone, per unit of the coordinate scale C: a difference of two frame coordinates, each < 4ε·C
+/// (as in tests/sequencer.rs), < 8ε·C; 32ε·C leaves a factor 4.
+const MOVE_BACK_ROUNDING: f64 = 32.0 * EPS;
+
+/// The largest fall of σ·x_e about p_{i−1} below its value at the switch onto leg i, over the legs
+/// inside the premise of the withdrawn claim N2 (entered with |α(0)| ≤ π/2, the speed never
+/// opposing σ before the alignment), of a sampled run at period `h`, less the rounding allowance:
+/// > 0 means the cart moved back towards the waypoint it had passed.
+fn largest_move_back(path: Path<'_, f64>, q0: Pose<f64>, h: f64) -> f64 {
+    // σ·x_e about p_{I−1} at the switch, whether the premise holds so far, the largest fall.
+    let mut leg: Option<(f64, bool, f64)> = None;
+    let mut worst = f64::NEG_INFINITY;
+    let end = sampled(path, q0, h, |s| {
+        if s.step.switch.is_some() {
+            if let Some((_, true, fall)) = leg.take() {
+                worst = worst.max(fall);
+            }
+        }
+        let i = s.after.index();
+        if i < 2 || matches!(s.step.phase, Phase::Align | Phase::Arrived) {
+            return Ok(());
+        }
+        let l = s.after.leg().expect("leg I");
+        let passed = pose(&path, i - 1);
+        let progress = l.direction * error_frame(&s.q, &passed).x_e;
+        let state =
+            leg.get_or_insert((progress, s.step.alpha.abs() <= FRAC_PI_2, f64::NEG_INFINITY));
+        state.1 &= s.step.command.v * l.direction >= 0.0;
+        state.2 = state
+            .2
+            .max(state.0 - progress - MOVE_BACK_ROUNDING * scale(&[s.q, passed]));
+        Ok(())
+    })
+    .expect("the visitor does not fail");
+    assert!(end.arrived, "did not arrive at h = {h}");
+    if let Some((_, true, fall)) = leg {
+        worst = worst.max(fall);
+    }
+    worst
+}
+
+/// Checks proofs/path-following.md §7 (Not claimed N2): the withdrawn claim "on a leg entered
+/// with |α(0)| ≤ π/2 whose speed never opposes its direction the cart never moves back towards
+/// the waypoint it has passed" fails on the two cases kept in the regression file (found by the mutation-testing
+/// runs): at one of the coarse periods of §7 some leg inside that premise moves back by more
+/// than rounding, and both runs still arrive with the index advancing by +1 (§7).
+#[test]
+fn cart_can_move_back_towards_a_passed_waypoint_inside_the_old_premise() {
+    let w = |x: f64, y: f64, theta: f64, v: f64, eps: f64, dwell: f64| {
+        Waypoint::new(Pose::new(x, y, theta), v, eps).with_dwell(dwell)
+    };
+    let eps = 0.010_000_000_000_000_004;
+    let stop_and_reverse = [
+        w(0.0, 0.0, 0.0, 0.1, eps, 0.0),
+        w(0.5, 0.0, 0.0, 0.0, eps, 1.667_764_062_184_375_7),
+        w(
+            -1.793_788_527_311_676_7,
+            0.0,
+            0.0,
+            -0.982_521_861_080_746_5,
+            eps,
+            0.0,
+        ),
+        w(
+            -1.922_668_351_846_326_1,
+            -0.388_273_725_628_501_2,
+            2.500_618_019_079_922_8,
+            0.0,
+            0.004_743_308_953_630_975,
+            0.0,
+        ),
+    ];
+    let through_p_1 = [
+        w(0.0, 0.0, 0.0, -0.1, 0.009_439_504_819_773_83, 0.0),
+        w(-0.5, 0.0, 0.0, 0.0, eps, 0.0),
+        w(0.0, 0.0, 0.0, 0.1, eps, 0.0),
+        w(0.5, 0.0, 0.0, 0.1, eps, 0.0),
+    ];
+    let cases = [
+        (
+            &stop_and_reverse[..],
+            Pose::new(
+                -2.323_425_016_711_235_4,
+                -0.089_285_271_727_092_33,
+                2.500_618_019_079_922_8,
+            ),
+            Gains::new(0.5, 0.5).expect("valid gains"),
+            Pose::new(0.0, 0.0, 0.0),
+        ),
+        (
+            &through_p_1[..],
+            Pose::new(1.0, 0.0, 0.0),
+            Gains::new(1.682_253_810_268_167_4, 2.258_781_069_705_635).expect("valid gains"),
+            Pose::new(0.000_510_066_173_975_073_8, -0.024_811_121_572_420_335, 0.0),
+        ),
+    ];
+    for (j, (waypoints, goal, gains, q0)) in cases.into_iter().enumerate() {
+        let path = Path::new(waypoints, goal, &gains).expect("a valid path");
+        let falls: Vec<f64> = H_COARSE
+            .iter()
+            .map(|&h| largest_move_back(path, q0, h))
+            .collect();
+        eprintln!("N2 case {j}: largest move back inside the old premise per period {falls:?} m");
+        assert!(
+            falls.iter().any(|&f| f > 0.0),
+            "case {j} no longer moves back inside the old premise: {falls:?}"
+        );
+        for h in H_COARSE {
+            let mut stats = CoarseStats::default();
+            check_coarse_run(path, q0, h, &mut stats).expect("§7 holds on the case");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The wide domain.
+
+/// Proptest cases of the wide-domain property: each case is a path of up to 12 legs run at two
+/// periods, up to [`T_MAX_WIDE`] of simulated time (≈ 0.1–1 s per case in the test profile).
+const WIDE_CASES: u32 = 64;
+
+/// The sample periods of the wide-domain property [s]: the paper's 1 kHz (where one step at
+/// 1 m/s already crosses a neighbourhood of ε < 0.5 mm), and 0.05 s (one step of 5 cm at 1 m/s
+/// crosses every neighbourhood of ε < 2.5 cm).
+const H_WIDE: [f64; 2] = [H_FINE, 0.05];
+
+/// The simulated time after which a wide-domain run that has not arrived fails [s]. Derived as
+/// [`T_MAX`] for the wide domain: the Start phase from ≤ (π/2)·1 m to ε_1 ≥ 1e-4 m at the rate
+/// ≥ γ ≥ 0.1 after 1/λ = 1 s: < 100 s; each of ≤ 11 intermediate legs < dwell 2 s + τ_f ≤ 60 s
+/// + ℑ 1 s + a feedback tail ln(4.7/1e-4)/0.1 < 110 s: < 175 s; the terminal leg at the rate
+/// ≥ |v_{n−1}|/|d_{n−1}| ≥ 0.04/3 s⁻¹ (|v_{n−1}| ≥ min(0.1, 0.8·γ·L) ≥ 0.04) from 3 m to 1.5e-8 m:
+/// < 1440 s. 4000 s covers the sum (3465 s).
+const T_MAX_WIDE: f64 = 4000.0;
+
+/// Checks proofs/path-following.md §1: on the wide domain ([`wide_path_near_start`]: up to 12
+/// legs, ε_i from 0.1 mm to 5 cm, γ and k from 0.1 to 10, starts up to 1 m and any heading off
+/// p_1), sampled at 1 kHz and at 0.05 s, per case and period: the index changes only at a switch
+/// and then by +1, never at I = n; a `Reached` switch has |a| ≤ ε_I about the p_I it leaves, a
+/// `Crossed` one has the cart past p_I's y axis where it was before it at the previous sample
+/// (proved, proofs/sequencer.md §5); the bounds of Theorem 1 (proofs/sequencer.md §6) hold at every
+/// sample in its region (proved); and ◇ the cart arrives within the arrival tolerances by
+/// [`T_MAX_WIDE`].
+#[test]
+fn index_theorem_1_and_arrival_hold_on_the_wide_domain() {
+    let stats = core::cell::Cell::new((0_usize, 0_usize, 0.0_f64));
+    runner(WIDE_CASES)
+        .run(&wide_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("wide_valid_path is valid");
+            let n = path.len();
+            let (mut reached, mut crossed, mut t_last) = stats.get();
+            for h in H_WIDE {
+                let mut indices = vec![1];
+                let mut prev_along: Option<f64> = None;
+                let mut seq = Sequencer::new(path, config()).expect("the configuration is valid");
+                let mut q = case.start;
+                let mut j: u32 = 0;
+                let end = loop {
+                    let t = f64::from(j) * h;
+                    prop_assert!(t <= T_MAX_WIDE, "h = {h}: did not arrive by t = {t}");
+                    let before = seq;
+                    let step = seq.step(t, &q);
+                    let (old, new) = (before.index(), seq.index());
+                    match step.switch {
+                        None => prop_assert_eq!(new, old, "h = {}: moved at t = {}", h, t),
+                        Some(kind) => {
+                            prop_assert!(old < n && new == old + 1, "h = {h}: {old} → {new}");
+                            indices.push(new);
+                            let p_old = pose(&path, old);
+                            match kind {
+                                Switch::Reached => {
+                                    reached += 1;
+                                    let a = map_about(&q, &p_old).a.abs();
+                                    let eps = path.eps(old).expect("ε_I");
+                                    prop_assert!(a <= eps, "h = {h}: Reached at |a| = {a:e}");
+                                }
+                                Switch::Crossed => {
+                                    crossed += 1;
+                                    let leg = before.leg().expect("crossing needs a leg");
+                                    let along = leg.direction * error_frame(&q, &p_old).x_e;
+                                    prop_assert!(
+                                        along >= 0.0 && prev_along.is_some_and(|p| p < 0.0),
+                                        "h = {h}: Crossed without crossing at t = {t}"
+                                    );
+                                }
+                            }
+                        }
+                    }
+                    prev_along = seq
+                        .leg()
+                        .map(|leg| leg.direction * error_frame(&q, &leg.target).x_e);
+                    let z = map_about(&q, &pose(&path, new));
+                    check_theorem_1(seq.leg(), gains, &step, &z, path.eps(new).unwrap_or(0.0))?;
+                    if step.phase == Phase::Arrived {
+                        break (t, q);
+                    }
+                    q = q.advance(step.command, h);
+                    j += 1;
+                };
+                prop_assert_eq!(&indices, &(1..=n).collect::<Vec<_>>(), "h = {}", h);
+                check_arrived(&path, &end.1)?;
+                t_last = t_last.max(end.0);
+            }
+            stats.set((reached, crossed, t_last));
+            Ok(())
+        })
+        .unwrap();
+    let (reached, crossed, t_last) = stats.get();
+    eprintln!(
+        "wide domain: {reached} Reached and {crossed} Crossed switches, latest arrival {t_last:.1} s"
+    );
 }

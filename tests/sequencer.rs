@@ -885,6 +885,135 @@ fn each_switch_happens_once_when_a_is_within_eps() {
     });
 }
 
+/// The largest |x_e| about p_I at a located crossing event [m]: the event is located to 1e-12 s
+/// (src/sim.rs) at |v| ≤ 1 m/s, plus rounding of x_e (< 8ε·C at coordinates ≤ 8 m); 1e-9 m
+/// leaves a factor of several hundred, as in tests/simulator.rs.
+const CROSSING_X_TOL: f64 = 1e-9;
+
+/// A line p_1 = (0, 0, 0) (ε_1 = 1 m, so a start within it switches at t = 0) → p_2 = (L, 0, 0)
+/// → p_3 = (2L, 0, 0), L in [1.5, 3] m (`Path::new` needs L > ε_1), at speed v ≤ 0.8γL (its
+/// terminal gain condition), with the gains and ε_2 drawn, and a start up to 0.5 m off the
+/// line with any heading: with a small k the heading error decays slowly, and the cart reaches
+/// p_2's y axis either inside its neighbourhood or beside it, so both rules fire over the cases.
+fn line_with_offset_start()
+-> impl Strategy<Value = (Vec<Waypoint<f64>>, Pose<f64>, Gains<f64>, Pose<f64>)> {
+    (
+        1.5..=3.0_f64,
+        0.2..=1.0_f64,
+        log_uniform(1e-3..=5e-2),
+        log_uniform(0.1..=10.0),
+        prop_oneof![log_uniform(0.01..=0.1), log_uniform(0.1..=2.0)],
+        (0.0..=0.5_f64, -0.5..=0.5_f64, -PI..=PI),
+    )
+        .prop_map(|(l, v, eps_2, gamma, k, (x0, y0, th0))| {
+            // The terminal gain of `Path::new`: |v_2| below γ·L (here 0.8 of it).
+            let v = v.min(0.8 * gamma * l);
+            let waypoints = vec![
+                Waypoint::new(Pose::new(0.0, 0.0, 0.0), v, 1.0),
+                Waypoint::new(Pose::new(l, 0.0, 0.0), v, eps_2),
+            ];
+            let gains = Gains::new(gamma, k).expect("positive gains");
+            (
+                waypoints,
+                Pose::new(2.0 * l, 0.0, 0.0),
+                gains,
+                Pose::new(x0, y0, th0),
+            )
+        })
+}
+
+/// Checks proofs/sequencer.md §5: in continuous time (`sim::run_path`, RK4 with located events)
+/// the crossing rule never fires before the paper's rule would have. At every switch away from
+/// p_I (1 < I < n) of a run from an off-line start: if |a| ≤ ε_I at the switch pose it is the
+/// paper's rule, and at every recorded step of the leg before it the cart was before p_I's y axis
+/// (σ·x_e < 0: the crossing guard had not fired); otherwise it is the crossing rule, the cart is
+/// on p_I's y axis (|x_e| ≤ [`CROSSING_X_TOL`], plus h·γπ|y_e| when a feedback law's jump across
+/// the axis falls inside the RK4 step) beside p_I with (π/2)|y_e| ≈ |a| > ε_I, and at
+/// every recorded step of the leg before it |a| > ε_I (the paper's rule had not fired, and the
+/// cart crossed the axis outside the neighbourhood, where that rule never fires). Per case; over
+/// the cases both rules must have fired (a coverage guard).
+#[test]
+fn crossing_rule_never_fires_before_the_paper_s_rule_in_continuous_time() {
+    let kinds = core::cell::Cell::new((0_usize, 0_usize));
+    proptest!(trajectory_config(), |((waypoints, goal, gains, q0) in line_with_offset_start())| {
+        let path = Path::new(&waypoints, goal, &gains).expect("a valid line");
+        let seq = Sequencer::new(path, config()).expect("valid configuration");
+        let h = (path.eps(2).expect("ε_2") / (2.0 * waypoints[1].v)).min(H_FINE);
+        let settings = sordalen::sim::Settings {
+            duration: 120.0,
+            mode: sordalen::sim::Mode::Continuous { step: h },
+            noise: None,
+        };
+        let out = sordalen::sim::run_path(seq, q0, &settings).expect("the step is accepted");
+        let (mut reached, mut crossed) = kinds.get();
+        let mut leg_start = 0.0;
+        for r in &out.switches {
+            let old = r.to_index - 1;
+            let (p_old, eps) = (path.pose(old).expect("p_I"), path.eps(old).expect("ε_I"));
+            if old >= 2 {
+                let leg = path.leg(old).expect("leg I");
+                let before: Vec<_> = out
+                    .samples
+                    .iter()
+                    .filter(|s| s.index == old && s.t >= leg_start && s.t < r.t)
+                    .collect();
+                let e = error_frame(&r.pose, &p_old);
+                let a = circle::eval(&e).a;
+                if a.abs() <= eps {
+                    reached += 1;
+                    for s in &before {
+                        let along = leg.direction * error_frame(&s.pose, &p_old).x_e;
+                        prop_assert!(
+                            along < 0.0,
+                            "past p_{old}'s axis at t = {} before the paper's switch at t = {}",
+                            s.t,
+                            r.t
+                        );
+                    }
+                } else {
+                    crossed += 1;
+                    // In a feedback phase v = −γ b1 a·f (f ≤ 1) jumps by up to γπ|y_e| across
+                    // the axis, p_I's set 𝒟 (proofs/path-following.md §2): an RK4 step whose
+                    // stages straddle it is discontinuous in its length, and the located end
+                    // lies up to h·γπ|y_e| past the axis (simulator.md, Assumptions). On the
+                    // profile phases v does not depend on the pose and the field is continuous.
+                    let feedback = before.last().is_some_and(|s| {
+                        !matches!(s.phase, Phase::Transit | Phase::Overrun | Phase::StandStill)
+                    });
+                    let jump = if feedback {
+                        h * gains.gamma() * PI * e.y_e.abs()
+                    } else {
+                        0.0
+                    };
+                    prop_assert!(
+                        e.x_e.abs() <= CROSSING_X_TOL + jump,
+                        "a switch at |a| = {a:e} > ε = {eps} off the axis (x_e = {:e}, feedback {feedback})",
+                        e.x_e
+                    );
+                    prop_assert!(FRAC_PI_2 * e.y_e.abs() > eps, "|y_e| = {:e}", e.y_e);
+                    for s in &before {
+                        let a_s = map_about(&s.pose, &p_old).a.abs();
+                        prop_assert!(
+                            a_s > eps,
+                            "|a| = {a_s:e} ≤ ε at t = {} but the switch came at t = {} by crossing",
+                            s.t,
+                            r.t
+                        );
+                    }
+                }
+            }
+            leg_start = r.t;
+        }
+        kinds.set((reached, crossed));
+    });
+    let (reached, crossed) = kinds.get();
+    eprintln!("§5 continuous: {reached} switches by the paper's rule, {crossed} by crossing");
+    assert!(
+        reached > 0 && crossed > 0,
+        "not both rules exercised: {reached}, {crossed}"
+    );
+}
+
 // ---------------------------------------------------------------------------------------------
 // §6 Theorem 1.
 
@@ -1012,9 +1141,12 @@ const H_SWITCH: f64 = 1e-4;
 /// shifts the schedule by up to ~m·v_m|α(0)|/k: the premise "on the nominal arc" of §8 no longer
 /// holds. Leg 2 from exactly p_1 (heading mismatch 0) is nominal on every generated path; on
 /// straight paths every leg is.
-fn check_switch_speeds(path: Path<'_, f64>, only_first: bool) -> Result<usize, TestCaseError> {
+fn check_switch_speeds(
+    path: Path<'_, f64>,
+    only_first: bool,
+) -> Result<(usize, usize), TestCaseError> {
     let n = path.len();
-    let mut checked = 0;
+    let (mut checked, mut late_stops) = (0, 0);
     // ℓ of the current leg.
     let mut start_lead = 0.0_f64;
     run(path, first_pose(&path), H_SWITCH, T_MAX, true, |s| {
@@ -1026,22 +1158,34 @@ fn check_switch_speeds(path: Path<'_, f64>, only_first: bool) -> Result<usize, T
             start_lead = (leg.d.abs() - map_about(&s.q, &leg.target).a.abs()).max(0.0);
         }
         let old = s.before.index();
-        // Intermediate: away from p_i, 2 ≤ i ≤ n − 1, reached on the cubic of leg i.
-        // (On the overrun v⁻ = v_i, the cubic's end value.)
-        if old < 2
-            || (only_first && old > 2)
-            || !matches!(s.before.phase_at(s.t), Phase::Transit | Phase::Overrun)
-        {
+        // Intermediate: away from p_i, 2 ≤ i ≤ n − 1 (with `only_first`, i = 2).
+        if old < 2 || (only_first && old > 2) {
             return Ok(());
         }
         let leg = *s.before.leg().expect("leg i");
+        let new_leg = *s.after.leg().expect("leg i + 1");
+        // Outside §8 by its statement, and predictable from the path alone (see
+        // [`switch_speed_cases`]): a leg that is not a cubic (a rest-to-rest `Approach`), and a
+        // switch into the terminal law, which starts at −γ b1 a (1 − δ), v_{n−1} only at
+        // a = d_{n−1}.
         let Profile::Cubic { tau_f } = leg.profile else {
             return Ok(());
         };
-        let new_leg = *s.after.leg().expect("leg i + 1");
-        // The terminal law starts at −γ b1 a (1 − δ), which is v_{n−1} only at a = d_{n−1}: not
-        // a cubic start, outside §8.
         if matches!(new_leg.profile, Profile::Terminal { .. }) {
+            return Ok(());
+        }
+        // Reached on the cubic or the overrun (where v⁻ = v_i, the cubic's end value). The only
+        // other way is into a stop: the printed cubic can end at rest short of it (ERRATA.md
+        // §D1), the feedback law then brings the cart in, outside §8's premise "on time". Any
+        // other late switch fails here.
+        let phase = s.before.phase_at(s.t);
+        if !matches!(phase, Phase::Transit | Phase::Overrun) {
+            prop_assert!(
+                leg.v_next == 0.0,
+                "the switch from the moving p_{old} came in phase {phase:?} at t = {}",
+                s.t
+            );
+            late_stops += 1;
             return Ok(());
         }
         let v_minus = s
@@ -1081,6 +1225,45 @@ fn check_switch_speeds(path: Path<'_, f64>, only_first: bool) -> Result<usize, T
         checked += 1;
         Ok(())
     })?;
+    Ok((checked, late_stops))
+}
+
+/// The intermediate switches of `path` (with `only_first`, the one at p_2) that §8 covers by its
+/// statement: away from p_i at the end of a cubic leg i (not a rest-to-rest `Approach`) into a
+/// leg that is not the terminal law. Each is either checked by [`check_switch_speeds`] or, into a
+/// stop, reached late (ERRATA.md §D1); a run from p_1 reaches p_2 on time.
+fn switch_speed_cases(path: &Path<'_, f64>, only_first: bool) -> usize {
+    let last = if only_first {
+        2.min(path.len() - 1)
+    } else {
+        path.len() - 1
+    };
+    (2..=last)
+        .filter(|&i| {
+            let (leg, next) = (path.leg(i), path.leg(i + 1));
+            matches!(leg.map(|l| l.profile), Some(Profile::Cubic { .. }))
+                && !matches!(next.map(|l| l.profile), Some(Profile::Terminal { .. }))
+        })
+        .count()
+}
+
+/// Runs [`check_switch_speeds`] and asserts, per case, that every switch §8 covers
+/// ([`switch_speed_cases`]) was checked, except a late one into a stop after the first; returns
+/// how many were checked.
+fn check_every_switch_speed(path: Path<'_, f64>, only_first: bool) -> Result<usize, TestCaseError> {
+    let (checked, late_stops) = check_switch_speeds(path, only_first)?;
+    let covered = switch_speed_cases(&path, only_first);
+    prop_assert_eq!(
+        checked + late_stops,
+        covered,
+        "{} switches checked and {} late into a stop, of {} covered by §8",
+        checked,
+        late_stops,
+        covered
+    );
+    if only_first {
+        prop_assert_eq!(late_stops, 0, "the switch at p_2 from p_1 came late");
+    }
     Ok(checked)
 }
 
@@ -1091,29 +1274,32 @@ fn check_switch_speeds(path: Path<'_, f64>, only_first: bool) -> Result<usize, T
 /// Nominal runs at 10 kHz started exactly at p_1: the corridor (the switches at p_2, p_3, p_4; the
 /// one at p_5 enters the terminal law), the switch at p_2 of generated paths of lines and arcs,
 /// and every intermediate switch of generated straight paths (see `check_switch_speeds` for why
-/// not every switch of a curved path, and for the sampled-data and reversal allowances).
+/// not every switch of a curved path, and for the sampled-data and reversal allowances). Per
+/// case: every switch the statement covers ([`switch_speed_cases`], from the path alone) is
+/// checked, except one into a stop that the printed cubic reaches late (ERRATA.md §D1).
 #[test]
 fn speed_is_continuous_at_intermediate_switches() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
     let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
-    assert_eq!(check_switch_speeds(path, false).unwrap(), 3);
+    assert_eq!(check_every_switch_speed(path, false).unwrap(), 3);
 
-    // Lines and arcs: the switch at p_2.
+    // Lines and arcs: the switch at p_2; every case checks the one §8 covers, if its path has one.
     let checked = core::cell::Cell::new(0);
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
-        checked.set(checked.get() + check_switch_speeds(path, true)?);
+        checked.set(checked.get() + check_every_switch_speed(path, true)?);
     });
+    // A coverage guard over the cases (most paths have such a switch).
     assert!(
         checked.get() > 0,
         "no switch at p_2 on the cubic was checked"
     );
-    // Straight paths: every intermediate switch.
+    // Straight paths: every intermediate switch §8 covers, per case.
     checked.set(0);
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_line_path())| {
         let path = Path::new(&waypoints, goal, &gains).expect("valid_line_path is valid");
-        checked.set(checked.get() + check_switch_speeds(path, false)?);
+        checked.set(checked.get() + check_every_switch_speed(path, false)?);
     });
     assert!(
         checked.get() > 0,
