@@ -118,3 +118,43 @@ fn a_sequencer_has_only_its_paths_gains() {
         Err(PathError::TerminalGain { index: 3, .. })
     ));
 }
+
+/// Checks proofs/storage.md §1: the simulator (`sim::run_path`, sampled and continuous) runs a
+/// sequencer over an owned `Vec` to the same outcome, sample for sample, as over the borrowed
+/// slice: the corridor scenario.
+#[test]
+fn the_simulator_runs_every_storage_alike() {
+    use sordalen::sim::{Mode, Settings, run_path};
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/corridor.toml"
+    ))
+    .expect("the shipped corridor");
+    let scenario = sordalen::scenario::Scenario::from_toml(&text).expect("a valid scenario");
+    let path = scenario.path().expect("a path scenario");
+    let owned = OwnedPath::new(path.waypoints().to_vec(), path.goal(), &path.gains())
+        .expect("the same waypoints validate");
+    for mode in [
+        Mode::Sampled { period: 1e-3 },
+        Mode::Continuous { step: 1e-3 },
+    ] {
+        let settings = Settings {
+            mode,
+            ..scenario.settings()
+        };
+        let a = run_path(
+            Sequencer::new(path, Config::default()).expect("config"),
+            scenario.start(),
+            &settings,
+        )
+        .expect("a valid run");
+        let b = run_path(
+            OwnedSequencer::new(owned.clone(), Config::default()).expect("config"),
+            scenario.start(),
+            &settings,
+        )
+        .expect("a valid run");
+        assert!(a.arrival_time.is_some(), "{mode:?}: no arrival");
+        assert_eq!(a, b, "{mode:?}");
+    }
+}

@@ -18,9 +18,9 @@ use rand_distr::{Distribution, Normal};
 use crate::frame::error_frame;
 use crate::law::{ArrivalError, PointLaw};
 use crate::limits::{Limited, Limits};
-use crate::path::{Path, Waypoint};
+use crate::path::{Path, PathBase, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
-use crate::sequencer::{Config, Event, Phase, Sequencer};
+use crate::sequencer::{Config, Event, Phase, Sequencer, SequencerBase};
 
 /// Events are located to this accuracy in time \[s\].
 pub const EVENT_TIME_TOL: f64 = 1e-12;
@@ -273,7 +273,7 @@ trait Plant {
     fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Limited<f64>, usize, Phase, bool);
 }
 
-impl Plant for Sequencer<'_, f64> {
+impl<S: AsRef<[Waypoint<f64>]>> Plant for SequencerBase<S, f64> {
     fn command(&self, phase_time: f64, t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase) {
         let s = self.command_at(phase_time, t, q);
         (s.command, s.index, s.phase)
@@ -285,19 +285,19 @@ impl Plant for Sequencer<'_, f64> {
         !self.limits().is_none()
     }
     fn clock(&self, t: f64) -> f64 {
-        Sequencer::clock(self, t)
+        SequencerBase::clock(self, t)
     }
     fn guard(&self, t: f64, q: &Pose<f64>) -> Option<f64> {
-        Sequencer::guard(self, t, q)
+        SequencerBase::guard(self, t, q)
     }
     fn crossing_guard(&self, q: &Pose<f64>) -> Option<f64> {
-        Sequencer::crossing_guard(self, q)
+        SequencerBase::crossing_guard(self, q)
     }
     fn fire(&mut self, t: f64, q: &Pose<f64>) -> Event {
-        Sequencer::fire(self, t, q)
+        SequencerBase::fire(self, t, q)
     }
     fn next_breakpoint(&self, t: f64) -> Option<f64> {
-        Sequencer::next_breakpoint(self, t)
+        SequencerBase::next_breakpoint(self, t)
     }
     fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Limited<f64>, usize, Phase, bool) {
         let s = self.step(t, measured);
@@ -407,8 +407,8 @@ impl Plant for PointPlant {
 /// In continuous mode the step must resolve every ε-neighbourhood: near p_i the vector field turns
 /// at the rate |b2 v| ≤ π|v|/|a| (proofs/sequencer.md §6), so fixed-step RK4 is only meaningful with
 /// step·max(|v_{i−1}|, |v_i|) ≤ ε_i/2; a coarser step is rejected ([`SimError::StepTooCoarse`]).
-pub fn run_path(
-    seq: Sequencer<'_, f64>,
+pub fn run_path<S: AsRef<[Waypoint<f64>]>>(
+    seq: SequencerBase<S, f64>,
     start: Pose<f64>,
     settings: &Settings,
 ) -> Result<Outcome, SimError> {
@@ -439,7 +439,10 @@ pub fn run_path(
 
 /// The check of [`run_path`] on the continuous step: step·max(|v_{i−1}|, |v_i|) ≤ ε_i/2 for every
 /// intermediate waypoint i ([`SimError::StepTooCoarse`]); always `Ok` in sampled mode.
-pub fn check_step(path: &Path<'_, f64>, settings: &Settings) -> Result<(), SimError> {
+pub fn check_step<S: AsRef<[Waypoint<f64>]>>(
+    path: &PathBase<S, f64>,
+    settings: &Settings,
+) -> Result<(), SimError> {
     if let Mode::Continuous { step } = settings.mode {
         for i in 2..path.len() {
             let (Some(leg), Some(eps)) = (path.leg(i), path.eps(i)) else {

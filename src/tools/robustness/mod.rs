@@ -33,7 +33,7 @@ use crate::limits::Limits;
 use crate::path::{Path, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
 use crate::scenario::{Axis, MAX_LATENCY, Scenario, StartSpread, Sweep};
-use crate::sequencer::{Config, Phase, Sequencer};
+use crate::sequencer::{Config, Phase, Sequencer, SequencerBase};
 use crate::sim::local_origin;
 
 #[cfg(feature = "plot")]
@@ -302,7 +302,7 @@ trait Controller {
     fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, bool, bool, bool);
 }
 
-impl Controller for Sequencer<'_, f64> {
+impl<S: AsRef<[Waypoint<f64>]>> Controller for SequencerBase<S, f64> {
     fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Command<f64>, usize, bool, bool, bool) {
         let s = self.step(t, measured);
         (
