@@ -146,7 +146,7 @@ fn printed_eq_12_is_not_the_derivative_of_a() {
 }
 
 proptest! {
-    /// Checks proofs/circle-map.md §4: b1 is the derivative of the literal eq. (7)
+    /// Checks proofs/circle-map.md §2: b1 is the derivative of the literal eq. (7)
     /// along the first column (cos θ_e, sin θ_e, 0) of G(q_e), computed by dual
     /// numbers, within [`TOL_B1`]·|∇a|.
     #[test]
@@ -158,7 +158,7 @@ proptest! {
         prop_assert!(err <= TOL_B1, "b1 = {} vs ∂a = {} (error {err:e}·|∇a|) at {q_e:?}", z.b1, a.eps);
     }
 
-    /// Checks proofs/circle-map.md §4: b2 is minus the derivative of the literal
+    /// Checks proofs/circle-map.md §3: b2 is minus the derivative of the literal
     /// eq. (6) along the first column (cos θ_e, sin θ_e, 0) of G(q_e), computed by
     /// dual numbers, within [`TOL_B2`]·|∇θ_d| = [`TOL_B2`]·2/ρ.
     #[test]

@@ -64,7 +64,7 @@ fn start_near(goal: &Pose<f64>, r: f64, dir: f64, dth: f64) -> Pose<f64> {
     )
 }
 
-/// Checks proofs/point-arrival.md §1: `PointLaw::command` in a user's own Euler loop at 1 kHz
+/// Checks proofs/point-arrival.md §3: `PointLaw::command` in a user's own Euler loop at 1 kHz
 /// and at 50 Hz, from starts up to 2 m and 3 rad off, ends within 1e-6 m and 1e-6 rad of goals
 /// at the origin, at (2, 1), at (100, 50) and at two UTM-like positions, and commands below
 /// 1e-6 over the last 10 s of a 90 s run (exactly zero, measured).
@@ -139,7 +139,7 @@ fn raw_point_law_drifts_at_the_goal() {
 /// roundings (the norm, the quotient, the product) and a hypot of up to 1 ulp, 4 ulps.
 const SCALED_RAW_ULPS: f64 = 4.0;
 
-/// Checks proofs/point-arrival.md §1: inside the arrival distance the command is v = 0 and
+/// Checks proofs/point-arrival.md §2: inside the arrival distance the command is v = 0 and
 /// ω = −k·θ_e, exactly zero once |θ_e| ≤ the arrival heading; beyond NEAR_RADII arrival distances
 /// it is the raw law, and between them the final approach of noise.md §7 (v = −γ·x_e, ω = −k·θ_e
 /// near the axis, the raw law scaled by ρ/(NEAR_RADII·r) off it); and the arrival distance is √ε,

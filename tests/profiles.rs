@@ -651,7 +651,7 @@ fn a_cart_beside_a_stop_does_not_circle_it() {
 // ---------------------------------------------------------------------------------------------
 // §6 The printed rule stays selectable.
 
-/// Checks proofs/profiles.md §6: `profile_from = "waypoint"` with `terminal = "eq24"` in a
+/// Checks proofs/profiles.md §7: `profile_from = "waypoint"` with `terminal = "eq24"` in a
 /// scenario file gives `Config::paper()`, whose corridor run switches on the printed schedule:
 /// each leg lasts τ_f of eq. (20) less the ε-lag, at most (ε_{i−1} + ε_i)/|v_i|; the default rules
 /// switch at other times.

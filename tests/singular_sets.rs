@@ -505,10 +505,10 @@ fn b2_saturates_below_subnormal_distances() {
 /// about one f32 ulp of 3).
 const F32_TOL: f64 = 16.0 * f32::EPSILON as f64;
 
-/// Checks proofs/singular-sets.md §1: the conventions hold in f32 through the same generic
-/// code: the x_e axis (a = x_e, θ_d = 0, b1 = cos θ_e exactly), 𝒟 (θ_d = π, a = (π/2)|y_e|),
-/// the origin, ℰ reported as α = π, b2 saturating at −f32::MAX below subnormal distances, every
-/// output finite at the extremes; and at generic points the f32 map is within [`F32_TOL`] of
+/// Checks proofs/singular-sets.md §5: in f32, through the same generic code, every output is
+/// finite at the extremes and the conventions of §1–§4 hold: the x_e axis (a = x_e, θ_d = 0,
+/// b1 = cos θ_e exactly), 𝒟 (θ_d = π, a = (π/2)|y_e|), the origin, ℰ reported as α = π, b2
+/// saturating at −f32::MAX below subnormal distances; and at generic points the f32 map is within [`F32_TOL`] of
 /// the f64 map.
 #[test]
 fn f32_conventions_match_f64() {

@@ -197,6 +197,24 @@ fn every_test_names_its_proof() {
                 "tests/{}::{} is not cited by {proof}",
                 t.file, t.name
             ));
+            continue;
+        }
+        // The section the test names is the one whose table row cites it.
+        let text = read(&path);
+        let me = format!("{}::{}", t.file, t.name);
+        // A withdrawn claim's test names its entry: `§7 (Not claimed N2)`.
+        let entry = doc
+            .split_once("(Not claimed ")
+            .map(|(_, n)| n.chars().take_while(char::is_ascii_alphanumeric).collect::<String>());
+        let mut rows = rows_of_step(&text, &section);
+        if let Some(entry) = &entry {
+            rows.extend(rows_of_step(&text, entry));
+        }
+        if !rows.is_empty() && !rows.iter().any(|r| r.contains(&me)) {
+            problems.push(format!(
+                "tests/{}::{} names {proof} {section}, whose table rows do not cite it",
+                t.file, t.name
+            ));
         }
     }
     assert!(
@@ -204,6 +222,18 @@ fn every_test_names_its_proof() {
         "traceability problems:\n{}",
         problems.join("\n")
     );
+}
+
+/// The table rows of `text` whose Step cell lists `step` among its steps (`| §1, §2 ◇ |`).
+fn rows_of_step<'a>(text: &'a str, step: &str) -> Vec<&'a str> {
+    text.lines()
+        .filter(|l| {
+            l.strip_prefix("| ").is_some_and(|r| {
+                let cell = r.split('|').next().unwrap_or("");
+                cell.split([',', ' ']).any(|s| s.trim() == step)
+            })
+        })
+        .collect()
 }
 
 /// Checks proofs/README.md §index: every proof file is in the API docs: `src/proofs.rs` includes
