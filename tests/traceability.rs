@@ -203,9 +203,11 @@ fn every_test_names_its_proof() {
         let text = read(&path);
         let me = format!("{}::{}", t.file, t.name);
         // A withdrawn claim's test names its entry: `§7 (Not claimed N2)`.
-        let entry = doc
-            .split_once("(Not claimed ")
-            .map(|(_, n)| n.chars().take_while(char::is_ascii_alphanumeric).collect::<String>());
+        let entry = doc.split_once("(Not claimed ").map(|(_, n)| {
+            n.chars()
+                .take_while(char::is_ascii_alphanumeric)
+                .collect::<String>()
+        });
         let mut rows = rows_of_step(&text, &section);
         if let Some(entry) = &entry {
             rows.extend(rows_of_step(&text, entry));
