@@ -850,12 +850,15 @@ fn no_waypoint_is_skipped_at_coarse_rates() {
 }
 
 /// The configuration of the trajectory-level properties: [`TRAJECTORY_CASES`] cases, or
-/// `PROPTEST_CASES` when set (`ProptestConfig::with_cases` alone would ignore it).
+/// `PROPTEST_CASES` when set (`ProptestConfig::with_cases` alone would ignore it), seeded and
+/// printing its seed (`common::seeded`).
 fn trajectory_config() -> ProptestConfig {
     let cases = std::env::var("PROPTEST_CASES")
         .ok()
         .and_then(|c| c.parse().ok());
-    ProptestConfig::with_cases(cases.unwrap_or(TRAJECTORY_CASES))
+    common::seeded(ProptestConfig::with_cases(
+        cases.unwrap_or(TRAJECTORY_CASES),
+    ))
 }
 
 /// Checks proofs/sequencer.md §5: at 1 kHz every switch is the paper's, `Switch::Reached` with
