@@ -1402,10 +1402,10 @@ fn largest_move_back(path: Path<'_, f64>, gains: Gains<f64>, q0: Pose<f64>, h: f
     let mut leg: Option<(f64, bool, f64)> = None;
     let mut worst = f64::NEG_INFINITY;
     let end = sampled(path, gains, q0, h, |s| {
-        if s.step.switch.is_some() {
-            if let Some((_, true, fall)) = leg.take() {
-                worst = worst.max(fall);
-            }
+        if s.step.switch.is_some()
+            && let Some((_, true, fall)) = leg.take()
+        {
+            worst = worst.max(fall);
         }
         let i = s.after.index();
         if i < 2 || matches!(s.step.phase, Phase::Align | Phase::Arrived) {
@@ -1516,11 +1516,11 @@ const WIDE_CASES: u32 = 64;
 const H_WIDE: [f64; 2] = [H_FINE, 0.05];
 
 /// The simulated time after which a wide-domain run that has not arrived fails [s]. Derived as
-/// [`T_MAX`] for the wide domain: the Start phase from ≤ (π/2)·1 m to ε_1 ≥ 1e-4 m at the rate
-/// ≥ γ ≥ 0.1 after 1/λ = 1 s: < 100 s; each of ≤ 11 intermediate legs < dwell 2 s + τ_f ≤ 60 s
-/// + ℑ 1 s + a feedback tail ln(4.7/1e-4)/0.1 < 110 s: < 175 s; the terminal leg at the rate
-/// ≥ |v_{n−1}|/|d_{n−1}| ≥ 0.04/3 s⁻¹ (|v_{n−1}| ≥ min(0.1, 0.8·γ·L) ≥ 0.04) from 3 m to 1.5e-8 m:
-/// < 1440 s. 4000 s covers the sum (3465 s).
+/// [`T_MAX`] for the wide domain. The Start phase, from |a| ≤ (π/2)·1 m to ε_1 ≥ 1e-4 m at the
+/// rate γ ≥ 0.1 after 1/λ = 1 s: < 100 s. Each of at most 11 intermediate legs: a dwell of 2 s,
+/// τ_f ≤ 60 s, ℑ = 1 s and a feedback tail ln(4.7/1e-4)/0.1 < 110 s, so < 175 s. The terminal leg,
+/// at the rate |v_{n−1}|/|d_{n−1}| ≥ 0.04/3 s⁻¹ (|v_{n−1}| ≥ min(0.1, 0.8·γ·L) ≥ 0.04), from 3 m
+/// to 1.5e-8 m: < 1440 s. 4000 s covers the sum (3465 s).
 const T_MAX_WIDE: f64 = 4000.0;
 
 /// Checks proofs/path-following.md §1: on the wide domain ([`wide_path_near_start`]: up to 12
