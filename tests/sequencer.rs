@@ -1021,6 +1021,63 @@ fn crossing_rule_never_fires_before_the_paper_s_rule_in_continuous_time() {
     );
 }
 
+/// Checks proofs/sequencer.md §5 (the case kept in the regression file): on the line of
+/// [`line_with_offset_start`] with L = 1.5 m, v = 0.586 m/s, ε_2 = 5 cm, γ = 1, k = 0.106, from
+/// (0, 0.307, 2.638), the cart reaches p_2's y axis beside it in a feedback phase, and the
+/// crossing rule fires there with |a| > ε_2; the located pose lies past the axis by more than the
+/// event tolerance [`CROSSING_X_TOL`] (the first draw of the continuous-time property asked for
+/// that and failed here) but within the derived h·γπ|y_e| of an RK4 step across the law's jump.
+#[test]
+fn crossing_in_a_feedback_phase_is_located_within_one_step_of_the_jump() {
+    let v = 0.585_775_613_206_616_6;
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), v, 1.0),
+        Waypoint::new(Pose::new(1.5, 0.0, 0.0), v, 0.050_000_000_000_000_01),
+    ];
+    let gains = Gains::new(1.0, 0.105_950_122_771_529_74).expect("valid gains");
+    let path = Path::new(&waypoints, Pose::new(3.0, 0.0, 0.0), &gains).expect("a valid line");
+    let q0 = Pose::new(0.0, 0.306_937_994_110_521_3, 2.638_336_013_025_231_4);
+    let h = H_FINE;
+    let settings = sordalen::sim::Settings {
+        duration: 120.0,
+        mode: sordalen::sim::Mode::Continuous { step: h },
+        noise: None,
+    };
+    let seq = Sequencer::new(path, gains, config()).expect("valid configuration");
+    let out = sordalen::sim::run_path(seq, q0, &settings).expect("the step is accepted");
+    let to_3 = out
+        .switches
+        .iter()
+        .find(|r| r.to_index == 3)
+        .expect("a switch away from p_2");
+    let p_2 = path.pose(2).expect("p_2");
+    let e = error_frame(&to_3.pose, &p_2);
+    let a = circle::eval(&e).a;
+    let phase = out
+        .samples
+        .iter()
+        .rev()
+        .find(|s| s.t < to_3.t)
+        .expect("a step before the switch")
+        .phase;
+    assert!(
+        !matches!(phase, Phase::Transit | Phase::Overrun),
+        "crossed in {phase:?}"
+    );
+    assert!(a.abs() > 0.05, "|a| = {a}: reached, not crossed");
+    let jump = h * gains.gamma() * PI * e.y_e.abs();
+    assert!(
+        e.x_e.abs() > CROSSING_X_TOL && e.x_e.abs() <= CROSSING_X_TOL + jump,
+        "x_e = {:e} at the switch, h·γπ|y_e| = {jump:e}",
+        e.x_e
+    );
+    eprintln!(
+        "crossing in {phase:?}: x_e = {:e} m past the axis, |y_e| = {:.3} m, h·γπ|y_e| = {jump:e} m",
+        e.x_e,
+        e.y_e.abs()
+    );
+}
+
 // ---------------------------------------------------------------------------------------------
 // §6 Theorem 1.
 
