@@ -107,6 +107,18 @@ fn sampled<'a>(
     gains: Gains<f64>,
     q0: Pose<f64>,
     h: f64,
+    visit: impl FnMut(&Visit<'_, 'a>) -> Result<(), TestCaseError>,
+) -> Result<End, TestCaseError> {
+    sampled_until(path, gains, q0, h, T_MAX, visit)
+}
+
+/// [`sampled`] with `t_max` in place of [`T_MAX`].
+fn sampled_until<'a>(
+    path: Path<'a, f64>,
+    gains: Gains<f64>,
+    q0: Pose<f64>,
+    h: f64,
+    t_max: f64,
     mut visit: impl FnMut(&Visit<'_, 'a>) -> Result<(), TestCaseError>,
 ) -> Result<End, TestCaseError> {
     let mut seq =
@@ -115,7 +127,7 @@ fn sampled<'a>(
     let mut j: u32 = 0;
     loop {
         let t = f64::from(j) * h;
-        if t > T_MAX {
+        if t > t_max {
             return Ok(End {
                 arrived: false,
                 t,
@@ -464,6 +476,10 @@ struct LegDeviation {
     geometric_ratio: f64,
     /// The coordinate scale C [m].
     scale: f64,
+    /// Whether the leg was entered by the paper's switch (`Switch::Reached`, |a| ≤ ε_{i−1} about
+    /// p_{i−1}), not by the crossing rule (sampled runs; continuous ones are all the paper's
+    /// here, checked by §2).
+    reached: bool,
 }
 
 /// Per-leg deviation statistics of a sampled run at period `h`.
@@ -472,15 +488,17 @@ fn sampled_deviations(
     gains: Gains<f64>,
     q0: Pose<f64>,
     h: f64,
+    t_max: f64,
 ) -> Result<Vec<LegDeviation>, TestCaseError> {
     let mut legs: Vec<LegDeviation> = Vec::new();
     let mut integral = 0.0;
-    let end = sampled(path, gains, q0, h, |s| {
+    let end = sampled_until(path, gains, q0, h, t_max, |s| {
         let i = s.after.index();
         if s.step.switch.is_some() {
             legs.push(LegDeviation {
                 index: i,
                 alpha0: s.step.alpha,
+                reached: s.step.switch == Some(Switch::Reached),
                 ..LegDeviation::default()
             });
             integral = 0.0;
@@ -519,6 +537,7 @@ fn continuous_deviations(
             LegDeviation {
                 index: r.to_index,
                 alpha0,
+                reached: true,
                 ..LegDeviation::default()
             }
         })
@@ -602,7 +621,7 @@ fn deviation_bound_of_eq_27_holds() {
                 );
             }
             let (mut legs, mut off_profile, mut worst, mut worst_geo) = stats.get();
-            let sampled_legs = sampled_deviations(path, *gains, case.start, H_FINE)?;
+            let sampled_legs = sampled_deviations(path, *gains, case.start, H_FINE, T_MAX)?;
             for dev in &sampled_legs {
                 let (bound, within) = deviation_bound(&path, k, dev, (k * H_FINE).exp());
                 prop_assert!(
@@ -1600,5 +1619,50 @@ fn index_theorem_1_and_arrival_hold_on_the_wide_domain() {
     let (reached, crossed, t_last) = stats.get();
     eprintln!(
         "wide domain: {reached} Reached and {crossed} Crossed switches, latest arrival {t_last:.1} s"
+    );
+}
+
+/// Checks proofs/path-following.md §3: ◇ on the wide domain ([`wide_path_near_start`]), sampled
+/// at 1 kHz, the distance from its nominal arc of every leg entered by the paper's switch
+/// (`Switch::Reached`) stays ≤ V|α(0)|/k·e^{kh} + ε_{i−1} (V = sup |v| on the leg), per case, as on
+/// the default domain; the run arrives by [`T_MAX_WIDE`]. A leg entered by the crossing rule
+/// starts wherever the cart crossed p_{i−1}'s y axis, not within ε_{i−1} of p_{i−1}, which the
+/// bound assumes: such legs are counted, not checked (the first deep run failed on one, entered
+/// 0.77 m beside p_2 after an approach at 6 m/s, kept in the regression file). (The
+/// continuous runs of the default property are not repeated here: at ε_i = 0.1 mm the step that
+/// `run_path` accepts makes a 4000 s run exceed its step limit.) The geometric step of eq. (27)
+/// is reported, not asserted: it fails by far more here (proofs/ERRATA.md §E6).
+#[test]
+fn deviation_bound_of_eq_27_holds_on_the_wide_domain() {
+    let worst = core::cell::Cell::new((0_usize, 0_usize, 0.0_f64, 0.0_f64));
+    runner(WIDE_CASES)
+        .run(&wide_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("wide_valid_path is valid");
+            let k = gains.k();
+            let (mut legs, mut crossed_legs, mut ratio, mut geo) = worst.get();
+            for dev in &sampled_deviations(path, *gains, case.start, H_FINE, T_MAX_WIDE)? {
+                if !dev.reached {
+                    crossed_legs += 1;
+                    continue;
+                }
+                let (bound, _) = deviation_bound(&path, k, dev, (k * H_FINE).exp());
+                prop_assert!(
+                    dev.deviation <= bound,
+                    "leg {} deviates {:e} > bound {bound:e} ({dev:?})",
+                    dev.index,
+                    dev.deviation
+                );
+                legs += 1;
+                ratio = ratio.max(dev.deviation / bound);
+                geo = geo.max(dev.geometric_ratio);
+            }
+            worst.set((legs, crossed_legs, ratio, geo));
+            Ok(())
+        })
+        .unwrap();
+    let (legs, crossed_legs, ratio, geo) = worst.get();
+    eprintln!(
+        "§3 wide domain: {legs} legs entered by Reached ({crossed_legs} by Crossed, not checked), worst deviation/bound {ratio:.6}, worst deviation/(∫|v sin α| + ε) {geo:.1}"
     );
 }
