@@ -106,6 +106,17 @@ fn sampled<'a>(
     path: Path<'a, f64>,
     q0: Pose<f64>,
     h: f64,
+    visit: impl FnMut(&Visit<'_, 'a>) -> Result<(), TestCaseError>,
+) -> Result<End, TestCaseError> {
+    sampled_until(path, q0, h, T_MAX, visit)
+}
+
+/// [`sampled`] with `t_max` in place of [`T_MAX`].
+fn sampled_until<'a>(
+    path: Path<'a, f64>,
+    q0: Pose<f64>,
+    h: f64,
+    t_max: f64,
     mut visit: impl FnMut(&Visit<'_, 'a>) -> Result<(), TestCaseError>,
 ) -> Result<End, TestCaseError> {
     let mut seq = Sequencer::new(path, config()).expect("the default configuration is valid");
@@ -113,7 +124,7 @@ fn sampled<'a>(
     let mut j: u32 = 0;
     loop {
         let t = f64::from(j) * h;
-        if t > T_MAX {
+        if t > t_max {
             return Ok(End {
                 arrived: false,
                 t,
@@ -462,6 +473,10 @@ struct LegDeviation {
     geometric_ratio: f64,
     /// The coordinate scale C [m].
     scale: f64,
+    /// Whether the leg was entered by the paper's switch (`Switch::Reached`, |a| ≤ ε_{i−1} about
+    /// p_{i−1}), not by the crossing rule (sampled runs; continuous ones are all the paper's
+    /// here, checked by §2).
+    reached: bool,
 }
 
 /// Per-leg deviation statistics of a sampled run at period `h`.
@@ -469,15 +484,17 @@ fn sampled_deviations(
     path: Path<'_, f64>,
     q0: Pose<f64>,
     h: f64,
+    t_max: f64,
 ) -> Result<Vec<LegDeviation>, TestCaseError> {
     let mut legs: Vec<LegDeviation> = Vec::new();
     let mut integral = 0.0;
-    let end = sampled(path, q0, h, |s| {
+    let end = sampled_until(path, q0, h, t_max, |s| {
         let i = s.after.index();
         if s.step.switch.is_some() {
             legs.push(LegDeviation {
                 index: i,
                 alpha0: s.step.alpha,
+                reached: s.step.switch == Some(Switch::Reached),
                 ..LegDeviation::default()
             });
             integral = 0.0;
@@ -512,6 +529,7 @@ fn continuous_deviations(path: Path<'_, f64>, q0: Pose<f64>) -> Vec<LegDeviation
             LegDeviation {
                 index: r.to_index,
                 alpha0,
+                reached: true,
                 ..LegDeviation::default()
             }
         })
@@ -595,7 +613,7 @@ fn deviation_bound_of_eq_27_holds() {
                 );
             }
             let (mut legs, mut off_profile, mut worst, mut worst_geo) = stats.get();
-            let sampled_legs = sampled_deviations(path, case.start, H_FINE)?;
+            let sampled_legs = sampled_deviations(path, case.start, H_FINE, T_MAX)?;
             for dev in &sampled_legs {
                 let (bound, within) = deviation_bound(&path, k, dev, (k * H_FINE).exp());
                 prop_assert!(
@@ -1393,10 +1411,10 @@ fn largest_move_back(path: Path<'_, f64>, q0: Pose<f64>, h: f64) -> f64 {
     let mut leg: Option<(f64, bool, f64)> = None;
     let mut worst = f64::NEG_INFINITY;
     let end = sampled(path, q0, h, |s| {
-        if s.step.switch.is_some() {
-            if let Some((_, true, fall)) = leg.take() {
-                worst = worst.max(fall);
-            }
+        if s.step.switch.is_some()
+            && let Some((_, true, fall)) = leg.take()
+        {
+            worst = worst.max(fall);
         }
         let i = s.after.index();
         if i < 2 || matches!(s.step.phase, Phase::Align | Phase::Arrived) {
@@ -1507,11 +1525,11 @@ const WIDE_CASES: u32 = 64;
 const H_WIDE: [f64; 2] = [H_FINE, 0.05];
 
 /// The simulated time after which a wide-domain run that has not arrived fails [s]. Derived as
-/// [`T_MAX`] for the wide domain: the Start phase from ≤ (π/2)·1 m to ε_1 ≥ 1e-4 m at the rate
-/// ≥ γ ≥ 0.1 after 1/λ = 1 s: < 100 s; each of ≤ 11 intermediate legs < dwell 2 s + τ_f ≤ 60 s
-/// + ℑ 1 s + a feedback tail ln(4.7/1e-4)/0.1 < 110 s: < 175 s; the terminal leg at the rate
-/// ≥ |v_{n−1}|/|d_{n−1}| ≥ 0.04/3 s⁻¹ (|v_{n−1}| ≥ min(0.1, 0.8·γ·L) ≥ 0.04) from 3 m to 1.5e-8 m:
-/// < 1440 s. 4000 s covers the sum (3465 s).
+/// [`T_MAX`] for the wide domain. The Start phase, from |a| ≤ (π/2)·1 m to ε_1 ≥ 1e-4 m at the
+/// rate γ ≥ 0.1 after 1/λ = 1 s: < 100 s. Each of at most 11 intermediate legs: a dwell of 2 s,
+/// τ_f ≤ 60 s, ℑ = 1 s and a feedback tail ln(4.7/1e-4)/0.1 < 110 s, so < 175 s. The terminal leg,
+/// at the rate |v_{n−1}|/|d_{n−1}| ≥ 0.04/3 s⁻¹ (|v_{n−1}| ≥ min(0.1, 0.8·γ·L) ≥ 0.04), from 3 m
+/// to 1.5e-8 m: < 1440 s. 4000 s covers the sum (3465 s).
 const T_MAX_WIDE: f64 = 4000.0;
 
 /// Checks proofs/path-following.md §1: on the wide domain ([`wide_path_near_start`]: up to 12
@@ -1590,5 +1608,50 @@ fn index_theorem_1_and_arrival_hold_on_the_wide_domain() {
     let (reached, crossed, t_last) = stats.get();
     eprintln!(
         "wide domain: {reached} Reached and {crossed} Crossed switches, latest arrival {t_last:.1} s"
+    );
+}
+
+/// Checks proofs/path-following.md §3: ◇ on the wide domain ([`wide_path_near_start`]), sampled
+/// at 1 kHz, the distance from its nominal arc of every leg entered by the paper's switch
+/// (`Switch::Reached`) stays ≤ V|α(0)|/k·e^{kh} + ε_{i−1} (V = sup |v| on the leg), per case, as on
+/// the default domain; the run arrives by [`T_MAX_WIDE`]. A leg entered by the crossing rule
+/// starts wherever the cart crossed p_{i−1}'s y axis, not within ε_{i−1} of p_{i−1}, which the
+/// bound assumes: such legs are counted, not checked (the first deep run failed on one, entered
+/// 0.77 m beside p_2 after an approach at 6 m/s, kept in the regression file). (The
+/// continuous runs of the default property are not repeated here: at ε_i = 0.1 mm the step that
+/// `run_path` accepts makes a 4000 s run exceed its step limit.) The geometric step of eq. (27)
+/// is reported, not asserted: it fails by far more here (proofs/ERRATA.md §E6).
+#[test]
+fn deviation_bound_of_eq_27_holds_on_the_wide_domain() {
+    let worst = core::cell::Cell::new((0_usize, 0_usize, 0.0_f64, 0.0_f64));
+    runner(WIDE_CASES)
+        .run(&wide_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("wide_valid_path is valid");
+            let k = gains.k();
+            let (mut legs, mut crossed_legs, mut ratio, mut geo) = worst.get();
+            for dev in &sampled_deviations(path, case.start, H_FINE, T_MAX_WIDE)? {
+                if !dev.reached {
+                    crossed_legs += 1;
+                    continue;
+                }
+                let (bound, _) = deviation_bound(&path, k, dev, (k * H_FINE).exp());
+                prop_assert!(
+                    dev.deviation <= bound,
+                    "leg {} deviates {:e} > bound {bound:e} ({dev:?})",
+                    dev.index,
+                    dev.deviation
+                );
+                legs += 1;
+                ratio = ratio.max(dev.deviation / bound);
+                geo = geo.max(dev.geometric_ratio);
+            }
+            worst.set((legs, crossed_legs, ratio, geo));
+            Ok(())
+        })
+        .unwrap();
+    let (legs, crossed_legs, ratio, geo) = worst.get();
+    eprintln!(
+        "§3 wide domain: {legs} legs entered by Reached ({crossed_legs} by Crossed, not checked), worst deviation/bound {ratio:.6}, worst deviation/(∫|v sin α| + ε) {geo:.1}"
     );
 }
