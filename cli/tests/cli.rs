@@ -221,7 +221,11 @@ fn config(cases: u32) -> ProptestConfig {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(cases);
-    ProptestConfig::with_cases(cases)
+    ProptestConfig {
+        // Failures are kept beside this file (cli.proptest-regressions), as `proptest!` does.
+        source_file: Some(file!()),
+        ..ProptestConfig::with_cases(cases)
+    }
 }
 
 // -------------------------------------------------------------------------------------------
@@ -1699,10 +1703,52 @@ fn check_accepts_exactly_what_simulate_runs() {
     );
 }
 
+/// Checks proofs/cli.md §8: a route whose pose sits at the plot's limit (q_1 at y = 1e12, a
+/// draw of the mutation property) plans waypoints just beyond it; the run succeeds and stays near
+/// the start, and the figure is refused with an error naming the waypoint, not drawn and not a
+/// panic. `check` and `simulate` then exit 2 alike (F2).
+#[test]
+fn a_route_planned_beyond_the_plot_limit_is_refused_by_the_figure() {
+    let text = shipped("route_dubins").replace(
+        "pose = [4.0, 2.0, 1.5707963267948966]",
+        "pose = [4.0, 1e12, 1.5707963267948966]",
+    );
+    let scenario = Scenario::from_toml(&text).expect("the route plans");
+    let limit = sordalen::plot::LIMIT;
+    assert!(scenario.poses().iter().any(|p| p.y.abs() > limit));
+    let outcome = scenario.run().expect("the run is valid");
+    assert!(outcome.samples.iter().all(|s| s.pose.y.abs() < limit));
+    let runs = [sordalen::plot::Run {
+        label: "route",
+        outcome: &outcome,
+    }];
+    let err = sordalen::plot::path_svg("route", &scenario.poses(), &runs)
+        .expect_err("a waypoint beyond the limit cannot be drawn");
+    assert!(err.to_string().contains("waypoint y = "), "{err}");
+    let dir = tempdir();
+    let file = dir.path().join("beyond.toml");
+    fs::write(&file, &text).expect("write the scenario");
+    let out_dir = dir.path().join("out");
+    for args in [vec!["check"], vec!["simulate", "--out"]] {
+        let mut cmd = Command::new(BIN);
+        cmd.arg(args[0]).arg(&file);
+        if args.len() > 1 {
+            cmd.arg(args[1]).arg(&out_dir);
+        }
+        let out = cmd.output().expect("run the binary");
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {out:?}");
+    }
+    assert!(
+        !out_dir.exists(),
+        "simulate wrote output for an undrawable run"
+    );
+}
+
 /// Checks proofs/cli.md §8: the library half, over more mutants. Whenever `Scenario::from_toml`
 /// accepts a numerically mutated shipped scenario, `Scenario::run` either succeeds or reports
 /// that the run left the bounds of the proofs (no setting the simulator rejects gets through
-/// validation); a successful run is finite and draws unless a value is beyond the plot's ±1e12;
+/// validation); a successful run is finite and draws unless a sample or waypoint is beyond the
+/// plot's ±1e12;
 /// and a point run that arrives stayed inside |v| ≤ γ√(1 + π²/4)|a(0)| (proofs/closed-loop.md §4).
 #[test]
 fn every_accepted_scenario_runs_or_leaves_the_bounds() {
@@ -1741,11 +1787,16 @@ fn every_accepted_scenario_runs_or_leaves_the_bounds() {
                 }
             };
             let limit = sordalen::plot::LIMIT;
+            // The figures draw the samples and the waypoints (a route's planned waypoints can
+            // pass a route pose at the limit by the curve's turns).
             let beyond = outcome.samples.iter().any(|s| {
                 [s.t, s.pose.x, s.pose.y, s.command.v, s.command.omega]
                     .iter()
                     .any(|x| !x.is_finite() || x.abs() > limit)
-            });
+            }) || scenario
+                .poses()
+                .iter()
+                .any(|p| p.x.abs() > limit || p.y.abs() > limit);
             let runs = [sordalen::plot::Run {
                 label: "mutant",
                 outcome: &outcome,
