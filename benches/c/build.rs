@@ -12,7 +12,7 @@ fn main() {
     match build.try_compile("sordalen_point_step") {
         Ok(()) => println!("cargo::rustc-link-lib=m"),
         Err(e) => {
-            println!("cargo::warning=no C compiler for point_step.c ({e}); the C bench is skipped");
+            println!("cargo::warning=point_step.c not compiled ({e}); the C bench is skipped");
             println!("cargo::rustc-cfg=no_c_point_step");
         }
     }

@@ -85,7 +85,7 @@ fn main() {
         });
     }
     #[cfg(no_c_point_step)]
-    println!("c/point_step: skipped, no C compiler was found when this bench was built");
+    println!("c/point_step: skipped, point_step.c was not compiled when this bench was built");
 
     let mut c = Criterion::default().configure_from_args();
     for kernel in &mut kernels {
