@@ -221,8 +221,16 @@ fn every_command_is_the_printed_law_of_its_phase() {
         let p1 = s.pose(1).expect("p_1");
         seen |= check_run(*s, p1).unwrap_or_else(|e| panic!("{e}"));
     }
-    // The late start of proofs/simulator.md §2: 0.5 m ahead of p_1, heading −2 rad.
-    seen |= check_run(late, Pose::new(0.5, 0.0, -2.0)).unwrap_or_else(|e| panic!("{e}"));
+    // The late start of proofs/simulator.md §2, 0.5 m ahead of p_1 heading −2 rad, passes p_2 in
+    // the overrun; from p_1 heading ±2 rad the cart is still short of p_2 after τ_f + ℑ and
+    // enters the feedback phase.
+    for start in [
+        Pose::new(0.5, 0.0, -2.0),
+        Pose::new(0.0, 0.0, 2.0),
+        Pose::new(0.0, 0.0, -2.0),
+    ] {
+        seen |= check_run(late, start).unwrap_or_else(|e| panic!("{e}"));
+    }
     for phase in [
         Phase::Start,
         Phase::Transit,
