@@ -261,8 +261,9 @@ fn dop853(tol: f64) -> impl OrdinaryNumericalMethod<f64, State> + Interpolation<
         .max_steps(10_000_000)
 }
 
-/// y(t_f) of the mode `rhs` from (t_0, y_0): the end point of a DOP853 solve.
-fn integrate(rhs: &ModeRhs<'_>, t0: f64, y0: &State, tf: f64, tol: f64) -> State {
+/// y(t_f) of the mode `rhs` (the crate's or the transcription's) from (t_0, y_0): the end point
+/// of a DOP853 solve.
+fn integrate<R: ODE<f64, State>>(rhs: &R, t0: f64, y0: &State, tf: f64, tol: f64) -> State {
     let sol = solve_ode(&mut dop853(tol), rhs, t0, tf, y0, &mut DefaultSolout::new())
         .expect("DOP853 integrates one mode");
     *sol.y.last().expect("a solve records its end point")
@@ -560,13 +561,6 @@ impl Solout<f64, State> for LiteralBracket<'_> {
     }
 }
 
-/// y(t_f) of one mode of the transcription from (t_0, y_0) with DOP853.
-fn integrate_literal(rhs: &LiteralRhs<'_>, t0: f64, y0: &State, tf: f64, tol: f64) -> State {
-    let sol = solve_ode(&mut dop853(tol), rhs, t0, tf, y0, &mut DefaultSolout::new())
-        .expect("DOP853 integrates one mode");
-    *sol.y.last().expect("a solve records its end point")
-}
-
 /// The transcription integrated with DOP853 at rtol = atol = `tol` from `start` to `t_end`, event
 /// by event as [`reference`] does (bisection on the re-integrated state to 1e-14 relative); the
 /// events are labelled with the crate's [`Event`] names for the comparison.
@@ -627,10 +621,10 @@ fn literal_reference(
             }
             continue;
         };
-        let (mut lo, mut hi, mut y_hi) = (t_a, t_b, integrate_literal(&rhs, t_a, &y_a, t_b, tol));
+        let (mut lo, mut hi, mut y_hi) = (t_a, t_b, integrate(&rhs, t_a, &y_a, t_b, tol));
         while hi - lo > 1e-14 * hi.max(1.0) {
             let mid = 0.5 * (lo + hi);
-            let y_mid = integrate_literal(&rhs, t_a, &y_a, mid, tol);
+            let y_mid = integrate(&rhs, t_a, &y_a, mid, tol);
             if lit.guard(mode, &pose_of(&y_mid)).is_some_and(|g| g > 0.0) {
                 lo = mid;
             } else {

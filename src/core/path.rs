@@ -258,7 +258,7 @@ pub struct Leg<T> {
 pub struct PathBase<S, T> {
     waypoints: S,
     goal: Pose<T>,
-    gains: Gains<T>,
+    pub(crate) gains: Gains<T>,
 }
 
 /// A path that borrows its waypoints and allocates nothing.

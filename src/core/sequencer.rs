@@ -209,9 +209,8 @@ pub struct Step<T> {
 /// Proof: [`proofs::sequencer`](crate::proofs::sequencer) (Section III; the default rules [`proofs::profiles`](crate::proofs::profiles); noise [`proofs::noise`](crate::proofs::noise)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SequencerBase<S, T> {
+    /// The path, and with it the gains it was validated for: their only source.
     path: PathBase<S, T>,
-    /// The path's gains, copied: the path is their only source.
-    gains: Gains<T>,
     config: Config<T>,
     /// The arrival distance in use: `config.arrival_distance`, or the floor of p_n if larger.
     arrival_distance: T,
@@ -311,7 +310,6 @@ pub type OwnedSequencer<T> = SequencerBase<alloc::vec::Vec<Waypoint<T>>, T>;
 impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// The sequencer at I = 1, t = 0, driving `path` with the gains it was validated for.
     pub fn new(path: PathBase<S, T>, config: Config<T>) -> Result<Self, ConfigError> {
-        let gains = path.gains();
         let check = |field: &'static str, value: T, ok: bool, range: &'static str| {
             if value.is_finite() && ok {
                 Ok(())
@@ -353,7 +351,6 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         let frame = Frame::new(path.pose(1).unwrap_or(path.goal()));
         let mut seq = Self {
             path,
-            gains,
             config,
             arrival_distance,
             index: 1,
@@ -444,7 +441,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// The gains.
     #[must_use]
     pub fn gains(&self) -> &Gains<T> {
-        &self.gains
+        &self.path.gains
     }
 
     /// The configuration.
@@ -622,7 +619,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             // Along p_n's axis, towards its y axis, heading onto θ_n: no use of the direction of
             // the measured error, which is noise this close (proofs/noise.md §5).
             step.command = Command {
-                v: -(self.gains.gamma() * q_e.x_e).saturate(),
+                v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
                 omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
             };
         }
@@ -677,7 +674,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         self.leg = self
             .path
             .leg(self.index)
-            .map(|leg| live_leg(leg, &self.config, self.gains.gamma(), &at));
+            .map(|leg| live_leg(leg, &self.config, self.path.gains.gamma(), &at));
         self.prev_along = None;
         self.wait_for_rest = self.stop_needs_rest();
         self.turn_cap = self.leg_turn_cap();
@@ -699,7 +696,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             let dv = v - self.evaluate(t, &z).command.v;
             if v * z.a <= T::zero() {
                 let g = dv / z.a;
-                let cap = T::lit(2.0) * self.gains.gamma();
+                let cap = T::lit(2.0) * self.path.gains.gamma();
                 self.bump = if g.is_finite() {
                     g.max(-cap).min(cap)
                 } else {
@@ -738,7 +735,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
                 .get(self.index - 2)
                 .map_or(T::zero(), |w| w.v.abs()),
         );
-        let floor = (b1_bound::<T>() + T::lit(2.0)) * self.gains.gamma() * T::PI();
+        let floor = (b1_bound::<T>() + T::lit(2.0)) * self.path.gains.gamma() * T::PI();
         let cap = floor.max(T::lit(2.0) * v_hat * kappa);
         if cap.is_finite() { cap } else { T::max_value() }
     }
@@ -746,7 +743,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// The heading gain for the heading error `e`: k, shaped under an angular acceleration limit
     /// ([`Limits::heading_gain`]).
     fn heading_gain(&self, e: T) -> T {
-        self.limits.heading_gain(self.gains.k(), e)
+        self.limits.heading_gain(self.path.gains.k(), e)
     }
 
     /// Whether the sequencer has arrived at p_n. Arrival is latched: from then on `step`
@@ -851,7 +848,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         let k = self.heading_gain(z.alpha);
         // Under an angular acceleration limit the heading term is shaped (Limits::heading_gain).
         let gains = Gains {
-            gamma: self.gains.gamma(),
+            gamma: self.path.gains.gamma(),
             k,
         };
         let gains = &gains;
@@ -871,7 +868,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             Speed::Feedback(f) => feedback_command(gains, f, z),
             Speed::Blend { f, v, g } => add(feedback_command(gains, f, z), cap(v), g, z),
             Speed::Cruise { v, w, g, u, vb } => {
-                let x = (self.gains.gamma() * z.a.abs() / v).saturate();
+                let x = (self.path.gains.gamma() * z.a.abs() / v).saturate();
                 let mut f = cruise_factor(x, w);
                 // |v| = V·ψ_w(x)·|b1|, held at most u (proofs/profiles.md §5).
                 let speed = v * x * f * z.b1.abs();
