@@ -157,7 +157,7 @@ fn exact<T: Real>(x: T, y: T, theta_e: T) -> CircleMap<T> {
 /// The three divisions, y_e/x_e, 1/ρ² and 1/y_e, are independent of each other; nothing after the
 /// arctangent divides.
 #[inline(always)]
-fn generic<T: Real>(x: T, y: T, theta_e: T) -> CircleMap<T> {
+pub(crate) fn generic<T: Real>(x: T, y: T, theta_e: T) -> CircleMap<T> {
     let one = T::one();
     let two = T::lit(2.0);
     let r2 = x * x + y * y;

@@ -73,6 +73,22 @@ impl<T: Real> Frame<T> {
         &self.reference
     }
 
+    /// (x_e, y_e) of [`Frame::error`] before its saturations: the same values wherever they
+    /// are finite. A difference that overflows makes both components infinite or NaN (a zero
+    /// coefficient times an infinity is NaN), so finite components mean nothing saturated.
+    #[inline(always)]
+    pub(crate) fn error_position(&self, q: &Pose<T>) -> (T, T) {
+        let dx = q.x - self.reference.x;
+        let dy = q.y - self.reference.y;
+        (self.cos * dx + self.sin * dy, self.cos * dy - self.sin * dx)
+    }
+
+    /// θ_e of [`Frame::error`].
+    #[inline(always)]
+    pub(crate) fn error_heading(&self, q: &Pose<T>) -> T {
+        wrap_angle((q.theta - self.reference.theta).saturate())
+    }
+
     /// q_e = T(θ_r)(q − q_r), eqs. (2)–(3), with θ_e wrapped to (−π, π].
     ///
     /// A difference that overflows (poses near ±`MAX` apart) saturates at ±`MAX`, so that every
@@ -84,7 +100,7 @@ impl<T: Real> Frame<T> {
         ErrorPose {
             x_e: (self.cos * dx + self.sin * dy).saturate(),
             y_e: (self.cos * dy - self.sin * dx).saturate(),
-            theta_e: wrap_angle((q.theta - self.reference.theta).saturate()),
+            theta_e: self.error_heading(q),
         }
     }
 }

@@ -107,6 +107,40 @@ pub fn arrival_floor<T: Real>(reference: &Pose<T>) -> T {
     T::lit(1024.0) * T::epsilon() * reference.x.abs().max(reference.y.abs())
 }
 
+/// The smallest s with fl(√s) > NEAR_RADII·`r`: for ρ² = s in the plain range of
+/// [`Real::norm`], ρ > NEAR_RADII·r exactly when ρ² ≥ s, because the rounded square root is
+/// monotone. +∞, which turns the far-field form off, where the gains are above
+/// [`Real::NORM_BIG`] (the products of the command could then overflow) or the threshold is not
+/// a normal number.
+fn far_rho2<T: Real>(gains: &Gains<T>, r: T) -> T {
+    let off = T::infinity();
+    let near = T::lit(crate::sequencer::NEAR_RADII) * r;
+    if gains.gamma >= T::NORM_BIG || gains.k >= T::NORM_BIG {
+        return off;
+    }
+    let mut s = near * near;
+    if !(s.is_normal() && s < T::max_value()) {
+        return off;
+    }
+    // fl(near²) is within an ulp of near², and the threshold within a few ulps of it: step
+    // down to an s whose root is not above `near`, then up to the first whose root is.
+    for _ in 0..8 {
+        if s.sqrt() > near {
+            s = s.next_down();
+        }
+    }
+    if s.sqrt() > near {
+        return off;
+    }
+    for _ in 0..16 {
+        if s.sqrt() > near {
+            return s;
+        }
+        s = s.next_up();
+    }
+    off
+}
+
 /// Why an arrival tolerance was rejected.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum ArrivalError {
@@ -156,6 +190,9 @@ pub struct PointLaw<T> {
     arrival_distance: T,
     arrival_heading: T,
     limits: Limits<T>,
+    /// The smallest ρ² whose rounded square root exceeds NEAR_RADII·r, where the far-field
+    /// form of [`PointLaw::far_command`] is exact; +∞ where it is not used.
+    far_rho2: T,
 }
 
 impl<T: Real> PointLaw<T> {
@@ -165,12 +202,14 @@ impl<T: Real> PointLaw<T> {
     #[must_use]
     pub fn new(gains: Gains<T>, reference: Pose<T>) -> Self {
         let tol = T::epsilon().sqrt();
+        let arrival_distance = tol.max(arrival_floor(&reference));
         Self {
             gains,
             frame: Frame::new(reference),
-            arrival_distance: tol.max(arrival_floor(&reference)),
+            arrival_distance,
             arrival_heading: tol,
             limits: Limits::none(),
+            far_rho2: far_rho2(&gains, arrival_distance),
         }
     }
 
@@ -222,9 +261,11 @@ impl<T: Real> PointLaw<T> {
                 heading: heading.to_f64().unwrap_or(f64::NAN),
             });
         }
+        let arrival_distance = distance.max(arrival_floor(self.frame.reference()));
         Ok(Self {
-            arrival_distance: distance.max(arrival_floor(self.frame.reference())),
+            arrival_distance,
             arrival_heading: heading,
+            far_rho2: far_rho2(&self.gains, arrival_distance),
             ..self
         })
     }
@@ -278,7 +319,39 @@ impl<T: Real> PointLaw<T> {
     }
 
     /// [`PointLaw::command`] without the limits.
+    #[inline(always)]
     fn unlimited(&self, q: &Pose<T>) -> Command<T> {
+        if let Some(u) = self.far_command(q) {
+            return u;
+        }
+        self.near_command(q)
+    }
+
+    /// [`PointLaw::unlimited`] where the error is in the circle map's generic range and
+    /// ρ > NEAR_RADII·r, decided on ρ² against `far_rho2` without the square root: the same
+    /// values (proofs/performance.md §4).
+    #[inline(always)]
+    fn far_command(&self, q: &Pose<T>) -> Option<Command<T>> {
+        let (x, y) = self.frame.error_position(q);
+        let (ax, ay) = (x.abs(), y.abs());
+        let in_range =
+            ax > T::NORM_SMALL && ay > T::NORM_SMALL && ax < T::NORM_BIG && ay < T::NORM_BIG;
+        if !(in_range && x * x + y * y >= self.far_rho2) {
+            return None;
+        }
+        let z = circle::generic(x, y, self.frame.error_heading(q));
+        // eq. (14) as `feedback_command` forms it with f = 1, whose saturations cannot bind
+        // here: |a| < 2^502, |b1| < 2, |b2·a| ≤ π and γ, k < NORM_BIG (see `far_rho2`).
+        let g = self.shaped(z.alpha);
+        Some(Command {
+            v: -(g.gamma * (z.b1 * z.a)),
+            omega: g.gamma * (z.b1 * z.b2_a) - g.k * z.alpha,
+        })
+    }
+
+    /// [`PointLaw::unlimited`] everywhere: within NEAR_RADII·r, and off the generic range.
+    #[inline(never)]
+    fn near_command(&self, q: &Pose<T>) -> Command<T> {
         let q_e = self.frame.error(q);
         let r = self.arrival_distance;
         let rho = T::norm(q_e.x_e, q_e.y_e);

@@ -37,6 +37,14 @@ pub trait Real:
     /// The value of an `f64` literal in this type, rounded to nearest.
     fn lit(value: f64) -> Self;
 
+    /// The least value greater than `self` (`f64::next_up`).
+    #[must_use]
+    fn next_up(self) -> Self;
+
+    /// The greatest value less than `self` (`f64::next_down`).
+    #[must_use]
+    fn next_down(self) -> Self;
+
     /// √(x² + y²) to within an ulp, without overflow or underflow: the plain formula where the
     /// squares are safely normal and finite, `hypot` elsewhere (it is several times slower).
     #[must_use]
@@ -75,6 +83,14 @@ impl Real for f32 {
         let v = value as f32;
         v
     }
+    #[inline]
+    fn next_up(self) -> Self {
+        f32::next_up(self)
+    }
+    #[inline]
+    fn next_down(self) -> Self {
+        f32::next_down(self)
+    }
 }
 
 impl Real for f64 {
@@ -86,6 +102,14 @@ impl Real for f64 {
     #[inline]
     fn lit(value: f64) -> Self {
         value
+    }
+    #[inline]
+    fn next_up(self) -> Self {
+        f64::next_up(self)
+    }
+    #[inline]
+    fn next_down(self) -> Self {
+        f64::next_down(self)
     }
 }
 

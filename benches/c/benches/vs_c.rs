@@ -24,7 +24,7 @@ const GAMMA: f64 = 1.35;
 const K: f64 = 4.60;
 
 /// Rounds of the interleaved pass; its medians are over these.
-const ROUNDS: usize = 201;
+const ROUNDS: usize = 1001;
 
 /// One kernel: its criterion id and one evaluation at input `i` (cycled modulo its inputs).
 struct Kernel<'a> {
@@ -66,6 +66,31 @@ fn main() {
                 let (mut s, t, q) = snaps[i];
                 let u = black_box(&mut s).step(black_box(t), black_box(&q)).command;
                 u.v + u.omega
+            }),
+        },
+        Kernel {
+            id: "sequencer/loop",
+            inputs: snaps.len(),
+            run: Box::new({
+                let snaps = &snaps;
+                let mut s = snaps[0].0;
+                move |i| {
+                    if i == 0 {
+                        s = snaps[0].0;
+                    }
+                    let (_, t, q) = snaps[i];
+                    let u = black_box(&mut s).step(black_box(t), black_box(&q)).command;
+                    u.v + u.omega
+                }
+            }),
+        },
+        Kernel {
+            id: "sequencer/copy",
+            inputs: snaps.len(),
+            run: Box::new(|i| {
+                let (s, t, _) = snaps[i];
+                let s = black_box(s);
+                t + s.clock(t)
             }),
         },
     ];
@@ -122,7 +147,8 @@ fn main() {
 }
 
 /// The interleaved pass: per kernel, the median over [`ROUNDS`] of the mean time per evaluation
-/// of a sweep over its inputs, and the ratios to the C step (or, without it, to the floor).
+/// of a sweep over its inputs, and the medians of its per-round ratios to the C step (or, without
+/// it, to the floor) and to the floor.
 fn interleaved(kernels: &mut [Kernel<'_>]) {
     let mut times = vec![Vec::with_capacity(ROUNDS); kernels.len()];
     for round in 0..ROUNDS + 1 {
@@ -148,28 +174,38 @@ fn interleaved(kernels: &mut [Kernel<'_>]) {
             t[t.len() / 2]
         })
         .collect();
-    let find = |id: &str| kernels.iter().position(|k| k.id == id).map(|j| medians[j]);
-    let base = find("c/point_step")
-        .map(|m| ("c/point_step", m))
-        .or_else(|| find("floor/atan2_sin_cos").map(|m| ("floor/atan2_sin_cos", m)))
-        .expect("the floor kernel");
-    let floor = find("floor/atan2_sin_cos").expect("the floor kernel");
+    let position = |id: &str| kernels.iter().position(|k| k.id == id);
+    let floor = position("floor/atan2_sin_cos").expect("the floor kernel");
+    let base = position("c/point_step").unwrap_or(floor);
+    // The ratio of each kernel to a yardstick within each round, and the median of those: the
+    // two were timed within a millisecond of each other, so a change of machine load between
+    // rounds cancels out of the ratio.
+    let paired = |j: usize, to: usize| {
+        let mut r: Vec<f64> = times[j]
+            .iter()
+            .zip(&times[to])
+            .map(|(a, b)| a / b)
+            .collect();
+        r.sort_by(f64::total_cmp);
+        r[r.len() / 2]
+    };
     println!();
     println!(
-        "interleaved, median of {ROUNDS} rounds (ns per evaluation), ratios to {}:",
-        base.0
+        "interleaved, {ROUNDS} rounds: median time (ns per evaluation) and median of the \
+         per-round ratios to {}:",
+        kernels[base].id
     );
     println!(
         "{:<22} {:>9} {:>10} {:>10}",
         "kernel", "median", "/ base", "/ floor"
     );
-    for (kernel, m) in kernels.iter().zip(&medians) {
+    for (j, (kernel, m)) in kernels.iter().zip(&medians).enumerate() {
         println!(
-            "{:<22} {:>9.1} {:>9.2}× {:>9.2}×",
+            "{:<22} {:>9.1} {:>9.3}× {:>9.3}×",
             kernel.id,
             m,
-            m / base.1,
-            m / floor
+            paired(j, base),
+            paired(j, floor)
         );
     }
 }
