@@ -1,13 +1,16 @@
 //! The control step against its yardsticks, in one binary over the same inputs: the crate's
-//! point step (`law/point_step`) and sequencer step (`sequencer/step`), the minimal C
+//! point step (`law/point_step`) and sequencer step (`sequencer/step`: a copy of a corridor
+//! snapshot, then its step; `sequencer/loop`: one sequencer stepped through the same poses in
+//! order, as a robot's loop steps it; `sequencer/copy`: the copy alone), the minimal C
 //! transcription of the point law (`c/point_step`, `point_step.c` at -O2), and the floor of one
 //! `atan2` and one `sin_cos` (`floor/atan2_sin_cos`).
 //!
-//! Criterion measures each in turn. Under `cargo bench` a second pass then measures the four
+//! Criterion measures each in turn. Under `cargo bench` a second pass then measures them
 //! interleaved, round by round (each round times a sweep of every kernel over its inputs, in an
-//! order that rotates), so that a change of machine load between criterion's groups does not
-//! enter the ratios; it prints the medians of the rounds and their ratios to C. Without a C
-//! compiler the C kernel is skipped with a note, and the ratios are to the floor only.
+//! order that rotates); it prints each kernel's median time and the medians of its per-round
+//! ratios to C and to the floor, so that a change of the machine's speed between rounds does not
+//! enter the ratios. Without a C compiler the C kernel is skipped with a note, and the ratios are
+//! to the floor only.
 
 #[path = "../../common/mod.rs"]
 mod common;
@@ -68,6 +71,8 @@ fn main() {
                 u.v + u.omega
             }),
         },
+        // The sequencer as a robot's loop steps it: in order through the snapshots' poses, from
+        // the first snapshot's state, which each sweep starts again from (one copy per sweep).
         Kernel {
             id: "sequencer/loop",
             inputs: snaps.len(),
@@ -84,6 +89,7 @@ fn main() {
                 }
             }),
         },
+        // What `sequencer/step` spends before each step: the copy of its snapshot.
         Kernel {
             id: "sequencer/copy",
             inputs: snaps.len(),
