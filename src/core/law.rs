@@ -431,3 +431,75 @@ impl<T: Real> PointLaw<T> {
         self.limits.heading_gain(self.gains.k, e)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sequencer::NEAR_RADII;
+
+    /// The short form is an optimisation whose results are the full rule's (tests/point_step.rs);
+    /// these check that it is taken where proofs/performance.md §4 says, which no result shows.
+    #[test]
+    fn the_short_form_is_taken_beyond_the_threshold_and_only_there() {
+        let gains = Gains::new(1.35, 4.60).expect("valid gains");
+        let law = PointLaw::new(gains, Pose::new(2.0, -1.0, 0.3));
+        let r = law.arrival_distance();
+        for d in [9.0 * r, 1e-3, 1.0, 1e3, 1e9] {
+            let q = Pose::new(2.0 + 0.6 * d, -1.0 + 0.8 * d, 1.0);
+            assert!(law.far_command(&q).is_some(), "short form at {d} m");
+        }
+        for d in [0.0, 0.5 * r, 4.0 * r, 7.9 * r] {
+            let q = Pose::new(2.0 + 0.6 * d, -1.0 + 0.8 * d, 1.0);
+            assert!(law.far_command(&q).is_none(), "full rule at {d} m");
+        }
+        // On the x_e axis (y_e = 0) the circle map's exact forms: the full rule.
+        let axis = PointLaw::new(gains, Pose::new(2.0, -1.0, 0.0));
+        assert!(axis.far_command(&Pose::new(5.0, -1.0, 0.0)).is_none());
+        assert!(axis.far_command(&Pose::new(5.0, -0.5, 0.0)).is_some());
+    }
+
+    /// far_rho2 is the least s with fl(√s) > NEAR_RADII·r for ordinary gains and arrival
+    /// distances, in f64 and f32, and +∞ (off) for gains of 2^500 and up or a threshold that is
+    /// not normal.
+    #[test]
+    fn the_threshold_is_the_least_square_above_the_near_radius() {
+        let gains = Gains::new(1.0, 1.0).expect("valid gains");
+        let mut r = 1e-150;
+        while r < 1e150 {
+            let s = far_rho2(&gains, r);
+            let c = NEAR_RADII * r;
+            assert!(
+                s.sqrt() > c && s.next_down().sqrt() <= c,
+                "r = {r:e}: s* = {s:e}"
+            );
+            r *= 1.37;
+        }
+        let gains32 = Gains::new(1.0f32, 1.0).expect("valid gains");
+        let mut r = 1e-15f32;
+        while r < 1e15 {
+            let s = far_rho2(&gains32, r);
+            let c = 8.0 * r;
+            assert!(
+                s.sqrt() > c && s.next_down().sqrt() <= c,
+                "r = {r:e}: s* = {s:e}"
+            );
+            r *= 1.37;
+        }
+        let big = f64::NORM_BIG;
+        for (g, k, r) in [
+            (big, 1.0, 1.0),
+            (1.0, big, 1.0),
+            (1.0, 1.0, 1e-160),
+            (1.0, 1.0, 1e300),
+        ] {
+            let gains = Gains::new(g, k).expect("valid gains");
+            assert_eq!(
+                far_rho2(&gains, r),
+                f64::INFINITY,
+                "γ = {g:e}, k = {k:e}, r = {r:e}"
+            );
+        }
+        let below = Gains::new(big.next_down(), big.next_down()).expect("valid gains");
+        assert!(far_rho2(&below, 1.0).is_finite());
+    }
+}
