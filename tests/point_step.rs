@@ -151,7 +151,8 @@ fn the_threshold_on_rho_squared_is_the_threshold_on_rho() {
 
 /// Checks proofs/performance.md §4 where the far-field form is off: gains at and above
 /// `NORM_BIG` (2⁵⁰⁰), arrival distances whose NEAR_RADII·r squares to a subnormal or an
-/// infinity, and poses whose differences overflow: every command is the documented rule's.
+/// infinity, poses whose differences overflow, and errors with a component on either edge of the
+/// generic range or beyond it: every command is the documented rule's.
 #[test]
 fn where_the_far_field_form_is_off_the_command_is_unchanged() {
     let big = f64::NORM_BIG;
@@ -172,6 +173,15 @@ fn where_the_far_field_form_is_off_the_command_is_unchanged() {
         Pose::new(1e301, 0.0, 0.0),
         Pose::new(1e-300, 1e-300, 1e300),
         Pose::new(f64::NAN, 1.0, 0.0),
+        // One component beyond the generic range, the other in it: the exact forms.
+        Pose::new(1e300, 1.0, 0.4),
+        Pose::new(-2.0, 3e200, -1.0),
+        Pose::new(1.0, 1e-200, 2.0),
+        Pose::new(1e-170, -3.0, -2.5),
+        Pose::new(5.0, f64::NORM_SMALL, 1.0),
+        Pose::new(f64::NORM_BIG, 5.0, 1.0),
+        Pose::new(-f64::NORM_SMALL, 5.0, 1.0),
+        Pose::new(5.0, -f64::NORM_BIG, 1.0),
     ];
     for law in &laws {
         for q in &poses {
