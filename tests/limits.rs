@@ -388,7 +388,12 @@ fn limited_paths_keep_the_unlimited_curve() {
     let agree = std::cell::Cell::new(0u32);
     let total = std::cell::Cell::new(0u32);
     let worst = std::cell::RefCell::new(Vec::new());
-    runner(24)
+    // The share counts the cases persisted in the regression file too, two of which never agree
+    // (they were kept because they are sensitive to the last bit), and about 2 % of fresh cases
+    // disagree (10 of 500 in a run of 500). At 24 fresh cases three such draws, which happen in
+    // about one run in 85, failed the share; at 96 failing it takes fourteen, which the 2 % rate
+    // makes about one run in 10⁸. The run takes a few seconds.
+    runner(96)
         .run(&limited_case(valid_moving_path_near_start()), |case| {
             let (free, lim, bound) = continuous_twins(&case)?;
             total.set(total.get() + 1);
