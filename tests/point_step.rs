@@ -83,17 +83,14 @@ fn law<T: Real>(
     law
 }
 
-/// Poses at error distances within `ulps` units in the last place of NEAR_RADII·r on either side,
-/// off the axis (|y_e| > 2r, so the rule within NEAR_RADII·r is the scaled law), about a reference
+/// Poses at error distances from NEAR_RADII·r·(1 − `ulps`·ε) up through `2·ulps` consecutive
+/// floating-point values (about `ulps` units in the last place on either side), off the axis (|y_e| > 2r, so the rule within NEAR_RADII·r is the scaled law), about a reference
 /// at the origin facing +x, where the error frame is exact; with how many lie on each side.
 fn boundary<T: Real>(law: &PointLaw<T>, ulps: i32, psi: T, theta: T) -> (usize, usize) {
     let near = T::lit(NEAR_RADII) * law.arrival_distance();
     let (s, c) = psi.sin_cos();
     let (mut inside, mut outside) = (0, 0);
-    let mut rho = near;
-    for _ in 0..ulps {
-        rho = rho.next_down();
-    }
+    let mut rho = near - near * T::epsilon() * T::lit(f64::from(ulps));
     for _ in 0..2 * ulps {
         let q = Pose::new(rho * c, rho * s, theta);
         assert!(
@@ -113,8 +110,8 @@ fn boundary<T: Real>(law: &PointLaw<T>, ulps: i32, psi: T, theta: T) -> (usize, 
     (inside, outside)
 }
 
-/// Checks proofs/performance.md §4 at the threshold: the commands at error distances within 64
-/// ulps of NEAR_RADII·r, on both sides, equal the documented rule bit for bit, for arrival
+/// Checks proofs/performance.md §4 at the threshold: the commands at error distances within about
+/// 64 ulps of NEAR_RADII·r, on both sides, equal the documented rule bit for bit, for arrival
 /// distances from 1e-12 m to 1e3 m and the default, in f64 and f32; and both sides are reached.
 #[test]
 fn the_threshold_on_rho_squared_is_the_threshold_on_rho() {

@@ -118,25 +118,18 @@ fn far_rho2<T: Real>(gains: &Gains<T>, r: T) -> T {
     if gains.gamma >= T::NORM_BIG || gains.k >= T::NORM_BIG {
         return off;
     }
-    let mut s = near * near;
-    if !(s.is_normal() && s < T::max_value()) {
+    let square = near * near;
+    if !(square.is_normal() && square < T::max_value()) {
         return off;
     }
-    // fl(near²) is within an ulp of near², and the threshold within a few ulps of it: step
-    // down to an s whose root is not above `near`, then up to the first whose root is.
-    for _ in 0..8 {
-        if s.sqrt() > near {
-            s = s.next_down();
-        }
-    }
-    if s.sqrt() > near {
-        return off;
-    }
+    // In binary floating point fl(√fl(c²)) = c (Boldo 2015), so the threshold lies above
+    // fl(c²): within about two ulps, where (c + ulp(c)/2)² falls.
+    let mut s = square;
     for _ in 0..16 {
+        s = s.next_up();
         if s.sqrt() > near {
             return s;
         }
-        s = s.next_up();
     }
     off
 }
@@ -468,10 +461,8 @@ mod tests {
         while r < 1e150 {
             let s = far_rho2(&gains, r);
             let c = NEAR_RADII * r;
-            assert!(
-                s.sqrt() > c && s.next_down().sqrt() <= c,
-                "r = {r:e}: s* = {s:e}"
-            );
+            let least = s.is_finite() && s.sqrt() > c && s.next_down().sqrt() <= c;
+            assert!(least, "r = {r:e}: s* = {s:e}");
             r *= 1.37;
         }
         let gains32 = Gains::new(1.0f32, 1.0).expect("valid gains");
@@ -479,10 +470,8 @@ mod tests {
         while r < 1e15 {
             let s = far_rho2(&gains32, r);
             let c = 8.0 * r;
-            assert!(
-                s.sqrt() > c && s.next_down().sqrt() <= c,
-                "r = {r:e}: s* = {s:e}"
-            );
+            let least = s.is_finite() && s.sqrt() > c && s.next_down().sqrt() <= c;
+            assert!(least, "r = {r:e}: s* = {s:e}");
             r *= 1.37;
         }
         let big = f64::NORM_BIG;

@@ -41,10 +41,6 @@ pub trait Real:
     #[must_use]
     fn next_up(self) -> Self;
 
-    /// The greatest value less than `self` (`f64::next_down`).
-    #[must_use]
-    fn next_down(self) -> Self;
-
     /// √(x² + y²) to within an ulp, without overflow or underflow: the plain formula where the
     /// squares are safely normal and finite, `hypot` elsewhere (it is several times slower).
     #[must_use]
@@ -87,10 +83,6 @@ impl Real for f32 {
     fn next_up(self) -> Self {
         f32::next_up(self)
     }
-    #[inline]
-    fn next_down(self) -> Self {
-        f32::next_down(self)
-    }
 }
 
 impl Real for f64 {
@@ -106,10 +98,6 @@ impl Real for f64 {
     #[inline]
     fn next_up(self) -> Self {
         f64::next_up(self)
-    }
-    #[inline]
-    fn next_down(self) -> Self {
-        f64::next_down(self)
     }
 }
 
