@@ -756,3 +756,44 @@ fn a_nan_sample_does_not_poison_the_next_profile() {
         "{s:?}"
     );
 }
+
+/// Checks proofs/profiles.md §2 (c): a switch onto a feedback law with a speed away from the new
+/// target adds bump_v·e^{−μτ} with μ = max(λ, |bump_v|/|a_s|), so v(0⁺) = v_s and the cart moves at
+/// most |a_s| further away before the law brings it back. The cart drives back to a stop p_1 at
+/// about 1 m/s and is switched onto the terminal leg 1 cm behind p_2 (the terminal law from rest,
+/// λ = 1 s⁻¹, μ = 100 s⁻¹); a 10 kHz loop then never takes it more than 2 cm behind p_2 (1 cm plus
+/// the bump's 1 cm, and the bump's sum over the samples, 1 + μh), where a decay at λ takes it 0.40 m
+/// behind.
+#[test]
+fn an_away_speed_at_a_switch_moves_the_cart_at_most_its_arc_further_away() {
+    let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.01)];
+    let goal = Pose::new(1.0, 0.0, 0.0);
+    let gains = Gains::new(2.0, 2.0).expect("valid gains");
+    let path = Path::new(&legs, goal, &gains).expect("valid path");
+    let mut seq = Sequencer::new(path, Config::default()).expect("default config");
+    // Half a metre ahead of p_1, long after the start: the law drives back at about γ·a = 1 m/s.
+    let t0 = 10.0;
+    let v_s = seq.step(t0, &Pose::new(0.5, 0.0, 0.0)).command.v;
+    assert!(v_s < -0.99, "driving back to p_1 at {v_s} m/s");
+    let a_s: f64 = 0.01;
+    let mut q = Pose::new(goal.x - a_s, 0.0, 0.0);
+    seq.advance_index(t0, &q);
+    assert_eq!(seq.index(), 2);
+    let h = 1e-4;
+    let mu = (v_s / a_s).abs();
+    let mut behind: f64 = 0.0;
+    for k in 0..200_000 {
+        let step = seq.step(t0 + f64::from(k) * h, &q);
+        if k == 0 {
+            assert_eq!(step.command.v, v_s, "v(0⁺) = v_s");
+        }
+        q = q.advance(step.command, h);
+        behind = behind.max(goal.x - q.x);
+    }
+    assert!(
+        behind <= 2.0 * a_s * (1.0 + mu * h),
+        "{behind} m behind p_2, at most {} m",
+        2.0 * a_s * (1.0 + mu * h)
+    );
+    assert!(seq.arrived(), "and it arrives");
+}
