@@ -369,3 +369,32 @@ fn error_frame_is_exact_far_from_the_origin() {
         prop_assert_eq!(far.theta_e.to_bits(), local.theta_e.to_bits());
     });
 }
+
+/// Checks proofs/point-arrival.md §2: the tolerances given to `PointLaw::with_arrival` must be
+/// finite and > 0; zero, a negative value, an infinity or NaN is refused, naming the tolerance.
+#[test]
+fn arrival_tolerances_are_validated() {
+    use sordalen::ArrivalError;
+    let law = PointLaw::new(
+        Gains::new(1.0, 1.0).expect("valid gains"),
+        Pose::new(0.0, 0.0, 0.0),
+    );
+    for bad in [0.0, -1e-3, f64::INFINITY, f64::NAN] {
+        assert!(
+            matches!(
+                law.with_arrival(bad, 1e-3),
+                Err(ArrivalError::Distance { .. })
+            ),
+            "distance {bad}"
+        );
+        assert!(
+            matches!(
+                law.with_arrival(1e-3, bad),
+                Err(ArrivalError::Heading { .. })
+            ),
+            "heading {bad}"
+        );
+    }
+    let ok = law.with_arrival(1e-3, 2e-3).expect("valid tolerances");
+    assert_eq!((ok.arrival_distance(), ok.arrival_heading()), (1e-3, 2e-3));
+}

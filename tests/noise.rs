@@ -531,3 +531,55 @@ fn point_law_does_not_spin_under_noise() {
     );
     assert!(within * 100 >= runs * 95, "{within} of {runs}");
 }
+
+/// Checks proofs/noise.md §6 on the case a fresh draw found: a generated path with backward legs,
+/// γ = 0.5, k = 3.41, σ_p = 2.5 mm, σ_θ = 10 mrad at 571 Hz. Before the terminal law was scaled
+/// within NEAR_RADII·r (§5) it commanded |ω| = 6.13 rad/s at 1.5r off the axis, where the final
+/// approach does not start, against a bound of 2.09 rad/s.
+#[test]
+fn omega_bound_on_a_drawn_backward_path() {
+    let w = |x: f64, y: f64, theta: f64, v: f64| Waypoint {
+        pose: Pose::new(x, y, theta),
+        v,
+        eps: 0.010000000000000004,
+        dwell: 0.0,
+    };
+    let waypoints = vec![
+        w(0.0, 0.0, 0.3896008522653188, -0.1),
+        w(
+            -2.1938445811641385,
+            -1.5025458878967148,
+            0.8114271832114984,
+            -0.1536107993436352,
+        ),
+        w(
+            -3.579924053224629,
+            -0.9741922045352096,
+            -1.5397925764296039,
+            -0.3162528601092045,
+        ),
+    ];
+    let goal = Pose::new(-3.0499650742415723, -0.5409556864075444, 2.9104233024658974);
+    let gains = sordalen::Gains::new(0.5, 3.410325457475976).expect("valid gains");
+    let case = (
+        6010841029583621775,
+        0.0025084758514209945,
+        0.010000000000000004,
+        0.0017497079351775691,
+    );
+    let waypoints = accuracies_at_least(waypoints, 5.0 * case.1);
+    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let run = loop_after_last_switch(path, waypoints[0].pose, 1200.0, case);
+    let noise = omega_noise_bound(&gains, 5.0 * case.1, case.1, case.2);
+    eprintln!(
+        "arrived {}, |ω| {} nominal {} bound {}",
+        run.arrived, run.noisy, run.nominal, noise
+    );
+    assert!(run.arrived);
+    assert!(
+        run.noisy <= run.nominal + noise,
+        "|ω| = {} > {} + {noise}",
+        run.noisy,
+        run.nominal
+    );
+}

@@ -499,13 +499,14 @@ fn point_law_fails_first_between_3_1_and_3_2_h_max() {
 }
 
 /// Checks proofs/robustness.md §7: the ideal corridor (the shipped robustness scenario's start
-/// box and tolerances, 50 runs) arrives in every run up to h = 0.48 s = 6.7h_max and in none at
-/// 0.5 s: the measured boundary lies between 6.7 and 6.9 times the proved h_max = 72.1 ms.
+/// box and tolerances, 50 runs) arrives in every run up to h = 0.54 s = 7.49h_max, in some but not
+/// all at 0.55 s = 7.63h_max, and in none at 0.65 s: the measured boundary lies between 7.4 and 7.7
+/// times the proved h_max = 72.1 ms.
 #[test]
-fn corridor_fails_first_between_6_7_and_6_9_h_max() {
+fn corridor_fails_first_between_7_4_and_7_7_h_max() {
     let scenario = corridor(
         "[arrival]\ndistance = 0.001\nheading = 0.001\n\
-         [robustness]\nruns = 50\nseed = 4\nperiod = [0.0721, 0.144, 0.288, 0.36, 0.48, 0.5]\n\
+         [robustness]\nruns = 50\nseed = 4\nperiod = [0.0721, 0.144, 0.288, 0.36, 0.48, 0.54, 0.55, 0.65]\n\
          start = { distribution = \"box\", spread = [0.02, 0.02, 0.1] }\n",
     );
     let hm = h_max(&scenario.gains());
@@ -516,8 +517,10 @@ fn corridor_fails_first_between_6_7_and_6_9_h_max() {
             .iter()
             .filter(|r| r.cell == c.index && r.arrived())
             .count();
-        if c.period <= 0.48 {
+        if c.period <= 0.54 {
             assert_eq!(arrived, 50, "h = {}", c.period);
+        } else if c.period <= 0.55 {
+            assert!(arrived < 50, "h = {}: {arrived} of 50 arrive", c.period);
         } else {
             assert_eq!(arrived, 0, "h = {}", c.period);
         }

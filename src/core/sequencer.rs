@@ -273,7 +273,7 @@ fn b1_bound<T: Real>() -> T {
 
 /// The final approach of the default rules in sampled use (proofs/noise.md §5) starts within
 /// this many arrival distances r of p_n, with |y_e| ≤ r/2, and ends if |y_e| exceeds 2r, or r at
-/// p_n's y axis (|x_e| ≤ r).
+/// p_n's y axis (|x_e| ≤ r); elsewhere within it the terminal law is scaled by ρ/(NEAR_RADII·r).
 pub const NEAR_RADII: f64 = 8.0;
 
 /// What the cart measured at a switch: the circle map about the new p_I, and the speed commanded
@@ -622,6 +622,14 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
                 v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
                 omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
             };
+        } else if let Some(scale) = self.near_scale(&q_e) {
+            // Off the axis within NEAR_RADII·r: the terminal law scaled by ρ/(NEAR_RADII·r), so
+            // that the noise of the measured direction, of order 1/ρ, enters ω no more than at
+            // NEAR_RADII·r (proofs/noise.md §6), as in the point law (§7).
+            step.command = Command {
+                v: step.command.v * scale,
+                omega: step.command.omega * scale,
+            };
         }
         step.switch = switch;
         step
@@ -648,6 +656,18 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
                 lateral <= r * T::lit(0.5) && T::norm(q_e.x_e, q_e.y_e) <= T::lit(NEAR_RADII) * r;
         }
         self.near
+    }
+
+    /// Under [`ProfileFrom::Switch`] on the terminal leg, off the final approach, with the measured
+    /// error within [`NEAR_RADII`]·r of p_n (r the arrival distance): the factor ρ/(NEAR_RADII·r)
+    /// of the terminal law (proofs/noise.md §6). `None` elsewhere.
+    fn near_scale(&self, q_e: &ErrorPose<T>) -> Option<T> {
+        if self.config.profile_from != ProfileFrom::Switch || self.index != self.path.len() {
+            return None;
+        }
+        let near = T::lit(NEAR_RADII) * self.arrival_distance;
+        let rho = T::norm(q_e.x_e, q_e.y_e);
+        (rho < near).then(|| rho / near)
     }
 
     /// Advances I by one at time `t`, with the cart at `q` (no-op at I = n). τ restarts from 0;
