@@ -583,3 +583,55 @@ fn omega_bound_on_a_drawn_backward_path() {
         run.nominal
     );
 }
+
+/// Checks proofs/noise.md §5: on the terminal leg under the default rules, a sample within
+/// NEAR_RADII·r of p_n and off the final approach gets the terminal law scaled by ρ/(NEAR_RADII·r),
+/// in both v and ω (bit for bit the law's command times the factor); beyond NEAR_RADII·r, the law
+/// itself.
+#[test]
+fn the_terminal_law_is_scaled_within_the_near_radius_off_the_axis() {
+    use sordalen::circle;
+    let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.3, 0.01)];
+    let goal = Pose::new(1.0, 0.0, 0.0);
+    let gains = sordalen::Gains::new(2.0, 2.0).expect("valid gains");
+    let path = Path::new(&legs, goal, &gains).expect("valid path");
+    let r = 0.01;
+    let config = Config {
+        arrival_distance: r,
+        ..Config::default()
+    };
+    let mut seq = Sequencer::new(path, config).expect("valid config");
+    seq.step(0.0, &Pose::new(0.0, 0.0, 0.0));
+    seq.advance_index(0.0, &Pose::new(0.0, 0.0, 0.0));
+    assert_eq!(seq.index(), 2);
+    let near = sordalen::sequencer::NEAR_RADII * r;
+    // (ρ, bearing from p_n, heading): within 8r off the axis (|y_e| ≥ 0.34ρ > r/2), and beyond 8r.
+    for (rho, bearing, heading, scaled) in [
+        (0.04, 2.8, 0.2, true),
+        (0.075, -2.6, -0.3, true),
+        (0.015, 2.2, 0.1, true),
+        (0.2, 2.8, 0.2, false),
+    ] {
+        let q = Pose::new(
+            goal.x + rho * f64::cos(bearing),
+            goal.y + rho * f64::sin(bearing),
+            heading,
+        );
+        let t = 5.0;
+        let z = circle::eval(&error_frame(&q, &goal));
+        let law = seq.evaluate(t, &z).command;
+        let mut s = seq;
+        let u = s.step(t, &q).command;
+        let e = error_frame(&q, &goal);
+        let factor = if scaled {
+            <f64 as sordalen::Real>::norm(e.x_e, e.y_e) / near
+        } else {
+            1.0
+        };
+        assert_eq!(
+            (u.v, u.omega),
+            (law.v * factor, law.omega * factor),
+            "at ρ = {rho}"
+        );
+    }
+}
