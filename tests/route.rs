@@ -782,6 +782,27 @@ fn route_errors_name_the_route_pose() {
             "{e}"
         );
     }
+    // A max_angle far below the turns of the route would cut it into ~10³⁰⁰ legs: refused,
+    // naming the pair and the setting, before any piece is formed.
+    let tiny = p.with_max_angle(1e-300).expect("in range");
+    let turn = [q(0.0), Pose::new(1.0, 1.0, FRAC_PI_2)];
+    let e = tiny.dubins(&turn).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            RouteError::TooManyLegs {
+                index: 0,
+                limit: sordalen::route::MAX_LEGS,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("max_angle"), "{e}");
+    assert!(matches!(
+        tiny.reeds_shepp(&turn),
+        Err(RouteError::TooManyLegs { .. })
+    ));
 }
 
 /// Checks proofs/route.md §5: the same pose twice adds nothing; on one line a route is a single

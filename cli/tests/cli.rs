@@ -2376,6 +2376,12 @@ fn bad_route_input_is_rejected_naming_the_pose_or_setting() {
     let q2 = "pose = [1.0, 4.0, 3.141592653589793]";
     let cases: Vec<(&str, String, &str, &str)> = vec![
         (
+            "a max_angle that would cut the route into too many legs",
+            edit(&dubins, "[planner]", "[planner]\nmax_angle = 1e-300"),
+            "planner.max_angle",
+            "more than 1000000 legs",
+        ),
+        (
             "a NaN coordinate",
             edit(&dubins, q2, "pose = [nan, 4.0, 3.141592653589793]"),
             "route[2].pose.x",

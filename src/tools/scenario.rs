@@ -1343,6 +1343,7 @@ fn route_field(error: &RouteError) -> String {
             format!("route[{index}].velocity")
         }
         RouteError::NoPath { index } => format!("route[{}].pose", index + 1),
+        RouteError::TooManyLegs { .. } => "planner.max_angle".to_owned(),
         RouteError::TooFewPoses { .. } | RouteError::NoMotion | RouteError::Invalid(_) => {
             "route".to_owned()
         }

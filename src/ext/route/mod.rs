@@ -238,10 +238,28 @@ pub enum RouteError {
         /// The first pose of the pair.
         index: usize,
     },
+    /// The route would be cut into more than [`MAX_LEGS`] legs: `max_angle` is too small for its
+    /// turns (each arc is cut into pieces of at most `max_angle`).
+    #[error(
+        "route poses {index} to {next}: the route would be cut into more than {limit} legs; raise max_angle ({max_angle})",
+        next = index + 1
+    )]
+    TooManyLegs {
+        /// The first pose of the pair at which the count passed the limit.
+        index: usize,
+        /// [`MAX_LEGS`].
+        limit: usize,
+        /// The planner's `max_angle` \[rad\].
+        max_angle: f64,
+    },
     /// The planned path failed `Path::new`; proofs/route.md §1 shows this cannot happen.
     #[error("the planned path failed validation: {0}")]
     Invalid(#[from] PathError),
 }
+
+/// The most legs a route is cut into: a route that needs more (a `max_angle` far below its
+/// turns) is refused before its pieces are formed, so that no setting can exhaust memory.
+pub const MAX_LEGS: usize = 1_000_000;
 
 /// Turns routes into validated paths: the minimum turning radius, the cruise speed, the gains
 /// the path is validated for, and the documented defaults of the other choices.
@@ -517,11 +535,22 @@ impl Planner {
                 segments.push(seg);
                 if seg.length >= tiny {
                     let count = if kind == SegmentKind::Straight {
-                        1
+                        1.0
                     } else {
-                        // At least one piece; the ratio is finite and ≥ 0.
-                        (seg.turn() / self.max_angle).ceil().max(1.0) as usize
+                        // At least one piece; the ratio is ≥ 0 and never NaN (max_angle > 0 is
+                        // finite), +∞ where it overflows.
+                        (seg.turn() / self.max_angle).ceil().max(1.0)
                     };
+                    if count + pieces.len() as f64 > MAX_LEGS as f64 {
+                        return Err(RouteError::TooManyLegs {
+                            index: j,
+                            limit: MAX_LEGS,
+                            max_angle: self.max_angle,
+                        });
+                    }
+                    // Exact: count ≤ MAX_LEGS.
+                    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                    let count = count as usize;
                     for p in 0..count {
                         let s0 = seg.length * p as f64 / count as f64;
                         let s1 = if p + 1 == count {
