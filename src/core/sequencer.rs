@@ -607,7 +607,14 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             }
         }
         self.prev_along = self.leg.as_ref().map(|leg| leg.direction * q_e.x_e);
-        if self.index == self.path.len() && (self.aligning || self.within_distance(&q_e)) {
+        let terminal = self.index == self.path.len();
+        // The distance to p_n, formed once for the arrival, the final approach and the scaled law.
+        let rho = if terminal && !self.aligning {
+            T::norm(q_e.x_e, q_e.y_e)
+        } else {
+            T::zero()
+        };
+        if terminal && (self.aligning || rho <= self.arrival_distance) {
             self.aligning = true;
             let mut step = self.align(&q_e, &z);
             self.arrived = step.phase == Phase::Arrived;
@@ -615,34 +622,36 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             return step;
         }
         let mut step = self.evaluate(t, &z);
-        if self.final_approach(&q_e) {
-            // Along p_n's axis, towards its y axis, heading onto θ_n: no use of the direction of
-            // the measured error, which is noise this close (proofs/noise.md §5).
-            step.command = Command {
-                v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
-                omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
-            };
-        } else if let Some(scale) = self.near_scale(&q_e) {
-            // Off the axis within NEAR_RADII·r: the terminal law scaled by ρ/(NEAR_RADII·r), so
-            // that the noise of the measured direction, of order 1/ρ, enters ω no more than at
-            // NEAR_RADII·r (proofs/noise.md §6), as in the point law (§7).
-            step.command = Command {
-                v: step.command.v * scale,
-                omega: step.command.omega * scale,
-            };
+        if terminal && self.config.profile_from == ProfileFrom::Switch {
+            let near = T::lit(NEAR_RADII) * self.arrival_distance;
+            if self.final_approach(&q_e, rho) {
+                // Along p_n's axis, towards its y axis, heading onto θ_n: no use of the direction
+                // of the measured error, which is noise this close (proofs/noise.md §5).
+                step.command = Command {
+                    v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
+                    omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
+                };
+            } else if rho < near {
+                // Off the axis within NEAR_RADII·r: the terminal law scaled by ρ/(NEAR_RADII·r),
+                // so that the noise of the measured direction, of order 1/ρ, enters ω no more than
+                // at NEAR_RADII·r (proofs/noise.md §6), as in the point law (§7).
+                let scale = rho / near;
+                step.command = Command {
+                    v: step.command.v * scale,
+                    omega: step.command.omega * scale,
+                };
+            }
         }
         step.switch = switch;
         step
     }
 
-    /// Whether the sample `q_e` about p_n is on the final approach (proofs/noise.md §5): under
-    /// [`ProfileFrom::Switch`] on the terminal leg, entered within [`NEAR_RADII`]·r of p_n with
-    /// |y_e| ≤ r/2, and left when |y_e| > 2r, or when |y_e| > r with |x_e| ≤ r (the approach,
-    /// which holds y_e, cannot reach the arrival distance from there); r the arrival distance.
-    fn final_approach(&mut self, q_e: &ErrorPose<T>) -> bool {
-        if self.config.profile_from != ProfileFrom::Switch || self.index != self.path.len() {
-            return false;
-        }
+    /// Whether the sample `q_e` about p_n, at the distance `rho` from it, is on the final approach
+    /// (proofs/noise.md §5); asked under [`ProfileFrom::Switch`] on the terminal leg only. Entered
+    /// within [`NEAR_RADII`]·r of p_n with |y_e| ≤ r/2, and left when |y_e| > 2r, or when |y_e| > r
+    /// with |x_e| ≤ r (the approach, which holds y_e, cannot reach the arrival distance from
+    /// there); r the arrival distance.
+    fn final_approach(&mut self, q_e: &ErrorPose<T>, rho: T) -> bool {
         let r = self.arrival_distance;
         let lateral = q_e.y_e.abs();
         if self.near {
@@ -652,22 +661,9 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             let stalled = lateral > r && q_e.x_e.abs() <= r;
             self.near = lateral <= T::lit(2.0) * r && !stalled;
         } else {
-            self.near =
-                lateral <= r * T::lit(0.5) && T::norm(q_e.x_e, q_e.y_e) <= T::lit(NEAR_RADII) * r;
+            self.near = lateral <= r * T::lit(0.5) && rho <= T::lit(NEAR_RADII) * r;
         }
         self.near
-    }
-
-    /// Under [`ProfileFrom::Switch`] on the terminal leg, off the final approach, with the measured
-    /// error within [`NEAR_RADII`]·r of p_n (r the arrival distance): the factor ρ/(NEAR_RADII·r)
-    /// of the terminal law (proofs/noise.md §6). `None` elsewhere.
-    fn near_scale(&self, q_e: &ErrorPose<T>) -> Option<T> {
-        if self.config.profile_from != ProfileFrom::Switch || self.index != self.path.len() {
-            return None;
-        }
-        let near = T::lit(NEAR_RADII) * self.arrival_distance;
-        let rho = T::norm(q_e.x_e, q_e.y_e);
-        (rho < near).then(|| rho / near)
     }
 
     /// Advances I by one at time `t`, with the cart at `q` (no-op at I = n). τ restarts from 0;
@@ -798,10 +794,6 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         self.bump = T::zero();
         self.bump_v = T::zero();
         self.bump_rate = self.config.lambda_start;
-    }
-
-    fn within_distance(&self, q_e: &ErrorPose<T>) -> bool {
-        T::norm(q_e.x_e, q_e.y_e) <= self.arrival_distance
     }
 
     /// Arrival at p_n: stop, turn onto θ_n with ω = −k θ_e, and report `Arrived` once

@@ -548,9 +548,7 @@ impl Planner {
                             max_angle: self.max_angle,
                         });
                     }
-                    // Exact: count ≤ MAX_LEGS.
-                    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-                    let count = count as usize;
+                    let count = count as usize; // exact: an integer ≤ MAX_LEGS
                     for p in 0..count {
                         let s0 = seg.length * p as f64 / count as f64;
                         let s1 = if p + 1 == count {
