@@ -462,15 +462,22 @@ fn unstable_alignment_can_latch_arrival_at_a_coarse_tolerance() {
     assert!(records[0].final_heading_error > 1e-3, "{:?}", records[0]);
 }
 
+/// The point law's measured failure boundary (proofs/robustness.md §7), in units of h_max: every
+/// run of the sweep arrives at this multiple of h_max ...
+const POINT_ALL_ARRIVE: f64 = 3.1;
+
+/// ... and some run does not arrive at this one.
+const POINT_SOME_FAIL: f64 = 3.2;
+
 /// Checks proofs/robustness.md §7: the ideal point law (the gains of Fig. 4, 200 starts in a box
 /// of ±1 m about (1, 1) with any heading, 60 s) arrives in every run at h_max, 2h_max, 3h_max and
-/// 3.1h_max, and not in every run at 3.2h_max: the measured failure boundary lies between 3.1 and
-/// 3.2 times the proved h_max.
+/// [`POINT_ALL_ARRIVE`]·h_max, and not in every run at [`POINT_SOME_FAIL`]·h_max: the measured
+/// failure boundary lies in (3.1, 3.2] times h_max.
 #[test]
 fn point_law_fails_first_between_3_1_and_3_2_h_max() {
     let (gamma, k) = (1.35, 4.60);
     let hm = h_max(&sordalen::Gains::new(gamma, k).expect("gains"));
-    let factors = [1.0, 2.0, 3.0, 3.1, 3.2];
+    let factors = [1.0, 2.0, 3.0, POINT_ALL_ARRIVE, POINT_SOME_FAIL];
     let periods: Vec<String> = factors.iter().map(|f| format!("{:?}", f * hm)).collect();
     let scenario = point(
         gamma,
@@ -485,12 +492,13 @@ fn point_law_fails_first_between_3_1_and_3_2_h_max() {
         ),
     );
     let (cells, records) = sweep(&scenario);
+    assert_eq!(cells.len(), factors.len());
     for (c, f) in cells.iter().zip(factors) {
         let arrived = records
             .iter()
             .filter(|r| r.cell == c.index && r.arrived())
             .count();
-        if f <= 3.1 {
+        if f <= POINT_ALL_ARRIVE {
             assert_eq!(arrived, 200, "{f} h_max");
         } else {
             assert!(arrived < 200, "{f} h_max: {arrived} of 200 arrive");
@@ -498,12 +506,24 @@ fn point_law_fails_first_between_3_1_and_3_2_h_max() {
     }
 }
 
+/// The corridor's measured failure boundary (proofs/robustness.md §7): every run of the sweep
+/// arrives at this period [s], 7.49 h_max ...
+const CORRIDOR_ALL_ARRIVE: f64 = 0.54;
+
+/// ... and some run does not at this one, 7.63 h_max.
+const CORRIDOR_SOME_FAIL: f64 = 0.55;
+
+/// The two periods above in units of h_max = 72.1 ms, to the two decimals that
+/// proofs/robustness.md §7 states.
+const CORRIDOR_BRACKET: [f64; 2] = [7.49, 7.63];
+
 /// Checks proofs/robustness.md §7: the ideal corridor (the shipped robustness scenario's start
-/// box and tolerances, 50 runs) arrives in every run up to h = 0.54 s = 7.49h_max, in some but not
-/// all at 0.55 s = 7.63h_max, and in none at 0.65 s: the measured boundary lies between 7.4 and 7.7
-/// times the proved h_max = 72.1 ms.
+/// box and tolerances, 50 runs) arrives in every run at h = 1, 2, 4, 5, 6.66 h_max and at
+/// [`CORRIDOR_ALL_ARRIVE`] = 0.54 s = 7.49 h_max, in some but not all at [`CORRIDOR_SOME_FAIL`] =
+/// 0.55 s = 7.63 h_max, and in none at 0.65 s: the measured boundary lies in (7.49, 7.63] times
+/// h_max = 72.1 ms ([`CORRIDOR_BRACKET`]).
 #[test]
-fn corridor_fails_first_between_7_4_and_7_7_h_max() {
+fn corridor_fails_first_between_7_49_and_7_63_h_max() {
     let scenario = corridor(
         "[arrival]\ndistance = 0.001\nheading = 0.001\n\
          [robustness]\nruns = 50\nseed = 4\nperiod = [0.0721, 0.144, 0.288, 0.36, 0.48, 0.54, 0.55, 0.65]\n\
@@ -511,15 +531,26 @@ fn corridor_fails_first_between_7_4_and_7_7_h_max() {
     );
     let hm = h_max(&scenario.gains());
     assert!((hm - 0.0721).abs() < 1e-4);
+    for (h, f) in [CORRIDOR_ALL_ARRIVE, CORRIDOR_SOME_FAIL]
+        .iter()
+        .zip(CORRIDOR_BRACKET)
+    {
+        assert!(
+            (h / hm - f).abs() < 5e-3,
+            "{h} s is {} h_max, not {f}",
+            h / hm
+        );
+    }
     let (cells, records) = sweep(&scenario);
+    assert_eq!(cells.len(), 8);
     for c in &cells {
         let arrived = records
             .iter()
             .filter(|r| r.cell == c.index && r.arrived())
             .count();
-        if c.period <= 0.54 {
+        if c.period <= CORRIDOR_ALL_ARRIVE {
             assert_eq!(arrived, 50, "h = {}", c.period);
-        } else if c.period <= 0.55 {
+        } else if c.period <= CORRIDOR_SOME_FAIL {
             assert!(arrived < 50, "h = {}: {arrived} of 50 arrive", c.period);
         } else {
             assert_eq!(arrived, 0, "h = {}", c.period);
