@@ -107,6 +107,26 @@ fn amplification(out: &Outcome, twins: &[Outcome], scale: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The largest normalised gaps of the rigid-motion property so far: positions and headings,
+/// continuous then sampled, in the units of [`RIGID_POSITION`] and [`RIGID_HEADING`].
+static RIGID_WORST: std::sync::Mutex<[f64; 4]> = std::sync::Mutex::new([0.0; 4]);
+
+/// Records a normalised gap of `trajectory_moves_with_a_rigid_motion` and prints each new
+/// largest one (shown with `--nocapture`), for the figures of proofs/convergence.md §4.
+fn record_worst(slot: usize, ratio: f64) {
+    let mut worst = RIGID_WORST
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    if ratio > worst[slot] {
+        worst[slot] = ratio;
+        eprintln!(
+            "rigid motion, worst gap / (ε·L·A): continuous {:.1} (positions), {:.1} (headings); \
+             sampled {:.1}, {:.1}",
+            worst[0], worst[1], worst[2], worst[3]
+        );
+    }
+}
+
 /// How closely the step bound is attained on a circle with α = 0 (relative): RK4's local error,
 /// which makes |a| decay slightly faster there. Measured: 5.3e-11 (the first step) over the 2088
 /// steps from the top of the circle of radius 1/2 at γ = 8.85 (γh = 8.9e-3); set at about 20×.
@@ -381,6 +401,7 @@ proptest! {
                 .map(|q| run_point(law, config, *q, &settings).expect("valid settings"))
                 .collect();
             let amp = amplification(&out, &twins, scale);
+            let slot = usize::from(matches!(settings.mode, Mode::Sampled { .. }));
             let mut compared = 0;
             // Both runs step the same clock (t += h, the same float operations) until an event.
             for ((a, b), amp) in law_phase(&out).zip(law_phase(&moved_out)).zip(amp) {
@@ -390,6 +411,7 @@ proptest! {
                 compared += 1;
                 let p = moved(&a.pose);
                 let gap = (p.x - b.pose.x).abs().max((p.y - b.pose.y).abs());
+                record_worst(2 * slot, gap / (EPS * scale * amp));
                 prop_assert!(
                     gap <= RIGID_POSITION * EPS * scale * amp,
                     "{:?}, t = {}: positions {gap:e} apart, A = {amp:e}",
@@ -399,6 +421,7 @@ proptest! {
                 let q_e = error_frame(&a.pose, &reference);
                 let rho = q_e.x_e.hypot(q_e.y_e);
                 let heading_gap = wrap_angle(p.theta - b.pose.theta).abs();
+                record_worst(2 * slot + 1, heading_gap / ((EPS * scale / rho + EPS) * amp));
                 prop_assert!(
                     heading_gap <= RIGID_HEADING * (EPS * scale / rho + EPS) * amp,
                     "{:?}, t = {}: headings {heading_gap:e} apart at ρ = {rho:e}, A = {amp:e}",
