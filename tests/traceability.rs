@@ -1,4 +1,4 @@
-//! Proofs and tests point at each other (STYLE.md, "Proofs and tests point at each other").
+//! Proofs and tests point at each other (proofs/README.md §index).
 //!
 //! - Every `tests/<file>.rs::<name>` cited in `proofs/*.md` is a test function in that file.
 //! - Every test function in `tests/*.rs` and `cli/tests/*.rs` has a doc comment that starts
@@ -9,7 +9,11 @@
 //! - Every numbered Statement item and every "Not claimed" entry of a proof has a table row, and
 //!   every row names what checks it.
 //! - Every row of the README's "What is verified" table links a proof whose table cites the test
-//!   files the row lists.
+//!   files the row lists; each of its claims names the sections that state it, and carries ◇
+//!   where they are measured only (or have exceptions).
+//! - Every Statement item is proved, ◇ measured (marked in the item and its row, with figures), or
+//!   withdrawn into "Not claimed".
+//! - Every proof reference in the sources (`<file>.md §<n>`) names a file and a section it has.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -598,6 +602,327 @@ fn readme_lists_only_claims_with_a_proof_row() {
     assert!(
         problems.is_empty(),
         "README rows without a proof row:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// The numbered items of a proof's Statement, as (n, text): an item starts with `n. ` at the start
+/// of a line and goes on over the indented and blank lines after it.
+fn statement_items(text: &str) -> Vec<(String, String)> {
+    let Some(statement) = markdown_section(text, "Statement") else {
+        return Vec::new();
+    };
+    let mut items: Vec<(String, String)> = Vec::new();
+    let mut open = false;
+    for line in statement.lines() {
+        if let Some((n, rest)) = line.split_once(". ")
+            && !n.is_empty()
+            && n.chars().all(|c| c.is_ascii_digit())
+        {
+            items.push((n.to_owned(), rest.to_owned()));
+            open = true;
+        } else if open && (line.starts_with(' ') || line.trim().is_empty()) {
+            let item = items.last_mut().expect("an open item");
+            item.1.push('\n');
+            item.1.push_str(line);
+        } else {
+            open = false;
+        }
+    }
+    items
+}
+
+/// Whether a table row marks its claim ◇ (measured only), in its Step or its Claim cell.
+fn row_is_measured(row: &str) -> bool {
+    cells(row).iter().take(2).any(|c| c.contains('◇'))
+}
+
+/// Checks proofs/README.md §index: a Statement item is one of proved, ◇ measured with its domain,
+/// or not claimed. An item that contains ◇ has a table row marked ◇, and an item with a row marked
+/// ◇ contains ◇, so a measured claim is marked where it is stated and where it is checked; every ◇
+/// of an item is followed by figures (a number before the next ◇), the domain and the measured
+/// values; the withdrawn claims are the "Not claimed" entries, whose rows
+/// `every_statement_has_a_table_row_that_names_its_test` checks.
+#[test]
+fn every_statement_is_proved_measured_or_withdrawn() {
+    let mut problems = Vec::new();
+    for proof in files("proofs", "md") {
+        let text = read(&proof);
+        let name = proof
+            .file_name()
+            .expect("file name")
+            .to_string_lossy()
+            .into_owned();
+        for (n, item) in statement_items(&text) {
+            let step = format!("§{n}");
+            let rows = rows_of_step(&text, &step);
+            let item_measured = item.contains('◇');
+            let row_measured = rows.iter().any(|r| row_is_measured(r));
+            if item_measured && !row_measured {
+                problems.push(format!(
+                    "{name} {step}: the Statement marks ◇, no row of {step} does"
+                ));
+            }
+            if row_measured && !item_measured {
+                problems.push(format!(
+                    "{name} {step}: a row marks ◇, the Statement item does not"
+                ));
+            }
+            for after in item.split('◇').skip(1) {
+                if !after.chars().any(|c| c.is_ascii_digit()) {
+                    let head: String = after.chars().take(60).collect();
+                    problems.push(format!(
+                        "{name} {step}: a ◇ claim states no figures or domain: ◇{head}…"
+                    ));
+                }
+            }
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "Statements whose marks disagree:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// Every `<file>.md §<n>` (and `ERRATA §<n>`) that `text` names, as (file, §n); a range
+/// `§3–§5` names each of its ends.
+fn proof_refs(text: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let words: Vec<&str> = text.split_whitespace().collect();
+    for pair in words.windows(2) {
+        // A markdown link names its target: the part after `](`.
+        let word = pair[0].rsplit("](").next().unwrap_or(pair[0]);
+        let word = word
+            .trim_start_matches(['[', '(', '`', '"'])
+            .trim_end_matches([']', ')', ',', '`', ':']);
+        let file = word.rsplit('/').next().unwrap_or(word);
+        let file = if file == "ERRATA" {
+            "ERRATA.md"
+        } else if file.ends_with(".md") && file.len() > 3 {
+            file
+        } else {
+            continue;
+        };
+        let Some(rest) = pair[1].strip_prefix('§') else {
+            continue;
+        };
+        for part in rest.split('–') {
+            let n: String = part
+                .trim_start_matches('§')
+                .chars()
+                .take_while(|c| c.is_alphanumeric())
+                .collect();
+            if !n.is_empty() {
+                out.push((file.to_owned(), format!("§{n}")));
+            }
+        }
+    }
+    out
+}
+
+/// Whether the proof file with the text `text` has the section `step`: a Statement item, a table
+/// row, a "Not claimed" entry or a heading (`§Statement` names the heading `## Statement`).
+fn has_section(text: &str, step: &str) -> bool {
+    let n = step.trim_start_matches('§');
+    has_step(text, step)
+        || text.lines().any(|l| l.strip_prefix("## ") == Some(n))
+        || !rows_of_step(text, step).is_empty()
+        || statement_items(text).iter().any(|(k, _)| k == n)
+}
+
+/// The source files under `dir` with extension `ext`, recursively.
+fn files_under(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries {
+        let path = entry.expect("directory entry").path();
+        if path.is_dir() {
+            files_under(&path, ext, out);
+        } else if path.extension().is_some_and(|x| x == ext) {
+            out.push(path);
+        }
+    }
+}
+
+/// Checks proofs/README.md §index: every proof reference in the sources names an existing file and
+/// section. Each `<file>.md §<n>` (and `ERRATA §<n>`) in `src/`, `cli/src/`, `tests/`,
+/// `cli/tests/`, `benches/`, `examples/`, the top-level README and `proofs/` names a file of
+/// `proofs/` (or, for README.md, the index `proofs/README.md`) that has the section: a Statement
+/// item, a table row, a "Not claimed" entry or a heading; and every `.md` file the sources name
+/// is in the repository.
+#[test]
+fn every_proof_reference_names_an_existing_section() {
+    let root = Path::new(ROOT);
+    let mut sources = Vec::new();
+    for dir in ["src", "cli/src", "tests", "cli/tests", "benches", "examples"] {
+        files_under(&root.join(dir), "rs", &mut sources);
+    }
+    files_under(&root.join("proofs"), "md", &mut sources);
+    sources.push(root.join("README.md"));
+    sources.sort();
+    let mut problems = Vec::new();
+    for source in &sources {
+        let text = read(source);
+        let shown = source.strip_prefix(root).unwrap_or(source).display();
+        for (file, step) in proof_refs(&text) {
+            let path = root.join("proofs").join(&file);
+            if !path.exists() {
+                problems.push(format!("{shown} names {file} {step}: no proofs/{file}"));
+            } else if !has_section(&read(&path), &step) {
+                problems.push(format!("{shown} names {file} {step}, which it does not have"));
+            }
+        }
+        // A file named without a section must exist too (proofs/, or the top level).
+        for word in text.split(|c: char| c.is_whitespace() || "()[]`\",;:".contains(c)) {
+            let Some(stem) = word.strip_suffix(".md") else {
+                continue;
+            };
+            let file = word.rsplit('/').next().unwrap_or(word);
+            if stem.is_empty() || file.starts_with('<') || file.contains('*') {
+                continue;
+            }
+            let exists = root.join(word).exists()
+                || root.join("proofs").join(file).exists()
+                || root.join(file).exists()
+                || source.parent().is_some_and(|d| d.join(word).exists());
+            if !exists {
+                problems.push(format!("{shown} names {word}, which is not in the repository"));
+            }
+        }
+    }
+    problems.sort();
+    problems.dedup();
+    assert!(
+        problems.is_empty(),
+        "proof references that name no section:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// The parts of a README claim cell: its text split at `; ` outside parentheses.
+fn claim_segments(cell: &str) -> Vec<String> {
+    let mut out = vec![String::new()];
+    let mut depth = 0_i32;
+    let mut chars = cell.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '(' => depth += 1,
+            ')' => depth -= 1,
+            ';' if depth == 0 && chars.peek() == Some(&' ') => {
+                chars.next();
+                out.push(String::new());
+                continue;
+            }
+            _ => {}
+        }
+        out.last_mut().expect("a segment").push(c);
+    }
+    out.into_iter().map(|s| s.trim().to_owned()).collect()
+}
+
+/// The sections of its own proof that a README claim names: each `§<n>` (a range `§3–§5` names
+/// every section between) and each `N<k>` not preceded by a file name, which names its own file.
+fn own_refs(segment: &str) -> Vec<String> {
+    let words: Vec<&str> = segment.split_whitespace().collect();
+    let mut out = Vec::new();
+    for (i, word) in words.iter().enumerate() {
+        let before = i.checked_sub(1).map_or("", |j| words[j]);
+        if before.contains(".md") || before.trim_start_matches(['(', '[']) == "ERRATA" {
+            continue;
+        }
+        let word = word.trim_start_matches(['(', '[']);
+        if let Some(rest) = word.strip_prefix('§') {
+            let ends: Vec<String> = rest
+                .split('–')
+                .map(|p| {
+                    p.trim_start_matches('§')
+                        .chars()
+                        .take_while(char::is_ascii_alphanumeric)
+                        .collect()
+                })
+                .collect();
+            match (ends.first(), ends.get(1)) {
+                (Some(a), Some(b)) => match (a.parse::<u32>(), b.parse::<u32>()) {
+                    (Ok(a), Ok(b)) => out.extend((a..=b).map(|n| format!("§{n}"))),
+                    _ => out.extend([format!("§{a}"), format!("§{b}")]),
+                },
+                (Some(a), None) if !a.is_empty() => out.push(format!("§{a}")),
+                _ => {}
+            }
+        } else {
+            let k: String = word.trim_end_matches([',', ')', ';', ':', '.']).to_owned();
+            if k.len() > 1 && k.starts_with('N') && k[1..].chars().all(|c| c.is_ascii_digit()) {
+                out.push(k);
+            }
+        }
+    }
+    out
+}
+
+/// Checks proofs/README.md §index: the README's "What is verified" table marks what its proofs
+/// mark. Each claim of a row (its claim cell split at `; `) names the sections of the row's proof
+/// that state it (`§n`, a range `§n–§m`, or a withdrawn `N<k>`), each of which the proof has; a
+/// claim that names a Statement item marked ◇ carries ◇, and one that names an item with
+/// exceptions carries ◇ or says "except".
+#[test]
+fn readme_rows_mark_what_their_proofs_mark() {
+    let readme = read(&Path::new(ROOT).join("README.md"));
+    let table =
+        markdown_section(&readme, "What is verified").expect("README has `## What is verified`");
+    let mut problems = Vec::new();
+    for row in table
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| Claim"))
+    {
+        let cells = cells(row);
+        let Some(link) = row
+            .split("](proofs/")
+            .nth(1)
+            .and_then(|r| r.split(')').next())
+        else {
+            continue; // readme_lists_only_claims_with_a_proof_row reports it
+        };
+        let Ok(proof) = fs::read_to_string(Path::new(ROOT).join("proofs").join(link)) else {
+            continue;
+        };
+        let items = statement_items(&proof);
+        for segment in claim_segments(&cells[0]) {
+            let refs = own_refs(&segment);
+            if refs.is_empty() {
+                problems.push(format!("{link}: the claim `{segment}` names no section"));
+            }
+            for step in refs {
+                if !has_section(&proof, &step) && !rows_of_step(&proof, &step).iter().any(|_| true)
+                {
+                    problems.push(format!("{link}: the claim `{segment}` names {step}, absent"));
+                    continue;
+                }
+                let n = step.trim_start_matches('§');
+                let Some((_, item)) = items.iter().find(|(k, _)| k == n) else {
+                    continue;
+                };
+                if item.contains('◇') && !segment.contains('◇') {
+                    problems.push(format!(
+                        "{link}: the claim `{segment}` summarises {step}, marked ◇, without ◇"
+                    ));
+                }
+                if item.to_lowercase().contains("except")
+                    && !segment.contains('◇')
+                    && !segment.contains("except")
+                {
+                    problems.push(format!(
+                        "{link}: the claim `{segment}` summarises {step}, which has exceptions, \
+                         without ◇ or \"except\""
+                    ));
+                }
+            }
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "README claims that say more than their proofs:\n{}",
         problems.join("\n")
     );
 }

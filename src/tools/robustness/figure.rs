@@ -1,6 +1,6 @@
 //! The figure of a sweep, `robustness.svg` (proofs/robustness.md §5), drawn with `plotters`' SVG
 //! backend like the figures of [`crate::plot`]: a heat map of the success rate over the two
-//! chosen axes, with the proved h_max marked where the period is one of them, and per cell the
+//! chosen axes, with h_max (convergence.md §5) marked where the period is one of them, and per cell the
 //! distributions (median, 90th and 99th percentiles, largest) of the final distance and of the
 //! arrival time.
 
@@ -254,7 +254,7 @@ fn heat_map(root: &Area<'_>, report: &Report, [a, b]: [Axis; 2]) -> Result<(), F
         text(
             root,
             &format!(
-                "h_max = {:.1} ms (proved, convergence.md §5)",
+                "h_max = {:.1} ms (convergence.md §5)",
                 h.h_max * 1e3
             ),
             (x + 6, MAP_TOP - 14),
