@@ -635,3 +635,206 @@ fn the_terminal_law_is_scaled_within_the_near_radius_off_the_axis() {
         );
     }
 }
+
+/// The noise of the arrival-window tests: σ = 1 mm per axis and 1 mrad.
+const WINDOW_SIGMA: f64 = 1e-3;
+/// The rates of the arrival-window tests [Hz].
+const WINDOW_RATES: [f64; 3] = [100.0, 1e3, 1e4];
+/// Fixed seeds 0..WINDOW_SEEDS per rate.
+const WINDOW_SEEDS: u64 = 200;
+/// The bound of proofs/noise.md §2 on the probability that a run with the rule's tolerances and
+/// window (`Config::for_noise`) ends with the true distance beyond 2r or the true heading error
+/// beyond 2θ_tol, at σ = 1 mm / 1 mrad, γ = k = 2 and 100 Hz, 1 kHz and 10 kHz: the closed form
+/// of §2 is 3.5e-12 at 100 Hz and below 1e-99 at 1 kHz and 10 kHz, and every run's own sum S is
+/// within it.
+const WINDOW_FAILURE_BOUND: f64 = 1e-11;
+
+/// The corridor's terminal leg, p_5 → p_6 (v_5 = 0.5 m/s, ε_5 = 0.01 m, k = γ = 2), entered from
+/// rest 0.2 m before p_5 on its axis: the final approach and the alignment of the full corridor
+/// at a tenth of its samples.
+fn terminal_leg() -> (
+    Vec<Waypoint<f64>>,
+    Pose<f64>,
+    sordalen::Gains<f64>,
+    Pose<f64>,
+) {
+    let half_pi = core::f64::consts::FRAC_PI_2;
+    let waypoints = vec![Waypoint::new(Pose::new(5.0, 2.0, -half_pi), 0.5, 0.01)];
+    let gains = sordalen::Gains::new(2.0, 2.0).expect("valid");
+    (
+        waypoints,
+        Pose::new(5.0, 1.0, -half_pi),
+        gains,
+        Pose::new(5.0, 2.2, -half_pi),
+    )
+}
+
+/// The samples M of an arrival window of `window` seconds at the period `h`: the rule decides at
+/// the first sample at least τ_w after the window opened, so M ≥ ⌈τ_w/h⌉ (less a relative 1e-9
+/// for the rounding of the sample times) and M ≥ 1.
+fn window_samples(window: f64, h: f64) -> f64 {
+    (window / h * (1.0 - 1e-9)).ceil().max(1.0)
+}
+
+/// The sum S of proofs/noise.md §2 over the terminal leg's samples up to arrival, for the true
+/// poses `poses` about the goal (via `error`), tolerances r and θ_tol, noise σ_p, σ_θ and a window
+/// of M samples (0: no window): the distance terms e^{−(1+M)x_j²/(2σ_p²)}/(1 − e^{−M x_j²/(2σ_p²)})
+/// (e^{−x_j²/(2σ_p²)} for M = 0) at x_j = ρ_j − r where ρ_j > 2r, and the heading terms
+/// ¼e^{−(1+M)y_j²/(2σ_θ²)} (½e^{−y_j²/(2σ_θ²)} for M = 0) at y_j = |θ_j| − θ_tol where |θ_j| > 2θ_tol.
+fn failure_sum(
+    errors: impl Iterator<Item = sordalen::ErrorPose<f64>>,
+    (r, theta_tol): (f64, f64),
+    (sigma_p, sigma_th): (f64, f64),
+    m: f64,
+) -> f64 {
+    let mut sum = 0.0;
+    for e in errors {
+        let rho = e.x_e.hypot(e.y_e);
+        if rho > 2.0 * r {
+            let a = (rho - r).powi(2) / (2.0 * sigma_p * sigma_p);
+            sum += if m == 0.0 {
+                (-a).exp()
+            } else {
+                (-(1.0 + m) * a).exp() / (1.0 - (-m * a).exp())
+            };
+        }
+        let th = e.theta_e.abs();
+        if th > 2.0 * theta_tol {
+            let a = (th - theta_tol).powi(2) / (2.0 * sigma_th * sigma_th);
+            sum += if m == 0.0 {
+                0.5 * (-a).exp()
+            } else {
+                0.25 * (-(1.0 + m) * a).exp()
+            };
+        }
+    }
+    sum
+}
+
+/// The closed form of proofs/noise.md §2 at x = r, y = θ_tol (the true error twice the
+/// tolerances): c_M·(1 + fσ_p²/(γ_a(r + x)(1 + M)x))·e^{−(1+M)x²/(2σ_p²)} + ¼(1 + fσ_θ²/(k(θ_tol + y)(1 +
+/// M)y))·e^{−(1+M)y²/(2σ_θ²)} with c_M = 1/(1 − e^{−Mx²/(2σ_p²)}) and γ_a = 15γ/16, for M ≥ 1.
+fn closed_form_bound(
+    (r, theta_tol): (f64, f64),
+    (sigma_p, sigma_th): (f64, f64),
+    (gamma, k): (f64, f64),
+    rate: f64,
+    m: f64,
+) -> f64 {
+    let a = r * r / (2.0 * sigma_p * sigma_p);
+    let b = theta_tol * theta_tol / (2.0 * sigma_th * sigma_th);
+    let gamma_a = 15.0 * gamma / 16.0;
+    let distance = (1.0 + rate * sigma_p * sigma_p / (gamma_a * 2.0 * r * (1.0 + m) * r))
+        * (-(1.0 + m) * a).exp()
+        / (1.0 - (-m * a).exp());
+    let heading = 0.25
+        * (1.0 + rate * sigma_th * sigma_th / (k * 2.0 * theta_tol * (1.0 + m) * theta_tol))
+        * (-(1.0 + m) * b).exp();
+    distance + heading
+}
+
+/// One sampled run under the window tests' noise: whether it arrived and commanded exactly zero
+/// from then on, the true final error, the sum S of proofs/noise.md §2 and the arrival time.
+struct WindowRun {
+    arrived_then_zero: bool,
+    distance: f64,
+    heading: f64,
+    sum: f64,
+    arrival: f64,
+}
+
+fn window_run(
+    path: Path<'_, f64>,
+    start: Pose<f64>,
+    config: Config<f64>,
+    (seed, h, duration): (u64, f64, f64),
+) -> WindowRun {
+    let goal = path.goal();
+    let seq = Sequencer::new(path, config).expect("valid");
+    let settings = Settings {
+        duration,
+        mode: Mode::Sampled { period: h },
+        noise: Some(Noise {
+            seed,
+            position: WINDOW_SIGMA,
+            heading: WINDOW_SIGMA,
+        }),
+    };
+    let out = run_path(seq, start, &settings).expect("runs");
+    let arrival = out.arrival_time.unwrap_or(f64::INFINITY);
+    let arrived_then_zero = out.arrival_time.is_some()
+        && out
+            .samples
+            .iter()
+            .filter(|s| s.t >= arrival)
+            .all(|s| (s.command.v, s.command.omega) == (0.0, 0.0));
+    let m = if config.arrival_window > 0.0 {
+        window_samples(config.arrival_window, h)
+    } else {
+        0.0
+    };
+    let sum = failure_sum(
+        out.samples
+            .iter()
+            .filter(|s| s.index == path.len() && s.t <= arrival)
+            .map(|s| error_frame(&s.pose, &goal)),
+        (config.arrival_distance, config.arrival_heading),
+        (WINDOW_SIGMA, WINDOW_SIGMA),
+        m,
+    );
+    let e = error_frame(&out.final_pose(), &goal);
+    WindowRun {
+        arrived_then_zero,
+        distance: e.x_e.hypot(e.y_e),
+        heading: e.theta_e.abs(),
+        sum,
+        arrival,
+    }
+}
+
+/// Checks proofs/noise.md §2: with the tolerances and window of the rule (`Config::for_noise`:
+/// 3 mm, 3 mrad, τ_w = 50 ms) at σ = 1 mm / 1 mrad, on the corridor's terminal leg at 100 Hz,
+/// 1 kHz and 10 kHz, 200 fixed seeds each: every run arrives and then commands exactly zero, and
+/// ends with the true distance within 2r and the true heading error within 2θ_tol; the closed
+/// form of §2 at each rate and every run's own sum S are within `WINDOW_FAILURE_BOUND`.
+#[test]
+fn windowed_arrival_is_within_twice_the_tolerances_at_every_rate() {
+    let (waypoints, goal, gains, start) = terminal_leg();
+    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    for rate in WINDOW_RATES {
+        let h = 1.0 / rate;
+        let config = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
+        let (r, th) = (config.arrival_distance, config.arrival_heading);
+        let m = window_samples(config.arrival_window, h);
+        let closed = closed_form_bound(
+            (r, th),
+            (WINDOW_SIGMA, WINDOW_SIGMA),
+            (gains.gamma(), gains.k()),
+            rate,
+            m,
+        );
+        assert!(closed <= WINDOW_FAILURE_BOUND, "{rate} Hz: {closed:e}");
+        let (mut worst, mut sum_max, mut t_max) = (0.0_f64, 0.0_f64, 0.0_f64);
+        for seed in 0..WINDOW_SEEDS {
+            let run = window_run(path, start, config, (seed, h, 30.0));
+            assert!(run.arrived_then_zero, "{rate} Hz, seed {seed}");
+            assert!(
+                run.distance <= 2.0 * r && run.heading <= 2.0 * th,
+                "{rate} Hz, seed {seed}: true error {} m, {} rad",
+                run.distance,
+                run.heading
+            );
+            assert!(
+                run.sum <= WINDOW_FAILURE_BOUND,
+                "{rate} Hz, seed {seed}: S = {:e}",
+                run.sum
+            );
+            worst = worst.max((run.distance / r).max(run.heading / th));
+            sum_max = sum_max.max(run.sum);
+            t_max = t_max.max(run.arrival);
+        }
+        eprintln!(
+            "{rate} Hz, M = {m}: closed form {closed:.2e}, largest S {sum_max:.2e}, largest true error {worst:.2} tolerances, latest arrival {t_max:.3} s"
+        );
+    }
+}

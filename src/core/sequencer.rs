@@ -6,11 +6,12 @@
 //! nothing and never panics on finite input.
 
 use crate::circle::{self, CircleMap};
+use crate::frame::from_error_frame;
 use crate::frame::{ErrorPose, Frame};
 use crate::law::{Gains, arrival_floor, feedback_command};
 use crate::limits::Limits;
 use crate::path::{Leg, PathBase, Profile, Waypoint};
-use crate::pose::{Command, Pose};
+use crate::pose::{Command, Pose, wrap_angle};
 use crate::real::Real;
 
 /// Where a leg's speed profile takes its start values from (proofs/profiles.md).
@@ -60,6 +61,16 @@ pub struct Config<T> {
     pub arrival_distance: T,
     /// Arrival heading error \[rad\] to θ_n, > 0; default √ε (1.5e-8 rad in f64).
     pub arrival_heading: T,
+    /// The arrival window τ_w \[s\], ≥ 0; default 0. With τ_w > 0, when the measured pose first
+    /// reads within both arrival tolerances the cart is held still (v = 0, ω = 0) for τ_w, and
+    /// arrival is decided on the mean of the measured poses of the samples after that one: it
+    /// arrives if the mean is within both tolerances, else the approach resumes (the distance
+    /// failed) or the alignment turn does (only the heading failed). Its error bound does not
+    /// grow with the rate, as the first sample's does (proofs/noise.md §2; the rule for r,
+    /// θ_tol and τ_w from the noise: [`Config::for_noise`]). With 0 arrival is decided on the
+    /// first sample within both tolerances. Sampled use ([`Sequencer::step`]) only: the
+    /// continuous-time entry points, which have no noise, decide at the crossing.
+    pub arrival_window: T,
     /// Where the profiles take their start values from; default [`ProfileFrom::Switch`].
     pub profile_from: ProfileFrom,
     /// The terminal leg's speed law; default [`TerminalLaw::Cruise`].
@@ -78,6 +89,7 @@ impl<T: Real> Default for Config<T> {
             overrun: T::one(),
             arrival_distance: tol,
             arrival_heading: tol,
+            arrival_window: T::zero(),
             profile_from: ProfileFrom::Switch,
             terminal: TerminalLaw::Cruise,
             stop_speed: T::lit(1e-4),
@@ -96,7 +108,40 @@ impl<T: Real> Config<T> {
             ..Self::default()
         }
     }
+
+    /// The same configuration with the arrival tolerances and window of the rule of
+    /// proofs/noise.md §2 for Gaussian measurement noise of `sigma_position` \[m\] per axis and
+    /// `sigma_heading` \[rad\], sampled every `period` \[s\]: r = [`NOISE_TOLERANCE_SIGMAS`]·σ_p,
+    /// θ_tol = [`NOISE_TOLERANCE_SIGMAS`]·σ_θ, and τ_w = max([`NOISE_WINDOW_TIME`],
+    /// [`NOISE_WINDOW_SAMPLES`]·h), so that the window holds at least [`NOISE_WINDOW_SAMPLES`]
+    /// samples at any rate. A tolerance is kept where it is already larger.
+    ///
+    /// ```
+    /// use sordalen::sequencer::Config;
+    /// let c = Config::default().for_noise(1e-3, 1e-3, 1e-3);
+    /// assert_eq!((c.arrival_distance, c.arrival_heading, c.arrival_window), (3e-3, 3e-3, 0.05));
+    /// ```
+    #[must_use]
+    pub fn for_noise(self, sigma_position: T, sigma_heading: T, period: T) -> Self {
+        let n = T::lit(NOISE_TOLERANCE_SIGMAS);
+        Self {
+            arrival_distance: self.arrival_distance.max(n * sigma_position),
+            arrival_heading: self.arrival_heading.max(n * sigma_heading),
+            arrival_window: T::lit(NOISE_WINDOW_TIME).max(T::lit(NOISE_WINDOW_SAMPLES) * period),
+            ..self
+        }
+    }
 }
+
+/// The tolerances of the noise rule, in σ (proofs/noise.md §2; [`Config::for_noise`]).
+pub const NOISE_TOLERANCE_SIGMAS: f64 = 3.0;
+
+/// The shortest arrival window of the noise rule \[s\] (proofs/noise.md §2; [`Config::for_noise`]).
+pub const NOISE_WINDOW_TIME: f64 = 0.05;
+
+/// The fewest samples in the arrival window of the noise rule (proofs/noise.md §2;
+/// [`Config::for_noise`]).
+pub const NOISE_WINDOW_SAMPLES: f64 = 4.0;
 
 /// Why a sequencer configuration was rejected.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -131,7 +176,8 @@ pub enum Phase {
     /// I = n: the terminal law, eq. (24).
     Terminal,
     /// Within the arrival distance of p_n: v = 0 and ω = −k θ_e turn the cart onto θ_n
-    /// (proofs/sequencer.md §4).
+    /// (proofs/sequencer.md §4); with an arrival window ([`Config::arrival_window`]), also the
+    /// window itself, in which the cart is held still (v = 0, ω = 0).
     Align,
     /// At p_n within both arrival tolerances: the command is zero from then on.
     Arrived,
@@ -245,6 +291,14 @@ pub struct SequencerBase<S, T> {
     aligning: bool,
     /// At p_n (latched).
     arrived: bool,
+    /// The arrival window open (proofs/noise.md §2): the cart held still, the measured poses
+    /// summed.
+    window: Option<Window<T>>,
+    /// The mean measured error about p_n that an arrival window decided arrival on.
+    decided: Option<ErrorPose<T>>,
+    /// After a failed arrival window, the time before which no window opens: the approach or
+    /// the turn runs for at least the window's length between two windows.
+    hold: Option<T>,
     /// In sampled use on the terminal leg, within the final approach of [`NEAR_RADII`] arrival
     /// distances of p_n and on its axis (proofs/noise.md §5), with hysteresis.
     near: bool,
@@ -266,7 +320,7 @@ pub struct SequencerBase<S, T> {
     turn_cap: T,
 }
 
-/// The bound B = √(1 + π²/4) on |b1| (proofs/circle-map.md §3).
+/// The bound B = √(1 + π²/4) on |b1| (proofs/circle-map.md §2).
 fn b1_bound<T: Real>() -> T {
     (T::one() + T::PI() * T::PI() / T::lit(4.0)).sqrt()
 }
@@ -275,6 +329,50 @@ fn b1_bound<T: Real>() -> T {
 /// this many arrival distances r of p_n, with |y_e| ≤ r/2, and ends if |y_e| exceeds 2r, or r at
 /// p_n's y axis (|x_e| ≤ r); elsewhere within it the terminal law is scaled by ρ/(NEAR_RADII·r).
 pub const NEAR_RADII: f64 = 8.0;
+
+/// The arrival window (proofs/noise.md §2): opened at time `start` by a sample within both
+/// tolerances, it sums the measured errors about p_n of the samples after it, at which the cart
+/// has been still since the sample before; a sample after motion (under acceleration limits the
+/// cart stops over several samples) restarts it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Window<T> {
+    start: T,
+    samples: T,
+    x: T,
+    y: T,
+    /// The sum of θ_e − `theta_ref` wrapped, so that the mean does not straddle ±π.
+    theta: T,
+    theta_ref: T,
+}
+
+impl<T: Real> Window<T> {
+    fn open(start: T, theta_ref: T) -> Self {
+        let zero = T::zero();
+        Self {
+            start,
+            samples: zero,
+            x: zero,
+            y: zero,
+            theta: zero,
+            theta_ref,
+        }
+    }
+
+    fn add(&mut self, q_e: &ErrorPose<T>) {
+        self.samples = self.samples + T::one();
+        self.x = self.x + q_e.x_e;
+        self.y = self.y + q_e.y_e;
+        self.theta = self.theta + wrap_angle(q_e.theta_e - self.theta_ref);
+    }
+
+    fn mean(&self) -> ErrorPose<T> {
+        ErrorPose {
+            x_e: self.x / self.samples,
+            y_e: self.y / self.samples,
+            theta_e: wrap_angle(self.theta_ref + self.theta / self.samples),
+        }
+    }
+}
 
 /// What the cart measured at a switch: the circle map about the new p_I, and the speed commanded
 /// just before the switch.
@@ -342,6 +440,12 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             "> 0",
         )?;
         check(
+            "arrival_window",
+            config.arrival_window,
+            config.arrival_window >= zero,
+            ">= 0",
+        )?;
+        check(
             "stop_speed",
             config.stop_speed,
             config.stop_speed >= zero,
@@ -366,6 +470,9 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             v_last: zero,
             aligning: false,
             arrived: false,
+            window: None,
+            decided: None,
+            hold: None,
             near: false,
             limits: Limits::none(),
             lag: zero,
@@ -608,16 +715,36 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         }
         self.prev_along = self.leg.as_ref().map(|leg| leg.direction * q_e.x_e);
         let terminal = self.index == self.path.len();
+        // A failed arrival window resumes the approach or the turn at its last sample, and no
+        // window opens for the window's length after it.
+        if terminal && self.window.is_some() {
+            if let Some(mut step) = self.settle(t, &q_e, &z) {
+                step.switch = switch;
+                return step;
+            }
+        }
+        let may_open = !matches!(self.hold, Some(h) if t < h);
         // The distance to p_n, formed once for the arrival, the final approach and the scaled law.
         let rho = if terminal && !self.aligning {
             T::norm(q_e.x_e, q_e.y_e)
         } else {
             T::zero()
         };
-        if terminal && (self.aligning || rho <= self.arrival_distance) {
+        if terminal && (self.aligning || (rho <= self.arrival_distance && may_open)) {
             self.aligning = true;
             let mut step = self.align(&q_e, &z);
-            self.arrived = step.phase == Phase::Arrived;
+            if step.phase == Phase::Arrived {
+                if self.config.arrival_window <= zero {
+                    self.arrived = true;
+                } else if may_open {
+                    // Within both tolerances at this sample: hold still, decide on the window.
+                    self.window = Some(Window::open(t, q_e.theta_e));
+                    step.phase = Phase::Align;
+                } else {
+                    step.phase = Phase::Align;
+                    step.command.omega = -self.heading_gain(q_e.theta_e) * q_e.theta_e;
+                }
+            }
             step.switch = switch;
             return step;
         }
@@ -781,6 +908,9 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         let t = self.clock(t);
         self.arrived = false;
         self.aligning = false;
+        self.window = None;
+        self.decided = None;
+        self.hold = None;
         self.near = false;
         self.t_switch = t;
         self.t_last = t;
@@ -794,6 +924,63 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         self.bump = T::zero();
         self.bump_v = T::zero();
         self.bump_rate = self.config.lambda_start;
+    }
+
+    /// A sample of the open arrival window at time `t`, measuring `q_e` about p_n (proofs/noise.md
+    /// §2): counted if the cart has been still since the last sample (else the window restarts
+    /// here); once the window has run for `arrival_window`, arrival is decided on the mean of its
+    /// samples. `None` when the mean's distance fails: the window is closed, the alignment left,
+    /// and the caller commands the approach at this sample. Otherwise the zero command, in
+    /// `Align` or `Arrived`, or, when only the mean's heading fails, the alignment turn. After a
+    /// failure no window opens for `arrival_window`.
+    fn settle(&mut self, t: T, q_e: &ErrorPose<T>, z: &CircleMap<T>) -> Option<Step<T>> {
+        let zero = T::zero();
+        let mut w = self.window?;
+        if self.applied.v == zero && self.applied.omega == zero {
+            w.add(q_e);
+        } else {
+            // Under acceleration limits the cart is still stopping: the window starts afresh.
+            w = Window::open(t, w.theta_ref);
+        }
+        if w.samples == zero || t - w.start < self.config.arrival_window {
+            self.window = Some(w);
+            let mut step = self.idle(z);
+            step.phase = Phase::Align;
+            return Some(step);
+        }
+        self.window = None;
+        let mean = w.mean();
+        let heading = mean.theta_e.abs() <= self.config.arrival_heading;
+        if T::norm(mean.x_e, mean.y_e) <= self.arrival_distance && heading {
+            self.arrived = true;
+            self.decided = Some(mean);
+            return Some(self.idle(z));
+        }
+        self.hold = Some(t + self.config.arrival_window);
+        if !(T::norm(mean.x_e, mean.y_e) <= self.arrival_distance) {
+            self.aligning = false;
+            return None;
+        }
+        let mut step = self.align(q_e, z);
+        step.phase = Phase::Align;
+        step.command.omega = -self.heading_gain(q_e.theta_e) * q_e.theta_e;
+        Some(step)
+    }
+
+    /// Whether the arrival window is open: the cart held still while arrival is decided on the
+    /// mean of the measured poses (proofs/noise.md §2).
+    #[must_use]
+    pub fn settling(&self) -> bool {
+        self.window.is_some()
+    }
+
+    /// The mean measured pose that an arrival window decided arrival on (proofs/noise.md §2):
+    /// `None` before arrival, and when arrival was decided without a window.
+    #[must_use]
+    pub fn arrival_mean(&self) -> Option<Pose<T>> {
+        self.decided
+            .filter(|_| self.arrived)
+            .map(|e| from_error_frame(&e, &self.path.goal()))
     }
 
     /// Arrival at p_n: stop, turn onto θ_n with ω = −k θ_e, and report `Arrived` once
@@ -912,6 +1099,11 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         let z = circle::eval(&q_e);
         if self.arrived {
             return self.idle(&z);
+        }
+        if self.window.is_some() {
+            let mut step = self.idle(&z);
+            step.phase = Phase::Align;
+            return step;
         }
         if self.aligning {
             let mut step = self.align(&q_e, &z);

@@ -22,6 +22,7 @@
 //! [arrival]                       # optional: the arrival tolerances at p_n
 //! distance = 1.5e-8               # \[m\] > 0, default √ε; raised to the floor at p_n's coordinates
 //! heading = 1.5e-8                # \[rad\] > 0, default √ε
+//! window = 0.0                    # \[s\] >= 0, default 0: decide on the mean over this time
 //! [limits]                       # optional: actuator limits (proofs/limits.md), each optional
 //! v_max = 0.3                     # |v| <= v_max \[m/s\] > 0
 //! omega_max = 0.5                 # |omega| <= omega_max \[rad/s\] > 0
@@ -542,10 +543,17 @@ impl Scenario {
         )?;
         range(g.field("overrun"), overrun, overrun >= 0.0, ">= 0")?;
         range(g.field("stop_speed"), stop_speed, stop_speed >= 0.0, ">= 0")?;
-        let (mut arrival_distance, mut arrival_heading) =
-            (defaults.arrival_distance, defaults.arrival_heading);
+        let (mut arrival_distance, mut arrival_heading, mut arrival_window) = (
+            defaults.arrival_distance,
+            defaults.arrival_heading,
+            defaults.arrival_window,
+        );
         if let Some(a) = root.optional_table("arrival")? {
-            a.deny_unknown(&["distance", "heading"], ARRIVAL_FIELDS)?;
+            a.deny_unknown(&["distance", "heading", "window"], ARRIVAL_FIELDS)?;
+            if let Some(w) = a.optional_number("window")? {
+                range(a.field("window"), w, w >= 0.0, ">= 0")?;
+                arrival_window = w;
+            }
             if let Some(d) = a.optional_number("distance")? {
                 range(a.field("distance"), d, d > 0.0, "> 0")?;
                 arrival_distance = d;
@@ -585,6 +593,7 @@ impl Scenario {
             stop_speed,
             arrival_distance,
             arrival_heading,
+            arrival_window,
         };
         let route = match planner_fields {
             Some(fields) => Some(Self::plan(&route_poses, fields, gains, &limits)?),
@@ -596,6 +605,14 @@ impl Scenario {
                 goal: route.goal(),
             }
         } else if waypoints.is_empty() {
+            // The point law decides arrival on one sample: it has no window (proofs/noise.md §2).
+            if arrival_window != 0.0 {
+                return Err(ScenarioError::OutOfRange {
+                    field: "arrival.window".to_owned(),
+                    value: arrival_window,
+                    range: "0 for a point target",
+                });
+            }
             Target::Point(goal)
         } else {
             Path::new(&waypoints, goal, &gains).map_err(|e| path_error(e, n))?;
@@ -803,6 +820,9 @@ impl Scenario {
         let _ = writeln!(t, "\n[arrival]");
         let _ = writeln!(t, "distance = {:?}", c.arrival_distance);
         let _ = writeln!(t, "heading = {:?}", c.arrival_heading);
+        if c.arrival_window != 0.0 {
+            let _ = writeln!(t, "window = {:?}", c.arrival_window);
+        }
         let pose = |p: &Pose<f64>| format!("[{:?}, {:?}, {:?}]", p.x, p.y, p.theta);
         let _ = writeln!(t, "\n[start]\npose = {}", pose(&self.start));
         for (i, w) in self.waypoints().iter().enumerate() {
@@ -1349,7 +1369,7 @@ fn route_field(error: &RouteError) -> String {
         }
     }
 }
-const ARRIVAL_FIELDS: &str = "distance, heading";
+const ARRIVAL_FIELDS: &str = "distance, heading, window";
 const LIMITS_KEYS: [&str; 4] = ["v_max", "omega_max", "accel_max", "alpha_max"];
 const LIMITS_FIELDS: &str = "v_max, omega_max, accel_max, alpha_max";
 const GAINS_FIELDS: &str = "gamma, k, lambda_start, overrun, profile_from, terminal, stop_speed";

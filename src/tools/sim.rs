@@ -173,7 +173,8 @@ pub struct Outcome {
     /// The first time the controller reported `Arrived`.
     pub arrival_time: Option<f64>,
     /// The pose the controller measured when it reported `Arrived` (with noise in sampled mode;
-    /// the true pose in continuous mode), to compare with the true final pose.
+    /// the true pose in continuous mode), to compare with the true final pose; with an arrival
+    /// window, the mean of the window's measured poses that arrival was decided on.
     pub arrival_measured: Option<Pose<f64>>,
 }
 
@@ -271,9 +272,17 @@ trait Plant {
     fn next_breakpoint(&self, t: f64) -> Option<f64>;
     /// The command after the limits, I, the phase, and whether the index switched.
     fn sample(&mut self, t: f64, measured: &Pose<f64>) -> (Limited<f64>, usize, Phase, bool);
+    /// The measured pose arrival was decided on when it is not the arriving sample's (the mean
+    /// of an arrival window, proofs/noise.md §2).
+    fn decided(&self) -> Option<Pose<f64>> {
+        None
+    }
 }
 
 impl<S: AsRef<[Waypoint<f64>]>> Plant for SequencerBase<S, f64> {
+    fn decided(&self) -> Option<Pose<f64>> {
+        self.arrival_mean()
+    }
     fn command(&self, phase_time: f64, t: f64, q: &Pose<f64>) -> (Command<f64>, usize, Phase) {
         let s = self.command_at(phase_time, t, q);
         (s.command, s.index, s.phase)
@@ -892,7 +901,7 @@ fn sampled<P: Plant>(
         }
         if phase == Phase::Arrived && out.arrival_time.is_none() {
             out.arrival_time = Some(t);
-            out.arrival_measured = Some(measured);
+            out.arrival_measured = Some(plant.decided().unwrap_or(measured));
         }
         out.samples.push(Sample {
             t,
