@@ -20,8 +20,8 @@ use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
 use sordalen::path::Profile;
 use sordalen::route::{
-    DEFAULT_EPS_PER_RADIUS, DEFAULT_MAX_ANGLE, MIN_SEGMENT_PER_RADIUS, Planner, Route, RouteError,
-    RoutePose, SegmentKind, TERMINAL_SPEED_FRACTION, reeds_shepp,
+    DEFAULT_EPS_PER_RADIUS, DEFAULT_MAX_ANGLE, DEFAULT_MIN_LEG_TIME, MIN_SEGMENT_PER_RADIUS,
+    Planner, Route, RouteError, RoutePose, SegmentKind, TERMINAL_SPEED_FRACTION, reeds_shepp,
 };
 use sordalen::sequencer::Config;
 use sordalen::sim::{self, Mode, Settings};
@@ -576,6 +576,187 @@ fn speeds_respect_the_limits_and_the_terminal_condition() {
     }
 }
 
+/// Rounding of a leg length taken as a difference of stations, per metre of the route's length:
+/// a station is a sum of segment lengths and piece ends along the route, each rounded once
+/// (≤ ε per metre of the running sum); the difference of two adds one more; 8ε leaves room.
+const STATION_ROUNDING: f64 = 8.0 * EPS;
+
+/// τ_f ≤ this × |d|/own on every cubic leg but one (proofs/route.md §7): a leg not cut in two
+/// has a speed cap ≥ own/2 at one of its ends.
+const LEG_TIME_FACTOR: f64 = 4.0;
+
+/// τ_f ≤ this × |d|/own on the leg into p_{n−2}, just before the last piece: cutting the terminal
+/// leg from that piece can halve the cap ℓ/T_min at their common end (proofs/route.md §7).
+const BEFORE_LAST_PIECE_FACTOR: f64 = 8.0;
+
+/// B = √(1 + π²/4), the bound on |∇a| that the terminal speed is divided by (proofs/route.md §7,
+/// proofs/circle-map.md §3), formed here independently of the library's constant.
+fn terminal_b() -> f64 {
+    (1.0 + PI * PI / 4.0).sqrt()
+}
+
+/// A planner of [`planner`] with the shortest leg time T_min left at its default, set to 0
+/// (none), or drawn log-uniform in [1e-3, 1] s.
+fn planner_with_leg_time() -> impl Strategy<Value = Planner> {
+    (
+        planner(),
+        prop_oneof![2 => Just(None), 1 => Just(Some(0.0)), 2 => (-3.0..=0.0f64).prop_map(|u| Some(10f64.powf(u)))],
+    )
+        .prop_map(|(p, t)| match t {
+            Some(t) => p.with_min_leg_time(t).expect("T_min ≥ 0 is valid"),
+            None => p,
+        })
+}
+
+/// Checks proofs/route.md §7: with T_min the planner's shortest leg time (the default
+/// `DEFAULT_MIN_LEG_TIME`, none, or drawn), every waypoint speed is at most ℓ/T_min for both
+/// adjacent legs of length ℓ (to [`STATION_ROUNDING`]); every cubic leg lasts
+/// τ_f ≤ [`LEG_TIME_FACTOR`]·|d|/own, own = min(v_cruise, ω_max·r_min on an arc, ℓ/T_min), but the
+/// leg into p_{n−2}, which lasts τ_f ≤ [`BEFORE_LAST_PIECE_FACTOR`]·|d|/own; the terminal speed
+/// satisfies |v_{n−1}|(1 + B·ε_{n−1}/|d_{n−1}|) ≤ its cap, B = √(1 + π²/4); and the terminal leg
+/// is the last min(ℓ/2, 2v_c/γ) of the last piece, ℓ the piece's length and v_c its speed cap.
+#[test]
+fn leg_times_and_the_terminal_leg_are_as_planned() {
+    for kind in [Kind::Dubins, Kind::ReedsShepp] {
+        runner(common::cases(ROUTE_CASES))
+            .run(&(planner_with_leg_time(), route()), |(planner, route)| {
+                let planned = plan(kind, &planner, &route).unwrap();
+                let path = planned.path().unwrap();
+                let n = path.len();
+                let t_min = planner.min_leg_time();
+                let stations = planned.stations();
+                let slack = STATION_ROUNDING * planned.length();
+                let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
+                // ℓ_i of leg i (from p_{i−1} to p_i), 2 ≤ i ≤ n.
+                let len = |i: usize| stations[i - 1] - stations[i - 2];
+                let arc_cap = |i: usize| match (leg_kind(&planned, i), planner.omega_max()) {
+                    (SegmentKind::Straight, _) | (_, None) => f64::INFINITY,
+                    (_, Some(w)) => w * planner.r_min(),
+                };
+                let time_cap = |i: usize| (len(i) + slack) / t_min;
+                // own of leg i, from below: its length less the stations' rounding.
+                let own = |i: usize| {
+                    planner
+                        .v_cruise()
+                        .min(arc_cap(i))
+                        .min((len(i) - slack) / t_min)
+                };
+                let speed = |i: usize| {
+                    if i < n {
+                        path.waypoints()[i - 1].v.abs()
+                    } else {
+                        0.0
+                    }
+                };
+                for i in 2..n {
+                    let v = speed(i);
+                    prop_assert!(
+                        v <= time_cap(i) && v <= time_cap(i + 1),
+                        "v_{i} = {v} above ℓ/T_min: ℓ = {}, {}, T_min = {t_min}",
+                        len(i),
+                        len(i + 1)
+                    );
+                }
+                // Every cubic leg: 4|d|/own, but the leg into p_{n−2}, before the last piece
+                // that the terminal leg was cut from: 8|d|/own.
+                for i in 2..n {
+                    if let Profile::Cubic { tau_f } = path.leg(i).unwrap().profile {
+                        let d = path.leg(i).unwrap().d.abs();
+                        let factor = if i + 2 == n {
+                            BEFORE_LAST_PIECE_FACTOR
+                        } else {
+                            LEG_TIME_FACTOR
+                        };
+                        prop_assert!(
+                            tau_f * own(i) <= factor * d * (1.0 + 8.0 * EPS),
+                            "leg {i} of {n}: τ_f = {tau_f} above {factor}|d|/own = {} (v = {}, {})",
+                            factor * d / own(i),
+                            speed(i - 1),
+                            speed(i)
+                        );
+                    }
+                }
+                // The terminal leg: its entry speed with the factor, and where it starts.
+                let leg = path.leg(n).unwrap();
+                let (v, eps, d) = (leg.v_prev.abs(), path.eps(n - 1).unwrap(), leg.d.abs());
+                let mut cap = planner
+                    .v_cruise()
+                    .min(arc_cap(n - 1))
+                    .min(arc_cap(n))
+                    .min(time_cap(n - 1))
+                    .min(time_cap(n));
+                let here = path.pose(n - 1).unwrap();
+                if let Some(rp) = route.iter().skip(1).find(|rp| rp.pose == here)
+                    && let Some(asked) = rp.speed
+                {
+                    cap = cap.min(asked);
+                }
+                prop_assert!(
+                    v * (1.0 + terminal_b() * eps / d) <= cap * (1.0 + 8.0 * EPS),
+                    "v_(n−1) = {v}, ε = {eps}, |d| = {d}: {} above the cap {cap}",
+                    v * (1.0 + terminal_b() * eps / d)
+                );
+                let last_piece = len(n - 1) + len(n);
+                let v_c = planner.v_cruise().min(arc_cap(n));
+                let l_t = (0.5 * last_piece).min(2.0 * v_c / planner.gains().gamma());
+                prop_assert!(
+                    (len(n) - l_t).abs() <= 2.0 * slack + 4.0 * tiny,
+                    "the terminal leg is {} m long, min(ℓ/2, 2v_c/γ) = {l_t} m",
+                    len(n)
+                );
+                Ok(())
+            })
+            .unwrap();
+    }
+}
+
+/// Checks proofs/route.md §7: the drawn case (kept in tests/route.proptest-regressions) where the
+/// leg before the last piece outlasts 4|d|/own: a Dubins route with T_min = 0.653 s whose 1.134 m
+/// line (own = v_cruise = 0.935 m/s) starts at 0.0635 m/s after a 0.041 m arc, and ends at
+/// 0.298 m/s = ℓ/T_min of the half of the last piece (0.389 m) that the terminal leg's cut leaves:
+/// τ_f = 6.27 s against 4|d|/own = 4.86 s, within 8|d|/own = 9.71 s.
+#[test]
+fn the_leg_before_the_last_piece_can_take_up_to_8_l_over_own() {
+    let planner = Planner::new(
+        0.290_148_954_668_192_2,
+        0.934_559_848_176_095,
+        Gains::new(0.5, 0.5).unwrap(),
+    )
+    .unwrap()
+    .with_min_leg_time(0.652_584_851_906_938_7)
+    .unwrap();
+    let route = [
+        Pose::new(-4.276_070_990_614_21, 0.0, -2.787_067_302_361_14),
+        Pose::new(-4.276_070_990_614_21, 0.0, -1.958_625_115_880_263_7),
+        Pose::new(
+            -4.415_029_940_006_018,
+            -1.468_374_366_389_605_8,
+            -0.473_793_323_395_764_6,
+        ),
+    ];
+    let planned = planner.dubins(&route).unwrap();
+    let path = planned.path().unwrap();
+    let n = path.len();
+    let leg = path.leg(n - 2).unwrap();
+    let Profile::Cubic { tau_f } = leg.profile else {
+        panic!("a cubic leg: {leg:?}")
+    };
+    let own = planner.v_cruise();
+    assert_eq!(leg_kind(&planned, n - 2), SegmentKind::Straight);
+    assert!(
+        leg.d.abs() / planner.min_leg_time() > own,
+        "v_cruise binds: {leg:?}"
+    );
+    assert!(
+        tau_f > LEG_TIME_FACTOR * leg.d.abs() / own,
+        "{tau_f}: {leg:?}"
+    );
+    assert!(
+        tau_f <= BEFORE_LAST_PIECE_FACTOR * leg.d.abs() / own,
+        "{tau_f}: {leg:?}"
+    );
+}
+
 /// A time by which the run must have arrived [s]: twice the profile times τ_f of the legs, the
 /// overrun ℑ = 1 s per leg, and 60/γ + 60 s for the terminal law from |d_{n−1}| ≤ 40 m to the
 /// arrival distance 1.5e-8 m (it converges at a rate ≥ γ/2 once δe^{−λt} ≤ 1/2).
@@ -698,7 +879,7 @@ fn gains() -> Gains<f64> {
 }
 
 /// Checks proofs/route.md §7: the documented defaults: Δ_max = π/2, ε = r_min/100, c = 1/(4π), no
-/// angular-rate limit, no stand-still.
+/// angular-rate limit, no stand-still, T_min = `DEFAULT_MIN_LEG_TIME` = 0.1 s.
 #[test]
 fn defaults_are_the_documented_values() {
     let p = Planner::new(0.5, 0.3, gains()).unwrap();
@@ -709,6 +890,8 @@ fn defaults_are_the_documented_values() {
     assert_eq!(p.omega_max(), None);
     assert_eq!(p.stop_dwell(), 0.0);
     assert_eq!(TERMINAL_SPEED_FRACTION, 0.5);
+    assert_eq!(p.min_leg_time(), DEFAULT_MIN_LEG_TIME);
+    assert_eq!(DEFAULT_MIN_LEG_TIME, 0.1);
 }
 
 /// Checks proofs/route.md §9: every route and setting error is reported, naming the route pose.
