@@ -281,8 +281,8 @@ fn simulator_runs_far_from_the_origin_as_near_it() {
 
 /// Checks proofs/coordinates.md §2: the corridor moved to UTM-like coordinates, in a user's own
 /// loop at 1 kHz (the pose held in global coordinates), switches within 1e-5 s of the original
-/// loop, arrives within the sequencer's arrival distance (the floor at the goal's coordinates,
-/// below 1e-6 m) and 1e-6 rad, and then commands exactly zero.
+/// loop, arrives within the sequencer's arrival distance (at least the floor at the goal's
+/// coordinates, and below 1e-6 m) and 1e-6 rad, and then commands exactly zero.
 #[test]
 fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
     let corridor = Scenario::from_toml(&shipped("corridor.toml")).expect("valid");
@@ -316,6 +316,12 @@ fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
         assert!(arrived.is_some(), "{offset:?}: no arrival");
         assert_eq!(after, 0.0);
         assert!(distance < 1e-6, "{offset:?}: arrival distance {distance}");
+        let (_, goal) = moved(&path, offset);
+        assert!(
+            distance >= arrival_floor(&goal),
+            "{offset:?}: arrival distance {distance} below the floor {}",
+            arrival_floor(&goal)
+        );
         assert!(
             e.x_e.hypot(e.y_e) <= distance && e.theta_e.abs() <= 1e-6,
             "{offset:?}: {e:?}"
@@ -351,23 +357,112 @@ fn local_origin_translates_exactly() {
     });
 }
 
-/// Checks proofs/coordinates.md §1: the error frame of a pose within 100 m of a reference
-/// anywhere up to 1e7 m from the origin is bit for bit that of the pair translated by the local
-/// origin: the differences of the coordinates are exact, so the offset costs nothing but the
-/// grid of the poses themselves.
-#[test]
-fn error_frame_is_exact_far_from_the_origin() {
-    proptest!(|(x in -1e7..=1e7_f64, y in -1e7..=1e7_f64, th in heading(), dx in -100.0..=100.0_f64, dy in -100.0..=100.0_f64, dth in heading())| {
-        let q_r = Pose::new(x, y, th);
-        let q = Pose::new(x + dx, y + dy, dth);
-        let (ox, oy) = local_origin(&q_r);
-        let near = |p: &Pose<f64>| Pose::new(p.x - ox, p.y - oy, p.theta);
+/// (s, e) with s = fl(a − b) and s + e = a − b exactly (Knuth's TwoSum on a + (−b)): the
+/// difference is exact iff e = 0.
+fn two_diff(a: f64, b: f64) -> (f64, f64) {
+    let s = a - b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (-b - bb))
+}
+
+/// The condition of proofs/coordinates.md §1 for one coordinate, `c` of the pose and `r` of the
+/// reference: one of them is 0, or they have the same sign and |r|/2 ≤ |c| ≤ 2|r| (Sterbenz).
+fn sterbenz(c: f64, r: f64) -> bool {
+    c == 0.0
+        || r == 0.0
+        || (c.signum() == r.signum() && 0.5 * r.abs() <= c.abs() && c.abs() <= 2.0 * r.abs())
+}
+
+/// A reference coordinate: 0, or ± 2^u with u uniform in [−30, 23.3] (up to 1.03e7 m).
+fn reference_coordinate() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        1 => Just(0.0),
+        9 => (any::<bool>(), -30.0..=23.3f64).prop_map(|(neg, u)| if neg { -u.exp2() } else { u.exp2() }),
+    ]
+}
+
+/// A pose coordinate for the reference coordinate `r` that meets [`sterbenz`]: r times a factor
+/// in [1/2, 2], the edges 1/2 and 2 exactly and next to them included (r/2 and 2r are floats,
+/// and rounding r·f keeps it between them); within |r|/2 of r; in the same 2¹⁶ m cell as r (when
+/// r is beyond the cells next to 0); or anything when r = 0.
+fn pose_coordinate(r: f64) -> BoxedStrategy<f64> {
+    if r == 0.0 {
+        return (-1e7..=1e7f64).boxed();
+    }
+    let cell = (r / 65536.0).floor();
+    let mut options: Vec<BoxedStrategy<f64>> = vec![
+        (0.5..=2.0f64).prop_map(move |f| r * f).boxed(),
+        prop_oneof![
+            Just(0.5),
+            Just(2.0),
+            Just(0.5 + f64::EPSILON / 2.0),
+            Just(2.0 - f64::EPSILON)
+        ]
+        .prop_map(move |f| r * f)
+        .boxed(),
+        (-0.5..=0.5f64).prop_map(move |f| r + f * r.abs()).boxed(),
+    ];
+    if cell >= 1.0 || cell <= -2.0 {
+        options.push(
+            (0.0..1.0f64)
+                .prop_map(move |u| (cell + u) * 65536.0)
+                .boxed(),
+        );
+    }
+    proptest::strategy::Union::new(options).boxed()
+}
+
+/// A reference and a pose whose coordinates meet [`sterbenz`] pairwise, with any headings.
+fn sterbenz_pair() -> impl Strategy<Value = (Pose<f64>, Pose<f64>)> {
+    (
+        reference_coordinate(),
+        reference_coordinate(),
+        heading(),
+        heading(),
+    )
+        .prop_flat_map(|(x_r, y_r, th_r, th)| {
+            (pose_coordinate(x_r), pose_coordinate(y_r))
+                .prop_map(move |(x, y)| (Pose::new(x_r, y_r, th_r), Pose::new(x, y, th)))
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(common::cases(4096)))]
+    /// Checks proofs/coordinates.md §1: for a pose and a reference whose coordinates meet the
+    /// condition (one of them 0, or the same sign and |x_r|/2 ≤ |x| ≤ 2|x_r|, likewise for y),
+    /// drawn up to 1e7 m from the origin and up to its edges (factors 1/2 and 2 exactly, within
+    /// |x_r|/2, the same 2¹⁶ m cell), the differences q.x − x_r and q.y − y_r are exact (TwoSum
+    /// leaves no error) and `error_frame(q, q_r)` is bit for bit the error frame of the exact
+    /// offset about (0, 0, θ_r).
+    #[test]
+    fn error_frame_is_exact_where_sterbenz_applies((q_r, q) in sterbenz_pair()) {
+        prop_assert!(sterbenz(q.x, q_r.x) && sterbenz(q.y, q_r.y), "the drawn pair meets the condition");
+        let (dx, ex) = two_diff(q.x, q_r.x);
+        let (dy, ey) = two_diff(q.y, q_r.y);
+        prop_assert!(ex == 0.0 && ey == 0.0, "q.x − x_r rounded by {ex:e}, q.y − y_r by {ey:e}");
         let far = error_frame(&q, &q_r);
-        let local = error_frame(&near(&q), &near(&q_r));
-        prop_assert_eq!(far.x_e.to_bits(), local.x_e.to_bits());
-        prop_assert_eq!(far.y_e.to_bits(), local.y_e.to_bits());
-        prop_assert_eq!(far.theta_e.to_bits(), local.theta_e.to_bits());
-    });
+        let offset = error_frame(&Pose::new(dx, dy, q.theta), &Pose::new(0.0, 0.0, q_r.theta));
+        prop_assert_eq!(far.x_e.to_bits(), offset.x_e.to_bits());
+        prop_assert_eq!(far.y_e.to_bits(), offset.y_e.to_bits());
+        prop_assert_eq!(far.theta_e.to_bits(), offset.theta_e.to_bits());
+    }
+}
+
+/// Checks proofs/coordinates.md §1 (Not claimed N1): the withdrawn condition "every pose within
+/// min(|x_r|, |y_r|) of q_r" does not make the differences exact: q_r = (4212345.7, 4212345.7, 0)
+/// and q = (0.123, 4212345.7, 0) are 4212345.577 m apart, within min(|x_r|, |y_r|), but q.x is not
+/// within a factor 2 of x_r, and q.x − x_r rounds (by 1.2e-10 m, below ulp(x_r)/2 = 4.7e-10 m).
+#[test]
+fn difference_far_from_the_reference_coordinate_rounds() {
+    let q_r: Pose<f64> = Pose::new(4_212_345.7, 4_212_345.7, 0.0);
+    let q: Pose<f64> = Pose::new(0.123, 4_212_345.7, 0.0);
+    assert!((q.x - q_r.x).hypot(q.y - q_r.y) <= q_r.x.abs().min(q_r.y.abs()));
+    assert!(!sterbenz(q.x, q_r.x) && sterbenz(q.y, q_r.y));
+    let (dx, ex) = two_diff(q.x, q_r.x);
+    assert_ne!(ex, 0.0, "q.x − x_r = {dx} is exact");
+    assert!(ex.abs() <= 0.5 * 2f64.powi(-30), "rounded by {ex:e}");
+    let q_e = error_frame(&q, &q_r);
+    assert_eq!(q_e.x_e, dx, "θ_r = 0: x_e is the rounded difference");
 }
 
 /// Checks proofs/point-arrival.md §2: the tolerances given to `PointLaw::with_arrival` must be
