@@ -8,6 +8,10 @@ use sordalen::{ErrorPose, Pose, circle, literal};
 /// The accuracy bound of the circle map, proofs/circle-map.md §5.
 const TOL: f64 = 1e-12;
 
+/// Next to the x_e axis the literal transcription's largest error exceeds this (relative to the
+/// scales of proofs/circle-map.md §5): the literal eq. (12) cancels catastrophically as β → 0.
+const LITERAL_AXIS_ERROR: f64 = 1e-6;
+
 /// Deterministic uniform numbers in [0, 1): a 64-bit LCG (Knuth's MMIX constants).
 fn uniform(seed: u64) -> impl FnMut() -> f64 {
     let mut s = seed;
@@ -53,11 +57,13 @@ fn errors(q_e: &ErrorPose<f64>) -> (f64, f64) {
     (worst(z.a, z.alpha, z.b1, z.b2), worst(a, alpha, b1, b2))
 }
 
-/// Checks proofs/performance.md §3: over the states the benches use (positions in the 20 m box,
-/// any heading) the real circle map is at least as accurate as the literal transcription, and
-/// next to the x_e axis (|y_e| ≤ 1e-6·|x_e|) it is accurate where the literal one is not.
-/// Measured (2,000 box states, 500 near-axis states): real 8.1e-16 and 6.7e-16, literal 1.2e-13
-/// and 2.3e4 (the literal eq. (12) cancels catastrophically as β → 0).
+/// Checks proofs/performance.md §3: over 2,000 fixed-seed states of the benches' domain (positions
+/// in the 20 m box, any heading) the largest error of (a, α, b1, b2) of `circle::eval` against the
+/// oracle is at most [`TOL`] and at most the literal transcription's largest error over the same
+/// states (worst case against worst case; the commands are not compared); over 500 states next to
+/// the x_e axis (|y_e| ≤ 1e-6·|x_e|) the real one is within [`TOL`] and the literal one's largest
+/// error exceeds [`LITERAL_AXIS_ERROR`]. Measured: real 8.1e-16 and 6.7e-16, literal 1.2e-13 and
+/// 2.3e4 (the literal eq. (12) cancels catastrophically as β → 0).
 #[test]
 fn real_step_is_at_least_as_accurate_as_the_literal_one() {
     let mut next = uniform(0x5EED_0000_0000_0001);
@@ -92,7 +98,7 @@ fn real_step_is_at_least_as_accurate_as_the_literal_one() {
     }
     assert!(real_axis <= TOL, "axis: real {real_axis:e}");
     assert!(
-        literal_axis > 1e-6,
+        literal_axis > LITERAL_AXIS_ERROR,
         "axis: the literal form was accurate ({literal_axis:e})"
     );
 }
