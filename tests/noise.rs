@@ -17,8 +17,9 @@ fn corridor_text() -> String {
     .expect("the corridor")
 }
 
-/// Checks proofs/noise.md §1: an `[arrival]` table sets the sequencer's arrival tolerances, each
-/// optional; values that are not > 0, and unknown fields, are rejected naming the field.
+/// Checks proofs/noise.md §1: an `[arrival]` table sets the sequencer's arrival tolerances and
+/// window, each optional (the window 0 by default); tolerances that are not > 0, a window that is
+/// not ≥ 0 or that a point target sets, and unknown fields, are rejected naming the field.
 #[test]
 fn arrival_table_sets_the_tolerances() {
     let base = corridor_text();
@@ -30,10 +31,26 @@ fn arrival_table_sets_the_tolerances() {
     );
     let s = with("heading = 0.004").expect("valid");
     assert_eq!(
-        s.config().arrival_distance,
-        Config::<f64>::default().arrival_distance
+        (s.config().arrival_distance, s.config().arrival_window),
+        (Config::<f64>::default().arrival_distance, 0.0)
     );
+    assert_eq!(
+        with("window = 0.05")
+            .expect("valid")
+            .config()
+            .arrival_window,
+        0.05
+    );
+    let point =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/point.toml"))
+            .expect("the point scenario");
+    let e = Scenario::from_toml(&format!("{point}\n[arrival]\nwindow = 0.05\n"))
+        .expect_err("a point target has no window")
+        .to_string();
+    assert!(e.starts_with("arrival.window"), "{e}");
     for (table, field) in [
+        ("window = -0.1", "arrival.window"),
+        ("window = inf", "arrival.window"),
         ("distance = 0.0", "arrival.distance"),
         ("heading = -1.0", "arrival.heading"),
         ("distance = nan", "arrival.distance"),
@@ -55,8 +72,8 @@ const OMEGA_REQUIRED: f64 = 1.5;
 /// Checks proofs/noise.md §3: the corridor at 1 kHz with σ = 1 mm and 1 mrad and arrival
 /// tolerances of 5 mm and 5 mrad, over 20 seeds: every run arrives and then commands exactly
 /// zero; after the last switch |v| ≤ 0.5 m/s; the true final pose is within 1 cm and 10 mrad in
-/// at least 19 of 20 runs (20 measured); and after the last switch |ω| ≤ 1.5 rad/s (the bound of
-/// §6 is 1.27 rad/s here; 0.74 measured).
+/// 20 of 20 runs; and after the last switch |ω| ≤ 1.5 rad/s (the bound of §6 is 1.27 rad/s here;
+/// 0.74 measured).
 #[test]
 fn corridor_arrives_under_odometry_noise() {
     let text = format!(
@@ -102,7 +119,7 @@ fn corridor_arrives_under_odometry_noise() {
     eprintln!(
         "corridor, σ = 1 mm / 1 mrad, 20 seeds: {within}/20 within 2× the tolerances, max |ω| after the last switch {omega_max:.2} rad/s"
     );
-    assert!(within >= 19, "{within} of 20 within 1 cm and 10 mrad");
+    assert_eq!(within, 20, "{within} of 20 within 1 cm and 10 mrad");
     assert!(omega_max <= OMEGA_REQUIRED, "|ω| reached {omega_max} rad/s");
 }
 
@@ -171,20 +188,21 @@ fn runner(default: u32) -> proptest::test_runner::TestRunner {
 }
 
 /// One sampled run of `path` from `start` under the noise `case`, with the arrival tolerances at
-/// 5σ (the rule): it must arrive and then command exactly zero. Returns whether the true final
-/// pose is within twice the tolerances.
+/// 5σ and the arrival window of the rule (`Config::for_noise`): it must arrive, then command
+/// exactly zero, and end with the true pose within twice the tolerances.
 fn noisy_run(
     path: Path<'_, f64>,
     start: Pose<f64>,
     duration: f64,
     (seed, sigma_p, sigma_th, h): NoiseCase,
-) -> Result<bool, proptest::test_runner::TestCaseError> {
+) -> Result<(), proptest::test_runner::TestCaseError> {
     use proptest::prelude::*;
     let config = Config {
         arrival_distance: 5.0 * sigma_p,
         arrival_heading: 5.0 * sigma_th,
         ..Config::default()
-    };
+    }
+    .for_noise(sigma_p, sigma_th, h);
     let seq = Sequencer::new(path, config).expect("valid");
     let settings = Settings {
         duration,
@@ -206,55 +224,36 @@ fn noisy_run(
         prop_assert_eq!((s.command.v, s.command.omega), (0.0, 0.0));
     }
     let e = error_frame(&out.final_pose(), &path.goal());
-    Ok(e.x_e.hypot(e.y_e) <= 10.0 * sigma_p && e.theta_e.abs() <= 10.0 * sigma_th)
-}
-
-/// Counts the runs of a property and those within twice the tolerances, and checks ≥ 95 %.
-#[derive(Default)]
-struct Tally {
-    runs: std::cell::Cell<u32>,
-    within: std::cell::Cell<u32>,
-}
-
-impl Tally {
-    fn add(&self, within: bool) {
-        self.runs.set(self.runs.get() + 1);
-        self.within.set(self.within.get() + u32::from(within));
-    }
-
-    fn check(&self, what: &str) {
-        let (runs, within) = (self.runs.get(), self.within.get());
-        eprintln!("{what}: {within} of {runs} runs within twice the tolerances");
-        assert!(within * 100 >= runs * 95, "{within} of {runs}");
-    }
+    prop_assert!(
+        e.x_e.hypot(e.y_e) <= 2.0 * config.arrival_distance
+            && e.theta_e.abs() <= 2.0 * config.arrival_heading,
+        "true final error {e:?} beyond twice the tolerances (σ = {sigma_p}, {sigma_th}, h = {h})"
+    );
+    Ok(())
 }
 
 /// Checks proofs/noise.md §3: over seeds, noise levels σ_p ∈ [0.1, 10] mm and σ_θ ∈ [0.1, 10]
-/// mrad, and rates from 100 Hz to 1 kHz, the corridor with the tolerances of the rule (5σ) arrives
-/// every time and then commands exactly zero, and its true final pose is within twice the
-/// tolerances in at least 95 % of the runs (the rule's bound is 1 − 2·10⁻⁵ at 5σ).
+/// mrad, and rates from 100 Hz to 1 kHz, the corridor with tolerances of 5σ and the arrival window
+/// of the rule (`Config::for_noise`) arrives every time, then commands exactly zero, and ends with
+/// the true pose within twice the tolerances, per case.
 #[test]
 fn corridor_arrives_over_noise_levels_and_rates() {
     let scenario = Scenario::from_toml(&corridor_text()).expect("valid");
     let path = scenario.path().expect("a path");
-    let tally = Tally::default();
     runner(64)
         .run(&noise_case(), |case| {
-            tally.add(noisy_run(path, scenario.start(), 120.0, case)?);
-            Ok(())
+            noisy_run(path, scenario.start(), 120.0, case)
         })
         .unwrap();
-    tally.check("corridor");
 }
 
 /// Checks proofs/noise.md §3: on generated paths (stops, cusps, stand-stills; tests/common), over
 /// seeds, noise levels σ_p ∈ [0.1, 10] mm and σ_θ ∈ [0.1, 10] mrad and rates from 100 Hz to 1 kHz,
-/// with every accuracy ε_i and the arrival tolerances at least 5σ (the rule), the sequencer
-/// arrives and then commands exactly zero, and the true final pose is within twice the arrival
-/// tolerances in at least 95 % of the runs.
+/// with every accuracy ε_i and the arrival tolerances at least 5σ and the arrival window of the
+/// rule (`Config::for_noise`), the sequencer arrives, then commands exactly zero, and ends with
+/// the true pose within twice the arrival tolerances, per case.
 #[test]
 fn generated_paths_arrive_under_noise() {
-    let tally = Tally::default();
     runner(64)
         .run(
             &(common::strategies::valid_path(), noise_case()),
@@ -262,12 +261,10 @@ fn generated_paths_arrive_under_noise() {
                 let sigma_p = case.1;
                 let waypoints = accuracies_at_least(waypoints, 5.0 * sigma_p);
                 let path = Path::new(&waypoints, goal, &gains).expect("still valid");
-                tally.add(noisy_run(path, waypoints[0].pose, 1200.0, case)?);
-                Ok(())
+                noisy_run(path, waypoints[0].pose, 1200.0, case)
             },
         )
         .unwrap();
-    tally.check("generated paths");
 }
 
 /// `waypoints` with every accuracy ε_i raised to at least `eps` [m] (the tolerance rule at 5σ).
@@ -836,5 +833,82 @@ fn windowed_arrival_is_within_twice_the_tolerances_at_every_rate() {
         eprintln!(
             "{rate} Hz, M = {m}: closed form {closed:.2e}, largest S {sum_max:.2e}, largest true error {worst:.2} tolerances, latest arrival {t_max:.3} s"
         );
+    }
+}
+
+/// Over `seeds` fixed seeds of `path` from `start` at period `h` under the window tests' noise
+/// with `config`: the runs whose true final distance exceeds 2r or heading error exceeds 2θ_tol,
+/// the mean of the sums S of proofs/noise.md §2, and the mean arrival time [s]. Every run must
+/// arrive and then command exactly zero.
+fn exceedances(
+    path: Path<'_, f64>,
+    start: Pose<f64>,
+    config: Config<f64>,
+    (seeds, h, duration): (u64, f64, f64),
+) -> (u64, f64, f64) {
+    let (r, th) = (config.arrival_distance, config.arrival_heading);
+    let (mut count, mut sum, mut time) = (0, 0.0, 0.0);
+    for seed in 0..seeds {
+        let run = window_run(path, start, config, (seed, h, duration));
+        assert!(run.arrived_then_zero, "h = {h}, seed {seed}");
+        count += u64::from(run.distance > 2.0 * r || run.heading > 2.0 * th);
+        sum += run.sum;
+        time += run.arrival;
+    }
+    (count, sum / seeds as f64, time / seeds as f64)
+}
+
+/// The first-passage counts of proofs/noise.md N1 on the terminal leg, 200 fixed seeds, at 100 Hz,
+/// 1 kHz and 10 kHz: the runs that end beyond twice the tolerances when arrival is decided on the
+/// first sample within them.
+const FIRST_PASSAGE_EXCEEDANCES: [u64; 3] = [0, 8, 45];
+
+/// Checks proofs/noise.md N1: deciding arrival on the first sample within the tolerances (no
+/// window), with tolerances 3 mm / 3 mrad at σ = 1 mm / 1 mrad on the corridor's terminal leg over
+/// 200 fixed seeds, the runs that end beyond twice the tolerances grow with the rate
+/// (`FIRST_PASSAGE_EXCEEDANCES`), above the 1 − e^{−4.5} − erfc(3/√2) claimed once for every rate.
+#[test]
+fn first_sample_arrival_errs_more_at_higher_rates() {
+    let (waypoints, goal, gains, start) = terminal_leg();
+    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let config = Config {
+        arrival_window: 0.0,
+        ..Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, 1e-3)
+    };
+    let counts = WINDOW_RATES.map(|rate| {
+        let (count, sum, time) = exceedances(path, start, config, (WINDOW_SEEDS, 1.0 / rate, 30.0));
+        eprintln!("{rate} Hz, no window: {count} of {WINDOW_SEEDS} beyond 2× the tolerances, mean S {sum:.3}, mean arrival {time:.3} s");
+        count
+    });
+    assert_eq!(counts, FIRST_PASSAGE_EXCEEDANCES);
+}
+
+/// Checks proofs/noise.md §2: ◇ the figures of §2 on the full corridor (σ = 1 mm / 1 mrad, the
+/// rule's tolerances 3 mm / 3 mrad, 200 fixed seeds at each of 100 Hz, 1 kHz and 10 kHz), with the
+/// rule's window and without one: every run arrives and then commands exactly zero; with the window
+/// no run ends beyond twice the tolerances and every run's sum S is within
+/// `WINDOW_FAILURE_BOUND`. Prints the counts, the mean S and the mean arrival times. Deep: run
+/// with `cargo test --release --test noise -- --ignored`.
+#[test]
+#[ignore = "deep: the full corridor at 200 seeds × 3 rates, with and without the window"]
+fn corridor_window_figures() {
+    let scenario = Scenario::from_toml(&corridor_text()).expect("valid");
+    let path = scenario.path().expect("a path");
+    for rate in WINDOW_RATES {
+        let h = 1.0 / rate;
+        let rule = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
+        let none = Config {
+            arrival_window: 0.0,
+            ..rule
+        };
+        let (c0, s0, t0) = exceedances(path, scenario.start(), none, (WINDOW_SEEDS, h, 60.0));
+        let (c1, s1, t1) = exceedances(path, scenario.start(), rule, (WINDOW_SEEDS, h, 60.0));
+        eprintln!(
+            "corridor {rate} Hz: no window {c0}/{WINDOW_SEEDS} beyond 2× (mean S {s0:.3}, mean arrival {t0:.3} s); window {} s: {c1}/{WINDOW_SEEDS} (mean S {s1:.2e}, mean arrival {t1:.3} s, +{:.3} s)",
+            rule.arrival_window,
+            t1 - t0
+        );
+        assert_eq!(c1, 0, "{rate} Hz");
+        assert!(s1 <= WINDOW_FAILURE_BOUND, "{rate} Hz: mean S {s1:e}");
     }
 }

@@ -499,7 +499,8 @@ fn the_last_waypoint_has_a_pose_only() {
 }
 
 /// Checks proofs/cli.md §1: numbers outside their ranges are rejected naming the field: gains,
-/// λ, ℑ, duration, step, the step count, the mode, noise, coordinates beyond 1e12 m.
+/// λ, ℑ, duration, step, the step count, the mode, noise, coordinates beyond 1e12 m, an arrival
+/// window below 0 or set for a point target.
 #[test]
 fn out_of_range_values_are_rejected_naming_the_field() {
     let corridor = shipped("corridor");
@@ -594,6 +595,16 @@ fn out_of_range_values_are_rejected_naming_the_field() {
             edit_waypoint(&corridor, 4, "[4.0, 3.0,", "[4.0, -1e300,"),
             "waypoints[4].pose.y",
             "out of range",
+        ),
+        (
+            format!("{corridor}\n[arrival]\nwindow = -0.05\n"),
+            "arrival.window",
+            "out of range",
+        ),
+        (
+            format!("{}\n[arrival]\nwindow = 0.05\n", shipped("point")),
+            "arrival.window",
+            "out of range (0 for a point target)",
         ),
     ];
     for (text, field, phrase) in cases {

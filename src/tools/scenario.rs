@@ -551,7 +551,7 @@ impl Scenario {
         if let Some(a) = root.optional_table("arrival")? {
             a.deny_unknown(&["distance", "heading", "window"], ARRIVAL_FIELDS)?;
             if let Some(w) = a.optional_number("window")? {
-                range(a.field("window"), w, w >= 0.0, ">= 0")?;
+                range(a.field("window"), w, w.is_finite() && w >= 0.0, ">= 0")?;
                 arrival_window = w;
             }
             if let Some(d) = a.optional_number("distance")? {
