@@ -176,6 +176,71 @@ fn point_law_stops_and_aligns_inside_its_tolerances() {
     });
 }
 
+/// Relative rounding of the entry speed bound of proofs/point-arrival.md §2: the scaled law's
+/// |v| is a product of a few rounded factors (the scale, b1, a, γ), each within an ulp.
+const ENTRY_ROUNDING: f64 = 8.0 * f64::EPSILON;
+
+/// √(1 + π²/4), the bound on |b1| (proofs/circle-map.md §3).
+fn b1_max() -> f64 {
+    (1.0 + PI * PI / 4.0).sqrt()
+}
+
+/// Checks proofs/point-arrival.md §2: in a loop that holds each command for h with kh in
+/// [0.01, 0.99] (`Pose::advance`), from a pose inside the arrival distance r of a reference up to
+/// 1e8 m away, the position stays the same float, θ_e keeps its sign and never grows (no spin),
+/// and once |θ_e| ≤ the arrival heading the command is exactly (0, 0) for ever after (checked for
+/// 50 more samples); and entering the ball from just outside it (ρ ∈ (r, 1.001r]) v is the final
+/// approach's −γx_e (|v| ≤ γρ) or the scaled law's, |v| ≤ γB(π/2)ρ²/(8r) to [`ENTRY_ROUNDING`].
+#[test]
+fn stop_and_align_holds_the_position_and_never_spins() {
+    proptest!(|(q_r in pose_in_box(), scale in 0.0..=7.0_f64, u in 0.0..=1.0_f64, dir in -PI..=PI, th in heading(), gains in gains(), kh in 0.01..=0.99_f64, over in 1e-9..=1e-3_f64, dir2 in -PI..=PI, th2 in heading())| {
+        let q_r = Pose::new(q_r.x * 10f64.powf(scale), q_r.y * 10f64.powf(scale), q_r.theta);
+        let law = PointLaw::new(gains, q_r);
+        let (r, tol) = (law.arrival_distance(), law.arrival_heading());
+        let h = kh / gains.k();
+        let start = Pose::new(q_r.x + u * r * dir.cos(), q_r.y + u * r * dir.sin(), th);
+        if error_frame(&start, &q_r).x_e.hypot(error_frame(&start, &q_r).y_e) <= r {
+            let mut q = start;
+            let mut previous = error_frame(&q, &q_r).theta_e;
+            let mut aligned_for = 0;
+            let steps = (40.0 / kh) as usize + 50;
+            for _ in 0..steps {
+                let command = law.command(&q);
+                let next = q.advance(command, h);
+                prop_assert_eq!((next.x.to_bits(), next.y.to_bits()), (q.x.to_bits(), q.y.to_bits()));
+                let theta_e = error_frame(&next, &q_r).theta_e;
+                prop_assert!(theta_e.abs() <= previous.abs(), "|θ_e| grew from {previous:e} to {theta_e:e}");
+                prop_assert!(theta_e == 0.0 || theta_e.signum() == previous.signum() || previous == 0.0,
+                    "θ_e turned through zero: {previous:e} to {theta_e:e}");
+                if previous.abs() <= tol {
+                    prop_assert_eq!((command.v, command.omega), (0.0, 0.0));
+                    prop_assert_eq!(next, q);
+                    aligned_for += 1;
+                }
+                previous = theta_e;
+                q = next;
+            }
+            prop_assert!(aligned_for >= 50, "aligned for only {aligned_for} samples");
+        }
+        // Entering the ball.
+        let rho = r * (1.0 + over);
+        let outside = Pose::new(q_r.x + rho * dir2.cos(), q_r.y + rho * dir2.sin(), th2);
+        let e = error_frame(&outside, &q_r);
+        let rho_e = e.x_e.hypot(e.y_e);
+        if rho_e > r && rho_e <= sordalen::sequencer::NEAR_RADII * r {
+            let v = law.command(&outside).v;
+            if e.y_e.abs() <= r || (e.y_e.abs() <= 2.0 * r && e.x_e.abs() > r) {
+                prop_assert_eq!(v, -(gains.gamma() * e.x_e));
+                prop_assert!(v.abs() <= gains.gamma() * rho_e);
+            } else {
+                let bound = gains.gamma() * b1_max() * FRAC_PI_2 * rho_e * rho_e
+                    / (sordalen::sequencer::NEAR_RADII * r);
+                prop_assert!(v.abs() <= bound * (1.0 + ENTRY_ROUNDING), "|v| = {v:e} above {bound:e}");
+            }
+        }
+    });
+}
+
 // ---------------------------------------------------------------------------------------------
 // Far from the origin.
 
