@@ -516,7 +516,7 @@ proptest! {
 /// Checks proofs/coordinates.md §1 (Not claimed N1): the withdrawn condition "every pose within
 /// min(|x_r|, |y_r|) of q_r" does not make the differences exact: q_r = (4212345.7, 4212345.7, 0)
 /// and q = (0.123, 4212345.7, 0) are 4212345.577 m apart, within min(|x_r|, |y_r|), but q.x is not
-/// within a factor 2 of x_r, and q.x − x_r rounds (by 1.2e-10 m, below ulp(x_r)/2 = 4.7e-10 m).
+/// within a factor 2 of x_r, and q.x − x_r rounds (by 3.3e-10 m, below ulp(x_r)/2 = 4.7e-10 m).
 #[test]
 fn difference_far_from_the_reference_coordinate_rounds() {
     let q_r: Pose<f64> = Pose::new(4_212_345.7, 4_212_345.7, 0.0);
@@ -525,7 +525,7 @@ fn difference_far_from_the_reference_coordinate_rounds() {
     assert!(!sterbenz(q.x, q_r.x) && sterbenz(q.y, q_r.y));
     let (dx, ex) = two_diff(q.x, q_r.x);
     assert_ne!(ex, 0.0, "q.x − x_r = {dx} is exact");
-    assert!(ex.abs() <= 0.5 * 2f64.powi(-30), "rounded by {ex:e}");
+    assert!(ex.abs() > 3e-10 && ex.abs() <= 0.5 * 2f64.powi(-30), "rounded by {ex:e}");
     let q_e = error_frame(&q, &q_r);
     assert_eq!(q_e.x_e, dx, "θ_r = 0: x_e is the rounded difference");
 }
