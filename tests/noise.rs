@@ -489,7 +489,7 @@ fn point_law_loop(
 /// Checks proofs/noise.md §7: `PointLaw::command` in a user's own loop at 50 Hz and 1 kHz under
 /// noise σ = 1 mm / 1 mrad, with arrival tolerances of 5σ, over 20 seeds and three starts: within
 /// 16r of the reference |ω| stays within the noise-free loop's maximum there plus the noise bound
-/// of §6, and the true final pose is within twice the tolerances in at least 95 % of the runs.
+/// of §6, and the true final pose is within twice the tolerances in 120 of 120 runs.
 #[test]
 fn point_law_does_not_spin_under_noise() {
     let gains = sordalen::Gains::new(1.35, 4.6).expect("valid");
@@ -526,7 +526,7 @@ fn point_law_does_not_spin_under_noise() {
     eprintln!(
         "point law under noise: {within} of {runs} within twice the tolerances; |ω| at most {worst:.2} of the noise bound above the nominal"
     );
-    assert!(within * 100 >= runs * 95, "{within} of {runs}");
+    assert_eq!((within, runs), (120, 120));
 }
 
 /// Checks proofs/noise.md §6 on the case a fresh draw found: a generated path with backward legs,
@@ -708,9 +708,10 @@ fn failure_sum(
     sum
 }
 
-/// The closed form of proofs/noise.md §2 at x = r, y = θ_tol (the true error twice the
-/// tolerances): c_M·(1 + fσ_p²/(γ_a(r + x)(1 + M)x))·e^{−(1+M)x²/(2σ_p²)} + ¼(1 + fσ_θ²/(k(θ_tol + y)(1 +
-/// M)y))·e^{−(1+M)y²/(2σ_θ²)} with c_M = 1/(1 − e^{−Mx²/(2σ_p²)}) and γ_a = 15γ/16, for M ≥ 1.
+/// The closed form B of proofs/noise.md §2 at x = r, y = θ_tol (the true error twice the
+/// tolerances): c_M·(1 + (f/γ_a + 1)σ_p²/((r + x)(1 + M)x))·e^{−(1+M)x²/(2σ_p²)}
+/// + ¼(1 + (f/k + 1)σ_θ²/((θ_tol + y)(1 + M)y))·e^{−(1+M)y²/(2σ_θ²)}, with
+/// c_M = 1/(1 − e^{−Mx²/(2σ_p²)}) and γ_a = 15γ/16, for M ≥ 1.
 fn closed_form_bound(
     (r, theta_tol): (f64, f64),
     (sigma_p, sigma_th): (f64, f64),
@@ -721,11 +722,12 @@ fn closed_form_bound(
     let a = r * r / (2.0 * sigma_p * sigma_p);
     let b = theta_tol * theta_tol / (2.0 * sigma_th * sigma_th);
     let gamma_a = 15.0 * gamma / 16.0;
-    let distance = (1.0 + rate * sigma_p * sigma_p / (gamma_a * 2.0 * r * (1.0 + m) * r))
+    let distance = (1.0 + (rate / gamma_a + 1.0) * sigma_p * sigma_p / (2.0 * r * (1.0 + m) * r))
         * (-(1.0 + m) * a).exp()
         / (1.0 - (-m * a).exp());
     let heading = 0.25
-        * (1.0 + rate * sigma_th * sigma_th / (k * 2.0 * theta_tol * (1.0 + m) * theta_tol))
+        * (1.0
+            + (rate / k + 1.0) * sigma_th * sigma_th / (2.0 * theta_tol * (1.0 + m) * theta_tol))
         * (-(1.0 + m) * b).exp();
     distance + heading
 }
@@ -811,7 +813,7 @@ fn windowed_arrival_is_within_twice_the_tolerances_at_every_rate() {
             m,
         );
         assert!(closed <= WINDOW_FAILURE_BOUND, "{rate} Hz: {closed:e}");
-        let (mut worst, mut sum_max, mut t_max) = (0.0_f64, 0.0_f64, 0.0_f64);
+        let (mut worst, mut sum_max, mut t_sum) = (0.0_f64, 0.0_f64, 0.0_f64);
         for seed in 0..WINDOW_SEEDS {
             let run = window_run(path, start, config, (seed, h, 30.0));
             assert!(run.arrived_then_zero, "{rate} Hz, seed {seed}");
@@ -828,10 +830,11 @@ fn windowed_arrival_is_within_twice_the_tolerances_at_every_rate() {
             );
             worst = worst.max((run.distance / r).max(run.heading / th));
             sum_max = sum_max.max(run.sum);
-            t_max = t_max.max(run.arrival);
+            t_sum += run.arrival;
         }
         eprintln!(
-            "{rate} Hz, M = {m}: closed form {closed:.2e}, largest S {sum_max:.2e}, largest true error {worst:.2} tolerances, latest arrival {t_max:.3} s"
+            "{rate} Hz, M = {m}: closed form {closed:.2e}, largest S {sum_max:.2e}, largest true error {worst:.2} tolerances, mean arrival {:.3} s",
+            t_sum / WINDOW_SEEDS as f64
         );
     }
 }
@@ -863,7 +866,7 @@ fn exceedances(
 /// first sample within them.
 const FIRST_PASSAGE_EXCEEDANCES: [u64; 3] = [0, 8, 45];
 
-/// Checks proofs/noise.md N1: deciding arrival on the first sample within the tolerances (no
+/// Checks proofs/noise.md §2 (Not claimed N1): deciding arrival on the first sample within the tolerances (no
 /// window), with tolerances 3 mm / 3 mrad at σ = 1 mm / 1 mrad on the corridor's terminal leg over
 /// 200 fixed seeds, the runs that end beyond twice the tolerances grow with the rate
 /// (`FIRST_PASSAGE_EXCEEDANCES`), above the 1 − e^{−4.5} − erfc(3/√2) claimed once for every rate.
@@ -883,7 +886,7 @@ fn first_sample_arrival_errs_more_at_higher_rates() {
     assert_eq!(counts, FIRST_PASSAGE_EXCEEDANCES);
 }
 
-/// Checks proofs/noise.md §2: ◇ the figures of §2 on the full corridor (σ = 1 mm / 1 mrad, the
+/// Checks proofs/noise.md §3: ◇ the figures of the window on the full corridor (σ = 1 mm / 1 mrad, the
 /// rule's tolerances 3 mm / 3 mrad, 200 fixed seeds at each of 100 Hz, 1 kHz and 10 kHz), with the
 /// rule's window and without one: every run arrives and then commands exactly zero; with the window
 /// no run ends beyond twice the tolerances and every run's sum S is within
