@@ -51,10 +51,42 @@ const T_MAX: f64 = 1200.0;
 /// covers both with a factor 2 of room.
 const FRAME_ROUNDING: f64 = 16.0 * EPS;
 
-/// The paper's rules as printed ([`Config::paper`]), whose properties this file checks;
-/// tests/profiles.rs checks the default rules.
+/// The rules a property runs under: the paper's as printed ([`Config::paper`]), which every
+/// claim of proofs/path-following.md is stated for, or the crate's default rules
+/// ([`Config::default`], proofs/profiles.md), under which the properties named
+/// `…_under_the_default_rules` run the same checks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Rules {
+    Paper,
+    Default,
+}
+
+thread_local! {
+    /// The rules of the property running on this thread ([`Rules::Paper`] unless
+    /// [`under_default_rules`] set them).
+    static RULES: core::cell::Cell<Rules> = const { core::cell::Cell::new(Rules::Paper) };
+}
+
+/// The configuration of the rules in force ([`RULES`]).
 fn config() -> Config<f64> {
-    Config::paper()
+    match RULES.get() {
+        Rules::Paper => Config::paper(),
+        Rules::Default => Config::default(),
+    }
+}
+
+/// Runs `property` under the default rules, then restores the printed ones (also when it
+/// panics: the harness may run the next test on the same thread).
+fn under_default_rules(property: impl FnOnce()) {
+    struct Restore;
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            RULES.set(Rules::Paper);
+        }
+    }
+    let _restore = Restore;
+    RULES.set(Rules::Default);
+    property();
 }
 
 /// A runner of `default` cases (`PROPTEST_CASES` overrides) recording failures beside this file.
@@ -471,6 +503,11 @@ struct LegDeviation {
     /// The largest deviation/(∫₀^t |v sin α| dτ + ε_{i−1}) on the leg (sampled runs only): the
     /// geometric step of eq. (27), measured.
     geometric_ratio: f64,
+    /// The left Riemann sum of |v sin α| over the leg's samples, Σ|v_j sin α_j|·h (sampled runs
+    /// only): the integral of eq. (27) [m].
+    integral: f64,
+    /// The time the leg's samples cover, their number times h (sampled runs only) [s].
+    duration: f64,
     /// The coordinate scale C [m].
     scale: f64,
     /// Whether the leg was entered by the paper's switch (`Switch::Reached`, |a| ≤ ε_{i−1} about
@@ -512,6 +549,8 @@ fn sampled_deviations(
         cur.geometric_ratio = cur.geometric_ratio.max(dev / (integral + eps_prev));
         cur.scale = cur.scale.max(scale(&[s.q, prev, leg.target]));
         integral += (s.step.command.v * s.step.alpha.sin()).abs() * h;
+        cur.integral = integral;
+        cur.duration += h;
         Ok(())
     })?;
     prop_assert!(end.arrived);
@@ -558,11 +597,17 @@ fn deviation_bound(path: &Path<'_, f64>, k: f64, dev: &LegDeviation, growth: f64
     let leg = path.leg(dev.index).expect("leg i");
     let v_m = leg.v_prev.abs().max(leg.v_next.abs());
     let eps_prev = path.eps(dev.index - 1).expect("ε_{i−1}");
-    let v = dev.v_sup.max(v_m);
     let within = dev.v_sup <= v_m * (1.0 + BOUND_SLACK);
-    let bound = v * dev.alpha0.abs() / k * growth + eps_prev * (1.0 + BOUND_SLACK);
+    let bound = dev.v_sup * dev.alpha0.abs() / k * growth + eps_prev * (1.0 + BOUND_SLACK);
     (bound + FRAME_ROUNDING * dev.scale, within)
 }
+
+/// The floor of |α| at the samples of a leg, below which the sampled α does not follow
+/// α(0)e^{−kjh} [rad]: α is measured from the pose, whose rounding (a few ε·C per sample) moves it
+/// by a few ε/ρ, so on a leg entered with α(0) ≈ 0 the samples carry |α| of that size.
+/// ◇ Measured: at most 2.3e-14 rad over 13 runs of [`deviation_bound_of_eq_27_holds`] on fresh
+/// seeds; set at 1e-12 rad, about 40× that.
+const ALPHA_SAMPLED_FLOOR: f64 = 1e-12;
 
 /// Checks proofs/path-following.md §3: along each leg i, from the switch onto it to the switch
 /// away (or arrival), the distance of the cart from the nominal arc (the arc of p_i's circle
@@ -571,11 +616,13 @@ fn deviation_bound(path: &Path<'_, f64>, k: f64, dev: &LegDeviation, growth: f64
 /// v_m = max(|v_{i−1}|, |v_i|) of proofs/sequencer.md §7 on every leg whose speeds stay on the
 /// profile (about half the generated legs; the others are driven by the feedback law, where the
 /// stated v_m fails, see the erratum tests below). ◇ measured: continuous runs (RK4) as they are,
-/// sampled 1 kHz runs with the factor e^{kh} of the held α. Also checks `distance_to_arc` on the
-/// arcs themselves.
+/// sampled 1 kHz runs with the factor e^{kh} of the held α. At 1 kHz it also checks the integral
+/// of eq. (27) on every leg (proofs/sequencer.md §7): the left Riemann sum Σ|v_j sin α_j|·h ≤
+/// V|α(0)|e^{kh}/k (◇ in sampled use). Also checks `distance_to_arc` on the arcs themselves.
 #[test]
 fn deviation_bound_of_eq_27_holds() {
     let stats = core::cell::Cell::new((0_usize, 0_usize, 0.0_f64, 0.0_f64));
+    let worst_floor = core::cell::Cell::new(f64::NEG_INFINITY);
     runner(TRAJECTORY_CASES)
         .run(&valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
@@ -615,6 +662,24 @@ fn deviation_bound_of_eq_27_holds() {
             let (mut legs, mut off_profile, mut worst, mut worst_geo) = stats.get();
             let sampled_legs = sampled_deviations(path, case.start, H_FINE, T_MAX)?;
             for dev in &sampled_legs {
+                // The integral of eq. (27) (proofs/sequencer.md §7): the left Riemann sum of the
+                // held samples is at most V|α(0)|e^{kh}/k when |α_j| ≤ |α(0)|e^{−kjh}, plus V·T
+                // times the floor of the measured |α| ([`ALPHA_SAMPLED_FLOOR`]).
+                let integral_bound = dev.v_sup
+                    * (dev.alpha0.abs() / k * (k * H_FINE).exp()
+                        + dev.duration * ALPHA_SAMPLED_FLOOR)
+                    * (1.0 + BOUND_SLACK);
+                prop_assert!(
+                    dev.integral <= integral_bound,
+                    "sampled: leg {}: Σ|v sin α|h = {:e} > {integral_bound:e}",
+                    dev.index,
+                    dev.integral
+                );
+                let floor = (dev.integral - dev.v_sup * dev.alpha0.abs() / k * (k * H_FINE).exp())
+                    / (dev.v_sup * dev.duration);
+                if floor.is_finite() {
+                    worst_floor.set(worst_floor.get().max(floor));
+                }
                 let (bound, within) = deviation_bound(&path, k, dev, (k * H_FINE).exp());
                 prop_assert!(
                     dev.deviation <= bound,
@@ -644,7 +709,8 @@ fn deviation_bound_of_eq_27_holds() {
     let (legs, off_profile, worst, worst_geo) = stats.get();
     eprintln!(
         "§3: {legs} sampled legs ({off_profile} with sup|v| > v_m), worst deviation/bound {worst:.6}, \
-         worst deviation/(∫|v sin α| + ε) {worst_geo:.4}"
+         worst deviation/(∫|v sin α| + ε) {worst_geo:.4}, worst floor of |α| used {:e} rad",
+        worst_floor.get()
     );
 }
 
@@ -1589,8 +1655,13 @@ fn index_theorem_1_and_arrival_hold_on_the_wide_domain() {
                     prev_along = seq
                         .leg()
                         .map(|leg| leg.direction * error_frame(&q, &leg.target).x_e);
-                    let z = map_about(&q, &pose(&path, new));
-                    check_theorem_1(seq.leg(), gains, &step, &z, path.eps(new).unwrap_or(0.0))?;
+                    // The bounds of proofs/sequencer.md §6 are the printed rules' (the default
+                    // rules' are proofs/profiles.md §6).
+                    if RULES.get() == Rules::Paper {
+                        let z = map_about(&q, &pose(&path, new));
+                        let eps = path.eps(new).unwrap_or(0.0);
+                        check_theorem_1(seq.leg(), gains, &step, &z, eps)?;
+                    }
                     if step.phase == Phase::Arrived {
                         break (t, q);
                     }
@@ -1654,4 +1725,226 @@ fn deviation_bound_of_eq_27_holds_on_the_wide_domain() {
     eprintln!(
         "§3 wide domain: {legs} legs entered by Reached ({crossed_legs} by Crossed, not checked), worst deviation/bound {ratio:.6}, worst deviation/(∫|v sin α| + ε) {geo:.1}"
     );
+}
+
+// ---------------------------------------------------------------------------------------------
+// The same properties under the default rules.
+
+/// Checks proofs/path-following.md §8: under the default rules ([`Config::default`]) the checks
+/// of [`every_waypoint_is_visited_in_order`]: from a start near p_1, sampled at 1 kHz and in
+/// continuous time, the index takes the values 1, …, n by steps of +1, every switch is
+/// `Reached` with |a| ≤ ε_I, and the cart arrives within the arrival tolerances.
+#[test]
+fn every_waypoint_is_visited_in_order_under_the_default_rules() {
+    under_default_rules(every_waypoint_is_visited_in_order);
+}
+
+/// Checks proofs/path-following.md §8: under the default rules the checks of
+/// [`no_waypoint_is_skipped_at_coarse_rates`], at every period of [`H_COARSE`].
+#[test]
+fn no_waypoint_is_skipped_at_coarse_rates_under_the_default_rules() {
+    under_default_rules(no_waypoint_is_skipped_at_coarse_rates);
+}
+
+/// Checks proofs/path-following.md §8: under the default rules the checks of
+/// [`index_theorem_1_and_arrival_hold_on_the_wide_domain`] but Theorem 1, whose bounds under
+/// these rules are proofs/profiles.md §6: on the wide domain at 1 kHz and 0.05 s, the index by
+/// +1 at switches only, proper `Reached` and `Crossed` switches, and arrival by
+/// [`T_MAX_WIDE`].
+#[test]
+fn index_and_arrival_hold_on_the_wide_domain_under_the_default_rules() {
+    under_default_rules(index_theorem_1_and_arrival_hold_on_the_wide_domain);
+}
+
+/// Checks proofs/path-following.md §8 (Not claimed N3): under the default rules the cart can pass p_i's y axis
+/// on a leg into a stop before it switches, so "no overshoot" (§2) is not claimed for them. The
+/// case (a fresh draw of [`no_overshoot_before_each_switch`] under the default rules, as
+/// shrunk): the line from p_1 = 0 (v_1 = 0.1 m/s, ε = 1 cm) into the stop
+/// p_2 = (2.018, 0, 0), then reversing to the goal 0.5 m back, γ = k = 0.5, from 1.2 cm beside
+/// p_1. At a stop left at rest the switch needs |v| ≤ `stop_speed` and the crossing rule is off
+/// (proofs/profiles.md §3): the cart, beside p_2 with its cubic not yet at rest, passes p_2's y
+/// axis (σ·x_e up to 3.5 mm) before the switch; the switch still comes, by the paper's rule,
+/// and the cart arrives.
+#[test]
+fn default_rules_can_pass_a_stop_s_y_axis_before_the_switch() {
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.1, 0.010000000000000004),
+        Waypoint::new(
+            Pose::new(2.0183624084663996, 0.0, 0.0),
+            0.0,
+            0.010000000000000004,
+        ),
+    ];
+    let gains = Gains::new(0.5, 0.5).expect("valid gains");
+    let path = Path::new(&waypoints, Pose::new(1.5183624084663996, 0.0, 0.0), &gains)
+        .expect("a valid path");
+    let q0 = Pose::new(0.003614513684286449, 0.012155877192397637, 0.0);
+    let (mut past, mut switch) = (f64::NEG_INFINITY, None);
+    let mut run = || {
+        sampled(path, q0, H_FINE, |s| {
+            if s.before.index() == 2 && s.step.switch.is_none() && switch.is_none() {
+                let leg = path.leg(2).expect("leg 2");
+                past = past.max(leg.direction * error_frame(&s.q, &leg.target).x_e);
+            }
+            if s.before.index() == 2 && s.step.switch.is_some() {
+                switch = s.step.switch;
+            }
+            Ok(())
+        })
+        .expect("the run completes")
+    };
+    let end = {
+        let mut end = None;
+        under_default_rules(|| end = Some(run()));
+        end.expect("ran")
+    };
+    assert!(
+        past > 0.0,
+        "the cart stayed before p_2's y axis: σ·x_e ≤ {past:e}"
+    );
+    assert_eq!(switch, Some(Switch::Reached));
+    assert!(end.arrived, "no arrival by t = {}", end.t);
+    eprintln!("N3: σ·x_e reached {past:e} m before the switch at the stop");
+}
+
+/// Checks proofs/path-following.md §8 (Not claimed N4): under the default rules the deviation bound of §3 fails
+/// after a switch at which the cart moves away from the new target, so §3 is not claimed for
+/// them. The case (a fresh draw of [`deviation_bound_of_eq_27_holds_on_the_wide_domain`] under
+/// the default rules, kept in the regression file): the line from p_1 = 0 to p_2 = (2.697, 0, 0),
+/// both at 0.1 m/s with ε = 5 cm, γ = 1, k = 0.78, from (0.027, 0.287) heading −1.92 rad. The
+/// Start phase reaches p_1's neighbourhood 5 cm ahead of p_1, backing towards it at 0.048 m/s;
+/// the profile from the switch (proofs/profiles.md §1) is then the cubic from −0.048 to
+/// +0.1 m/s over τ_f = 2|a_s|/|v_s + v_2| = 101 s (the printed rules: 27 s), which backs the cart
+/// more than 1 m behind p_1 before it turns forward: D ≥ 1.1 m against V|α(0)|/k·e^{kh} + ε_1 =
+/// 7.8 cm. Under the printed rules the same start deviates 6.7 cm, within its bound.
+#[test]
+fn default_rules_back_up_behind_p_1_after_a_switch_moving_away_from_p_2() {
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.1, 0.05000000000000001),
+        Waypoint::new(
+            Pose::new(2.696976247188892, 0.0, 0.0),
+            0.1,
+            0.05000000000000001,
+        ),
+    ];
+    let gains = Gains::new(1.0, 0.7834760317427395).expect("valid gains");
+    let path = Path::new(&waypoints, Pose::new(3.196976247188892, 0.0, 0.0), &gains)
+        .expect("a valid path");
+    let q0 = Pose::new(
+        0.027427307987953717,
+        0.2868475322430303,
+        -1.9191293215521232,
+    );
+    let k = gains.k();
+    let leg_2 = |rules: Rules| {
+        let mut legs = Vec::new();
+        let mut profile = None;
+        let mut check = || {
+            legs = sampled_deviations(path, q0, H_FINE, T_MAX).expect("the run arrives");
+        };
+        match rules {
+            Rules::Paper => check(),
+            Rules::Default => under_default_rules(check),
+        }
+        RULES.set(rules);
+        let mut seq = Sequencer::new(path, config()).expect("valid configuration");
+        RULES.set(Rules::Paper);
+        let mut q = q0;
+        for j in 0..u32::MAX {
+            let step = seq.step(f64::from(j) * H_FINE, &q);
+            if step.switch.is_some() {
+                profile = seq.leg().map(|l| (l.profile, step.command.v));
+                break;
+            }
+            q = q.advance(step.command, H_FINE);
+        }
+        let dev = *legs.iter().find(|d| d.index == 2).expect("leg 2");
+        let (bound, _) = deviation_bound(&path, k, &dev, (k * H_FINE).exp());
+        (dev, bound, profile.expect("a switch onto leg 2"))
+    };
+    let (dev, bound, (profile, v_s)) = leg_2(Rules::Default);
+    assert!(
+        v_s < 0.0,
+        "the cart moves away from p_2 at the switch: v_s = {v_s}"
+    );
+    let Profile::Cubics { tau_f, .. } = profile else {
+        panic!("the profile from the switch is a cubic: {profile:?}")
+    };
+    assert!(tau_f > 100.0, "τ_f = {tau_f}");
+    assert!(
+        dev.deviation > 1.0 && dev.deviation > 10.0 * bound,
+        "deviation {} against the bound {bound}",
+        dev.deviation
+    );
+    let (dev, bound, _) = leg_2(Rules::Paper);
+    assert!(
+        dev.deviation <= bound,
+        "printed rules: {} > {bound}",
+        dev.deviation
+    );
+}
+
+/// Checks proofs/path-following.md §8 (Not claimed N5): under the default rules the headings of a run moved by a
+/// rigid motion can differ from the moved headings by more than [`RIGID_HEADING_FAR`] while the
+/// cart is more than 1 mm (in |a|) from its target, so §6 is not claimed for them. The case (a
+/// fresh draw of [`path_following_moves_with_a_rigid_motion`] under the default rules, as
+/// shrunk): p_1 = 0 backing at 0.1 m/s into the stop p_2 = (−1.971, −1.399, 1.234),
+/// then forward to the goal, γ = k = 0.5, from 3.2 cm ahead of p_1, rotated by 1.519 rad: at
+/// t = 54.4 s the headings differ by 2.0e-6 rad. (Indices, phases and switches agree at every
+/// sample of the case, and both runs arrive.)
+#[test]
+fn default_rules_rotated_run_can_differ_in_heading_by_more_than_1e_8() {
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), -0.1, 0.010000000000000004),
+        Waypoint::new(
+            Pose::new(-1.9710882292911764, -1.398966235223012, 1.2344701188267857),
+            0.0,
+            0.010000000000000004,
+        ),
+    ];
+    let goal = Pose::new(-1.8060775468609491, -0.9269795037528247, 1.2344701188267857);
+    let gains = Gains::new(0.5, 0.5).expect("valid gains");
+    let motion = (0.0, 0.0, 1.518760296118474);
+    let q0 = Pose::new(0.0320631271564997, 0.0, 0.0);
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let moved: Vec<Waypoint<f64>> = waypoints
+        .iter()
+        .map(|w| Waypoint {
+            pose: move_pose(&w.pose, motion),
+            ..*w
+        })
+        .collect();
+    let moved_goal = move_pose(&goal, motion);
+    let moved_path = Path::new(&moved, moved_goal, &gains).expect("a rigid motion keeps it valid");
+    let mut a = Sequencer::new(path, Config::default()).expect("valid configuration");
+    let mut b = Sequencer::new(moved_path, Config::default()).expect("valid configuration");
+    let (mut qa, mut qb) = (q0, move_pose(&q0, motion));
+    let mut worst = 0.0_f64;
+    let (mut done_a, mut done_b) = (false, false);
+    let mut j: u32 = 0;
+    while !(done_a && done_b) {
+        let t = f64::from(j) * H_FINE;
+        assert!(t <= T_MAX, "did not arrive");
+        let (sa, sb) = (a.step(t, &qa), b.step(t, &qb));
+        let aligning = |s: &Step<f64>| matches!(s.phase, Phase::Align | Phase::Arrived);
+        if !aligning(&sa) && !aligning(&sb) {
+            assert_eq!(
+                (sa.index, sa.phase, sa.switch),
+                (sb.index, sb.phase, sb.switch)
+            );
+            if map_about(&qa, &pose(&path, sa.index)).a.abs() > 1e-3 {
+                worst = worst.max(wrap_angle(move_pose(&qa, motion).theta - qb.theta).abs());
+            }
+        }
+        done_a |= sa.phase == Phase::Arrived;
+        done_b |= sb.phase == Phase::Arrived;
+        qa = qa.advance(sa.command, H_FINE);
+        qb = qb.advance(sb.command, H_FINE);
+        j += 1;
+    }
+    assert!(
+        worst > 100.0 * RIGID_HEADING_FAR,
+        "worst heading difference {worst:e}"
+    );
+    eprintln!("N5: worst heading difference {worst:e} rad");
 }

@@ -243,3 +243,171 @@ fn every_command_is_the_printed_law_of_its_phase() {
         assert!(seen & bit(phase) != 0, "no run went through {phase:?}");
     }
 }
+
+/// The error allowed in α along a continuous run against α(0)e^{−kτ}, as a lateral position [m]:
+/// the test holds |α − α(0)e^{−kτ}|·min(ρ, [`ALPHA_DECAY_NEAR`]) ≤ this (ρ the distance to p_I).
+/// In exact arithmetic the difference is 0 (α̇ = −kα in every phase); what remains is the
+/// integrator's: RK4 at 1 ms moves the pose by some δ off the exact solution, and α, a function
+/// of the pose with |∇α| ~ 2/ρ near p_I (θ_d = 2 arctan(y_e/x_e)), by ≈ 2δ/ρ there. ◇ Measured
+/// (three probing runs, then ten runs of
+/// [`alpha_decays_as_alpha0_exp_minus_kt_in_every_phase_along_runs`] on fresh seeds): where
+/// ρ > 1 cm at most 7.1e-8 rad (7.1e-10 m in this unit), nearer ρ·|Δα| ≤ 9.0e-10 m; set at 11×
+/// that.
+const ALPHA_DECAY_POSITION: f64 = 1e-8;
+
+/// The distance to p_I [m] beyond which the error in α is compared as an angle (as
+/// [`ALPHA_DECAY_POSITION`]/1 cm = 1e-6 rad).
+const ALPHA_DECAY_NEAR: f64 = 1e-2;
+
+/// Runs `path` under the printed rules from `start` in continuous time (`sim::run_path`, RK4 at
+/// the largest step it accepts, at most 1 ms, events located) and checks at every recorded step
+/// before the alignment that α about p_I is α(0)e^{−kτ} within
+/// [`ALPHA_DECAY_POSITION`]/min(ρ, [`ALPHA_DECAY_NEAR`]), with
+/// τ the time since the switch onto leg I (since t = 0 on I = 1) and α(0) the value at that
+/// switch's located pose. Returns the phases seen and the largest |Δα|·min(ρ, 1 cm).
+fn check_alpha_decay(path: Path<'_, f64>, start: Pose<f64>) -> Result<(Seen, f64), TestCaseError> {
+    use sordalen::sim::{Mode, Settings, run_path};
+    let k = path.gains().k();
+    let step = (2..path.len())
+        .filter_map(|i| {
+            let (leg, eps) = (path.leg(i)?, path.eps(i)?);
+            Some(eps / (2.0 * leg.v_prev.abs().max(leg.v_next.abs())))
+        })
+        .fold(H, f64::min);
+    let seq = Sequencer::new(path, Config::paper()).expect("the printed rules are valid");
+    let settings = Settings {
+        duration: T_MAX,
+        mode: Mode::Continuous { step },
+        noise: None,
+    };
+    let out = run_path(seq, start, &settings).expect("the step is accepted");
+    prop_assert!(out.arrival_time.is_some(), "no arrival within T_MAX");
+    let alpha_at = |i: usize, q: &Pose<f64>| {
+        let target = path.pose(i).expect("p_I");
+        circle::eval(&Frame::new(target).error(q)).alpha
+    };
+    // (I, the time the leg began, α(0) about p_I).
+    let mut legs = vec![(1, 0.0, alpha_at(1, &start))];
+    legs.extend(
+        out.switches
+            .iter()
+            .map(|r| (r.to_index, r.t, alpha_at(r.to_index, &r.pose))),
+    );
+    let (mut seen, mut worst) = (0, 0.0_f64);
+    for s in &out.samples {
+        seen |= bit(s.phase);
+        if matches!(s.phase, Phase::Align | Phase::Arrived) {
+            continue;
+        }
+        let &(_, t0, alpha0) = legs
+            .iter()
+            .rev()
+            .find(|l| l.0 == s.index)
+            .expect("every leg starts at t = 0 or at a switch");
+        let target = path.pose(s.index).expect("p_I");
+        let e = Frame::new(target).error(&s.pose);
+        let alpha = circle::eval(&e).alpha;
+        let predicted = alpha0 * (-k * (s.t - t0)).exp();
+        let rho = e.x_e.hypot(e.y_e);
+        let off = sordalen::wrap_angle(alpha - predicted).abs() * rho.min(ALPHA_DECAY_NEAR);
+        prop_assert!(
+            off <= ALPHA_DECAY_POSITION,
+            "t = {}, {:?}, leg {}: α = {}, α(0)e^(−kτ) = {} (|Δα|·min(ρ, 1 cm) = {:e})",
+            s.t,
+            s.phase,
+            s.index,
+            alpha,
+            predicted,
+            off
+        );
+        worst = worst.max(off);
+    }
+    Ok((seen, worst))
+}
+
+/// Checks proofs/sequencer.md §7: along continuous runs under the printed rules, in every phase
+/// before the alignment (start, transit, stand-still, overrun, feedback, terminal), α about p_I
+/// is α(0)e^{−kτ} (τ from the switch onto the leg) within
+/// [`ALPHA_DECAY_POSITION`]/min(ρ, [`ALPHA_DECAY_NEAR`]) (◇ a measured allowance for the RK4
+/// integration): on the runs of [`every_command_is_the_printed_law_of_its_phase`] (the
+/// corridor, the stand-still and the cusp scenarios, the late line) from p_1, from 0.2 m ahead
+/// and 1 rad off it, and from the late starts, which go through every phase (asserted), and on drawn starts up to 0.3 m and π/2 off p_1 of those
+/// paths and of generated paths near p_1 (`valid_path_near_start`).
+#[test]
+fn alpha_decays_as_alpha0_exp_minus_kt_in_every_phase_along_runs() {
+    let scenarios = [
+        scenario("corridor"),
+        scenario("stand_still"),
+        scenario("cusp"),
+    ];
+    let late_gains = Gains::new(1.0, 0.05).expect("valid gains");
+    let late = Path::new(&LATE, Pose::new(4.0, 0.0, 0.0), &late_gains).expect("a valid line");
+    let mut paths: Vec<Path<'_, f64>> = scenarios
+        .iter()
+        .map(|s| s.path().expect("a path"))
+        .collect();
+    paths.push(late);
+    let (mut seen, mut worst) = (0 as Seen, 0.0_f64);
+    // From p_1, and from 0.2 m ahead, 0.1 m beside and 1 rad off it (which goes through the
+    // start phase).
+    let mut starts: Vec<(Path<'_, f64>, Pose<f64>)> = Vec::new();
+    for p in &paths {
+        let p1 = p.pose(1).expect("p_1");
+        starts.push((*p, p1));
+        starts.push((*p, Pose::new(p1.x + 0.2, p1.y - 0.1, p1.theta + 1.0)));
+    }
+    for start in [
+        Pose::new(0.5, 0.0, -2.0),
+        Pose::new(0.0, 0.0, 2.0),
+        Pose::new(0.0, 0.0, -2.0),
+    ] {
+        starts.push((late, start));
+    }
+    for (path, start) in starts {
+        let (s, w) = check_alpha_decay(path, start).unwrap_or_else(|e| panic!("{e}"));
+        seen |= s;
+        worst = worst.max(w);
+    }
+    for phase in [
+        Phase::Start,
+        Phase::Transit,
+        Phase::Terminal,
+        Phase::StandStill,
+        Phase::Overrun,
+        Phase::Feedback,
+    ] {
+        assert!(seen & bit(phase) != 0, "no run went through {phase:?}");
+    }
+    let drawn = std::cell::Cell::new(worst);
+    common::runner(16, file!())
+        .run(
+            &(
+                0..paths.len(),
+                -0.3..=0.3f64,
+                -0.3..=0.3f64,
+                -PI / 2.0..=PI / 2.0,
+            ),
+            |(which, dx, dy, dth)| {
+                let p = paths[which];
+                let p1 = p.pose(1).expect("p_1");
+                let start = Pose::new(p1.x + dx, p1.y + dy, p1.theta + dth);
+                let (_, w) = check_alpha_decay(p, start)?;
+                drawn.set(drawn.get().max(w));
+                Ok(())
+            },
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    common::runner(16, file!())
+        .run(&common::strategies::valid_path_near_start(), |case| {
+            let (waypoints, goal, gains) = &case.path;
+            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let (_, w) = check_alpha_decay(path, case.start)?;
+            drawn.set(drawn.get().max(w));
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+    eprintln!(
+        "§7: worst |α − α(0)e^(−kτ)|·min(ρ, 1 cm) {:e} m",
+        drawn.get()
+    );
+}

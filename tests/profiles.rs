@@ -182,9 +182,11 @@ const PATH_SCENARIOS: [&str; 3] = ["corridor.toml", "cusp.toml", "stand_still.to
 // §4 Continuity, no stall, arrival.
 
 /// Checks proofs/profiles.md §4: on every shipped path scenario, in a user's loop at 1 kHz and
-/// in continuous time, the default rules arrive, never stall, never jump v by more than 1e-3 m/s
-/// between samples across a switch or a phase change, and command exactly zero after arrival;
-/// in continuous time v(t⁺) = v(t⁻) at every switch to within [`CONTINUOUS_JUMP_TOL`].
+/// in continuous time, the default rules arrive, never stall, never jump v by more than
+/// [`JUMP_REQUIRED`] = 1e-3 m/s between samples across a switch or a phase change (◇ the
+/// requirement), and command exactly zero after arrival; in continuous time
+/// |v(t⁺) − v(t⁻)| ≤ [`SWITCH_ROUNDING`]·(|v(t⁻)| + |v(t⁺)|) at every switch, except into a
+/// stand-still, where it is at most `stop_speed`.
 #[test]
 fn shipped_paths_are_robot_ready() {
     for name in PATH_SCENARIOS {
@@ -203,19 +205,30 @@ fn shipped_paths_are_robot_ready() {
         };
         let out = run_path(seq, scenario.start(), &settings).expect("valid settings");
         assert!(out.arrival_time.is_some(), "{name}, continuous: no arrival");
+        let stop_speed = scenario.config().stop_speed;
         for s in &out.switches {
+            let jump = (s.v_after - s.v_before).abs();
+            let into_stand_still = path.leg(s.to_index).is_some_and(|leg| leg.dwell > 0.0);
+            let allowed = if into_stand_still {
+                stop_speed
+            } else {
+                SWITCH_ROUNDING * (s.v_before.abs() + s.v_after.abs())
+            };
             assert!(
-                (s.v_after - s.v_before).abs() <= CONTINUOUS_JUMP_TOL,
-                "{name}, continuous: {s:?}"
+                jump <= allowed,
+                "{name}, continuous: {s:?} (allowed {allowed:e})"
             );
         }
     }
 }
 
-/// |v(t⁺) − v(t⁻)| at a continuous-time switch [m/s]: the new profile starts at the speed
-/// commanded at the switch, so only rounding remains (a few ulps of |v| ≤ 2 m/s), or at a stop
-/// left at rest the jump to the stand-still, at most `stop_speed` = 1e-4 m/s.
-const CONTINUOUS_JUMP_TOL: f64 = 1e-4;
+/// |v(t⁺) − v(t⁻)| at a continuous-time switch, relative to |v(t⁻)| + |v(t⁺)|, except into a
+/// stand-still (there at most `stop_speed`): the new profile starts at the speed commanded at
+/// the switch, `cubic(v_s, ·, 0)` = v_s exactly, and a blend or bump returns v_law(0⁺) + (v_s −
+/// v_law(0⁺)) (proofs/profiles.md §1, §2), a few roundings; 8ε covers them.
+const SWITCH_ROUNDING: f64 = 8.0 * EPSILON;
+
+const EPSILON: f64 = f64::EPSILON;
 
 /// Checks proofs/profiles.md §4: on generated paths with stops, cusps and stand-stills, from
 /// starts at and near p_1, the default rules in a user's loop at 1 kHz arrive within 1e-6 m and
@@ -361,6 +374,21 @@ fn terminal_ratio(
     len: f64,
     turn: f64,
 ) -> f64 {
+    let (time, reference, _) = terminal_times(config, gains, v, eps, len, turn);
+    time / reference
+}
+
+/// The terminal approach of the last-leg path: the time from the last switch to the arrival
+/// distance, the reference time from the state at that switch, and the largest relative growth
+/// of |a| about p_n from one sample of the terminal leg to the next (≤ 0 when |a| never grows).
+fn terminal_times(
+    config: Config<f64>,
+    gains: Gains<f64>,
+    v: f64,
+    eps: f64,
+    len: f64,
+    turn: f64,
+) -> (f64, f64, f64) {
     let (waypoints, goal) = last_leg_path(v, eps, len, turn);
     let path = Path::new(&waypoints, goal, &gains).expect("a valid last leg");
     let seq = Sequencer::new(path, config).expect("valid");
@@ -377,15 +405,71 @@ fn terminal_ratio(
     let s = samples[switch];
     let a = circle::eval(&error_frame(&s.pose, &goal)).a;
     let time = samples[arrival].t - s.t;
-    time / terminal_reference(a, v.abs(), gains.gamma(), config.arrival_distance)
+    let growth = samples[switch..=arrival]
+        .windows(2)
+        .map(|w| {
+            let a0 = circle::eval(&error_frame(&w[0].pose, &goal)).a.abs();
+            let a1 = circle::eval(&error_frame(&w[1].pose, &goal)).a.abs();
+            (a1 - a0) / a0
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    let reference = terminal_reference(a, v.abs(), gains.gamma(), config.arrival_distance);
+    (time, reference, growth)
+}
+
+/// The excess of the cruise law's terminal approach over the fastest one, in units of 1/γ
+/// (proofs/profiles.md §5 (f)): c_w = ∫_{1−w}^{1+w} dx/ψ_w − w − ln(1/(1 − w)) increases with w and is
+/// 0.0533 at w = 1/2, the largest w the law uses.
+const CRUISE_EXCESS: f64 = 0.054;
+
+/// The rounding allowed in |a| between two samples of the terminal leg, relative: |a| is
+/// evaluated by the circle map to a few ulps (proofs/circle-map.md §6), 8ε covers two of them.
+const A_ROUNDING: f64 = 8.0 * f64::EPSILON;
+
+/// Checks proofs/profiles.md §5: (f) on the nominal arc (b1 ≡ 1: straight last legs along the x
+/// axis, the cart started at p_1 on it, so y_e = 0 and α = 0 exactly) the cruise law reaches the
+/// arrival distance r at most T_ref + [`CRUISE_EXCESS`]/γ after the last switch, in a user's loop
+/// at 1 kHz (plus 2h for the two samples that bracket the switch and the arrival), T_ref the
+/// fastest approach with |v| ≤ |v_{n−1}| decaying at rate γ; and (d) |a| about p_n does not grow
+/// from one sample to the next on the terminal leg (to [`A_ROUNDING`]). γ ∈ [1, 4],
+/// |v_{n−1}| ∈ [0.1, 1], |d_{n−1}| ≤ 2 with γ|d_{n−1}| > |v_{n−1}|, forward and reversing.
+#[test]
+fn terminal_cruise_on_the_nominal_arc_is_within_0_054_over_gamma_of_the_fastest() {
+    let leg = (
+        1.0..=4.0_f64,
+        0.1..=1.0_f64,
+        sign(),
+        0.0..=1.0_f64,
+        1e-3..=1e-2_f64,
+    );
+    let worst = std::cell::Cell::new(f64::NEG_INFINITY);
+    runner(64)
+        .run(&leg, |(gamma, speed, sigma, u, eps)| {
+            let low = speed / gamma + 2.0 * eps;
+            let length = low + u * (2.0 - low).max(0.0);
+            let gains = Gains::new(gamma, 2.0).expect("valid gains");
+            let (time, reference, growth) =
+                terminal_times(Config::default(), gains, sigma * speed, eps, length, 0.0);
+            let excess = (time - reference) * gamma;
+            worst.set(worst.get().max(excess));
+            prop_assert!(
+                time <= reference + CRUISE_EXCESS / gamma + 2.0 * H,
+                "time {time} > T_ref {reference} + 0.054/γ at γ = {gamma}, v = {speed}, d = {length}"
+            );
+            prop_assert!(growth <= A_ROUNDING, "|a| grew by {growth:e} (relative)");
+            Ok(())
+        })
+        .unwrap();
+    eprintln!("§5 (f): worst γ·(time − T_ref) {:.4}", worst.get());
 }
 
 /// Checks proofs/profiles.md §5: on generated last legs (γ ∈ [1, 4], |v_{n−1}| ∈ [0.1, 1],
 /// |d_{n−1}| ≤ 2 with γ|d_{n−1}| > |v_{n−1}|, lines and arcs, forward and reversing) the cruise
-/// law takes the cart from the last switch to the arrival distance in at most 1.5× the reference
-/// time (cruise
-/// at |v_{n−1}| to |a| = |v_{n−1}|/γ, then the exponential at rate γ). The median and the worst
-/// ratio are printed.
+/// law takes the cart from the last switch to the arrival distance in at most
+/// [`TERMINAL_RATIO_REQUIRED`] = 1.5× the reference time (cruise at |v_{n−1}| to
+/// |a| = |v_{n−1}|/γ, then the exponential at rate γ): ◇, a requirement met off the nominal arc
+/// where (f) is not proved; and (d) |a| about p_n does not grow from one sample to the next on the
+/// terminal leg (to [`A_ROUNDING`]). The median and the worst ratio are printed.
 #[test]
 fn terminal_cruise_is_within_1_5_of_the_fastest_approach() {
     let ratios = std::cell::RefCell::new(Vec::new());
@@ -403,8 +487,11 @@ fn terminal_cruise_is_within_1_5_of_the_fastest_approach() {
             let low = speed / gamma + 2.0 * eps;
             let length = low + u * (2.0 - low).max(0.0);
             let gains = Gains::new(gamma, 2.0).expect("valid gains");
-            let r = terminal_ratio(Config::default(), gains, sigma * speed, eps, length, turn);
+            let (time, reference, growth) =
+                terminal_times(Config::default(), gains, sigma * speed, eps, length, turn);
+            let r = time / reference;
             ratios.borrow_mut().push(r);
+            prop_assert!(growth <= A_ROUNDING, "|a| grew by {growth:e} (relative)");
             prop_assert!(
                 r <= TERMINAL_RATIO_REQUIRED,
                 "ratio {r} at γ = {gamma}, v = {speed}, d = {length}"
@@ -796,4 +883,62 @@ fn an_away_speed_at_a_switch_moves_the_cart_at_most_its_arc_further_away() {
         2.0 * a_s * (1.0 + mu * h)
     );
     assert!(seq.arrived(), "and it arrives");
+}
+
+/// Checks proofs/profiles.md §1 (Not claimed N1): "the mean speed is at least max(|v_s|, |v_{i−1}|, |v_i|)/2 on each
+/// piece, so no leg crawls" fails when the switch speed v_s opposes the motion of the leg. The
+/// case (proofs/path-following.md N4): the line from p_1 = 0 to p_2 = (2.697, 0, 0) at 0.1 m/s,
+/// ε = 5 cm, γ = 1, k = 0.78, from (0.027, 0.287) heading −1.92 rad, at 1 kHz. The Start phase
+/// switches 5 cm ahead of p_1 backing at v_s = −0.048 m/s; the profile is the single cubic from
+/// v_s to v_2 = 0.1 m/s over τ_f = 2|a_s|/|v_s + v_2| = 101 s, whose mean speed (v_s + v_2)/2 =
+/// 0.026 m/s is about half of max/2 = 0.05 m/s, and which backs the cart more than 1 m behind
+/// p_1 before it turns forward.
+#[test]
+fn a_switch_speed_against_the_motion_makes_the_cubic_crawl() {
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.1, 0.05000000000000001),
+        Waypoint::new(
+            Pose::new(2.696976247188892, 0.0, 0.0),
+            0.1,
+            0.05000000000000001,
+        ),
+    ];
+    let gains = Gains::new(1.0, 0.7834760317427395).expect("valid gains");
+    let goal = Pose::new(3.196976247188892, 0.0, 0.0);
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let q0 = Pose::new(
+        0.027427307987953717,
+        0.2868475322430303,
+        -1.9191293215521232,
+    );
+    let seq = Sequencer::new(path, Config::default()).expect("valid");
+    let samples = user_loop(seq, q0, H, T_MAX);
+    let switch = samples
+        .iter()
+        .position(|s| s.index == 2)
+        .expect("the switch onto leg 2");
+    let v_s = samples[switch - 1].v;
+    assert!(v_s < 0.0, "v_s = {v_s}");
+    let mut seq = Sequencer::new(path, Config::default()).expect("valid");
+    let mut q = q0;
+    for s in &samples[..=switch] {
+        let step = seq.step(s.t, &q);
+        q = q.advance(step.command, H);
+    }
+    let leg = *seq.leg().expect("leg 2");
+    let Profile::Cubics { tau_f, v_mid, .. } = leg.profile else {
+        panic!("a cubic from the switch: {:?}", leg.profile)
+    };
+    let v_2 = leg.v_next;
+    let mean = (v_s + v_2) / 2.0;
+    let top = v_s.abs().max(v_mid.abs()).max(v_2.abs());
+    assert!(mean < 0.6 * top / 2.0, "mean {mean}, max/2 = {}", top / 2.0);
+    assert!(tau_f > 100.0, "τ_f = {tau_f}");
+    let behind = samples
+        .iter()
+        .filter(|s| s.index == 2)
+        .map(|s| -s.pose.x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(behind > 1.0, "the cart backed {behind} m behind p_1");
+    assert!(samples.iter().any(|s| s.phase == Phase::Arrived));
 }

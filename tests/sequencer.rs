@@ -1184,8 +1184,15 @@ const JUMP_ROUNDING: f64 = 2.0 * CUBIC_ROUNDING;
 /// bounds, and h = 1e-4 keeps the allowance ≤ 2e-4 m, a fifth of the smallest ε_i.
 const H_SWITCH: f64 = 1e-4;
 
+/// The premise of §8 on an accelerating leg (|v_i| > |v_{i−1}|): ε_i/(|v_i|τ_f) below this, with
+/// ε_i the effective ε_i + ℓ + |Δv|h. Derived (proofs/path-following.md §4): the remaining arc
+/// at x = 1 − s = 1/3 is ≥ 0.296|v_i|τ_f, so below 0.29 the switch has x ≤ 1/3, where
+/// x²(3 − 2x) ≤ 3x²(1 − x²)².
+const ACCELERATING_PREMISE: f64 = 0.29;
+
 /// Checks the §8 bounds at every intermediate switch of a run from p_1 at 10 kHz; returns how
-/// many switches were checked.
+/// many switches were checked, and how many were not: late into a stop, or on an accelerating
+/// leg outside [`ACCELERATING_PREMISE`].
 ///
 /// "On time" made quantitative: eq. (20) schedules the cubic for the arc length |d_{i−1}| from
 /// p_{i−1} to p_i. A leg that starts with |a| about p_i shorter than |d_{i−1}| by ℓ is ℓ ahead of
@@ -1206,7 +1213,7 @@ fn check_switch_speeds(
     only_first: bool,
 ) -> Result<(usize, usize), TestCaseError> {
     let n = path.len();
-    let (mut checked, mut late_stops) = (0, 0);
+    let (mut checked, mut late_stops, mut outside) = (0, 0, 0);
     // ℓ of the current leg.
     let mut start_lead = 0.0_f64;
     run(path, first_pose(&path), H_SWITCH, T_MAX, true, |s| {
@@ -1256,6 +1263,11 @@ fn check_switch_speeds(
         let v_plus = s.step.command.v;
         let (v_prev, v_i) = (leg.v_prev, leg.v_next);
         let eps = path.eps(old).expect("ε_i") + lead + (v_i - v_prev).abs() * H_SWITCH;
+        // The premise of §8 on an accelerating leg: ε/(|v_i|τ_f) < ACCELERATING_PREMISE.
+        if v_i.abs() > v_prev.abs() && eps / (v_i.abs() * tau_f) >= ACCELERATING_PREMISE {
+            outside += 1;
+            return Ok(());
+        }
         let bound = if v_i != 0.0 {
             3.0 * (v_i - v_prev).abs() * (eps / (v_i.abs() * tau_f)).powi(2)
         } else {
@@ -1285,7 +1297,7 @@ fn check_switch_speeds(
         checked += 1;
         Ok(())
     })?;
-    Ok((checked, late_stops))
+    Ok((checked, late_stops + outside))
 }
 
 /// The intermediate switches of `path` (with `only_first`, the one at p_2) that §8 covers by its
@@ -1308,15 +1320,15 @@ fn switch_speed_cases(path: &Path<'_, f64>, only_first: bool) -> usize {
 }
 
 /// Runs [`check_switch_speeds`] and asserts, per case, that every switch §8 covers
-/// ([`switch_speed_cases`]) was checked, except a late one into a stop after the first; returns
-/// how many were checked.
+/// ([`switch_speed_cases`]) was checked, except a late one into a stop after the first or one
+/// outside the premise [`ACCELERATING_PREMISE`]; returns how many were checked.
 fn check_every_switch_speed(path: Path<'_, f64>, only_first: bool) -> Result<usize, TestCaseError> {
     let (checked, late_stops) = check_switch_speeds(path, only_first)?;
     let covered = switch_speed_cases(&path, only_first);
     prop_assert_eq!(
         checked + late_stops,
         covered,
-        "{} switches checked and {} late into a stop, of {} covered by §8",
+        "{} switches checked and {} late into a stop or outside the premise, of {} covered by §8",
         checked,
         late_stops,
         covered
@@ -1328,7 +1340,9 @@ fn check_every_switch_speed(path: Path<'_, f64>, only_first: bool) -> Result<usi
 }
 
 /// Checks proofs/sequencer.md §8: at an intermediate switch reached on the cubic, on the nominal
-/// arc and on time, the speed jumps by less than 3|Δv|(ε_i/(|v_i|τ_f))² when v_i ≠ 0 and
+/// arc and on time, the speed jumps by less than 3|Δv|(ε_i/(|v_i|τ_f))² when v_i ≠ 0 (on an
+/// accelerating leg while ε_i/(|v_i|τ_f) < [`ACCELERATING_PREMISE`], switches outside it are
+/// skipped and counted) and
 /// 3|v_{i−1}|(3ε_i/(|v_{i−1}|τ_f))^{2/3} at a stop, and the next cubic starts with zero slope.
 ///
 /// Nominal runs at 10 kHz started exactly at p_1: the corridor (the switches at p_2, p_3, p_4; the
