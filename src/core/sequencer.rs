@@ -832,12 +832,16 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             // Towards p_I (v·a ≤ 0) the jump is taken back as g·a·e^{−λτ}, which vanishes with a
             // and cannot carry the cart past p_I; away from it as a speed bump_v·e^{−μτ} with
             // μ = max(λ, |bump_v|/|a|), which moves it at most |a| further away
-            // (proofs/profiles.md §2).
+            // (proofs/profiles.md §2). The speed bump is "away" only while b1 keeps its sign: a
+            // cart that switches facing away from p_I (b1 ≤ 0) turns round under α̇ = −kα, and the
+            // speed bump would then carry it towards p_I and past it (a cart switching at rest
+            // onto the terminal leg, facing back, passed p_n at 0.13 m/s and ran 4.5 mm past it).
+            // There the jump is always taken back as g·a (proofs/limits.md §2).
             // The gain of the bump is held to |g| ≤ 2γ, so that the law's rate γ f b1 − g e^{−λτ}
             // stays within 3γB: a sampled loop that follows γ follows it (a faster cart over a
             // shorter arc jumps to the capped speed instead).
             let dv = v - self.evaluate(t, &z).command.v;
-            if v * z.a <= T::zero() {
+            if v * z.a <= T::zero() || z.b1 <= T::zero() {
                 let g = dv / z.a;
                 let cap = T::lit(2.0) * self.path.gains.gamma();
                 self.bump = if g.is_finite() {
