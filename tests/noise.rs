@@ -736,6 +736,9 @@ fn closed_form_bound(
 /// from then on, the true final error, the sum S of proofs/noise.md §2 and the arrival time.
 struct WindowRun {
     arrived_then_zero: bool,
+    /// Whether the measurement arrival was decided on (`Outcome::arrival_measured`: with a window,
+    /// its mean) is within both tolerances.
+    measured_within: bool,
     distance: f64,
     heading: f64,
     sum: f64,
@@ -781,9 +784,14 @@ fn window_run(
         (WINDOW_SIGMA, WINDOW_SIGMA),
         m,
     );
+    let measured_within = out.arrival_measured.is_some_and(|p| {
+        let m = error_frame(&p, &goal);
+        m.x_e.hypot(m.y_e) <= config.arrival_distance && m.theta_e.abs() <= config.arrival_heading
+    });
     let e = error_frame(&out.final_pose(), &goal);
     WindowRun {
         arrived_then_zero,
+        measured_within,
         distance: e.x_e.hypot(e.y_e),
         heading: e.theta_e.abs(),
         sum,
@@ -793,9 +801,10 @@ fn window_run(
 
 /// Checks proofs/noise.md §2: with the tolerances and window of the rule (`Config::for_noise`:
 /// 3 mm, 3 mrad, τ_w = 50 ms) at σ = 1 mm / 1 mrad, on the corridor's terminal leg at 100 Hz,
-/// 1 kHz and 10 kHz, 200 fixed seeds each: every run arrives and then commands exactly zero, and
-/// ends with the true distance within 2r and the true heading error within 2θ_tol; the closed
-/// form of §2 at each rate and every run's own sum S are within `WINDOW_FAILURE_BOUND`.
+/// 1 kHz and 10 kHz, 200 fixed seeds each: every run arrives and then commands exactly zero, the
+/// reported measurement (the window's mean) is within both tolerances, and the run ends with the
+/// true distance within 2r and the true heading error within 2θ_tol; the closed form B of §2 at
+/// each rate and every run's own sum S are within `WINDOW_FAILURE_BOUND`.
 #[test]
 fn windowed_arrival_is_within_twice_the_tolerances_at_every_rate() {
     let (waypoints, goal, gains, start) = terminal_leg();
@@ -817,6 +826,10 @@ fn windowed_arrival_is_within_twice_the_tolerances_at_every_rate() {
         for seed in 0..WINDOW_SEEDS {
             let run = window_run(path, start, config, (seed, h, 30.0));
             assert!(run.arrived_then_zero, "{rate} Hz, seed {seed}");
+            assert!(
+                run.measured_within,
+                "{rate} Hz, seed {seed}: the window's mean"
+            );
             assert!(
                 run.distance <= 2.0 * r && run.heading <= 2.0 * th,
                 "{rate} Hz, seed {seed}: true error {} m, {} rad",
@@ -913,5 +926,62 @@ fn corridor_window_figures() {
         );
         assert_eq!(c1, 0, "{rate} Hz");
         assert!(s1 <= WINDOW_FAILURE_BOUND, "{rate} Hz: mean S {s1:e}");
+    }
+}
+
+/// Checks proofs/noise.md §2: under acceleration limits (0.5 m/s², 2 rad/s²) the cart does not
+/// stop at the sample that opens the window, and the window counts only samples after an interval
+/// with zero applied command: on the corridor's terminal leg at 1 kHz under the window tests'
+/// noise with the rule's tolerances and window, over 20 fixed seeds, every run arrives, then
+/// commands exactly zero, the cart moves in an open window (the limits act), and the true pose is
+/// the same at the ⌈τ_w/h⌉ samples that end at the arrival (the window's samples) as at the end.
+#[test]
+fn window_waits_for_the_cart_to_stop_under_acceleration_limits() {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    let (waypoints, goal, gains, start) = terminal_leg();
+    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let h = 1e-3;
+    let config = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
+    let limits = sordalen::limits::Limits::none()
+        .with_accel_max(0.5)
+        .and_then(|l| l.with_alpha_max(2.0))
+        .expect("valid");
+    let m = window_samples(config.arrival_window, h) as usize;
+    let noise = Normal::new(0.0, WINDOW_SIGMA).expect("σ > 0");
+    for seed in 0..20 {
+        let mut seq = Sequencer::new(path, config)
+            .expect("valid")
+            .with_limits(limits);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut q = start;
+        let mut poses = Vec::new();
+        let (mut i, mut moved_in_a_window) = (0, false);
+        while !seq.arrived() {
+            assert!(i < 60_000, "seed {seed}: no arrival");
+            let measured = Pose::new(
+                q.x + noise.sample(&mut rng),
+                q.y + noise.sample(&mut rng),
+                sordalen::wrap_angle(q.theta + noise.sample(&mut rng)),
+            );
+            let u = seq.step(i as f64 * h, &measured).command;
+            moved_in_a_window |= seq.settling() && (u.v, u.omega) != (0.0, 0.0);
+            poses.push(q);
+            q = q.advance(u, h);
+            i += 1;
+        }
+        assert!(
+            moved_in_a_window,
+            "seed {seed}: the limits never acted in a window"
+        );
+        let window = &poses[poses.len() - m..];
+        assert!(
+            window.iter().all(|p| *p == q),
+            "seed {seed}: the cart moved in the window"
+        );
+        for j in 0..1000 {
+            let u = seq.step((i + j) as f64 * h, &q).command;
+            assert_eq!((u.v, u.omega), (0.0, 0.0), "seed {seed}");
+        }
     }
 }
