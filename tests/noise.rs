@@ -709,9 +709,9 @@ fn failure_sum(
 }
 
 /// The closed form B of proofs/noise.md §2 at x = r, y = θ_tol (the true error twice the
-/// tolerances): c_M·(1 + (f/γ_a + 1)σ_p²/((r + x)(1 + M)x))·e^{−(1+M)x²/(2σ_p²)}
-/// + ¼(1 + (f/k + 1)σ_θ²/((θ_tol + y)(1 + M)y))·e^{−(1+M)y²/(2σ_θ²)}, with
-/// c_M = 1/(1 − e^{−Mx²/(2σ_p²)}) and γ_a = 15γ/16, for M ≥ 1.
+/// tolerances), for M ≥ 1: the sum of c_M·(1 + (f/γ_a + 1)σ_p²/((r + x)(1 + M)x))·e^{−(1+M)x²/(2σ_p²)}
+/// and ¼(1 + (f/k + 1)σ_θ²/((θ_tol + y)(1 + M)y))·e^{−(1+M)y²/(2σ_θ²)}, with
+/// c_M = 1/(1 − e^{−Mx²/(2σ_p²)}) and γ_a = 15γ/16.
 fn closed_form_bound(
     (r, theta_tol): (f64, f64),
     (sigma_p, sigma_th): (f64, f64),

@@ -65,7 +65,9 @@ pub struct Config<T> {
     /// reads within both arrival tolerances the cart is held still (v = 0, ω = 0) for τ_w, and
     /// arrival is decided on the mean of the measured poses of the samples after that one: it
     /// arrives if the mean is within both tolerances, else the approach resumes (the distance
-    /// failed) or the alignment turn does (only the heading failed). Its error bound does not
+    /// failed) or the alignment turn does (only the heading failed), and no window opens for τ_w
+    /// after a failed one. Under acceleration limits the window restarts at every sample after
+    /// which the applied command was not yet zero. Its error bound does not
     /// grow with the rate, as the first sample's does (proofs/noise.md §2; the rule for r,
     /// θ_tol and τ_w from the noise: [`Config::for_noise`]). With 0 arrival is decided on the
     /// first sample within both tolerances. Sampled use ([`Sequencer::step`]) only: the
@@ -717,11 +719,14 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         let terminal = self.index == self.path.len();
         // A failed arrival window resumes the approach or the turn at its last sample, and no
         // window opens for the window's length after it.
-        if terminal && self.window.is_some() {
-            if let Some(mut step) = self.settle(t, &q_e, &z) {
-                step.switch = switch;
-                return step;
-            }
+        let settled = if terminal && self.window.is_some() {
+            self.settle(t, &q_e, &z)
+        } else {
+            None
+        };
+        if let Some(mut step) = settled {
+            step.switch = switch;
+            return step;
         }
         let may_open = !matches!(self.hold, Some(h) if t < h);
         // The distance to p_n, formed once for the arrival, the final approach and the scaled law.
@@ -955,13 +960,14 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         self.window = None;
         let mean = w.mean();
         let heading = mean.theta_e.abs() <= self.config.arrival_heading;
-        if T::norm(mean.x_e, mean.y_e) <= self.arrival_distance && heading {
+        let distance = T::norm(mean.x_e, mean.y_e) <= self.arrival_distance;
+        if distance && heading {
             self.arrived = true;
             self.decided = Some(mean);
             return Some(self.idle(z));
         }
         self.hold = Some(t + self.config.arrival_window);
-        if !(T::norm(mean.x_e, mean.y_e) <= self.arrival_distance) {
+        if !distance {
             self.aligning = false;
             return None;
         }
