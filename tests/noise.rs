@@ -643,7 +643,8 @@ const WINDOW_SEEDS: u64 = 200;
 /// window (`Config::for_noise`) ends with the true distance beyond 2r or the true heading error
 /// beyond 2θ_tol, at σ = 1 mm / 1 mrad, γ = k = 2 and 100 Hz, 1 kHz and 10 kHz: the closed form
 /// of §2 is 3.5e-12 at 100 Hz and below 1e-99 at 1 kHz and 10 kHz, and every run's own sum S is
-/// within it.
+/// within it. Over the 600 runs of the test the chance that any run ends beyond twice the
+/// tolerances is then below 600 × 3.5e-12 = 2.1e-9: asserting every run is honest.
 const WINDOW_FAILURE_BOUND: f64 = 1e-11;
 
 /// The corridor's terminal leg, p_5 → p_6 (v_5 = 0.5 m/s, ε_5 = 0.01 m, k = γ = 2), entered from
