@@ -33,6 +33,12 @@ const CURVE_TOL: f64 = 1e-6;
 /// Measured worst over the 16 Fig. 4 runs: 6.7e-7 (the test prints it); 15× that.
 const ARRIVAL_TIME_RTOL: f64 = 1e-5;
 
+/// What the RK4 steps and rounding may add to |a| [m] or |α| [rad] from one recorded step to the
+/// next, and to |α| over the bound |α(0)|e^{−k s_min t} (proofs/limits.md §1, proved in continuous
+/// time): measured on the 16 limited Fig. 4 runs, |a| never rises, |α| rises by at most 1.6e-15
+/// rad, and |α| exceeds the bound by at most 5.0e-13 rad; twenty times the latter.
+const RK4_SLACK: f64 = 1e-11;
+
 /// The rounding allowed on an acceleration limit between two samples [m/s or rad/s]: the applied
 /// command is clamped to [p − r, p + r] with r = a_max·h, whose two roundings and that of the
 /// difference |u − p| are each at most an ulp of the larger of |p| and r: 4 ulps of it.
@@ -158,8 +164,10 @@ fn check_acceleration_limits(out: &Outcome, limits: &Limits<f64>) -> Result<(), 
 /// Checks proofs/limits.md §1, §2 on the runs of Fig. 4 with |v| ≤ 0.5 m/s, |ω| ≤ 1 rad/s
 /// (continuous, 1 ms): no sample exceeds either limit; each limited run lies within
 /// [`CURVE_TOL`] of its unlimited twin at equal clocks, so within it as a curve; α follows
-/// α(0)e^{−kσ} in the clock; each arrives, at the time ∫ max(1, |v|/v_max, |ω|/ω_max) dσ of its
-/// twin, within T + L/v_max + Θ/ω_max; and the last part of each run is unscaled (s = 1).
+/// α(0)e^{−kσ} in the clock; |a| and |α| never rise and |α(t)| ≤ |α(0)|e^{−k s_min t} (to
+/// [`RK4_SLACK`]); each arrives, at the time ∫ max(1, |v|/v_max, |ω|/ω_max) dσ of its twin, within
+/// max(T, L/v_max, Θ/ω_max) ≤ t_arr ≤ T + L/v_max + Θ/ω_max (the lower bound to
+/// [`ARRIVAL_TIME_RTOL`]); and the last part of each run is unscaled (s = 1).
 #[test]
 fn fig4_runs_with_limits_keep_their_curves() {
     let limits = fig4_limits();
@@ -214,6 +222,45 @@ fn fig4_runs_with_limits_keep_their_curves() {
                 s.clock
             );
         }
+        // §1: |a| and |α| non-increasing, and |α(t)| ≤ |α(0)|e^{−k s_min t} with s_min the
+        // smallest scale of the run (to the integrator's error, RK4_SLACK).
+        let before: Vec<&Sample> = lim
+            .samples
+            .iter()
+            .filter(|s| s.phase == sordalen::Phase::Start)
+            .collect();
+        let s_min = before.iter().map(|s| s.scale).fold(1.0, f64::min);
+        for w in before.windows(2) {
+            let (z0, z1) = (
+                fig4_law().circle_map(&w[0].pose),
+                fig4_law().circle_map(&w[1].pose),
+            );
+            assert!(
+                z1.a.abs() <= z0.a.abs() + RK4_SLACK
+                    && z1.alpha.abs() <= z0.alpha.abs() + RK4_SLACK,
+                "from {start:?}: |a| {} → {}, |α| {} → {} at t = {}",
+                z0.a.abs(),
+                z1.a.abs(),
+                z0.alpha.abs(),
+                z1.alpha.abs(),
+                w[1].t
+            );
+        }
+        for s in &before {
+            let bound = alpha0.abs() * (-k * s_min * s.t).exp();
+            assert!(
+                alpha(&s.pose).abs() <= bound + RK4_SLACK,
+                "from {start:?}: |α| = {} at t = {}, |α(0)|e^(-k s_min t) = {bound}",
+                alpha(&s.pose).abs(),
+                s.t
+            );
+        }
+        // §2's lower bound on the arrival time.
+        let lower = t_free.max(length / 0.5).max(turn / 1.0);
+        assert!(
+            t_lim >= lower * (1.0 - ARRIVAL_TIME_RTOL),
+            "from {start:?}: arrival {t_lim} s, lower bound {lower} s"
+        );
         // Near the goal s = 1: the clock runs with the time over the last second before arrival.
         let tail: Vec<&Sample> = lim
             .samples
@@ -243,7 +290,9 @@ fn corridor_sequencer(path: Path<'_, f64>) -> Sequencer<'_, f64> {
 /// Checks proofs/limits.md §2 on the corridor (continuous, 1 ms) at |v| ≤ 0.3 m/s,
 /// |ω| ≤ 0.5 rad/s: every sample within the limits; the limited run lies within [`CURVE_TOL`] of
 /// the unlimited one at equal clocks; it switches to the same waypoints at the same clocks (to
-/// the event tolerance, scaled by 1/s), and arrives.
+/// the event tolerance, scaled by 1/s); its clock satisfies s_min·t ≤ σ(t) ≤ t; and it arrives,
+/// within max(T, L/v_max, Θ/ω_max) ≤ t_arr ≤ T + L/v_max + Θ/ω_max (the lower bound to
+/// [`ARRIVAL_TIME_RTOL`]).
 #[test]
 fn corridor_with_limits_traces_the_unlimited_curve() {
     let (waypoints, goal) = corridor();
@@ -263,7 +312,25 @@ fn corridor_with_limits_traces_the_unlimited_curve() {
     check_velocity_limits(&lim, &limits).expect("within the limits");
     let gap = max_gap_at_clock(&free.samples, &lim.samples);
     assert!(gap <= CURVE_TOL, "gap {gap:e} m");
-    assert!(lim.arrival_time.is_some(), "the limited run arrives");
+    let t_lim = lim.arrival_time.expect("the limited run arrives");
+    let t_free = free.arrival_time.expect("the unlimited run arrives");
+    let (length, turn) = length_and_turn(&free);
+    let lower = t_free.max(length / 0.3).max(turn / 0.5);
+    let upper = t_free + length / 0.3 + turn / 0.5;
+    assert!(
+        t_lim >= lower * (1.0 - ARRIVAL_TIME_RTOL) && t_lim <= upper,
+        "arrival {t_lim} s, bounds [{lower}, {upper}] s"
+    );
+    // The clock: s_min·t ≤ σ(t) ≤ t up to the arrival, s_min the smallest scale of the run.
+    let s_min = lim.samples.iter().map(|s| s.scale).fold(1.0, f64::min);
+    for s in lim.samples.iter().filter(|s| s.t <= t_lim) {
+        assert!(
+            s_min * s.t <= s.clock && s.clock <= s.t,
+            "clock {} at t = {}, s_min = {s_min}",
+            s.clock,
+            s.t
+        );
+    }
     let order = |o: &Outcome| o.switches.iter().map(|s| s.to_index).collect::<Vec<_>>();
     assert_eq!(order(&free), order(&lim));
     // The clock at each switch of the limited run: the unlimited run's switch time.
@@ -331,17 +398,28 @@ fn continuous_step(path: &Path<'_, f64>) -> f64 {
 /// fails [s] (tests/path_following.rs derives it for this domain).
 const T_MAX: f64 = 1200.0;
 
-/// ◇ The share of generated moving paths on which the limited run must agree with its unlimited
-/// twin to [`CURVE_TOL`] at equal clocks and reach the arrival distance within the time bound:
-/// measured 96 % over 206 cases and 98 % over 2054 (the test prints it). The others are runs that the flow
-/// makes sensitive to the last bit (proofs/limits.md §2): a fixed step across 𝒟, a switch that
-/// grazes an ε-neighbourhood, the turn cap beside a waypoint.
-const AGREEMENT_SHARE: f64 = 0.85;
+/// ◇ How far, in every case in which neither run crosses 𝒟 ([`crosses_d`]), a limited run of a
+/// generated moving path may lie from its unlimited twin at equal clocks [m]: measured worst
+/// 2.4e-6 m over 1506 cases (three beyond [`CURVE_TOL`], where step halving puts the unlimited
+/// run's own RK4 error at 2.7e-6 m); four times that. The test prints its worst.
+const MOVING_PATH_GAP: f64 = 1e-5;
 
-/// ◇ How far, in every case, a limited run of a generated moving path may lie from its unlimited
-/// twin at equal clocks [m]: measured worst 8.8e-5 m over 206 cases and 3.1e-4 m over 2054 (the
-/// test prints the cases beyond [`CURVE_TOL`]); about three times the latter.
-const MOVING_PATH_GAP: f64 = 1e-3;
+/// Whether the recorded continuous run `out` of `path` crosses the set 𝒟 = {x_e = 0, y_e ≠ 0} of
+/// its point of attraction (proofs/limits.md §2): a recorded step whose two ends have the same
+/// index I, neither in the alignment, and lie on opposite sides of the y axis of p_I (x_e < 0 at
+/// one end and x_e ≥ 0 at the other, about p_I). a jumps there and the field with it, so a fixed
+/// RK4 step across it is first order.
+fn crosses_d(out: &Outcome, path: &Path<'_, f64>) -> bool {
+    out.samples.windows(2).any(|w| {
+        let aligning =
+            |s: &Sample| matches!(s.phase, sordalen::Phase::Align | sordalen::Phase::Arrived);
+        if w[0].index != w[1].index || aligning(&w[0]) || aligning(&w[1]) {
+            return false;
+        }
+        let frame = sordalen::frame::Frame::new(path.pose(w[0].index).unwrap_or(path.goal()));
+        (frame.error(&w[0].pose).x_e < 0.0) != (frame.error(&w[1].pose).x_e < 0.0)
+    })
+}
 
 /// The continuous runs of a generated case: the unlimited run, its limited twin, and the time
 /// bound T + L/v_max + Θ/ω_max. Checks on the way that every sample of the limited run is within
@@ -377,63 +455,171 @@ fn continuous_twins(case: &LimitedCase) -> Result<(Outcome, Outcome, f64), TestC
     Ok((free, lim, bound))
 }
 
+/// The worst gap at equal clocks among the cases that [`check_moving_case`] holds to
+/// [`MOVING_PATH_GAP`], and the number of cases and of those it excludes.
+#[derive(Debug, Default)]
+struct MovingStats {
+    cases: u32,
+    crossing: u32,
+    worst_gap: f64,
+}
+
+/// The checks of proofs/limits.md §2 on one generated moving path `case` (continuous): every
+/// sample of the limited run within the limits, the same switches in the same order, the arrival
+/// distance reached within T + L/v_max + Θ/ω_max, arrival; and, unless either run crosses 𝒟
+/// ([`crosses_d`]), a gap at equal clocks of at most [`MOVING_PATH_GAP`].
+fn check_moving_case(case: &LimitedCase, stats: &mut MovingStats) -> Result<(), TestCaseError> {
+    let (free, lim, bound) = continuous_twins(case)?;
+    let (waypoints, goal, gains) = &case.near.path;
+    let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+    stats.cases += 1;
+    // The time bound is on reaching the arrival distance: the alignment after it starts from the
+    // heading there, which at the default √ε distance is the round-off of the error's direction
+    // (ERRATA §D3).
+    let reached = lim
+        .samples
+        .iter()
+        .find(|s| matches!(s.phase, sordalen::Phase::Align | sordalen::Phase::Arrived))
+        .map_or(f64::INFINITY, |s| s.t);
+    prop_assert!(
+        reached <= bound,
+        "arrival distance at {} s, bound {} s",
+        reached,
+        bound
+    );
+    if crosses_d(&free, &path) || crosses_d(&lim, &path) {
+        stats.crossing += 1;
+        return Ok(());
+    }
+    let gap = max_gap_at_clock(&free.samples, &lim.samples);
+    prop_assert!(gap <= MOVING_PATH_GAP, "gap {:e} m", gap);
+    stats.worst_gap = stats.worst_gap.max(gap);
+    Ok(())
+}
+
 /// Checks proofs/limits.md §2 over generated paths that never stop before p_n
 /// ([`valid_moving_path_near_start`]), starts near p_1 and velocity limits (continuous): in every
 /// case every sample is within the limits, the limited run switches to the same waypoints in the
-/// same order, lies within [`MOVING_PATH_GAP`] of the unlimited run at equal clocks, reaches the
-/// arrival distance within T + L/v_max + Θ/ω_max and arrives; in at least [`AGREEMENT_SHARE`] of
-/// the cases it lies within [`CURVE_TOL`] of it.
+/// same order, reaches the arrival distance within T + L/v_max + Θ/ω_max and arrives; in every
+/// case in which neither run crosses 𝒟 of its point of attraction ([`crosses_d`]) it lies within
+/// [`MOVING_PATH_GAP`] of the unlimited run at equal clocks.
 #[test]
 fn limited_paths_keep_the_unlimited_curve() {
-    let agree = std::cell::Cell::new(0u32);
-    let total = std::cell::Cell::new(0u32);
-    let worst = std::cell::RefCell::new(Vec::new());
-    // The share counts the cases persisted in the regression file too, two of which never agree
-    // (they were kept because they are sensitive to the last bit), and about 2 % of fresh cases
-    // disagree (10 of 500 in a run of 500). At 24 fresh cases three such draws, which happen in
-    // about one run in 85, failed the share; at 96 failing it takes fourteen, which the 2 % rate
-    // makes about one run in 10⁸. The run takes a few seconds.
+    let stats = std::cell::RefCell::new(MovingStats::default());
     runner(96)
         .run(&limited_case(valid_moving_path_near_start()), |case| {
-            let (free, lim, bound) = continuous_twins(&case)?;
-            total.set(total.get() + 1);
-            let gap = max_gap_at_clock(&free.samples, &lim.samples);
-            // The time bound is on reaching the arrival distance: the alignment after it starts
-            // from the heading there, which at the default √ε distance is the round-off of the
-            // error's direction (ERRATA §D3).
-            let reached = lim
-                .samples
-                .iter()
-                .find(|s| matches!(s.phase, sordalen::Phase::Align | sordalen::Phase::Arrived))
-                .map_or(f64::INFINITY, |s| s.t);
-            prop_assert!(gap <= MOVING_PATH_GAP, "gap {:e} m", gap);
-            prop_assert!(
-                reached <= bound,
-                "arrival distance at {} s, bound {} s",
-                reached,
-                bound
-            );
-            if gap <= CURVE_TOL {
-                agree.set(agree.get() + 1);
-            } else {
-                worst.borrow_mut().push((gap, reached - bound));
-            }
-            Ok(())
+            check_moving_case(&case, &mut stats.borrow_mut())
         })
         .expect("property holds");
-    let share = f64::from(agree.get()) / f64::from(total.get().max(1));
+    let stats = stats.borrow();
     println!(
-        "{} of {} cases agree to {CURVE_TOL:e} m; the others (gap, time to the bound): {:?}",
-        agree.get(),
-        total.get(),
-        worst.borrow()
+        "{} cases, {} crossing 𝒟; worst gap of the others {:e} m",
+        stats.cases, stats.crossing, stats.worst_gap
     );
-    assert!(
-        share >= AGREEMENT_SHARE,
-        "{} of {} agree",
-        agree.get(),
-        total.get()
+}
+
+/// A generated moving case of the failing draws of [`limited_paths_keep_the_unlimited_curve`]:
+/// one waypoint at the origin with speed `v` and neighbourhood `eps`, the goal (0.5, 0, 0), gains
+/// γ, k, the start (x, y, 0), |v| ≤ 0.05 m/s, |ω| ≤ 0.2 rad/s (continuous, 1 ms).
+fn switch_facing_back_case(v: f64, eps: f64, gamma: f64, k: f64, x: f64, y: f64) -> LimitedCase {
+    use sordalen::Waypoint;
+    let waypoints = vec![Waypoint::new(Pose::new(0.0, 0.0, 0.0), v, eps)];
+    let gains = Gains::new(gamma, k).expect("valid gains");
+    LimitedCase {
+        near: NearStart {
+            path: (waypoints, Pose::new(0.5, 0.0, 0.0), gains),
+            start: Pose::new(x, y, 0.0),
+        },
+        v_max: 0.05,
+        omega_max: 0.2,
+        accel_max: 0.1,
+        alpha_max: 0.5,
+        period: 1e-3,
+    }
+}
+
+/// Checks proofs/limits.md §2 on the first failing draw of
+/// [`limited_paths_keep_the_unlimited_curve`]: a start 3.6 mm beside p_1, near its y axis, which
+/// the start law turns round and brings into the ε-neighbourhood at rest facing back from p_n
+/// (b1 = −0.79 about p_n). The jump of the switch was taken back as a speed bump, which the
+/// cart's turn round pointed at p_n: the unlimited cart passed p_n at 0.13 m/s and ran 4.5 mm
+/// past it, the limited one 3.8 cm, and their gap was 3.8e-2 m. Now neither run crosses 𝒟, both
+/// keep every check of [`check_moving_case`], and the gap is within [`MOVING_PATH_GAP`].
+#[test]
+fn a_switch_at_rest_facing_back_keeps_the_unlimited_curve() {
+    let case = switch_facing_back_case(
+        0.590247616574459,
+        0.004541973526338113,
+        1.4756190414361474,
+        3.9460752770900416,
+        0.000556829396235108,
+        0.003590844033649504,
     );
+    let mut stats = MovingStats::default();
+    check_moving_case(&case, &mut stats).expect("the checks of §2 hold");
+    assert_eq!(stats.crossing, 0, "a run crosses 𝒟");
+    println!("gap {:e} m", stats.worst_gap);
+}
+
+/// Checks proofs/limits.md §2 on the second failing draw of
+/// [`limited_paths_keep_the_unlimited_curve`]: a start 6.8 mm beside p_1 (ε = 10 mm), which
+/// switched at rest facing back from p_n (gap 1.4e-2 m before the jump of such a switch was taken
+/// back as g·a). Neither run crosses 𝒟, both keep every check of [`check_moving_case`], and the
+/// gap is within [`MOVING_PATH_GAP`].
+#[test]
+fn a_second_switch_at_rest_facing_back_keeps_the_unlimited_curve() {
+    let case = switch_facing_back_case(
+        0.6740877392837111,
+        0.010000000000000004,
+        3.1085794868797683,
+        3.336678007267494,
+        0.0003784313443012845,
+        0.006779133583685106,
+    );
+    let mut stats = MovingStats::default();
+    check_moving_case(&case, &mut stats).expect("the checks of §2 hold");
+    assert_eq!(stats.crossing, 0, "a run crosses 𝒟");
+    println!("gap {:e} m", stats.worst_gap);
+}
+
+/// Checks proofs/limits.md §2 (Not claimed N1): a run that crosses 𝒟 is not held to
+/// [`MOVING_PATH_GAP`]. A generated start 2.5 cm beside p_1 (ε = 4.2 mm) that the start law
+/// brings across p_1's y axis 6.7 mm beside it, where a jumps from +1.05e-2 m to −1.05e-2 m and
+/// v from 0.013 to 0.020 m/s: both runs cross 𝒟 ([`crosses_d`]), each in its own fixed step, and
+/// their gap at equal clocks is 2.6e-5 m, beyond the bound; every other check of
+/// [`check_moving_case`] holds.
+#[test]
+fn a_run_across_d_leaves_the_unlimited_curve_beyond_the_bound() {
+    use sordalen::Waypoint;
+    let waypoints = vec![Waypoint::new(
+        Pose::new(0.0, 0.0, 0.0),
+        0.8486566053194838,
+        0.00421669441196382,
+    )];
+    let goal = Pose::new(0.26656876845659466, 0.34236085591918575, 1.8184580828697319);
+    let gains = Gains::new(2.3242347359417983, 0.5651319301420454).expect("valid gains");
+    let case = LimitedCase {
+        near: NearStart {
+            path: (waypoints, goal, gains),
+            start: Pose::new(
+                0.00018472790876542425,
+                0.024636079924845414,
+                -0.14043308083574857,
+            ),
+        },
+        v_max: 0.932471017060752,
+        omega_max: 0.2,
+        accel_max: 0.1,
+        alpha_max: 0.5,
+        period: 1e-3,
+    };
+    let mut stats = MovingStats::default();
+    check_moving_case(&case, &mut stats).expect("the other checks of §2 hold");
+    assert_eq!(stats.crossing, 1, "the runs cross 𝒟");
+    let (free, lim, _) = continuous_twins(&case).expect("runs");
+    let gap = max_gap_at_clock(&free.samples, &lim.samples);
+    println!("gap {gap:e} m");
+    assert!(gap > MOVING_PATH_GAP, "gap {gap:e} m");
 }
 
 /// Checks proofs/limits.md §2 over generated paths with stops, cusps and stand-stills, starts near
@@ -454,9 +640,11 @@ fn limited_paths_with_stops_arrive_within_the_limits() {
 /// Checks proofs/limits.md §3 over generated paths, starts near p_1, all four limits and periods
 /// of 1–20 ms (sampled, the sequencer's own step): no sample exceeds v_max or ω_max, no two
 /// consecutive samples differ by more than a_max·h or α_max·h (to the rounding of
-/// [`reach_rounding`]); every run arrives, within [`SAMPLED_ARRIVAL_FACTOR`] of the time bound of
-/// its unlimited twin plus the ramp times; and from its arrival on (run on for 10 s more) the
-/// command is zero within the samples the acceleration limits need to bring it there.
+/// [`reach_rounding`]), and the first sample's command is zero; every run arrives, within
+/// [`SAMPLED_ARRIVAL_FACTOR`] of the time bound of its unlimited twin plus the ramp times; ◇ the
+/// heading error never crosses 0 during the alignment ([`alignment_overshoots`]); and from its
+/// arrival on (run on for 10 s more) the command is zero within the samples the acceleration
+/// limits need to bring it there.
 #[test]
 fn sampled_limits_are_hard_and_runs_arrive() {
     runner(48)
@@ -488,6 +676,11 @@ fn sampled_limits_are_hard_and_runs_arrive() {
             .expect("runs");
             check_velocity_limits(&lim, &limits)?;
             check_acceleration_limits(&lim, &limits)?;
+            prop_assert_eq!(
+                lim.samples[0].command,
+                Command::default(),
+                "the first command"
+            );
             let Some(t_arrival) = lim.arrival_time else {
                 return Err(TestCaseError::fail(format!(
                     "no arrival within {} s (unlimited {t_free} s)",
@@ -516,9 +709,121 @@ fn sampled_limits_are_hard_and_runs_arrive() {
                     prop_assert_eq!(s.command, Command::default(), "at t = {}", s.t);
                 }
             }
+            prop_assert!(
+                !alignment_overshoots(&lim, goal),
+                "the heading error crosses 0 in the alignment"
+            );
             Ok(())
         })
         .expect("property holds");
+}
+
+/// A desired command, a previous one within the velocity limits, a period and all four limits
+/// (v in ±3 m/s, ω in ±6 rad/s, the limits and periods of [`limited_case`]), the previous command
+/// drawn within two reaches of s₀ times the desired one, s₀ ∈ [0, 1], so that both cases of
+/// proofs/limits.md §3 are frequent.
+fn apply_case() -> impl Strategy<Value = (Command<f64>, Command<f64>, f64, Limits<f64>)> {
+    (
+        (
+            -3.0..=3.0f64,
+            -6.0..=6.0f64,
+            0.0..=1.0f64,
+            -2.0..=2.0f64,
+            -2.0..=2.0f64,
+        ),
+        (0.05..=1.0, 0.2..=3.0, 0.1..=5.0, 0.5..=20.0, 1e-3..=2e-2),
+    )
+        .prop_map(
+            |((v, omega, s0, nv, nw), (v_max, omega_max, a_max, alpha_max, h)): (
+                (f64, f64, f64, f64, f64),
+                (f64, f64, f64, f64, f64),
+            )| {
+                let limits = Limits::none()
+                    .with_v_max(v_max)
+                    .and_then(|l| l.with_omega_max(omega_max))
+                    .and_then(|l| l.with_accel_max(a_max))
+                    .and_then(|l| l.with_alpha_max(alpha_max))
+                    .expect("valid limits");
+                let previous = Command {
+                    v: (s0 * v + nv * a_max * h).clamp(-v_max, v_max),
+                    omega: (s0 * omega + nw * alpha_max * h).clamp(-omega_max, omega_max),
+                };
+                (Command { v, omega }, previous, h, limits)
+            },
+        )
+}
+
+/// The grid of [`limits_keep_the_curvature_where_a_scale_is_within_reach`] on [0, s(u)].
+const SCALE_GRID: u32 = 1000;
+
+/// Checks proofs/limits.md §3: `Limits::apply` keeps the curvature where it can. Over desired
+/// commands u, previous commands p within the velocity limits, periods h and all four limits
+/// ([`apply_case`]): where some scale s of a grid of [`SCALE_GRID`] steps on [0, s(u)] has
+/// |s v − p_v| and |s ω − p_ω| within a_max·h and α_max·h (by a margin of 1e-9 of the reach), the
+/// result keeps the curvature, with a scale at least the largest such s and at most s(u), and its
+/// command is the scale times u; wherever it keeps the curvature the command is the scale times
+/// u and within reach of p (to the rounding of [`reach_rounding`]).
+#[test]
+fn limits_keep_the_curvature_where_a_scale_is_within_reach() {
+    runner(256)
+        .run(&apply_case(), |(u, p, h, limits)| {
+            let out = limits.apply(u, p, h);
+            let s_u = limits.scale(u);
+            let (rv, rw) = (
+                limits.accel_max().expect("set") * h,
+                limits.alpha_max().expect("set") * h,
+            );
+            let within = |s: f64| {
+                (s * u.v - p.v).abs() <= rv * (1.0 - 1e-9)
+                    && (s * u.omega - p.omega).abs() <= rw * (1.0 - 1e-9)
+            };
+            let best = (0..=SCALE_GRID)
+                .map(|j| s_u * f64::from(j) / f64::from(SCALE_GRID))
+                .filter(|&s| within(s))
+                .fold(None, |b: Option<f64>, s| Some(b.map_or(s, |b| b.max(s))));
+            if let Some(best) = best {
+                prop_assert!(out.curvature_kept, "s = {best} is within reach");
+                prop_assert!(
+                    out.scale >= best * (1.0 - 4.0 * f64::EPSILON) && out.scale <= s_u,
+                    "scale {} against the grid's {best} and s(u) = {s_u}",
+                    out.scale
+                );
+            }
+            if out.curvature_kept {
+                let c = out.command;
+                let off = |x: f64, d: f64, q: f64, r: f64| {
+                    (x - out.scale * d).abs() <= reach_rounding(q, r.max((out.scale * d).abs()))
+                };
+                prop_assert!(
+                    off(c.v, u.v, p.v, rv) && off(c.omega, u.omega, p.omega, rw),
+                    "{c:?} is not {} × {u:?}",
+                    out.scale
+                );
+                prop_assert!(
+                    (c.v - p.v).abs() <= rv + reach_rounding(p.v, rv)
+                        && (c.omega - p.omega).abs() <= rw + reach_rounding(p.omega, rw),
+                    "{c:?} out of reach of {p:?}"
+                );
+            }
+            Ok(())
+        })
+        .expect("property holds");
+}
+
+/// Whether the heading error θ_e about `goal` of the sampled run `out` crosses 0 during the
+/// alignment (proofs/limits.md §3): two consecutive samples in the alignment with θ_e of opposite
+/// signs less than π apart (a crossing of 0, not the wrap at ±π).
+fn alignment_overshoots(out: &Outcome, goal: &Pose<f64>) -> bool {
+    let frame = sordalen::frame::Frame::new(*goal);
+    let headings: Vec<f64> = out
+        .samples
+        .iter()
+        .filter(|s| s.phase == sordalen::Phase::Align)
+        .map(|s| frame.error(&s.pose).theta_e)
+        .collect();
+    headings
+        .windows(2)
+        .any(|w| w[0] * w[1] < 0.0 && (w[0] - w[1]).abs() < std::f64::consts::PI)
 }
 
 /// ◇ The factor on the time bound of [`sampled_limits_are_hard_and_runs_arrive`]: in sampled use
@@ -726,7 +1031,8 @@ fn acceleration_limits_bend_the_corridor_a_little() {
 /// Checks proofs/limits.md §3 on the case a fresh property run found: a cart at p_1 turned by
 /// 0.29 rad, γ = 2.9, k = 3.65, α_max = 0.5 rad/s² (1 kHz). The slew-limited heading loop lagged
 /// into a limit cycle of ±2.2 rad at the goal, for ever; with the heading gain shaped to
-/// min(k, √(α_max/|α|)) it arrives, and every sample is within the four limits.
+/// min(k, √(α_max/|α|)) it arrives, every sample is within the four limits, the first command is
+/// zero, and ◇ the heading error does not cross 0 in the alignment ([`alignment_overshoots`]).
 #[test]
 fn a_slow_angular_limit_does_not_swing_at_the_goal() {
     use sordalen::Waypoint;
@@ -748,6 +1054,15 @@ fn a_slow_angular_limit_does_not_swing_at_the_goal() {
     let out = run_path(seq.with_limits(limits), start, &sampled(60.0, 1e-3)).expect("runs");
     check_velocity_limits(&out, &limits).expect("within the velocity limits");
     check_acceleration_limits(&out, &limits).expect("within the acceleration limits");
+    assert_eq!(
+        out.samples[0].command,
+        Command::default(),
+        "the first command"
+    );
+    assert!(
+        !alignment_overshoots(&out, &Pose::new(0.5, 0.0, 0.0)),
+        "the heading error crosses 0 in the alignment"
+    );
     let t = out.arrival_time.expect("arrives");
     println!("arrives at {t} s");
 }
