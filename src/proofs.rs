@@ -43,7 +43,7 @@ pub mod limits {}
 pub mod mutation {}
 
 #[doc = include_str!("../proofs/noise.md")]
-#[doc = "\n## The items of this proof\n\n- [`Scenario::from_toml`](crate::scenario::Scenario::from_toml)\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n- [`Phase::Align`](crate::sequencer::Phase::Align)\n- [`sim::run_path`](crate::sim::run_path)\n- [`Noise`](crate::sim::Noise)\n- [`Sequencer::arrived`](crate::sequencer::Sequencer::arrived)\n- [`Sequencer::reengage`](crate::sequencer::Sequencer::reengage)\n- [`sequencer::NEAR_RADII`](crate::sequencer::NEAR_RADII)\n- [`PointLaw::command`](crate::law::PointLaw::command)\n"]
+#[doc = "\n## The items of this proof\n\n- [`Scenario::from_toml`](crate::scenario::Scenario::from_toml)\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n- [`Phase::Align`](crate::sequencer::Phase::Align)\n- [`sim::run_path`](crate::sim::run_path)\n- [`Noise`](crate::sim::Noise)\n- [`Sequencer::arrived`](crate::sequencer::Sequencer::arrived)\n- [`Sequencer::reengage`](crate::sequencer::Sequencer::reengage)\n- [`sequencer::NEAR_RADII`](crate::sequencer::NEAR_RADII)\n- [`PointLaw::command`](crate::law::PointLaw::command)\n- [`Config::arrival_window`](crate::sequencer::Config::arrival_window)\n- [`Config::for_noise`](crate::sequencer::Config::for_noise)\n- [`Sequencer::arrival_mean`](crate::sequencer::Sequencer::arrival_mean)\n"]
 pub mod noise {}
 
 #[doc = include_str!("../proofs/path-following.md")]
