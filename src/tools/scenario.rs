@@ -1200,8 +1200,9 @@ impl Scenario {
     }
 
     /// The warnings of a valid scenario (proofs/simulator.md §8): a sampling period beyond the
-    /// proved sufficient h_max = 1/(2 max(γ(1 + π²/4), k)) of proofs/convergence.md §5, where
-    /// convergence is not proved (but often seen: the corridor arrives at h = 0.2 s).
+    /// chosen h_max = 1/(2 max(γ(1 + π²/4), k)) of proofs/convergence.md §5 (measured, not
+    /// proved, to suffice below it), where convergence is not claimed (but often seen: the
+    /// corridor arrives at h = 0.2 s).
     #[must_use]
     pub fn warnings(&self) -> Vec<String> {
         let mut out = Vec::new();
@@ -1213,7 +1214,7 @@ impl Scenario {
                 out.push(format!(
                     "simulation.step: the sampling period {period:?} s exceeds \
                      h_max = 1/(2 max(gamma*(1+pi^2/4), k)) = {h_max:?} s, below which \
-                     convergence is proved (proofs/convergence.md §5)"
+                     convergence is measured, not proved (proofs/convergence.md §5)"
                 ));
             }
         }
