@@ -4,8 +4,9 @@
 //! origin, in a user's loop at 1 kHz with `Pose::advance`, three times: unlimited; with
 //! `PointLaw::with_limits` at |v| ≤ 0.5 m/s, |ω| ≤ 1 rad/s (one factor s scales both, which keeps
 //! the curvature); and clipped, the unlimited command with v and ω each clamped on its own.
-//! Prints, per run, the largest distance of each limited trajectory from the unlimited one as a
-//! curve, and writes `docs/limits_vs_clipping.svg` (or the path given as its argument).
+//! Prints, per run, the largest distance of each of the three 1 kHz trajectories from the
+//! unlimited continuous curve (the simulator's RK4 at 1 ms), which is what proofs/limits.md §4
+//! measures, and writes `docs/limits_vs_clipping.svg` (or the path given as its argument).
 //!
 //! ```sh
 //! cargo run --release --example limits_vs_clipping
@@ -14,14 +15,17 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use plotters::prelude::*;
+use sordalen::sequencer::Config;
+use sordalen::sim::{Mode, Settings, run_point};
 use sordalen::{Command, Gains, Limits, PointLaw, Pose};
 
 const H: f64 = 1e-3;
 const DURATION: f64 = 40.0;
 const V_MAX: f64 = 0.5;
 const OMEGA_MAX: f64 = 1.0;
-/// Trajectory points closer than this to the last kept one are dropped before the distances
-/// are taken [m]: the chord error of such a segment, κl²/8, is below 5e-6 m for κ ≤ 10 1/m.
+/// Points of a 1 kHz run closer than this to the last kept one are dropped [m]: the points kept
+/// are samples of the run, measured against the unthinned continuous curve, and the drawn
+/// polylines' chord error, κl²/8, is below 5e-6 m for κ ≤ 10 1/m.
 const SPACING: f64 = 2e-3;
 
 /// The positions of a run of `command` from `start`, every step, thinned to [`SPACING`].
@@ -37,6 +41,22 @@ fn run(start: Pose<f64>, command: impl Fn(&Pose<f64>) -> Command<f64>) -> Vec<(f
     }
     out.push((q.x, q.y));
     out
+}
+
+/// The positions of the unlimited continuous run of `law` from `start` (RK4 at [`H`]), every
+/// step: the curve the 1 kHz runs are measured against. It is not thinned: at the start, where v
+/// is small and the curvature large, chords of [`SPACING`] would be 5e-4 m off the curve.
+fn continuous_curve(
+    law: PointLaw<f64>,
+    start: Pose<f64>,
+) -> Result<Vec<(f64, f64)>, Box<dyn std::error::Error>> {
+    let settings = Settings {
+        duration: DURATION,
+        mode: Mode::Continuous { step: H },
+        noise: None,
+    };
+    let out = run_point(law, Config::default(), start, &settings)?;
+    Ok(out.samples.iter().map(|s| (s.pose.x, s.pose.y)).collect())
 }
 
 /// Distance from `p` to the segment `a`–`b`.
@@ -72,11 +92,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let law = PointLaw::new(gains, origin);
     let scaled_law = law.with_limits(limits);
     let mut runs = Vec::new();
-    let (mut worst_scaled, mut worst_clipped) = (0.0_f64, 0.0_f64);
-    println!("run  start [deg]  max deviation from the unlimited curve [m]: scaled   clipped");
+    let (mut worst_unlimited, mut worst_scaled, mut worst_clipped) = (0.0_f64, 0.0_f64, 0.0_f64);
+    println!(
+        "run  start [deg]  max distance from the unlimited continuous curve [m]: \
+         unlimited  scaled   clipped (1 kHz)"
+    );
     for j in 0..16 {
         let phi = 2.0 * PI * f64::from(j) / 16.0;
         let start = Pose::new(phi.cos(), phi.sin(), FRAC_PI_2);
+        let curve = continuous_curve(law, start)?;
         let unlimited = run(start, |q| law.command(q));
         let scaled = run(start, |q| scaled_law.command(q));
         let clipped = run(start, |q| {
@@ -86,16 +110,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 omega: u.omega.clamp(-OMEGA_MAX, OMEGA_MAX),
             }
         });
-        let (ds, dc) = (
-            deviation(&scaled, &unlimited),
-            deviation(&clipped, &unlimited),
+        let (du, ds, dc) = (
+            deviation(&unlimited, &curve),
+            deviation(&scaled, &curve),
+            deviation(&clipped, &curve),
         );
+        worst_unlimited = worst_unlimited.max(du);
         worst_scaled = worst_scaled.max(ds);
         worst_clipped = worst_clipped.max(dc);
-        println!("{j:>3}  {:>11.1}  {ds:>51.2e}  {dc:>8.3}", phi.to_degrees());
-        runs.push((unlimited, scaled, clipped));
+        println!(
+            "{j:>3}  {:>11.1}  {du:>64.2e}  {ds:>7.2e}  {dc:>7.3}",
+            phi.to_degrees()
+        );
+        runs.push((curve, scaled, clipped));
     }
-    println!("worst: scaled {worst_scaled:.2e} m, clipped {worst_clipped:.3} m");
+    println!(
+        "worst: unlimited {worst_unlimited:.2e} m, scaled {worst_scaled:.2e} m, clipped \
+         {worst_clipped:.3} m"
+    );
 
     // The figure goes to the path given as the first argument, by default the README's.
     let file = std::env::args().nth(1).unwrap_or_else(|| {
@@ -106,10 +138,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut chart = ChartBuilder::on(&root)
         .caption(
             format!(
-                "Fig. 4 at |v| ≤ {V_MAX} m/s, |ω| ≤ {OMEGA_MAX} rad/s: time scaling keeps the \
-                 path (≤ {worst_scaled:.0e} m), clipping bends it (≤ {worst_clipped:.2} m)"
+                "Fig. 4 at 1 kHz, |v| ≤ {V_MAX} m/s, |ω| ≤ {OMEGA_MAX} rad/s, off the continuous \
+                 curve: scaled ≤ {worst_scaled:.1e} m (unlimited ≤ {worst_unlimited:.1e} m), \
+                 clipped ≤ {worst_clipped:.2} m"
             ),
-            ("sans-serif", 15),
+            ("sans-serif", 14),
         )
         .margin(15)
         .x_label_area_size(40)
@@ -128,7 +161,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let label = |s: &str| if j == 0 { Some(s.to_owned()) } else { None };
         let series = [
             (clipped, red.stroke_width(2), label("clipped per axis")),
-            (unlimited, grey.stroke_width(5), label("unlimited")),
+            (
+                unlimited,
+                grey.stroke_width(5),
+                label("unlimited (continuous)"),
+            ),
             (
                 scaled,
                 blue.stroke_width(1),
