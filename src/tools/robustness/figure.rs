@@ -253,10 +253,7 @@ fn heat_map(root: &Area<'_>, report: &Report, [a, b]: [Axis; 2]) -> Result<(), F
         dashed(root, x, MAP_TOP - 8, bottom + 4, HMAX)?;
         text(
             root,
-            &format!(
-                "h_max = {:.1} ms (convergence.md §5)",
-                h.h_max * 1e3
-            ),
+            &format!("h_max = {:.1} ms (convergence.md §5)", h.h_max * 1e3),
             (x + 6, MAP_TOP - 14),
             15.0,
             Pos::new(HPos::Left, VPos::Center),
