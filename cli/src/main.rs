@@ -29,6 +29,8 @@ use sordalen::sequencer::Config;
 use sordalen::sim::{self, Mode, Outcome, Settings};
 use sordalen::{Gains, PointLaw, Pose, circle, error_frame, law, wrap_angle};
 
+mod view;
+
 /// The exponential control law of Sørdalen & Canudas de Wit (1993) for a unicycle cart.
 #[derive(Debug, Parser)]
 #[command(name = "sordalen", version, about, long_about = None)]
@@ -41,12 +43,12 @@ struct Cli {
 enum Command {
     /// Figures 4, 5 and 6 of the paper as SVG with their CSV data, and a summary table.
     Demo {
-        /// Directory for fig4.svg, fig4.csv, fig5.svg, fig5.csv, fig6.svg, fig6.csv.
+        /// Directory for fig4.svg, fig4.csv, fig5.svg, fig5.csv, fig6.svg, fig6.csv, view.html.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
     },
     /// Simulate a scenario file: trajectory.csv, switches.csv, summary.json, path.svg,
-    /// velocities.svg.
+    /// velocities.svg, view.html.
     Simulate {
         /// The scenario file (TOML).
         scenario: PathBuf,
@@ -644,7 +646,7 @@ struct Prepared {
 
 /// Everything `simulate` does short of writing: load and validate the file
 /// ([`Scenario::from_toml`], which calls [`Scenario::validate`]), run it ([`Scenario::run`], which
-/// rejects a run that left the bounds of the proofs), and build the five outputs, drawing
+/// rejects a run that left the bounds of the proofs), and build the six outputs, drawing
 /// included. `check` calls it too, so what `simulate` rejects as input `check` rejects with the
 /// same message (proofs/cli.md §8). Every failure here is invalid input: exit 2.
 fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
@@ -728,6 +730,23 @@ fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
             "velocities.svg",
             plot::commands_svg_with_limits(&velocity_title, &outcome, &limits)
                 .map_err(undrawable("velocities.svg"))?,
+        ),
+        output(
+            "view.html",
+            view::page(&view::Data {
+                title: name.clone(),
+                scenes: vec![view::Scene::of_scenario(
+                    &name,
+                    &scenario,
+                    vec![view::RunData::new(
+                        &name,
+                        &outcome,
+                        view::VIEW_POINTS,
+                        settings.noise,
+                    )],
+                )],
+            })
+            .map_err(other)?,
         ),
     ];
     let arrival = outcome.arrival_time.map_or_else(
@@ -1227,6 +1246,34 @@ fn demo(out: &FsPath) -> Result<(), Failure> {
                 .map_err(plot_error("fig6.svg"))?,
         ),
         output("fig6.csv", fig6_csv),
+        output(
+            "view.html",
+            view::page(&view::Data {
+                title: "Figs. 4-6 of the paper".to_owned(),
+                scenes: vec![
+                    view::Scene::point(
+                        "Fig. 4: from the unit circle, k = 4.60, γ = 1.35",
+                        origin,
+                        fig4.iter()
+                            .map(|r| {
+                                view::RunData::new(&r.label, &r.outcome, FIG4_CSV_POINTS, None)
+                            })
+                            .collect(),
+                    ),
+                    view::Scene::of_scenario(
+                        "Figs. 5-6: the corridor, k = γ = 2",
+                        &corridor,
+                        vec![view::RunData::new(
+                            corridor_label,
+                            &corridor_run,
+                            CORRIDOR_CSV_POINTS,
+                            corridor.settings().noise,
+                        )],
+                    ),
+                ],
+            })
+            .map_err(other)?,
+        ),
     ];
     let mut rows = fig4;
     rows.push(Row {
