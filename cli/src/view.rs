@@ -85,6 +85,8 @@ pub struct LimitsData {
 pub struct RunData {
     /// The run's label.
     pub label: String,
+    /// The `max_points` of [`plot::downsample`] that kept these samples.
+    pub max_points: usize,
     /// t \[s\].
     pub t: Vec<f64>,
     /// x \[m\].
@@ -146,6 +148,7 @@ impl RunData {
         });
         Self {
             label: label.to_owned(),
+            max_points,
             t: column(&|s| s.t),
             x: column(&|s| s.pose.x),
             y: column(&|s| s.pose.y),

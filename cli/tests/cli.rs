@@ -33,17 +33,24 @@ const SHIPPED: [&str; 7] = [
 ];
 
 /// The outputs of `simulate`, in the order they are written.
-const SIMULATE_OUTPUTS: [&str; 5] = [
+const SIMULATE_OUTPUTS: [&str; 6] = [
     "trajectory.csv",
     "switches.csv",
     "summary.json",
     "path.svg",
     "velocities.svg",
+    "view.html",
 ];
 
 /// The outputs of `demo`.
-const DEMO_OUTPUTS: [&str; 6] = [
-    "fig4.svg", "fig4.csv", "fig5.svg", "fig5.csv", "fig6.svg", "fig6.csv",
+const DEMO_OUTPUTS: [&str; 7] = [
+    "fig4.svg",
+    "fig4.csv",
+    "fig5.svg",
+    "fig5.csv",
+    "fig6.svg",
+    "fig6.csv",
+    "view.html",
 ];
 
 /// Arrival leaves the cart within `arrival_distance` = √ε ≈ 1.49e-8 m of p_n (proofs/sequencer.md
@@ -899,7 +906,7 @@ fn unwritable_output_directory_exits_1_and_writes_nothing() {
 // §3 Outputs
 
 /// Checks proofs/cli.md §3: when one output cannot be put in place (a directory is in the way of
-/// velocities.svg, the last), the command exits 1 before any file is replaced: earlier outputs
+/// velocities.svg, the fifth of six), the command exits 1 before any file is replaced: earlier outputs
 /// keep their old contents, new ones are not created, no temporary file is left.
 #[test]
 fn a_blocked_output_fails_before_any_file_is_replaced() {

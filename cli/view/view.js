@@ -1,6 +1,6 @@
 // The page of `sordalen simulate` and `sordalen demo`: plays the runs of view.html's data back
 // (proofs/view.md). Plain script, no framework, no network: everything it draws comes from the
-// JSON in <script id="sordalen-data">.
+// JSON of the element #sordalen-data.
 //
 // Coordinates: a point (x, y) [m] of a scene is drawn at the SVG pixel (ox + s x, oy − s y), with
 // one scale s [px/m] on both axes (equal aspect). The plane's <svg> carries s, ox and oy as
