@@ -10,6 +10,8 @@
 //!   every row names what checks it.
 //! - Every row of the README's "What is verified" table links a proof whose table cites the test
 //!   files the row lists.
+//! - Every browser test of `cli/view/test/*.test.mjs` cited in `proofs/*.md` (as
+//!   `` `cli/view/test/<file> › <name>` ``) exists, and every one is cited.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -495,6 +497,7 @@ fn row_names_a_check(row: &str) -> bool {
     let measured =
         step.contains('◇') && (test.contains("benches") || test.starts_with("(measured:"));
     (test.contains("tests/") && test.contains("::"))
+        || (test.contains(BROWSER_TESTS) && test.contains(" › "))
         || test.contains("`src/")
         || test.contains("ERRATA.md §")
         || test.contains("the whole suite")
@@ -600,4 +603,71 @@ fn readme_lists_only_claims_with_a_proof_row() {
         "README rows without a proof row:\n{}",
         problems.join("\n")
     );
+}
+
+/// The folder of the browser tests (node's test runner): `test("<name>", …)` in `*.test.mjs`.
+const BROWSER_TESTS: &str = "cli/view/test/";
+
+/// Every browser test as (file, name).
+fn browser_tests() -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for path in files(BROWSER_TESTS, "mjs") {
+        let file = path
+            .file_name()
+            .expect("file name")
+            .to_string_lossy()
+            .into_owned();
+        if !file.ends_with(".test.mjs") {
+            continue;
+        }
+        let text = read(&path);
+        for rest in text.split("test(\"").skip(1) {
+            if let Some(name) = rest.split('"').next() {
+                out.push((file.clone(), name.to_owned()));
+            }
+        }
+    }
+    out
+}
+
+/// Every browser test cited in a proof as `` `cli/view/test/<file> › <name>` ``, as (proof, file,
+/// name).
+fn browser_citations() -> Vec<(String, String, String)> {
+    let mut out = Vec::new();
+    for proof in files("proofs", "md") {
+        let text = read(&proof);
+        let proof_name = proof
+            .file_name()
+            .expect("file name")
+            .to_string_lossy()
+            .into_owned();
+        for cite in text.split(BROWSER_TESTS).skip(1) {
+            let cite = cite.split('`').next().unwrap_or("");
+            if let Some((file, name)) = cite.split_once(" › ") {
+                out.push((proof_name.clone(), file.to_owned(), name.to_owned()));
+            }
+        }
+    }
+    out
+}
+
+/// Checks proofs/README.md §index: every browser test a proof cites exists in its file, and every
+/// browser test is cited by a proof.
+#[test]
+fn browser_tests_and_proofs_cite_each_other() {
+    let tests = browser_tests();
+    let cited = browser_citations();
+    assert!(!tests.is_empty(), "no browser test found in {BROWSER_TESTS}");
+    let mut problems = Vec::new();
+    for (proof, file, name) in &cited {
+        if !tests.iter().any(|(f, n)| f == file && n == name) {
+            problems.push(format!("{proof} cites {BROWSER_TESTS}{file} › {name}, which does not exist"));
+        }
+    }
+    for (file, name) in &tests {
+        if !cited.iter().any(|(_, f, n)| f == file && n == name) {
+            problems.push(format!("{BROWSER_TESTS}{file} › {name} is cited by no proof"));
+        }
+    }
+    assert!(problems.is_empty(), "browser tests:\n{}", problems.join("\n"));
 }

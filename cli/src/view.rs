@@ -44,7 +44,7 @@ pub struct Scene {
     pub waypoints: Vec<WaypointData>,
     /// p_n = (x, y, θ) \[m, m, rad\].
     pub goal: [f64; 3],
-    /// d_{i−1} \[m\] of each leg i = 2..n (signed: negative when the leg is driven in reverse).
+    /// d_{i−1} \[m\] of each leg i = 2..n: negative on a leg driven forward, positive in reverse.
     pub legs: Vec<f64>,
     /// The planned curve of a `[[route]]` scenario as (x, y) \[m\], empty otherwise.
     pub curve: Vec<[f64; 2]>,

@@ -176,6 +176,51 @@ describe("simulate scenarios/corridor.toml", () => {
   });
 });
 
+describe("simulate scenarios/cusp.toml", () => {
+  test("the path: a leg per pair of poses, an ε circle per waypoint, the stops, the cusp and the goal", async () => {
+    const out = join(scratch, "cusp");
+    sordalen("simulate", join(root, "scenarios/cusp.toml"), "--out", out);
+    const { page, errors } = await open(browser.context, join(out, "view.html"));
+    const marks = await page.evaluate(() => ({
+      legs: document.querySelectorAll("#path polyline.leg").length,
+      eps: document.querySelectorAll("#path circle.eps").length,
+      stops: document.querySelectorAll("#marks rect.stop").length,
+      cusps: document.querySelectorAll("#marks polygon.cusp").length,
+      goals: document.querySelectorAll("#marks circle.goal").length,
+      headings: document.querySelectorAll("#marks line.heading").length,
+    }));
+    // p1..p5: p1 is a stop (v = 0, the legs on either side driven forward), p3 the cusp (forward
+    // into it, reversing out of it), p5 the goal; four legs, an ε circle at p1..p4.
+    assert.deepEqual(marks, { legs: 4, eps: 4, stops: 1, cusps: 1, goals: 1, headings: 5 });
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+
+  test("zoom and pan keep one scale on both axes and the cart at its sample", async () => {
+    const out = join(scratch, "cusp");
+    const rows = readCsv(join(out, "trajectory.csv"));
+    const { page, errors } = await open(browser.context, join(out, "view.html"));
+    const row = rows[Math.floor(rows.length / 3)];
+    await scrub(page, Number(row.t));
+    const before = await drawn(page);
+    await page.keyboard.press("+");
+    const box = await page.locator("#plane").boundingBox();
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.wheel(0, -200);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2 - 40, { steps: 4 });
+    await page.mouse.up();
+    const d = await drawn(page);
+    assert.ok(d.s > before.s * 1.2, `zoomed from ${before.s} to ${d.s} px/m`);
+    assert.ok(Math.abs(d.ox - before.ox) > 1 || Math.abs(d.oy - before.oy) > 1, "panned");
+    assertAt(d, d.carts[0], rowAt(rows, d.t), "after zoom and pan");
+    await page.keyboard.press("0");
+    assert.ok(Math.abs((await drawn(page)).s - before.s) < 1e-9 * before.s, "0 fits the scene again");
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+});
+
 describe("a 10-minute run at 1 kHz", () => {
   const out = join(scratch, "long");
   test("its page is within the size bound and loads within the time bound", async () => {
