@@ -89,3 +89,7 @@ pub mod singular_sets {}
 #[doc = include_str!("../proofs/storage.md")]
 #[doc = "\n## The items of this proof\n\n- [`PathBase`](crate::path::PathBase)\n- [`Path`](crate::path::Path)\n- [`OwnedPath`](crate::path::OwnedPath)\n- [`SequencerBase`](crate::sequencer::SequencerBase)\n- [`Sequencer`](crate::sequencer::Sequencer)\n- [`OwnedSequencer`](crate::sequencer::OwnedSequencer)\n- [`SequencerBase::new`](crate::sequencer::SequencerBase::new)\n- [`PathBase::gains`](crate::path::PathBase::gains)\n"]
 pub mod storage {}
+
+#[doc = include_str!("../proofs/view.md")]
+#[doc = "\n## The items of this proof\n\n- [`plot::downsample`](crate::plot::downsample)\n- [`sim::measured_poses`](crate::sim::measured_poses)\n- [`sim::Measurement`](crate::sim::Measurement)\n"]
+pub mod view {}

@@ -643,7 +643,9 @@ fn browser_citations() -> Vec<(String, String, String)> {
             .into_owned();
         for cite in text.split(BROWSER_TESTS).skip(1) {
             let cite = cite.split('`').next().unwrap_or("");
-            if let Some((file, name)) = cite.split_once(" › ") {
+            // A `.mjs` file: the pattern `<file> › <test name>` in the prose is no citation.
+            if let Some((file, name)) = cite.split_once(" › ").filter(|(f, _)| f.ends_with(".mjs"))
+            {
                 out.push((proof_name.clone(), file.to_owned(), name.to_owned()));
             }
         }
@@ -657,17 +659,28 @@ fn browser_citations() -> Vec<(String, String, String)> {
 fn browser_tests_and_proofs_cite_each_other() {
     let tests = browser_tests();
     let cited = browser_citations();
-    assert!(!tests.is_empty(), "no browser test found in {BROWSER_TESTS}");
+    assert!(
+        !tests.is_empty(),
+        "no browser test found in {BROWSER_TESTS}"
+    );
     let mut problems = Vec::new();
     for (proof, file, name) in &cited {
         if !tests.iter().any(|(f, n)| f == file && n == name) {
-            problems.push(format!("{proof} cites {BROWSER_TESTS}{file} › {name}, which does not exist"));
+            problems.push(format!(
+                "{proof} cites {BROWSER_TESTS}{file} › {name}, which does not exist"
+            ));
         }
     }
     for (file, name) in &tests {
         if !cited.iter().any(|(_, f, n)| f == file && n == name) {
-            problems.push(format!("{BROWSER_TESTS}{file} › {name} is cited by no proof"));
+            problems.push(format!(
+                "{BROWSER_TESTS}{file} › {name} is cited by no proof"
+            ));
         }
     }
-    assert!(problems.is_empty(), "browser tests:\n{}", problems.join("\n"));
+    assert!(
+        problems.is_empty(),
+        "browser tests:\n{}",
+        problems.join("\n")
+    );
 }

@@ -466,6 +466,7 @@
     if (!sc.point) line("#888", "legs: arcs of the circles 𝒪, eq. (5)");
     if (sc.runs.some((r) => r.measured)) line("#d2691e", "measured pose (noise)");
     line("#999", "switch (v, ω panels)");
+    if (sc.runs.some((r) => r.arrival_time !== null)) line("#c81e1e", "arrival (v, ω panels)");
     if (sc.limits) line("#be8c00", "limits ±v_max, ±ω_max");
     const d = document.createElement("div");
     d.className = "keys";

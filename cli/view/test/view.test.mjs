@@ -90,6 +90,9 @@ async function scrub(page, t) {
   }, t);
 }
 
+/** The worst pixel error of any assertAt, position or nose, printed at the end. */
+let worst = 0;
+
 /** Asserts that cart `d` is drawn at the CSV sample `row` within one pixel, heading included. */
 function assertAt(d, cart, row, what) {
   const X = d.ox + d.s * Number(row.x);
@@ -98,6 +101,7 @@ function assertAt(d, cart, row, what) {
   assert.ok(err <= PIXEL, `${what}: cart drawn ${err.toFixed(3)} px from the CSV's sample`);
   // The heading's error moves the nose, half a body length from the axle, by this many pixels.
   const nose = (Math.abs(wrap(cart.theta - Number(row.theta))) * cart.length) / 2;
+  worst = Math.max(worst, err, nose);
   assert.ok(nose <= PIXEL, `${what}: heading off by ${nose.toFixed(3)} px at the nose`);
 }
 
@@ -106,6 +110,7 @@ before(async () => {
   browser = await launch();
 });
 after(async () => {
+  console.log(`# worst drawn error: ${worst.toFixed(4)} px (bound ${PIXEL} px)`);
   await browser.close();
   rmSync(scratch, { recursive: true, force: true });
   assert.deepEqual(browser.blocked, [], "the pages requested something other than a file");
