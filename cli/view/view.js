@@ -329,10 +329,11 @@
 
   let plotGeom = null;
 
+  /** The number 1, 2 or 5 × 10^e nearest to `raw` (a tick spacing). */
   function niceStep(raw) {
     const e = Math.pow(10, Math.floor(Math.log10(raw)));
     const m = raw / e;
-    return (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * e;
+    return (m < 1.5 ? 1 : m < 3 ? 2 : m < 7 ? 5 : 10) * e;
   }
 
   function drawPlots() {
@@ -366,13 +367,14 @@
       const vy = (v) => y0 + (panelH * (hi - v)) / (hi - lo);
       const g = el("g", { class: "panel", id: `panel-${sig.key}` }, plots);
       el("rect", { class: "axis", x: left, y: y0, width: w - left - right, height: panelH }, g);
-      const step = niceStep((hi - lo) / 4);
+      const step = niceStep((hi - lo) / 5);
       const digits = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
       for (let v = Math.ceil(lo / step) * step; v <= hi; v += step) {
         el("line", { class: "grid", x1: left, y1: vy(v), x2: w - right, y2: vy(v) }, g);
         text(fmt(v, digits), { class: "tick", x: left - 6, y: vy(v) + 4, "text-anchor": "end" }, g);
       }
-      text(sig.name, { x: left + 6, y: y0 + 14 }, g);
+      // At the right, where a run that arrives is at rest and its lines are flat.
+      text(sig.name, { x: w - right - 6, y: y0 + 14, "text-anchor": "end" }, g);
       if (sig.limit) {
         for (const v of [sig.limit, -sig.limit]) el("line", { class: "limit", x1: left, y1: vy(v), x2: w - right, y2: vy(v) }, g);
       }
