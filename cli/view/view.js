@@ -544,9 +544,13 @@
     const sceneSel = document.getElementById("scene");
     sceneSel.replaceChildren(...DATA.scenes.map((sc, k) => new Option(sc.title, String(k))));
     document.getElementById("scene-label").hidden = DATA.scenes.length < 2;
-    sceneSel.addEventListener("change", () => loadScene(Number(sceneSel.value)));
+    sceneSel.addEventListener("change", () => {
+      loadScene(Number(sceneSel.value));
+      sceneSel.blur();
+    });
     document.getElementById("run").addEventListener("change", (e) => {
       state.run = Number(e.target.value);
+      e.target.blur();
       legend(scene());
       drawPlane();
       drawPlots();
@@ -555,7 +559,10 @@
       setPlaying(!state.playing);
       e.currentTarget.blur(); // so that space is the page's key, not the button's
     });
-    document.getElementById("speed").addEventListener("change", (e) => { state.speed = Number(e.target.value); });
+    document.getElementById("speed").addEventListener("change", (e) => {
+      state.speed = Number(e.target.value);
+      e.target.blur(); // so that space and the arrows are the page's keys again
+    });
     document.getElementById("scrubber").addEventListener("input", (e) => seek(e.target.value));
 
     plane.addEventListener("wheel", (e) => {

@@ -153,7 +153,7 @@ describe("simulate scenarios/corridor.toml", () => {
     }
   });
 
-  test("play advances the time; space pauses; the arrow keys step", async () => {
+  test("play advances the time; space pauses; the arrow keys step and change the speed", async () => {
     await scrub(page, 3);
     await page.click("#play");
     await page.waitForTimeout(600);
@@ -168,7 +168,12 @@ describe("simulate scenarios/corridor.toml", () => {
     await page.keyboard.press("ArrowLeft");
     await page.keyboard.press("ArrowLeft");
     assert.ok((await drawn(page)).t < paused, "← steps back");
+    await page.keyboard.press("ArrowUp");
+    assert.equal(await page.evaluate(() => window.sordalenView.state.speed), 2, "↑ doubles 1×");
+    await page.keyboard.press("ArrowDown");
+    assert.equal(await page.locator("#speed").inputValue(), "1", "↓ back to 1×");
     assert.deepEqual(errors, []);
+    assert.deepEqual(browser.blocked, []);
   });
 
   test("the v(t) and ω(t) panels have a cursor at the current time and a line per switch", async () => {
@@ -198,6 +203,7 @@ describe("simulate scenarios/cusp.toml", () => {
     // into it, reversing out of it), p5 the goal; four legs, an ε circle at p1..p4.
     assert.deepEqual(marks, { legs: 4, eps: 4, stops: 1, cusps: 1, goals: 1, headings: 5 });
     assert.deepEqual(errors, []);
+    assert.deepEqual(browser.blocked, []);
     await page.close();
   });
 
@@ -222,6 +228,7 @@ describe("simulate scenarios/cusp.toml", () => {
     await page.keyboard.press("0");
     assert.ok(Math.abs((await drawn(page)).s - before.s) < 1e-9 * before.s, "0 fits the scene again");
     assert.deepEqual(errors, []);
+    assert.deepEqual(browser.blocked, []);
     await page.close();
   });
 });
@@ -243,6 +250,7 @@ describe("a 10-minute run at 1 kHz", () => {
     console.log(`# 10-minute run at 1 kHz: view.html ${bytes} bytes, loaded in ${loadMs.toFixed(0)} ms`);
     assert.ok(loadMs <= LONG_RUN_MAX_LOAD_MS, `loaded in ${loadMs} ms`);
     assert.deepEqual(errors, []);
+    assert.deepEqual(browser.blocked, []);
     await page.close();
   });
 });
@@ -272,6 +280,7 @@ describe("simulate under noise", () => {
     assert.ok(measured.shown, "the readout shows the measured pose");
     assert.notEqual(measured.transform, null);
     assert.deepEqual(errors, []);
+    assert.deepEqual(browser.blocked, []);
     await page.close();
   });
 });
@@ -298,6 +307,7 @@ describe("demo", () => {
       }
     }
     assert.deepEqual(errors, []);
+    assert.deepEqual(browser.blocked, []);
     await page.close();
   });
 });
