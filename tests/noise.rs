@@ -17,8 +17,9 @@ fn corridor_text() -> String {
     .expect("the corridor")
 }
 
-/// Checks proofs/noise.md §1: an `[arrival]` table sets the sequencer's arrival tolerances, each
-/// optional; values that are not > 0, and unknown fields, are rejected naming the field.
+/// Checks proofs/noise.md §1: an `[arrival]` table sets the sequencer's arrival tolerances and
+/// window, each optional (the window 0 by default); tolerances that are not > 0, a window that is
+/// not ≥ 0 or that a point target sets, and unknown fields, are rejected naming the field.
 #[test]
 fn arrival_table_sets_the_tolerances() {
     let base = corridor_text();
@@ -30,10 +31,26 @@ fn arrival_table_sets_the_tolerances() {
     );
     let s = with("heading = 0.004").expect("valid");
     assert_eq!(
-        s.config().arrival_distance,
-        Config::<f64>::default().arrival_distance
+        (s.config().arrival_distance, s.config().arrival_window),
+        (Config::<f64>::default().arrival_distance, 0.0)
     );
+    assert_eq!(
+        with("window = 0.05")
+            .expect("valid")
+            .config()
+            .arrival_window,
+        0.05
+    );
+    let point =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/point.toml"))
+            .expect("the point scenario");
+    let e = Scenario::from_toml(&format!("{point}\n[arrival]\nwindow = 0.05\n"))
+        .expect_err("a point target has no window")
+        .to_string();
+    assert!(e.starts_with("arrival.window"), "{e}");
     for (table, field) in [
+        ("window = -0.1", "arrival.window"),
+        ("window = inf", "arrival.window"),
         ("distance = 0.0", "arrival.distance"),
         ("heading = -1.0", "arrival.heading"),
         ("distance = nan", "arrival.distance"),
@@ -55,8 +72,8 @@ const OMEGA_REQUIRED: f64 = 1.5;
 /// Checks proofs/noise.md §3: the corridor at 1 kHz with σ = 1 mm and 1 mrad and arrival
 /// tolerances of 5 mm and 5 mrad, over 20 seeds: every run arrives and then commands exactly
 /// zero; after the last switch |v| ≤ 0.5 m/s; the true final pose is within 1 cm and 10 mrad in
-/// at least 19 of 20 runs (20 measured); and after the last switch |ω| ≤ 1.5 rad/s (the bound of
-/// §6 is 1.27 rad/s here; 0.74 measured).
+/// 20 of 20 runs; and after the last switch |ω| ≤ 1.5 rad/s (the bound of §6 is 1.27 rad/s here;
+/// 0.74 measured).
 #[test]
 fn corridor_arrives_under_odometry_noise() {
     let text = format!(
@@ -102,7 +119,7 @@ fn corridor_arrives_under_odometry_noise() {
     eprintln!(
         "corridor, σ = 1 mm / 1 mrad, 20 seeds: {within}/20 within 2× the tolerances, max |ω| after the last switch {omega_max:.2} rad/s"
     );
-    assert!(within >= 19, "{within} of 20 within 1 cm and 10 mrad");
+    assert_eq!(within, 20, "{within} of 20 within 1 cm and 10 mrad");
     assert!(omega_max <= OMEGA_REQUIRED, "|ω| reached {omega_max} rad/s");
 }
 
@@ -171,20 +188,21 @@ fn runner(default: u32) -> proptest::test_runner::TestRunner {
 }
 
 /// One sampled run of `path` from `start` under the noise `case`, with the arrival tolerances at
-/// 5σ (the rule): it must arrive and then command exactly zero. Returns whether the true final
-/// pose is within twice the tolerances.
+/// 5σ and the arrival window of the rule (`Config::for_noise`): it must arrive, then command
+/// exactly zero, and end with the true pose within twice the tolerances.
 fn noisy_run(
     path: Path<'_, f64>,
     start: Pose<f64>,
     duration: f64,
     (seed, sigma_p, sigma_th, h): NoiseCase,
-) -> Result<bool, proptest::test_runner::TestCaseError> {
+) -> Result<(), proptest::test_runner::TestCaseError> {
     use proptest::prelude::*;
     let config = Config {
         arrival_distance: 5.0 * sigma_p,
         arrival_heading: 5.0 * sigma_th,
         ..Config::default()
-    };
+    }
+    .for_noise(sigma_p, sigma_th, h);
     let seq = Sequencer::new(path, config).expect("valid");
     let settings = Settings {
         duration,
@@ -206,55 +224,36 @@ fn noisy_run(
         prop_assert_eq!((s.command.v, s.command.omega), (0.0, 0.0));
     }
     let e = error_frame(&out.final_pose(), &path.goal());
-    Ok(e.x_e.hypot(e.y_e) <= 10.0 * sigma_p && e.theta_e.abs() <= 10.0 * sigma_th)
-}
-
-/// Counts the runs of a property and those within twice the tolerances, and checks ≥ 95 %.
-#[derive(Default)]
-struct Tally {
-    runs: std::cell::Cell<u32>,
-    within: std::cell::Cell<u32>,
-}
-
-impl Tally {
-    fn add(&self, within: bool) {
-        self.runs.set(self.runs.get() + 1);
-        self.within.set(self.within.get() + u32::from(within));
-    }
-
-    fn check(&self, what: &str) {
-        let (runs, within) = (self.runs.get(), self.within.get());
-        eprintln!("{what}: {within} of {runs} runs within twice the tolerances");
-        assert!(within * 100 >= runs * 95, "{within} of {runs}");
-    }
+    prop_assert!(
+        e.x_e.hypot(e.y_e) <= 2.0 * config.arrival_distance
+            && e.theta_e.abs() <= 2.0 * config.arrival_heading,
+        "true final error {e:?} beyond twice the tolerances (σ = {sigma_p}, {sigma_th}, h = {h})"
+    );
+    Ok(())
 }
 
 /// Checks proofs/noise.md §3: over seeds, noise levels σ_p ∈ [0.1, 10] mm and σ_θ ∈ [0.1, 10]
-/// mrad, and rates from 100 Hz to 1 kHz, the corridor with the tolerances of the rule (5σ) arrives
-/// every time and then commands exactly zero, and its true final pose is within twice the
-/// tolerances in at least 95 % of the runs (the rule's bound is 1 − 2·10⁻⁵ at 5σ).
+/// mrad, and rates from 100 Hz to 1 kHz, the corridor with tolerances of 5σ and the arrival window
+/// of the rule (`Config::for_noise`) arrives every time, then commands exactly zero, and ends with
+/// the true pose within twice the tolerances, per case.
 #[test]
 fn corridor_arrives_over_noise_levels_and_rates() {
     let scenario = Scenario::from_toml(&corridor_text()).expect("valid");
     let path = scenario.path().expect("a path");
-    let tally = Tally::default();
     runner(64)
         .run(&noise_case(), |case| {
-            tally.add(noisy_run(path, scenario.start(), 120.0, case)?);
-            Ok(())
+            noisy_run(path, scenario.start(), 120.0, case)
         })
         .unwrap();
-    tally.check("corridor");
 }
 
 /// Checks proofs/noise.md §3: on generated paths (stops, cusps, stand-stills; tests/common), over
 /// seeds, noise levels σ_p ∈ [0.1, 10] mm and σ_θ ∈ [0.1, 10] mrad and rates from 100 Hz to 1 kHz,
-/// with every accuracy ε_i and the arrival tolerances at least 5σ (the rule), the sequencer
-/// arrives and then commands exactly zero, and the true final pose is within twice the arrival
-/// tolerances in at least 95 % of the runs.
+/// with every accuracy ε_i and the arrival tolerances at least 5σ and the arrival window of the
+/// rule (`Config::for_noise`), the sequencer arrives, then commands exactly zero, and ends with
+/// the true pose within twice the arrival tolerances, per case.
 #[test]
 fn generated_paths_arrive_under_noise() {
-    let tally = Tally::default();
     runner(64)
         .run(
             &(common::strategies::valid_path(), noise_case()),
@@ -262,12 +261,10 @@ fn generated_paths_arrive_under_noise() {
                 let sigma_p = case.1;
                 let waypoints = accuracies_at_least(waypoints, 5.0 * sigma_p);
                 let path = Path::new(&waypoints, goal, &gains).expect("still valid");
-                tally.add(noisy_run(path, waypoints[0].pose, 1200.0, case)?);
-                Ok(())
+                noisy_run(path, waypoints[0].pose, 1200.0, case)
             },
         )
         .unwrap();
-    tally.check("generated paths");
 }
 
 /// `waypoints` with every accuracy ε_i raised to at least `eps` [m] (the tolerance rule at 5σ).
@@ -492,7 +489,7 @@ fn point_law_loop(
 /// Checks proofs/noise.md §7: `PointLaw::command` in a user's own loop at 50 Hz and 1 kHz under
 /// noise σ = 1 mm / 1 mrad, with arrival tolerances of 5σ, over 20 seeds and three starts: within
 /// 16r of the reference |ω| stays within the noise-free loop's maximum there plus the noise bound
-/// of §6, and the true final pose is within twice the tolerances in at least 95 % of the runs.
+/// of §6, and the true final pose is within twice the tolerances in 120 of 120 runs.
 #[test]
 fn point_law_does_not_spin_under_noise() {
     let gains = sordalen::Gains::new(1.35, 4.6).expect("valid");
@@ -529,7 +526,7 @@ fn point_law_does_not_spin_under_noise() {
     eprintln!(
         "point law under noise: {within} of {runs} within twice the tolerances; |ω| at most {worst:.2} of the noise bound above the nominal"
     );
-    assert!(within * 100 >= runs * 95, "{within} of {runs}");
+    assert_eq!((within, runs), (120, 120));
 }
 
 /// Checks proofs/noise.md §6 on the case a fresh draw found: a generated path with backward legs,
@@ -633,5 +630,359 @@ fn the_terminal_law_is_scaled_within_the_near_radius_off_the_axis() {
             (law.v * factor, law.omega * factor),
             "at ρ = {rho}"
         );
+    }
+}
+
+/// The noise of the arrival-window tests: σ = 1 mm per axis and 1 mrad.
+const WINDOW_SIGMA: f64 = 1e-3;
+/// The rates of the arrival-window tests [Hz].
+const WINDOW_RATES: [f64; 3] = [100.0, 1e3, 1e4];
+/// Fixed seeds 0..WINDOW_SEEDS per rate.
+const WINDOW_SEEDS: u64 = 200;
+/// The bound of proofs/noise.md §2 on the probability that a run with the rule's tolerances and
+/// window (`Config::for_noise`) ends with the true distance beyond 2r or the true heading error
+/// beyond 2θ_tol, at σ = 1 mm / 1 mrad, γ = k = 2 and 100 Hz, 1 kHz and 10 kHz: the closed form
+/// of §2 is 3.5e-12 at 100 Hz and below 1e-99 at 1 kHz and 10 kHz, and every run's own sum S is
+/// within it. Over the 600 runs of the test the chance that any run ends beyond twice the
+/// tolerances is then below 600 × 3.5e-12 = 2.1e-9: asserting every run is honest.
+const WINDOW_FAILURE_BOUND: f64 = 1e-11;
+
+/// The corridor's terminal leg, p_5 → p_6 (v_5 = 0.5 m/s, ε_5 = 0.01 m, k = γ = 2), entered from
+/// rest 0.2 m before p_5 on its axis: the final approach and the alignment of the full corridor
+/// at a tenth of its samples.
+fn terminal_leg() -> (
+    Vec<Waypoint<f64>>,
+    Pose<f64>,
+    sordalen::Gains<f64>,
+    Pose<f64>,
+) {
+    let half_pi = core::f64::consts::FRAC_PI_2;
+    let waypoints = vec![Waypoint::new(Pose::new(5.0, 2.0, -half_pi), 0.5, 0.01)];
+    let gains = sordalen::Gains::new(2.0, 2.0).expect("valid");
+    (
+        waypoints,
+        Pose::new(5.0, 1.0, -half_pi),
+        gains,
+        Pose::new(5.0, 2.2, -half_pi),
+    )
+}
+
+/// The samples M of an arrival window of `window` seconds at the period `h`: the rule decides at
+/// the first sample at least τ_w after the window opened, so M ≥ ⌈τ_w/h⌉ (less a relative 1e-9
+/// for the rounding of the sample times) and M ≥ 1.
+fn window_samples(window: f64, h: f64) -> f64 {
+    (window / h * (1.0 - 1e-9)).ceil().max(1.0)
+}
+
+/// The sum S of proofs/noise.md §2 over the terminal leg's samples up to arrival, for the true
+/// poses `poses` about the goal (via `error`), tolerances r and θ_tol, noise σ_p, σ_θ and a window
+/// of M samples (0: no window): the distance terms e^{−(1+M)x_j²/(2σ_p²)}/(1 − e^{−M x_j²/(2σ_p²)})
+/// (e^{−x_j²/(2σ_p²)} for M = 0) at x_j = ρ_j − r where ρ_j > 2r, and the heading terms
+/// ¼e^{−(1+M)y_j²/(2σ_θ²)} (½e^{−y_j²/(2σ_θ²)} for M = 0) at y_j = |θ_j| − θ_tol where |θ_j| > 2θ_tol.
+fn failure_sum(
+    errors: impl Iterator<Item = sordalen::ErrorPose<f64>>,
+    (r, theta_tol): (f64, f64),
+    (sigma_p, sigma_th): (f64, f64),
+    m: f64,
+) -> f64 {
+    let mut sum = 0.0;
+    for e in errors {
+        let rho = e.x_e.hypot(e.y_e);
+        if rho > 2.0 * r {
+            let a = (rho - r).powi(2) / (2.0 * sigma_p * sigma_p);
+            sum += if m == 0.0 {
+                (-a).exp()
+            } else {
+                (-(1.0 + m) * a).exp() / (1.0 - (-m * a).exp())
+            };
+        }
+        let th = e.theta_e.abs();
+        if th > 2.0 * theta_tol {
+            let a = (th - theta_tol).powi(2) / (2.0 * sigma_th * sigma_th);
+            sum += if m == 0.0 {
+                0.5 * (-a).exp()
+            } else {
+                0.25 * (-(1.0 + m) * a).exp()
+            };
+        }
+    }
+    sum
+}
+
+/// The closed form B of proofs/noise.md §2 at x = r, y = θ_tol (the true error twice the
+/// tolerances), for M ≥ 1: the sum of c_M·(1 + (f/γ_a + 1)σ_p²/((r + x)(1 + M)x))·e^{−(1+M)x²/(2σ_p²)}
+/// and ¼(1 + (f/k + 1)σ_θ²/((θ_tol + y)(1 + M)y))·e^{−(1+M)y²/(2σ_θ²)}, with
+/// c_M = 1/(1 − e^{−Mx²/(2σ_p²)}) and γ_a = 15γ/16.
+fn closed_form_bound(
+    (r, theta_tol): (f64, f64),
+    (sigma_p, sigma_th): (f64, f64),
+    (gamma, k): (f64, f64),
+    rate: f64,
+    m: f64,
+) -> f64 {
+    let a = r * r / (2.0 * sigma_p * sigma_p);
+    let b = theta_tol * theta_tol / (2.0 * sigma_th * sigma_th);
+    let gamma_a = 15.0 * gamma / 16.0;
+    let distance = (1.0 + (rate / gamma_a + 1.0) * sigma_p * sigma_p / (2.0 * r * (1.0 + m) * r))
+        * (-(1.0 + m) * a).exp()
+        / (1.0 - (-m * a).exp());
+    let heading = 0.25
+        * (1.0
+            + (rate / k + 1.0) * sigma_th * sigma_th / (2.0 * theta_tol * (1.0 + m) * theta_tol))
+        * (-(1.0 + m) * b).exp();
+    distance + heading
+}
+
+/// One sampled run under the window tests' noise: whether it arrived and commanded exactly zero
+/// from then on, the true final error, the sum S of proofs/noise.md §2 and the arrival time.
+struct WindowRun {
+    arrived_then_zero: bool,
+    /// Whether the measurement arrival was decided on (`Outcome::arrival_measured`: with a window,
+    /// its mean) is within both tolerances.
+    measured_within: bool,
+    distance: f64,
+    heading: f64,
+    sum: f64,
+    arrival: f64,
+}
+
+fn window_run(
+    path: Path<'_, f64>,
+    start: Pose<f64>,
+    config: Config<f64>,
+    (seed, h, duration): (u64, f64, f64),
+) -> WindowRun {
+    let goal = path.goal();
+    let seq = Sequencer::new(path, config).expect("valid");
+    let settings = Settings {
+        duration,
+        mode: Mode::Sampled { period: h },
+        noise: Some(Noise {
+            seed,
+            position: WINDOW_SIGMA,
+            heading: WINDOW_SIGMA,
+        }),
+    };
+    let out = run_path(seq, start, &settings).expect("runs");
+    let arrival = out.arrival_time.unwrap_or(f64::INFINITY);
+    let arrived_then_zero = out.arrival_time.is_some()
+        && out
+            .samples
+            .iter()
+            .filter(|s| s.t >= arrival)
+            .all(|s| (s.command.v, s.command.omega) == (0.0, 0.0));
+    let m = if config.arrival_window > 0.0 {
+        window_samples(config.arrival_window, h)
+    } else {
+        0.0
+    };
+    let sum = failure_sum(
+        out.samples
+            .iter()
+            .filter(|s| s.index == path.len() && s.t <= arrival)
+            .map(|s| error_frame(&s.pose, &goal)),
+        (config.arrival_distance, config.arrival_heading),
+        (WINDOW_SIGMA, WINDOW_SIGMA),
+        m,
+    );
+    let measured_within = out.arrival_measured.is_some_and(|p| {
+        let m = error_frame(&p, &goal);
+        m.x_e.hypot(m.y_e) <= config.arrival_distance && m.theta_e.abs() <= config.arrival_heading
+    });
+    let e = error_frame(&out.final_pose(), &goal);
+    WindowRun {
+        arrived_then_zero,
+        measured_within,
+        distance: e.x_e.hypot(e.y_e),
+        heading: e.theta_e.abs(),
+        sum,
+        arrival,
+    }
+}
+
+/// Checks proofs/noise.md §2: with the tolerances and window of the rule (`Config::for_noise`:
+/// 3 mm, 3 mrad, τ_w = 50 ms) at σ = 1 mm / 1 mrad, on the corridor's terminal leg at 100 Hz,
+/// 1 kHz and 10 kHz, 200 fixed seeds each: every run arrives and then commands exactly zero, the
+/// reported measurement (the window's mean) is within both tolerances, and the run ends with the
+/// true distance within 2r and the true heading error within 2θ_tol; the closed form B of §2 at
+/// each rate and every run's own sum S are within `WINDOW_FAILURE_BOUND`.
+#[test]
+fn windowed_arrival_is_within_twice_the_tolerances_at_every_rate() {
+    let (waypoints, goal, gains, start) = terminal_leg();
+    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    for rate in WINDOW_RATES {
+        let h = 1.0 / rate;
+        let config = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
+        let (r, th) = (config.arrival_distance, config.arrival_heading);
+        let m = window_samples(config.arrival_window, h);
+        let closed = closed_form_bound(
+            (r, th),
+            (WINDOW_SIGMA, WINDOW_SIGMA),
+            (gains.gamma(), gains.k()),
+            rate,
+            m,
+        );
+        assert!(closed <= WINDOW_FAILURE_BOUND, "{rate} Hz: {closed:e}");
+        let (mut worst, mut sum_max, mut t_sum) = (0.0_f64, 0.0_f64, 0.0_f64);
+        for seed in 0..WINDOW_SEEDS {
+            let run = window_run(path, start, config, (seed, h, 30.0));
+            assert!(run.arrived_then_zero, "{rate} Hz, seed {seed}");
+            assert!(
+                run.measured_within,
+                "{rate} Hz, seed {seed}: the window's mean"
+            );
+            assert!(
+                run.distance <= 2.0 * r && run.heading <= 2.0 * th,
+                "{rate} Hz, seed {seed}: true error {} m, {} rad",
+                run.distance,
+                run.heading
+            );
+            assert!(
+                run.sum <= WINDOW_FAILURE_BOUND,
+                "{rate} Hz, seed {seed}: S = {:e}",
+                run.sum
+            );
+            worst = worst.max((run.distance / r).max(run.heading / th));
+            sum_max = sum_max.max(run.sum);
+            t_sum += run.arrival;
+        }
+        eprintln!(
+            "{rate} Hz, M = {m}: closed form {closed:.2e}, largest S {sum_max:.2e}, largest true error {worst:.2} tolerances, mean arrival {:.3} s",
+            t_sum / WINDOW_SEEDS as f64
+        );
+    }
+}
+
+/// Over `seeds` fixed seeds of `path` from `start` at period `h` under the window tests' noise
+/// with `config`: the runs whose true final distance exceeds 2r or heading error exceeds 2θ_tol,
+/// the mean of the sums S of proofs/noise.md §2, and the mean arrival time [s]. Every run must
+/// arrive and then command exactly zero.
+fn exceedances(
+    path: Path<'_, f64>,
+    start: Pose<f64>,
+    config: Config<f64>,
+    (seeds, h, duration): (u64, f64, f64),
+) -> (u64, f64, f64) {
+    let (r, th) = (config.arrival_distance, config.arrival_heading);
+    let (mut count, mut sum, mut time) = (0, 0.0, 0.0);
+    for seed in 0..seeds {
+        let run = window_run(path, start, config, (seed, h, duration));
+        assert!(run.arrived_then_zero, "h = {h}, seed {seed}");
+        count += u64::from(run.distance > 2.0 * r || run.heading > 2.0 * th);
+        sum += run.sum;
+        time += run.arrival;
+    }
+    (count, sum / seeds as f64, time / seeds as f64)
+}
+
+/// The first-passage counts of proofs/noise.md N1 on the terminal leg, 200 fixed seeds, at 100 Hz,
+/// 1 kHz and 10 kHz: the runs that end beyond twice the tolerances when arrival is decided on the
+/// first sample within them.
+const FIRST_PASSAGE_EXCEEDANCES: [u64; 3] = [0, 8, 45];
+
+/// Checks proofs/noise.md §2 (Not claimed N1): deciding arrival on the first sample within the tolerances (no
+/// window), with tolerances 3 mm / 3 mrad at σ = 1 mm / 1 mrad on the corridor's terminal leg over
+/// 200 fixed seeds, the runs that end beyond twice the tolerances grow with the rate
+/// (`FIRST_PASSAGE_EXCEEDANCES`), above the 1 − e^{−4.5} − erfc(3/√2) claimed once for every rate.
+#[test]
+fn first_sample_arrival_errs_more_at_higher_rates() {
+    let (waypoints, goal, gains, start) = terminal_leg();
+    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let config = Config {
+        arrival_window: 0.0,
+        ..Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, 1e-3)
+    };
+    let counts = WINDOW_RATES.map(|rate| {
+        let (count, sum, time) = exceedances(path, start, config, (WINDOW_SEEDS, 1.0 / rate, 30.0));
+        eprintln!("{rate} Hz, no window: {count} of {WINDOW_SEEDS} beyond 2× the tolerances, mean S {sum:.3}, mean arrival {time:.3} s");
+        count
+    });
+    assert_eq!(counts, FIRST_PASSAGE_EXCEEDANCES);
+}
+
+/// Checks proofs/noise.md §3: ◇ the figures of the window on the full corridor (σ = 1 mm / 1 mrad, the
+/// rule's tolerances 3 mm / 3 mrad, 200 fixed seeds at each of 100 Hz, 1 kHz and 10 kHz), with the
+/// rule's window and without one: every run arrives and then commands exactly zero; with the window
+/// no run ends beyond twice the tolerances and every run's sum S is within
+/// `WINDOW_FAILURE_BOUND`. Prints the counts, the mean S and the mean arrival times. Deep: run
+/// with `cargo test --release --test noise -- --ignored`.
+#[test]
+#[ignore = "deep: the full corridor at 200 seeds × 3 rates, with and without the window"]
+fn corridor_window_figures() {
+    let scenario = Scenario::from_toml(&corridor_text()).expect("valid");
+    let path = scenario.path().expect("a path");
+    for rate in WINDOW_RATES {
+        let h = 1.0 / rate;
+        let rule = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
+        let none = Config {
+            arrival_window: 0.0,
+            ..rule
+        };
+        let (c0, s0, t0) = exceedances(path, scenario.start(), none, (WINDOW_SEEDS, h, 60.0));
+        let (c1, s1, t1) = exceedances(path, scenario.start(), rule, (WINDOW_SEEDS, h, 60.0));
+        eprintln!(
+            "corridor {rate} Hz: no window {c0}/{WINDOW_SEEDS} beyond 2× (mean S {s0:.3}, mean arrival {t0:.3} s); window {} s: {c1}/{WINDOW_SEEDS} (mean S {s1:.2e}, mean arrival {t1:.3} s, +{:.3} s)",
+            rule.arrival_window,
+            t1 - t0
+        );
+        assert_eq!(c1, 0, "{rate} Hz");
+        assert!(s1 <= WINDOW_FAILURE_BOUND, "{rate} Hz: mean S {s1:e}");
+    }
+}
+
+/// Checks proofs/noise.md §2: under acceleration limits (0.5 m/s², 2 rad/s²) the cart does not
+/// stop at the sample that opens the window, and the window counts only samples after an interval
+/// with zero applied command: on the corridor's terminal leg at 1 kHz under the window tests'
+/// noise with the rule's tolerances and window, over 20 fixed seeds, every run arrives, then
+/// commands exactly zero, the cart moves in an open window (the limits act), and the true pose is
+/// the same at the ⌈τ_w/h⌉ samples that end at the arrival (the window's samples) as at the end.
+#[test]
+fn window_waits_for_the_cart_to_stop_under_acceleration_limits() {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    let (waypoints, goal, gains, start) = terminal_leg();
+    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let h = 1e-3;
+    let config = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
+    let limits = sordalen::limits::Limits::none()
+        .with_accel_max(0.5)
+        .and_then(|l| l.with_alpha_max(2.0))
+        .expect("valid");
+    let m = window_samples(config.arrival_window, h) as usize;
+    let noise = Normal::new(0.0, WINDOW_SIGMA).expect("σ > 0");
+    for seed in 0..20 {
+        let mut seq = Sequencer::new(path, config)
+            .expect("valid")
+            .with_limits(limits);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut q = start;
+        let mut poses = Vec::new();
+        let (mut i, mut moved_in_a_window) = (0, false);
+        while !seq.arrived() {
+            assert!(i < 60_000, "seed {seed}: no arrival");
+            let measured = Pose::new(
+                q.x + noise.sample(&mut rng),
+                q.y + noise.sample(&mut rng),
+                sordalen::wrap_angle(q.theta + noise.sample(&mut rng)),
+            );
+            let u = seq.step(i as f64 * h, &measured).command;
+            moved_in_a_window |= seq.settling() && (u.v, u.omega) != (0.0, 0.0);
+            poses.push(q);
+            q = q.advance(u, h);
+            i += 1;
+        }
+        assert!(
+            moved_in_a_window,
+            "seed {seed}: the limits never acted in a window"
+        );
+        let window = &poses[poses.len() - m..];
+        assert!(
+            window.iter().all(|p| *p == q),
+            "seed {seed}: the cart moved in the window"
+        );
+        for j in 0..1000 {
+            let u = seq.step((i + j) as f64 * h, &q).command;
+            assert_eq!((u.v, u.omega), (0.0, 0.0), "seed {seed}");
+        }
     }
 }
