@@ -14,6 +14,8 @@
 //! - Every Statement item is proved, ◇ measured (marked in the item and its row, with figures), or
 //!   withdrawn into "Not claimed".
 //! - Every proof reference in the sources (`<file>.md §<n>`) names a file and a section it has.
+//! - Every browser test of `cli/view/test/*.test.mjs` cited in `proofs/*.md` (as
+//!   `` `cli/view/test/<file> › <name>` ``) exists, and every one is cited.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -499,6 +501,7 @@ fn row_names_a_check(row: &str) -> bool {
     let measured =
         step.contains('◇') && (test.contains("benches") || test.starts_with("(measured:"));
     (test.contains("tests/") && test.contains("::"))
+        || (test.contains(BROWSER_TESTS) && test.contains(" › "))
         || test.contains("`src/")
         || test.contains("ERRATA.md §")
         || test.contains("the whole suite")
@@ -923,6 +926,86 @@ fn readme_rows_mark_what_their_proofs_mark() {
     assert!(
         problems.is_empty(),
         "README claims that say more than their proofs:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// The folder of the browser tests (node's test runner): `test("<name>", …)` in `*.test.mjs`.
+const BROWSER_TESTS: &str = "cli/view/test/";
+
+/// Every browser test as (file, name).
+fn browser_tests() -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for path in files(BROWSER_TESTS, "mjs") {
+        let file = path
+            .file_name()
+            .expect("file name")
+            .to_string_lossy()
+            .into_owned();
+        if !file.ends_with(".test.mjs") {
+            continue;
+        }
+        let text = read(&path);
+        for rest in text.split("test(\"").skip(1) {
+            if let Some(name) = rest.split('"').next() {
+                out.push((file.clone(), name.to_owned()));
+            }
+        }
+    }
+    out
+}
+
+/// Every browser test cited in a proof as `` `cli/view/test/<file> › <name>` ``, as (proof, file,
+/// name).
+fn browser_citations() -> Vec<(String, String, String)> {
+    let mut out = Vec::new();
+    for proof in files("proofs", "md") {
+        let text = read(&proof);
+        let proof_name = proof
+            .file_name()
+            .expect("file name")
+            .to_string_lossy()
+            .into_owned();
+        for cite in text.split(BROWSER_TESTS).skip(1) {
+            let cite = cite.split('`').next().unwrap_or("");
+            // A `.mjs` file: the pattern `<file> › <test name>` in the prose is no citation.
+            if let Some((file, name)) = cite.split_once(" › ").filter(|(f, _)| f.ends_with(".mjs"))
+            {
+                out.push((proof_name.clone(), file.to_owned(), name.to_owned()));
+            }
+        }
+    }
+    out
+}
+
+/// Checks proofs/README.md §index: every browser test a proof cites exists in its file, and every
+/// browser test is cited by a proof.
+#[test]
+fn browser_tests_and_proofs_cite_each_other() {
+    let tests = browser_tests();
+    let cited = browser_citations();
+    assert!(
+        !tests.is_empty(),
+        "no browser test found in {BROWSER_TESTS}"
+    );
+    let mut problems = Vec::new();
+    for (proof, file, name) in &cited {
+        if !tests.iter().any(|(f, n)| f == file && n == name) {
+            problems.push(format!(
+                "{proof} cites {BROWSER_TESTS}{file} › {name}, which does not exist"
+            ));
+        }
+    }
+    for (file, name) in &tests {
+        if !cited.iter().any(|(_, f, n)| f == file && n == name) {
+            problems.push(format!(
+                "{BROWSER_TESTS}{file} › {name} is cited by no proof"
+            ));
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "browser tests:\n{}",
         problems.join("\n")
     );
 }
