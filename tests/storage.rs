@@ -18,10 +18,10 @@ const SAMPLES: u32 = 12_000;
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(common::cases(256)))]
 
-    /// Checks proofs/storage.md §1: on a planned route, sequencers on the borrowed slice, on a
-    /// `Vec` (`OwnedSequencer`, from `Route::into_path`), on a `Box<[Waypoint]>` and on a
-    /// fixed-size array give the same legs and the same `Step` at every sample, bit for bit, from a
-    /// start beside p_1, for 60 s at 200 Hz (through arrival and after it).
+    /// Checks proofs/storage.md §1: on a planned route, paths on the borrowed slice, on a `Vec`
+    /// (`OwnedPath`, from `Route::into_path`) and on a `Box<[Waypoint]>` have the same legs,
+    /// poses and accuracies, and their sequencers give the same `Step` at every sample, bit for
+    /// bit, from a start beside p_1, for 60 s at 200 Hz (through arrival and after it).
     #[test]
     fn every_storage_gives_the_same_steps(
         planner in planner(),
@@ -36,10 +36,15 @@ proptest! {
         let boxed = PathBase::new(legs.clone().into_boxed_slice(), goal, &gains)
             .expect("the same waypoints validate");
         let owned = planned.clone().into_path().expect("the same waypoints validate");
-        for i in 1..=borrowed.len() + 1 {
+        prop_assert_eq!(borrowed.len(), owned.len());
+        prop_assert_eq!(borrowed.len(), boxed.len());
+        // Every index, and one past each end (None alike).
+        for i in 0..=borrowed.len() + 2 {
             prop_assert_eq!(borrowed.leg(i), owned.leg(i));
             prop_assert_eq!(borrowed.leg(i), boxed.leg(i));
             prop_assert_eq!(borrowed.pose(i), owned.pose(i));
+            prop_assert_eq!(borrowed.pose(i), boxed.pose(i));
+            prop_assert_eq!(borrowed.eps(i), owned.eps(i));
             prop_assert_eq!(borrowed.eps(i), boxed.eps(i));
         }
         prop_assert_eq!(owned.view(), borrowed);
@@ -59,7 +64,8 @@ proptest! {
 }
 
 /// Checks proofs/storage.md §1: the corridor to its first corner on a fixed-size array (the
-/// firmware's form, no allocator) steps bit for bit as on the borrowed slice, through arrival.
+/// firmware's form, no allocator) has the slice's legs, poses and accuracies and steps bit for
+/// bit as on the borrowed slice, through arrival.
 #[test]
 fn array_storage_steps_as_the_slice() {
     use core::f64::consts::FRAC_PI_2;
@@ -71,6 +77,12 @@ fn array_storage_steps_as_the_slice() {
     let goal = Pose::new(2.0, 3.0, 0.0);
     let slice = Path::new(&legs, goal, &gains).expect("valid path");
     let array = PathBase::new(legs, goal, &gains).expect("valid path");
+    assert_eq!(slice.len(), array.len());
+    for i in 0..=slice.len() + 2 {
+        assert_eq!(slice.leg(i), array.leg(i), "leg {i}");
+        assert_eq!(slice.pose(i), array.pose(i), "pose {i}");
+        assert_eq!(slice.eps(i), array.eps(i), "accuracy {i}");
+    }
     let mut a = Sequencer::new(slice, Config::default()).expect("default config");
     let mut b = SequencerBase::new(array, Config::default()).expect("default config");
     let (h, mut q) = (1e-3, Pose::new(0.9, 0.9, 0.5));
@@ -156,5 +168,66 @@ fn the_simulator_runs_every_storage_alike() {
         .expect("a valid run");
         assert!(a.arrival_time.is_some(), "{mode:?}: no arrival");
         assert_eq!(a, b, "{mode:?}");
+    }
+}
+
+/// A value of a waypoint field for [`every_storage_accepts_and_refuses_alike`]: ordinary, zero,
+/// negative, tiny, or not finite.
+fn field() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        6 => -2.0..=2.0f64,
+        1 => Just(0.0),
+        1 => Just(-0.0),
+        1 => Just(5e-324),
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+    ]
+}
+
+prop_compose! {
+    /// Two waypoints and a goal, each field drawn by [`field`] (accuracies in [−0.01, 0.5] or
+    /// from `field`), and gains: valid and invalid paths of every kind.
+    fn any_two_waypoints()(
+        p in proptest::array::uniform2((field(), field(), field(), field(),
+            prop_oneof![3 => -0.01..=0.5f64, 1 => field()])),
+        goal in (field(), field(), field()),
+        gamma in prop_oneof![3 => 0.05..=5.0f64, 1 => Just(0.1)],
+    ) -> ([Waypoint<f64>; 2], Pose<f64>, Gains<f64>) {
+        let w = p.map(|(x, y, th, v, eps)| Waypoint::new(Pose::new(x, y, th), v, eps));
+        (w, Pose::new(goal.0, goal.1, goal.2), Gains::new(gamma, 2.0).expect("γ, k > 0"))
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(common::cases(256)))]
+
+    /// Checks proofs/storage.md §1: the same waypoints, goal and gains on a slice, a `Vec`, a
+    /// `Box<[Waypoint]>` and a fixed-size array are all accepted or all refused with the same
+    /// error, and when accepted have the same legs, poses and accuracies.
+    #[test]
+    fn every_storage_accepts_and_refuses_alike((legs, goal, gains) in any_two_waypoints()) {
+        let slice = Path::new(&legs, goal, &gains);
+        let vec = OwnedPath::new(legs.to_vec(), goal, &gains);
+        let boxed = PathBase::new(legs.to_vec().into_boxed_slice(), goal, &gains);
+        let array = PathBase::new(legs, goal, &gains);
+        // The same error: compared by its `Debug` form, since a `NonFinite` error carries the NaN
+        // it found, which `PartialEq` never calls equal.
+        let err = |e: Option<&PathError>| e.map(|e| format!("{e:?}"));
+        prop_assert_eq!(err(slice.as_ref().err()), err(vec.as_ref().err()));
+        prop_assert_eq!(err(slice.as_ref().err()), err(boxed.as_ref().err()));
+        prop_assert_eq!(err(slice.as_ref().err()), err(array.as_ref().err()));
+        if let (Ok(s), Ok(v), Ok(b), Ok(a)) = (slice, vec, boxed, array) {
+            for i in 0..=s.len() + 2 {
+                prop_assert_eq!(s.leg(i), v.leg(i));
+                prop_assert_eq!(s.leg(i), b.leg(i));
+                prop_assert_eq!(s.leg(i), a.leg(i));
+                prop_assert_eq!(s.pose(i), v.pose(i));
+                prop_assert_eq!(s.pose(i), b.pose(i));
+                prop_assert_eq!(s.pose(i), a.pose(i));
+                prop_assert_eq!(s.eps(i), v.eps(i));
+                prop_assert_eq!(s.eps(i), b.eps(i));
+                prop_assert_eq!(s.eps(i), a.eps(i));
+            }
+        }
     }
 }
