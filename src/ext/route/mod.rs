@@ -77,6 +77,15 @@ pub const DEFAULT_EPS_PER_RADIUS: f64 = 0.01;
 /// The default shortest time \[s\] of a leg's cubic profile: 0.1 s, a hundred samples at 1 kHz.
 pub const DEFAULT_MIN_LEG_TIME: f64 = 0.1;
 
+/// The default rate 1/h \[Hz\] the planner resolves its legs for: 1 kHz. At this rate every planned
+/// route passes the continuous run's step check (`sim::check_step` at h = 1 ms) and runs sampled
+/// (proofs/route.md §11).
+pub const DEFAULT_RATE: f64 = 1000.0;
+
+/// The relative margin of the resolution caps (proofs/route.md §11): speeds at most
+/// (1 − margin)·ε_i/(2h), so that the step check, which divides, passes after its rounding.
+pub const RESOLUTION_MARGIN: f64 = 1e-9;
+
 /// The terminal speed |v_{n−1}| is at most this fraction of γ·|d_{n−1}|, so that
 /// δ = 1 + v_{n−1}/(d_{n−1}γ) ≥ 1/2 in the terminal law of eq. (24).
 pub const TERMINAL_SPEED_FRACTION: f64 = 0.5;
@@ -273,6 +282,7 @@ pub struct Planner {
     eps: f64,
     dwell: f64,
     min_leg_time: f64,
+    rate: f64,
 }
 
 fn setting(
@@ -297,18 +307,56 @@ fn sinc(x: f64) -> f64 {
     if x == 0.0 { 1.0 } else { x.sin() / x }
 }
 
-/// A piece of a segment that becomes one leg: `s0..s1` of segment `seg`.
-#[derive(Debug, Clone, Copy)]
+/// A piece of the planned curve that becomes one leg: from `s0` on segment `seg` to `s1` on
+/// segment `last` (the same segment unless sub-resolution pieces were merged into it).
+#[derive(Debug, Clone)]
 struct Piece {
     seg: usize,
     s0: f64,
+    last: usize,
     s1: f64,
+    /// Its arc length along the planned curve \[m\].
+    len: f64,
     /// Its end pose (the route pose itself where the piece ends one).
     end: Pose<f64>,
     /// The route pose its end is, if any.
     route_end: Option<usize>,
+    /// The speed asked at its end (the route poses' speeds it stands for, the least), if any.
+    asked: Option<f64>,
+    /// The route poses whose waypoint its end is (its own and those merged into it).
+    stands: Vec<usize>,
     /// Its arc length along the whole route at its end \[m\].
     station: f64,
+}
+
+/// Where [`Planner::split`] cuts a piece.
+#[derive(Debug, Clone, Copy)]
+enum Cut {
+    /// At its middle.
+    Middle,
+    /// So that the second part is its last `l` metres.
+    Last(f64),
+}
+
+/// A route pose that is not a waypoint of its own: its curve was shorter than the resolution
+/// length ℓ_res ([`Planner::resolution_length`]), and another waypoint stands for it
+/// (proofs/route.md §11).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Merge {
+    /// The route pose q_index, counted from 0; never q_0 or q_m.
+    pub index: usize,
+    /// The waypoint p_waypoint that stands for it, counted from 1 as [`Path::pose`] counts
+    /// (the goal p_n where it was merged into the goal).
+    pub waypoint: usize,
+    /// The distance from q_index to that waypoint \[m\].
+    pub distance: f64,
+    /// The heading difference |θ − θ_waypoint|, wrapped, in \[0, π\] \[rad\].
+    pub heading: f64,
+    /// Whether the planned curve skips q_index: its curve from the route pose before it (or, at
+    /// the goal, to the goal) was shorter than ℓ_res, and the route was planned without it.
+    /// Otherwise the curve passes through q_index, and a piece shorter than ℓ_res next to it was
+    /// merged into a neighbour.
+    pub skipped: bool,
 }
 
 impl Planner {
@@ -327,6 +375,7 @@ impl Planner {
             eps: DEFAULT_EPS_PER_RADIUS * r_min,
             dwell: 0.0,
             min_leg_time: DEFAULT_MIN_LEG_TIME,
+            rate: DEFAULT_RATE,
         })
     }
 
@@ -395,6 +444,53 @@ impl Planner {
     #[must_use]
     pub fn min_leg_time(&self) -> f64 {
         self.min_leg_time
+    }
+
+    /// The same planner resolving its legs for the controller rate `rate` = 1/h \[Hz\] > 0 (default
+    /// [`DEFAULT_RATE`], 1 kHz; proofs/route.md §11): every waypoint p_i after p_1 gets
+    /// h·max(|v_{i−1}|, |v_i|) ≤ ε_i/2, the continuous run's step check at step h; pieces shorter
+    /// than [`Planner::resolution_length`] are merged into a neighbour driven the same way, and a
+    /// route pose whose curve is shorter is merged into its neighbour ([`Route::merges`]).
+    pub fn with_rate(self, rate: f64) -> Result<Self, RouteError> {
+        setting("rate", rate, rate > 0.0, "> 0")?;
+        Ok(Self { rate, ..self })
+    }
+
+    /// The rate 1/h \[Hz\] the legs are resolved for.
+    #[must_use]
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
+
+    /// The period h = 1/rate \[s\].
+    #[must_use]
+    pub fn period(&self) -> f64 {
+        1.0 / self.rate
+    }
+
+    /// The highest speed of a planned route \[m/s\]: min(v_cruise, (1 − margin)·ε/(2h)), so that
+    /// h·|v| ≤ ε/2 ([`RESOLUTION_MARGIN`]).
+    #[must_use]
+    pub fn top_speed(&self) -> f64 {
+        self.v_cruise
+            .min(self.eps / (2.0 * self.period()) * (1.0 - RESOLUTION_MARGIN))
+    }
+
+    /// The shortest leg time the speeds are capped by \[s\]: max(T_min, (1 + margin)·2h/c), so
+    /// that on a leg of length ℓ the end speeds are at most ℓ/T ≤ c·ℓ/(2h) ([`Planner::leg_fraction`]).
+    #[must_use]
+    pub fn leg_time(&self) -> f64 {
+        self.min_leg_time
+            .max(2.0 * self.period() / self.leg_fraction() * (1.0 + RESOLUTION_MARGIN))
+    }
+
+    /// The resolution length ℓ_res = (1 + margin)·2h·v_top/c \[m\] (v_top = [`Planner::top_speed`],
+    /// c = [`Planner::leg_fraction`]): a leg at least this long has ε ≥ 2h·v_top at both its ends
+    /// as far as its own length goes, so a neighbour at any speed is resolved; shorter pieces are
+    /// merged (proofs/route.md §11).
+    #[must_use]
+    pub fn resolution_length(&self) -> f64 {
+        2.0 * self.period() * self.top_speed() / self.leg_fraction() * (1.0 + RESOLUTION_MARGIN)
     }
 
     /// r_min \[m\].
@@ -496,7 +592,8 @@ impl Planner {
     }
 
     /// Checks the route, plans each pair of poses with `pair` (signed segment lengths, < 0
-    /// reversing), and cuts the curve into a validated path.
+    /// reversing), merges what the controller cannot resolve at the planner's rate, and cuts the
+    /// curve into a validated path.
     fn plan<P, F>(&self, route: &[P], pair: F) -> Result<Route, RouteError>
     where
         P: Into<RoutePose> + Copy,
@@ -506,15 +603,70 @@ impl Planner {
         self.check(&route)?;
         let m = route.len() - 1;
         let tiny = MIN_SEGMENT_PER_RADIUS * self.r_min;
+        let is_tiny = |q0: &Pose<f64>, q1: &Pose<f64>| {
+            (q1.x - q0.x).hypot(q1.y - q0.y) <= tiny
+                && wrap_angle(q1.theta - q0.theta).abs() <= MIN_SEGMENT_PER_RADIUS
+        };
+        let v_top = self.top_speed();
+        let t_leg = self.leg_time();
+        let l_res = self.resolution_length();
+
+        // The route poses driven to (proofs/route.md §11): a pose whose curve from the last kept
+        // pose is shorter than ℓ_res is merged into that pose; at the goal, which stays exact,
+        // the kept poses before it are merged into it instead while their curve to it is shorter
+        // than ℓ_res (never q_0).
+        let mut kept = vec![0usize];
+        let mut absorbed: Vec<Vec<usize>> = vec![Vec::new(); m + 1];
+        let length_of = |from: usize, to: usize| -> Result<f64, RouteError> {
+            Ok(pair(from, &route[from].pose, &route[to].pose)?
+                .iter()
+                .map(|s| s.1.abs())
+                .sum())
+        };
+        for j in 1..=m {
+            let from = kept[kept.len() - 1];
+            if is_tiny(&route[from].pose, &route[j].pose) || length_of(from, j)? >= l_res {
+                kept.push(j);
+                continue;
+            }
+            if j < m {
+                absorbed[from].push(j);
+                continue;
+            }
+            loop {
+                let from = kept[kept.len() - 1];
+                if from == 0
+                    || is_tiny(&route[from].pose, &route[m].pose)
+                    || length_of(from, m)? >= l_res
+                {
+                    break;
+                }
+                kept.pop();
+                let moved = core::mem::take(&mut absorbed[from]);
+                absorbed[m].push(from);
+                absorbed[m].extend(moved);
+            }
+            kept.push(m);
+        }
+        let asked_at = |t: usize| -> Option<f64> {
+            core::iter::once(t)
+                .chain(absorbed[t].iter().copied())
+                .filter_map(|r| route[r].speed)
+                .reduce(f64::min)
+        };
+        let stands_at = |t: usize| -> Vec<usize> {
+            core::iter::once(t)
+                .chain(absorbed[t].iter().copied())
+                .collect()
+        };
 
         let mut segments: Vec<Segment> = Vec::new();
         let mut pieces: Vec<Piece> = Vec::new();
         let mut station = 0.0;
-        for j in 0..m {
-            let (q0, q1) = (route[j].pose, route[j + 1].pose);
-            if (q1.x - q0.x).hypot(q1.y - q0.y) <= tiny
-                && wrap_angle(q1.theta - q0.theta).abs() <= MIN_SEGMENT_PER_RADIUS
-            {
+        for w in kept.windows(2) {
+            let (j, next) = (w[0], w[1]);
+            let (q0, q1) = (route[j].pose, route[next].pose);
+            if is_tiny(&q0, &q1) {
                 continue;
             }
             let first_piece = pieces.len();
@@ -559,9 +711,13 @@ impl Planner {
                         pieces.push(Piece {
                             seg: index,
                             s0,
+                            last: index,
                             s1,
+                            len: s1 - s0,
                             end: seg.pose_at(s1),
                             route_end: None,
+                            asked: None,
+                            stands: Vec::new(),
                             station: station + s1,
                         });
                     }
@@ -570,7 +726,9 @@ impl Planner {
             }
             if let Some(last) = pieces[first_piece..].last_mut() {
                 last.end = q1;
-                last.route_end = Some(j + 1);
+                last.route_end = Some(next);
+                last.asked = asked_at(next);
+                last.stands = stands_at(next);
                 last.station = station;
             }
         }
@@ -580,16 +738,85 @@ impl Planner {
         // The goal is q_m exactly, even when the last moves were below the segment threshold.
         last.end = route[m].pose;
         last.route_end = Some(m);
+        last.asked = asked_at(m);
+        last.stands = stands_at(m);
         last.station = station;
+        let mut start_stands = stands_at(0);
+
+        // Merge every piece shorter than ℓ_res into a neighbour driven the same way
+        // (proofs/route.md §11): the waypoint between them goes, and with it the route poses it
+        // stood for, which the end of the merged piece stands for instead. A merge is made only
+        // where every heading along the merged piece is within π/2 of its end heading (or the
+        // piece stays within one segment), so that its start lies behind its end.
+        let dir = |p: &Piece| segments[p.seg].direction;
+        let mut k = 0;
+        while pieces.len() > 1 && k < pieces.len() {
+            if pieces[k].len >= l_res {
+                k += 1;
+                continue;
+            }
+            let start = |i: usize| {
+                if i == 0 {
+                    route[0].pose
+                } else {
+                    pieces[i - 1].end
+                }
+            };
+            // A waypoint may go only if every route pose it stands for is at it (none has moved
+            // yet): so each route pose moves once, by less than ℓ_res.
+            let removable = |p: &Piece| p.stands.iter().all(|&r| route[r].pose == p.end);
+            let into_prev = k > 0
+                && dir(&pieces[k - 1]) == dir(&pieces[k])
+                && removable(&pieces[k - 1])
+                && self.mergeable(&segments, &start(k - 1), &pieces[k - 1], &pieces[k]);
+            let into_next = k + 1 < pieces.len()
+                && dir(&pieces[k + 1]) == dir(&pieces[k])
+                && removable(&pieces[k])
+                && self.mergeable(&segments, &start(k), &pieces[k], &pieces[k + 1]);
+            // Keep route poses where a choice is left: merging into the previous piece removes
+            // the waypoint at this piece's start, merging into the next the one at its end.
+            let prev = match (into_prev, into_next) {
+                (false, false) => {
+                    k += 1;
+                    continue;
+                }
+                (true, false) => true,
+                (false, true) => false,
+                (true, true) => pieces[k - 1].stands.is_empty() || !pieces[k].stands.is_empty(),
+            };
+            // The removed waypoint's route poses go to the other end of this short piece.
+            let (a, b) = if prev { (k - 1, k) } else { (k, k + 1) };
+            let least = |x: Option<f64>, y: Option<f64>| match (x, y) {
+                (Some(x), Some(y)) => Some(x.min(y)),
+                (x, y) => x.or(y),
+            };
+            let moved = core::mem::take(&mut pieces[a].stands);
+            let moved_asked = pieces[a].asked;
+            if prev {
+                pieces[k].stands.splice(0..0, moved);
+                pieces[k].asked = least(moved_asked, pieces[k].asked);
+            } else if k == 0 {
+                start_stands.extend(moved); // p_1 is at rest whatever was asked
+            } else {
+                pieces[k - 1].stands.extend(moved);
+                pieces[k - 1].asked = least(moved_asked, pieces[k - 1].asked);
+            }
+            let second = pieces.remove(b);
+            let first = &mut pieces[a];
+            *first = Piece {
+                seg: first.seg,
+                s0: first.s0,
+                len: first.len + (second.station - second.len - first.station) + second.len,
+                ..second
+            };
+            k = a;
+        }
 
         let stops = |pieces: &[Piece]| -> Vec<bool> {
             let mut stop = vec![true];
             for k in 1..pieces.len() {
-                let cusp =
-                    segments[pieces[k - 1].seg].direction != segments[pieces[k].seg].direction;
-                let asked = pieces[k - 1]
-                    .route_end
-                    .is_some_and(|r| route[r].speed == Some(0.0));
+                let cusp = dir(&pieces[k - 1]) != dir(&pieces[k]);
+                let asked = pieces[k - 1].asked == Some(0.0);
                 stop.push(cusp || asked);
             }
             stop.push(true); // the goal
@@ -601,38 +828,23 @@ impl Planner {
         // stand-still (`PathError::RestToRest`) or the law of eq. (22), whose speed γ·b1·a the
         // planner does not bound, and the cubic of a long leg between two slow waypoints (after a
         // short leg, or at a route pose with a low speed) does not crawl the whole leg.
-        let own = |p: &Piece| {
-            let seg = &segments[p.seg];
-            self.v_cruise
-                .min(self.cap(seg))
-                .min((p.s1 - p.s0) / self.min_leg_time)
-        };
+        let own = |p: &Piece| v_top.min(self.piece_cap(&segments, p)).min(p.len / t_leg);
         let stop = stops(&pieces);
         let node = |k: usize| {
             if stop[k] {
                 return 0.0;
             }
-            let asked = pieces[k - 1]
-                .route_end
-                .and_then(|r| route[r].speed)
-                .unwrap_or(f64::INFINITY);
+            let asked = pieces[k - 1].asked.unwrap_or(f64::INFINITY);
             own(&pieces[k - 1]).min(own(&pieces[k])).min(asked)
         };
         let mut cut = Vec::with_capacity(pieces.len() + 4);
         for (k, p) in pieces.iter().enumerate() {
             if node(k).max(node(k + 1)) < 0.5 * own(p) {
-                let seg = &segments[p.seg];
-                let mid = 0.5 * (p.s0 + p.s1);
-                cut.push(Piece {
-                    s1: mid,
-                    end: seg.pose_at(mid),
-                    route_end: None,
-                    station: p.station - (p.s1 - mid),
-                    ..*p
-                });
-                cut.push(Piece { s0: mid, ..*p });
+                let (a, b) = self.split(&segments, p, Cut::Middle);
+                cut.push(a);
+                cut.push(b);
             } else {
-                cut.push(*p);
+                cut.push(p.clone());
             }
         }
         let mut pieces = cut;
@@ -640,71 +852,136 @@ impl Planner {
         // so that the terminal law is entered at |v_{n−1}| ≈ γ|d_{n−1}|/2, δ ≈ 1/2 and λ ≈ γ/2: it
         // then converges at a rate of order γ. Entered much slower than γ|d_{n−1}| it would creep,
         // λ = γc²/δ with c = |v_{n−1}|/(γ|d_{n−1}|) (proofs/route.md §7).
-        if let Some(&last) = pieces.last() {
-            let seg = &segments[last.seg];
-            let length = last.s1 - last.s0;
-            let v_c = self.v_cruise.min(self.cap(seg));
-            let l_t = (0.5 * length).min(2.0 * v_c / self.gains.gamma());
-            let at = last.s1 - l_t;
-            let n_pieces = pieces.len();
-            pieces[n_pieces - 1] = Piece {
-                s1: at,
-                end: seg.pose_at(at),
-                route_end: None,
-                station: last.station - l_t,
-                ..last
-            };
-            pieces.push(Piece { s0: at, ..last });
+        if let Some(last) = pieces.pop() {
+            let v_c = v_top.min(self.piece_cap(&segments, &last));
+            let l_t = (0.5 * last.len).min(2.0 * v_c / self.gains.gamma());
+            let (a, b) = self.split(&segments, &last, Cut::Last(l_t));
+            pieces.push(a);
+            pieces.push(b);
         }
-        let stop = stops(&pieces);
-
         // Waypoints w_0 = q_0, w_{k+1} = the end of piece k; w_N is the goal.
-        let n = pieces.len();
-        let mut poses = Vec::with_capacity(n + 1);
-        poses.push(route[0].pose);
-        poses.extend(pieces.iter().map(|p| p.end));
         let gamma = self.gains.gamma();
         let fraction = self.leg_fraction();
-        let len = |k: usize| pieces[k].s1 - pieces[k].s0;
-        let mut waypoints = Vec::with_capacity(n);
-        for k in 0..n {
-            let out = &segments[pieces[k].seg];
-            let x = error_frame(&poses[k], &poses[k + 1]).x_e;
-            let mut eps = self.eps.min(fraction * len(k)).min(0.5 * x.abs());
-            if k > 0 {
-                eps = eps.min(fraction * len(k - 1));
+        let assign = |pieces: &[Piece]| -> (Vec<Pose<f64>>, Vec<Waypoint<f64>>) {
+            let stop = stops(pieces);
+            let n = pieces.len();
+            let mut poses = Vec::with_capacity(n + 1);
+            poses.push(route[0].pose);
+            poses.extend(pieces.iter().map(|p| p.end));
+            let len = |k: usize| pieces[k].len;
+            let mut waypoints = Vec::with_capacity(n);
+            for k in 0..n {
+                let x = error_frame(&poses[k], &poses[k + 1]).x_e;
+                let mut eps = self.eps.min(fraction * len(k)).min(0.5 * x.abs());
+                if k > 0 {
+                    eps = eps.min(fraction * len(k - 1));
+                }
+                let v = if stop[k] {
+                    0.0
+                } else {
+                    let mut speed = v_top
+                        .min(self.piece_cap(&segments, &pieces[k - 1]))
+                        .min(self.piece_cap(&segments, &pieces[k]))
+                        .min(len(k - 1) / t_leg)
+                        .min(len(k) / t_leg);
+                    if let Some(asked) = pieces[k - 1].asked {
+                        speed = speed.min(asked);
+                    }
+                    if k + 1 == n {
+                        // The terminal law starts at v_{n−1}·b1·a/d_{n−1}, and the switch onto it
+                        // happens at |a| ≤ |d_{n−1}| + B·ε_{n−1} (proofs/route.md §7).
+                        let d = circle::eval(&error_frame(&poses[k], &poses[n])).a.abs();
+                        speed = (speed / (1.0 + B1_MAX * eps / d))
+                            .min(TERMINAL_SPEED_FRACTION * gamma * d);
+                    }
+                    dir(&pieces[k]) * speed
+                };
+                let dwell = if v == 0.0 { self.dwell } else { 0.0 };
+                waypoints.push(Waypoint::new(poses[k], v, eps).with_dwell(dwell));
             }
-            let v = if stop[k] {
-                0.0
-            } else {
-                let inc = &segments[pieces[k - 1].seg];
-                let mut speed = self
-                    .v_cruise
-                    .min(self.cap(inc))
-                    .min(self.cap(out))
-                    .min(len(k - 1) / self.min_leg_time)
-                    .min(len(k) / self.min_leg_time);
-                if let Some(asked) = pieces[k - 1].route_end.and_then(|r| route[r].speed) {
-                    speed = speed.min(asked);
+            (poses, waypoints)
+        };
+        let (_, waypoints) = assign(&pieces);
+        // Brake before a waypoint that the leg into it cannot resolve from its start speed
+        // (proofs/route.md §11): h·|v_{i−1}| > ε_i/2, ε_i set by a short leg out of p_i that no
+        // neighbour could take. A leg at least 2ℓ_res long gets a waypoint ℓ_res before its end,
+        // on the same piece of the curve, so that only the last ℓ_res is driven at the slow speed.
+        let h = self.period();
+        let brake: Vec<bool> = (0..pieces.len())
+            .map(|k| {
+                k + 1 < pieces.len()
+                    && waypoints[k].v.abs()
+                        > waypoints[k + 1].eps / (2.0 * h) * (1.0 - RESOLUTION_MARGIN)
+                    && pieces[k].len >= 2.0 * l_res
+            })
+            .collect();
+        let mut brakes = Vec::new();
+        if brake.contains(&true) {
+            let mut braked = Vec::with_capacity(pieces.len() + 4);
+            for (k, p) in pieces.iter().enumerate() {
+                if brake[k] {
+                    let (a, b) = self.split(&segments, p, Cut::Last(l_res));
+                    braked.push(a);
+                    brakes.push(braked.len() + 1); // p_i, counted from 1, at the end of `a`
+                    braked.push(b);
+                } else {
+                    braked.push(p.clone());
                 }
-                if k + 1 == n {
-                    // The terminal law starts at v_{n−1}·b1·a/d_{n−1}, and the switch onto it
-                    // happens at |a| ≤ |d_{n−1}| + B·ε_{n−1} (proofs/route.md §7).
-                    let d = circle::eval(&error_frame(&poses[k], &poses[n])).a.abs();
-                    speed =
-                        (speed / (1.0 + B1_MAX * eps / d)).min(TERMINAL_SPEED_FRACTION * gamma * d);
-                }
-                out.direction * speed
-            };
-            let dwell = if v == 0.0 { self.dwell } else { 0.0 };
-            waypoints.push(Waypoint::new(poses[k], v, eps).with_dwell(dwell));
+            }
+            pieces = braked;
         }
+        let (poses, mut waypoints) = assign(&pieces);
+        let n = pieces.len();
+        // The resolution (proofs/route.md §11): every waypoint p_i after p_1 has
+        // h·max(|v_{i−1}|, |v_i|) ≤ ε_i/2 at the planner's rate 1/h, the check of a continuous
+        // run (`sim::check_step`). The caps above give it wherever no piece shorter than ℓ_res
+        // is left (one that no neighbour driven the same way could take); there the speeds are
+        // lowered to it.
+        let mut slowed = Vec::new();
+        for k in 1..n {
+            let cap = waypoints[k].eps / (2.0 * self.period()) * (1.0 - RESOLUTION_MARGIN);
+            for i in [k - 1, k] {
+                if waypoints[i].v.abs() > cap {
+                    waypoints[i].v = waypoints[i].v.signum() * cap;
+                    slowed.push(i + 1);
+                }
+            }
+        }
+        slowed.sort_unstable();
+        slowed.dedup();
+        let skipped: Vec<usize> = absorbed.iter().flatten().copied().collect();
+        let mut merges = Vec::new();
+        let mut record = |stands: &[usize], waypoint: usize, at: &Pose<f64>| {
+            for &r in stands {
+                let q = route[r].pose;
+                if q != *at {
+                    merges.push(Merge {
+                        index: r,
+                        waypoint,
+                        distance: (q.x - at.x).hypot(q.y - at.y),
+                        heading: wrap_angle(q.theta - at.theta).abs(),
+                        skipped: skipped.contains(&r),
+                    });
+                }
+            }
+        };
+        record(&start_stands, 1, &route[0].pose);
+        for (k, p) in pieces.iter().enumerate() {
+            record(&p.stands, k + 2, &p.end);
+        }
+        merges.sort_by_key(|g| g.index);
+        let merged_legs = pieces
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.seg != p.last)
+            .map(|(k, _)| k + 2)
+            .collect();
         let mut stations = Vec::with_capacity(n + 1);
         stations.push(0.0);
         stations.extend(pieces.iter().map(|p| p.station));
         let cusps = pieces
             .windows(2)
-            .filter(|w| segments[w[0].seg].direction != segments[w[1].seg].direction)
+            .filter(|w| dir(&w[0]) != dir(&w[1]))
             .count();
         let route = Route {
             cusps,
@@ -714,9 +991,92 @@ impl Planner {
             segments,
             stations,
             length: station,
+            merges,
+            merged_legs,
+            slowed,
+            brakes,
         };
         route.path()?;
         Ok(route)
+    }
+
+    /// Whether `a` and the following `b`, driven the same way, may become one leg from `from` (the
+    /// waypoint at `a`'s start) to `b`'s end: the merged piece turns by at most (Δ_max + π)/2 in
+    /// all, and `from` lies behind that end (x < 0 in its frame when driven forwards, > 0
+    /// reversing), as `Path::new` requires.
+    fn mergeable(&self, segments: &[Segment], from: &Pose<f64>, a: &Piece, b: &Piece) -> bool {
+        let turn: f64 = (a.seg..=b.last)
+            .map(|i| {
+                let seg = &segments[i];
+                let s0 = if i == a.seg { a.s0 } else { 0.0 };
+                let s1 = if i == b.last { b.s1 } else { seg.length };
+                (s1 - s0).max(0.0) * seg.curvature().abs()
+            })
+            .sum();
+        let x = error_frame(from, &b.end).x_e;
+        turn <= 0.5 * (self.max_angle + core::f64::consts::PI)
+            && x * segments[b.last].direction < 0.0
+    }
+
+    /// The least speed cap ω_max·R of the segments of `p`, or +∞.
+    fn piece_cap(&self, segments: &[Segment], p: &Piece) -> f64 {
+        segments[p.seg..=p.last]
+            .iter()
+            .filter(|s| s.length >= MIN_SEGMENT_PER_RADIUS * self.r_min)
+            .map(|s| self.cap(s))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Splits `p` in two: at its middle, or `Cut::Last(l)` with the second part the last `l` of it.
+    fn split(&self, segments: &[Segment], p: &Piece, cut: Cut) -> (Piece, Piece) {
+        let (seg, s, first_len, station) = if p.seg == p.last {
+            // One segment: the cut in the segment's own arc length (as before merges existed).
+            let s = match cut {
+                Cut::Middle => 0.5 * (p.s0 + p.s1),
+                Cut::Last(l) => p.s1 - l,
+            };
+            let station = match cut {
+                Cut::Middle => p.station - (p.s1 - s),
+                Cut::Last(l) => p.station - l,
+            };
+            (p.seg, s, s - p.s0, station)
+        } else {
+            let at = match cut {
+                Cut::Middle => 0.5 * p.len,
+                Cut::Last(l) => p.len - l,
+            };
+            let (mut seg, mut s) = (p.seg, p.s0 + at);
+            while seg < p.last && s > segments[seg].length {
+                s -= segments[seg].length;
+                seg += 1;
+            }
+            if seg == p.last {
+                s = s.min(p.s1);
+            }
+            (seg, s, at, p.station - (p.len - at))
+        };
+        let first = Piece {
+            last: seg,
+            s1: s,
+            len: first_len,
+            end: segments[seg].pose_at(s),
+            route_end: None,
+            asked: None,
+            stands: Vec::new(),
+            station,
+            ..p.clone()
+        };
+        let second = Piece {
+            seg,
+            s0: s,
+            len: if p.seg == p.last {
+                p.s1 - s
+            } else {
+                p.len - first_len
+            },
+            ..p.clone()
+        };
+        (first, second)
     }
 
     fn check(&self, route: &[RoutePose]) -> Result<(), RouteError> {
@@ -758,6 +1118,10 @@ pub struct Route {
     stations: Vec<f64>,
     length: f64,
     cusps: usize,
+    merges: Vec<Merge>,
+    merged_legs: Vec<usize>,
+    slowed: Vec<usize>,
+    brakes: Vec<usize>,
 }
 
 impl Route {
@@ -819,6 +1183,40 @@ impl Route {
     #[must_use]
     pub fn length(&self) -> f64 {
         self.length
+    }
+
+    /// The route poses that are not waypoints of their own, in order of their index, with the
+    /// waypoint that stands for each and how far it is (proofs/route.md §11). Empty where no piece
+    /// and no route pose was below the resolution length: then every route pose the cart drives
+    /// to is a waypoint with its exact pose. Route poses within [`MIN_SEGMENT_PER_RADIUS`] of
+    /// their predecessor (which add nothing, §5) are not listed.
+    #[must_use]
+    pub fn merges(&self) -> &[Merge] {
+        &self.merges
+    }
+
+    /// The legs i (into p_i, counted as [`Path::leg`] counts) that span more than one segment of
+    /// the curve: a piece shorter than the resolution length was merged into them, and their start
+    /// has a heading mismatch (proofs/route.md §11).
+    #[must_use]
+    pub fn merged_legs(&self) -> &[usize] {
+        &self.merged_legs
+    }
+
+    /// The waypoints p_i (counted from 1) whose speed the resolution cap h·|v| ≤ ε/2 of a
+    /// neighbour lowered below the caps of proofs/route.md §7: only next to a piece shorter than
+    /// the resolution length that no neighbour could take (proofs/route.md §11).
+    #[must_use]
+    pub fn slowed(&self) -> &[usize] {
+        &self.slowed
+    }
+
+    /// The braking waypoints p_i (counted from 1): each ℓ_res before the end of a leg that could
+    /// not resolve that end from its start speed, on the same piece of the curve, at a speed the
+    /// resolution cap lowered (proofs/route.md §11).
+    #[must_use]
+    pub fn brakes(&self) -> &[usize] {
+        &self.brakes
     }
 
     /// The number of cusps: the waypoints where the cart changes between driving forwards and
