@@ -22,6 +22,17 @@ const ARRIVAL_RED: &str = "#C81E1E";
 /// The stroke of the second run (Tableau orange: the ω curve) and of the limit lines.
 const SECOND_RUN: &str = "#FF7F0E";
 const LIMIT_GOLD: &str = "#BE8C00";
+/// The grid lines, which span the plotting area.
+const GRID_GREY: &str = "#E1E1E1";
+/// Document units per displayed pixel (`SS` in src/tools/plot.rs).
+const UNITS_PER_PX: f64 = 4.0;
+/// Least distance of every drawn point from the frame of the path figure [displayed px]
+/// (`PLOT_PAD` in src/tools/plot.rs).
+const PLOT_PAD: f64 = 44.0;
+/// Longest segment of a simplified curve [displayed px] (`SIMPLIFY_MAX_LEN`).
+const SIMPLIFY_MAX_LEN: f64 = 6.0;
+/// Least distance between two switch labels [displayed px] (`SWITCH_LABEL_GAP`).
+const SWITCH_LABEL_GAP: f64 = 26.0;
 /// Displayed length of the heading arrows and distance of the waypoint labels from their markers
 /// [px] (`ARROW_LEN`, `LABEL_OFFSET` in src/tools/plot.rs).
 const ARROW_LEN: f64 = 30.0;
@@ -51,6 +62,8 @@ struct Svg {
     polylines: Vec<(String, Vec<(f64, f64)>)>,
     /// (fill, points)
     polygons: Vec<(String, Vec<(f64, f64)>)>,
+    /// `<line>` elements: (stroke, (x1, y1), (x2, y2)), the grid.
+    segments: Vec<(String, (f64, f64), (f64, f64))>,
 }
 
 fn points(s: &str) -> Vec<(f64, f64)> {
@@ -92,6 +105,7 @@ fn parse(svg: &str) -> Svg {
         circles: vec![],
         polylines: vec![],
         polygons: vec![],
+        segments: vec![],
     };
     let attr = |n: roxmltree::Node, a: &str| n.attribute(a).unwrap_or("").to_owned();
     for n in root.descendants().filter(roxmltree::Node::is_element) {
@@ -114,6 +128,11 @@ fn parse(svg: &str) -> Svg {
             "polygon" => out
                 .polygons
                 .push((attr(n, "fill"), points(&attr(n, "points")))),
+            "line" => out.segments.push((
+                attr(n, "stroke"),
+                (num(n, "x1"), num(n, "y1")),
+                (num(n, "x2"), num(n, "y2")),
+            )),
             _ => {}
         }
     }
@@ -133,6 +152,46 @@ impl Svg {
             .filter(|c| c.3 == WAYPOINT_FILL)
             .map(|c| (c.0, c.1))
             .collect()
+    }
+
+    /// The plotting area (x_min, x_max, y_min, y_max) in document units: the extent of the grid
+    /// lines, which span it.
+    fn frame(&self) -> (f64, f64, f64, f64) {
+        let grid = || self.segments.iter().filter(|l| l.0 == GRID_GREY);
+        let (mut f, mut h, mut v) = (
+            (
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ),
+            0,
+            0,
+        );
+        for (_, a, b) in grid() {
+            if a.1 == b.1 {
+                // Horizontal: spans the plotting area in x.
+                (f.0, f.1, h) = (f.0.min(a.0).min(b.0), f.1.max(a.0).max(b.0), h + 1);
+            } else if a.0 == b.0 {
+                (f.2, f.3, v) = (f.2.min(a.1).min(b.1), f.3.max(a.1).max(b.1), v + 1);
+            }
+        }
+        assert!(h > 0 && v > 0, "no grid lines of both orientations");
+        f
+    }
+
+    /// The panels' y ranges (y_min, y_max) in document units: the distinct extents of the
+    /// vertical grid lines (one per panel).
+    fn panels(&self) -> Vec<(f64, f64)> {
+        let mut p: Vec<(f64, f64)> = self
+            .segments
+            .iter()
+            .filter(|l| l.0 == GRID_GREY && l.1.0 == l.2.0)
+            .map(|l| (l.1.1.min(l.2.1), l.1.1.max(l.2.1)))
+            .collect();
+        p.sort_by(|a, b| a.0.total_cmp(&b.0));
+        p.dedup();
+        p
     }
 
     fn lines(&self, stroke: &str) -> Vec<&Vec<(f64, f64)>> {
@@ -262,7 +321,8 @@ fn straight(n: usize) -> Outcome {
 // §1 Labels.
 
 /// Checks proofs/plot.md §1: both figures label their axes with units, carry the title, and
-/// the path legend names each of a few runs and the waypoints.
+/// the path legend names each of a few runs and the waypoints, in a column right of every drawn
+/// point; the tick labels of both figures have the decimals of their spacing, and no "−0".
 #[test]
 fn axes_are_labelled_with_units() {
     let (wps, out) = corridor();
@@ -277,6 +337,23 @@ fn axes_are_labelled_with_units() {
         },
     ];
     let svg = parse(&path_svg("Fig. 5", &wps, &runs).expect("path figure"));
+    // The legend is in its own column right of the plotting area, past every drawn point.
+    let (_, frame_right, _, _) = svg.frame();
+    let right_of_data = svg
+        .lines(FIRST_RUN)
+        .into_iter()
+        .flatten()
+        .chain(svg.markers().iter())
+        .map(|p| p.0)
+        .fold(frame_right, f64::max);
+    for t in ["sampled, h = 1 ms", "again", "start", "waypoints p1..p6"] {
+        let x = svg.texts.iter().find(|s| s.0 == t).expect("legend entry").1;
+        assert!(
+            x > right_of_data,
+            "legend entry {t:?} at x = {x}, the data reach {right_of_data}"
+        );
+    }
+    assert_eq!(check_tick_labels(&svg), 2);
     for t in [
         "Fig. 5",
         "x [m]",
@@ -299,19 +376,10 @@ fn axes_are_labelled_with_units() {
     ] {
         assert!(svg.has_text(t), "commands figure lacks the text {t:?}");
     }
-    // Tick labels: numbers, none of them "-0".
-    let ticks: Vec<&String> = svg
-        .texts
-        .iter()
-        .map(|t| &t.0)
-        .filter(|t| t.parse::<f64>().is_ok())
-        .collect();
-    assert!(ticks.len() >= 8, "too few tick labels: {ticks:?}");
-    assert!(
-        ticks
-            .iter()
-            .all(|t| !t.starts_with("-0") || t.parse::<f64>() != Ok(0.0))
-    );
+    // Tick labels: the t axis and the two value axes, with the decimals of their spacing, no
+    // negative zero.
+    // Two panels: the t axis under each, and the v and ω axes.
+    assert_eq!(check_tick_labels(&svg), 4);
 }
 
 /// Checks proofs/plot.md §1: up to 8 runs get a legend entry each; more share one entry
@@ -403,6 +471,103 @@ fn tick_spacing(svg: &Svg, x_axis: bool) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// The decimals of a printed number.
+fn decimals(t: &str) -> usize {
+    t.split_once('.').map_or(0, |(_, d)| d.len())
+}
+
+/// Checks the tick labels of every axis of `svg` (proofs/plot.md §1): the labels of one axis (the
+/// x axis: one y coordinate; a value axis: one x coordinate within one panel) are printed with
+/// exactly the decimals their spacing needs, max(0, −e) for a spacing m·10^e, m ∈ {1, 2, 5}, and
+/// none is a negative zero. Returns the number of axes checked.
+fn check_tick_labels(svg: &Svg) -> usize {
+    let numeric: Vec<(&str, f64, f64, f64)> = svg
+        .texts
+        .iter()
+        .filter_map(|(t, x, y)| t.parse::<f64>().ok().map(|v| (t.as_str(), v, *x, *y)))
+        .collect();
+    for (t, v, _, _) in &numeric {
+        assert!(!(*v == 0.0 && t.starts_with('-')), "tick label {t:?}");
+    }
+    let mut groups: Vec<Vec<(&str, f64)>> = Vec::new();
+    // The x axes: labels sharing their y coordinate.
+    let mut ys: Vec<f64> = numeric.iter().map(|n| n.3).collect();
+    ys.sort_by(f64::total_cmp);
+    ys.dedup();
+    let mut on_x_axis = vec![false; numeric.len()];
+    for y in ys {
+        let g: Vec<usize> = (0..numeric.len()).filter(|&i| numeric[i].3 == y).collect();
+        if g.len() >= 2 {
+            g.iter().for_each(|&i| on_x_axis[i] = true);
+            groups.push(g.iter().map(|&i| (numeric[i].0, numeric[i].1)).collect());
+        }
+    }
+    // The value axes: the other labels, by panel.
+    for (lo, hi) in svg.panels() {
+        let g: Vec<(&str, f64)> = (0..numeric.len())
+            .filter(|&i| !on_x_axis[i] && numeric[i].3 >= lo - 1.0 && numeric[i].3 <= hi + 1.0)
+            .map(|i| (numeric[i].0, numeric[i].1))
+            .collect();
+        if !g.is_empty() {
+            groups.push(g);
+        }
+    }
+    for g in &groups {
+        assert!(g.len() >= 2, "an axis with fewer than two ticks: {g:?}");
+        let mut values: Vec<f64> = g.iter().map(|p| p.1).collect();
+        values.sort_by(f64::total_cmp);
+        let spacing = values
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
+        // The spacing is printed to its own last digit, so its exponent is exact.
+        #[allow(clippy::cast_possible_truncation)]
+        let e = (spacing.log10() + 1e-6).floor() as i64;
+        let want = usize::try_from(-e).unwrap_or(0);
+        for (t, _) in g {
+            assert_eq!(
+                decimals(t),
+                want,
+                "tick {t:?} on an axis ticked every {spacing}"
+            );
+        }
+    }
+    groups.len()
+}
+
+proptest! {
+    /// Checks proofs/plot.md §1: the tick labels of the path figure are printed with the decimals
+    /// their spacing needs and never as a negative zero, for any box shape.
+    #[test]
+    fn tick_labels_have_the_decimals_of_their_spacing(wps in waypoint_box()) {
+        let svg = parse(&path_svg("", &wps, &[]).expect("figure"));
+        prop_assert_eq!(check_tick_labels(&svg), 2);
+    }
+
+    /// Checks proofs/plot.md §2: every point drawn — the waypoint markers and the vertices of a
+    /// run through them — lies at least `PLOT_PAD` displayed pixels inside the frame, to the
+    /// rounding of one document unit, and the figure is drawn at `UNITS_PER_PX` document units per
+    /// displayed pixel.
+    #[test]
+    fn every_point_lies_the_padding_inside_the_frame(wps in waypoint_box()) {
+        let run = Outcome {
+            samples: wps.iter().enumerate().map(|(i, p)| sample(i as f64, p.x, p.y, 1)).collect(),
+            ..straight(0)
+        };
+        let svg = parse(&path_svg("", &wps, &[Run { label: "r", outcome: &run }]).expect("figure"));
+        prop_assert_eq!(svg.scale, UNITS_PER_PX);
+        let (x0, x1, y0, y1) = svg.frame();
+        let pad = PLOT_PAD * svg.scale - 2.0 * ROUNDING;
+        // The run's curve is the first line of its colour (the legend's comes after).
+        let drawn = svg.markers().into_iter().take(wps.len())
+            .chain(svg.lines(FIRST_RUN)[0].iter().copied());
+        for (x, y) in drawn {
+            prop_assert!(x - x0 >= pad && x1 - x >= pad && y - y0 >= pad && y1 - y >= pad,
+                "({x}, {y}) within {pad} units of the frame {:?}", (x0, x1, y0, y1));
+        }
+    }
+}
+
 proptest! {
     /// Checks proofs/plot.md §2: both axes of the path figure have the same tick spacing, so the
     /// grid is made of squares.
@@ -421,7 +586,8 @@ proptest! {
 
 proptest! {
     /// Checks proofs/plot.md §3: every waypoint is marked at its position (on one common map),
-    /// numbered p_i next to its marker, and shows its heading with an arrow of fixed length.
+    /// numbered p_i `LABEL_OFFSET` from its marker along the normal to θ_i on the side away from
+    /// the centroid, and shows its heading with an arrow of fixed length.
     #[test]
     fn waypoints_are_marked_numbered_and_show_their_heading(wps in waypoint_box()) {
         let svg = parse(&path_svg("", &wps, &[]).expect("figure"));
@@ -434,17 +600,32 @@ proptest! {
             .map(|p| &p.1)
             .collect();
         let unit = svg.scale;
+        let n = wps.len() as f64;
+        let centroid = (
+            wps.iter().map(|p| p.x).sum::<f64>() / n,
+            wps.iter().map(|p| p.y).sum::<f64>() / n,
+        );
         for (i, p) in wps.iter().enumerate() {
             // Position: the recovered map errs by about one rounding; allow 2 units.
             let (px, py) = (x0 + s * p.x, y0 - s * p.y);
             prop_assert!((m[i].0 - px).abs() <= 4.0 * ROUNDING && (m[i].1 - py).abs() <= 4.0 * ROUNDING,
                 "p{} drawn at {:?}, expected ({px}, {py})", i + 1, m[i]);
-            // Number: the text p_i at LABEL_OFFSET from the marker.
+            // Number: the text p_i at LABEL_OFFSET from the marker along the normal to θ_i
+            // (−sin θ, −cos θ) in document coordinates, on the side away from the centroid
+            // (the same f64 arithmetic as src/tools/plot.rs, so ties fall alike). Marker and
+            // label are each rounded once: ≤ 2·ROUNDING per coordinate.
+            let normal = (-p.theta.sin(), -p.theta.cos());
+            let away = (p.x - centroid.0, centroid.1 - p.y);
+            let side = if normal.0 * away.0 + normal.1 * away.1 >= 0.0 { 1.0 } else { -1.0 };
+            let want = (
+                m[i].0 + side * LABEL_OFFSET * unit * normal.0,
+                m[i].1 + side * LABEL_OFFSET * unit * normal.1,
+            );
             let label = format!("p{}", i + 1);
             let near = svg.texts.iter().any(|(t, x, y)| {
-                *t == label && ((x - m[i].0).hypot(y - m[i].1) - LABEL_OFFSET * unit).abs() <= 2.0
+                *t == label && (x - want.0).abs() <= 2.0 * ROUNDING && (y - want.1).abs() <= 2.0 * ROUNDING
             });
-            prop_assert!(near, "no label {label} next to its marker");
+            prop_assert!(near, "no label {label} at {want:?}, on the normal away from the centroid");
             // Heading: the arrow's tip is ARROW_LEN from the centre in the direction θ
             // (y down in the document). Rounding of tip and centre: ≤ 2·ROUNDING·√2 units.
             let tip = arrows[i][0];
@@ -460,22 +641,34 @@ proptest! {
 // §4 Downsampling.
 
 prop_compose! {
-    /// A run of 1 to 50 000 samples whose index changes at up to 20 random places, and a budget.
+    /// A run of 1 to 50 000 samples whose index changes at up to 20 random places and whose
+    /// phase changes (Transit ↔ Terminal) at up to 20 others, and a budget.
     fn long_run()(n in 1usize..50_000, cuts in proptest::collection::vec(any::<proptest::sample::Index>(), 0..20),
+                  phase_cuts in proptest::collection::vec(any::<proptest::sample::Index>(), 0..20),
                   max_points in 1usize..5_000) -> (Vec<Sample>, usize) {
-        let mut cut: Vec<usize> = cuts.iter().map(|c| c.index(n)).filter(|&c| c > 0).collect();
-        cut.sort_unstable();
+        let sorted = |c: &[proptest::sample::Index]| {
+            let mut c: Vec<usize> = c.iter().map(|c| c.index(n)).filter(|&c| c > 0).collect();
+            c.sort_unstable();
+            c
+        };
+        let (cut, phase_cut) = (sorted(&cuts), sorted(&phase_cuts));
         let samples = (0..n)
-            .map(|i| sample(i as f64, i as f64, 0.0, 1 + cut.partition_point(|&c| c <= i)))
+            .map(|i| {
+                let mut s = sample(i as f64, i as f64, 0.0, 1 + cut.partition_point(|&c| c <= i));
+                if phase_cut.partition_point(|&c| c <= i) % 2 == 1 {
+                    s.phase = Phase::Terminal;
+                }
+                s
+            })
             .collect();
         (samples, max_points)
     }
 }
 
 proptest! {
-    /// Checks proofs/plot.md §4: `downsample` keeps the first and last sample and both samples
-    /// around every change of index or phase, in increasing order, and at most
-    /// max_points + 1 + 2·(changes) of them.
+    /// Checks proofs/plot.md §4: `downsample` keeps the first and last sample, every k-th with
+    /// k = ⌈n/m⌉, and both samples around every change of index or phase, in increasing order,
+    /// and at most m + 1 + 2·(changes) of them.
     #[test]
     fn downsampling_keeps_ends_and_switches((samples, max_points) in long_run()) {
         let keep = downsample(&samples, max_points);
@@ -483,7 +676,13 @@ proptest! {
         prop_assert_eq!(keep.first(), Some(&0));
         prop_assert_eq!(keep.last(), Some(&(n - 1)));
         prop_assert!(keep.windows(2).all(|w| w[0] < w[1]));
-        let changes: Vec<usize> = (1..n).filter(|&i| samples[i].index != samples[i - 1].index).collect();
+        let k = n.div_ceil(max_points);
+        for i in (0..n).step_by(k) {
+            prop_assert!(keep.binary_search(&i).is_ok(), "sample {} (k = {}) not kept", i, k);
+        }
+        let changes: Vec<usize> = (1..n)
+            .filter(|&i| samples[i].index != samples[i - 1].index || samples[i].phase != samples[i - 1].phase)
+            .collect();
         for &i in &changes {
             prop_assert!(keep.binary_search(&(i - 1)).is_ok() && keep.binary_search(&i).is_ok(),
                 "change at {} not kept", i);
@@ -511,11 +710,10 @@ fn long_runs_are_thinned_but_drawn_faithfully() {
     let svg = parse(&text);
     let (s, x0, y0) = recover_map(&svg, &wps);
     let lines = svg.lines(FIRST_RUN);
-    let segments: Vec<((f64, f64), (f64, f64))> = lines
-        .iter()
-        .flat_map(|l| l.windows(2).map(|w| (w[0], w[1])))
-        .collect();
-    let vertices: usize = lines.iter().map(|l| l.len()).sum();
+    let segments: Vec<((f64, f64), (f64, f64))> =
+        lines[0].windows(2).map(|w| (w[0], w[1])).collect();
+    // The run's curve is the first line of its colour (the legend's comes after).
+    let vertices = lines[0].len();
     let distance = |x: f64, y: f64| {
         let p = (x0 + s * x, y0 - s * y);
         segments
@@ -538,9 +736,8 @@ fn long_runs_are_thinned_but_drawn_faithfully() {
     // The switch poses are vertices of the curve (up to rounding and the recovered map).
     for sw in &out.switches {
         let p = (x0 + s * sw.pose.x, y0 - s * sw.pose.y);
-        let d = lines
+        let d = lines[0]
             .iter()
-            .flat_map(|l| l.iter())
             .map(|v| (v.0 - p.0).hypot(v.1 - p.1))
             .fold(f64::INFINITY, f64::min);
         assert!(
@@ -550,6 +747,62 @@ fn long_runs_are_thinned_but_drawn_faithfully() {
         );
     }
     assert!(vertices < out.samples.len() / 10);
+    // Drawn at UNITS_PER_PX units per pixel, with segments at most SIMPLIFY_MAX_LEN long (each
+    // end rounded by ≤ ROUNDING per coordinate).
+    assert_eq!(svg.scale, UNITS_PER_PX);
+    // The run's curve is the first line of its colour (the legend's comes after).
+    let longest = lines[0]
+        .windows(2)
+        .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+        .fold(0.0, f64::max);
+    assert!(
+        longest <= SIMPLIFY_MAX_LEN * svg.scale + 2.0 * ROUNDING * 2f64.sqrt(),
+        "a segment of {longest} units"
+    );
+}
+
+/// Checks proofs/plot.md §4: `path_svg` keeps `MAX_PATH_POINTS` / (number of runs), at least
+/// `MIN_POINTS_PER_RUN`, samples of each run (`downsample`'s): on runs whose kept samples zigzag,
+/// so that the simplification can drop none of them, each run's curve has exactly
+/// `downsample(samples, per_run)` vertices, for 1 run of 100 001 samples and 100 runs of 1 801.
+#[test]
+fn path_figure_keeps_the_downsampled_samples_of_each_run() {
+    // n − 1 a multiple of k, so that the last sample is a kept one (not a second vertex that
+    // rounds onto the one before it).
+    for (runs, n) in [(1usize, 100_001usize), (100, 1_801)] {
+        let per_run = (plot::MAX_PATH_POINTS / runs).max(plot::MIN_POINTS_PER_RUN);
+        let k = n.div_ceil(per_run);
+        // Across 1 m in x, up and down by 2 cm from one kept sample to the next.
+        let zigzag = Outcome {
+            samples: (0..n)
+                .map(|i| {
+                    let x = i as f64 / (n - 1) as f64;
+                    sample(i as f64, x, 0.02 * ((i / k) % 2) as f64, 1)
+                })
+                .collect(),
+            ..straight(0)
+        };
+        let kept = downsample(&zigzag.samples, per_run).len();
+        let all: Vec<Run> = (0..runs)
+            .map(|_| Run {
+                label: "z",
+                outcome: &zigzag,
+            })
+            .collect();
+        let svg = parse(&path_svg("", &[], &all).expect("figure"));
+        // With more than 8 runs all share the first colour.
+        let curves = svg.lines(FIRST_RUN);
+        let curves: Vec<_> = curves.iter().filter(|l| l.len() > 2).collect();
+        assert_eq!(curves.len(), runs, "one curve per run");
+        for c in curves {
+            assert_eq!(
+                c.len(),
+                kept,
+                "{runs} runs of {n}: {} vertices, {kept} kept",
+                c.len()
+            );
+        }
+    }
 }
 
 /// Checks proofs/plot.md §4 ◇: the Fig. 4 setting with 64 runs of 40 001 samples each gives a
@@ -580,27 +833,42 @@ fn many_long_runs_give_a_small_file() {
 
 proptest! {
     /// Checks proofs/plot.md §5: on any input — NaN, infinities, huge and tiny values, empty or
-    /// single-sample runs, no waypoints — both figures return an error or a complete SVG with
-    /// finite numbers, and never panic.
+    /// single-sample runs, no waypoints — both figures never panic, return an error exactly in
+    /// the cases §5 lists (nothing finite to draw, or a drawn value beyond `plot::LIMIT`), and
+    /// otherwise a complete SVG with finite numbers.
     #[test]
     fn degenerate_inputs_give_an_error_or_a_valid_svg(
         outcomes in proptest::collection::vec(plot_outcome(), 0..4),
         wps in plot_waypoints(),
     ) {
         let runs: Vec<Run> = outcomes.iter().map(|o| Run { label: "r", outcome: o }).collect();
-        if let Ok(svg) = path_svg("t", &wps, &runs) {
-            parse(&svg);
+        let beyond = |v: f64| v.is_finite() && v.abs() > plot::LIMIT;
+        // The path figure: the points with finite x and y, of the waypoints and the samples.
+        let points: Vec<(f64, f64)> = wps.iter().map(|p| (p.x, p.y))
+            .chain(outcomes.iter().flat_map(|o| o.samples.iter().map(|s| (s.pose.x, s.pose.y))))
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
+        let refused = points.is_empty() || points.iter().any(|p| beyond(p.0) || beyond(p.1));
+        match path_svg("t", &wps, &runs) {
+            Ok(svg) => { parse(&svg); prop_assert!(!refused, "drawn, though §5 says refused"); }
+            Err(e) => prop_assert!(refused, "refused: {}", e),
         }
+        // The commands figure: the samples with a finite time.
         for o in &outcomes {
-            if let Ok(svg) = commands_svg("t", o) {
-                parse(&svg);
+            let timed: Vec<&Sample> = o.samples.iter().filter(|s| s.t.is_finite()).collect();
+            let refused = timed.is_empty()
+                || timed.iter().any(|s| beyond(s.t) || beyond(s.command.v) || beyond(s.command.omega));
+            match commands_svg("t", o) {
+                Ok(svg) => { parse(&svg); prop_assert!(!refused, "drawn, though §5 says refused"); }
+                Err(e) => prop_assert!(refused, "refused: {}", e),
             }
         }
     }
 }
 
-/// Checks proofs/plot.md §5: nothing finite to draw is an error; a single sample, coinciding
-/// points, one waypoint alone and a value past `plot::LIMIT` each give what §5 says.
+/// Checks proofs/plot.md §5: nothing finite to draw is an error; a single sample is a dot,
+/// coinciding points get a 1 m window, one waypoint alone is drawn (with no arrow for a
+/// non-finite heading), and a value past `plot::LIMIT` in x, y, t, v or ω is an error.
 #[test]
 fn degenerate_cases_are_errors_or_figures() {
     let empty = Outcome {
@@ -661,23 +929,94 @@ fn degenerate_cases_are_errors_or_figures() {
         assert!(svg.has_text("x [m]"));
         parse(&commands_svg("", o).expect("commands"));
     }
-    let svg = parse(&path_svg("", &[Pose::new(1.0, 1.0, f64::NAN)], &[]).expect("waypoint only"));
-    assert!(svg.has_text("p1") && !svg.markers().is_empty());
-
-    let far = Outcome {
-        samples: vec![sample(0.0, 2.0 * plot::LIMIT, 0.0, 1)],
-        ..straight(0)
-    };
-    assert!(
-        path_svg(
+    // A single sample is a dot of the run's colour.
+    let svg = parse(
+        &path_svg(
             "",
             &[],
             &[Run {
-                label: "f",
-                outcome: &far
-            }]
+                label: "o",
+                outcome: &one,
+            }],
         )
-        .is_err()
+        .expect("figure"),
+    );
+    assert!(
+        svg.circles.iter().any(|c| c.3 == FIRST_RUN),
+        "no dot for the single sample"
+    );
+    // Coinciding points get a 1 m window: the axes (tick labels and their places) of samples all
+    // at (2, 3) are those of two samples 1 m apart in x and y centred there.
+    let diagonal = Outcome {
+        samples: vec![sample(0.0, 1.5, 2.5, 1), sample(1.0, 2.5, 3.5, 1)],
+        ..straight(0)
+    };
+    let ticks = |o: &Outcome| {
+        let svg = parse(
+            &path_svg(
+                "",
+                &[],
+                &[Run {
+                    label: "o",
+                    outcome: o,
+                }],
+            )
+            .expect("figure"),
+        );
+        svg.texts
+            .into_iter()
+            .filter(|t| t.0.parse::<f64>().is_ok())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(ticks(&same), ticks(&diagonal));
+    // Zero runs: the waypoints alone; a waypoint with a non-finite heading has no arrow (the one
+    // black polygon left is the legend's).
+    let svg = parse(&path_svg("", &[Pose::new(1.0, 1.0, f64::NAN)], &[]).expect("waypoint only"));
+    assert!(svg.has_text("p1") && !svg.markers().is_empty());
+    let arrows = |svg: &Svg| svg.polygons.iter().filter(|p| p.0 == WAYPOINT_FILL).count();
+    assert_eq!(arrows(&svg), 1);
+    let with_heading = parse(&path_svg("", &[Pose::new(1.0, 1.0, 0.3)], &[]).expect("waypoint"));
+    assert_eq!(arrows(&with_heading), 2);
+
+    // Beyond plot::LIMIT: x or y of a sample or a waypoint; t, v or ω of a command.
+    let far = 2.0 * plot::LIMIT;
+    for (x, y) in [(far, 0.0), (0.0, -far)] {
+        let out = Outcome {
+            samples: vec![sample(0.0, 0.0, 0.0, 1), sample(1.0, x, y, 1)],
+            ..straight(0)
+        };
+        let run = [Run {
+            label: "f",
+            outcome: &out,
+        }];
+        assert!(path_svg("", &[], &run).is_err());
+        assert!(path_svg("", &[Pose::new(x, y, 0.0)], &[]).is_err());
+    }
+    let mut s = sample(1.0, 0.0, 0.0, 1);
+    for change in [
+        &mut |s: &mut Sample| s.t = far,
+        &mut |s: &mut Sample| s.command.v = -far,
+        &mut |s: &mut Sample| s.command.omega = far,
+    ] as [&mut dyn FnMut(&mut Sample); 3]
+    {
+        let mut bad = s;
+        change(&mut bad);
+        let out = Outcome {
+            samples: vec![sample(0.0, 0.0, 0.0, 1), bad],
+            ..straight(0)
+        };
+        assert!(commands_svg("", &out).is_err(), "{bad:?}");
+    }
+    s.t = 2.0;
+    assert!(
+        commands_svg(
+            "",
+            &Outcome {
+                samples: vec![sample(0.0, 0.0, 0.0, 1), s],
+                ..straight(0)
+            }
+        )
+        .is_ok()
     );
 }
 
@@ -685,7 +1024,8 @@ fn degenerate_cases_are_errors_or_figures() {
 // §6 Switch lines.
 
 /// Checks proofs/plot.md §6: each switch and the arrival are vertical lines in both panels, at
-/// positions proportional to their times, labelled with the index switched to.
+/// positions proportional to their times, labelled with the index switched to above the upper
+/// panel at the line's x.
 #[test]
 fn switch_lines_sit_at_the_switch_times() {
     let mut out = straight(0);
@@ -734,8 +1074,102 @@ fn switch_lines_sit_at_the_switch_times() {
             "line at t = {t} drawn at {xt}"
         );
     }
-    for i in 2..=4 {
-        assert!(svg.has_text(&format!("p{i}")));
+    // Labels: p_i above the upper panel, at its line's x (both rounded once).
+    let top = svg.panels()[0].0;
+    for (i, l) in grey.iter().take(times.len()).enumerate() {
+        let label = format!("p{}", i + 2);
+        let (_, lx, ly) = svg
+            .texts
+            .iter()
+            .find(|t| t.0 == label)
+            .expect("a label per switch");
+        assert!(*ly < top, "{label} at y = {ly}, the panel starts at {top}");
+        assert!((lx - x(l)).abs() <= 2.0 * ROUNDING, "{label} at x = {lx}");
+    }
+}
+
+/// Checks proofs/plot.md §6: a switch within `SWITCH_LABEL_GAP` displayed pixels of the
+/// previous label gets its line but no label; and each signal keeps the extreme values of each
+/// of `COMMAND_BUCKETS` buckets: a one-sample spike at any place of a 100 000-sample run is drawn
+/// at its height.
+#[test]
+fn close_switches_share_a_label_and_peaks_survive() {
+    let mut out = straight(0);
+    // 10 s over the panel's width: 0.1 s is a few pixels, 2 s far more than the gap.
+    let times = [1.0, 1.1, 3.0, 3.0 + 5e-3, 6.0];
+    out.samples = (0..=1000)
+        .map(|i| {
+            let t = i as f64 * 0.01;
+            sample(t, t, 0.0, 1 + times.iter().filter(|&&s| s <= t).count())
+        })
+        .collect();
+    out.switches = times
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| SwitchRecord {
+            t,
+            to_index: i + 2,
+            v_before: 0.0,
+            v_after: 0.0,
+            pose: Pose::default(),
+        })
+        .collect();
+    let svg = parse(&commands_svg("", &out).expect("figure"));
+    let vertical = |l: &&Vec<(f64, f64)>| l.len() == 2 && l[0].0 == l[1].0;
+    let grey: Vec<_> = svg
+        .lines(SWITCH_GREY)
+        .into_iter()
+        .filter(vertical)
+        .collect();
+    assert_eq!(grey.len(), 2 * times.len(), "every switch has its lines");
+    // Rule: a label is drawn unless within the gap of the previous label drawn.
+    let mut last: Option<f64> = None;
+    for (i, l) in grey.iter().take(times.len()).enumerate() {
+        let label = format!("p{}", i + 2);
+        let x = l[0].0;
+        let expected = last.is_none_or(|p| x - p >= SWITCH_LABEL_GAP * svg.scale);
+        assert_eq!(svg.has_text(&label), expected, "{label} at x = {x}");
+        if expected {
+            last = Some(x);
+        }
+    }
+    assert!(svg.has_text("p2") && !svg.has_text("p3") && !svg.has_text("p5"));
+
+    // Peaks: v = 0 but one sample at 1 (and ω = 0 but one at −1), anywhere in the run.
+    let n = 100_000;
+    let height = |j: usize| {
+        let mut run = straight(0);
+        run.samples = (0..n)
+            .map(|i| {
+                let mut s = sample(i as f64 * 1e-3, 0.0, 0.0, 1);
+                s.command = Command {
+                    v: if i == j { 1.0 } else { 0.0 },
+                    omega: if i == j { -1.0 } else { 0.0 },
+                };
+                s
+            })
+            .collect();
+        let svg = parse(&commands_svg("", &run).expect("figure"));
+        let extreme = |stroke: &str, top: bool| {
+            let ys = svg.lines(stroke)[0].iter().map(|p| p.1);
+            if top {
+                ys.fold(f64::INFINITY, f64::min)
+            } else {
+                ys.fold(f64::NEG_INFINITY, f64::max)
+            }
+        };
+        let (v_base, w_base) = (extreme(FIRST_RUN, false), extreme(SECOND_RUN, true));
+        (
+            v_base - extreme(FIRST_RUN, true),
+            extreme(SECOND_RUN, false) - w_base,
+        )
+    };
+    // The spike on a sample that `downsample` keeps (0) against spikes it does not keep.
+    let kept = height(0);
+    assert!(kept.0 > 100.0 && kept.1 > 100.0, "{kept:?}");
+    let k = n.div_ceil(plot::COMMAND_BUCKETS);
+    for j in [1, 12_345, 54_321, 99_998, 3 * k + 1] {
+        assert_eq!(height(j), kept, "the spike at sample {j}");
     }
 }
 
