@@ -10,9 +10,9 @@ use common::strategies::*;
 use core::f64::consts::PI;
 use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
-use sordalen::path::Profile;
+use sordalen::path::{Leg, Profile};
 use sordalen::scenario::Scenario;
-use sordalen::sequencer::{Config, Phase, ProfileFrom, TerminalLaw, cruise_factor};
+use sordalen::sequencer::{Config, Phase, ProfileFrom, SpeedScale, TerminalLaw, cruise_factor};
 use sordalen::sim::{Mode, Settings, run_path};
 use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, circle, error_frame};
 
@@ -185,8 +185,9 @@ const PATH_SCENARIOS: [&str; 3] = ["corridor.toml", "cusp.toml", "stand_still.to
 /// in continuous time, the default rules arrive, never stall, never jump v by more than
 /// [`JUMP_REQUIRED`] = 1e-3 m/s between samples across a switch or a phase change (◇ the
 /// requirement), and command exactly zero after arrival; in continuous time
-/// |v(t⁺) − v(t⁻)| ≤ [`SWITCH_ROUNDING`]·(|v(t⁻)| + |v(t⁺)|) at every switch, except into a
-/// stand-still, where it is at most `stop_speed`.
+/// |v(t⁺) − v(t⁻)| ≤ [`SWITCH_ROUNDING`]·(|v(t⁻)| + |v(t⁺)|) at every switch, except off a
+/// stop left at rest (into its stand-still or onto the reversed leg), where it is at most
+/// `stop_speed`.
 #[test]
 fn shipped_paths_are_robot_ready() {
     for name in PATH_SCENARIOS {
@@ -208,8 +209,7 @@ fn shipped_paths_are_robot_ready() {
         let stop_speed = scenario.config().stop_speed;
         for s in &out.switches {
             let jump = (s.v_after - s.v_before).abs();
-            let into_stand_still = path.leg(s.to_index).is_some_and(|leg| leg.dwell > 0.0);
-            let allowed = if into_stand_still {
+            let allowed = if leaves_a_stop_at_rest(&path, s.to_index) {
                 stop_speed
             } else {
                 SWITCH_ROUNDING * (s.v_before.abs() + s.v_after.abs())
@@ -222,8 +222,8 @@ fn shipped_paths_are_robot_ready() {
     }
 }
 
-/// |v(t⁺) − v(t⁻)| at a continuous-time switch, relative to |v(t⁻)| + |v(t⁺)|, except into a
-/// stand-still (there at most `stop_speed`): the new profile starts at the speed commanded at
+/// |v(t⁺) − v(t⁻)| at a continuous-time switch, relative to |v(t⁻)| + |v(t⁺)|, except off a
+/// stop left at rest (there at most `stop_speed`): the new profile starts at the speed commanded at
 /// the switch, `cubic(v_s, ·, 0)` = v_s exactly, and a blend or bump returns v_law(0⁺) + (v_s −
 /// v_law(0⁺)) (proofs/profiles.md §1, §2), a few roundings; 8ε covers them.
 const SWITCH_ROUNDING: f64 = 8.0 * EPSILON;
@@ -251,8 +251,9 @@ fn generated_paths_are_robot_ready() {
 // §1 The cubic from the switch.
 
 /// Checks proofs/profiles.md §1: at every switch onto a moving leg the live profile starts at
-/// the speed commanded just before it and its cubics cover the arc length measured there, so
-/// that the command at the switch sample equals the one before it (to rounding).
+/// the speed commanded just before it (at 0 off a stop left at rest, §3) and its cubics cover the
+/// arc length measured there, so that the command at the switch sample equals the one before it
+/// (to rounding).
 #[test]
 fn cubic_starts_at_the_switch_speed_and_covers_the_measured_arc() {
     runner(TRAJECTORY_CASES)
@@ -276,9 +277,15 @@ fn cubic_starts_at_the_switch_speed_and_covers_the_measured_arc() {
                     ) = (leg.profile, leg.dwell)
                     {
                         let a = circle::eval(&error_frame(&q, &leg.target)).a;
-                        prop_assert_eq!(leg.v_prev, v_last, "the cubic starts at v(t⁻)");
+                        // Off a stop left at rest the leg starts from rest (§3).
+                        let v_s = if leaves_a_stop_at_rest(&path, step.index) {
+                            0.0
+                        } else {
+                            v_last
+                        };
+                        prop_assert_eq!(leg.v_prev, v_s, "the cubic starts at v(t⁻)");
                         // The distance the two cubics cover: each its duration times its mean.
-                        let covered = tau_a * (v_last + v_mid) / 2.0
+                        let covered = tau_a * (v_s + v_mid) / 2.0
                             + (tau_f - tau_a) * (v_mid + leg.v_next) / 2.0;
                         prop_assert!(
                             0.0 <= tau_a && tau_a < tau_f,
@@ -288,7 +295,7 @@ fn cubic_starts_at_the_switch_speed_and_covers_the_measured_arc() {
                             (covered + a).abs() <= 16.0 * f64::EPSILON * a.abs(),
                             "covers {covered}, measured a = {a}"
                         );
-                        prop_assert!((step.command.v - v_last).abs() <= 4.0 * f64::EPSILON);
+                        prop_assert!((step.command.v - v_s).abs() <= 4.0 * f64::EPSILON);
                     }
                 }
                 if step.phase == Phase::Arrived {
@@ -885,16 +892,135 @@ fn an_away_speed_at_a_switch_moves_the_cart_at_most_its_arc_further_away() {
     assert!(seq.arrived(), "and it arrives");
 }
 
-/// Checks proofs/profiles.md §1 (Not claimed N1): "the mean speed is at least max(|v_s|, |v_{i−1}|, |v_i|)/2 on each
-/// piece, so no leg crawls" fails when the switch speed v_s opposes the motion of the leg. The
-/// case (proofs/path-following.md N4): the line from p_1 = 0 to p_2 = (2.697, 0, 0) at 0.1 m/s,
-/// ε = 5 cm, γ = 1, k = 0.78, from (0.027, 0.287) heading −1.92 rad, at 1 kHz. The Start phase
-/// switches 5 cm ahead of p_1 backing at v_s = −0.048 m/s; the profile is the single cubic from
-/// v_s to v_2 = 0.1 m/s over τ_f = 2|a_s|/|v_s + v_2| = 101 s, whose mean speed (v_s + v_2)/2 =
-/// 0.026 m/s is about half of max/2 = 0.05 m/s, and which backs the cart more than 1 m behind
-/// p_1 before it turns forward.
+// ---------------------------------------------------------------------------------------------
+// §1 (d) A switch speed against the motion.
+
+/// A line path p_1 = 0 → p_2 = (`l2`, 0) → p_3 = (`l2` + `l3`, 0), every heading 0, at the
+/// speeds `v1`, `v2`, ε = 1 cm.
+fn line_of_three(l2: f64, l3: f64, v1: f64, v2: f64, gains: Gains<f64>) -> PathData {
+    let waypoints = vec![
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), v1, 0.01),
+        Waypoint::new(Pose::new(l2, 0.0, 0.0), v2, 0.01),
+    ];
+    (waypoints, Pose::new(l2 + l3, 0.0, 0.0), gains)
+}
+
+/// What the leg after a switch against the motion did in a user's loop ([`against_the_motion`]).
+#[derive(Debug)]
+struct TurnRound {
+    v_s: f64,
+    a_s: f64,
+    v_m: f64,
+    v_i: f64,
+    tau_a: f64,
+    tau_f: f64,
+    /// The distance driven against the leg's direction on the leg [m].
+    backed: f64,
+    /// The time from the switch to the next switch [s], if any.
+    leg_time: Option<f64>,
+    arrived: bool,
+}
+
+/// Switches the sequencer of `path` onto leg 2 at time `t0` with the cart at `q`, after one step
+/// at `q_before` that commands the speed the leg starts from, then runs a user's loop at [`H`]
+/// until arrival or `t0` + [`T_MAX`].
+fn against_the_motion(
+    path: Path<'_, f64>,
+    config: Config<f64>,
+    t0: f64,
+    q_before: Pose<f64>,
+    q: Pose<f64>,
+) -> TurnRound {
+    let mut seq = Sequencer::new(path, config).expect("valid");
+    let v_s = seq.step(t0, &q_before).command.v;
+    seq.advance_index(t0, &q);
+    let leg = *seq.leg().expect("leg 2");
+    let Profile::Cubics {
+        v_mid: v_m,
+        tau_a,
+        tau_f,
+    } = leg.profile
+    else {
+        panic!("two cubics from the switch: {:?}", leg.profile)
+    };
+    let a_s = circle::eval(&error_frame(&q, &path.pose(2).expect("p_2"))).a;
+    let (mut q, mut backed, mut leg_time) = (q, 0.0, None);
+    for k in 0.. {
+        let t = t0 + f64::from(k) * H;
+        if seq.arrived() || t > t0 + T_MAX {
+            break;
+        }
+        let step = seq.step(t, &q);
+        if step.index == 2 {
+            backed += (-leg.direction * step.command.v).max(0.0) * H;
+        } else if leg_time.is_none() {
+            leg_time = Some(t - t0);
+        }
+        q = q.advance(step.command, H);
+    }
+    TurnRound {
+        v_s,
+        a_s,
+        v_m,
+        v_i: leg.v_next,
+        tau_a,
+        tau_f,
+        backed,
+        leg_time,
+        arrived: seq.arrived(),
+    }
+}
+
+/// Relative rounding of the times and distances of §1 (d), which are formed from a few sums and
+/// quotients.
+const TURN_ROUND_ROUNDING: f64 = 1e-12;
+
+/// What a run violated of §1 (d), if anything: τ_a ≤ 1/λ, the distance driven against the motion
+/// at most |v_s|·(τ_a/2 + h) (the integral |v_s|·τ_a/2 of the proof plus one sample of the sampled
+/// sum), τ_f ≤ 1/λ + 2|a_s|/(|v_m| + |v_i|), the second piece's mean (|v_m| + |v_i|)/2 at least
+/// max(|v_s|, |v_{i−1}|, |v_i|)/2, and on the nominal line the next switch by τ_f + h.
+fn turn_round_holds(r: &TurnRound, lambda: f64, v_prev: f64, on_line: bool) -> Result<(), String> {
+    let tol = 1.0 + TURN_ROUND_ROUNDING;
+    let back_bound = r.v_s.abs() * (r.tau_a / 2.0 + H);
+    let tau_f_bound = 1.0 / lambda + 2.0 * r.a_s.abs() / (r.v_m.abs() + r.v_i.abs());
+    let top = r.v_s.abs().max(v_prev.abs()).max(r.v_i.abs());
+    let checks = [
+        (r.tau_a <= tol / lambda, "τ_a ≤ 1/λ"),
+        (
+            r.backed <= back_bound * tol,
+            "backs at most |v_s|(τ_a/2 + h)",
+        ),
+        (
+            r.tau_f <= tau_f_bound * tol,
+            "τ_f ≤ 1/λ + 2|a_s|/(|v_m| + |v_i|)",
+        ),
+        (
+            r.v_m.abs() + r.v_i.abs() >= top,
+            "second piece's mean ≥ max/2",
+        ),
+        (
+            !on_line || r.leg_time.is_some_and(|t| t <= r.tau_f + H),
+            "the next switch by τ_f + h",
+        ),
+        (r.arrived, "arrives"),
+    ];
+    match checks.iter().find(|(ok, _)| !ok) {
+        Some((_, what)) => Err(format!("{what}: {r:?} (λ = {lambda})")),
+        None => Ok(()),
+    }
+}
+
+/// Checks proofs/profiles.md §1 (d): a switch with a speed against the leg's motion, slower than
+/// the faster v_m of v_{i−1} and v_i, gets the first cubic from v_s to v_m over
+/// τ_a = min(1/λ, |a_s|/(|v_m| + |v_s|)) ≤ 1/λ and the second from v_m to v_i: the cart backs at
+/// most |v_s|·τ_a/2, τ_f ≤ 1/λ + 2|a_s|/(|v_m| + |v_i|), and the second piece's mean speed is at
+/// least max(|v_s|, |v_{i−1}|, |v_i|)/2. The case (formerly N1; proofs/path-following.md N4): the
+/// line from p_1 = 0 to p_2 = (2.697, 0, 0) at 0.1 m/s, ε = 5 cm, γ = 1, k = 0.78, from
+/// (0.027, 0.287) heading −1.92 rad, at 1 kHz. The Start phase switches 5 cm ahead of p_1 backing
+/// at v_s = −0.048 m/s; the single cubic of the earlier rule ran over 101 s and backed the cart
+/// more than 1 m behind p_1; now τ_f is within 1/λ of the printed rule's 27 s.
 #[test]
-fn a_switch_speed_against_the_motion_makes_the_cubic_crawl() {
+fn a_switch_speed_against_the_motion_turns_round_within_one_over_lambda() {
     let waypoints = [
         Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.1, 0.05000000000000001),
         Waypoint::new(
@@ -911,34 +1037,388 @@ fn a_switch_speed_against_the_motion_makes_the_cubic_crawl() {
         0.2868475322430303,
         -1.9191293215521232,
     );
-    let seq = Sequencer::new(path, Config::default()).expect("valid");
-    let samples = user_loop(seq, q0, H, T_MAX);
+    let config = Config::default();
+    let samples = user_loop(Sequencer::new(path, config).expect("valid"), q0, H, T_MAX);
     let switch = samples
         .iter()
         .position(|s| s.index == 2)
         .expect("the switch onto leg 2");
-    let v_s = samples[switch - 1].v;
-    assert!(v_s < 0.0, "v_s = {v_s}");
-    let mut seq = Sequencer::new(path, Config::default()).expect("valid");
-    let mut q = q0;
-    for s in &samples[..=switch] {
-        let step = seq.step(s.t, &q);
+    let (before, at) = (samples[switch - 1], samples[switch]);
+    let r = against_the_motion(path, config, before.t, before.pose, at.pose);
+    assert!(r.v_s < 0.0 && r.v_s == before.v, "v_s = {}", r.v_s);
+    println!("{r:?}");
+    turn_round_holds(&r, config.lambda_start, 0.1, false).unwrap();
+    let printed = 2.696976247188892 / 0.1;
+    assert!(r.tau_f <= printed + 1.0 / config.lambda_start, "{r:?}");
+    assert!(r.backed < 0.05, "backed {} m", r.backed);
+}
+
+/// Checks proofs/profiles.md §1 (d) on generated cases: lines p_1 → p_2 → p_3 with v_1, v_2 in
+/// [0.1, 1] m/s, γ in [0.5, 4], λ in [0.25, 4]; the cart ahead of p_1 by d, where the Start law
+/// backs at v_s = −γ d f (|v_s| up to 0.95 max(v_1, v_2)), switched onto leg 2 within 5 mm of p_1
+/// on the line, in a user's loop at 1 kHz: every quantity of [`turn_round_holds`], with the next
+/// switch by τ_f + h (the cart is on the line, b1 ≡ 1).
+#[test]
+fn switch_speeds_against_the_motion_turn_round_within_one_over_lambda() {
+    let case = (
+        0.5..=3.0f64,
+        0.5..=3.0f64,
+        0.1..=1.0f64,
+        0.1..=1.0f64,
+        0.5..=4.0f64,
+        0.25..=4.0f64,
+        0.05..=0.95f64,
+        -0.005..=0.005f64,
+    );
+    runner(TRAJECTORY_CASES)
+        .run(&case, |(l2, l3, v1, v2, gamma, lambda, u, x0)| {
+            let gains = Gains::new(gamma, 2.0).expect("valid gains");
+            let l3 = l3.max(v2 / (TERMINAL_SPEED_RATIO * gamma));
+            let (waypoints, goal, gains) = line_of_three(l2, l3, v1, v2, gains);
+            let path = Path::new(&waypoints, goal, &gains).expect("a valid line");
+            let config = Config {
+                lambda_start: lambda,
+                ..Config::default()
+            };
+            let d = u * v1.max(v2) / gamma;
+            let t0 = 40.0 / lambda;
+            let q_before = Pose::new(d, 0.0, 0.0);
+            let r = against_the_motion(path, config, t0, q_before, Pose::new(x0, 0.0, 0.0));
+            prop_assert!(r.v_s < 0.0, "{r:?}");
+            turn_round_holds(&r, lambda, v1, true).map_err(TestCaseError::fail)
+        })
+        .unwrap();
+}
+
+// ---------------------------------------------------------------------------------------------
+// §3 Leaving a stop from rest; §10 the speed scale.
+
+/// The requirement on |Δv| between consecutive 1 ms samples in the first 0.1 s of motion after a
+/// stop left at rest [m/s] (◇: the issue's target, measured).
+const DEPARTURE_STEP_REQUIRED: f64 = 1e-3;
+
+/// The time after leaving a stop over which [`DEPARTURE_STEP_REQUIRED`] is asserted [s].
+const DEPARTURE_TIME: f64 = 0.1;
+
+/// Relative rounding of the speed scale: |v| = V exactly where it binds, and the final approach's
+/// and the feedback laws' products are each within a few ulps.
+const SCALE_ROUNDING: f64 = 4.0 * EPSILON;
+
+/// The absolute rounding of the ramp from rest f = 1 − (1 + λτ)e^{−λτ}, formed as a difference
+/// from 1: a few ε, against f ≤ (λτ)²/2 far below ε at the first sample of motion when τ' is
+/// itself a rounding (the speed at that sample is within `RAMP_ROUNDING`·γ·B·|a| of 0).
+const RAMP_ROUNDING: f64 = 4.0 * EPSILON;
+
+/// One sample of a user's loop with what the departure rule needs.
+#[derive(Debug, Clone, Copy)]
+struct LegSample {
+    t: f64,
+    v: f64,
+    a: f64,
+    index: usize,
+    leg: Option<Leg<f64>>,
+}
+
+/// A user's loop as [`user_loop`], recording the live leg and a at every sample.
+fn leg_loop(mut seq: Sequencer<'_, f64>, start: Pose<f64>, t_max: f64) -> (Vec<LegSample>, bool) {
+    let mut q = start;
+    let mut out = Vec::new();
+    for k in 0.. {
+        let t = f64::from(k) * H;
+        if t > t_max || seq.arrived() {
+            break;
+        }
+        let step = seq.step(t, &q);
+        out.push(LegSample {
+            t,
+            v: step.command.v,
+            a: step.a,
+            index: step.index,
+            leg: seq.leg().copied(),
+        });
         q = q.advance(step.command, H);
     }
-    let leg = *seq.leg().expect("leg 2");
-    let Profile::Cubics { tau_f, v_mid, .. } = leg.profile else {
-        panic!("a cubic from the switch: {:?}", leg.profile)
+    (out, seq.arrived())
+}
+
+/// Whether the switch onto leg `to` leaves a stop left at rest (proofs/profiles.md §3): v_{to−1}
+/// = 0 and leg `to` starts with a stand-still or reverses.
+fn leaves_a_stop_at_rest(path: &Path<'_, f64>, to: usize) -> bool {
+    let (Some(w), Some(next)) = (path.waypoints().get(to - 2), path.leg(to)) else {
+        return false;
     };
-    let v_2 = leg.v_next;
-    let mean = (v_s + v_2) / 2.0;
-    let top = v_s.abs().max(v_mid.abs()).max(v_2.abs());
-    assert!(mean < 0.6 * top / 2.0, "mean {mean}, max/2 = {}", top / 2.0);
-    assert!(tau_f > 100.0, "τ_f = {tau_f}");
-    let behind = samples
+    let reverses = to >= 3
+        && path
+            .leg(to - 1)
+            .is_some_and(|l| l.direction != next.direction);
+    w.v == 0.0 && (next.dwell > 0.0 || reverses)
+}
+
+/// What a run violated of §3's departure from rest, if anything, and the largest |Δv| between
+/// samples in the first [`DEPARTURE_TIME`] of motion after such a stop: at the switch sample the
+/// command is exactly 0 and the jump into it at most `stop_speed`; at the first sample of motion,
+/// τ' ∈ [0, h) after the leg starts moving, |v| ≤ K·τ'² (v̇(0⁺) = 0; plus [`RAMP_ROUNDING`]·γ·B·|a|
+/// on a law from rest), with K = min(γ·B·|a|·λ²/2,
+/// 3·V·λ²) for a feedback law from rest (f ≤ (λτ)²/2, and §10's ramp V·h(λτ) ≤ 3V(λτ)²; the
+/// first alone where the path has no speed scale) and K = 3|v_m|/τ_1² for a cubic from rest to
+/// v_m over τ_1;
+/// ◇ |Δv| ≤ [`DEPARTURE_STEP_REQUIRED`] in the first [`DEPARTURE_TIME`].
+fn departs_from_rest(
+    path: &Path<'_, f64>,
+    config: &Config<f64>,
+    samples: &[LegSample],
+) -> Result<f64, String> {
+    let b = (1.0 + PI * PI / 4.0).sqrt();
+    let (gamma, lambda) = (path.gains().gamma(), config.lambda_start);
+    let scale = path
+        .waypoints()
         .iter()
-        .filter(|s| s.index == 2)
-        .map(|s| -s.pose.x)
-        .fold(f64::NEG_INFINITY, f64::max);
-    assert!(behind > 1.0, "the cart backed {behind} m behind p_1");
-    assert!(samples.iter().any(|s| s.phase == Phase::Arrived));
+        .map(|w| w.v.abs())
+        .fold(0.0, f64::max);
+    let has_scale = scale > 0.0;
+    let mut worst: f64 = 0.0;
+    for (j, w) in samples.windows(2).enumerate() {
+        let (before, at) = (w[0], w[1]);
+        if at.index == before.index || !leaves_a_stop_at_rest(path, at.index) {
+            continue;
+        }
+        let fail = |what: &str| Err(format!("{what} at t = {}: {before:?} → {at:?}", at.t));
+        if at.v != 0.0 || before.v.abs() > config.stop_speed {
+            return fail("not left from rest");
+        }
+        let leg = at.leg.expect("a leg after a switch");
+        let Some(first) = samples[j + 1..]
+            .iter()
+            .find(|s| s.t - at.t >= leg.dwell && s.index == at.index)
+        else {
+            continue;
+        };
+        let tau = first.t - at.t - leg.dwell;
+        let k = match leg.profile {
+            Profile::Cubics { v_mid, tau_a, .. } if tau_a > 0.0 => {
+                3.0 * v_mid.abs() / tau_a.powi(2)
+            }
+            Profile::Cubics { tau_f, .. } => 3.0 * leg.v_next.abs() / tau_f.powi(2),
+            _ => {
+                let law = gamma * b * first.a.abs() * lambda * lambda / 2.0;
+                if has_scale {
+                    law.min(3.0 * scale * lambda * lambda)
+                } else {
+                    law
+                }
+            }
+        };
+        let rounding = match leg.profile {
+            Profile::Cubics { .. } => 0.0,
+            _ => RAMP_ROUNDING * gamma * b * first.a.abs(),
+        };
+        if first.v.abs() > k * tau * tau * (1.0 + SCALE_ROUNDING) + rounding {
+            return fail(&format!(
+                "|v({tau})| = {} above K τ'² = {}",
+                first.v,
+                k * tau * tau
+            ));
+        }
+        let moving = samples[j + 1..]
+            .iter()
+            .filter(|s| s.index == at.index && s.t - at.t >= leg.dwell)
+            .take_while(|s| s.t - first.t <= DEPARTURE_TIME)
+            .collect::<Vec<_>>();
+        for m in moving.windows(2) {
+            if has_scale {
+                worst = worst.max((m[1].v - m[0].v).abs());
+            }
+        }
+        if has_scale && worst > DEPARTURE_STEP_REQUIRED {
+            return fail(&format!("|Δv| = {worst} in the first {DEPARTURE_TIME} s"));
+        }
+    }
+    Ok(worst)
+}
+
+/// The example of the leg after a stop: γ = k = 2, the leg into the stop p_5 =
+/// (2.2325, −3.0596, −0.7606) at 0.631 m/s (from 1 m before it on its heading), the cusp, and the
+/// terminal leg back to p_6 = (0.8233, −3.3529, 1.1709).
+fn stop_then_terminal() -> (Vec<Waypoint<f64>>, Pose<f64>, Gains<f64>) {
+    let p5: Pose<f64> = Pose::new(2.2325296456653696, -3.0596456410820547, -0.7605798016728422);
+    let p4 = Pose::new(p5.x - p5.theta.cos(), p5.y - p5.theta.sin(), p5.theta);
+    let goal = Pose::new(0.8233084694510893, -3.3528526859973367, 1.1708527284939318);
+    let waypoints = vec![
+        Waypoint::new(p4, 0.631, 0.005),
+        Waypoint::new(p5, 0.0, 0.005),
+    ];
+    (waypoints, goal, Gains::new(2.0, 2.0).expect("valid gains"))
+}
+
+/// Checks proofs/profiles.md §3 and §10 on the example of the leg after a stop (the stop p_5, the
+/// cusp, the terminal leg to p_6, γ = k = 2, the fastest waypoint speed 0.631 m/s), in a user's
+/// loop at 1 kHz: the terminal leg leaves the stop from rest (the command 0 at the switch, a jump
+/// of at most `stop_speed`, |v| ≤ K·τ'² at the first sample), ◇ |Δv| ≤ [`DEPARTURE_STEP_REQUIRED`]
+/// per sample in its first [`DEPARTURE_TIME`] (it was 3.3e-3 m/s from the first sample), and no
+/// sample commands |v| above the speed scale V = 0.631 m/s (it reached 1.02 m/s), yet it arrives.
+/// With [`SpeedScale::Off`] the terminal law again exceeds V.
+#[test]
+fn the_leg_after_a_stop_starts_from_rest_within_the_speed_scale() {
+    let (waypoints, goal, gains) = stop_then_terminal();
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let config = Config::default();
+    let seq = Sequencer::new(path, config).expect("valid");
+    assert_eq!(seq.speed_scale(), Some(0.631));
+    let (samples, arrived) = leg_loop(seq, waypoints[0].pose, T_MAX);
+    assert!(arrived, "arrives");
+    assert!(
+        samples.iter().any(|s| s.index == 3),
+        "reaches the terminal leg"
+    );
+    let worst = departs_from_rest(&path, &config, &samples).unwrap();
+    let top = samples.iter().map(|s| s.v.abs()).fold(0.0, f64::max);
+    assert!(top <= 0.631 * (1.0 + SCALE_ROUNDING), "max |v| = {top}");
+    println!("max |Δv| leaving the stop {worst:e} m/s, max |v| {top} m/s");
+    let off = Sequencer::new(path, config)
+        .and_then(|s| s.with_speed_scale(SpeedScale::Off))
+        .expect("valid");
+    let (samples, _) = leg_loop(off, waypoints[0].pose, T_MAX);
+    let top_off = samples.iter().map(|s| s.v.abs()).fold(0.0, f64::max);
+    assert!(top_off > 0.631, "without the scale max |v| = {top_off}");
+}
+
+/// Generated paths whose last waypoint before the goal is a stop (a cusp or a stand-still, then
+/// the terminal leg), from starts at and within 5 cm and 0.3 rad of p_1.
+fn stop_before_goal() -> impl Strategy<Value = (PathData, Pose<f64>)> {
+    path_and_start().prop_filter("a stop before the goal", |((w, ..), _)| {
+        w.last().is_some_and(|w| w.v == 0.0)
+    })
+}
+
+/// Checks proofs/profiles.md §3: on generated paths with stops, cusps and stand-stills (half of
+/// them with a stop just before the goal), from starts at and near p_1, in a user's loop at
+/// 1 kHz, every stop left at rest is left from rest ([`departs_from_rest`]: the command 0 at the
+/// switch, a jump of at most `stop_speed`, |v| ≤ K·τ'² at the first sample of motion, ◇ |Δv| ≤
+/// [`DEPARTURE_STEP_REQUIRED`] per sample over the first [`DEPARTURE_TIME`]). Prints the largest
+/// |Δv| measured.
+#[test]
+fn stops_are_left_from_rest() {
+    let worst = std::cell::Cell::new(0.0_f64);
+    let cases = prop_oneof![path_and_start(), stop_before_goal()];
+    runner(TRAJECTORY_CASES)
+        .run(&cases, |((waypoints, goal, gains), start)| {
+            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let config = Config::default();
+            let seq = Sequencer::new(path, config).expect("valid");
+            let (samples, arrived) = leg_loop(seq, start, T_MAX);
+            prop_assert!(arrived, "no arrival");
+            let w = departs_from_rest(&path, &config, &samples).map_err(TestCaseError::fail)?;
+            worst.set(worst.get().max(w));
+            Ok(())
+        })
+        .unwrap();
+    let worst = worst.get();
+    println!("largest |Δv| in the first {DEPARTURE_TIME} s after a stop: {worst:e} m/s");
+}
+
+/// A start anywhere within 1 m of p_1 with any heading: off the path.
+fn off_path_start() -> impl Strategy<Value = (PathData, Pose<f64>)> {
+    (valid_path(), 0.0..=1.0f64, -PI..=PI, -PI..=PI).prop_map(|(data, r, dir, th)| {
+        let p1 = data.0[0].pose;
+        let start = Pose::new(p1.x + r * dir.cos(), p1.y + r * dir.sin(), th);
+        (data, start)
+    })
+}
+
+/// Checks proofs/profiles.md §10: under the default rules no sample of a user's loop at 1 kHz
+/// commands |v| above the speed scale V = max |v_i| (to [`SCALE_ROUNDING`]), on generated paths
+/// with stops, cusps and stand-stills, from starts at and near p_1, off the path (within 1 m, any
+/// heading) and with a stop just before the goal; and every run arrives.
+#[test]
+fn no_leg_commands_more_than_the_speed_scale() {
+    let cases = prop_oneof![path_and_start(), off_path_start(), stop_before_goal()];
+    runner(TRAJECTORY_CASES)
+        .run(&cases, |((waypoints, goal, gains), start)| {
+            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let seq = Sequencer::new(path, Config::default()).expect("valid");
+            let scale = waypoints.iter().map(|w| w.v.abs()).fold(0.0, f64::max);
+            prop_assert_eq!(seq.speed_scale(), (scale > 0.0).then_some(scale));
+            let (samples, arrived) = leg_loop(seq, start, T_MAX);
+            prop_assert!(arrived, "no arrival");
+            if scale > 0.0 {
+                for s in &samples {
+                    prop_assert!(
+                        s.v.abs() <= scale * (1.0 + SCALE_ROUNDING),
+                        "|v| = {} above V = {scale} at {s:?}",
+                        s.v
+                    );
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
+/// Checks proofs/profiles.md §3: the fresh draw that a departure at the law's own rate failed
+/// (1.04e-3 m/s per sample at 0.1 s before the ramp of §10): the line p_1 = 0 at 0.1 m/s into the
+/// stop p_2 = (0.5, 0, 0), the cusp, and the terminal leg 2.97 m back, γ = 3.89, k = 0.5, from
+/// p_1, at 1 kHz: the terminal leg is left from rest ([`departs_from_rest`], with
+/// [`DEPARTURE_STEP_REQUIRED`] over [`DEPARTURE_TIME`]) and the run arrives.
+#[test]
+fn a_long_terminal_leg_after_a_stop_at_a_high_gain_is_left_from_rest() {
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.1, 0.010000000000000004),
+        Waypoint::new(Pose::new(0.5, 0.0, 0.0), 0.0, 0.010000000000000004),
+    ];
+    let gains = Gains::new(3.89451225404052, 0.5).expect("valid gains");
+    let goal = Pose::new(-2.4665033406607733, 0.0, 0.0);
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let config = Config::default();
+    let seq = Sequencer::new(path, config).expect("valid");
+    let (samples, arrived) = leg_loop(seq, Pose::new(0.0, 0.0, 0.0), T_MAX);
+    assert!(arrived, "arrives");
+    let worst = departs_from_rest(&path, &config, &samples).unwrap();
+    assert!(worst > 0.0, "the terminal leg was left from the stop");
+}
+
+/// Checks proofs/profiles.md §3: the exception to its ◇ departure requirement, a path whose
+/// every speed is 0 (no speed scale): rest-to-rest legs along a line, p_1 = 0, p_2 = (0.5, 0, 0)
+/// and p_3 = (3.466, 0, 0) with stand-stills of 0.1 s, γ = k = 0.5 (a fresh draw of
+/// [`stops_are_left_from_rest`] before the exception was stated), and the same path at γ = 3.8:
+/// the departure is left from rest (command 0, |v| ≤ K·τ'² at the first sample), and at γ = 3.8
+/// the law from rest changes v by more than [`DEPARTURE_STEP_REQUIRED`] per sample within
+/// [`DEPARTURE_TIME`] on the 2.97 m leg.
+#[test]
+fn without_a_speed_scale_a_long_leg_from_rest_departs_at_the_law_s_rate() {
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.010000000000000004).with_dwell(0.1),
+        Waypoint::new(Pose::new(0.5, 0.0, 0.0), 0.0, 0.010000000000000004).with_dwell(0.1),
+        Waypoint::new(
+            Pose::new(3.4658532335247, 0.0, 0.0),
+            0.0,
+            0.010000000000000004,
+        ),
+    ];
+    let goal = Pose::new(3.9658532335247, 0.0, 0.0);
+    let config = Config::default();
+    let mut fastest: f64 = 0.0;
+    for gamma in [0.5, 3.8] {
+        let gains = Gains::new(gamma, 0.5).expect("valid gains");
+        let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+        let seq = Sequencer::new(path, config).expect("valid");
+        assert_eq!(seq.speed_scale(), None, "no speed scale");
+        let (samples, arrived) = leg_loop(seq, Pose::new(0.0, 0.0, 0.0), T_MAX);
+        assert!(arrived, "arrives at γ = {gamma}");
+        departs_from_rest(&path, &config, &samples).unwrap();
+        let Some(start) = samples.iter().position(|s| s.index == 3) else {
+            panic!("reaches leg 3 at γ = {gamma}")
+        };
+        let moving = samples[start..]
+            .iter()
+            .filter(|s| s.t - samples[start].t >= 0.1)
+            .take_while(|s| s.t - samples[start].t <= 0.1 + DEPARTURE_TIME)
+            .collect::<Vec<_>>();
+        for m in moving.windows(2) {
+            fastest = fastest.max((m[1].v - m[0].v).abs());
+        }
+    }
+    assert!(
+        fastest > DEPARTURE_STEP_REQUIRED,
+        "largest |Δv| {fastest:e}"
+    );
 }

@@ -44,6 +44,27 @@ pub enum TerminalLaw {
     Cruise,
 }
 
+/// The speed scale of the default rules (proofs/profiles.md §10): under [`ProfileFrom::Switch`]
+/// a command whose |v| exceeds it is scaled down, v and ω by one factor, so that its curvature
+/// ω/v is kept. Set with [`Sequencer::with_speed_scale`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SpeedScale<T> {
+    /// The largest |v_i| of the path's waypoints (the default); none on a path whose waypoint
+    /// speeds are all 0.
+    Path,
+    /// A speed \[m/s\] the user sets, finite and > 0.
+    Fixed(T),
+    /// No speed scale: the feedback laws command the speed they give (the rule before
+    /// proofs/profiles.md §10).
+    Off,
+}
+
+impl<T> Default for SpeedScale<T> {
+    fn default() -> Self {
+        Self::Path
+    }
+}
+
 /// The constants the paper leaves open, the rules chosen where it is loose, and the arrival
 /// tolerances.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -320,6 +341,10 @@ pub struct SequencerBase<S, T> {
     /// |b2·v| ≤ W, so that a cart beside p_I does not circle it (proofs/profiles.md §8). +MAX
     /// (no cap) otherwise.
     turn_cap: T,
+    /// Under [`ProfileFrom::Switch`], the speed scale V \[m/s\] ([`SpeedScale`]): a command with
+    /// |v| > V is scaled by V/|v|, v and ω together (proofs/profiles.md §10). +MAX (none)
+    /// otherwise.
+    speed_cap: T,
 }
 
 /// The bound B = √(1 + π²/4) on |b1| (proofs/circle-map.md §2).
@@ -482,9 +507,102 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             scale_last: T::one(),
             applied: Command::default(),
             turn_cap: T::max_value(),
+            speed_cap: T::max_value(),
         };
         seq.wait_for_rest = seq.stop_needs_rest();
+        seq.speed_cap = seq.resolve_speed_cap(SpeedScale::Path);
         Ok(seq)
+    }
+
+    /// The same sequencer with the speed scale `scale` (proofs/profiles.md §10; the default is
+    /// [`SpeedScale::Path`]). Under [`ProfileFrom::Switch`] a command whose |v| exceeds the scale
+    /// V is scaled by V/|v|, v and ω together, so that its curvature is kept; under
+    /// [`ProfileFrom::Waypoint`] (the printed rules) there is no scale, whatever `scale` says.
+    ///
+    /// ```
+    /// use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, sequencer::{Config, SpeedScale}};
+    /// let gains = Gains::new(2.0, 2.0)?;
+    /// let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.3, 0.01)];
+    /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), &gains)?;
+    /// let seq = Sequencer::new(path, Config::default())?;
+    /// assert_eq!(seq.speed_scale(), Some(0.3)); // the largest |v_i|
+    /// let seq = seq.with_speed_scale(SpeedScale::Off)?;
+    /// assert_eq!(seq.speed_scale(), None);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_speed_scale(self, scale: SpeedScale<T>) -> Result<Self, ConfigError> {
+        if let SpeedScale::Fixed(v) = scale {
+            if !(v.is_finite() && v > T::zero()) {
+                return Err(ConfigError::OutOfRange {
+                    field: "speed_scale",
+                    value: v.to_f64().unwrap_or(f64::NAN),
+                    range: "> 0",
+                });
+            }
+        }
+        let speed_cap = self.resolve_speed_cap(scale);
+        Ok(Self { speed_cap, ..self })
+    }
+
+    /// The speed scale V in use \[m/s\] (proofs/profiles.md §10), if any.
+    #[must_use]
+    pub fn speed_scale(&self) -> Option<T> {
+        (self.speed_cap < T::max_value()).then_some(self.speed_cap)
+    }
+
+    /// The time since the cart started moving at `t` \[s\] on a feedback law from rest: the
+    /// start, and a leg from rest (a rest-to-rest leg, the terminal leg from rest) that has no
+    /// bump from its switch, after its stand-still; `None` on every other law
+    /// (proofs/profiles.md §10).
+    fn rest_time(&self, t: T) -> Option<T> {
+        let zero = T::zero();
+        match &self.leg {
+            None => Some(self.tau(t)),
+            Some(leg) => {
+                let from_rest =
+                    matches!(leg.profile, Profile::Approach | Profile::TerminalFromRest)
+                        && leg.v_prev == zero
+                        && self.bump == zero
+                        && self.bump_v == zero;
+                from_rest.then(|| (self.tau(t) - leg.dwell).max(zero))
+            }
+        }
+    }
+
+    /// V of `scale` for this path and configuration: +MAX (none) under [`ProfileFrom::Waypoint`],
+    /// for [`SpeedScale::Off`], and for [`SpeedScale::Path`] on a path whose speeds are all 0.
+    fn resolve_speed_cap(&self, scale: SpeedScale<T>) -> T {
+        if self.config.profile_from != ProfileFrom::Switch {
+            return T::max_value();
+        }
+        let v = match scale {
+            SpeedScale::Path => self
+                .path
+                .waypoints()
+                .iter()
+                .fold(T::zero(), |m, w| m.max(w.v.abs())),
+            SpeedScale::Fixed(v) => v,
+            SpeedScale::Off => T::zero(),
+        };
+        if v > T::zero() && v.is_finite() {
+            v
+        } else {
+            T::max_value()
+        }
+    }
+
+    /// `command` held to the speed `cap` (the speed scale V, or its ramp from rest): scaled by
+    /// cap/|v|, v and ω together, where |v| > cap (proofs/profiles.md §10).
+    fn speed_capped(&self, command: Command<T>, cap: T) -> Command<T> {
+        if command.v.abs() > cap && cap < T::max_value() {
+            let s = cap / command.v.abs();
+            Command {
+                v: if command.v > T::zero() { cap } else { -cap },
+                omega: command.omega * s,
+            }
+        } else {
+            command
+        }
     }
 
     /// The same sequencer with actuator `limits` (proofs/limits.md). A command that exceeds a
@@ -759,10 +877,13 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             if self.final_approach(&q_e, rho) {
                 // Along p_n's axis, towards its y axis, heading onto θ_n: no use of the direction
                 // of the measured error, which is noise this close (proofs/noise.md §5).
-                step.command = Command {
-                    v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
-                    omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
-                };
+                step.command = self.speed_capped(
+                    Command {
+                        v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
+                        omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
+                    },
+                    self.speed_cap,
+                );
             } else if rho < near {
                 // Off the axis within NEAR_RADII·r: the terminal law scaled by ρ/(NEAR_RADII·r),
                 // so that the noise of the measured direction, of order 1/ρ, enters ω no more than
@@ -810,6 +931,9 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         if self.index >= self.path.len() {
             return;
         }
+        // A stop left only at rest is left from rest: the switch came at |v| ≤ `stop_speed`, and
+        // the next leg starts from v = 0, with v̇(0⁺) = 0 (proofs/profiles.md §3).
+        let v = if self.wait_for_rest { T::zero() } else { v };
         self.index += 1;
         self.t_switch = t;
         self.frame = Frame::new(self.target());
@@ -1087,6 +1211,15 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
                 add(feedback_command(gains, f, z), cap(vb), g, z)
             }
         };
+        // The speed scale (proofs/profiles.md §10): v and ω by one factor, the curvature kept;
+        // on a feedback law from rest it ramps up as V·h(λτ) over 1/λ, h the cubic 3s² − 2s³.
+        let command = match self.rest_time(t) {
+            Some(tau) if self.speed_cap < T::max_value() => self.speed_capped(
+                command,
+                cubic(T::zero(), self.speed_cap, self.config.lambda_start * tau),
+            ),
+            _ => self.speed_capped(command, self.speed_cap),
+        };
         Step {
             command,
             index: self.index,
@@ -1257,11 +1390,18 @@ fn live_leg<T: Real>(printed: Leg<T>, config: &Config<T>, gamma: T, at: &AtSwitc
     let v0 = if printed.dwell > zero { zero } else { at.v };
     leg.v_prev = v0;
     if !terminal {
-        leg.profile = cubics(v0, printed.v_prev, leg.v_next, at.a, printed.direction)
-            // A start speed against the leg's direction and at least |v_{i−1}| (possible only
-            // off the nominal path): no cubic covers the arc; the feedback law takes the cart
-            // to p_i from the speed it has (proofs/profiles.md §1).
-            .unwrap_or(Profile::Approach);
+        leg.profile = cubics(
+            v0,
+            printed.v_prev,
+            leg.v_next,
+            at.a,
+            printed.direction,
+            config.lambda_start,
+        )
+        // A start speed against the leg's direction and at least max(|v_{i−1}|, |v_i|)
+        // (possible only off the nominal path): no cubic covers the arc; the feedback law
+        // takes the cart to p_i from the speed it has (proofs/profiles.md §1).
+        .unwrap_or(Profile::Approach);
         return leg;
     }
     if v0 == zero {
@@ -1290,15 +1430,46 @@ fn live_leg<T: Real>(printed: Leg<T>, config: &Config<T>, gamma: T, at: &AtSwitc
 /// over the measured arc length `a` in the direction `direction`: one cubic from v0 to v_i,
 /// unless `v_mid` = v_{i−1} is faster than both ends, when the first cubic, from v0 to v_{i−1},
 /// covers the fraction φ = |v_{i−1} − v0|/(2(|v_{i−1}| + |v0|)) ∈ (0, 1/2) of |a| and the second,
-/// from v_{i−1} to v_i, the rest. A leg from rest to rest is [`Profile::Approach`]. `None` where
-/// no such profile moves the cart towards p_i.
-fn cubics<T: Real>(v0: T, v_mid: T, v_next: T, a: T, direction: T) -> Option<Profile<T>> {
+/// from v_{i−1} to v_i, the rest. A leg from rest to rest is [`Profile::Approach`]. A start speed
+/// against the motion is turned round by a first cubic from v0 to v_m, the faster of v_{i−1} and
+/// v_i, over τ_a = min(1/λ, |a|/(|v_m| + |v0|)) (`lambda` = λ), and the second, from v_m to v_i,
+/// covers the rest. `None` where no such profile moves the cart towards p_i.
+fn cubics<T: Real>(
+    v0: T,
+    v_mid: T,
+    v_next: T,
+    a: T,
+    direction: T,
+    lambda: T,
+) -> Option<Profile<T>> {
     let zero = T::zero();
     let two = T::lit(2.0);
     let toward = |v: T| v * direction > zero;
     let dist = a.abs();
     if a * direction > zero || dist == zero {
         return None;
+    }
+    if toward(-v0) {
+        // Against the motion: turn round within 1/λ, backing at most |v0|·τ_a/2, then cover the
+        // rest from the faster of v_{i−1} and v_i (proofs/profiles.md §1 (d)).
+        let v_m = if v_mid.abs() > v_next.abs() {
+            v_mid
+        } else {
+            v_next
+        };
+        if !toward(v_m) || v_m.abs() <= v0.abs() || !toward(v_m + v_next) {
+            return None;
+        }
+        let tau_a = (T::one() / lambda).min(dist / (v_m.abs() + v0.abs()));
+        let first = (v_m.abs() - v0.abs()) * tau_a / two;
+        let tau_f = tau_a + two * (dist - first) / (v_m + v_next).abs();
+        return (tau_a.is_finite() && tau_f.is_finite() && tau_f > tau_a).then_some(
+            Profile::Cubics {
+                v_mid: v_m,
+                tau_a,
+                tau_f,
+            },
+        );
     }
     // Two cubics only for a hump: v_{i−1} faster than both ends. Otherwise one cubic from v0 to
     // v_i, which covers the arc at a mean speed of at least max(|v0|, |v_i|)/2 ≥ |v_{i−1}|/2.
@@ -1476,10 +1647,13 @@ fn leg_phase<T: Real>(
     // [`from_rest`]; either with the bump g·a·e^{−λτ} of the switch.
     // The speed v0 decays at the rate μ (λ for the overrun speed v_I).
     // One exponential e^{−λτ} serves the ramp, the bump and, at the rate λ, the speed.
-    let blend_in = |tau: T, v0: T, g: T, mu: T| {
+    // `rest`: a leg from rest (a rest-to-rest leg, the terminal leg from rest), on which v0 is
+    // the bump of the switch and the law's factor is the ramp from rest whatever v0 is, so that
+    // v̇(0⁺) is the bump's alone (proofs/profiles.md §2 (b)).
+    let blend_in = |tau: T, v0: T, g: T, mu: T, rest: bool| {
         let l = config.lambda_start * tau;
         let e = (-l).exp();
-        let f = if v0 == T::zero() {
+        let f = if rest || v0 == T::zero() {
             from_rest_at(l, e, config)
         } else {
             T::one() - e
@@ -1523,13 +1697,17 @@ fn leg_phase<T: Real>(
                         leg.v_next,
                         T::zero(),
                         config.lambda_start,
+                        false,
                     ),
                 )
             } else {
                 (Phase::Feedback, Speed::Feedback(T::one()))
             }
         }
-        Profile::Approach => (Phase::Approach, blend_in(tau, bump_v, bump, bump_rate)),
+        Profile::Approach => (
+            Phase::Approach,
+            blend_in(tau, bump_v, bump, bump_rate, true),
+        ),
         Profile::Terminal { delta, lambda } => {
             let f = T::one() - delta * (-lambda * tau).exp();
             let speed = if bump == T::zero() && bump_v == T::zero() {
@@ -1543,7 +1721,10 @@ fn leg_phase<T: Real>(
             };
             (Phase::Terminal, speed)
         }
-        Profile::TerminalFromRest => (Phase::Terminal, blend_in(tau, bump_v, bump, bump_rate)),
+        Profile::TerminalFromRest => (
+            Phase::Terminal,
+            blend_in(tau, bump_v, bump, bump_rate, true),
+        ),
         Profile::Cruise {
             v_start,
             v_cruise,
