@@ -44,6 +44,7 @@
 //! radius = 1.0                     # r_min \[m\]
 //! cruise = 0.5                     # v_cruise \[m/s\]
 //! # omega_max, max_angle, accuracy, dwell, min_leg_time: optional, as `Planner::with_*`
+//! # rate: the controller rate [Hz] the legs are resolved for (default 1000, `Planner::with_rate`)
 //! [[route]]                        # q_0 (route poses are counted from 0)
 //! pose = [0.0, 0.0, 0.0]
 //! [[route]]                        # q_1
@@ -343,6 +344,7 @@ struct PlannerFields {
     accuracy: Option<f64>,
     dwell: Option<f64>,
     min_leg_time: Option<f64>,
+    rate: Option<f64>,
 }
 
 /// A validated scenario: building its path, its sequencer and running it cannot fail.
@@ -747,6 +749,7 @@ impl Scenario {
             accuracy: p.optional_number("accuracy")?,
             dwell: p.optional_number("dwell")?,
             min_leg_time: p.optional_number("min_leg_time")?,
+            rate: p.optional_number("rate")?,
         };
         Ok((poses, Some(fields)))
     }
@@ -781,6 +784,9 @@ impl Scenario {
         }
         if let Some(t) = fields.min_leg_time {
             planner = planner.with_min_leg_time(t).map_err(err)?;
+        }
+        if let Some(f) = fields.rate {
+            planner = planner.with_rate(f).map_err(err)?;
         }
         if fields.reeds_shepp {
             planner.reeds_shepp(route)
@@ -1329,7 +1335,7 @@ impl Scenario {
 const ROOT_FIELDS: &str =
     "gains, start, waypoints, route, planner, simulation, arrival, limits, robustness";
 const ROUTE_FIELDS: &str = "pose, velocity";
-const PLANNER_KEYS: [&str; 8] = [
+const PLANNER_KEYS: [&str; 9] = [
     "kind",
     "radius",
     "cruise",
@@ -1338,9 +1344,10 @@ const PLANNER_KEYS: [&str; 8] = [
     "accuracy",
     "dwell",
     "min_leg_time",
+    "rate",
 ];
 const PLANNER_FIELDS: &str =
-    "kind, radius, cruise, omega_max, max_angle, accuracy, dwell, min_leg_time";
+    "kind, radius, cruise, omega_max, max_angle, accuracy, dwell, min_leg_time, rate";
 
 /// The largest turn between two samples of [`Scenario::planned_curve`] on an arc \[rad\] (1°).
 pub const CURVE_SAMPLE_TURN: f64 = core::f64::consts::PI / 180.0;
