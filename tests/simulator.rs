@@ -1906,3 +1906,278 @@ fn sampled_periods_are_limited_by_the_necessary_conditions() {
     let fine = Scenario::from_toml(&sampled("step = 0.05")).expect("accepted");
     assert!(fine.warnings().is_empty(), "{:?}", fine.warnings());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Stops approached slowly in continuous time (§2, and proofs/profiles.md §8).
+
+/// The most the cart may turn [rad] between entering the ε_i-neighbourhood of a stop that is
+/// left only at rest and the switch at it (the sum of |Δθ| over the recorded samples): a cart
+/// that passed the stop at speed beside it turned 2.2 rad there before the stop cap.
+const STOP_TURN_REQUIRED: f64 = 0.05;
+
+/// The steps at which a route with a cusp is run in continuous time [s].
+const CUSP_STEPS: [f64; 4] = [2e-3, 1e-3, 5e-4, 2.5e-4];
+
+/// At every step of [`CUSP_STEPS`] the cart's position at each switch lies within this distance
+/// [m] of the finest step's. (Switch times are not compared: a stop is often reached at a crawl,
+/// v ~ 1e-6 m/s, where a position error δ moves the time by δ/|v|.)
+const CUSP_SWITCH_POSITION_TOL: f64 = 1e-6;
+
+/// At every step of [`CUSP_STEPS`] the start of the alignment (the cart at the arrival distance
+/// of p_n) lies within this time [s] of the finest step's: ◇ the crawl at the stops shifts the
+/// rest of the run by up to 2.0e-2 s on the drawn routes (the issue's route: 1.1e-7 s).
+const CUSP_ALIGN_START_TOL: f64 = 0.05;
+
+/// A Reeds–Shepp route from `from` to `to` (radius, cruise, γ, k), simulated in `mode` at `step`.
+fn cusp_route(
+    (radius, cruise, gamma, k): (f64, f64, f64, f64),
+    from: [f64; 3],
+    to: [f64; 3],
+    mode: &str,
+    step: f64,
+) -> String {
+    format!(
+        "[gains]\ngamma = {gamma:?}\nk = {k:?}\n\n[planner]\nkind = \"reeds_shepp\"\n\
+         radius = {radius:?}\ncruise = {cruise:?}\n\n[[route]]\npose = {from:?}\n\n[[route]]\n\
+         pose = {to:?}\n\n[simulation]\nduration = 60.0\nmode = \"{mode}\"\nstep = {step:?}\n"
+    )
+}
+
+/// What a run does at its stops that are left only at rest (v_i = 0, the next leg reversing or
+/// starting with a stand-still), and at the goal.
+#[derive(Debug)]
+struct StopReport {
+    /// max |ω| over the samples inside ε_i of such a stop with p_i the point of attraction.
+    omega: f64,
+    /// The largest turn, Σ|Δθ|, inside ε_i of one such stop before the switch at it.
+    turn: f64,
+    /// The positions at the switches.
+    switches: Vec<(f64, f64)>,
+    /// The first sample of the alignment at p_n (or of the arrival, where the heading is already
+    /// within its tolerance at the arrival distance): its time and |θ_e|.
+    align: Option<(f64, f64)>,
+    /// The arrival time.
+    arrival: Option<f64>,
+}
+
+fn stop_report(scenario: &sordalen::scenario::Scenario, run: &Outcome) -> StopReport {
+    let w = scenario.waypoints();
+    let goal = scenario.goal();
+    let rests: Vec<usize> = (2..w.len())
+        .filter(|&i| {
+            w[i - 1].v == 0.0 && (w[i].dwell > 0.0 || w[i].v.signum() != w[i - 2].v.signum())
+        })
+        .collect();
+    let (mut omega, mut turn) = (0.0_f64, 0.0_f64);
+    for &i in &rests {
+        let (p, eps) = (w[i - 1].pose, w[i - 1].eps);
+        let inside: Vec<&sordalen::sim::Sample> = run
+            .samples
+            .iter()
+            .filter(|s| {
+                s.index == i && sordalen::circle::eval(&error_frame(&s.pose, &p)).a.abs() <= eps
+            })
+            .collect();
+        omega = inside
+            .iter()
+            .map(|s| s.command.omega.abs())
+            .fold(omega, f64::max);
+        let here: f64 = inside
+            .windows(2)
+            .map(|s| wrap_angle(s[1].pose.theta - s[0].pose.theta).abs())
+            .sum();
+        turn = turn.max(here);
+    }
+    let align = run
+        .samples
+        .iter()
+        .find(|s| matches!(s.phase, Phase::Align | Phase::Arrived))
+        .map(|s| (s.t, error_frame(&s.pose, &goal).theta_e.abs()));
+    StopReport {
+        omega,
+        turn,
+        switches: run.switches.iter().map(|s| (s.pose.x, s.pose.y)).collect(),
+        align,
+        arrival: run.arrival_time,
+    }
+}
+
+/// The checks of [`a_slow_cusp_does_not_spin`] and [`stops_approached_slowly_do_not_spin`] on
+/// one route: at every step of [`CUSP_STEPS`] the run stays inside the bounds of §8 and arrives;
+/// inside ε_i of each stop left at rest |ω| ≤ 2Gπ + kπ with G = `sequencer::stop_gain(γ)` and
+/// the cart turns at most [`STOP_TURN_REQUIRED`]; the positions at the switches lie within
+/// [`CUSP_SWITCH_POSITION_TOL`] and the start of the alignment within [`CUSP_ALIGN_START_TOL`]
+/// of the finest step's; and the arrival comes after the alignment
+/// that ω = −kθ_e takes from the heading error at its start, ln(max(1, |θ_e|/tol))/k, to
+/// [`ALIGN_TIME_TOL`].
+fn check_cusp_route(params: (f64, f64, f64, f64), from: [f64; 3], to: [f64; 3]) -> Vec<StopReport> {
+    let (_, _, gamma, k) = params;
+    let bound = 2.0 * sordalen::sequencer::stop_gain(gamma) * PI + k * PI;
+    let reports: Vec<StopReport> = CUSP_STEPS
+        .iter()
+        .map(|&h| {
+            let scenario = sordalen::scenario::Scenario::from_toml(&cusp_route(
+                params,
+                from,
+                to,
+                "continuous",
+                h,
+            ))
+            .expect("a valid route");
+            let run = scenario.run().unwrap_or_else(|e| panic!("h = {h}: {e}"));
+            let report = stop_report(&scenario, &run);
+            assert!(
+                report.omega <= bound,
+                "h = {h}: |ω| {} > {bound}",
+                report.omega
+            );
+            assert!(
+                report.turn <= STOP_TURN_REQUIRED,
+                "h = {h}: turned {} rad at a stop",
+                report.turn
+            );
+            let (t_align, theta_e) = report.align.expect("aligns");
+            let tol = scenario.config().arrival_heading;
+            let arrival = report.arrival.expect("arrives");
+            let expected = t_align + (theta_e / tol).max(1.0).ln() / k;
+            assert!(
+                (arrival - expected).abs() <= ALIGN_TIME_TOL,
+                "h = {h}: arrival {arrival} against {expected}"
+            );
+            report
+        })
+        .collect();
+    let finest = reports.last().expect("runs");
+    for (h, r) in CUSP_STEPS.iter().zip(&reports) {
+        eprintln!(
+            "h = {h}: max |ω| at stops {:.4} rad/s, turn {:.2e} rad, alignment at {:?}, arrival {:?}, switches at {:?}",
+            r.omega, r.turn, r.align, r.arrival, r.switches
+        );
+        assert_eq!(r.switches.len(), finest.switches.len(), "h = {h}");
+        for (a, b) in r.switches.iter().zip(&finest.switches) {
+            let gap = (a.0 - b.0).hypot(a.1 - b.1);
+            assert!(
+                gap <= CUSP_SWITCH_POSITION_TOL,
+                "h = {h}: switch at {a:?} against {b:?}"
+            );
+        }
+        let (a, b) = (r.align.expect("aligns").0, finest.align.expect("aligns").0);
+        assert!(
+            (a - b).abs() <= CUSP_ALIGN_START_TOL,
+            "h = {h}: alignment at {a} against {b}"
+        );
+    }
+    reports
+}
+
+/// Checks proofs/simulator.md §2: a stop approached slowly does not make the cart spin. The
+/// Reeds–Shepp route of radius 0.642 m at 0.327 m/s (γ = 2.71, k = 2.51) from (1.407, 1.7, 2.6509)
+/// to (0.98303, 2.11988, −2.75798), whose cusp p_3 the cart used to pass at 6 mm/s a few nm beside
+/// it and then turn 2.2 rad in place (h = 0.5 ms) or leave the bounds (h = 1 ms): at every step
+/// of [`CUSP_STEPS`], inside the bounds, |ω| ≤ 2Gπ + kπ and a turn of at most
+/// [`STOP_TURN_REQUIRED`] inside ε_3, the switch positions and the start of the alignment at the
+/// finest step's (to [`CUSP_SWITCH_POSITION_TOL`], [`CUSP_ALIGN_START_TOL`]), and the same turn bound in the sampled mode at 1 kHz.
+#[test]
+fn a_slow_cusp_does_not_spin() {
+    let params = (0.642, 0.327, 2.71, 2.51);
+    let (from, to) = ([1.407, 1.7, 2.6509], [0.98303, 2.11988, -2.75798]);
+    check_cusp_route(params, from, to);
+    let scenario =
+        sordalen::scenario::Scenario::from_toml(&cusp_route(params, from, to, "sampled", 1e-3))
+            .expect("a valid route");
+    let run = scenario.run().expect("runs");
+    let report = stop_report(&scenario, &run);
+    assert!(
+        report.turn <= STOP_TURN_REQUIRED,
+        "sampled: turned {} rad",
+        report.turn
+    );
+    assert!(report.arrival.is_some());
+}
+
+/// Checks proofs/simulator.md §2: the checks of [`check_cusp_route`] on a drawn route whose cart
+/// is within the heading tolerance when it reaches the arrival distance (no alignment phase is
+/// recorded: the arrival is taken at once).
+#[test]
+fn a_cusp_route_that_arrives_aligned_does_not_spin() {
+    let (radius, bearing, heading): (f64, f64, f64) =
+        (0.8864269519081993, 2.4337842222514565, -2.5801636773615995);
+    let to = [
+        0.2 * radius * bearing.cos(),
+        0.2 * radius * bearing.sin(),
+        heading,
+    ];
+    check_cusp_route((radius, 0.2, 1.5, 1.5), [0.0, 0.0, 0.0], to);
+}
+
+/// Checks proofs/simulator.md §2: the checks of [`check_cusp_route`] on a drawn route whose
+/// heading error at the arrival distance is 1.2e-6 rad at h = 2 ms (the alignment then takes
+/// 2.8 s there and less at the finer steps; the arrival follows the alignment's start by exactly
+/// that).
+#[test]
+fn a_cusp_route_with_a_long_alignment_does_not_spin() {
+    let (radius, dist, bearing): (f64, f64, f64) = (0.4, 0.5152085681112588, -0.4832887775942915);
+    let from = [1.752418483691138, -1.9342790353140051, -1.4626971028313596];
+    let to = [
+        from[0] + dist * radius * bearing.cos(),
+        from[1] + dist * radius * bearing.sin(),
+        -0.4593548723659427,
+    ];
+    check_cusp_route(
+        (radius, 0.2, 2.5279174762466945, 1.5317432756022094),
+        from,
+        to,
+    );
+}
+
+/// Checks proofs/simulator.md §2: the checks of [`check_cusp_route`] on a drawn route whose stop
+/// p_3 is reached at a crawl (v ≈ 1e-6 m/s at the switch): the switch time moves by 2.0e-2 s
+/// between steps while the position at it agrees to 1e-9 m, and the rest of the run moves with it.
+#[test]
+fn a_cusp_reached_at_a_crawl_does_not_spin() {
+    let (radius, dist, bearing): (f64, f64, f64) =
+        (0.6990559606173108, 1.0561143215997373, -3.037416515421754);
+    let to = [
+        dist * radius * bearing.cos(),
+        dist * radius * bearing.sin(),
+        -0.22922988949149103,
+    ];
+    check_cusp_route(
+        (radius, 0.38128814171779474, 2.422182085180323, 1.5),
+        [0.0, 0.0, 1.0182394955773508],
+        to,
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(common::cases(6)))]
+
+    /// Checks proofs/simulator.md §2: on generated Reeds–Shepp routes between two poses closer
+    /// than 2r, which plan cusps, every stop left at rest is approached without a spin at every
+    /// step of [`CUSP_STEPS`] (the checks of [`check_cusp_route`]). Routes the simulator refuses at
+    /// the coarsest of them (a leg below its resolution, proofs/route.md) and routes without such
+    /// a stop are not drawn.
+    #[test]
+    fn stops_approached_slowly_do_not_spin(
+        radius in 0.4..1.2_f64,
+        cruise in 0.2..0.6_f64,
+        gamma in 1.5..3.0_f64,
+        k in 1.5..3.0_f64,
+        from in (-2.0..2.0_f64, -2.0..2.0_f64, -PI..PI),
+        (dist, bearing, heading) in (0.2..1.8_f64, -PI..PI, -PI..PI),
+    ) {
+        let from = [from.0, from.1, from.2];
+        let to = [
+            from[0] + dist * radius * bearing.cos(),
+            from[1] + dist * radius * bearing.sin(),
+            heading,
+        ];
+        let params = (radius, cruise, gamma, k);
+        let scenario = sordalen::scenario::Scenario::from_toml(&cusp_route(params, from, to, "continuous", CUSP_STEPS[0]));
+        prop_assume!(scenario.as_ref().is_ok_and(|s| s.validate().is_ok()));
+        let scenario = scenario.expect("valid");
+        let w = scenario.waypoints();
+        prop_assume!((2..w.len()).any(|i| w[i - 1].v == 0.0 && w[i].v.signum() != w[i - 2].v.signum()));
+        check_cusp_route(params, from, to);
+    }
+}

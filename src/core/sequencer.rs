@@ -352,6 +352,14 @@ fn b1_bound<T: Real>() -> T {
     (T::one() + T::PI() * T::PI() / T::lit(4.0)).sqrt()
 }
 
+/// The stop gain G = (B + 2)·γ \[1/s\] (proofs/profiles.md §8): into a stop left only at rest
+/// the speed terms that do not vanish with a are held to |v| ≤ G·|a|, so that
+/// |b2·v| ≤ G·|b2·a| ≤ (B + 2)γπ, within the floor of every leg's turn cap.
+#[must_use]
+pub fn stop_gain<T: Real>(gamma: T) -> T {
+    (b1_bound::<T>() + T::lit(2.0)) * gamma
+}
+
 /// The final approach of the default rules in sampled use (proofs/noise.md §5) starts within
 /// this many arrival distances r of p_n, with |y_e| ≤ r/2, and ends if |y_e| exceeds 2r, or r at
 /// p_n's y axis (|x_e| ≤ r); elsewhere within it the terminal law is scaled by ρ/(NEAR_RADII·r).
@@ -1187,10 +1195,23 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         let gains = &gains;
         // A speed term that does not vanish with a turns at b2·v, unbounded beside p_I: held to
         // the leg's turn cap (proofs/profiles.md §8).
+        // Into a stop left only at rest the term is also held to |v| ≤ (B + 2)γ|a|, which
+        // vanishes with a: the cart comes to rest at p_I instead of passing it at speed, where
+        // crossing p_I's y axis at a lateral offset ρ turns θ_d by up to 2π within a distance of
+        // order ρ (proofs/profiles.md §8, proofs/simulator.md §2).
         let cap = |v: T| {
+            if self.turn_cap == T::max_value() {
+                return v;
+            }
             let turn = (z.b2 * v).abs();
-            if turn > self.turn_cap && self.turn_cap < T::max_value() {
+            let v = if turn > self.turn_cap {
                 v * (self.turn_cap / turn)
+            } else {
+                v
+            };
+            let rest = stop_gain(self.path.gains.gamma()) * z.a.abs();
+            if self.wait_for_rest && v.abs() > rest {
+                v * (rest / v.abs())
             } else {
                 v
             }

@@ -1046,6 +1046,25 @@ pub const A_BOUND_RTOL: f64 = 0.5;
 /// The absolute part of the |a| margin \[m\], for phases that start at |a| ≈ 0.
 pub const A_BOUND_ATOL: f64 = 1e-6;
 
+/// The part of the |α| margin of [`Scenario::within_bounds`] that the float grid of the recorded
+/// pose `q` takes, at the distance `rho` \[m\] from the point of attraction p_I \[rad\]
+/// (proofs/simulator.md §8, proofs/coordinates.md §3). The simulator runs in a local frame and
+/// translates each pose back, which rounds each coordinate by at most ulp(M)/2 ≤ ε·M/2,
+/// M = max(|x|, |y|); the difference to p_I (exact where Sterbenz applies, else rounded by at
+/// most ε·ρ/2 per coordinate) is then off by δ ≤ ε(M + ρ)/√2. θ_d = 2φ, φ the polar angle of the
+/// offset about p_I, whose gradient is 1/ρ: α moves by at most 2δ/(ρ − δ). +∞ (no bound) for
+/// ρ ≤ 2δ. Near the origin it is O(ε) and below the rounding of the rest of α.
+#[must_use]
+pub fn alpha_grid_tol(q: &Pose<f64>, rho: f64) -> f64 {
+    let m = q.x.abs().max(q.y.abs());
+    let delta = f64::EPSILON * (m + rho) / core::f64::consts::SQRT_2;
+    if rho > 2.0 * delta {
+        2.0 * delta / (rho - delta)
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// √(1 + π²/4): the bound on |b1| (proofs/circle-map.md §2).
 fn b1_bound() -> f64 {
     (1.0 + core::f64::consts::PI * core::f64::consts::PI / 4.0).sqrt()
@@ -1266,6 +1285,7 @@ impl Scenario {
         };
         // (index, σ0, |α(σ0)|) and (index, phase, |a(t0)|) of the current stretch.
         let mut alpha0: Option<(usize, f64, f64)> = None;
+        let mut grid0 = 0.0;
         let mut a0: Option<(usize, Phase, f64)> = None;
         for s in &outcome.samples {
             let q = &s.pose;
@@ -1290,11 +1310,14 @@ impl Scenario {
                 a0 = None;
                 continue;
             }
-            let z = circle::eval(&error_frame(q, &self.attraction(s.index)));
+            let q_e = error_frame(q, &self.attraction(s.index));
+            let z = circle::eval(&q_e);
             let (a, alpha) = (z.a.abs(), z.alpha.abs());
+            // The float grid of the recorded pose, at this sample and at the stretch's first.
+            let grid = alpha_grid_tol(q, q_e.x_e.hypot(q_e.y_e));
             match alpha0 {
                 Some((i, t0, al0)) if i == s.index => {
-                    let bound = al0 * (-k * (s.clock - t0)).exp() + alpha_tol;
+                    let bound = (al0 + grid0) * (-k * (s.clock - t0)).exp() + alpha_tol + grid;
                     if alpha > bound {
                         return Err(left(
                             s.t,
@@ -1306,7 +1329,10 @@ impl Scenario {
                         ));
                     }
                 }
-                _ => alpha0 = Some((s.index, s.clock, alpha)),
+                _ => {
+                    alpha0 = Some((s.index, s.clock, alpha));
+                    grid0 = grid;
+                }
             }
             if matches!(s.phase, Phase::Transit | Phase::Overrun) {
                 a0 = None;

@@ -409,9 +409,11 @@ impl Plant for PointPlant {
 /// I = 1.
 ///
 /// The run takes place in a frame local to the path (proofs/coordinates.md §3): every pose is
-/// translated by p_1's position rounded to a multiple of [`LOCAL_GRID`] (exactly, and not at all
+/// translated by the origin of [`local_frame`] at p_1 (p_1's own coordinate on an axis where it
+/// is at least half of [`LOCAL_GRID`] from 0, where every input is translated exactly; not at all
 /// for a path that starts within half of it of the origin), and the recorded poses are
-/// translated back. A path far from the origin then gives the run of the same path near it.
+/// translated back. A path far from the origin then gives the run of the same path near it, at
+/// the float grid of the path's own extent.
 ///
 /// In continuous mode the step must resolve every ε-neighbourhood: near p_i the vector field turns
 /// at the rate |b2 v| ≤ π|v|/|a| (proofs/sequencer.md §6), so fixed-step RK4 is only meaningful with
@@ -425,7 +427,12 @@ pub fn run_path<S: AsRef<[Waypoint<f64>]>>(
     check_step(seq.path(), settings)?;
     check_limits(seq.limits(), settings)?;
     let path = seq.path();
-    let origin = local_origin(&path.pose(1).unwrap_or(path.goal()));
+    let inputs = path
+        .waypoints()
+        .iter()
+        .map(|w| w.pose)
+        .chain([path.goal(), start]);
+    let origin = local_frame(&path.pose(1).unwrap_or(path.goal()), inputs);
     let local: Vec<Waypoint<f64>> = path
         .waypoints()
         .iter()
@@ -489,7 +496,7 @@ pub fn run_point(
     settings: &Settings,
 ) -> Result<Outcome, SimError> {
     check_limits(law.limits(), settings)?;
-    let origin = local_origin(law.reference());
+    let origin = local_frame(law.reference(), [*law.reference(), start].into_iter());
     let local = PointLaw::new(*law.gains(), translate(law.reference(), origin, -1.0))
         .with_limits(*law.limits())
         .with_arrival(config.arrival_distance, config.arrival_heading)
@@ -531,6 +538,42 @@ pub const LOCAL_GRID: f64 = 65536.0;
 pub fn local_origin(p: &Pose<f64>) -> (f64, f64) {
     let round = |x: f64| (x / LOCAL_GRID).round() * LOCAL_GRID;
     (round(p.x), round(p.y))
+}
+
+/// The origin of the simulator's local frame for a run anchored at `anchor` whose inputs (the
+/// waypoints, the goal, the start) are `poses` (proofs/coordinates.md §3). Per axis: 0 where the
+/// anchor's coordinate c is below [`LOCAL_GRID`]/2 in magnitude (runs there are unchanged);
+/// otherwise c itself, if every input's coordinate is translated exactly by it (Sterbenz's lemma
+/// gives that for every coordinate within a factor 2 of c, so within |c|/2 ≥ 2¹⁴ m of it), so
+/// that the local coordinates are of the size of the path and their float grid is the one a path
+/// near the origin has; otherwise [`local_origin`]'s multiple of [`LOCAL_GRID`].
+#[must_use]
+pub fn local_frame(
+    anchor: &Pose<f64>,
+    poses: impl Iterator<Item = Pose<f64>> + Clone,
+) -> (f64, f64) {
+    let grid = local_origin(anchor);
+    let axis = |c: f64, g: f64, coordinate: fn(&Pose<f64>) -> f64| {
+        if g == 0.0 {
+            return 0.0;
+        }
+        if poses.clone().all(|p| exact_difference(coordinate(&p), c)) {
+            c
+        } else {
+            g
+        }
+    };
+    (
+        axis(anchor.x, grid.0, |p| p.x),
+        axis(anchor.y, grid.1, |p| p.y),
+    )
+}
+
+/// Whether a − b is a float (its rounding error, by Knuth's TwoSum on a + (−b), is zero).
+fn exact_difference(a: f64, b: f64) -> bool {
+    let s = a - b;
+    let bb = s - a;
+    s.is_finite() && (a - (s - bb)) + (-b - bb) == 0.0
 }
 
 /// `p` translated by `sign`·`origin`.
