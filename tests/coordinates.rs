@@ -525,7 +525,10 @@ fn difference_far_from_the_reference_coordinate_rounds() {
     assert!(!sterbenz(q.x, q_r.x) && sterbenz(q.y, q_r.y));
     let (dx, ex) = two_diff(q.x, q_r.x);
     assert_ne!(ex, 0.0, "q.x − x_r = {dx} is exact");
-    assert!(ex.abs() > 3e-10 && ex.abs() <= 0.5 * 2f64.powi(-30), "rounded by {ex:e}");
+    assert!(
+        ex.abs() > 3e-10 && ex.abs() <= 0.5 * 2f64.powi(-30),
+        "rounded by {ex:e}"
+    );
     let q_e = error_frame(&q, &q_r);
     assert_eq!(q_e.x_e, dx, "θ_r = 0: x_e is the rounded difference");
 }
@@ -557,4 +560,160 @@ fn arrival_tolerances_are_validated() {
     }
     let ok = law.with_arrival(1e-3, 2e-3).expect("valid tolerances");
     assert_eq!((ok.arrival_distance(), ok.arrival_heading()), (1e-3, 2e-3));
+}
+
+/// The arrival of a run moved far from the origin may differ from the original's by this
+/// fraction of the original's arrival time (the requirement).
+const ARRIVAL_RTOL_REQUIRED: f64 = 0.02;
+
+/// `text`, a scenario file, with every `pose = [x, y, θ]` moved by `offset`.
+fn moved_toml(text: &str, (dx, dy): (f64, f64)) -> String {
+    text.lines()
+        .map(|line| match line.trim_start().strip_prefix("pose = [") {
+            Some(rest) => {
+                let inner = &rest[..rest.find(']').expect("a closed pose")];
+                let v: Vec<f64> = inner
+                    .split(',')
+                    .map(|c| c.trim().parse().expect("a number"))
+                    .collect();
+                format!("pose = [{:?}, {:?}, {:?}]", v[0] + dx, v[1] + dy, v[2])
+            }
+            None => line.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The shipped scenario `name` moved by `offset` in `mode` ("continuous" or "sampled", at the
+/// file's step): `Scenario::run`, with its run-time bounds.
+fn run_moved(name: &str, offset: (f64, f64), mode: &str) -> sordalen::sim::Outcome {
+    let text = moved_toml(&shipped(name), offset)
+        .replace("mode = \"continuous\"", &format!("mode = \"{mode}\""));
+    Scenario::from_toml(&text)
+        .expect("valid")
+        .run()
+        .unwrap_or_else(|e| panic!("{name} at {offset:?}, {mode}: {e}"))
+}
+
+/// The checks of [`shipped_scenarios_run_far_away_as_at_the_origin`] at `offset`: the corridor
+/// and the point scenario moved by it, in both modes, pass `Scenario::run` (its bounds included),
+/// switch at the original's waypoints within [`SWITCH_TIME_REQUIRED`] of the original's times and
+/// arrive within [`ARRIVAL_RTOL_REQUIRED`] of the original's arrival time.
+fn check_moved(offset: (f64, f64)) {
+    for name in ["corridor.toml", "point.toml"] {
+        for mode in ["continuous", "sampled"] {
+            let original = run_moved(name, (0.0, 0.0), mode);
+            let run = run_moved(name, offset, mode);
+            assert_eq!(run.switches.len(), original.switches.len(), "{name} {mode}");
+            for (a, b) in run.switches.iter().zip(&original.switches) {
+                assert_eq!(a.to_index, b.to_index);
+                assert!(
+                    (a.t - b.t).abs() <= SWITCH_TIME_REQUIRED,
+                    "{name} at {offset:?}, {mode}: switch at {} against {}",
+                    a.t,
+                    b.t
+                );
+            }
+            let (t, t0) = (
+                run.arrival_time.expect("arrives"),
+                original.arrival_time.expect("arrives"),
+            );
+            let gap = run
+                .switches
+                .iter()
+                .zip(&original.switches)
+                .map(|(a, b)| (a.t - b.t).abs())
+                .fold(0.0, f64::max);
+            eprintln!(
+                "{name} at {offset:?}, {mode}: arrival {t} against {t0}, switches within {gap:e} s"
+            );
+            assert!(
+                (t - t0).abs() <= ARRIVAL_RTOL_REQUIRED * t0,
+                "{name} at {offset:?}, {mode}: arrival at {t} against {t0}"
+            );
+        }
+    }
+}
+
+/// Checks proofs/coordinates.md §3: the shipped corridor and point scenarios moved by
+/// (512345.6, 4212345.7) and (−3e6, 1e6), in continuous time (which left the bounds at 28.3 s
+/// and 11.45 s) and sampled (which arrived 13 % and 24 % late), run as at the origin: the same
+/// switches within [`SWITCH_TIME_REQUIRED`], arrival within [`ARRIVAL_RTOL_REQUIRED`].
+#[test]
+fn shipped_scenarios_run_far_away_as_at_the_origin() {
+    for offset in OFFSETS {
+        check_moved(offset);
+    }
+}
+
+/// A coordinate of magnitude in [1e6, 1e7] m, of either sign.
+fn far_coordinate() -> impl Strategy<Value = f64> {
+    (1e6..=1e7_f64, any::<bool>()).prop_map(|(x, negative)| if negative { -x } else { x })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(common::cases(8)))]
+
+    /// Checks proofs/coordinates.md §3: the checks of [`check_moved`] at offsets drawn with
+    /// both coordinates of magnitude 1e6 to 1e7 m.
+    #[test]
+    fn scenarios_moved_far_run_as_at_the_origin(dx in far_coordinate(), dy in far_coordinate()) {
+        check_moved((dx, dy));
+    }
+
+    /// Checks proofs/simulator.md §8: [`sordalen::scenario::alpha_grid_tol`] bounds what the
+    /// rounding of a pose to the float grid at coordinates up to 1e7 m does to α about a
+    /// point of attraction there: α of the rounded pose (x_r + dx, y_r + dy) against α of the
+    /// exact offset (dx, dy) about (0, 0, θ_r), at distances 1e-8 to 1e-2 m.
+    #[test]
+    fn alpha_grid_tol_bounds_the_rounding_of_far_poses(
+        xr in far_coordinate(),
+        yr in far_coordinate(),
+        theta_r in -PI..PI,
+        log_rho in -8.0..-2.0_f64,
+        dir in -PI..PI,
+        theta in -PI..PI,
+    ) {
+        let rho = 10f64.powf(log_rho);
+        let (dx, dy) = (rho * dir.cos(), rho * dir.sin());
+        let exact = sordalen::circle::eval(&error_frame(
+            &Pose::new(dx, dy, theta),
+            &Pose::new(0.0, 0.0, theta_r),
+        ));
+        let q_r = Pose::new(xr, yr, theta_r);
+        let q = Pose::new(xr + dx, yr + dy, theta);
+        let e = error_frame(&q, &q_r);
+        let rounded = sordalen::circle::eval(&e);
+        let tol = sordalen::scenario::alpha_grid_tol(&q, e.x_e.hypot(e.y_e));
+        let gap = sordalen::wrap_angle(rounded.alpha - exact.alpha).abs();
+        prop_assert!(gap <= tol + 1e-12, "gap {gap:e} against {tol:e} at ρ = {rho:e}");
+    }
+
+    /// Checks proofs/coordinates.md §3: `sim::local_frame` anchored at a pose with a coordinate
+    /// c of magnitude ≥ 2¹⁵ m, with inputs within |c|/2 of it, is c itself, and translating every
+    /// input by it is exact; within 2¹⁵ m of the origin it is 0.
+    #[test]
+    fn local_frame_is_path_local_and_exact(
+        x in -1e7..=1e7_f64,
+        y in -1e7..=1e7_f64,
+        offsets in proptest::collection::vec((-1.0..=1.0_f64, -1.0..=1.0_f64), 1..6),
+    ) {
+        let anchor = Pose::new(x, y, 0.0);
+        let inputs: Vec<Pose<f64>> = offsets
+            .iter()
+            .map(|(u, w)| Pose::new(x + 0.5 * x.abs() * u, y + 0.5 * y.abs() * w, 0.0))
+            .collect();
+        let (ox, oy) = sordalen::sim::local_frame(&anchor, inputs.iter().copied());
+        for (c, o) in [(x, ox), (y, oy)] {
+            if c.abs() < 32768.0 {
+                prop_assert_eq!(o, 0.0);
+            } else {
+                prop_assert_eq!(o, c);
+            }
+        }
+        for p in &inputs {
+            prop_assert_eq!(two_diff(p.x, ox).1, 0.0);
+            prop_assert_eq!(two_diff(p.y, oy).1, 0.0);
+        }
+    }
 }
