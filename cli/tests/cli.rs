@@ -1012,16 +1012,15 @@ fn simulate_writes_every_output_for_each_shipped_scenario() {
         );
 
         let summary = json(&read(&out.join("summary.json")));
-        for key in [
-            "final_pose",
-            "arrived",
-            "arrival_time",
-            "max_abs_v",
-            "max_abs_omega",
-            "switch_times",
-        ] {
+        // Every key of §4, always present (the three of §9 null without [limits]).
+        for key in SUMMARY_KEYS {
             assert!(summary.get(key).is_some(), "{name}: summary has no {key}");
         }
+        assert_eq!(
+            summary.as_object().expect("an object").len(),
+            SUMMARY_KEYS.len(),
+            "{name}: keys beyond §4's"
+        );
         assert_eq!(summary["arrived"], serde_json::Value::Bool(true), "{name}");
         assert!(summary["arrival_time"].as_f64().is_some(), "{name}");
         assert_eq!(
@@ -1057,6 +1056,155 @@ fn simulate_writes_every_output_for_each_shipped_scenario() {
             );
         }
         assert!(r.stdout.contains("arrived at t ="), "{name}: {}", r.stdout);
+    }
+}
+
+/// The keys of summary.json (proofs/cli.md §4).
+const SUMMARY_KEYS: [&str; 20] = [
+    "scenario",
+    "kind",
+    "mode",
+    "step",
+    "duration",
+    "goal",
+    "final_pose",
+    "final_distance",
+    "final_heading_error",
+    "arrived",
+    "arrival_time",
+    "arrival_measured_distance",
+    "arrival_measured_heading_error",
+    "max_abs_v",
+    "max_abs_omega",
+    "switch_times",
+    "samples",
+    "limits",
+    "limited_fraction",
+    "min_scale",
+];
+
+/// Every shipped scenario with the arrival time `simulate` reports, to the decimals that
+/// proofs/cli.md §4, §9 and §10 quote (◇ measured for the f64 build on x86-64): name, time [s],
+/// decimals.
+const MEASURED_ARRIVALS: [(&str, f64, i32); 9] = [
+    ("corridor", 31.529, 3),
+    ("point", 13.503, 3),
+    ("cusp", 30.449, 3),
+    ("stand_still", 33.149, 3),
+    ("limited", 38.70, 2),
+    ("route_dubins", 38.00, 2),
+    ("route_reeds_shepp", 22.81, 2),
+    ("robustness_corridor", 22.984, 3),
+    ("robustness_point", 13.64, 2),
+];
+
+/// The route scenarios of proofs/cli.md §10 (◇): name, route poses, waypoints n (with the goal),
+/// cusps, max |v| [m/s] and max |ω| [rad/s] to 3 decimals.
+const MEASURED_ROUTES: [(&str, usize, usize, usize, f64, f64); 2] = [
+    ("route_dubins", 4, 11, 0, 0.500, 0.518),
+    ("route_reeds_shepp", 2, 8, 2, 0.400, 0.400),
+];
+
+/// limited.toml's final distance [m] and heading error [rad] (proofs/cli.md §4, §9, ◇), to the
+/// two digits quoted.
+const LIMITED_FINAL: (f64, f64) = (1.46e-8, 4.7e-9);
+
+/// limited.toml's `limited_fraction` (proofs/cli.md §9, ◇), to the 3 decimals quoted.
+const LIMITED_FRACTION: f64 = 0.663;
+
+/// Whether `x` prints as `quoted` to `decimals` decimals.
+fn rounds_to(x: f64, quoted: f64, decimals: i32) -> bool {
+    (x - quoted).abs() <= 0.5 * 10f64.powi(-decimals)
+}
+
+/// Checks proofs/cli.md §4 ◇: each of the 9 shipped scenarios (every file of scenarios/) arrives
+/// under `simulate`, within its arrival tolerances, at the time `MEASURED_ARRIVALS` quotes; the
+/// route scenarios of §10 have the poses, waypoints, cusps and peak commands of
+/// `MEASURED_ROUTES`, and limited.toml (§9) ends `LIMITED_FINAL` from its goal, with
+/// `min_scale` = 0 and `limited_fraction` = `LIMITED_FRACTION`.
+#[test]
+fn every_shipped_scenario_arrives_at_its_measured_time() {
+    let mut files: Vec<String> = fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios"))
+        .expect("scenarios/")
+        .map(|e| {
+            e.expect("an entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .filter(|f| f.ends_with(".toml"))
+        .collect();
+    files.sort();
+    let mut listed: Vec<String> = MEASURED_ARRIVALS
+        .iter()
+        .map(|m| format!("{}.toml", m.0))
+        .collect();
+    listed.sort();
+    assert_eq!(files, listed, "the shipped scenarios");
+    for (name, time, decimals) in MEASURED_ARRIVALS {
+        let dir = tempdir();
+        let r = sordalen([
+            OsStr::new("simulate"),
+            shipped_path(name).as_os_str(),
+            OsStr::new("--out"),
+            dir.path().as_os_str(),
+        ]);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        let summary = json(&read(&dir.path().join("summary.json")));
+        assert_eq!(summary["arrived"], true, "{name}");
+        let t = summary["arrival_time"].as_f64().expect("a time");
+        assert!(
+            rounds_to(t, time, decimals),
+            "{name}: arrives at {t} s, quoted {time}"
+        );
+        let config = Scenario::from_toml(&shipped(name)).expect("valid").config();
+        let (d, h) = (
+            summary["final_distance"].as_f64().expect("a number"),
+            summary["final_heading_error"]
+                .as_f64()
+                .expect("a number")
+                .abs(),
+        );
+        assert!(
+            d <= config.arrival_distance && h <= config.arrival_heading,
+            "{name}: {d:e}, {h:e}"
+        );
+        if name == "limited" {
+            assert!((d - LIMITED_FINAL.0).abs() <= 0.005e-8, "limited: {d:e}");
+            assert!((h - LIMITED_FINAL.1).abs() <= 0.05e-9, "limited: {h:e}");
+            // §9: from rest under an acceleration limit the first command is zero, so s = 0.
+            assert_eq!(summary["min_scale"].as_f64(), Some(0.0));
+            let fraction = summary["limited_fraction"].as_f64().expect("a number");
+            assert!(
+                rounds_to(fraction, LIMITED_FRACTION, 3),
+                "limited: {fraction}"
+            );
+        }
+        if let Some(&(_, poses, n, cusps, v, omega)) = MEASURED_ROUTES.iter().find(|m| m.0 == name)
+        {
+            let scenario = Scenario::from_toml(&shipped(name)).expect("valid");
+            let route = scenario.route().expect("a route scenario");
+            assert_eq!(
+                (
+                    shipped(name).matches("[[route]]").count(),
+                    scenario.waypoints().len() + 1,
+                    route.cusps()
+                ),
+                (poses, n, cusps),
+                "{name}"
+            );
+            let peak = |key: &str| summary[key].as_f64().expect("a number");
+            assert!(
+                rounds_to(peak("max_abs_v"), v, 3),
+                "{name}: max |v| {}",
+                peak("max_abs_v")
+            );
+            assert!(
+                rounds_to(peak("max_abs_omega"), omega, 3),
+                "{name}: max |ω| {}",
+                peak("max_abs_omega")
+            );
+        }
     }
 }
 
