@@ -1208,6 +1208,63 @@ fn every_shipped_scenario_arrives_at_its_measured_time() {
     }
 }
 
+/// The corridor sampled at `period` [s] (and its gains replaced by `gains` when given).
+fn sampled_corridor(period: &str, gains: Option<&str>) -> String {
+    let text = edit(
+        &edit(
+            &shipped("corridor"),
+            "mode = \"continuous\"",
+            "mode = \"sampled\"",
+        ),
+        "step = 0.001",
+        &format!("step = {period}"),
+    );
+    match gains {
+        Some(g) => edit(&text, "gamma = 2.0\nk = 2.0", g),
+        None => text,
+    }
+}
+
+/// Checks proofs/cli.md §8: a sampled period beyond h_max = 1/(2 max(γ(1 + π²/4), k)) (72.1 ms
+/// for the corridor's γ = k = 2) is a warning, one `warning: simulation.step: …` line on stderr
+/// from both `check` and `simulate`, with exit code 0 (and the corridor, ◇ measured, arrives at
+/// h = 0.2 s); a period below it gives no warning; γh ≥ 2 or kh ≥ 2 is rejected by both.
+#[test]
+fn a_period_beyond_h_max_is_a_warning_and_gamma_h_of_2_an_error() {
+    let (check, simulate, dir) = check_and_simulate(&sampled_corridor("0.2", None));
+    for (name, r) in [("check", &check), ("simulate", &simulate)] {
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        let lines: Vec<&str> = r.stderr.lines().collect();
+        assert_eq!(lines.len(), 1, "{name}: {:?}", r.stderr);
+        assert!(
+            lines[0]
+                .starts_with("warning: simulation.step: the sampling period 0.2 s exceeds h_max"),
+            "{name}: {}",
+            lines[0]
+        );
+    }
+    let summary = json(&read(&dir.path().join("out").join("summary.json")));
+    assert_eq!(summary["arrived"], true, "the corridor at h = 0.2 s");
+    let (check, simulate, _dir) = check_and_simulate(&sampled_corridor("0.072", None));
+    for (name, r) in [("check", &check), ("simulate", &simulate)] {
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        assert!(r.stderr.is_empty(), "{name} at h = 0.072 s: {}", r.stderr);
+    }
+    for (case, text) in [
+        ("γh = 2", sampled_corridor("1.0", None)),
+        (
+            "kh = 2",
+            sampled_corridor("0.5", Some("gamma = 2.0\nk = 4.0")),
+        ),
+    ] {
+        assert_both_reject(
+            case,
+            &text,
+            &["simulation.step: the sampled loop cannot converge"],
+        );
+    }
+}
+
 /// Checks proofs/cli.md §4: the files agree with the library's run of the same scenario: every
 /// trajectory row and switch row, and the summary's numbers, equal `Scenario::run` exactly (the
 /// simulation is deterministic, and `{:?}` and serde_json print floats that read back exactly).
@@ -1356,9 +1413,11 @@ fn corridor_scenario_has_the_papers_numbers() {
 // §5 demo
 
 /// Checks proofs/cli.md §5: `demo` writes fig4–fig6 as SVG and CSV: fig4.csv has a run column with
-/// 16 runs, each starting on the unit circle with θ(0) = π/2; fig5.csv and fig6.csv hold the
-/// corridor; the printed table has a row per run, every run arrived, and the corridor row lists
-/// its five switch times. No progress bar is drawn when stderr is not a terminal.
+/// 16 runs, each starting on the unit circle with θ(0) = π/2, and is, row for row, the library's
+/// point-law runs from φ_j = 2πj/16 (continuous RK4, 1 ms, 30 s) thinned by `plot::downsample` to
+/// 1000; fig5.csv and fig6.csv are the shipped corridor's run thinned to 5000; the printed table
+/// has a row per run, every run arrived, and the corridor row lists its five switch times. No
+/// progress bar is drawn when stderr is not a terminal.
 #[test]
 fn demo_writes_figures_4_to_6_and_their_data() {
     let dir = tempdir();
@@ -1434,6 +1493,69 @@ fn demo_writes_figures_4_to_6_and_their_data() {
         corridor.matches(", ").count(),
         4,
         "five switch times: {corridor}"
+    );
+
+    // The data, row for row: the library's runs of §5 (the point law of Fig. 4 from
+    // φ_j = 2πj/16, θ(0) = π/2, continuous RK4 with 1 ms steps for 30 s; the shipped corridor),
+    // thinned by `plot::downsample` to 1000 and 5000 samples.
+    use sordalen::sim::{Mode, Settings, run_point};
+    let gains = Gains::new(1.35, 4.60).expect("the gains of Fig. 4");
+    let settings = Settings {
+        duration: 30.0,
+        mode: Mode::Continuous { step: 1e-3 },
+        noise: None,
+    };
+    let mut expected = String::from("run,t,x,y,theta,v,omega\n");
+    for j in 0..16 {
+        let phi = 2.0 * PI * j as f64 / 16.0;
+        let law = sordalen::PointLaw::new(gains, Pose::new(0.0, 0.0, 0.0));
+        let start = Pose::new(phi.cos(), phi.sin(), FRAC_PI_2);
+        let run = run_point(
+            law,
+            sordalen::sequencer::Config::default(),
+            start,
+            &settings,
+        )
+        .expect("runs");
+        let keep = sordalen::plot::downsample(&run.samples, 1_000);
+        for i in keep {
+            let s = &run.samples[i];
+            expected.push_str(&format!(
+                "{j},{:?},{:?},{:?},{:?},{:?},{:?}\n",
+                s.t, s.pose.x, s.pose.y, s.pose.theta, s.command.v, s.command.omega
+            ));
+        }
+    }
+    assert!(
+        fig4 == expected,
+        "fig4.csv is not the library's 16 runs, thinned"
+    );
+    let run = Scenario::from_toml(&shipped("corridor"))
+        .expect("valid")
+        .run()
+        .expect("runs");
+    let (mut fig5, mut fig6) = (
+        String::from("t,x,y,theta,index,phase\n"),
+        String::from("t,v,omega,index,phase\n"),
+    );
+    for i in sordalen::plot::downsample(&run.samples, 5_000) {
+        let s = &run.samples[i];
+        fig5.push_str(&format!(
+            "{:?},{:?},{:?},{:?},{},{:?}\n",
+            s.t, s.pose.x, s.pose.y, s.pose.theta, s.index, s.phase
+        ));
+        fig6.push_str(&format!(
+            "{:?},{:?},{:?},{},{:?}\n",
+            s.t, s.command.v, s.command.omega, s.index, s.phase
+        ));
+    }
+    assert!(
+        read(&out.join("fig5.csv")) == fig5,
+        "fig5.csv is not the corridor's run, thinned"
+    );
+    assert!(
+        read(&out.join("fig6.csv")) == fig6,
+        "fig6.csv is not the corridor's run, thinned"
     );
 }
 
