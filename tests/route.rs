@@ -166,6 +166,51 @@ fn any_planner() -> impl Strategy<Value = Planner> {
     prop_oneof![3 => planner(), 1 => planner_any_angle()]
 }
 
+/// A merged leg's heading mismatch at its start is at most this many ℓ_res/r_min (◇ measured,
+/// proofs/route.md §11: worst 1.93 over 2×4000 routes of [`route`] and [`near_route`] measured
+/// here; a curvature jump of at most 2/r_min over the merged piece, shorter than ℓ_res, turns the
+/// nominal circle by about its length times the jump).
+const MERGED_MISMATCH: f64 = 4.0;
+
+/// A merged leg's |d| (the nominal arc's length) differs from its planned length ℓ by at most
+/// this many ℓ_res (◇ measured, proofs/route.md §11: worst 0.77 over 2×4000 routes measured here).
+const MERGED_LENGTH: f64 = 1.0;
+
+/// A route pose merged into a waypoint is within this many ℓ_res of it, and within this many
+/// ℓ_res/r_min in heading (proofs/route.md §11: < ℓ_res for a single merge, < 2ℓ_res for a pose
+/// merged into one that was then merged into the goal).
+const MERGE_TOLERANCE: f64 = 2.0;
+
+/// The route with the poses the planned curve skips (`Merge::skipped`) left out: the poses it
+/// drives to, in order.
+fn driven(route: &[RoutePose], planned: &Route) -> Vec<RoutePose> {
+    route
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| !planned.merges().iter().any(|g| g.index == *j && g.skipped))
+        .map(|(_, r)| *r)
+        .collect()
+}
+
+/// Σ|d_{i−1}| over the legs, a merged leg counted by its planned length (its stations' difference).
+fn leg_sum(planned: &Route, path: &Path<'_, f64>) -> f64 {
+    let st = planned.stations();
+    (2..=path.len())
+        .map(|i| {
+            if planned.merged_legs().contains(&i) {
+                st[i - 1] - st[i - 2]
+            } else {
+                path.leg(i).unwrap().d.abs()
+            }
+        })
+        .sum()
+}
+
+/// Either route draw: [`route`] or one with near-identical poses and short steps.
+fn any_route() -> impl Strategy<Value = Vec<RoutePose>> {
+    prop_oneof![route(), near_route()]
+}
+
 /// Checks proofs/route.md §1: every planned route, Dubins and Reeds–Shepp, passes `Path::new`,
 /// its arc legs turn by at most Δ_max, the accuracies keep the neighbourhoods at least half-way
 /// from the next y axis, and the heading mismatch is zero up to the round-off of the frames.
@@ -176,7 +221,7 @@ fn every_planned_route_passes_path_new() {
     let legs = Cell::new(0usize);
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         runner(common::cases(ROUTE_CASES))
-            .run(&(any_planner(), route()), |(planner, route)| {
+            .run(&(any_planner(), any_route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route)
                     .map_err(|e| TestCaseError::fail(format!("{kind:?}: {e}")))?;
                 let path = planned
@@ -202,14 +247,23 @@ fn every_planned_route_passes_path_new() {
                         clamps.set(clamps.get() + 1);
                     }
                     let turn = heading_gap(&here, &next);
-                    prop_assert!(
-                        turn <= planner.max_angle() * (1.0 + 1e-12) + 1e-12,
-                        "leg {} turns by {turn} > Δ_max = {}",
-                        i + 1,
+                    // A merged leg turns by at most (Δ_max + π)/2 (route.md §11).
+                    let merged = planned.merged_legs().contains(&(i + 1));
+                    let max_turn = if merged {
+                        0.5 * (planner.max_angle() + PI)
+                    } else {
                         planner.max_angle()
+                    };
+                    prop_assert!(
+                        turn <= max_turn * (1.0 + 1e-12) + 1e-12,
+                        "leg {} turns by {turn} > {max_turn} (merged: {merged})",
+                        i + 1,
                     );
                     let mismatch = path.heading_mismatch(i).unwrap().abs();
-                    let tol = (ROUTE_ROUNDING * c * 8.0 + 8.0 * tiny) / length + 16.0 * EPS;
+                    let mut tol = (ROUTE_ROUNDING * c * 8.0 + 8.0 * tiny) / length + 16.0 * EPS;
+                    if merged {
+                        tol += MERGED_MISMATCH * planner.resolution_length() / planner.r_min();
+                    }
                     max_in(&worst_mismatch, mismatch / tol);
                     prop_assert!(
                         mismatch <= tol,
@@ -241,6 +295,7 @@ fn dubins_waypoints_lie_on_the_planner_curve() {
             let r = planner.r_min();
             let mut offsets = Vec::new();
             let mut total = 0.0;
+            let route = driven(&route, &planned);
             for j in moving_pairs(&route, r) {
                 let (a, b) = (route[j].pose, route[j + 1].pose);
                 let d = dubins_paths::f64::DubinsPath::shortest_from(
@@ -278,7 +333,7 @@ fn dubins_waypoints_lie_on_the_planner_curve() {
                 prop_assert!(gap <= tol, "p_{}: {gap} m from the Dubins curve", i + 1);
                 prop_assert!(heading_gap(&q, &oracle) <= tol / r + 1e-12);
             }
-            let legs: f64 = (2..=path.len()).map(|i| path.leg(i).unwrap().d.abs()).sum();
+            let legs = leg_sum(&planned, &path);
             let tol = 1e-12 * total + 16.0 * MIN_SEGMENT_PER_RADIUS * r;
             prop_assert!((legs - total).abs() <= tol, "Σ|d| = {legs} against {total}");
             Ok(())
@@ -320,9 +375,18 @@ fn waypoints_lie_on_the_integrated_curve() {
                 let goal = route.last().unwrap().pose;
                 prop_assert!(position_gap(&end, &goal) <= tol);
                 let total = planned.length();
-                let legs: f64 = (2..=path.len()).map(|i| path.leg(i).unwrap().d.abs()).sum();
+                let legs = leg_sum(&planned, &path);
                 let tol = 1e-12 * total + 16.0 * MIN_SEGMENT_PER_RADIUS * r;
                 prop_assert!((legs - total).abs() <= tol, "Σ|d| = {legs} against {total}");
+                // ◇ A merged leg's |d| against its planned length (route.md §11).
+                let st = planned.stations();
+                for &i in planned.merged_legs() {
+                    let gap = (path.leg(i).unwrap().d.abs() - (st[i - 1] - st[i - 2])).abs();
+                    prop_assert!(
+                        gap <= MERGED_LENGTH * planner.resolution_length(),
+                        "merged leg {i}: |d| off its length by {gap}"
+                    );
+                }
                 Ok(())
             })
             .unwrap();
@@ -457,7 +521,7 @@ fn reeds_shepp_words_agree_with_the_reference_crate() {
 fn endpoints_are_exact_and_route_poses_are_waypoints() {
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         runner(common::cases(ROUTE_CASES))
-            .run(&(planner(), route()), |(planner, route)| {
+            .run(&(planner(), any_route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route).unwrap();
                 let w = planned.waypoints();
                 prop_assert_eq!(w[0].pose, route[0].pose);
@@ -466,8 +530,20 @@ fn endpoints_are_exact_and_route_poses_are_waypoints() {
                 let poses: Vec<Pose<f64>> =
                     w.iter().map(|w| w.pose).chain([planned.goal()]).collect();
                 let mut at = 0;
-                for j in moving_pairs(&route, planner.r_min()) {
-                    let target = route[j + 1].pose;
+                // Every route pose is a waypoint with its exact pose, in order, but those the
+                // planner merged, which `Route::merges` lists (route.md §11).
+                let merged = |q: Pose<f64>| {
+                    planned
+                        .merges()
+                        .iter()
+                        .any(|g| route[g.index].pose == q && poses[g.waypoint - 1] != q)
+                };
+                let kept = driven(&route, &planned);
+                for j in moving_pairs(&kept, planner.r_min()) {
+                    let target = kept[j + 1].pose;
+                    if merged(target) {
+                        continue;
+                    }
                     let found = poses[at..].iter().position(|p| *p == target);
                     prop_assert!(found.is_some(), "{kind:?}: q_{} is not a waypoint", j + 1);
                     at += found.unwrap();
@@ -619,25 +695,56 @@ fn planner_with_leg_time() -> impl Strategy<Value = Planner> {
 fn leg_times_and_the_terminal_leg_are_as_planned() {
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         runner(common::cases(ROUTE_CASES))
-            .run(&(planner_with_leg_time(), route()), |(planner, route)| {
+            .run(&(planner_with_leg_time(), any_route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route).unwrap();
                 let path = planned.path().unwrap();
                 let n = path.len();
-                let t_min = planner.min_leg_time();
+                // T = max(T_min, 2h/c), the shortest leg time with the resolution (route.md §11).
+                let t_min = planner.leg_time();
+                prop_assert!(t_min >= planner.min_leg_time());
                 let stations = planned.stations();
+                // The legs the resolution changed (route.md §11): merged legs, and legs at a
+                // waypoint whose speed the resolution cap lowered.
+                let resolved = |i: usize| {
+                    planned.merged_legs().contains(&i)
+                        || planned.slowed().contains(&(i - 1))
+                        || planned.slowed().contains(&i)
+                };
+                let braked = |i: usize| planned.brakes().contains(&i);
                 let slack = STATION_ROUNDING * planned.length();
                 let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
                 // ℓ_i of leg i (from p_{i−1} to p_i), 2 ≤ i ≤ n.
                 let len = |i: usize| stations[i - 1] - stations[i - 2];
-                let arc_cap = |i: usize| match (leg_kind(&planned, i), planner.omega_max()) {
-                    (SegmentKind::Straight, _) | (_, None) => f64::INFINITY,
-                    (_, Some(w)) => w * planner.r_min(),
+                // ω_max·r_min where a stretch of the curve from station a to b holds an arc (more
+                // than the rounding of it): a leg that a piece was merged into (route.md §11) can
+                // hold an arc away from its middle.
+                let span_cap = |a: f64, b: f64| {
+                    let mut at = 0.0;
+                    let mut cap = f64::INFINITY;
+                    for seg in planned.segments() {
+                        let overlap = (at + seg.length).min(b) - at.max(a);
+                        if seg.kind != SegmentKind::Straight
+                            && overlap > slack + 4.0 * tiny
+                            && let Some(w) = planner.omega_max()
+                        {
+                            cap = w * planner.r_min();
+                        }
+                        at += seg.length;
+                    }
+                    cap
+                };
+                let arc_cap = |i: usize| {
+                    let mid = match (leg_kind(&planned, i), planner.omega_max()) {
+                        (SegmentKind::Straight, _) | (_, None) => f64::INFINITY,
+                        (_, Some(w)) => w * planner.r_min(),
+                    };
+                    mid.min(span_cap(stations[i - 2], stations[i - 1]))
                 };
                 let time_cap = |i: usize| (len(i) + slack) / t_min;
                 // own of leg i, from below: its length less the stations' rounding.
                 let own = |i: usize| {
                     planner
-                        .v_cruise()
+                        .top_speed()
                         .min(arc_cap(i))
                         .min((len(i) - slack) / t_min)
                 };
@@ -659,10 +766,11 @@ fn leg_times_and_the_terminal_leg_are_as_planned() {
                 }
                 // Every cubic leg: 4|d|/own, but the leg into p_{n−2}, before the last piece
                 // that the terminal leg was cut from: 8|d|/own.
-                for i in 2..n {
+                for i in (2..n).filter(|&i| !resolved(i)) {
                     if let Profile::Cubic { tau_f } = path.leg(i).unwrap().profile {
                         let d = path.leg(i).unwrap().d.abs();
-                        let factor = if i + 2 == n {
+                        let before_last = if braked(n - 2) { n - 3 } else { n - 2 };
+                        let factor = if i == before_last {
                             BEFORE_LAST_PIECE_FACTOR
                         } else {
                             LEG_TIME_FACTOR
@@ -680,7 +788,7 @@ fn leg_times_and_the_terminal_leg_are_as_planned() {
                 let leg = path.leg(n).unwrap();
                 let (v, eps, d) = (leg.v_prev.abs(), path.eps(n - 1).unwrap(), leg.d.abs());
                 let mut cap = planner
-                    .v_cruise()
+                    .top_speed()
                     .min(arc_cap(n - 1))
                     .min(arc_cap(n))
                     .min(time_cap(n - 1))
@@ -696,11 +804,21 @@ fn leg_times_and_the_terminal_leg_are_as_planned() {
                     "v_(n−1) = {v}, ε = {eps}, |d| = {d}: {} above the cap {cap}",
                     v * (1.0 + terminal_b() * eps / d)
                 );
-                let last_piece = len(n - 1) + len(n);
-                let v_c = planner.v_cruise().min(arc_cap(n));
+                // The last piece: the terminal leg and the leg before it (and a braking leg
+                // cut from that one, route.md §11).
+                let last_piece = len(n - 1) + len(n) + if braked(n - 2) { len(n - 2) } else { 0.0 };
+                let v_c = planner.top_speed().min(arc_cap(n));
                 let l_t = (0.5 * last_piece).min(2.0 * v_c / planner.gains().gamma());
+                // A piece cut from a merged one keeps the least cap of the merged piece (route.md
+                // §11), which its own curve need not show: ω_max·r_min or none.
+                let v_all = planner
+                    .top_speed()
+                    .min(planner.omega_max().map_or(f64::INFINITY, |w| w * planner.r_min()));
+                let l_all = (0.5 * last_piece).min(2.0 * v_all / planner.gains().gamma());
+                let merged = planned.merged_legs().contains(&n) || planned.merged_legs().contains(&(n - 1));
                 prop_assert!(
-                    (len(n) - l_t).abs() <= 2.0 * slack + 4.0 * tiny,
+                    (len(n) - l_t).abs() <= 2.0 * slack + 4.0 * tiny
+                        || merged && (len(n) - l_all).abs() <= 2.0 * slack + 4.0 * tiny,
                     "the terminal leg is {} m long, min(ℓ/2, 2v_c/γ) = {l_t} m",
                     len(n)
                 );

@@ -201,3 +201,78 @@ pub fn limited_planner() -> impl Strategy<Value = (Planner, Limits<f64>)> {
             (p, limits)
         })
 }
+
+/// Distances [m] between near-identical route poses, log-uniform (proofs/route.md §11).
+pub const NEAR_GAP: RangeInclusive<f64> = 1e-6..=1e-3;
+/// Short collinear steps [m], log-uniform: from 1e-6 m to beyond the resolution length at 1 kHz.
+pub const SHORT_STEP: RangeInclusive<f64> = 1e-6..=0.1;
+/// Poses per near-identical route: 2 to 4.
+pub const NEAR_POSES: RangeInclusive<usize> = 2..=4;
+
+/// The pose after `prev` for a route with near-identical poses and short steps: free in the box
+/// (`kind` 0), near-identical (1: moved by `gap` in the direction `bearing`, the heading turned by
+/// ±`gap` rad or kept), or a short collinear step (2: `step` ahead or behind on its line).
+pub fn place_near(
+    prev: Pose<f64>,
+    kind: u8,
+    free: Pose<f64>,
+    (gap, bearing, turn): (f64, f64, f64),
+    (step, sign): (f64, f64),
+) -> Pose<f64> {
+    match kind {
+        0 => free,
+        1 => Pose::new(
+            prev.x + gap * bearing.cos(),
+            prev.y + gap * bearing.sin(),
+            sordalen::wrap_angle(prev.theta + turn * gap),
+        ),
+        _ => place(prev, Next::OnLine, free, step, sign, 0.0),
+    }
+}
+
+/// A route of [`NEAR_POSES`] poses where each pose after the first is free (1/3), near-identical
+/// to its predecessor ([`NEAR_GAP`], 1/3) or a short collinear step from it ([`SHORT_STEP`],
+/// 1/3), with speeds as [`route`] draws them (proofs/route.md §11).
+pub fn near_route() -> impl Strategy<Value = Vec<RoutePose>> {
+    let step = (
+        0u8..3,
+        route_pose_in_box(),
+        (
+            log_uniform(NEAR_GAP),
+            -PI..=PI,
+            prop_oneof![Just(0.0), Just(1.0), Just(-1.0)],
+        ),
+        (log_uniform(SHORT_STEP), super::strategies::sign()),
+    );
+    (
+        route_pose_in_box(),
+        prop::collection::vec(step, NEAR_POSES.start() - 1..=NEAR_POSES.end() - 1),
+    )
+        .prop_flat_map(|(q0, steps)| {
+            let mut poses = vec![q0];
+            for (kind, free, near, short) in steps {
+                let prev = *poses.last().expect("q_0");
+                poses.push(place_near(prev, kind, free, near, short));
+            }
+            let m = poses.len() - 1;
+            let speeds = prop::collection::vec(
+                prop_oneof![
+                    4 => Just(None),
+                    1 => Just(Some(0.0)),
+                    1 => ROUTE_SPEED.prop_map(Some),
+                ],
+                m + 1,
+            );
+            speeds.prop_map(move |speeds| {
+                poses
+                    .iter()
+                    .zip(speeds)
+                    .enumerate()
+                    .map(|(j, (&pose, speed))| RoutePose {
+                        pose,
+                        speed: if j == 0 || j == m { None } else { speed },
+                    })
+                    .collect::<Vec<_>>()
+            })
+        })
+}

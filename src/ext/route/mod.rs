@@ -327,6 +327,11 @@ struct Piece {
     stands: Vec<usize>,
     /// Its arc length along the whole route at its end \[m\].
     station: f64,
+    /// Its speed cap ω_max·R where it holds an arc, or +∞; the least of the pieces merged into
+    /// it, kept by its parts when it is cut.
+    cap: f64,
+    /// Whether a piece was merged into it, or into the piece it was cut from.
+    merged: bool,
 }
 
 /// Where [`Planner::split`] cuts a piece.
@@ -663,10 +668,23 @@ impl Planner {
         let mut segments: Vec<Segment> = Vec::new();
         let mut pieces: Vec<Piece> = Vec::new();
         let mut station = 0.0;
+        let mut start_stands = stands_at(0);
         for w in kept.windows(2) {
             let (j, next) = (w[0], w[1]);
             let (q0, q1) = (route[j].pose, route[next].pose);
             if is_tiny(&q0, &q1) {
+                // q_next adds nothing (§5); the route poses merged into it stand where it is.
+                match pieces.last_mut() {
+                    Some(last) => {
+                        last.stands.extend(absorbed[next].iter().copied());
+                        last.asked = absorbed[next]
+                            .iter()
+                            .filter_map(|&r| route[r].speed)
+                            .chain(last.asked)
+                            .reduce(f64::min);
+                    }
+                    None => start_stands.extend(absorbed[next].iter().copied()),
+                }
                 continue;
             }
             let first_piece = pieces.len();
@@ -719,6 +737,8 @@ impl Planner {
                             asked: None,
                             stands: Vec::new(),
                             station: station + s1,
+                            cap: self.cap(&seg),
+                            merged: false,
                         });
                     }
                 }
@@ -737,11 +757,12 @@ impl Planner {
         };
         // The goal is q_m exactly, even when the last moves were below the segment threshold.
         last.end = route[m].pose;
+        if last.route_end != Some(m) {
+            last.stands.extend(stands_at(m));
+        }
         last.route_end = Some(m);
         last.asked = asked_at(m);
-        last.stands = stands_at(m);
         last.station = station;
-        let mut start_stands = stands_at(0);
 
         // Merge every piece shorter than ℓ_res into a neighbour driven the same way
         // (proofs/route.md §11): the waypoint between them goes, and with it the route poses it
@@ -807,6 +828,8 @@ impl Planner {
                 seg: first.seg,
                 s0: first.s0,
                 len: first.len + (second.station - second.len - first.station) + second.len,
+                cap: first.cap.min(second.cap),
+                merged: true,
                 ..second
             };
             k = a;
@@ -828,7 +851,7 @@ impl Planner {
         // stand-still (`PathError::RestToRest`) or the law of eq. (22), whose speed γ·b1·a the
         // planner does not bound, and the cubic of a long leg between two slow waypoints (after a
         // short leg, or at a route pose with a low speed) does not crawl the whole leg.
-        let own = |p: &Piece| v_top.min(self.piece_cap(&segments, p)).min(p.len / t_leg);
+        let own = |p: &Piece| v_top.min(p.cap).min(p.len / t_leg);
         let stop = stops(&pieces);
         let node = |k: usize| {
             if stop[k] {
@@ -853,7 +876,7 @@ impl Planner {
         // then converges at a rate of order γ. Entered much slower than γ|d_{n−1}| it would creep,
         // λ = γc²/δ with c = |v_{n−1}|/(γ|d_{n−1}|) (proofs/route.md §7).
         if let Some(last) = pieces.pop() {
-            let v_c = v_top.min(self.piece_cap(&segments, &last));
+            let v_c = v_top.min(last.cap);
             let l_t = (0.5 * last.len).min(2.0 * v_c / self.gains.gamma());
             let (a, b) = self.split(&segments, &last, Cut::Last(l_t));
             pieces.push(a);
@@ -880,8 +903,8 @@ impl Planner {
                     0.0
                 } else {
                     let mut speed = v_top
-                        .min(self.piece_cap(&segments, &pieces[k - 1]))
-                        .min(self.piece_cap(&segments, &pieces[k]))
+                        .min(pieces[k - 1].cap)
+                        .min(pieces[k].cap)
                         .min(len(k - 1) / t_leg)
                         .min(len(k) / t_leg);
                     if let Some(asked) = pieces[k - 1].asked {
@@ -954,7 +977,7 @@ impl Planner {
         let mut record = |stands: &[usize], waypoint: usize, at: &Pose<f64>| {
             for &r in stands {
                 let q = route[r].pose;
-                if q != *at {
+                if !is_tiny(&q, at) {
                     merges.push(Merge {
                         index: r,
                         waypoint,
@@ -973,7 +996,7 @@ impl Planner {
         let merged_legs = pieces
             .iter()
             .enumerate()
-            .filter(|(_, p)| p.seg != p.last)
+            .filter(|(_, p)| p.merged)
             .map(|(k, _)| k + 2)
             .collect();
         let mut stations = Vec::with_capacity(n + 1);
@@ -1016,15 +1039,6 @@ impl Planner {
         let x = error_frame(from, &b.end).x_e;
         turn <= 0.5 * (self.max_angle + core::f64::consts::PI)
             && x * segments[b.last].direction < 0.0
-    }
-
-    /// The least speed cap ω_max·R of the segments of `p`, or +∞.
-    fn piece_cap(&self, segments: &[Segment], p: &Piece) -> f64 {
-        segments[p.seg..=p.last]
-            .iter()
-            .filter(|s| s.length >= MIN_SEGMENT_PER_RADIUS * self.r_min)
-            .map(|s| self.cap(s))
-            .fold(f64::INFINITY, f64::min)
     }
 
     /// Splits `p` in two: at its middle, or `Cut::Last(l)` with the second part the last `l` of it.
@@ -1195,9 +1209,10 @@ impl Route {
         &self.merges
     }
 
-    /// The legs i (into p_i, counted as [`Path::leg`] counts) that span more than one segment of
-    /// the curve: a piece shorter than the resolution length was merged into them, and their start
-    /// has a heading mismatch (proofs/route.md §11).
+    /// The legs i (into p_i, counted as [`Path::leg`] counts) that a piece shorter than the
+    /// resolution length was merged into, or that were cut from such a leg: their start can have
+    /// a heading mismatch, and they keep the least speed cap of the merged piece
+    /// (proofs/route.md §11).
     #[must_use]
     pub fn merged_legs(&self) -> &[usize] {
         &self.merged_legs
