@@ -1258,7 +1258,8 @@ impl Scenario {
 
     /// Whether a run stayed inside the bounds that the proofs give for it (proofs/simulator.md
     /// §8). Every sample must be finite. In continuous mode, while the point of attraction p_I
-    /// stays the same and the cart is not aligning, |α| ≤ |α(σ₀)|e^{−k(σ − σ₀)} + tol in the
+    /// stays the same and the cart is not aligning, |α| ≤ |α(σ₀)|e^{−k(σ − σ₀)} + tol (with the
+    /// float grid of the recorded poses, [`alpha_grid_tol`], at both samples) in the
     /// controller's clock σ ([`sim::Sample::clock`], t without limits; closed-loop.md §2: α̇ = −kα
     /// in every phase, and under limits dα/dσ = −kα, proofs/limits.md), and on each phase of the feedback family
     /// (eqs. (14), (21), (22), (24); and a stand-still, v = 0) |a| does not grow beyond its
