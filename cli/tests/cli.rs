@@ -1059,6 +1059,9 @@ fn simulate_writes_every_output_for_each_shipped_scenario() {
     }
 }
 
+/// `check` warns about a heading mismatch above this [rad] (proofs/cli.md §6).
+const HEADING_MISMATCH_TOL: f64 = 1e-9;
+
 /// The keys of summary.json (proofs/cli.md §4).
 const SUMMARY_KEYS: [&str; 20] = [
     "scenario",
@@ -1615,6 +1618,21 @@ fn check_prints_the_corridor_quantities() {
             .iter()
             .all(|b| (b - (PI * 0.5 / 0.01 + 2.0 * PI)).abs() < 1e-12)
     );
+    // The configuration's λ and ℑ; |v| ≤ max(|v_{I−1}|, |v_I|) = 0.5 on the profile phases and
+    // |v| ≤ γ√(1 + π²/4)|a| on the feedback phases.
+    assert_eq!(numbers_after(&r.stdout, "lambda_start = "), [1.0]);
+    assert_eq!(numbers_after(&r.stdout, "overrun = "), [1.0]);
+    assert_eq!(numbers_after(&r.stdout, "profile:   |v| <= "), [0.5; 4]);
+    let coefficients: Vec<f64> = r
+        .stdout
+        .match_indices("feedback:  |v| <= ")
+        .map(|(at, key)| {
+            let rest = &r.stdout[at + key.len()..];
+            parse_f64(&rest[..rest.find('*').expect("c*|a|")])
+        })
+        .collect();
+    assert_eq!(coefficients.len(), 6);
+    assert!(coefficients.iter().all(|b| (b - 2.0 * c).abs() < 1e-12));
 }
 
 /// Checks proofs/cli.md §6: a heading that is not the tangent of the circle to the next waypoint
@@ -1632,6 +1650,43 @@ fn check_warns_about_heading_mismatches() {
     fs::write(&file, text).expect("write");
     let r = sordalen([OsStr::new("check"), file.as_os_str()]);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
+    // At the threshold: p_2's heading turned by 4e-9 and by 2.5e-10 rad; a waypoint i < n is
+    // warned about exactly when |Path::heading_mismatch(i)| > HEADING_MISMATCH_TOL.
+    for turned in ["1.5707963307948966", "1.5707963270448966"] {
+        let text = edit_waypoint(
+            &shipped("corridor"),
+            2,
+            "[1.0, 2.0, 1.5707963267948966]",
+            &format!("[1.0, 2.0, {turned}]"),
+        );
+        let scenario = Scenario::from_toml(&text).expect("valid");
+        let path = scenario.path().expect("a path");
+        let expected: Vec<String> = (1..path.len())
+            .filter(|&i| {
+                path.heading_mismatch(i)
+                    .is_some_and(|m| m.abs() > HEADING_MISMATCH_TOL)
+            })
+            .map(|i| format!("warning: waypoints[{i}]: heading mismatch"))
+            .collect();
+        fs::write(&file, &text).expect("write");
+        let near = sordalen([OsStr::new("check"), file.as_os_str()]);
+        assert_eq!(near.code, Some(0), "{}", near.stderr);
+        let lines: Vec<&str> = near.stderr.lines().collect();
+        assert_eq!(
+            lines.len(),
+            expected.len(),
+            "θ_2 = {turned}: {}",
+            near.stderr
+        );
+        for (line, want) in lines.iter().zip(&expected) {
+            assert!(line.starts_with(want.as_str()), "{line}");
+        }
+        if turned.starts_with("1.57079633") {
+            assert!(!expected.is_empty(), "4e-9 rad is above the threshold");
+        } else {
+            assert!(expected.is_empty(), "2.5e-10 rad is below the threshold");
+        }
+    }
     let warnings: Vec<&str> = r.stderr.lines().collect();
     assert_eq!(warnings.len(), 2, "{}", r.stderr);
     assert!(
