@@ -895,12 +895,17 @@ fn an_away_speed_at_a_switch_moves_the_cart_at_most_its_arc_further_away() {
 // ---------------------------------------------------------------------------------------------
 // §1 (d) A switch speed against the motion.
 
+/// ε of the generated lines of §1 (d) [m]: below the smallest distance ahead of p_1 that the
+/// cases start from (0.1·0.95·0.1/4 = 2.4e-3 m), so that the step before the switch does not
+/// switch itself.
+const LINE_EPS: f64 = 1e-3;
+
 /// A line path p_1 = 0 → p_2 = (`l2`, 0) → p_3 = (`l2` + `l3`, 0), every heading 0, at the
-/// speeds `v1`, `v2`, ε = 1 cm.
+/// speeds `v1`, `v2`, ε = [`LINE_EPS`].
 fn line_of_three(l2: f64, l3: f64, v1: f64, v2: f64, gains: Gains<f64>) -> PathData {
     let waypoints = vec![
-        Waypoint::new(Pose::new(0.0, 0.0, 0.0), v1, 0.01),
-        Waypoint::new(Pose::new(l2, 0.0, 0.0), v2, 0.01),
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), v1, LINE_EPS),
+        Waypoint::new(Pose::new(l2, 0.0, 0.0), v2, LINE_EPS),
     ];
     (waypoints, Pose::new(l2 + l3, 0.0, 0.0), gains)
 }
@@ -975,24 +980,24 @@ fn against_the_motion(
 /// quotients.
 const TURN_ROUND_ROUNDING: f64 = 1e-12;
 
-/// What a run violated of §1 (d), if anything: τ_a ≤ 1/λ, the distance driven against the motion
+/// What a run violated of §1 (d), if anything: τ_a ≤ 2/λ, the distance driven against the motion
 /// at most |v_s|·(τ_a/2 + h) (the integral |v_s|·τ_a/2 of the proof plus one sample of the sampled
-/// sum), τ_f ≤ 1/λ + 2|a_s|/(|v_m| + |v_i|), the second piece's mean (|v_m| + |v_i|)/2 at least
+/// sum), τ_f ≤ 2/λ + 2|a_s|/(|v_m| + |v_i|), the second piece's mean (|v_m| + |v_i|)/2 at least
 /// max(|v_s|, |v_{i−1}|, |v_i|)/2, and on the nominal line the next switch by τ_f + h.
 fn turn_round_holds(r: &TurnRound, lambda: f64, v_prev: f64, on_line: bool) -> Result<(), String> {
     let tol = 1.0 + TURN_ROUND_ROUNDING;
     let back_bound = r.v_s.abs() * (r.tau_a / 2.0 + H);
-    let tau_f_bound = 1.0 / lambda + 2.0 * r.a_s.abs() / (r.v_m.abs() + r.v_i.abs());
+    let tau_f_bound = 2.0 / lambda + 2.0 * r.a_s.abs() / (r.v_m.abs() + r.v_i.abs());
     let top = r.v_s.abs().max(v_prev.abs()).max(r.v_i.abs());
     let checks = [
-        (r.tau_a <= tol / lambda, "τ_a ≤ 1/λ"),
+        (r.tau_a <= 2.0 * tol / lambda, "τ_a ≤ 2/λ"),
         (
             r.backed <= back_bound * tol,
             "backs at most |v_s|(τ_a/2 + h)",
         ),
         (
             r.tau_f <= tau_f_bound * tol,
-            "τ_f ≤ 1/λ + 2|a_s|/(|v_m| + |v_i|)",
+            "τ_f ≤ 2/λ + 2|a_s|/(|v_m| + |v_i|)",
         ),
         (
             r.v_m.abs() + r.v_i.abs() >= top,
@@ -1012,15 +1017,15 @@ fn turn_round_holds(r: &TurnRound, lambda: f64, v_prev: f64, on_line: bool) -> R
 
 /// Checks proofs/profiles.md §1 (d): a switch with a speed against the leg's motion, slower than
 /// the faster v_m of v_{i−1} and v_i, gets the first cubic from v_s to v_m over
-/// τ_a = min(1/λ, |a_s|/(|v_m| + |v_s|)) ≤ 1/λ and the second from v_m to v_i: the cart backs at
-/// most |v_s|·τ_a/2, τ_f ≤ 1/λ + 2|a_s|/(|v_m| + |v_i|), and the second piece's mean speed is at
+/// τ_a = min(2/λ, |a_s|/(|v_m| + |v_s|)) ≤ 2/λ and the second from v_m to v_i: the cart backs at
+/// most |v_s|·τ_a/2, τ_f ≤ 2/λ + 2|a_s|/(|v_m| + |v_i|), and the second piece's mean speed is at
 /// least max(|v_s|, |v_{i−1}|, |v_i|)/2. The case (formerly N1; proofs/path-following.md N4): the
 /// line from p_1 = 0 to p_2 = (2.697, 0, 0) at 0.1 m/s, ε = 5 cm, γ = 1, k = 0.78, from
 /// (0.027, 0.287) heading −1.92 rad, at 1 kHz. The Start phase switches 5 cm ahead of p_1 backing
 /// at v_s = −0.048 m/s; the single cubic of the earlier rule ran over 101 s and backed the cart
-/// more than 1 m behind p_1; now τ_f is within 1/λ of the printed rule's 27 s.
+/// more than 1 m behind p_1; now τ_f is within 2/λ of the printed rule's 27 s.
 #[test]
-fn a_switch_speed_against_the_motion_turns_round_within_one_over_lambda() {
+fn a_switch_speed_against_the_motion_turns_round_within_two_over_lambda() {
     let waypoints = [
         Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.1, 0.05000000000000001),
         Waypoint::new(
@@ -1049,17 +1054,17 @@ fn a_switch_speed_against_the_motion_turns_round_within_one_over_lambda() {
     println!("{r:?}");
     turn_round_holds(&r, config.lambda_start, 0.1, false).unwrap();
     let printed = 2.696976247188892 / 0.1;
-    assert!(r.tau_f <= printed + 1.0 / config.lambda_start, "{r:?}");
+    assert!(r.tau_f <= printed + 2.0 / config.lambda_start, "{r:?}");
     assert!(r.backed < 0.05, "backed {} m", r.backed);
 }
 
 /// Checks proofs/profiles.md §1 (d) on generated cases: lines p_1 → p_2 → p_3 with v_1, v_2 in
 /// [0.1, 1] m/s, γ in [0.5, 4], λ in [0.25, 4]; the cart ahead of p_1 by d, where the Start law
-/// backs at v_s = −γ d f (|v_s| up to 0.95 max(v_1, v_2)), switched onto leg 2 within 5 mm of p_1
-/// on the line, in a user's loop at 1 kHz: every quantity of [`turn_round_holds`], with the next
+/// backs at v_s = −γ d f (|v_s| from 0.095 to 0.9 max(v_1, v_2)), switched onto leg 2 within
+/// 0.5 mm of p_1 on the line (ε = [`LINE_EPS`]), in a user's loop at 1 kHz: every quantity of [`turn_round_holds`], with the next
 /// switch by τ_f + h (the cart is on the line, b1 ≡ 1).
 #[test]
-fn switch_speeds_against_the_motion_turn_round_within_one_over_lambda() {
+fn switch_speeds_against_the_motion_turn_round_within_two_over_lambda() {
     let case = (
         0.5..=3.0f64,
         0.5..=3.0f64,
@@ -1067,8 +1072,8 @@ fn switch_speeds_against_the_motion_turn_round_within_one_over_lambda() {
         0.1..=1.0f64,
         0.5..=4.0f64,
         0.25..=4.0f64,
-        0.05..=0.95f64,
-        -0.005..=0.005f64,
+        0.1..=0.95f64,
+        -0.0005..=0.0005f64,
     );
     runner(TRAJECTORY_CASES)
         .run(&case, |(l2, l3, v1, v2, gamma, lambda, u, x0)| {
@@ -1080,7 +1085,7 @@ fn switch_speeds_against_the_motion_turn_round_within_one_over_lambda() {
                 lambda_start: lambda,
                 ..Config::default()
             };
-            let d = u * v1.max(v2) / gamma;
+            let d = u * 0.95 * v1.max(v2) / gamma;
             let t0 = 40.0 / lambda;
             let q_before = Pose::new(d, 0.0, 0.0);
             let r = against_the_motion(path, config, t0, q_before, Pose::new(x0, 0.0, 0.0));
@@ -1421,4 +1426,47 @@ fn without_a_speed_scale_a_long_leg_from_rest_departs_at_the_law_s_rate() {
         fastest > DEPARTURE_STEP_REQUIRED,
         "largest |Δv| {fastest:e}"
     );
+}
+
+/// Checks proofs/profiles.md §9: a fresh draw of [`generated_paths_are_robot_ready`] that the
+/// turn-round of §1 (d) over τ_a = min(1/λ, ·), an earlier form of the rule, failed (|Δv| =
+/// 1.25e-3 m/s at the feedback phase after the overrun, the cart 0.57 m short of p_2 after a
+/// fast hump off the nominal arc; 9.7e-4 m/s under the single cubic before it): four legs from
+/// p_1 at 0.978 m/s, γ = 2.97, k = 0.79, from 3 cm beside p_1, at 1 kHz: the run is robot-ready
+/// (every criterion of [`robot_ready`], |Δv| ≤ [`JUMP_REQUIRED`] across every switch and phase
+/// change ◇).
+#[test]
+fn a_fast_hump_after_a_backing_switch_stays_within_the_jump_requirement() {
+    let waypoints = [
+        Waypoint::new(
+            Pose::new(0.0, 0.0, 2.506000712708742),
+            0.9781506409822529,
+            0.010000000000000004,
+        ),
+        Waypoint::new(
+            Pose::new(-1.079948674337858, -0.6768000343531301, -1.386364058701755),
+            0.1689863197251237,
+            0.010000000000000004,
+        ),
+        Waypoint::new(
+            Pose::new(-0.9882544445171826, -1.168320296618678, -1.386364058701755),
+            0.1,
+            0.010000000000000004,
+        ),
+        Waypoint::new(
+            Pose::new(-0.8965602146965073, -1.6598405588842262, -1.386364058701755),
+            0.1,
+            0.010000000000000004,
+        ),
+    ];
+    let goal = Pose::new(-0.8048659848758319, -2.1513608211497743, -1.386364058701755);
+    let gains = Gains::new(2.9660889140788567, 0.7901527844659835).expect("valid gains");
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let start = Pose::new(
+        0.011881957114860177,
+        0.028190154037980773,
+        2.506000712708742,
+    );
+    let seq = Sequencer::new(path, Config::default()).expect("valid");
+    robot_ready(&user_loop(seq, start, H, T_MAX), &goal).unwrap();
 }

@@ -1453,7 +1453,7 @@ fn live_leg<T: Real>(printed: Leg<T>, config: &Config<T>, gamma: T, at: &AtSwitc
 /// covers the fraction φ = |v_{i−1} − v0|/(2(|v_{i−1}| + |v0|)) ∈ (0, 1/2) of |a| and the second,
 /// from v_{i−1} to v_i, the rest. A leg from rest to rest is [`Profile::Approach`]. A start speed
 /// against the motion is turned round by a first cubic from v0 to v_m, the faster of v_{i−1} and
-/// v_i, over τ_a = min(1/λ, |a|/(|v_m| + |v0|)) (`lambda` = λ), and the second, from v_m to v_i,
+/// v_i, over τ_a = min(2/λ, |a|/(|v_m| + |v0|)) (`lambda` = λ), and the second, from v_m to v_i,
 /// covers the rest. `None` where no such profile moves the cart towards p_i.
 fn cubics<T: Real>(
     v0: T,
@@ -1471,7 +1471,7 @@ fn cubics<T: Real>(
         return None;
     }
     if toward(-v0) {
-        // Against the motion: turn round within 1/λ, backing at most |v0|·τ_a/2, then cover the
+        // Against the motion: turn round within 2/λ, backing at most |v0|·τ_a/2, then cover the
         // rest from the faster of v_{i−1} and v_i (proofs/profiles.md §1 (d)).
         let v_m = if v_mid.abs() > v_next.abs() {
             v_mid
@@ -1481,7 +1481,7 @@ fn cubics<T: Real>(
         if !toward(v_m) || v_m.abs() <= v0.abs() || !toward(v_m + v_next) {
             return None;
         }
-        let tau_a = (T::one() / lambda).min(dist / (v_m.abs() + v0.abs()));
+        let tau_a = (two / lambda).min(dist / (v_m.abs() + v0.abs()));
         let first = (v_m.abs() - v0.abs()) * tau_a / two;
         let tau_f = tau_a + two * (dist - first) / (v_m + v_next).abs();
         return (tau_a.is_finite() && tau_f.is_finite() && tau_f > tau_a).then_some(
