@@ -2341,6 +2341,9 @@ fn error_text_is_short_and_escaped() {
     let coarse = edit(&corridor, "step = 0.001", "step = 1e-300");
     let (check, _, _dir) = check_and_simulate(&coarse);
     assert!(!error_line(&check).contains("00000000"), "{}", check.stderr);
+    // The step count 40 s / 1e-300 s in its shortest round-trip form.
+    let count = format!("{:?} steps", 40.0_f64 / 1e-300);
+    assert!(error_line(&check).contains(&count), "{}", check.stderr);
     let control = edit(
         &shipped("point"),
         "gamma = 1.35",
@@ -2368,6 +2371,11 @@ fn error_text_is_short_and_escaped() {
             .starts_with("simulation.step: duration / step = "),
         "{e}"
     );
+    // The relative tolerance STEP_COUNT_RTOL = 1e-9: 2·10⁶·(1 + 5e-10) steps pass, 2·10⁶·(1 + 2e-9)
+    // do not.
+    assert_eq!(sordalen::scenario::STEP_COUNT_RTOL, 1e-9);
+    assert!(Scenario::from_toml(&edit(&limit, "step = 1e-7", "step = 9.9999999995e-8")).is_ok());
+    assert!(Scenario::from_toml(&edit(&limit, "step = 1e-7", "step = 9.99999998e-8")).is_err());
 }
 
 // -------------------------------------------------------------------------------------------
