@@ -1266,3 +1266,299 @@ fn a_nominal_run_of_a_limited_plan_never_needs_v_max() {
         worst_omega.get()
     );
 }
+
+/// Rates [Hz] the resolution property draws, log-uniform, besides the default 1 kHz.
+const RATE: core::ops::RangeInclusive<f64> = 100.0..=1e4;
+
+/// A planner of [`any_planner`] resolving for the default rate (half of the time) or a rate
+/// drawn log-uniform in [`RATE`].
+fn planner_with_rate() -> impl Strategy<Value = Planner> {
+    (
+        any_planner(),
+        prop_oneof![
+            Just(None),
+            common::strategies::log_uniform(RATE).prop_map(Some)
+        ],
+    )
+        .prop_map(|(p, rate)| match rate {
+            Some(f) => p.with_rate(f).expect("RATE is a valid rate"),
+            None => p,
+        })
+}
+
+/// The checks of proofs/route.md §11 on one planned route, for the property and the named cases:
+/// every waypoint p_i after p_1 has h·max(|v_{i−1}|, |v_i|) ≤ ε_i/2 at h = 1/rate, and
+/// `sim::check_step` accepts the continuous step h; every merge lists a route pose q_j
+/// (0 < j < m) at the distance and heading it states from its waypoint, within
+/// [`MERGE_TOLERANCE`]·ℓ_res and [`MERGE_TOLERANCE`]·ℓ_res/r_min (ℓ_res and ℓ_res/r_min where
+/// the curve passes through q_j), and every other route pose that moves is a waypoint with its
+/// exact pose.
+fn check_resolution(
+    planner: &Planner,
+    route: &[RoutePose],
+    planned: &Route,
+) -> Result<(), TestCaseError> {
+    let path = planned
+        .path()
+        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let h = planner.period();
+    for i in 2..path.len() {
+        let leg = path.leg(i).unwrap();
+        let eps = path.eps(i).unwrap();
+        let v = leg.v_prev.abs().max(leg.v_next.abs());
+        prop_assert!(
+            h * v <= 0.5 * eps,
+            "p_{i}: h·|v| = {} above ε/2 = {}",
+            h * v,
+            0.5 * eps
+        );
+    }
+    let settings = Settings {
+        duration: 1.0,
+        mode: Mode::Continuous { step: h },
+        noise: None,
+    };
+    prop_assert!(
+        sim::check_step(&path, &settings).is_ok(),
+        "refused at step {h}"
+    );
+    let m = route.len() - 1;
+    let (l_res, r) = (planner.resolution_length(), planner.r_min());
+    let w = planned.waypoints();
+    prop_assert_eq!(w[0].pose, route[0].pose);
+    prop_assert_eq!(planned.goal(), route[m].pose);
+    for g in planned.merges() {
+        prop_assert!(0 < g.index && g.index < m, "{g:?}");
+        let at = path.pose(g.waypoint).unwrap();
+        let q = route[g.index].pose;
+        prop_assert_eq!(g.distance, position_gap(&q, &at));
+        prop_assert_eq!(g.heading, heading_gap(&q, &at));
+        let (dist, head) = if g.skipped {
+            (MERGE_TOLERANCE * l_res, MERGE_TOLERANCE * l_res / r)
+        } else {
+            (l_res, l_res / r)
+        };
+        prop_assert!(
+            g.distance <= dist && g.heading <= head * (1.0 + 1e-9),
+            "{g:?}: beyond {dist} m, {head} rad"
+        );
+    }
+    let poses: Vec<Pose<f64>> = w.iter().map(|w| w.pose).chain([planned.goal()]).collect();
+    for j in moving_pairs(route, r).into_iter().map(|j| j + 1) {
+        let listed = planned.merges().iter().any(|g| g.index == j);
+        prop_assert!(
+            listed || poses.contains(&route[j].pose),
+            "q_{j} is neither a waypoint nor listed as merged"
+        );
+    }
+    Ok(())
+}
+
+/// Checks proofs/route.md §11: over routes with near-identical poses (1e-6 to 1e-3 m apart) and
+/// short collinear steps, and the routes of the other properties, both planners, at the default
+/// rate or one drawn in [`RATE`]: every waypoint after p_1 is resolved, h·max(|v_{i−1}|, |v_i|) ≤
+/// ε_i/2, so `sim::check_step` accepts the continuous step h = 1/rate; merged route poses are
+/// listed within [`MERGE_TOLERANCE`]·ℓ_res (ℓ_res where the curve passes through them), and
+/// the others are waypoints with their exact pose.
+#[test]
+fn planned_routes_are_resolved_at_the_planner_rate() {
+    let merged = Cell::new(0usize);
+    let slowed = Cell::new(0usize);
+    for kind in [Kind::Dubins, Kind::ReedsShepp] {
+        runner(common::cases(ROUTE_CASES))
+            .run(&(planner_with_rate(), any_route()), |(planner, route)| {
+                let planned = plan(kind, &planner, &route)
+                    .map_err(|e| TestCaseError::fail(format!("{kind:?}: {e}")))?;
+                if !planned.merges().is_empty() || !planned.merged_legs().is_empty() {
+                    merged.set(merged.get() + 1);
+                }
+                if !planned.slowed().is_empty() {
+                    slowed.set(slowed.get() + 1);
+                }
+                check_resolution(&planner, &route, &planned)
+            })
+            .unwrap();
+    }
+    println!(
+        "routes with merges: {}; with a speed lowered by the resolution cap: {}",
+        merged.get(),
+        slowed.get()
+    );
+}
+
+/// A scenario file for `route` planned by `planner` (`kind`), simulated in `mode` at 1 kHz for
+/// `duration` seconds.
+fn route_scenario(
+    kind: Kind,
+    planner: &Planner,
+    route: &[RoutePose],
+    continuous: bool,
+    duration: f64,
+) -> String {
+    use core::fmt::Write;
+    let g = planner.gains();
+    let mut t = format!(
+        "[gains]\ngamma = {:?}\nk = {:?}\n\n[planner]\nkind = \"{}\"\nradius = {:?}\ncruise = {:?}\n\
+         max_angle = {:?}\naccuracy = {:?}\nmin_leg_time = {:?}\nrate = {:?}\n",
+        g.gamma(),
+        g.k(),
+        if kind == Kind::Dubins {
+            "dubins"
+        } else {
+            "reeds_shepp"
+        },
+        planner.r_min(),
+        planner.v_cruise(),
+        planner.max_angle(),
+        planner.eps(),
+        planner.min_leg_time(),
+        planner.rate(),
+    );
+    if let Some(w) = planner.omega_max() {
+        let _ = writeln!(t, "omega_max = {w:?}");
+    }
+    for q in route {
+        let p = q.pose;
+        let _ = write!(
+            t,
+            "\n[[route]]\npose = [{:?}, {:?}, {:?}]\n",
+            p.x, p.y, p.theta
+        );
+        if let Some(v) = q.speed {
+            let _ = writeln!(t, "velocity = {v:?}");
+        }
+    }
+    let mode = if continuous { "continuous" } else { "sampled" };
+    let _ = write!(
+        t,
+        "\n[simulation]\nduration = {duration:?}\nmode = \"{mode}\"\nstep = 0.001\n"
+    );
+    t
+}
+
+/// Checks proofs/route.md §11 ◇: routes with near-identical poses and short collinear steps
+/// (and the routes of the other properties), both planners at the default rate: the scenario file
+/// of each passes `Scenario::validate` (at load) with the continuous step 1 ms and with the
+/// sampled period 1 ms, plans the same route, and arrives in both modes.
+#[test]
+fn planned_routes_validate_and_arrive_in_both_modes_at_1_khz() {
+    use sordalen::scenario::Scenario;
+    let arrived = Cell::new(0usize);
+    let outside = Cell::new(0usize);
+    for kind in [Kind::Dubins, Kind::ReedsShepp] {
+        runner(sim_cases())
+            .run(&(planner(), any_route()), |(planner, route)| {
+                let planned = plan(kind, &planner, &route).unwrap();
+                let path = planned.path().unwrap();
+                let duration = run_time(&path, planner.gains().gamma());
+                for continuous in [true, false] {
+                    let text = route_scenario(kind, &planner, &route, continuous, duration);
+                    let scenario = Scenario::from_toml(&text)
+                        .map_err(|e| TestCaseError::fail(format!("{kind:?}: {e}\n{text}")))?;
+                    prop_assert_eq!(scenario.route(), Some(&planned));
+                    let out = scenario
+                        .run()
+                        .map_err(|e| TestCaseError::fail(format!("{kind:?}: {e}\n{text}")))?;
+                    prop_assert!(
+                        out.arrival_time.is_some(),
+                        "{kind:?} ({}): no arrival in {duration} s",
+                        if continuous { "continuous" } else { "sampled" }
+                    );
+                    arrived.set(arrived.get() + 1);
+                    if scenario.within_bounds(&out).is_err() {
+                        outside.set(outside.get() + 1);
+                    }
+                }
+                Ok(())
+            })
+            .unwrap();
+    }
+    println!(
+        "arrived: {} runs; outside the simulator's bounds of the proofs (measured, not asserted): {}",
+        arrived.get(),
+        outside.get()
+    );
+}
+
+/// Checks proofs/route.md §11: a drawn route that the planner, before it resolved its legs for
+/// a rate, planned with a 1.6e-4 m leg after a 1.15 m one (q_3 is 1.6e-4 m behind q_2, and the
+/// Dubins loop to it holds that piece), which `sim::check_step` refused at 1 ms (it needed a step
+/// of 1.0e-5 s). Resolved for 10 MHz (ℓ_res of 2.5e-8 m, nothing merged) the same route is still
+/// refused at 1 ms; at the default 1 kHz the short piece is merged into a neighbour, every route
+/// pose stays exact, and the route runs in both modes.
+#[test]
+fn a_route_with_near_identical_poses_runs_at_1_khz() {
+    let planner = Planner::new(1.098_297_851_813_386_8, 0.626_532_654_110_288_5, gains()).unwrap();
+    let route: Vec<RoutePose> = [
+        (
+            -4.284_268_388_797_77,
+            -4.469_826_357_613_93,
+            -0.015_383_549_640_259_108,
+            None,
+        ),
+        (
+            -4.284_268_388_797_77,
+            -4.469_826_357_613_93,
+            2.831_539_649_142_330_4,
+            Some(0.470_566_766_219_649_3),
+        ),
+        (
+            -0.104_448_271_032_177_81,
+            1.362_122_143_589_145_3,
+            -0.293_638_398_747_485,
+            None,
+        ),
+        (
+            -0.104_605_207_989_639_97,
+            1.362_169_598_109_408,
+            -0.293_638_398_747_485,
+            Some(0.0),
+        ),
+        (
+            4.099_152_442_802_141,
+            1.961_854_957_044_947_7,
+            -2.861_041_817_089_353_7,
+            None,
+        ),
+        (
+            4.099_152_442_802_141,
+            1.961_854_957_044_947_7,
+            -2.861_041_817_089_353_7,
+            None,
+        ),
+    ]
+    .into_iter()
+    .map(|(x, y, th, v)| {
+        let q = RoutePose::new(Pose::new(x, y, th));
+        match v {
+            Some(v) => q.with_speed(v),
+            None => q,
+        }
+    })
+    .collect();
+    let step = Settings {
+        duration: 1.0,
+        mode: Mode::Continuous { step: 1e-3 },
+        noise: None,
+    };
+    let fine = planner.with_rate(1e7).unwrap().dubins(&route).unwrap();
+    assert!(fine.merges().is_empty());
+    assert!(sim::check_step(&fine.path().unwrap(), &step).is_err());
+    let planned = planner.dubins(&route).unwrap();
+    check_resolution(&planner, &route, &planned).unwrap();
+    // q_3 is behind q_2: the Dubins loop to it held the 1.6e-4 m piece, now merged into a
+    // neighbour; every route pose keeps its exact pose.
+    assert!(planned.merges().is_empty(), "{:?}", planned.merges());
+    assert!(!planned.merged_legs().is_empty());
+    let path = planned.path().unwrap();
+    for mode in [Mode::Continuous { step: H }, Mode::Sampled { period: H }] {
+        let seq = Sequencer::new(path, Config::default()).unwrap();
+        let settings = Settings {
+            duration: run_time(&path, 2.0),
+            mode,
+            noise: None,
+        };
+        let out = sim::run_path(seq, route[0].pose, &settings).unwrap();
+        assert!(out.arrival_time.is_some(), "{mode:?}");
+    }
+}

@@ -795,8 +795,32 @@ fn plan(file: &FsPath, out: Option<&FsPath>) -> Result<(), Failure> {
             file.display()
         )));
     }
+    // The route poses the planner merged (proofs/route.md §11): each with the waypoint that
+    // stands for it and how far it is, as comment lines and in the summary.
+    let merges = scenario.route().map_or_else(String::new, |route| {
+        route
+            .merges()
+            .iter()
+            .map(|g| {
+                format!(
+                    "# route[{}] is merged into p_{}: {:.3e} m and {:.3e} rad away ({}; resolution length {:.3e} m at {} Hz)\n",
+                    g.index,
+                    g.waypoint,
+                    g.distance,
+                    g.heading,
+                    if g.skipped {
+                        "the curve skips it"
+                    } else {
+                        "the curve passes through it"
+                    },
+                    route.resolution_length(),
+                    route.rate()
+                )
+            })
+            .collect()
+    });
     let text = format!(
-        "# Planned by `sordalen plan` from {}.\n\n{}",
+        "# Planned by `sordalen plan` from {}.\n{merges}\n{}",
         file.file_name().map_or_else(
             || file.display().to_string(),
             |n| n.to_string_lossy().into_owned()
@@ -814,7 +838,7 @@ fn plan(file: &FsPath, out: Option<&FsPath>) -> Result<(), Failure> {
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(FsPath::new("."));
     let summary = format!(
-        "{}: {} waypoints, wrote {}\n",
+        "{}: {} waypoints, wrote {}\n{merges}",
         file.display(),
         scenario.waypoints().len() + 1,
         out.display()

@@ -2938,3 +2938,64 @@ fn plan_writes_a_waypoints_scenario_that_runs_as_the_route() {
         entries(dir.path())
     );
 }
+
+/// Checks proofs/route.md §11: `plan` says which route poses the planner merged: a Dubins route
+/// whose q_2 is 3e-4 m ahead of q_1 on its line (below the resolution length at 1 kHz) prints
+/// one comment line naming `route[2]`, the waypoint that stands for it and its distance, the
+/// same line in the `--out` summary, and the planned and the route scenario pass `check` at the
+/// continuous 1 ms step; the shipped route scenarios print no such line.
+#[test]
+fn plan_lists_the_route_poses_it_merged() {
+    let text = edit(
+        &shipped("route_dubins"),
+        "[[route]] # q_2\npose = [1.0, 4.0, 3.141592653589793]",
+        "[[route]]\npose = [4.0, 2.0003, 1.5707963267948966]\n\n[[route]] # q_2\npose = [1.0, 4.0, 3.141592653589793]",
+    );
+    let dir = tempdir();
+    let file = dir.path().join("near.toml");
+    fs::write(&file, &text).expect("write scenario");
+    let r = sordalen([OsStr::new("plan"), file.as_os_str()]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let lines: Vec<&str> = r
+        .stdout
+        .lines()
+        .filter(|l| l.contains("is merged into"))
+        .collect();
+    assert_eq!(lines.len(), 1, "{}", r.stdout);
+    let route = Scenario::from_toml(&text)
+        .expect("valid")
+        .route()
+        .cloned()
+        .expect("a route");
+    let g = route.merges()[0];
+    assert_eq!((g.index, g.skipped), (2, true));
+    assert!(
+        lines[0].starts_with(&format!("# route[2] is merged into p_{}: ", g.waypoint)),
+        "{}",
+        lines[0]
+    );
+    assert!(
+        lines[0].contains(&format!("{:.3e} m", g.distance)),
+        "{}",
+        lines[0]
+    );
+    assert!((g.distance - 3e-4).abs() < 1e-12, "{g:?}");
+    let planned = dir.path().join("planned.toml");
+    let out = sordalen([
+        OsStr::new("plan"),
+        file.as_os_str(),
+        OsStr::new("--out"),
+        planned.as_os_str(),
+    ]);
+    assert_eq!(out.code, Some(0), "{}", out.stderr);
+    assert!(out.stdout.contains(lines[0]), "{}", out.stdout);
+    for f in [&file, &planned] {
+        let c = sordalen([OsStr::new("check"), f.as_os_str()]);
+        assert_eq!(c.code, Some(0), "{}: {}", f.display(), c.stderr);
+    }
+    for name in ["route_dubins", "route_reeds_shepp"] {
+        let r = sordalen([OsStr::new("plan"), shipped_path(name).as_os_str()]);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        assert!(!r.stdout.contains("is merged into"), "{name}");
+    }
+}

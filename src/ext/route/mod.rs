@@ -1018,6 +1018,8 @@ impl Planner {
             merged_legs,
             slowed,
             brakes,
+            rate: self.rate,
+            resolution: l_res,
         };
         route.path()?;
         Ok(route)
@@ -1136,6 +1138,8 @@ pub struct Route {
     merged_legs: Vec<usize>,
     slowed: Vec<usize>,
     brakes: Vec<usize>,
+    rate: f64,
+    resolution: f64,
 }
 
 impl Route {
@@ -1224,6 +1228,18 @@ impl Route {
     #[must_use]
     pub fn slowed(&self) -> &[usize] {
         &self.slowed
+    }
+
+    /// The rate 1/h \[Hz\] the route's legs were resolved for ([`Planner::with_rate`]).
+    #[must_use]
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
+
+    /// The resolution length ℓ_res \[m\] of the planner ([`Planner::resolution_length`]).
+    #[must_use]
+    pub fn resolution_length(&self) -> f64 {
+        self.resolution
     }
 
     /// The braking waypoints p_i (counted from 1): each ℓ_res before the end of a leg that could
