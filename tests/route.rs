@@ -217,6 +217,7 @@ fn any_route() -> impl Strategy<Value = Vec<RoutePose>> {
 #[test]
 fn every_planned_route_passes_path_new() {
     let worst_mismatch = Cell::new(0.0_f64);
+    let worst_merged = Cell::new(0.0_f64);
     let clamps = Cell::new(0usize);
     let legs = Cell::new(0usize);
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
@@ -262,7 +263,9 @@ fn every_planned_route_passes_path_new() {
                     let mismatch = path.heading_mismatch(i).unwrap().abs();
                     let mut tol = (ROUTE_ROUNDING * c * 8.0 + 8.0 * tiny) / length + 16.0 * EPS;
                     if merged {
-                        tol += MERGED_MISMATCH * planner.resolution_length() / planner.r_min();
+                        let unit = planner.resolution_length() / planner.r_min();
+                        max_in(&worst_merged, mismatch / unit);
+                        tol += MERGED_MISMATCH * unit;
                     }
                     max_in(&worst_mismatch, mismatch / tol);
                     prop_assert!(
@@ -275,8 +278,9 @@ fn every_planned_route_passes_path_new() {
             .unwrap();
     }
     println!(
-        "worst heading mismatch / tolerance {:.3e}; ε bound by |x|/2 on {} of {} legs",
+        "worst heading mismatch / tolerance {:.3e}; on merged legs {:.3} ℓ_res/r_min; ε bound by |x|/2 on {} of {} legs",
         worst_mismatch.get(),
+        worst_merged.get(),
         clamps.get(),
         legs.get()
     );
@@ -290,7 +294,7 @@ fn dubins_waypoints_lie_on_the_planner_curve() {
     let worst_length = Cell::new(0.0_f64);
     let worst_gap = Cell::new(0.0_f64);
     runner(common::cases(ROUTE_CASES))
-        .run(&(planner(), route()), |(planner, route)| {
+        .run(&(planner(), any_route()), |(planner, route)| {
             let planned = planner.dubins(&route).unwrap();
             let r = planner.r_min();
             let mut offsets = Vec::new();
@@ -351,9 +355,10 @@ fn dubins_waypoints_lie_on_the_planner_curve() {
 /// route's length (both planners).
 #[test]
 fn waypoints_lie_on_the_integrated_curve() {
+    let worst_merged = Cell::new(0.0_f64);
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         runner(common::cases(ROUTE_CASES))
-            .run(&(planner(), route()), |(planner, route)| {
+            .run(&(planner(), any_route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route).unwrap();
                 let r = planner.r_min();
                 let c = scale(&planned);
@@ -382,6 +387,7 @@ fn waypoints_lie_on_the_integrated_curve() {
                 let st = planned.stations();
                 for &i in planned.merged_legs() {
                     let gap = (path.leg(i).unwrap().d.abs() - (st[i - 1] - st[i - 2])).abs();
+                    max_in(&worst_merged, gap / planner.resolution_length());
                     prop_assert!(
                         gap <= MERGED_LENGTH * planner.resolution_length(),
                         "merged leg {i}: |d| off its length by {gap}"
@@ -391,6 +397,10 @@ fn waypoints_lie_on_the_integrated_curve() {
             })
             .unwrap();
     }
+    println!(
+        "worst ||d| − ℓ| on merged legs {:.3} ℓ_res",
+        worst_merged.get()
+    );
 }
 
 /// Checks proofs/route.md §3: a Reeds–Shepp route is never longer than the Dubins route through
@@ -560,7 +570,7 @@ fn endpoints_are_exact_and_route_poses_are_waypoints() {
 fn cusps_are_stops_and_reversed_legs_reverse() {
     let cusps = Cell::new(0usize);
     runner(common::cases(ROUTE_CASES))
-        .run(&(planner(), route()), |(planner, route)| {
+        .run(&(planner(), any_route()), |(planner, route)| {
             let planned = planner.reeds_shepp(&route).unwrap();
             let path = planned.path().unwrap();
             let n = path.len();
@@ -614,7 +624,7 @@ fn leg_kind(route: &Route, i: usize) -> SegmentKind {
 fn speeds_respect_the_limits_and_the_terminal_condition() {
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         runner(common::cases(ROUTE_CASES))
-            .run(&(planner(), route()), |(planner, route)| {
+            .run(&(planner(), any_route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route).unwrap();
                 let path = planned.path().unwrap();
                 let n = path.len();
