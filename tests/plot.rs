@@ -52,6 +52,9 @@ const MANY_RUNS_SVG_LIMIT: usize = 300_000;
 // ---------------------------------------------------------------------------------------------
 // Reading the SVG.
 
+/// A `<line>` element: (stroke, (x1, y1), (x2, y2)).
+type Segment = (String, (f64, f64), (f64, f64));
+
 struct Svg {
     /// Document units per displayed pixel: `viewBox` width / `width`.
     scale: f64,
@@ -63,7 +66,7 @@ struct Svg {
     /// (fill, points)
     polygons: Vec<(String, Vec<(f64, f64)>)>,
     /// `<line>` elements: (stroke, (x1, y1), (x2, y2)), the grid.
-    segments: Vec<(String, (f64, f64), (f64, f64))>,
+    segments: Vec<Segment>,
 }
 
 fn points(s: &str) -> Vec<(f64, f64)> {
