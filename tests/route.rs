@@ -212,8 +212,10 @@ fn any_route() -> impl Strategy<Value = Vec<RoutePose>> {
 }
 
 /// Checks proofs/route.md §1: every planned route, Dubins and Reeds–Shepp, passes `Path::new`,
-/// its arc legs turn by at most Δ_max, the accuracies keep the neighbourhoods at least half-way
-/// from the next y axis, and the heading mismatch is zero up to the round-off of the frames.
+/// its arc legs turn by at most Δ_max (merged legs by at most (Δ_max + π)/2), the accuracies keep
+/// the neighbourhoods at least half-way from the next y axis, and the heading mismatch is zero up
+/// to the round-off of the frames, but at the start of a merged leg, where it is at most
+/// [`MERGED_MISMATCH`]·ℓ_res/r_min more (◇ §11).
 #[test]
 fn every_planned_route_passes_path_new() {
     let worst_mismatch = Cell::new(0.0_f64);
@@ -286,9 +288,9 @@ fn every_planned_route_passes_path_new() {
     );
 }
 
-/// Checks proofs/route.md §2: a Dubins route lies on the `dubins_paths` curve (every waypoint at
-/// its station), has that crate's length to 1e-9 relative, and its legs' arc lengths |d_{i−1}|
-/// add up to it.
+/// Checks proofs/route.md §2: a Dubins route lies on the `dubins_paths` curve through the route
+/// poses it does not skip (every waypoint at its station), has that crate's length to 1e-9
+/// relative, and its legs' arc lengths |d_{i−1}| add up to it (a merged leg by its planned length).
 #[test]
 fn dubins_waypoints_lie_on_the_planner_curve() {
     let worst_length = Cell::new(0.0_f64);
@@ -352,7 +354,8 @@ fn dubins_waypoints_lie_on_the_planner_curve() {
 
 /// Checks proofs/route.md §2: every route's segments, integrated independently from q_0, pass
 /// every waypoint at its station and end at q_m, and the legs' arc lengths |d_{i−1}| add up to the
-/// route's length (both planners).
+/// route's length (a merged leg by its planned length; both planners); ◇ a merged leg's |d| is
+/// within [`MERGED_LENGTH`]·ℓ_res of its planned length (§11).
 #[test]
 fn waypoints_lie_on_the_integrated_curve() {
     let worst_merged = Cell::new(0.0_f64);
@@ -526,7 +529,8 @@ fn reeds_shepp_words_agree_with_the_reference_crate() {
 }
 
 /// Checks proofs/route.md §5: p_1 is q_0 and p_n is q_m bit for bit, v_1 = 0, and every route
-/// pose the cart drives to is a waypoint with its exact pose, in order.
+/// pose the cart drives to is a waypoint with its exact pose, in order, but those that
+/// `Route::merges` lists (§11).
 #[test]
 fn endpoints_are_exact_and_route_poses_are_waypoints() {
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
@@ -695,12 +699,16 @@ fn planner_with_leg_time() -> impl Strategy<Value = Planner> {
 }
 
 /// Checks proofs/route.md §7: with T_min the planner's shortest leg time (the default
-/// `DEFAULT_MIN_LEG_TIME`, none, or drawn), every waypoint speed is at most ℓ/T_min for both
-/// adjacent legs of length ℓ (to [`STATION_ROUNDING`]); every cubic leg lasts
-/// τ_f ≤ [`LEG_TIME_FACTOR`]·|d|/own, own = min(v_cruise, ω_max·r_min on an arc, ℓ/T_min), but the
-/// leg into p_{n−2}, which lasts τ_f ≤ [`BEFORE_LAST_PIECE_FACTOR`]·|d|/own; the terminal speed
-/// satisfies |v_{n−1}|(1 + B·ε_{n−1}/|d_{n−1}|) ≤ its cap, B = √(1 + π²/4); and the terminal leg
-/// is the last min(ℓ/2, 2v_c/γ) of the last piece, ℓ the piece's length and v_c its speed cap.
+/// `DEFAULT_MIN_LEG_TIME`, none, or drawn) and T = max(T_min, (1 + μ)2h/c) the resolution's
+/// (`Planner::leg_time`), every waypoint speed is at most ℓ/T for both adjacent legs of length ℓ
+/// (to [`STATION_ROUNDING`]); every cubic leg but merged ones and those at a waypoint whose speed
+/// the resolution lowered (`Route::slowed`, §11) lasts τ_f ≤ [`LEG_TIME_FACTOR`]·|d|/own,
+/// own = min(v_top, ω_max·r_min where it holds an arc, ℓ/T), but the leg into p_{n−2} (p_{n−3}
+/// after a braking waypoint p_{n−2}), which lasts τ_f ≤ [`BEFORE_LAST_PIECE_FACTOR`]·|d|/own; the
+/// terminal speed satisfies |v_{n−1}|(1 + B·ε_{n−1}/|d_{n−1}|) ≤ its cap, B = √(1 + π²/4); and
+/// the terminal leg is the last min(ℓ/2, 2v_c/γ) of the last piece, ℓ the piece's length (a
+/// braking leg cut from it included) and v_c its speed cap (the merged piece's where it was cut
+/// from one).
 #[test]
 fn leg_times_and_the_terminal_leg_are_as_planned() {
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
@@ -1446,7 +1454,7 @@ fn route_scenario(
     t
 }
 
-/// Checks proofs/route.md §11 ◇: routes with near-identical poses and short collinear steps
+/// Checks proofs/route.md §11: ◇ routes with near-identical poses and short collinear steps
 /// (and the routes of the other properties), both planners at the default rate: the scenario file
 /// of each passes `Scenario::validate` (at load) with the continuous step 1 ms and with the
 /// sampled period 1 ms, plans the same route, and arrives in both modes.
@@ -1493,8 +1501,8 @@ fn planned_routes_validate_and_arrive_in_both_modes_at_1_khz() {
 /// Checks proofs/route.md §11: a drawn route that the planner, before it resolved its legs for
 /// a rate, planned with a 1.6e-4 m leg after a 1.15 m one (q_3 is 1.6e-4 m behind q_2, and the
 /// Dubins loop to it holds that piece), which `sim::check_step` refused at 1 ms (it needed a step
-/// of 1.0e-5 s). Resolved for 10 MHz (ℓ_res of 2.5e-8 m, nothing merged) the same route is still
-/// refused at 1 ms; at the default 1 kHz the short piece is merged into a neighbour, every route
+/// of 1.04e-5 s at p_14). Resolved for 10 MHz (ℓ_res of 1.6e-6 m, no route pose merged) the route
+/// is planned as before and refused the same way; at the default 1 kHz the short piece is merged into a neighbour, every route
 /// pose stays exact, and the route runs in both modes.
 #[test]
 fn a_route_with_near_identical_poses_runs_at_1_khz() {
@@ -1553,7 +1561,11 @@ fn a_route_with_near_identical_poses_runs_at_1_khz() {
     };
     let fine = planner.with_rate(1e7).unwrap().dubins(&route).unwrap();
     assert!(fine.merges().is_empty());
-    assert!(sim::check_step(&fine.path().unwrap(), &step).is_err());
+    let refused = sim::check_step(&fine.path().unwrap(), &step);
+    assert!(
+        matches!(refused, Err(sim::SimError::StepTooCoarse { index: 14, limit, .. }) if limit < 1.1e-5),
+        "{refused:?}"
+    );
     let planned = planner.dubins(&route).unwrap();
     check_resolution(&planner, &route, &planned).unwrap();
     // q_3 is behind q_2: the Dubins loop to it held the 1.6e-4 m piece, now merged into a

@@ -34,6 +34,18 @@
 //!   and on a short leg the cart switches close enough to p_i that the circles of p_{i+1}'s family
 //!   near it are those of the planned arc (proofs/route.md §7).
 //!
+//! - resolution (proofs/route.md §11): the legs are resolved for a controller rate 1/h (default
+//!   [`DEFAULT_RATE`], 1 kHz, [`Planner::with_rate`]): every waypoint after p_1 gets
+//!   h·max(|v_{i−1}|, |v_i|) ≤ ε_i/2, the continuous run's step check (`sim::check_step`), so a
+//!   planned route runs at that rate in both modes. Speeds are at most ε/(2h), the leg time is at
+//!   least 2h/c; a route pose whose curve from the pose before it is shorter than the resolution
+//!   length ℓ_res ([`Planner::resolution_length`]) is merged into that pose (into the goal at the
+//!   end), and a piece shorter than ℓ_res into a neighbour driven the same way; [`Route::merges`]
+//!   lists the route poses that moved, within ℓ_res (2ℓ_res where merged into the goal), and q_0,
+//!   q_m stay exact. A short piece that no neighbour may take (between two cusps) stays: the
+//!   speeds next to it are lowered ([`Route::slowed`]), after a braking waypoint
+//!   ([`Route::brakes`]).
+//!
 //! Segments shorter than [`MIN_SEGMENT_PER_RADIUS`]·r_min (the round-off of a planner's closed forms
 //! on degenerate input: poses on one line, a segment of zero length) get no waypoint of their own;
 //! they stay in the planned curve ([`Route::segments`]) and are absorbed into the next leg.
