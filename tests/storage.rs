@@ -231,3 +231,25 @@ proptest! {
         }
     }
 }
+
+/// Checks proofs/storage.md §1: the drawn case whose `NonFinite` error carries a NaN (so that
+/// `PartialEq` never calls two such errors equal): a NaN speed at p_2 is refused with the same
+/// error, compared by its `Debug` form, on a slice, a `Vec`, a `Box` and an array.
+#[test]
+fn a_nan_speed_is_refused_alike_on_every_storage() {
+    let o = Pose::new(0.0, 0.0, 0.0);
+    let legs = [
+        Waypoint::new(o, 0.0, 0.130_396_412_551_410_74),
+        Waypoint::new(o, f64::NAN, 0.0),
+    ];
+    let gains = Gains::new(0.05, 2.0).expect("valid gains");
+    let errors = [
+        Path::new(&legs, o, &gains).err(),
+        OwnedPath::new(legs.to_vec(), o, &gains).err(),
+        PathBase::new(legs.to_vec().into_boxed_slice(), o, &gains).err(),
+        PathBase::new(legs, o, &gains).err(),
+    ]
+    .map(|e| format!("{e:?}"));
+    assert!(errors[0].contains("NonFinite"), "{}", errors[0]);
+    assert!(errors.iter().all(|e| *e == errors[0]), "{errors:?}");
+}
