@@ -1502,8 +1502,10 @@ fn planned_routes_validate_and_arrive_in_both_modes_at_1_khz() {
 /// a rate, planned with a 1.6e-4 m leg after a 1.15 m one (q_3 is 1.6e-4 m behind q_2, and the
 /// Dubins loop to it holds that piece), which `sim::check_step` refused at 1 ms (it needed a step
 /// of 1.04e-5 s at p_14). Resolved for 10 MHz (ℓ_res of 1.6e-6 m, no route pose merged) the route
-/// is planned as before and refused the same way; at the default 1 kHz the short piece is merged into a neighbour, every route
-/// pose stays exact, and the route runs in both modes.
+/// is planned as before and refused the same way; at the default 1 kHz the short piece is merged
+/// into a neighbour, every route pose stays exact, and the route runs in both modes; a scenario
+/// file of the route without `rate` and with the continuous step 2 ms plans it for 500 Hz and
+/// loads (`Scenario::validate` accepts the step).
 #[test]
 fn a_route_with_near_identical_poses_runs_at_1_khz() {
     let planner = Planner::new(1.098_297_851_813_386_8, 0.626_532_654_110_288_5, gains()).unwrap();
@@ -1572,6 +1574,12 @@ fn a_route_with_near_identical_poses_runs_at_1_khz() {
     // neighbour; every route pose keeps its exact pose.
     assert!(planned.merges().is_empty(), "{:?}", planned.merges());
     assert!(!planned.merged_legs().is_empty());
+    // In a scenario file without `rate` the planner resolves for the file's step: 2 ms here.
+    let text = route_scenario(Kind::Dubins, &planner, &route, true, 60.0)
+        .replace("rate = 1000.0\n", "")
+        .replace("step = 0.001", "step = 0.002");
+    let at_2_ms = sordalen::scenario::Scenario::from_toml(&text).unwrap();
+    assert_eq!(at_2_ms.route().unwrap().rate(), 500.0);
     let path = planned.path().unwrap();
     for mode in [Mode::Continuous { step: H }, Mode::Sampled { period: H }] {
         let seq = Sequencer::new(path, Config::default()).unwrap();

@@ -44,7 +44,9 @@
 //! radius = 1.0                     # r_min \[m\]
 //! cruise = 0.5                     # v_cruise \[m/s\]
 //! # omega_max, max_angle, accuracy, dwell, min_leg_time: optional, as `Planner::with_*`
-//! # rate: the controller rate [Hz] the legs are resolved for (default 1000, `Planner::with_rate`)
+//! # rate: the controller rate [Hz] the legs are resolved for (`Planner::with_rate`); optional,
+//! #   default 1/[simulation].step, so that the route runs at the file's own step
+//! #   (`route::DEFAULT_RATE` = 1000 for the shipped 1 ms)
 //! [[route]]                        # q_0 (route poses are counted from 0)
 //! pose = [0.0, 0.0, 0.0]
 //! [[route]]                        # q_1
@@ -598,7 +600,7 @@ impl Scenario {
             arrival_window,
         };
         let route = match planner_fields {
-            Some(fields) => Some(Self::plan(&route_poses, fields, gains, &limits)?),
+            Some(fields) => Some(Self::plan(&route_poses, fields, gains, &limits, step)?),
             None => None,
         };
         let target = if let Some(route) = &route {
@@ -756,12 +758,15 @@ impl Scenario {
 
     /// Plans the route with the planner of `fields` for `gains` and the velocity limits of
     /// `[limits]` (`Planner::with_limits`: the cruise speed lowered to v_max, ω_max from the
-    /// limits); the table's `omega_max`, if given, replaces the limits' ω_max for planning.
+    /// limits); the table's `omega_max`, if given, replaces the limits' ω_max for planning. The
+    /// legs are resolved for the table's `rate`, by default 1/`step` of `[simulation]` (a step
+    /// that is not finite and > 0 is refused later, and plans at `route::DEFAULT_RATE`).
     fn plan(
         route: &[RoutePose],
         fields: PlannerFields,
         gains: Gains<f64>,
         limits: &Limits<f64>,
+        step: f64,
     ) -> Result<Route> {
         let err = |error: RouteError| ScenarioError::Route {
             field: route_field(&error),
@@ -785,7 +790,9 @@ impl Scenario {
         if let Some(t) = fields.min_leg_time {
             planner = planner.with_min_leg_time(t).map_err(err)?;
         }
-        if let Some(f) = fields.rate {
+        let from_step =
+            (step.is_finite() && step > 0.0 && (1.0 / step).is_finite()).then(|| 1.0 / step);
+        if let Some(f) = fields.rate.or(from_step) {
             planner = planner.with_rate(f).map_err(err)?;
         }
         if fields.reeds_shepp {
