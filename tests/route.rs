@@ -20,8 +20,9 @@ use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
 use sordalen::path::Profile;
 use sordalen::route::{
-    DEFAULT_EPS_PER_RADIUS, DEFAULT_MAX_ANGLE, DEFAULT_MIN_LEG_TIME, MIN_SEGMENT_PER_RADIUS,
-    Planner, Route, RouteError, RoutePose, SegmentKind, TERMINAL_SPEED_FRACTION, reeds_shepp,
+    DEFAULT_EPS_PER_RADIUS, DEFAULT_MAX_ANGLE, DEFAULT_MIN_LEG_TIME, DEFAULT_RATE,
+    MIN_SEGMENT_PER_RADIUS, Planner, Route, RouteError, RoutePose, SegmentKind,
+    TERMINAL_SPEED_FRACTION, reeds_shepp,
 };
 use sordalen::sequencer::Config;
 use sordalen::sim::{self, Mode, Settings};
@@ -1015,7 +1016,8 @@ fn gains() -> Gains<f64> {
 }
 
 /// Checks proofs/route.md §7: the documented defaults: Δ_max = π/2, ε = r_min/100, c = 1/(4π), no
-/// angular-rate limit, no stand-still, T_min = `DEFAULT_MIN_LEG_TIME` = 0.1 s.
+/// angular-rate limit, no stand-still, T_min = `DEFAULT_MIN_LEG_TIME` = 0.1 s, the rate
+/// `DEFAULT_RATE` = 1 kHz.
 #[test]
 fn defaults_are_the_documented_values() {
     let p = Planner::new(0.5, 0.3, gains()).unwrap();
@@ -1028,6 +1030,9 @@ fn defaults_are_the_documented_values() {
     assert_eq!(TERMINAL_SPEED_FRACTION, 0.5);
     assert_eq!(p.min_leg_time(), DEFAULT_MIN_LEG_TIME);
     assert_eq!(DEFAULT_MIN_LEG_TIME, 0.1);
+    assert_eq!(p.rate(), DEFAULT_RATE);
+    assert_eq!(DEFAULT_RATE, 1000.0);
+    assert_eq!(p.period(), 1e-3);
 }
 
 /// Checks proofs/route.md §9: every route and setting error is reported, naming the route pose.
@@ -1095,6 +1100,8 @@ fn route_errors_name_the_route_pose() {
         ("max_angle", p.with_max_angle(PI).unwrap_err()),
         ("eps", p.with_eps(0.0).unwrap_err()),
         ("dwell", p.with_stop_dwell(-1.0).unwrap_err()),
+        ("rate", p.with_rate(0.0).unwrap_err()),
+        ("rate", p.with_rate(f64::NAN).unwrap_err()),
     ] {
         assert!(
             matches!(e, RouteError::Setting { field: f, .. } if f == field),

@@ -2943,7 +2943,8 @@ fn plan_writes_a_waypoints_scenario_that_runs_as_the_route() {
 /// whose q_2 is 3e-4 m ahead of q_1 on its line (below the resolution length at 1 kHz) prints
 /// one comment line naming `route[2]`, the waypoint that stands for it and its distance, the
 /// same line in the `--out` summary, and the planned and the route scenario pass `check` at the
-/// continuous 1 ms step; the shipped route scenarios print no such line.
+/// continuous 1 ms step; the shipped route scenarios print no such line; `rate = 0` is refused
+/// naming `planner.rate`.
 #[test]
 fn plan_lists_the_route_poses_it_merged() {
     let text = edit(
@@ -2998,4 +2999,10 @@ fn plan_lists_the_route_poses_it_merged() {
         assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
         assert!(!r.stdout.contains("is merged into"), "{name}");
     }
+    // The rate is a planner setting, named as one.
+    let bad = dir.path().join("bad.toml");
+    fs::write(&bad, edit(&text, "[planner]\n", "[planner]\nrate = 0.0\n")).expect("write");
+    let r = sordalen([OsStr::new("plan"), bad.as_os_str()]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    assert!(error_line(&r).contains("planner.rate"), "{}", r.stderr);
 }

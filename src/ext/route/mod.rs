@@ -379,7 +379,8 @@ pub struct Merge {
 impl Planner {
     /// A planner for the turning radius `r_min` \[m\] > 0 and the cruise speed `v_cruise` \[m/s\] > 0,
     /// validating for `gains`; no angular-rate limit, Δ_max = π/2, ε = r_min/100, a shortest leg
-    /// time of 0.1 s, no stand-still at stops.
+    /// time of 0.1 s, no stand-still at stops, legs resolved for a 1 kHz controller
+    /// ([`DEFAULT_RATE`]).
     pub fn new(r_min: f64, v_cruise: f64, gains: Gains<f64>) -> Result<Self, RouteError> {
         setting("r_min", r_min, r_min > 0.0, "> 0")?;
         setting("v_cruise", v_cruise, v_cruise > 0.0, "> 0")?;
