@@ -1316,8 +1316,9 @@ fn planner_with_rate() -> impl Strategy<Value = Planner> {
 /// `sim::check_step` accepts the continuous step h; every merge lists a route pose q_j
 /// (0 < j < m) at the distance and heading it states from its waypoint, within
 /// [`MERGE_TOLERANCE`]·ℓ_res and [`MERGE_TOLERANCE`]·ℓ_res/r_min (ℓ_res and ℓ_res/r_min where
-/// the curve passes through q_j), and every other route pose that moves is a waypoint with its
-/// exact pose.
+/// the curve passes through q_j; headings to 1e-9 relative), its waypoint's speed is at most the
+/// speed asked at q_j (0 at an asked stop), and every other route pose that moves is a waypoint
+/// with its exact pose.
 fn check_resolution(
     planner: &Planner,
     route: &[RoutePose],
@@ -1367,6 +1368,14 @@ fn check_resolution(
             g.distance <= dist && g.heading <= head * (1.0 + 1e-9),
             "{g:?}: beyond {dist} m, {head} rad"
         );
+        // Its asked speed goes with it: a stop stays a stop.
+        if let (Some(asked), Some(wp)) = (route[g.index].speed, w.get(g.waypoint - 1)) {
+            prop_assert!(
+                wp.v.abs() <= asked,
+                "{g:?}: v = {} above the asked {asked}",
+                wp.v
+            );
+        }
     }
     let poses: Vec<Pose<f64>> = w.iter().map(|w| w.pose).chain([planned.goal()]).collect();
     for j in moving_pairs(route, r).into_iter().map(|j| j + 1) {
