@@ -665,12 +665,15 @@ fn deviation_bound_of_eq_27_holds() {
                 // The integral of eq. (27) (proofs/sequencer.md §7): the left Riemann sum of the
                 // held samples is at most V|α(0)|e^{kh}/k when |α_j| ≤ |α(0)|e^{−kjh}, plus V·T
                 // times the floor of the measured |α| ([`ALPHA_SAMPLED_FLOOR`]).
+                // Under the default rules the speed scale multiplies v and ω by one factor
+                // s ≤ 1, so α̇ = −s·kα and this integral is not claimed for them
+                // (proofs/path-following.md §8).
                 let integral_bound = dev.v_sup
                     * (dev.alpha0.abs() / k * (k * H_FINE).exp()
                         + dev.duration * ALPHA_SAMPLED_FLOOR)
                     * (1.0 + BOUND_SLACK);
                 prop_assert!(
-                    dev.integral <= integral_bound,
+                    RULES.get() == Rules::Default || dev.integral <= integral_bound,
                     "sampled: leg {}: Σ|v sin α|h = {:e} > {integral_bound:e}",
                     dev.index,
                     dev.integral
@@ -1230,18 +1233,24 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
 /// the update of the pose (< 2ε·C) differently in the two runs; the closed loop contracts the
 /// cross-track and heading parts of a difference (α̇ = −kα, ȧ ∝ −a on the feedback phases), and
 /// the along-track part, driven open-loop by the profile, adds up at most linearly: ≤ 8ε·C per
-/// sample.
+/// sample. The printed rules' only: under the default rules a profile that starts from the
+/// switch speed carries a rounding difference of that speed along the track
+/// (proofs/path-following.md N5).
 const RIGID_POSITION_PER_SAMPLE: f64 = 8.0 * EPS;
 
 /// The largest heading difference of the moved run [rad] while the cart is farther than 1 mm (in
 /// |a|) from its target. Measured (◇): worst 4.6e-10 rad over 1024 cases at 1 kHz; set at 20×
-/// that. (Nearer the target θ_d = 2 arctan(y_e/x_e) is ill-conditioned, |∇θ_d| = 2/ρ, and the
+/// that. Under the default rules the same bound (proofs/path-following.md §8): worst 6.3e-9 rad
+/// over eleven fresh runs of 128 cases. (Nearer the target θ_d = 2 arctan(y_e/x_e) is ill-conditioned, |∇θ_d| = 2/ρ, and the
 /// headings of the two runs may differ more; the arrival at the moved goal is checked instead.)
 const RIGID_HEADING_FAR: f64 = 1e-8;
 
 /// Checks proofs/path-following.md §6: moving the path and the start by one rigid motion moves the
-/// sampled (1 kHz) trajectory by it: the moved run has the same indices, phases and switches at
-/// every sample until the alignment at p_n, its poses are the moved poses within
+/// sampled (1 kHz) trajectory by it: the moved run has the same indices and switches at every
+/// sample until the alignment at p_n and the same phases there but at single samples (never two
+/// consecutive ones: where a phase ends, its end time is rounded differently in the two runs,
+/// [`rotated_run_s_phases_can_differ_at_a_single_sample_where_a_cubic_ends`]), its poses are the
+/// moved poses within
 /// [`RIGID_POSITION_PER_SAMPLE`]·C per sample elapsed (headings within [`RIGID_HEADING_FAR`] while
 /// the cart is > 1 mm from its target), and both arrive at the moved goal.
 #[test]
@@ -1269,6 +1278,7 @@ fn path_following_moves_with_a_rigid_motion() {
                 let (mut pos_worst, mut head_worst) = worst.get();
                 let mut j: u32 = 0;
                 let (mut done_a, mut done_b) = (false, false);
+                let mut phase_differed = false;
                 while !(done_a && done_b) {
                     let t = f64::from(j) * H_FINE;
                     prop_assert!(t <= T_MAX, "did not arrive");
@@ -1277,17 +1287,29 @@ fn path_following_moves_with_a_rigid_motion() {
                     let aligning = |s: &Step<f64>| matches!(s.phase, Phase::Align | Phase::Arrived);
                     if !aligning(&sa) && !aligning(&sb) {
                         prop_assert_eq!(
-                            (sa.index, sa.phase, sa.switch),
-                            (sb.index, sb.phase, sb.switch),
+                            (sa.index, sa.switch),
+                            (sb.index, sb.switch),
                             "at t = {}",
                             t
                         );
+                        // The phases may differ at a single sample where a phase ends: its end
+                        // time (τ_f of a cubic) is rounded differently in the two runs.
+                        let differs = sa.phase != sb.phase;
+                        prop_assert!(
+                            !(differs && phase_differed),
+                            "phases {:?} and {:?} differ at two consecutive samples, t = {t}",
+                            sa.phase,
+                            sb.phase
+                        );
+                        phase_differed = differs;
                         let expect = move_pose(&qa, motion);
                         let c = scale(&[qa, qb, expect]);
                         let dist = (expect.x - qb.x).hypot(expect.y - qb.y);
                         let allowed = RIGID_POSITION_PER_SAMPLE * c * f64::from(j + 1);
+                        // The position bound is the printed rules' only: under the default rules
+                        // it fails (proofs/path-following.md N5), and is reported.
                         prop_assert!(
-                            dist <= allowed,
+                            RULES.get() == Rules::Default || dist <= allowed,
                             "position differs by {dist:e} > {allowed:e} at t = {t}"
                         );
                         pos_worst = pos_worst.max(dist / (c * EPS * f64::from(j + 1)));
@@ -1756,17 +1778,35 @@ fn index_and_arrival_hold_on_the_wide_domain_under_the_default_rules() {
     under_default_rules(index_theorem_1_and_arrival_hold_on_the_wide_domain);
 }
 
-/// Checks proofs/path-following.md §8 (Not claimed N3): under the default rules the cart can pass p_i's y axis
-/// on a leg into a stop before it switches, so "no overshoot" (§2) is not claimed for them. The
-/// case (a fresh draw of [`no_overshoot_before_each_switch`] under the default rules, as
-/// shrunk): the line from p_1 = 0 (v_1 = 0.1 m/s, ε = 1 cm) into the stop
-/// p_2 = (2.018, 0, 0), then reversing to the goal 0.5 m back, γ = k = 0.5, from 1.2 cm beside
-/// p_1. At a stop left at rest the switch needs |v| ≤ `stop_speed` and the crossing rule is off
-/// (proofs/profiles.md §3): the cart, beside p_2 with its cubic not yet at rest, passes p_2's y
-/// axis (σ·x_e up to 3.5 mm) before the switch; the switch still comes, by the paper's rule,
-/// and the cart arrives.
+/// Checks proofs/path-following.md §8: under the default rules the checks of
+/// [`no_overshoot_before_each_switch`]: σ·x_e < 0 on leg i (2 ≤ i < n) before each switch at
+/// 1 kHz and at every recorded RK4 step, every switch `Reached` (never the crossing guard), and
+/// no pass of p_n on a last leg entered with |α(0)| ≤ arctan(2/π).
 #[test]
-fn default_rules_can_pass_a_stop_s_y_axis_before_the_switch() {
+fn no_overshoot_before_each_switch_under_the_default_rules() {
+    under_default_rules(no_overshoot_before_each_switch);
+}
+
+/// Checks proofs/path-following.md §8: under the default rules the checks of
+/// [`path_following_moves_with_a_rigid_motion`] but the position bound (which fails under these
+/// rules, Not claimed N5): the same indices and switches at every sample until the alignment at
+/// p_n, the same phases but at single samples, headings within [`RIGID_HEADING_FAR`] while
+/// |a| > 1 mm, and arrival at the moved goal.
+#[test]
+fn path_following_moves_with_a_rigid_motion_under_the_default_rules() {
+    under_default_rules(path_following_moves_with_a_rigid_motion);
+}
+
+/// Checks proofs/path-following.md §8: ◇ no overshoot under the default rules, on the case that
+/// once broke it (formerly Not claimed N3, a fresh draw of [`no_overshoot_before_each_switch`]
+/// under the default rules, as shrunk): the line from p_1 = 0 (v_1 = 0.1 m/s, ε = 1 cm) into the
+/// stop p_2 = (2.018, 0, 0), then reversing to the goal 0.5 m back, γ = k = 0.5, from 1.2 cm
+/// beside p_1, at 1 kHz. At a stop left at rest the switch needs |v| ≤ `stop_speed` and the
+/// crossing rule is off (proofs/profiles.md §3); the earlier rules passed p_2's y axis by 3.5 mm
+/// before the switch. Now the cart stays strictly before it (σ·x_e < 0 at every sample of leg 2
+/// before the switch), the switch is `Reached`, and the cart arrives.
+#[test]
+fn default_rules_stay_before_a_stop_s_y_axis_until_the_switch() {
     let waypoints = [
         Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.1, 0.010000000000000004),
         Waypoint::new(
@@ -1799,26 +1839,25 @@ fn default_rules_can_pass_a_stop_s_y_axis_before_the_switch() {
         end.expect("ran")
     };
     assert!(
-        past > 0.0,
-        "the cart stayed before p_2's y axis: σ·x_e ≤ {past:e}"
+        past < 0.0,
+        "the cart passed p_2's y axis before the switch: σ·x_e = {past:e}"
     );
     assert_eq!(switch, Some(Switch::Reached));
     assert!(end.arrived, "no arrival by t = {}", end.t);
-    eprintln!("N3: σ·x_e reached {past:e} m before the switch at the stop");
+    eprintln!("§8: largest σ·x_e before the switch at the stop {past:e} m");
 }
 
-/// Checks proofs/path-following.md §8 (Not claimed N4): under the default rules the deviation bound of §3 fails
-/// after a switch at which the cart moves away from the new target, so §3 is not claimed for
-/// them. The case (a fresh draw of [`deviation_bound_of_eq_27_holds_on_the_wide_domain`] under
-/// the default rules, kept in the regression file): the line from p_1 = 0 to p_2 = (2.697, 0, 0),
-/// both at 0.1 m/s with ε = 5 cm, γ = 1, k = 0.78, from (0.027, 0.287) heading −1.92 rad. The
-/// Start phase reaches p_1's neighbourhood 5 cm ahead of p_1, backing towards it at 0.048 m/s;
-/// the profile from the switch (proofs/profiles.md §1) is then the cubic from −0.048 to
-/// +0.1 m/s over τ_f = 2|a_s|/|v_s + v_2| = 101 s (the printed rules: 27 s), which backs the cart
-/// more than 1 m behind p_1 before it turns forward: D ≥ 1.1 m against V|α(0)|/k·e^{kh} + ε_1 =
-/// 7.8 cm. Under the printed rules the same start deviates 6.7 cm, within its bound.
+/// Checks proofs/path-following.md §8: ◇ the deviation bound of §3 under the default rules, on the
+/// case that once broke it (formerly Not claimed N4, a fresh draw of
+/// [`deviation_bound_of_eq_27_holds_on_the_wide_domain`] under the default rules, kept in the
+/// regression file): the line from p_1 = 0 to p_2 = (2.697, 0, 0), both at 0.1 m/s with ε = 5 cm,
+/// γ = 1, k = 0.78, from (0.027, 0.287) heading −1.92 rad, at 1 kHz. The Start phase switches
+/// ahead of p_1 with the cart backing (v_s < 0, away from p_2); the earlier single cubic from v_s
+/// backed the cart more than 1 m behind p_1 (D = 1.11 m against 7.8 cm). Now the profile turns
+/// round within 2/λ (proofs/profiles.md §1 (d)) and leg 2 keeps D ≤ V|α(0)|/k·e^{kh} + ε_1, as it
+/// does under the printed rules.
 #[test]
-fn default_rules_back_up_behind_p_1_after_a_switch_moving_away_from_p_2() {
+fn default_rules_keep_the_deviation_bound_after_a_switch_moving_away_from_p_2() {
     let waypoints = [
         Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.1, 0.05000000000000001),
         Waypoint::new(
@@ -1838,7 +1877,6 @@ fn default_rules_back_up_behind_p_1_after_a_switch_moving_away_from_p_2() {
     let k = gains.k();
     let leg_2 = |rules: Rules| {
         let mut legs = Vec::new();
-        let mut profile = None;
         let mut check = || {
             legs = sampled_deviations(path, q0, H_FINE, T_MAX).expect("the run arrives");
         };
@@ -1850,30 +1888,31 @@ fn default_rules_back_up_behind_p_1_after_a_switch_moving_away_from_p_2() {
         let mut seq = Sequencer::new(path, config()).expect("valid configuration");
         RULES.set(Rules::Paper);
         let mut q = q0;
+        let mut v_s = None;
         for j in 0..u32::MAX {
             let step = seq.step(f64::from(j) * H_FINE, &q);
             if step.switch.is_some() {
-                profile = seq.leg().map(|l| (l.profile, step.command.v));
+                v_s = Some(step.command.v);
                 break;
             }
             q = q.advance(step.command, H_FINE);
         }
         let dev = *legs.iter().find(|d| d.index == 2).expect("leg 2");
         let (bound, _) = deviation_bound(&path, k, &dev, (k * H_FINE).exp());
-        (dev, bound, profile.expect("a switch onto leg 2"))
+        (dev, bound, v_s.expect("a switch onto leg 2"))
     };
-    let (dev, bound, (profile, v_s)) = leg_2(Rules::Default);
+    let (dev, bound, v_s) = leg_2(Rules::Default);
     assert!(
         v_s < 0.0,
         "the cart moves away from p_2 at the switch: v_s = {v_s}"
     );
-    let Profile::Cubics { tau_f, .. } = profile else {
-        panic!("the profile from the switch is a cubic: {profile:?}")
-    };
-    assert!(tau_f > 100.0, "τ_f = {tau_f}");
     assert!(
-        dev.deviation > 1.0 && dev.deviation > 10.0 * bound,
-        "deviation {} against the bound {bound}",
+        dev.deviation <= bound,
+        "default rules: deviation {} > bound {bound}",
+        dev.deviation
+    );
+    eprintln!(
+        "§8: leg 2 deviates {:e} m against {bound:e} m (v_s = {v_s})",
         dev.deviation
     );
     let (dev, bound, _) = leg_2(Rules::Paper);
@@ -1884,16 +1923,164 @@ fn default_rules_back_up_behind_p_1_after_a_switch_moving_away_from_p_2() {
     );
 }
 
-/// Checks proofs/path-following.md §8 (Not claimed N5): under the default rules the headings of a run moved by a
-/// rigid motion can differ from the moved headings by more than [`RIGID_HEADING_FAR`] while the
-/// cart is more than 1 mm (in |a|) from its target, so §6 is not claimed for them. The case (a
-/// fresh draw of [`path_following_moves_with_a_rigid_motion`] under the default rules, as
-/// shrunk): p_1 = 0 backing at 0.1 m/s into the stop p_2 = (−1.971, −1.399, 1.234),
-/// then forward to the goal, γ = k = 0.5, from 3.2 cm ahead of p_1, rotated by 1.519 rad: at
-/// t = 54.4 s the headings differ by 2.0e-6 rad. (Indices, phases and switches agree at every
-/// sample of the case, and both runs arrive.)
+/// Checks proofs/path-following.md §8 (Not claimed N4): under the default rules the deviation
+/// bound of §3, D ≤ V|α(0)|/k·e^{kh} + ε_{i−1} with V the largest |v| commanded on the leg, fails
+/// on a leg from rest whose speed the speed scale holds. The case (a fresh draw of
+/// [`deviation_bound_of_eq_27_holds_under_the_default_rules`], as shrunk, kept in the
+/// regression file): p_1 = 0 at rest (ε_1 = 1.24 mm, a dwell of 0.1 s), the stop
+/// p_2 = (2.740, 0, 0) (a dwell of 0.1 s), then back to p_3 0.5 m behind it and forward again to
+/// the goal, all on the x axis, γ = k = 0.5, from p_1 heading −0.0544 rad, at 1 kHz. Leg 2 is a
+/// leg from rest to rest (`Profile::Approach`, v = −γ b1 a (1 − e^{−λτ}), up to 1.4 m/s): the
+/// speed scale holds it to V = 0.1 m/s and ω by the same factor s (proofs/profiles.md §10), so
+/// α̇ = −s·kα decays more slowly than α(0)e^{−kt}: Σ|v sin α|h = 5.5e-2 m against
+/// V|α(0)|e^{kh}/k = 1.1e-2 m, and D = 2.04 cm against the bound 1.21 cm. Under the printed
+/// rules the same start keeps the bound; under the default rules the run still arrives.
 #[test]
-fn default_rules_rotated_run_can_differ_in_heading_by_more_than_1e_8() {
+fn default_rules_speed_scale_carries_the_heading_error_beyond_the_deviation_bound() {
+    let w = |x: f64, v: f64, eps: f64, dwell: f64| Waypoint {
+        dwell,
+        ..Waypoint::new(Pose::new(x, 0.0, 0.0), v, eps)
+    };
+    let waypoints = [
+        w(0.0, 0.0, 0.0012367296374056456, 0.1),
+        w(2.740279285046112, 0.0, 0.010000000000000004, 0.1),
+        w(2.240279285046112, 0.0, 0.010000000000000004, 0.0),
+        w(2.740279285046112, 0.1, 0.010000000000000004, 0.0),
+    ];
+    let gains = Gains::new(0.5, 0.5).expect("valid gains");
+    let path = Path::new(&waypoints, Pose::new(3.240279285046112, 0.0, 0.0), &gains)
+        .expect("a valid path");
+    let q0 = Pose::new(0.0, 0.0, -0.05444731963210601);
+    let k = gains.k();
+    let mut legs = Vec::new();
+    under_default_rules(|| {
+        legs = sampled_deviations(path, q0, H_FINE, T_MAX).expect("the run arrives");
+    });
+    let dev = *legs.iter().find(|d| d.index == 2).expect("leg 2");
+    let (bound, _) = deviation_bound(&path, k, &dev, (k * H_FINE).exp());
+    let integral_bound = dev.v_sup * dev.alpha0.abs() / k * (k * H_FINE).exp();
+    assert!(
+        dev.deviation > bound,
+        "leg 2 deviates {:e} ≤ bound {bound:e}",
+        dev.deviation
+    );
+    assert!(
+        dev.integral > integral_bound,
+        "leg 2: Σ|v sin α|h = {:e} ≤ V|α(0)|e^(kh)/k = {integral_bound:e}",
+        dev.integral
+    );
+    let printed = sampled_deviations(path, q0, H_FINE, T_MAX).expect("the printed run arrives");
+    for dev in &printed {
+        let (bound, _) = deviation_bound(&path, k, dev, (k * H_FINE).exp());
+        assert!(
+            dev.deviation <= bound,
+            "printed rules: leg {} deviates {:e} > {bound:e}",
+            dev.index,
+            dev.deviation
+        );
+    }
+    eprintln!(
+        "N4: leg 2 deviates {:e} m against {bound:e} m (V = {}, α(0) = {}), Σ|v sin α|h = {:e} m against {integral_bound:e} m",
+        dev.deviation, dev.v_sup, dev.alpha0, dev.integral
+    );
+}
+
+/// What [`rigid_pair`] measured.
+struct Rigid {
+    /// The largest position difference per sample elapsed, dist/(C·(j + 1)) [m per m].
+    position: f64,
+    /// The time of that sample [s].
+    position_t: f64,
+    /// The largest heading difference while |a| > 1 mm [rad].
+    heading: f64,
+    /// The samples at which the phases differed.
+    phases_differ: u32,
+}
+
+/// The 1 kHz runs of `waypoints`/`goal` and of their image under `motion` from `q0` and its image,
+/// under `config`, until both arrive: asserts the same indices and switches at every sample
+/// until the alignment at p_n, the same phases there but at single samples (never two
+/// consecutive ones), and arrival at both goals.
+fn rigid_pair(
+    waypoints: &[Waypoint<f64>],
+    goal: Pose<f64>,
+    gains: &Gains<f64>,
+    q0: Pose<f64>,
+    motion: (f64, f64, f64),
+    config: Config<f64>,
+) -> Rigid {
+    let path = Path::new(waypoints, goal, gains).expect("a valid path");
+    let moved: Vec<Waypoint<f64>> = waypoints
+        .iter()
+        .map(|w| Waypoint {
+            pose: move_pose(&w.pose, motion),
+            ..*w
+        })
+        .collect();
+    let moved_goal = move_pose(&goal, motion);
+    let moved_path = Path::new(&moved, moved_goal, gains).expect("a rigid motion keeps it valid");
+    let mut a = Sequencer::new(path, config).expect("valid configuration");
+    let mut b = Sequencer::new(moved_path, config).expect("valid configuration");
+    let (mut qa, mut qb) = (q0, move_pose(&q0, motion));
+    let (mut position, mut position_t, mut heading) = (0.0_f64, 0.0, 0.0_f64);
+    let (mut phase_differed, mut phases_differ) = (false, 0_u32);
+    let (mut done_a, mut done_b) = (false, false);
+    let mut j: u32 = 0;
+    while !(done_a && done_b) {
+        let t = f64::from(j) * H_FINE;
+        assert!(t <= T_MAX, "did not arrive");
+        let (sa, sb) = (a.step(t, &qa), b.step(t, &qb));
+        let aligning = |s: &Step<f64>| matches!(s.phase, Phase::Align | Phase::Arrived);
+        if !aligning(&sa) && !aligning(&sb) {
+            assert_eq!((sa.index, sa.switch), (sb.index, sb.switch), "at t = {t}");
+            let differs = sa.phase != sb.phase;
+            assert!(
+                !(differs && phase_differed),
+                "phases {:?} and {:?} differ at two consecutive samples, t = {t}",
+                sa.phase,
+                sb.phase
+            );
+            phase_differed = differs;
+            phases_differ += u32::from(differs);
+            let expect = move_pose(&qa, motion);
+            let c = scale(&[qa, qb, expect]);
+            let r = (expect.x - qb.x).hypot(expect.y - qb.y) / (c * f64::from(j + 1));
+            if r > position {
+                (position, position_t) = (r, t);
+            }
+            if map_about(&qa, &pose(&path, sa.index)).a.abs() > 1e-3 {
+                heading = heading.max(wrap_angle(expect.theta - qb.theta).abs());
+            }
+        }
+        done_a |= sa.phase == Phase::Arrived;
+        done_b |= sb.phase == Phase::Arrived;
+        qa = qa.advance(sa.command, H_FINE);
+        qb = qb.advance(sb.command, H_FINE);
+        j += 1;
+    }
+    let e = error_frame(&qb, &moved_goal);
+    assert!(
+        e.x_e.hypot(e.y_e) <= config.arrival_distance && e.theta_e.abs() <= config.arrival_heading,
+        "the moved run did not arrive at the moved goal"
+    );
+    Rigid {
+        position,
+        position_t,
+        heading,
+        phases_differ,
+    }
+}
+
+/// Checks proofs/path-following.md §8: ◇ the headings of a moved run within
+/// [`RIGID_HEADING_FAR`] under the default rules, on the case that once broke it (formerly Not
+/// claimed N5, a fresh draw of [`path_following_moves_with_a_rigid_motion`] under the default
+/// rules, as shrunk): p_1 = 0 backing at 0.1 m/s into the stop p_2 = (−1.971, −1.399, 1.234), then
+/// forward to the goal, γ = k = 0.5, from 3.2 cm ahead of p_1, rotated by 1.519 rad, at 1 kHz. The
+/// earlier rules' headings differed by 2.0e-6 rad at t = 54.4 s; now the indices, phases and
+/// switches agree at every sample, the headings within [`RIGID_HEADING_FAR`] while |a| > 1 mm,
+/// and both runs arrive.
+#[test]
+fn default_rules_rotated_run_keeps_headings_within_1e_8() {
     let waypoints = [
         Waypoint::new(Pose::new(0.0, 0.0, 0.0), -0.1, 0.010000000000000004),
         Waypoint::new(
@@ -1906,45 +2093,138 @@ fn default_rules_rotated_run_can_differ_in_heading_by_more_than_1e_8() {
     let gains = Gains::new(0.5, 0.5).expect("valid gains");
     let motion = (0.0, 0.0, 1.518760296118474);
     let q0 = Pose::new(0.0320631271564997, 0.0, 0.0);
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
-    let moved: Vec<Waypoint<f64>> = waypoints
-        .iter()
-        .map(|w| Waypoint {
-            pose: move_pose(&w.pose, motion),
-            ..*w
-        })
-        .collect();
-    let moved_goal = move_pose(&goal, motion);
-    let moved_path = Path::new(&moved, moved_goal, &gains).expect("a rigid motion keeps it valid");
-    let mut a = Sequencer::new(path, Config::default()).expect("valid configuration");
-    let mut b = Sequencer::new(moved_path, Config::default()).expect("valid configuration");
-    let (mut qa, mut qb) = (q0, move_pose(&q0, motion));
-    let mut worst = 0.0_f64;
-    let (mut done_a, mut done_b) = (false, false);
-    let mut j: u32 = 0;
-    while !(done_a && done_b) {
-        let t = f64::from(j) * H_FINE;
-        assert!(t <= T_MAX, "did not arrive");
-        let (sa, sb) = (a.step(t, &qa), b.step(t, &qb));
-        let aligning = |s: &Step<f64>| matches!(s.phase, Phase::Align | Phase::Arrived);
-        if !aligning(&sa) && !aligning(&sb) {
-            assert_eq!(
-                (sa.index, sa.phase, sa.switch),
-                (sb.index, sb.phase, sb.switch)
-            );
-            if map_about(&qa, &pose(&path, sa.index)).a.abs() > 1e-3 {
-                worst = worst.max(wrap_angle(move_pose(&qa, motion).theta - qb.theta).abs());
-            }
-        }
-        done_a |= sa.phase == Phase::Arrived;
-        done_b |= sb.phase == Phase::Arrived;
-        qa = qa.advance(sa.command, H_FINE);
-        qb = qb.advance(sb.command, H_FINE);
-        j += 1;
-    }
+    let heading = rigid_pair(&waypoints, goal, &gains, q0, motion, Config::default()).heading;
     assert!(
-        worst > 100.0 * RIGID_HEADING_FAR,
-        "worst heading difference {worst:e}"
+        heading <= RIGID_HEADING_FAR,
+        "worst heading difference {heading:e} rad"
     );
-    eprintln!("N5: worst heading difference {worst:e} rad");
+    eprintln!("§8: worst heading difference {heading:e} rad");
+}
+
+/// Checks proofs/path-following.md §8 (Not claimed N5): under the default rules the positions of
+/// a run moved by a rigid motion can differ from the moved positions by more than
+/// [`RIGID_POSITION_PER_SAMPLE`]·C per sample elapsed, the bound of §6. The case (a fresh draw of
+/// [`path_following_moves_with_a_rigid_motion_under_the_default_rules`], as shrunk, kept in the
+/// regression file): five waypoints with two stops and a stand-still on a line out and back near
+/// (−0.7, 2.6), γ = 3.26, k = 0.74, from 4.7 cm beside p_1 facing away, moved by
+/// (81.9 m, 0, −1.283 rad), at 1 kHz. The switch onto leg 3 comes with the cart still moving
+/// (v_s = 0.0327 m/s), and the two runs' v_s differ by 2.8e-9 m/s; the default rules' profile
+/// starts from v_s (proofs/profiles.md §1), so τ_f differs by 1.5e-7 s and the along-track
+/// difference grows to 1.5e-8 m: 19 ε·C per sample at t ≈ 40 s, against 8 (the printed rules:
+/// 0.26). Indices, phases and switches still agree at every sample, the headings within
+/// [`RIGID_HEADING_FAR`], and both runs arrive.
+#[test]
+fn default_rules_rotated_run_can_differ_in_position_by_more_than_8_eps_c_per_sample() {
+    let (waypoints, goal, gains, q0, motion) = out_and_back_case();
+    let Rigid {
+        position,
+        position_t: t,
+        heading,
+        ..
+    } = rigid_pair(&waypoints, goal, &gains, q0, motion, Config::default());
+    assert!(
+        position > RIGID_POSITION_PER_SAMPLE,
+        "worst position difference {:.3} ε·C per sample",
+        position / EPS
+    );
+    assert!(
+        heading <= RIGID_HEADING_FAR,
+        "heading difference {heading:e}"
+    );
+    let printed = rigid_pair(&waypoints, goal, &gains, q0, motion, Config::paper());
+    let paper = printed.position;
+    assert!(
+        paper <= RIGID_POSITION_PER_SAMPLE,
+        "printed rules: {:.3} ε·C per sample",
+        paper / EPS
+    );
+    eprintln!(
+        "N5: worst position difference {:.3} ε·C per sample at t = {t} (printed rules {:.3}), headings {heading:e} rad",
+        position / EPS,
+        paper / EPS
+    );
+}
+
+/// The case of [`default_rules_rotated_run_can_differ_in_position_by_more_than_8_eps_c_per_sample`]
+/// and [`rotated_run_s_phases_can_differ_at_a_single_sample_where_a_cubic_ends`] (a fresh draw of
+/// [`path_following_moves_with_a_rigid_motion_under_the_default_rules`], as shrunk): waypoints,
+/// goal, gains, start and rigid motion.
+#[allow(clippy::type_complexity)]
+fn out_and_back_case() -> (
+    [Waypoint<f64>; 5],
+    Pose<f64>,
+    Gains<f64>,
+    Pose<f64>,
+    (f64, f64, f64),
+) {
+    let w = |x: f64, y: f64, theta: f64, v: f64, dwell: f64| Waypoint {
+        dwell,
+        ..Waypoint::new(Pose::new(x, y, theta), v, 0.010000000000000004)
+    };
+    let waypoints = [
+        w(0.0, 0.0, 2.9983334573280795, 0.0, 0.1),
+        w(
+            -0.9621905790192001,
+            2.149036921640425,
+            0.9851901414103903,
+            0.0,
+            0.0,
+        ),
+        w(
+            -0.6858382465567807,
+            2.5657255204076344,
+            0.9851901414103903,
+            0.1,
+            0.0,
+        ),
+        w(
+            -0.4094859140943613,
+            2.9824141191748437,
+            0.9851901414103903,
+            0.0,
+            0.1,
+        ),
+        w(
+            -0.6858382465567807,
+            2.5657255204076344,
+            0.9851901414103903,
+            0.0,
+            0.0,
+        ),
+    ];
+    let goal = Pose::new(-0.4094859140943613, 2.9824141191748437, 0.9851901414103903);
+    let gains = Gains::new(3.2648816854549376, 0.7389456724137878).expect("valid gains");
+    let motion = (81.87547590746706, 0.0, -1.2829126995726443);
+    let q0 = Pose::new(
+        -0.04655817774699581,
+        -0.007416190347284727,
+        -3.125413064348489,
+    );
+    (waypoints, goal, gains, q0, motion)
+}
+
+/// Checks proofs/path-following.md §6: the phases of a moved run can differ from the original's
+/// at a single sample where a phase ends, because its end time is rounded differently: on
+/// [`out_and_back_case`] under the printed rules the cubic of leg 3 has τ_f = 10.0 s in one run
+/// and 10.0 − 7e-15 s in the other, and at t = 13.988 s one run is still in `Transit` while the
+/// other is in `Overrun`; at the next sample they agree again. The indices and switches agree at
+/// every sample, the positions within [`RIGID_POSITION_PER_SAMPLE`]·C per sample, the headings
+/// within [`RIGID_HEADING_FAR`], and both runs arrive.
+#[test]
+fn rotated_run_s_phases_can_differ_at_a_single_sample_where_a_cubic_ends() {
+    let (waypoints, goal, gains, q0, motion) = out_and_back_case();
+    let r = rigid_pair(&waypoints, goal, &gains, q0, motion, Config::paper());
+    assert!(r.phases_differ >= 1, "the phases agreed at every sample");
+    assert!(
+        r.position <= RIGID_POSITION_PER_SAMPLE,
+        "{:.3} ε·C per sample",
+        r.position / EPS
+    );
+    assert!(r.heading <= RIGID_HEADING_FAR, "heading {:e}", r.heading);
+    eprintln!(
+        "§6: phases differ at {} sample(s), positions {:.3} ε·C per sample, headings {:e} rad",
+        r.phases_differ,
+        r.position / EPS,
+        r.heading
+    );
 }
