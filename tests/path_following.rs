@@ -665,15 +665,12 @@ fn deviation_bound_of_eq_27_holds() {
                 // The integral of eq. (27) (proofs/sequencer.md §7): the left Riemann sum of the
                 // held samples is at most V|α(0)|e^{kh}/k when |α_j| ≤ |α(0)|e^{−kjh}, plus V·T
                 // times the floor of the measured |α| ([`ALPHA_SAMPLED_FLOOR`]).
-                // Under the default rules the speed scale multiplies v and ω by one factor
-                // s ≤ 1, so α̇ = −s·kα and this integral is not claimed for them
-                // (proofs/path-following.md §8).
                 let integral_bound = dev.v_sup
                     * (dev.alpha0.abs() / k * (k * H_FINE).exp()
                         + dev.duration * ALPHA_SAMPLED_FLOOR)
                     * (1.0 + BOUND_SLACK);
                 prop_assert!(
-                    RULES.get() == Rules::Default || dev.integral <= integral_bound,
+                    dev.integral <= integral_bound,
                     "sampled: leg {}: Σ|v sin α|h = {:e} > {integral_bound:e}",
                     dev.index,
                     dev.integral
@@ -1926,15 +1923,16 @@ fn default_rules_keep_the_deviation_bound_after_a_switch_moving_away_from_p_2() 
 /// Checks proofs/path-following.md §8 (Not claimed N4): under the default rules the deviation
 /// bound of §3, D ≤ V|α(0)|/k·e^{kh} + ε_{i−1} with V the largest |v| commanded on the leg, fails
 /// on a leg from rest whose speed the speed scale holds. The case (a fresh draw of
-/// [`deviation_bound_of_eq_27_holds_under_the_default_rules`], as shrunk, kept in the
+/// [`deviation_bound_of_eq_27_holds`] run under the default rules, as shrunk, kept in the
 /// regression file): p_1 = 0 at rest (ε_1 = 1.24 mm, a dwell of 0.1 s), the stop
 /// p_2 = (2.740, 0, 0) (a dwell of 0.1 s), then back to p_3 0.5 m behind it and forward again to
 /// the goal, all on the x axis, γ = k = 0.5, from p_1 heading −0.0544 rad, at 1 kHz. Leg 2 is a
-/// leg from rest to rest (`Profile::Approach`, v = −γ b1 a (1 − e^{−λτ}), up to 1.4 m/s): the
-/// speed scale holds it to V = 0.1 m/s and ω by the same factor s (proofs/profiles.md §10), so
-/// α̇ = −s·kα decays more slowly than α(0)e^{−kt}: Σ|v sin α|h = 5.5e-2 m against
-/// V|α(0)|e^{kh}/k = 1.1e-2 m, and D = 2.04 cm against the bound 1.21 cm. Under the printed
-/// rules the same start keeps the bound; under the default rules the run still arrives.
+/// leg from rest to rest (`Profile::Approach`, v = −γ b1 a (1 − e^{−λτ}), up to 0.64 m/s without
+/// the scale): the speed scale holds it to V = 0.1 m/s and ω by the same factor s
+/// (proofs/profiles.md §10), so α̇ = −s·kα decays more slowly than α(0)e^{−kt}:
+/// Σ|v sin α|h = 5.5e-2 m against V|α(0)|e^{kh}/k = 1.1e-2 m, and D = 2.04 cm against the bound
+/// 1.21 cm. Under the printed rules the same start keeps the bound; under the default rules the
+/// run still arrives.
 #[test]
 fn default_rules_speed_scale_carries_the_heading_error_beyond_the_deviation_bound() {
     let w = |x: f64, v: f64, eps: f64, dwell: f64| Waypoint {
