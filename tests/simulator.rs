@@ -1859,6 +1859,77 @@ fn a_blow_up_is_rejected() {
     assert!(outcome.arrival_time.is_some());
 }
 
+/// Checks proofs/simulator.md §8: the α bound of `Scenario::within_bounds` decays as
+/// e^{−k∫s dσ} with s the speed scale's factor (proofs/profiles.md §10 (b): v and ω scaled by s,
+/// α̇ = −s·kα), read off the recorded commands by `scenario::speed_scale_factor`. Two drawn
+/// mutants of the shipped files that the former bound e^{−kσ} refused (exit 2, "left the bounds
+/// of the proofs"): the corridor started at x = −0.9, where the speed scale's ramp from rest
+/// scales ω with v at the start, and the stand-still file with its p_4 at θ = 0.001, on the
+/// terminal leg, where the scale holds v at V = 0.5 m/s. Both run inside the bounds and arrive;
+/// on each, some sample has s < 1 and |α| above the former bound, and |α| never exceeds its
+/// value at the start of its stretch by more than the margin.
+#[cfg(feature = "scenario")]
+#[test]
+fn the_alpha_bound_allows_for_the_speed_scale() {
+    use sordalen::scenario::{ALPHA_BOUND_TOL, Scenario, alpha_grid_tol, speed_scale_factor};
+    let cases = [
+        (
+            "corridor",
+            "pose = [0.9, 0.9, 0.5]",
+            "pose = [-0.9, 0.9, 0.5]",
+        ),
+        (
+            "stand_still",
+            "pose = [3.0, 1.0, 1.5707963267948966]",
+            "pose = [3.0, 1.0, 0.001]",
+        ),
+    ];
+    for (name, from, to) in cases {
+        let scenario =
+            Scenario::from_toml(&shipped_with(name, &[(from, to)])).expect("a valid mutant");
+        let outcome = scenario.run().expect("inside the bounds of the proofs");
+        assert!(outcome.arrival_time.is_some(), "{name}: arrives");
+        let Mode::Continuous { step } = scenario.settings().mode else {
+            panic!("{name}: continuous")
+        };
+        let k = scenario.gains().k();
+        let tol = ALPHA_BOUND_TOL + scenario.gains().gamma() * PI * step;
+        let target = |i: usize| match scenario.waypoints().get(i.wrapping_sub(1)) {
+            Some(w) => w.pose,
+            None => scenario.goal(),
+        };
+        // (index, σ₀, |α(σ₀)| + g₀) of the stretch; whether the former bound was broken.
+        let mut stretch: Option<(usize, f64, f64)> = None;
+        let mut former_broken = false;
+        for s in &outcome.samples {
+            if matches!(s.phase, Phase::Align | Phase::Arrived) {
+                stretch = None;
+                continue;
+            }
+            let q_e = error_frame(&s.pose, &target(s.index));
+            let z = sordalen::circle::eval(&q_e);
+            let grid = alpha_grid_tol(&s.pose, q_e.x_e.hypot(q_e.y_e));
+            match stretch {
+                Some((i, t0, al0)) if i == s.index => {
+                    assert!(
+                        z.alpha.abs() <= al0 + tol + grid,
+                        "{name}: |α| grew at {} s",
+                        s.t
+                    );
+                    let former = al0 * (-k * (s.clock - t0)).exp() + tol + grid;
+                    let factor = speed_scale_factor(&z, &s.command, k, s.scale);
+                    former_broken |= z.alpha.abs() > former && factor < 1.0;
+                }
+                _ => stretch = Some((s.index, s.clock, z.alpha.abs() + grid)),
+            }
+        }
+        assert!(
+            former_broken,
+            "{name}: the former bound e^(-k sigma) is not broken"
+        );
+    }
+}
+
 /// Checks proofs/simulator.md §8: the sampled mode is rejected where the loop provably cannot
 /// converge (γh ≥ 2 or kh ≥ 2, proofs/convergence.md §5), with the largest period in the
 /// message; between the proved sufficient h_max and those limits it runs with a warning (the

@@ -1072,6 +1072,29 @@ pub fn alpha_grid_tol(q: &Pose<f64>, rho: f64) -> f64 {
     }
 }
 
+/// The factor s ∈ \[0, 1\] by which the speed scale (proofs/profiles.md §10) slowed the decay of α
+/// under the recorded command `u` at the circle map `z`, given the heading gain `k` and the limits'
+/// time scale `scale` ([`sim::Sample::scale`]): s = (b2·v + ω)/(−kα·scale), since α̇ = b2·v + ω
+/// (circle-map.md §4), the feedback family's ω = −b2·v − kα gives α̇ = −kα, and the speed scale
+/// multiplies v and ω by one factor (§10 (b): α̇ = −s·kα). It is 1 up to rounding wherever no
+/// speed scale acts; clamped to \[0, 1\], so that the bound of [`Scenario::within_bounds`] is
+/// never tighter than e^{−kσ} and never looser than |α| non-increasing; 1 where α·scale = 0 (no
+/// decay is asked there). Used in continuous mode only, where the limits keep the curvature.
+#[must_use]
+pub fn speed_scale_factor(
+    z: &circle::CircleMap<f64>,
+    u: &crate::pose::Command<f64>,
+    k: f64,
+    scale: f64,
+) -> f64 {
+    let nominal = -k * z.alpha * scale;
+    if nominal == 0.0 {
+        return 1.0;
+    }
+    let s = (z.b2 * u.v + u.omega) / nominal;
+    if s.is_nan() { 0.0 } else { s.clamp(0.0, 1.0) }
+}
+
 /// √(1 + π²/4): the bound on |b1| (proofs/circle-map.md §2).
 fn b1_bound() -> f64 {
     (1.0 + core::f64::consts::PI * core::f64::consts::PI / 4.0).sqrt()
@@ -1265,10 +1288,13 @@ impl Scenario {
 
     /// Whether a run stayed inside the bounds that the proofs give for it (proofs/simulator.md
     /// §8). Every sample must be finite. In continuous mode, while the point of attraction p_I
-    /// stays the same and the cart is not aligning, |α| ≤ |α(σ₀)|e^{−k(σ − σ₀)} + tol (with the
+    /// stays the same and the cart is not aligning, |α| ≤ |α(σ₀)|e^{−k∫s dσ} + tol (with the
     /// float grid of the recorded poses, [`alpha_grid_tol`], at both samples) in the
     /// controller's clock σ ([`sim::Sample::clock`], t without limits; closed-loop.md §2: α̇ = −kα
-    /// in every phase, and under limits dα/dσ = −kα, proofs/limits.md), and on each phase of the feedback family
+    /// in every phase, and under limits dα/dσ = −kα, proofs/limits.md), where s ∈ \[0, 1\] is the
+    /// factor of the speed scale (proofs/profiles.md §10 (b): v and ω scaled by s, α̇ = −s·kα),
+    /// read off each recorded command as [`speed_scale_factor`] and taken at the smaller of its
+    /// values at the two ends of each step; and on each phase of the feedback family
     /// (eqs. (14), (21), (22), (24); and a stand-still, v = 0) |a| does not grow beyond its
     /// value at the start of the phase by more than the margin (closed-loop.md §1:
     /// d|a|/dt = −γ f b1²|a| ≤ 0). The sampled mode is the exact zero-order hold, whose runs are
@@ -1294,6 +1320,9 @@ impl Scenario {
         // (index, σ0, |α(σ0)|) and (index, phase, |a(t0)|) of the current stretch.
         let mut alpha0: Option<(usize, f64, f64)> = None;
         let mut grid0 = 0.0;
+        // k∫s dσ over the stretch so far, and s and σ at its last sample (proofs/profiles.md
+        // §10 (b)).
+        let (mut decay, mut s_last, mut clock_last) = (0.0, 1.0, 0.0);
         let mut a0: Option<(usize, Phase, f64)> = None;
         for s in &outcome.samples {
             let q = &s.pose;
@@ -1323,16 +1352,19 @@ impl Scenario {
             let (a, alpha) = (z.a.abs(), z.alpha.abs());
             // The float grid of the recorded pose, at this sample and at the stretch's first.
             let grid = alpha_grid_tol(q, q_e.x_e.hypot(q_e.y_e));
+            let s_now = speed_scale_factor(&z, u, k, s.scale);
             match alpha0 {
                 Some((i, t0, al0)) if i == s.index => {
-                    let bound = (al0 + grid0) * (-k * (s.clock - t0)).exp() + alpha_tol + grid;
+                    decay += k * (s.clock - clock_last) * s_now.min(s_last);
+                    let bound = (al0 + grid0) * (-decay).exp() + alpha_tol + grid;
                     if alpha > bound {
                         return Err(left(
                             s.t,
                             format!(
                                 "|alpha| about p_{i} is {alpha:?} rad, above \
-                                 |alpha(clock {t0:?} s)|*exp(-k*(clock - {t0:?} s)) + tol = \
-                                 {bound:?} rad"
+                                 |alpha(clock {t0:?} s)|*exp(-k*int s dclock) + tol = \
+                                 {bound:?} rad, k*int s dclock = {decay:?} (s the speed \
+                                 scale's factor)"
                             ),
                         ));
                     }
@@ -1340,8 +1372,10 @@ impl Scenario {
                 _ => {
                     alpha0 = Some((s.index, s.clock, alpha));
                     grid0 = grid;
+                    decay = 0.0;
                 }
             }
+            (s_last, clock_last) = (s_now, s.clock);
             if matches!(s.phase, Phase::Transit | Phase::Overrun) {
                 a0 = None;
                 continue;
