@@ -1238,7 +1238,7 @@ const RIGID_POSITION_PER_SAMPLE: f64 = 8.0 * EPS;
 /// The largest heading difference of the moved run [rad] while the cart is farther than 1 mm (in
 /// |a|) from its target. Measured (◇): worst 4.6e-10 rad over 1024 cases at 1 kHz; set at 20×
 /// that. Under the default rules the same bound (proofs/path-following.md §8): worst 6.3e-9 rad
-/// over eleven fresh runs of 128 cases. (Nearer the target θ_d = 2 arctan(y_e/x_e) is ill-conditioned, |∇θ_d| = 2/ρ, and the
+/// over eleven fresh runs of 128 cases, 7.1e-9 rad over five of 1024. (Nearer the target θ_d = 2 arctan(y_e/x_e) is ill-conditioned, |∇θ_d| = 2/ρ, and the
 /// headings of the two runs may differ more; the arrival at the moved goal is checked instead.)
 const RIGID_HEADING_FAR: f64 = 1e-8;
 
