@@ -12,7 +12,9 @@ use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
 use sordalen::path::{Leg, Profile};
 use sordalen::scenario::Scenario;
-use sordalen::sequencer::{Config, Phase, ProfileFrom, SpeedScale, TerminalLaw, cruise_factor};
+use sordalen::sequencer::{
+    Config, ConfigError, Phase, ProfileFrom, SpeedScale, TerminalLaw, cruise_factor, stop_gain,
+};
 use sordalen::sim::{Mode, Settings, run_path};
 use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, circle, error_frame};
 
@@ -745,10 +747,12 @@ fn a_cart_beside_a_stop_does_not_circle_it() {
 // ---------------------------------------------------------------------------------------------
 // §6 The printed rule stays selectable.
 
-/// Checks proofs/profiles.md §7: `profile_from = "waypoint"` with `terminal = "eq24"` in a
-/// scenario file gives `Config::paper()`, whose corridor run switches on the printed schedule:
-/// each leg lasts τ_f of eq. (20) less the ε-lag, at most (ε_{i−1} + ε_i)/|v_i|; the default rules
-/// switch at other times.
+/// Checks proofs/profiles.md §7: `profile_from = "waypoint"` with `terminal = "eq24"` and
+/// `speed_scale = "off"` in a scenario file gives `Config::paper()`, whose corridor run switches on
+/// the printed schedule: each leg lasts τ_f of eq. (20) less the ε-lag, at most
+/// (ε_{i−1} + ε_i)/|v_i|; without `speed_scale` (the default `"path"`) the printed rules have no
+/// speed scale either and the run is the same, bit for bit; the default rules switch at other
+/// times.
 #[test]
 fn printed_rule_is_selectable_and_keeps_the_papers_switch_times() {
     let base = std::fs::read_to_string(format!(
@@ -760,8 +764,32 @@ fn printed_rule_is_selectable_and_keeps_the_papers_switch_times() {
         "[gains]\n",
         "[gains]\nprofile_from = \"waypoint\"\nterminal = \"eq24\"\n",
     );
-    let printed = Scenario::from_toml(&printed_text).expect("valid");
+    let printed =
+        Scenario::from_toml(&printed_text.replace("[gains]\n", "[gains]\nspeed_scale = \"off\"\n"))
+            .expect("valid");
     assert_eq!(printed.config(), Config::paper());
+    let unscaled = Scenario::from_toml(&printed_text).expect("valid");
+    assert_eq!(
+        unscaled.config(),
+        Config {
+            speed_scale: SpeedScale::Path,
+            ..Config::paper()
+        }
+    );
+    let sequencer = |s: &Scenario| {
+        Sequencer::new(s.path().expect("a path"), s.config())
+            .expect("valid")
+            .speed_scale()
+    };
+    assert_eq!((sequencer(&printed), sequencer(&unscaled)), (None, None));
+    let (a, b) = (printed.run().expect("runs"), unscaled.run().expect("runs"));
+    assert_eq!(a.samples.len(), b.samples.len());
+    for (x, y) in a.samples.iter().zip(&b.samples) {
+        assert_eq!(
+            (x.t.to_bits(), x.pose, x.command),
+            (y.t.to_bits(), y.pose, y.command)
+        );
+    }
     let corridor = Scenario::from_toml(&base).expect("valid");
     assert_eq!(corridor.config().profile_from, ProfileFrom::Switch);
     assert_eq!(corridor.config().terminal, TerminalLaw::Cruise);
@@ -1279,9 +1307,11 @@ fn the_leg_after_a_stop_starts_from_rest_within_the_speed_scale() {
     let top = samples.iter().map(|s| s.v.abs()).fold(0.0, f64::max);
     assert!(top <= 0.631 * (1.0 + SCALE_ROUNDING), "max |v| = {top}");
     println!("max |Δv| leaving the stop {worst:e} m/s, max |v| {top} m/s");
-    let off = Sequencer::new(path, config)
-        .and_then(|s| s.with_speed_scale(SpeedScale::Off))
-        .expect("valid");
+    let off_config = Config {
+        speed_scale: SpeedScale::Off,
+        ..config
+    };
+    let off = Sequencer::new(path, off_config).expect("valid");
     let (samples, _) = leg_loop(off, waypoints[0].pose, T_MAX);
     let top_off = samples.iter().map(|s| s.v.abs()).fold(0.0, f64::max);
     assert!(top_off > 0.631, "without the scale max |v| = {top_off}");
@@ -1469,4 +1499,238 @@ fn a_fast_hump_after_a_backing_switch_stays_within_the_jump_requirement() {
     );
     let seq = Sequencer::new(path, Config::default()).expect("valid");
     robot_ready(&user_loop(seq, start, H, T_MAX), &goal).unwrap();
+}
+
+/// Checks proofs/profiles.md §10: the speed scale is [`Config::speed_scale`]: `Config::default()`
+/// has [`SpeedScale::Path`] (V = max |v_i|), `Config::paper()` [`SpeedScale::Off`];
+/// `Sequencer::new` takes V from the field (`Fixed(v)` gives v, `Off` none, none under
+/// `ProfileFrom::Waypoint` whatever the field) and rejects a `Fixed` speed that is not finite
+/// and > 0 with a [`ConfigError`] naming `speed_scale`. On the example of the leg after a stop a
+/// fixed V = [`FIXED_SCALE`] below the path's 0.631 m/s reaches the commands: no sample of the
+/// 1 kHz loop exceeds it (to [`SCALE_ROUNDING`]), and the run arrives; with `Off` a sample exceeds
+/// 0.631 m/s.
+#[test]
+fn the_speed_scale_is_a_configuration_field() {
+    assert_eq!(Config::<f64>::default().speed_scale, SpeedScale::Path);
+    assert_eq!(Config::<f64>::paper().speed_scale, SpeedScale::Off);
+    let (waypoints, goal, gains) = stop_then_terminal();
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let with = |speed_scale| Config {
+        speed_scale,
+        ..Config::default()
+    };
+    let scale = |config| Sequencer::new(path, config).map(|s| s.speed_scale());
+    assert_eq!(scale(with(SpeedScale::Path)), Ok(Some(0.631)));
+    assert_eq!(
+        scale(with(SpeedScale::Fixed(FIXED_SCALE))),
+        Ok(Some(FIXED_SCALE))
+    );
+    assert_eq!(scale(with(SpeedScale::Off)), Ok(None));
+    let printed = Config {
+        speed_scale: SpeedScale::Fixed(FIXED_SCALE),
+        ..Config::paper()
+    };
+    assert_eq!(scale(printed), Ok(None), "no scale under the printed rules");
+    for bad in [0.0, -0.1, f64::NAN, f64::INFINITY] {
+        match scale(with(SpeedScale::Fixed(bad))) {
+            Err(ConfigError::OutOfRange { field, range, .. }) => {
+                assert_eq!((field, range), ("speed_scale", "> 0"), "Fixed({bad})");
+            }
+            other => panic!("Fixed({bad}) gave {other:?}"),
+        }
+    }
+    let seq = Sequencer::new(path, with(SpeedScale::Fixed(FIXED_SCALE))).expect("valid");
+    let (samples, arrived) = leg_loop(seq, waypoints[0].pose, T_MAX);
+    assert!(arrived, "arrives under V = {FIXED_SCALE}");
+    let top = samples.iter().map(|s| s.v.abs()).fold(0.0, f64::max);
+    assert!(
+        top <= FIXED_SCALE * (1.0 + SCALE_ROUNDING),
+        "max |v| = {top}"
+    );
+    let seq = Sequencer::new(path, with(SpeedScale::Off)).expect("valid");
+    let (samples, _) = leg_loop(seq, waypoints[0].pose, T_MAX);
+    let top_off = samples.iter().map(|s| s.v.abs()).fold(0.0, f64::max);
+    assert!(top_off > 0.631, "without the scale max |v| = {top_off}");
+}
+
+/// The fixed speed scale of [`the_speed_scale_is_a_configuration_field`] \[m/s\]: below the
+/// example's largest waypoint speed, 0.631 m/s.
+const FIXED_SCALE: f64 = 0.4;
+
+/// Checks proofs/profiles.md §2 (c) for a switch with b1_s ≤ 0: a cart that switches facing away
+/// from p_I takes the jump back as g·a even though v_s·a_s > 0. The case of limits.md §2's first
+/// drawn switch facing back, unlimited, in a 1 kHz loop: p_1 = 0 at 0.59 m/s, the goal (0.5, 0, 0),
+/// γ = 1.48, k = 3.95, from (0.56 mm, 3.6 mm, 0); the start law brings the cart into ε of p_1
+/// turned round, and it switches onto the terminal leg with b1_s = −0.79, a_s = −0.50 m and
+/// v_s = −1.4e-3 m/s. From the switch to the arrival a keeps its sign (the cart does not pass p_n)
+/// and every sample's speed is within G·|a| (G = `stop_gain(γ)` = (B + 2)γ: the law's γB|a| plus
+/// the term g·a with |g| ≤ 2γ), so the speed term shrinks with a; the run arrives. (With a speed
+/// bump there, the rule before, a sample exceeded G·|a|.)
+#[test]
+fn a_switch_facing_away_from_the_point_takes_the_jump_back_as_g_a() {
+    let waypoints = [Waypoint::new(
+        Pose::new(0.0, 0.0, 0.0),
+        0.590247616574459,
+        0.004541973526338113,
+    )];
+    let goal = Pose::new(0.5, 0.0, 0.0);
+    let gains = Gains::new(1.4756190414361474, 3.9460752770900416).expect("valid gains");
+    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let mut seq = Sequencer::new(path, Config::default()).expect("valid");
+    let mut q = Pose::new(0.000556829396235108, 0.003590844033649504, 0.0);
+    let mut samples = Vec::new();
+    for k in 0..(T_MAX / H) as u32 {
+        if seq.arrived() {
+            break;
+        }
+        let step = seq.step(f64::from(k) * H, &q);
+        samples.push((q, step));
+        q = q.advance(step.command, H);
+    }
+    assert!(seq.arrived(), "arrives");
+    let s = samples
+        .iter()
+        .position(|(_, st)| st.index == 2)
+        .expect("switches onto the terminal leg");
+    let (q_s, at) = samples[s];
+    let v_s = samples[s - 1].1.command.v;
+    let b1_s = circle::eval(&error_frame(&q_s, &goal)).b1;
+    assert!(b1_s <= 0.0, "b1_s = {b1_s}: facing away from p_n");
+    assert!(
+        v_s * at.a > 0.0,
+        "v_s·a_s = {}: the rule's b1 case",
+        v_s * at.a
+    );
+    let g = stop_gain(gains.gamma());
+    for (q, st) in &samples[s..] {
+        assert!(st.a * at.a > 0.0, "a = {} at {q:?}: passed p_n", st.a);
+        assert!(
+            st.command.v.abs() <= g * st.a.abs(),
+            "|v| = {} above G·|a| = {} at {q:?}",
+            st.command.v.abs(),
+            g * st.a.abs()
+        );
+    }
+    println!(
+        "switch at b1_s = {b1_s}, a_s = {}, v_s = {v_s}; max |v|/|a| after it {}",
+        at.a,
+        samples[s..]
+            .iter()
+            .map(|(_, st)| st.command.v.abs() / st.a.abs())
+            .fold(0.0, f64::max)
+    );
+}
+
+/// The run of the fast switch facing away of proofs/profiles.md §2 (c) and N2: the cart drives
+/// back to the stop p_1 = 0 at about 1 m/s (γ = k = 2, half a metre ahead of it, long after the
+/// start) and is switched onto the terminal leg to (1, 0, 0) at (0.95, 0, 1.9), facing away from
+/// p_2, in a loop at period `h`.
+struct FastFacingAway {
+    /// b1, a about p_2 at the switch, and the speed commanded just before it.
+    b1_s: f64,
+    a_s: f64,
+    v_s: f64,
+    /// The largest |v|/(G·|a|) over the samples from the switch on (G = `stop_gain(γ)`).
+    speed_ratio: f64,
+    /// The error pose about p_2 at the first sample whose a has not the sign of a_s.
+    crossing: Option<(f64, f64)>,
+    /// The samples whose v has not the sign of the sample's before.
+    sign_changes: usize,
+    arrived: bool,
+}
+
+fn fast_facing_away(h: f64) -> FastFacingAway {
+    let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.01)];
+    let goal = Pose::new(1.0, 0.0, 0.0);
+    let gains = Gains::new(2.0, 2.0).expect("valid gains");
+    let path = Path::new(&legs, goal, &gains).expect("valid path");
+    let mut seq = Sequencer::new(path, Config::default()).expect("default config");
+    let t0 = 10.0;
+    let v_s = seq.step(t0, &Pose::new(0.5, 0.0, 0.0)).command.v;
+    let mut q = Pose::new(0.95, 0.0, 1.9);
+    let e = circle::eval(&error_frame(&q, &goal));
+    seq.advance_index(t0, &q);
+    assert_eq!(seq.index(), 2);
+    let g = stop_gain(gains.gamma());
+    let mut out = FastFacingAway {
+        b1_s: e.b1,
+        a_s: e.a,
+        v_s,
+        speed_ratio: 0.0,
+        crossing: None,
+        sign_changes: 0,
+        arrived: false,
+    };
+    let mut last_v = v_s;
+    for k in 0..(T_MAX / h) as u32 {
+        if seq.arrived() {
+            break;
+        }
+        let step = seq.step(t0 + f64::from(k) * h, &q);
+        out.speed_ratio = out
+            .speed_ratio
+            .max(step.command.v.abs() / (g * step.a.abs()));
+        if step.a * e.a < 0.0 && out.crossing.is_none() {
+            let q_e = error_frame(&q, &goal);
+            out.crossing = Some((q_e.x_e, q_e.y_e));
+        }
+        out.sign_changes += usize::from(step.command.v * last_v < 0.0);
+        last_v = step.command.v;
+        q = q.advance(step.command, h);
+    }
+    out.arrived = seq.arrived();
+    out
+}
+
+/// Checks proofs/profiles.md §2 (c) for a fast switch with b1_s ≤ 0 and a jump to take back
+/// ([`fast_facing_away`]: b1_s = −0.32, a_s = −0.05 m, v_s = −1.0 m/s, so v_s·a_s > 0): the jump
+/// is taken back as g·a with |g| ≤ 2γ (the cart, faster than the law over a short arc, jumps to
+/// the capped speed), not as a speed bump: in a 10 kHz loop every sample's speed from the switch
+/// on is within G·|a| (G = `stop_gain(γ)`; with the speed bump it was 14× |a| at the switch, 2.4
+/// G|a|), and the run arrives.
+#[test]
+fn a_fast_switch_facing_away_from_the_point_takes_the_jump_back_as_g_a() {
+    let r = fast_facing_away(1e-4);
+    assert!(r.b1_s <= 0.0, "b1_s = {}: facing away from p_2", r.b1_s);
+    assert!(r.v_s * r.a_s > 0.0, "v_s·a_s = {}", r.v_s * r.a_s);
+    assert!(r.speed_ratio <= 1.0, "|v| reached {} G|a|", r.speed_ratio);
+    assert!(r.arrived, "arrives");
+}
+
+/// The offset beside p_2 \[m\] beyond which [`fast_facing_away`] crosses p_2's y axis (𝒟):
+/// proofs/profiles.md N2 (2.27 cm measured).
+const CROSSING_OFFSET: f64 = 0.02;
+
+/// The samples at which [`fast_facing_away`] reverses v, at least, on 𝒟 at 10 kHz:
+/// proofs/profiles.md N2 (6922 measured, over 0.93 s).
+const CHATTER_SIGN_CHANGES: usize = 1000;
+
+/// Checks proofs/profiles.md §2 (Not claimed N2): a switch with b1_s ≤ 0 can cross 𝒟. The run of
+/// [`fast_facing_away`] at 10 kHz crosses p_2's y axis more than [`CROSSING_OFFSET`] beside p_2
+/// (|y_e| ≥ 2 cm, |x_e| below 1 % of it: beside p_2, not through it), where a changes sign, and
+/// reverses v at [`CHATTER_SIGN_CHANGES`] samples or more on it before it arrives.
+#[test]
+fn a_fast_switch_facing_away_from_the_point_can_cross_its_y_axis() {
+    let r = fast_facing_away(1e-4);
+    let Some((x_e, y_e)) = r.crossing else {
+        panic!("does not cross 𝒟")
+    };
+    assert!(
+        y_e.abs() >= CROSSING_OFFSET && x_e.abs() <= 0.01 * y_e.abs(),
+        "crosses at ({x_e}, {y_e})"
+    );
+    assert!(
+        r.sign_changes >= CHATTER_SIGN_CHANGES,
+        "{} sign changes",
+        r.sign_changes
+    );
+    assert!(r.arrived, "arrives");
+    println!(
+        "crosses 𝒟 at x_e = {x_e:e}, y_e = {y_e} m; {} sign changes of v; at 1 kHz: {:?}",
+        r.sign_changes,
+        {
+            let k = fast_facing_away(1e-3);
+            (k.crossing, k.sign_changes, k.arrived)
+        }
+    );
 }

@@ -3006,3 +3006,77 @@ fn plan_lists_the_route_poses_it_merged() {
     assert_eq!(r.code, Some(2), "{}", r.stderr);
     assert!(error_line(&r).contains("planner.rate"), "{}", r.stderr);
 }
+
+/// Checks proofs/cli.md §1: `gains.speed_scale` is `"path"`, `"off"` or a speed > 0
+/// (`SpeedScale::Path`, `Off`, `Fixed`; absent: `"path"`); any other value is rejected naming
+/// `gains.speed_scale` (0, a negative speed, NaN, an infinity, another string, a boolean), by
+/// `check` and `simulate` alike; and `plan` writes the key unless it is the default (§10's
+/// round trip), so that its scenario loads with the same configuration, bit for bit, for each
+/// of the three forms.
+#[test]
+fn the_speed_scale_key_is_checked_and_planned() {
+    use sordalen::sequencer::SpeedScale;
+    let corridor = shipped("corridor");
+    let with = |value: &str| {
+        edit(
+            &corridor,
+            "k = 2.0",
+            &format!("k = 2.0\nspeed_scale = {value}"),
+        )
+    };
+    for (value, phrase) in [
+        ("0.0", "out of range"),
+        ("-0.5", "out of range"),
+        ("nan", "not a finite number"),
+        ("inf", "not a finite number"),
+        ("\"fast\"", "is not one of"),
+        ("true", "expected"),
+    ] {
+        assert_rejected(value, &with(value), "gains.speed_scale", phrase);
+    }
+    let config = |text: &str| Scenario::from_toml(text).expect("valid").config();
+    assert_eq!(config(&corridor).speed_scale, SpeedScale::Path);
+    for (value, scale) in [
+        ("\"path\"", SpeedScale::Path),
+        ("\"off\"", SpeedScale::Off),
+        ("0.25", SpeedScale::Fixed(0.25)),
+        ("1", SpeedScale::Fixed(1.0)),
+    ] {
+        assert_eq!(config(&with(value)).speed_scale, scale, "{value}");
+    }
+    let route = shipped("route_dubins");
+    for value in [None, Some("\"off\""), Some("0.25")] {
+        let text = match value {
+            None => route.clone(),
+            Some(v) => edit(
+                &route,
+                "[gains]\n",
+                &format!("[gains]\nspeed_scale = {v}\n"),
+            ),
+        };
+        let dir = tempdir();
+        let file = dir.path().join("route.toml");
+        fs::write(&file, &text).expect("write scenario");
+        let r = sordalen([OsStr::new("plan"), file.as_os_str()]);
+        assert_eq!(r.code, Some(0), "{value:?}: {}", r.stderr);
+        // The default is left out, so that a file without the key plans as before.
+        let lines = r.stdout.matches("speed_scale = ").count();
+        assert_eq!(
+            lines,
+            usize::from(value.is_some()),
+            "{value:?}: {}",
+            r.stdout
+        );
+        if let Some(v) = value {
+            let line = format!("speed_scale = {v}\n");
+            assert_eq!(
+                r.stdout.matches(&line).count(),
+                1,
+                "{value:?}: {}",
+                r.stdout
+            );
+        }
+        let planned = Scenario::from_toml(&r.stdout).expect("the planned scenario loads");
+        assert_eq!(planned.config(), config(&text), "{value:?}");
+    }
+}

@@ -167,6 +167,70 @@ fn ideal_plant_is_the_simulators_sampled_run() {
     }
 }
 
+/// The offsets \[m\] of the far sweeps of
+/// [`the_sweep_runs_in_the_simulators_frame_far_from_the_origin`]: proofs/coordinates.md §3's.
+const FAR_OFFSETS: [(f64, f64); 2] = [(512345.6, 4212345.7), (-3.0e6, 1.0e6)];
+
+/// `text` with every `pose = [x, y, θ]` line moved by (dx, dy).
+fn moved(text: &str, (dx, dy): (f64, f64)) -> String {
+    text.lines()
+        .map(|line| match line.strip_prefix("pose = [") {
+            Some(rest) => {
+                let body = rest.split(']').next().expect("a closing bracket");
+                let v: Vec<f64> = body
+                    .split(',')
+                    .map(|x| x.trim().parse().expect("a number"))
+                    .collect();
+                format!("pose = [{:?}, {:?}, {:?}]", v[0] + dx, v[1] + dy, v[2])
+            }
+            None => line.to_owned(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Checks proofs/robustness.md §1: the sweep runs in the simulator's local frame
+/// (`sim::local_frame`), so with the ideal plant and the file's start a run of the corridor moved
+/// by each of [`FAR_OFFSETS`] is the simulator's sampled run of the moved file, bit for bit in the
+/// arrival time, max |v| and max |ω|, at 1 kHz and 20 ms, as at the origin.
+#[test]
+fn the_sweep_runs_in_the_simulators_frame_far_from_the_origin() {
+    let table = "[robustness]\nruns = 1\nseed = 3\nperiod = [0.001, 0.02]\n";
+    let base = fs::read_to_string(FsPath::new(ROOT).join("scenarios/corridor.toml"))
+        .expect("shipped corridor")
+        .replace("mode = \"continuous\"", "mode = \"sampled\"");
+    for offset in FAR_OFFSETS {
+        let scenario = Scenario::from_toml(&format!("{}\n{table}", moved(&base, offset)))
+            .expect("valid scenario");
+        assert_ne!(scenario.start().x, 0.9, "moved");
+        let sw = scenario.robustness().expect("sweep");
+        let study = Study::new(&scenario, sw);
+        let path = scenario.path().expect("a path");
+        let (cells, records) = sweep(&scenario);
+        assert_eq!(records.len(), 2);
+        for r in &records {
+            let cell = &cells[r.cell];
+            let seq = Sequencer::new(path, study.config(&cell.imperfections)).expect("valid");
+            let settings = Settings {
+                duration: scenario.settings().duration,
+                mode: Mode::Sampled {
+                    period: cell.period,
+                },
+                noise: None,
+            };
+            let out = sim::run_path(seq, scenario.start(), &settings).expect("runs");
+            assert!(out.arrival_time.is_some(), "{offset:?}: arrives");
+            assert_eq!(r.arrival_time, out.arrival_time, "{offset:?} {r:?}");
+            assert_eq!(r.max_abs_v, out.max_abs_v(), "{offset:?}");
+            assert_eq!(r.max_abs_omega, out.max_abs_omega(), "{offset:?}");
+            println!(
+                "{offset:?}, h = {}: arrival {:?} s",
+                cell.period, r.arrival_time
+            );
+        }
+    }
+}
+
 /// Checks proofs/robustness.md §2: the run seed changes with each of (master, cell, run), and the
 /// seeds of 200 cells × 500 runs under one master seed are all different.
 #[test]

@@ -46,7 +46,7 @@ pub enum TerminalLaw {
 
 /// The speed scale of the default rules (proofs/profiles.md §10): under [`ProfileFrom::Switch`]
 /// a command whose |v| exceeds it is scaled down, v and ω by one factor, so that its curvature
-/// ω/v is kept. Set with [`Sequencer::with_speed_scale`].
+/// ω/v is kept. Set with [`Config::speed_scale`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SpeedScale<T> {
     /// The largest |v_i| of the path's waypoints (the default); none on a path whose waypoint
@@ -102,6 +102,26 @@ pub struct Config<T> {
     /// followed by a stand-still or a reversal counts as reached, ≥ 0; default 1e-4 m/s. It bounds
     /// the speed jump entering the stand-still (proofs/profiles.md §3).
     pub stop_speed: T,
+    /// Under [`ProfileFrom::Switch`], the speed scale V (proofs/profiles.md §10): a command whose
+    /// |v| exceeds V is scaled by V/|v|, v and ω together, so that its curvature is kept. Default
+    /// [`SpeedScale::Path`] (the largest |v_i|); a [`SpeedScale::Fixed`] speed must be finite
+    /// and > 0. Under [`ProfileFrom::Waypoint`] (the printed rules) there is no scale, whatever this
+    /// says; [`Config::paper`] sets [`SpeedScale::Off`].
+    ///
+    /// ```
+    /// use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, sequencer::{Config, SpeedScale}};
+    /// let gains = Gains::new(2.0, 2.0)?;
+    /// let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.3, 0.01)];
+    /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), &gains)?;
+    /// let seq = Sequencer::new(path, Config::default())?;
+    /// assert_eq!(seq.speed_scale(), Some(0.3)); // the largest |v_i|
+    /// let off = Config { speed_scale: SpeedScale::Off, ..Config::default() };
+    /// assert_eq!(Sequencer::new(path, off)?.speed_scale(), None);
+    /// let fixed = Config { speed_scale: SpeedScale::Fixed(0.2), ..Config::default() };
+    /// assert_eq!(Sequencer::new(path, fixed)?.speed_scale(), Some(0.2));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub speed_scale: SpeedScale<T>,
 }
 
 impl<T: Real> Default for Config<T> {
@@ -116,18 +136,21 @@ impl<T: Real> Default for Config<T> {
             profile_from: ProfileFrom::Switch,
             terminal: TerminalLaw::Cruise,
             stop_speed: T::lit(1e-4),
+            speed_scale: SpeedScale::Path,
         }
     }
 }
 
 impl<T: Real> Config<T> {
-    /// The paper's rules as printed: [`ProfileFrom::Waypoint`] and [`TerminalLaw::Eq24`], with the
-    /// other fields at their defaults. It reproduces the paper's switch times.
+    /// The paper's rules as printed: [`ProfileFrom::Waypoint`], [`TerminalLaw::Eq24`] and no
+    /// speed scale ([`SpeedScale::Off`]), with the other fields at their defaults. It reproduces
+    /// the paper's switch times.
     #[must_use]
     pub fn paper() -> Self {
         Self {
             profile_from: ProfileFrom::Waypoint,
             terminal: TerminalLaw::Eq24,
+            speed_scale: SpeedScale::Off,
             ..Self::default()
         }
     }
@@ -486,6 +509,9 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             config.stop_speed >= zero,
             ">= 0",
         )?;
+        if let SpeedScale::Fixed(v) = config.speed_scale {
+            check("speed_scale", v, v > zero, "> 0")?;
+        }
         let arrival_distance = config.arrival_distance.max(arrival_floor(&path.goal()));
         let frame = Frame::new(path.pose(1).unwrap_or(path.goal()));
         let mut seq = Self {
@@ -518,38 +544,8 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             speed_cap: T::max_value(),
         };
         seq.wait_for_rest = seq.stop_needs_rest();
-        seq.speed_cap = seq.resolve_speed_cap(SpeedScale::Path);
+        seq.speed_cap = seq.resolve_speed_cap();
         Ok(seq)
-    }
-
-    /// The same sequencer with the speed scale `scale` (proofs/profiles.md §10; the default is
-    /// [`SpeedScale::Path`]). Under [`ProfileFrom::Switch`] a command whose |v| exceeds the scale
-    /// V is scaled by V/|v|, v and ω together, so that its curvature is kept; under
-    /// [`ProfileFrom::Waypoint`] (the printed rules) there is no scale, whatever `scale` says.
-    ///
-    /// ```
-    /// use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, sequencer::{Config, SpeedScale}};
-    /// let gains = Gains::new(2.0, 2.0)?;
-    /// let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.3, 0.01)];
-    /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), &gains)?;
-    /// let seq = Sequencer::new(path, Config::default())?;
-    /// assert_eq!(seq.speed_scale(), Some(0.3)); // the largest |v_i|
-    /// let seq = seq.with_speed_scale(SpeedScale::Off)?;
-    /// assert_eq!(seq.speed_scale(), None);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn with_speed_scale(self, scale: SpeedScale<T>) -> Result<Self, ConfigError> {
-        if let SpeedScale::Fixed(v) = scale {
-            if !(v.is_finite() && v > T::zero()) {
-                return Err(ConfigError::OutOfRange {
-                    field: "speed_scale",
-                    value: v.to_f64().unwrap_or(f64::NAN),
-                    range: "> 0",
-                });
-            }
-        }
-        let speed_cap = self.resolve_speed_cap(scale);
-        Ok(Self { speed_cap, ..self })
     }
 
     /// The speed scale V in use \[m/s\] (proofs/profiles.md §10), if any.
@@ -577,13 +573,14 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         }
     }
 
-    /// V of `scale` for this path and configuration: +MAX (none) under [`ProfileFrom::Waypoint`],
-    /// for [`SpeedScale::Off`], and for [`SpeedScale::Path`] on a path whose speeds are all 0.
-    fn resolve_speed_cap(&self, scale: SpeedScale<T>) -> T {
+    /// V of [`Config::speed_scale`] for this path and configuration: +MAX (none) under
+    /// [`ProfileFrom::Waypoint`], for [`SpeedScale::Off`], and for [`SpeedScale::Path`] on a path
+    /// whose speeds are all 0.
+    fn resolve_speed_cap(&self) -> T {
         if self.config.profile_from != ProfileFrom::Switch {
             return T::max_value();
         }
-        let v = match scale {
+        let v = match self.config.speed_scale {
             SpeedScale::Path => self
                 .path
                 .waypoints()

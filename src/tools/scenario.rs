@@ -10,6 +10,7 @@
 //! profile_from = "switch"  # or "waypoint": eq. (20) as printed; optional
 //! terminal = "cruise"  # or "eq24": the printed terminal law; optional
 //! stop_speed = 1e-4    # \[m/s\], a stop before a stand-still or a reversal; optional
+//! speed_scale = "path" # or "off", or a speed \[m/s\] > 0: the cap on |v| (profiles.md §10); optional
 //! [start]
 //! pose = [0.9, 0.9, 0.5]          # x \[m\], y \[m\], θ \[rad\]
 //! [[waypoints]]
@@ -78,7 +79,9 @@ use crate::limits::Limits;
 use crate::path::{Path, PathError, Waypoint};
 use crate::pose::{Pose, wrap_angle};
 use crate::route::{Planner, Route, RouteError, RoutePose};
-use crate::sequencer::{Config, ConfigError, Phase, ProfileFrom, Sequencer, TerminalLaw};
+use crate::sequencer::{
+    Config, ConfigError, Phase, ProfileFrom, Sequencer, SpeedScale, TerminalLaw,
+};
 use crate::sim::{self, Mode, Noise, Outcome, Settings, SimError};
 
 /// The most integration steps or samples a scenario may ask for (duration / step); each is
@@ -429,6 +432,7 @@ impl Scenario {
                 "profile_from",
                 "terminal",
                 "stop_speed",
+                "speed_scale",
             ],
             GAINS_FIELDS,
         )?;
@@ -464,6 +468,7 @@ impl Scenario {
         let stop_speed = g
             .optional_number("stop_speed")?
             .unwrap_or(defaults.stop_speed);
+        let speed_scale = g.speed_scale("speed_scale", defaults.speed_scale)?;
 
         let has_route = root.table.contains_key("route");
         let start = if has_route && !root.table.contains_key("start") {
@@ -595,6 +600,7 @@ impl Scenario {
             profile_from,
             terminal,
             stop_speed,
+            speed_scale,
             arrival_distance,
             arrival_heading,
             arrival_window,
@@ -830,6 +836,16 @@ impl Scenario {
         let _ = writeln!(t, "profile_from = \"{profile}\"");
         let _ = writeln!(t, "terminal = \"{terminal}\"");
         let _ = writeln!(t, "stop_speed = {:?}", c.stop_speed);
+        // The default, "path", is left out, as the file without the key reads it.
+        match c.speed_scale {
+            SpeedScale::Path => {}
+            SpeedScale::Off => {
+                let _ = writeln!(t, "speed_scale = \"off\"");
+            }
+            SpeedScale::Fixed(v) => {
+                let _ = writeln!(t, "speed_scale = {v:?}");
+            }
+        }
         let _ = writeln!(t, "\n[arrival]");
         let _ = writeln!(t, "distance = {:?}", c.arrival_distance);
         let _ = writeln!(t, "heading = {:?}", c.arrival_heading);
@@ -1448,7 +1464,8 @@ fn route_field(error: &RouteError) -> String {
 const ARRIVAL_FIELDS: &str = "distance, heading, window";
 const LIMITS_KEYS: [&str; 4] = ["v_max", "omega_max", "accel_max", "alpha_max"];
 const LIMITS_FIELDS: &str = "v_max, omega_max, accel_max, alpha_max";
-const GAINS_FIELDS: &str = "gamma, k, lambda_start, overrun, profile_from, terminal, stop_speed";
+const GAINS_FIELDS: &str =
+    "gamma, k, lambda_start, overrun, profile_from, terminal, stop_speed, speed_scale";
 const START_FIELDS: &str = "pose";
 const WAYPOINT_FIELDS: &str = "pose, velocity, accuracy, dwell";
 const SIMULATION_FIELDS: &str = "duration, mode, step, noise";
@@ -1643,6 +1660,38 @@ impl<'a> Fields<'a> {
             None => Ok(None),
             Some(toml::Value::String(s)) => Ok(Some(s)),
             Some(other) => Err(self.type_error(key, "a string", other)),
+        }
+    }
+
+    /// The speed scale at `key`, `default` if absent: `"path"`, `"off"`, or a finite number > 0
+    /// (a speed \[m/s\], [`SpeedScale::Fixed`]).
+    fn speed_scale(&self, key: &str, default: SpeedScale<f64>) -> Result<SpeedScale<f64>> {
+        let Some(v) = self.table.get(key) else {
+            return Ok(default);
+        };
+        match v {
+            toml::Value::String(s) => match s.as_str() {
+                "path" => Ok(SpeedScale::Path),
+                "off" => Ok(SpeedScale::Off),
+                other => Err(ScenarioError::Choice {
+                    field: self.field(key),
+                    value: other.to_owned(),
+                    expected: "\"path\", \"off\", or a speed > 0",
+                }),
+            },
+            toml::Value::Float(_) | toml::Value::Integer(_) => {
+                let x = Self::finite(self.field(key), v)?;
+                if x > 0.0 {
+                    Ok(SpeedScale::Fixed(x))
+                } else {
+                    Err(ScenarioError::OutOfRange {
+                        field: self.field(key),
+                        value: x,
+                        range: "> 0",
+                    })
+                }
+            }
+            other => Err(self.type_error(key, "\"path\", \"off\" or a number", other)),
         }
     }
 

@@ -34,7 +34,7 @@ use crate::path::{Path, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
 use crate::scenario::{Axis, MAX_LATENCY, Scenario, StartSpread, Sweep};
 use crate::sequencer::{Config, Phase, Sequencer, SequencerBase};
-use crate::sim::local_origin;
+use crate::sim::local_frame;
 
 #[cfg(feature = "plot")]
 pub mod figure;
@@ -652,7 +652,7 @@ struct RunOutcome {
 }
 
 /// A scenario prepared for a sweep: its path moved to the local frame of the simulator
-/// (proofs/coordinates.md §3), the nominal arcs, the gains and configuration.
+/// ([`crate::sim::local_frame`], proofs/coordinates.md §3), the nominal arcs, the gains and configuration.
 #[derive(Debug, Clone)]
 pub struct Study {
     origin: (f64, f64),
@@ -676,8 +676,15 @@ impl Study {
     /// `sweep`.
     #[must_use]
     pub fn new(scenario: &Scenario, sweep: &Sweep) -> Self {
+        // The simulator's own frame (`sim::local_frame`, anchored at p_1, or at the target of a
+        // point scenario), so that a sweep far from the origin runs as `simulate` does.
         let first = scenario.poses()[0];
-        let origin = local_origin(&first);
+        let inputs = scenario
+            .waypoints()
+            .iter()
+            .map(|w| w.pose)
+            .chain([scenario.goal(), scenario.start()]);
+        let origin = local_frame(&first, inputs);
         let local = |p: &Pose<f64>| Pose::new(p.x - origin.0, p.y - origin.1, p.theta);
         let waypoints: Vec<Waypoint<f64>> = scenario
             .waypoints()
