@@ -168,25 +168,52 @@ fn heading_gap(a: &Pose<f64>, b: &Pose<f64>) -> f64 {
     wrap_angle(a.theta - b.theta).abs()
 }
 
-/// Within both arrival tolerances (distance and heading, default √ε) of `goal`.
+/// Within both arrival tolerances (distance and heading, default √ε) of `goal`, the distance as
+/// the sequencer forms it in p_n's error frame to the few ulps by which this formula can differ.
 fn at_goal(q: &Pose<f64>, goal: &Pose<f64>) -> bool {
     let tol = f64::EPSILON.sqrt();
-    (q.x - goal.x).hypot(q.y - goal.y) <= tol && heading_gap(q, goal) <= tol
+    (q.x - goal.x).hypot(q.y - goal.y) <= tol * (1.0 + 4.0 * f64::EPSILON)
+        && heading_gap(q, goal) <= tol
 }
 
 /// The events of a continuous run in order: every switch, the start of the alignment (the first
-/// sample in `Align`), the arrival.
+/// sample in `Align`, or in `Arrived` where the cart reaches the arrival distance within the
+/// heading tolerance and arrives at once), the arrival.
 fn events_of(out: &Outcome) -> Vec<(f64, Event)> {
     let mut events: Vec<(f64, Event)> = out
         .switches
         .iter()
         .map(|s| (s.t, Event::Switched { to: s.to_index }))
         .collect();
-    if let Some(s) = out.samples.iter().find(|s| s.phase == Phase::Align) {
+    if let Some(s) = out
+        .samples
+        .iter()
+        .find(|s| matches!(s.phase, Phase::Align | Phase::Arrived))
+    {
         events.push((s.t, Event::Aligning));
     }
     if let Some(t) = out.arrival_time {
         events.push((t, Event::Arrived));
+    }
+    events
+}
+
+/// Whether `event` is one that [`events_of`] lists: the final approach's entry and exit
+/// (`Event::Approaching`, `Event::LeftApproach`) change the terminal leg's mode but are not
+/// recorded in an `Outcome`.
+fn listed(event: &Event) -> bool {
+    !matches!(event, Event::Approaching | Event::LeftApproach)
+}
+
+/// Every event of the continuous run `out` with its time, the final approach's included: a fresh
+/// `seq` fired, as the simulator does, at each recorded sample while its guard is ≤ 0 there (a
+/// located event is recorded as a sample with its guard ≤ 0).
+fn fired_events(mut seq: Sequencer<'static, f64>, out: &Outcome) -> Vec<(f64, Event)> {
+    let mut events = Vec::new();
+    for s in &out.samples {
+        while seq.guard(s.t, &s.pose).is_some_and(|g| g <= 0.0) {
+            events.push((s.t, seq.fire(s.t, &s.pose)));
+        }
     }
     events
 }
@@ -294,7 +321,9 @@ fn reference(
     loop {
         while seq.guard(t, &pose_of(&y)).is_some_and(|g| g <= 0.0) {
             let event = seq.fire(t, &pose_of(&y));
-            out.events.push((t, event, pose_of(&y)));
+            if listed(&event) {
+                out.events.push((t, event, pose_of(&y)));
+            }
         }
         if t >= t_end || seq.guard(t, &pose_of(&y)).is_none() {
             return out;
@@ -337,7 +366,9 @@ fn reference(
         }
         (t, y) = (hi, y_hi);
         let event = seq.fire(t, &pose_of(&y));
-        out.events.push((t, event, pose_of(&y)));
+        if listed(&event) {
+            out.events.push((t, event, pose_of(&y)));
+        }
     }
 }
 
@@ -976,19 +1007,21 @@ const STOP_AND_GO_TIMES: [f64; 7] = [0.25, 2.0, 4.55, 5.0, 8.0, 11.5, 15.0];
 
 /// Checks proofs/simulator.md §1: across every clock breakpoint (end of a stand-still, τ_f,
 /// τ_f + ℑ) and a pending event at t = 0, RK4 at h = 1 ms agrees with the DOP853 reference as on
-/// the corridor; the run visits every phase.
+/// the corridor; the run visits every phase but `Align` (it reaches the arrival distance within
+/// the heading tolerance).
 #[test]
 fn continuous_matches_adaptive_reference_across_clock_phases() {
     let scenario = &SCENARIOS[1];
     let out = scenario.run(&continuous(H, CORRIDOR_DURATION));
     let visited = |p: Phase| out.samples.iter().any(|s| s.phase == p);
+    // Not `Align`: the cart reaches the arrival distance within the heading tolerance (the final
+    // approach of §2, the compensated summation of §1), and it arrives at once.
     for phase in [
         Phase::StandStill,
         Phase::Transit,
         Phase::Overrun,
         Phase::Feedback,
         Phase::Terminal,
-        Phase::Align,
         Phase::Arrived,
     ] {
         assert!(visited(phase), "the stop-and-go run visits {phase:?}");
@@ -1083,10 +1116,13 @@ fn halving_the_step_cuts_the_error_sixteenfold() {
 }
 
 /// Replays each recorded step of the outcome `out` of `scenario` with [`rk4_step`], firing a
-/// fresh sequencer at each recorded event; returns the worst position and heading gap.
+/// fresh sequencer at each recorded event ([`fired_events`]); returns the worst position and
+/// heading gap.
 fn replay_rk4(scenario: &Scenario, out: &Outcome) -> (f64, f64) {
     let mut seq = (scenario.sequencer)();
-    let mut events = events_of(out).into_iter().peekable();
+    let mut events = fired_events((scenario.sequencer)(), out)
+        .into_iter()
+        .peekable();
     let (mut worst_x, mut worst_th) = (0.0_f64, 0.0_f64);
     for pair in out.samples.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
@@ -1130,6 +1166,9 @@ fn every_continuous_step_is_one_classical_rk4_step() {
 
 /// The requirement on a located event time [s]. Measured: ≤ 7.4e-13 s (22 events, both
 /// scenarios at h = 1 ms and 10 ms), the locator's own `EVENT_TIME_TOL` = 1e-12 s.
+/// Where the guard moves slowly (the arrival distance, at |ġ| ≈ γρ ≈ 3e-8 m/s) the test allows
+/// the time in which it moves by an ulp of the position as well (the compensated summation's
+/// carry, which the independent replay does not have): measured 2.3e-9 s at h = 10 ms.
 const EVENT_TIME_REQUIRED: f64 = 1e-9;
 /// The guard at a located event: in [−|ġ|·EVENT_TIME_TOL, 0] (the locator keeps the side where
 /// g ≤ 0), with |ġ| = |b1 v| ≤ 1.9|v|, |v| or |ω|, below 1 on these runs, plus the rounding of |a|
@@ -1181,26 +1220,42 @@ fn continuous_record_ends_at_the_duration() {
 fn events_are_located_to_a_nanosecond() {
     for (scenario, h) in SCENARIOS.iter().flat_map(|s| [(s, H), (s, 0.01)]) {
         let out = scenario.run(&continuous(h, CORRIDOR_DURATION));
-        let events = events_of(&out);
-        let kinds: Vec<Event> = events.iter().map(|e| e.1).collect();
+        let events = fired_events((scenario.sequencer)(), &out);
+        let kinds: Vec<Event> = events.iter().map(|e| e.1).filter(listed).collect();
         assert_eq!(
             kinds,
             scenario.expected_events(),
             "{}, h = {h}",
             scenario.name
         );
+        let listed_times: Vec<f64> = events
+            .iter()
+            .filter(|e| listed(&e.1))
+            .map(|e| e.0)
+            .collect();
+        let recorded: Vec<f64> = events_of(&out).iter().map(|e| e.0).collect();
+        assert_eq!(listed_times, recorded, "{}, h = {h}", scenario.name);
         let mut seq = (scenario.sequencer)();
         let name = scenario.name;
+        let mut previous = None;
         for &(t_event, expected) in &events {
-            if t_event == 0.0 {
-                // Pending at the start (exact: recorded at t = 0): taken before the first step.
+            if t_event == 0.0 || previous == Some(t_event) {
+                // Pending at the start (exact: recorded at t = 0), or after the event before it
+                // at the same sample (the arrival when the heading is already within its
+                // tolerance at the arrival distance): taken at once.
+                let at = out
+                    .samples
+                    .iter()
+                    .find(|s| s.t == t_event)
+                    .expect("a sample");
                 assert!(
-                    seq.guard(0.0, &scenario.start).is_some_and(|g| g <= 0.0),
-                    "{name}: pending at t = 0"
+                    seq.guard(t_event, &at.pose).is_some_and(|g| g <= 0.0),
+                    "{name}: pending at t = {t_event}"
                 );
-                assert_eq!(seq.fire(0.0, &scenario.start), expected);
+                assert_eq!(seq.fire(t_event, &at.pose), expected);
                 continue;
             }
+            previous = Some(t_event);
             // The step that contains the event starts at the last sample before it.
             let k = out
                 .samples
@@ -1246,9 +1301,15 @@ fn events_are_located_to_a_nanosecond() {
                     hi = mid
                 }
             }
+            // The run adds its steps by compensated summation (proofs/simulator.md §1): its pose
+            // differs from `rk4_step`'s by the carried remainder, at most an ulp of the position,
+            // and a guard moving at |ġ| then crosses up to ulp/|ġ| apart.
+            let d = 1e-3 * hi.min(step - hi);
+            let slope = ((guard_after(hi - d) - guard_after(hi + d)) / (2.0 * d)).abs();
+            let ulp = f64::EPSILON * start.pose.x.abs().max(start.pose.y.abs());
             let gap = (start.t + hi - t_event).abs();
             assert!(
-                gap <= EVENT_TIME_REQUIRED,
+                gap <= EVENT_TIME_REQUIRED + ulp / slope,
                 "{name}, h = {h}, {expected:?}: located {t_event}, bisection {}",
                 start.t + hi
             );
@@ -1999,6 +2060,33 @@ const CUSP_SWITCH_POSITION_TOL: f64 = 1e-6;
 /// rest of the run by up to 2.0e-2 s on the drawn routes (the route: 1.1e-7 s).
 const CUSP_ALIGN_START_TOL: f64 = 0.05;
 
+/// At every step of [`CUSP_STEPS`] the heading error at the start of the alignment, floored at
+/// the arrival heading tol, lies within this much of the finest step's in ln: ◇ the final approach
+/// hands the alignment θ_e(t_A)e^{−k(t_r − t_A)}, the heading at its entry (8r from p_n) decayed
+/// at the rate k, and the compensated summation of the positions keeps the entry heading free of
+/// rounding drift (measured ≤ 4.3e-3 over 420 runs of generated routes; before the final approach
+/// the heading at r was rounding noise up to 80·tol, ln 80 = 4.4, and without the compensated
+/// summation it drifted as 1/h, ln up to 0.79 at these steps).
+const CUSP_ALIGN_HEADING_LOG_TOL: f64 = 0.02;
+
+/// The least k [1/s] of the routes [`check_cusp_route`] is given (the generator's lower end).
+const CUSP_K_MIN: f64 = 1.5;
+
+/// At every step of [`CUSP_STEPS`] the arrival time lies within this time [s] of the finest
+/// step's. Derived (proofs/simulator.md §2): the arrival is t_r + ln(max(tol, |θ_r|)/tol)/k to
+/// [`ALIGN_TIME_TOL`] at each step, with t_r the start of the alignment (within
+/// [`CUSP_ALIGN_START_TOL`] of the finest step's) and ln max(tol, |θ_r|) within
+/// [`CUSP_ALIGN_HEADING_LOG_TOL`] of it, k ≥ [`CUSP_K_MIN`].
+const CUSP_ARRIVAL_TOL: f64 =
+    CUSP_ALIGN_START_TOL + CUSP_ALIGN_HEADING_LOG_TOL / CUSP_K_MIN + 2.0 * ALIGN_TIME_TOL;
+
+/// Along the final approach θ_e decays at exactly the rate k (ω = −kθ_e, v = −γx_e): from its
+/// entry at t_A to the start of the alignment at t_r, |θ_e(t_r) − θ_e(t_A)e^{−k(t_r − t_A)}| is at
+/// most this [rad]: RK4 follows the exponential to a relative (kh)⁴/120 per step, and each step
+/// rounds θ by at most an ulp of π (4.4e-16 rad), 3.2e3 steps at 0.25 ms over the ln 8/γ ≤ 0.8 s
+/// of the approach: 1.4e-12 rad.
+const APPROACH_HEADING_TOL: f64 = 1e-11;
+
 /// A Reeds–Shepp route from `from` to `to` (radius, cruise, γ, k), simulated in `mode` at `step`.
 fn cusp_route(
     (radius, cruise, gamma, k): (f64, f64, f64, f64),
@@ -2027,6 +2115,10 @@ struct StopReport {
     /// The first sample of the alignment at p_n (or of the arrival, where the heading is already
     /// within its tolerance at the arrival distance): its time and |θ_e|.
     align: Option<(f64, f64)>,
+    /// The first sample of the terminal leg in the final approach's entry region (within
+    /// `NEAR_RADII`·r of p_n with |y_e| ≤ r/2, the located event allowed 1e-9 relative), and the
+    /// first of the alignment: their times and signed θ_e.
+    approach: Option<((f64, f64), (f64, f64))>,
     /// The arrival time.
     arrival: Option<f64>,
 }
@@ -2064,7 +2156,24 @@ fn stop_report(scenario: &sordalen::scenario::Scenario, run: &Outcome) -> StopRe
         .iter()
         .find(|s| matches!(s.phase, Phase::Align | Phase::Arrived))
         .map(|s| (s.t, error_frame(&s.pose, &goal).theta_e.abs()));
+    let r = scenario.config().arrival_distance;
+    let near = sordalen::sequencer::NEAR_RADII * r * (1.0 + 1e-9);
+    let entry = run.samples.iter().find(|s| {
+        let e = error_frame(&s.pose, &goal);
+        s.index == w.len() + 1 && e.x_e.hypot(e.y_e) <= near && e.y_e.abs() <= 0.5 * r
+    });
+    let start = run
+        .samples
+        .iter()
+        .find(|s| matches!(s.phase, Phase::Align | Phase::Arrived));
+    let approach = entry.zip(start).map(|(a, b)| {
+        (
+            (a.t, error_frame(&a.pose, &goal).theta_e),
+            (b.t, error_frame(&b.pose, &goal).theta_e),
+        )
+    });
     StopReport {
+        approach,
         omega,
         turn,
         switches: run.switches.iter().map(|s| (s.pose.x, s.pose.y)).collect(),
@@ -2078,11 +2187,16 @@ fn stop_report(scenario: &sordalen::scenario::Scenario, run: &Outcome) -> StopRe
 /// inside ε_i of each stop left at rest |ω| ≤ 2Gπ + kπ with G = `sequencer::stop_gain(γ)` and
 /// the cart turns at most [`STOP_TURN_REQUIRED`]; the positions at the switches lie within
 /// [`CUSP_SWITCH_POSITION_TOL`] and the start of the alignment within [`CUSP_ALIGN_START_TOL`]
-/// of the finest step's; and the arrival comes after the alignment
+/// of the finest step's; the arrival comes after the alignment
 /// that ω = −kθ_e takes from the heading error at its start, ln(max(1, |θ_e|/tol))/k, to
-/// [`ALIGN_TIME_TOL`].
+/// [`ALIGN_TIME_TOL`]; the run enters the final approach and θ_e decays along it at the rate k to
+/// [`APPROACH_HEADING_TOL`]; ln max(tol, |θ_e|) at the start of the alignment lies within
+/// [`CUSP_ALIGN_HEADING_LOG_TOL`] of the finest step's; and the arrival time within
+/// [`CUSP_ARRIVAL_TOL`] of the finest step's.
 fn check_cusp_route(params: (f64, f64, f64, f64), from: [f64; 3], to: [f64; 3]) -> Vec<StopReport> {
     let (_, _, gamma, k) = params;
+    assert!(k >= CUSP_K_MIN, "k = {k} below CUSP_K_MIN");
+    let mut tol = 0.0;
     let bound = 2.0 * sordalen::sequencer::stop_gain(gamma) * PI + k * PI;
     let reports: Vec<StopReport> = CUSP_STEPS
         .iter()
@@ -2108,7 +2222,13 @@ fn check_cusp_route(params: (f64, f64, f64, f64), from: [f64; 3], to: [f64; 3]) 
                 report.turn
             );
             let (t_align, theta_e) = report.align.expect("aligns");
-            let tol = scenario.config().arrival_heading;
+            tol = scenario.config().arrival_heading;
+            let ((t_a, theta_a), (t_r, theta_r)) = report.approach.expect("a final approach");
+            let decayed = theta_a * (-k * (t_r - t_a)).exp();
+            assert!(
+                (theta_r - decayed).abs() <= APPROACH_HEADING_TOL,
+                "h = {h}: θ_e {theta_r} at the alignment against {decayed} from the approach"
+            );
             let arrival = report.arrival.expect("arrives");
             let expected = t_align + (theta_e / tol).max(1.0).ln() / k;
             assert!(
@@ -2137,6 +2257,21 @@ fn check_cusp_route(params: (f64, f64, f64, f64), from: [f64; 3], to: [f64; 3]) 
             (a - b).abs() <= CUSP_ALIGN_START_TOL,
             "h = {h}: alignment at {a} against {b}"
         );
+        let floored = |r: &StopReport| r.align.expect("aligns").1.max(tol).ln();
+        assert!(
+            (floored(r) - floored(finest)).abs() <= CUSP_ALIGN_HEADING_LOG_TOL,
+            "h = {h}: ln max(tol, |θ_e|) at the alignment {} against {}",
+            floored(r),
+            floored(finest)
+        );
+        let (a, b) = (
+            r.arrival.expect("arrives"),
+            finest.arrival.expect("arrives"),
+        );
+        assert!(
+            (a - b).abs() <= CUSP_ARRIVAL_TOL,
+            "h = {h}: arrival at {a} against {b}"
+        );
     }
     reports
 }
@@ -2147,7 +2282,10 @@ fn check_cusp_route(params: (f64, f64, f64, f64), from: [f64; 3], to: [f64; 3]) 
 /// it and then turn 2.2 rad in place (h = 0.5 ms) or leave the bounds (h = 1 ms): at every step
 /// of [`CUSP_STEPS`], inside the bounds, |ω| ≤ 2Gπ + kπ and a turn of at most
 /// [`STOP_TURN_REQUIRED`] inside ε_3, the switch positions and the start of the alignment at the
-/// finest step's (to [`CUSP_SWITCH_POSITION_TOL`], [`CUSP_ALIGN_START_TOL`]), and the same turn bound in the sampled mode at 1 kHz.
+/// finest step's (to [`CUSP_SWITCH_POSITION_TOL`], [`CUSP_ALIGN_START_TOL`]), the final approach
+/// and the arrival time at the finest step's (to [`CUSP_ARRIVAL_TOL`]: the arrival used to take
+/// 12.007, 12.553, 12.339, 11.622 s at 2, 1, 0.5, 0.25 ms), and the same turn bound in the sampled
+/// mode at 1 kHz.
 #[test]
 fn a_slow_cusp_does_not_spin() {
     let params = (0.642, 0.327, 2.71, 2.51);
@@ -2220,14 +2358,42 @@ fn a_cusp_reached_at_a_crawl_does_not_spin() {
     );
 }
 
+/// Checks proofs/simulator.md §2: the checks of [`check_cusp_route`] on a drawn route whose
+/// heading error at the start of the alignment doubled with every halving of the step (2.2e-8 rad
+/// at 1 ms, 5.6e-8 rad at 0.25 ms, the arrival 0.48 s later) while the positions' updates were
+/// rounded step by step: near p_n the cart's motion across p_n's axis per step is below the float
+/// grid of y. With the compensated summation, within [`CUSP_ALIGN_HEADING_LOG_TOL`] and the
+/// arrival times within [`CUSP_ARRIVAL_TOL`].
+#[test]
+fn a_cusp_route_with_a_noisy_entry_heading_converges() {
+    let (radius, dist, bearing): (f64, f64, f64) =
+        (1.1671217031617427, 1.3774486844836324, -0.5622623343310652);
+    let to = [
+        dist * radius * bearing.cos(),
+        dist * radius * bearing.sin(),
+        0.0,
+    ];
+    check_cusp_route(
+        (
+            radius,
+            0.20113284570732137,
+            2.625482221474295,
+            1.9239203106088616,
+        ),
+        [0.0, 0.0, 2.242646604607723],
+        to,
+    );
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(common::cases(6)))]
 
     /// Checks proofs/simulator.md §2: on generated Reeds–Shepp routes between two poses closer
     /// than 2r, which plan cusps, every stop left at rest is approached without a spin at every
-    /// step of [`CUSP_STEPS`] (the checks of [`check_cusp_route`]). Routes the simulator refuses at
-    /// the coarsest of them (a leg below its resolution, proofs/route.md) and routes without such
-    /// a stop are not drawn.
+    /// step of [`CUSP_STEPS`] (the checks of [`check_cusp_route`]), and the arrival time converges
+    /// to [`CUSP_ARRIVAL_TOL`]. Routes the simulator refuses at the coarsest of them (a leg below
+    /// its resolution, proofs/route.md), routes planned differently at different steps, and routes
+    /// without such a stop are not drawn.
     #[test]
     fn stops_approached_slowly_do_not_spin(
         radius in 0.4..1.2_f64,
@@ -2249,6 +2415,13 @@ proptest! {
         let scenario = scenario.expect("valid");
         let w = scenario.waypoints();
         prop_assume!((2..w.len()).any(|i| w[i - 1].v == 0.0 && w[i].v.signum() != w[i - 2].v.signum()));
+        // The planner merges pieces below the controller's resolution at the scenario's rate
+        // (proofs/route.md): the runs compare one route only where every step plans the same.
+        let same_plan = CUSP_STEPS.iter().all(|&h| {
+            sordalen::scenario::Scenario::from_toml(&cusp_route(params, from, to, "continuous", h))
+                .is_ok_and(|s| s.waypoints() == w)
+        });
+        prop_assume!(same_plan);
         check_cusp_route(params, from, to);
     }
 }

@@ -1090,13 +1090,13 @@ const SUMMARY_KEYS: [&str; 20] = [
 /// proofs/cli.md §4, §9 and §10 quote (◇ measured for the f64 build on x86-64): name, time [s],
 /// decimals.
 const MEASURED_ARRIVALS: [(&str, f64, i32); 9] = [
-    ("corridor", 31.529, 3),
+    ("corridor", 28.544, 3),
     ("point", 13.503, 3),
-    ("cusp", 30.449, 3),
-    ("stand_still", 33.149, 3),
+    ("cusp", 28.508, 3),
+    ("stand_still", 30.510, 3),
     ("limited", 38.70, 2),
-    ("route_dubins", 38.00, 2),
-    ("route_reeds_shepp", 22.81, 2),
+    ("route_dubins", 35.73, 2),
+    ("route_reeds_shepp", 20.53, 2),
     ("robustness_corridor", 22.984, 3),
     ("robustness_point", 13.64, 2),
 ];

@@ -239,6 +239,11 @@ pub enum Event {
     },
     /// The cart came within the arrival distance of p_n and started aligning.
     Aligning,
+    /// Under [`ProfileFrom::Switch`], the cart entered the final approach to p_n (within
+    /// [`NEAR_RADII`] arrival distances, |y_e| ≤ r/2: proofs/simulator.md §2, proofs/noise.md §5).
+    Approaching,
+    /// It left the final approach: |y_e| > 2r, or |y_e| > r at p_n's y axis (|x_e| ≤ r).
+    LeftApproach,
     /// The heading came within the arrival tolerance: arrived.
     Arrived,
 }
@@ -345,8 +350,9 @@ pub struct SequencerBase<S, T> {
     /// After a failed arrival window, the time before which no window opens: the approach or
     /// the turn runs for at least the window's length between two windows.
     hold: Option<T>,
-    /// In sampled use on the terminal leg, within the final approach of [`NEAR_RADII`] arrival
-    /// distances of p_n and on its axis (proofs/noise.md §5), with hysteresis.
+    /// On the terminal leg, within the final approach of [`NEAR_RADII`] arrival distances of p_n
+    /// and on its axis, with hysteresis: decided at every sample in sampled use (proofs/noise.md
+    /// §5), entered and left at located events in continuous use (proofs/simulator.md §2).
     near: bool,
     /// The actuator limits (proofs/limits.md); none by default.
     limits: Limits<T>,
@@ -1272,14 +1278,49 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             step.command.omega = -self.heading_gain(q_e.theta_e) * q_e.theta_e;
             return step;
         }
-        self.evaluate_in(phase_time, t, &z)
+        let mut step = self.evaluate_in(phase_time, t, &z);
+        if self.near && self.approach_guard(&q_e).is_some() {
+            // The final approach, entered at a located event (proofs/simulator.md §2): along
+            // p_n's axis towards its y axis, heading onto θ_n, as in sampled use (noise.md §5).
+            step.command = self.speed_capped(
+                Command {
+                    v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
+                    omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
+                },
+                self.speed_cap,
+            );
+        }
+        step
+    }
+
+    /// Continuous-time use: the event function of the final approach about p_n for the error
+    /// `q_e` (proofs/simulator.md §2): on the terminal leg under [`ProfileFrom::Switch`], before
+    /// the alignment, max(ρ − [`NEAR_RADII`]·r, |y_e| − r/2) outside the approach (≤ 0 in its
+    /// entry region) and min(2r − |y_e|, max(r − |y_e|, |x_e| − r)) inside it (≤ 0 in its exit
+    /// region), the region and hysteresis of the sampled rule; `None` elsewhere.
+    fn approach_guard(&self, q_e: &ErrorPose<T>) -> Option<T> {
+        let applies = self.index == self.path.len()
+            && self.config.profile_from == ProfileFrom::Switch
+            && !self.aligning
+            && !self.arrived;
+        if !applies {
+            return None;
+        }
+        let r = self.arrival_distance;
+        let lateral = q_e.y_e.abs();
+        Some(if self.near {
+            (T::lit(2.0) * r - lateral).min((r - lateral).max(q_e.x_e.abs() - r))
+        } else {
+            (T::norm(q_e.x_e, q_e.y_e) - T::lit(NEAR_RADII) * r).max(lateral - r * T::lit(0.5))
+        })
     }
 
     /// Continuous-time use: the event function of the current mode at time `t` and pose `q`,
     /// whose crossing of zero from above calls for [`Sequencer::fire`]: |a| − ε_I while I < n
     /// (at a stop that is left only at rest, the larger of that and |v| − `stop_speed`); at
-    /// I = n the distance to p_n less the arrival distance, then, while aligning, |θ_e| less
-    /// `arrival_heading`. `None` once arrived.
+    /// I = n the distance to p_n less the arrival distance (under [`ProfileFrom::Switch`] the
+    /// smaller of that and the final approach's entry or exit guard, proofs/simulator.md §2),
+    /// then, while aligning, |θ_e| less `arrival_heading`. `None` once arrived.
     #[must_use]
     pub fn guard(&self, t: T, q: &Pose<T>) -> Option<T> {
         if self.arrived {
@@ -1298,7 +1339,10 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
                 }
             }
             None if self.aligning => q_e.theta_e.abs() - self.config.arrival_heading,
-            None => T::norm(q_e.x_e, q_e.y_e) - self.arrival_distance,
+            None => {
+                let g = T::norm(q_e.x_e, q_e.y_e) - self.arrival_distance;
+                self.approach_guard(&q_e).map_or(g, |a| g.min(a))
+            }
         })
     }
 
@@ -1321,7 +1365,8 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
 
     /// Continuous-time use: takes the event of the current mode at time `t` with the cart at `q`
     /// (the guard reached zero): switches to p_{I+1}, fitting its profile to `q` and to the speed
-    /// v(t⁻), or starts aligning at p_n, or arrives.
+    /// v(t⁻), or starts aligning at p_n (within the arrival distance), or enters or leaves the
+    /// final approach (its guard ≤ 0 outside the arrival distance), or arrives.
     pub fn fire(&mut self, t: T, q: &Pose<T>) -> Event {
         let v = self.command_at(t, t, q).command.v;
         self.t_last = t;
@@ -1330,8 +1375,22 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             self.switch(t, q, v);
             Event::Switched { to: self.index }
         } else if !self.aligning {
-            self.aligning = true;
-            Event::Aligning
+            let q_e = self.frame.error(q);
+            let outside = T::norm(q_e.x_e, q_e.y_e) > self.arrival_distance;
+            match self.approach_guard(&q_e) {
+                Some(g) if outside && g <= T::zero() => {
+                    self.near = !self.near;
+                    if self.near {
+                        Event::Approaching
+                    } else {
+                        Event::LeftApproach
+                    }
+                }
+                _ => {
+                    self.aligning = true;
+                    Event::Aligning
+                }
+            }
         } else {
             self.arrived = true;
             Event::Arrived

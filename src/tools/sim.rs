@@ -612,9 +612,43 @@ fn run<P: Plant>(mut plant: P, start: Pose<f64>, settings: &Settings) -> Result<
     }
 }
 
+/// The parts of x and y \[m\] that rounding the pose's updates has dropped so far: the continuous
+/// mode adds each step's increment by compensated summation (proofs/simulator.md §1), so that
+/// increments below the float grid of the position (near p_n a step moves the cart by less than
+/// an ulp across its axis) are not lost step after step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Carry {
+    x: f64,
+    y: f64,
+}
+
+/// `a + b` rounded, and the exact remainder a + b − fl(a + b) (Knuth's TwoSum).
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// The pose after the increment (dx, dy, dθ) from `q` with the dropped parts `carry`: x and y
+/// by compensated summation, θ wrapped.
+fn advanced(q: &Pose<f64>, carry: &Carry, d: (f64, f64, f64)) -> (Pose<f64>, Carry) {
+    let (x, cx) = two_sum(q.x, d.0 + carry.x);
+    let (y, cy) = two_sum(q.y, d.1 + carry.y);
+    (
+        Pose::new(x, y, wrap_angle(q.theta + d.2)),
+        Carry { x: cx, y: cy },
+    )
+}
+
 /// One classical RK4 step of q̇ = G(q)u(t, q) of length `h` from (t, q), in the phase of
-/// `phase_time`.
-fn rk4<P: Plant>(plant: &P, phase_time: f64, t: f64, q: &Pose<f64>, h: f64) -> Pose<f64> {
+/// `phase_time`, added to q with the dropped parts `carry` ([`advanced`]).
+fn rk4<P: Plant>(
+    plant: &P,
+    phase_time: f64,
+    t: f64,
+    (q, carry): (&Pose<f64>, &Carry),
+    h: f64,
+) -> (Pose<f64>, Carry) {
     let f =
         |t: f64, q: &Pose<f64>| q.rate(plant.applied(plant.command(phase_time, t, q).0).command);
     let at = |q: &Pose<f64>, k: &Pose<f64>, c: f64| {
@@ -624,10 +658,14 @@ fn rk4<P: Plant>(plant: &P, phase_time: f64, t: f64, q: &Pose<f64>, h: f64) -> P
     let k2 = f(t + h / 2.0, &at(q, &k1, h / 2.0));
     let k3 = f(t + h / 2.0, &at(q, &k2, h / 2.0));
     let k4 = f(t + h, &at(q, &k3, h));
-    Pose::new(
-        q.x + h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
-        q.y + h / 6.0 * (k1.y + 2.0 * k2.y + 2.0 * k3.y + k4.y),
-        wrap_angle(q.theta + h / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta)),
+    advanced(
+        q,
+        carry,
+        (
+            h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
+            h / 6.0 * (k1.y + 2.0 * k2.y + 2.0 * k3.y + k4.y),
+            h / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta),
+        ),
     )
 }
 
@@ -683,7 +721,7 @@ fn first_event<P: Plant>(
     plant: &P,
     mid: f64,
     t: f64,
-    q: &Pose<f64>,
+    (q, carry): (&Pose<f64>, &Carry),
     q1: &Pose<f64>,
     step: f64,
 ) -> Option<f64> {
@@ -692,7 +730,7 @@ fn first_event<P: Plant>(
         .iter()
         .filter_map(|guard| match (guard(t, q), guard(t + step, q1)) {
             (Some(g0), Some(g1)) if g0 > 0.0 && g1 <= 0.0 => {
-                let g = |s: f64| guard(t + s, &rk4(plant, mid, t, q, s)).unwrap_or(0.0);
+                let g = |s: f64| guard(t + s, &rk4(plant, mid, t, (q, carry), s).0).unwrap_or(0.0);
                 Some(locate(g, step, g0, g1))
             }
             _ => None,
@@ -707,7 +745,7 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
         arrival_time: None,
         arrival_measured: None,
     };
-    let (mut t, mut q) = (0.0, start);
+    let (mut t, mut q, mut carry) = (0.0, start, Carry::default());
     fire_pending(plant, (t, t), &q, &mut out);
     record(plant, (t, t), &q, &mut out);
     while t < duration && out.arrival_time.is_none() {
@@ -718,10 +756,10 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
             t_next = b;
         }
         let mid = t + step / 2.0;
-        let q1 = rk4(plant, mid, t, &q, step);
-        match first_event(plant, mid, t, &q, &q1, step) {
+        let (q1, carry1) = rk4(plant, mid, t, (&q, &carry), step);
+        match first_event(plant, mid, t, (&q, &carry), &q1, step) {
             Some(s) => {
-                q = rk4(plant, mid, t, &q, s);
+                (q, carry) = rk4(plant, mid, t, (&q, &carry), s);
                 t += s;
                 let v_before = plant.applied(plant.command(t, t, &q).0).command.v;
                 let event = plant.fire(t, &q);
@@ -729,7 +767,7 @@ fn continuous<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, h: f64) 
                 fire_pending(plant, (t, t), &q, &mut out);
             }
             None => {
-                q = q1;
+                (q, carry) = (q1, carry1);
                 t = t_next;
             }
         }
@@ -750,9 +788,9 @@ fn rk4_clocked<P: Plant>(
     plant: &P,
     phase_time: f64,
     sigma: f64,
-    q: &Pose<f64>,
+    (q, carry): (&Pose<f64>, &Carry),
     h: f64,
-) -> (f64, Pose<f64>) {
+) -> (f64, Pose<f64>, Carry) {
     let f = |sigma: f64, q: &Pose<f64>| {
         let limited = plant.applied(plant.command(phase_time, sigma, q).0);
         (limited.scale, q.rate(limited.command))
@@ -764,13 +802,19 @@ fn rk4_clocked<P: Plant>(
     let (s2, k2) = f(sigma + h / 2.0 * s1, &at(q, &k1, h / 2.0));
     let (s3, k3) = f(sigma + h / 2.0 * s2, &at(q, &k2, h / 2.0));
     let (s4, k4) = f(sigma + h * s3, &at(q, &k3, h));
+    let (q1, carry1) = advanced(
+        q,
+        carry,
+        (
+            h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
+            h / 6.0 * (k1.y + 2.0 * k2.y + 2.0 * k3.y + k4.y),
+            h / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta),
+        ),
+    );
     (
         sigma + h / 6.0 * (s1 + 2.0 * s2 + 2.0 * s3 + s4),
-        Pose::new(
-            q.x + h / 6.0 * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
-            q.y + h / 6.0 * (k1.y + 2.0 * k2.y + 2.0 * k3.y + k4.y),
-            wrap_angle(q.theta + h / 6.0 * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta)),
-        ),
+        q1,
+        carry1,
     )
 }
 
@@ -784,7 +828,7 @@ fn continuous_clocked<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, 
         arrival_time: None,
         arrival_measured: None,
     };
-    let (mut t, mut sigma, mut q) = (0.0, 0.0, start);
+    let (mut t, mut sigma, mut q, mut carry) = (0.0, 0.0, start, Carry::default());
     fire_pending(plant, (t, sigma), &q, &mut out);
     record(plant, (t, sigma), &q, &mut out);
     while t < duration && out.arrival_time.is_none() {
@@ -798,13 +842,13 @@ fn continuous_clocked<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, 
         if let Some(b) = breakpoint {
             mid = mid.min(0.5 * (sigma + b));
         }
-        let (sigma1, q1) = rk4_clocked(plant, mid, sigma, &q, step);
-        let along = |s: f64| rk4_clocked(plant, mid, sigma, &q, s);
+        let (sigma1, q1, carry1) = rk4_clocked(plant, mid, sigma, (&q, &carry), step);
+        let along = |s: f64| rk4_clocked(plant, mid, sigma, (&q, &carry), s);
         let crossing =
             |g: &dyn Fn(f64, &Pose<f64>) -> Option<f64>| match (g(sigma, &q), g(sigma1, &q1)) {
                 (Some(g0), Some(g1)) if g0 > 0.0 && g1 <= 0.0 => {
                     let g_at = |s: f64| {
-                        let (sg, p) = along(s);
+                        let (sg, p, _) = along(s);
                         g(sg, &p).unwrap_or(0.0)
                     };
                     Some(locate(g_at, step, g0, g1))
@@ -821,7 +865,7 @@ fn continuous_clocked<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, 
         let clock = breakpoint.and_then(|b| crossing(&|sg, _| Some(b - sg)));
         match (event, clock) {
             (Some(s), c) if c.is_none_or(|c| s <= c) => {
-                (sigma, q) = along(s);
+                (sigma, q, carry) = along(s);
                 t += s;
                 let v_before = plant.applied(plant.command(sigma, sigma, &q).0).command.v;
                 let event = plant.fire(sigma, &q);
@@ -829,11 +873,11 @@ fn continuous_clocked<P: Plant>(plant: &mut P, start: Pose<f64>, duration: f64, 
                 fire_pending(plant, (t, sigma), &q, &mut out);
             }
             (_, Some(c)) => {
-                (sigma, q) = along(c);
+                (sigma, q, carry) = along(c);
                 t += c;
             }
             _ => {
-                (sigma, q) = (sigma1, q1);
+                (sigma, q, carry) = (sigma1, q1, carry1);
                 t = t_next;
             }
         }
@@ -878,7 +922,7 @@ fn note_event<P: Plant>(
                 pose: *q,
             });
         }
-        Event::Aligning => {}
+        Event::Aligning | Event::Approaching | Event::LeftApproach => {}
         Event::Arrived => {
             out.arrival_time = Some(t);
             out.arrival_measured = Some(*q);
