@@ -104,16 +104,21 @@ fn test_citations(text: &str) -> Vec<(String, String)> {
     out
 }
 
+/// Every proof file as (file name, text), in file-name order.
+fn proof_texts() -> Vec<(String, String)> {
+    files("proofs", "md")
+        .iter()
+        .map(|p| {
+            let name = p.file_name().expect("file name").to_string_lossy();
+            (name.into_owned(), read(p))
+        })
+        .collect()
+}
+
 /// Every `tests/<file>.rs::<name>` cited in a proof, with the proof that cites it.
 fn citations() -> Vec<(String, String, String)> {
     let mut out = Vec::new();
-    for proof in files("proofs", "md") {
-        let text = read(&proof);
-        let proof_name = proof
-            .file_name()
-            .expect("file name")
-            .to_string_lossy()
-            .into_owned();
+    for (proof_name, text) in proof_texts() {
         for (file, name) in test_citations(&text) {
             out.push((proof_name.clone(), file, name));
         }
@@ -516,13 +521,7 @@ fn row_names_a_check(row: &str) -> bool {
 #[test]
 fn every_statement_has_a_table_row_that_names_its_test() {
     let mut problems = Vec::new();
-    for proof in files("proofs", "md") {
-        let text = read(&proof);
-        let name = proof
-            .file_name()
-            .expect("file name")
-            .to_string_lossy()
-            .into_owned();
+    for (name, text) in proof_texts() {
         let rows = table_rows(&text);
         if let Some(statement) = markdown_section(&text, "Statement") {
             for n in numbered_items(statement) {
@@ -649,13 +648,7 @@ fn row_is_measured(row: &str) -> bool {
 #[test]
 fn every_statement_is_proved_measured_or_withdrawn() {
     let mut problems = Vec::new();
-    for proof in files("proofs", "md") {
-        let text = read(&proof);
-        let name = proof
-            .file_name()
-            .expect("file name")
-            .to_string_lossy()
-            .into_owned();
+    for (name, text) in proof_texts() {
         for (n, item) in statement_items(&text) {
             let step = format!("§{n}");
             let rows = rows_of_step(&text, &step);
@@ -759,7 +752,14 @@ fn files_under(dir: &Path, ext: &str, out: &mut Vec<PathBuf>) {
 fn every_proof_reference_names_an_existing_section() {
     let root = Path::new(ROOT);
     let mut sources = Vec::new();
-    for dir in ["src", "cli/src", "tests", "cli/tests", "benches", "examples"] {
+    for dir in [
+        "src",
+        "cli/src",
+        "tests",
+        "cli/tests",
+        "benches",
+        "examples",
+    ] {
         files_under(&root.join(dir), "rs", &mut sources);
     }
     files_under(&root.join("proofs"), "md", &mut sources);
@@ -774,7 +774,9 @@ fn every_proof_reference_names_an_existing_section() {
             if !path.exists() {
                 problems.push(format!("{shown} names {file} {step}: no proofs/{file}"));
             } else if !has_section(&read(&path), &step) {
-                problems.push(format!("{shown} names {file} {step}, which it does not have"));
+                problems.push(format!(
+                    "{shown} names {file} {step}, which it does not have"
+                ));
             }
         }
         // A file named without a section must exist too (proofs/, or the top level).
@@ -791,7 +793,9 @@ fn every_proof_reference_names_an_existing_section() {
                 || root.join(file).exists()
                 || source.parent().is_some_and(|d| d.join(word).exists());
             if !exists {
-                problems.push(format!("{shown} names {word}, which is not in the repository"));
+                problems.push(format!(
+                    "{shown} names {word}, which is not in the repository"
+                ));
             }
         }
     }
@@ -899,7 +903,9 @@ fn readme_rows_mark_what_their_proofs_mark() {
             for step in refs {
                 if !has_section(&proof, &step) && !rows_of_step(&proof, &step).iter().any(|_| true)
                 {
-                    problems.push(format!("{link}: the claim `{segment}` names {step}, absent"));
+                    problems.push(format!(
+                        "{link}: the claim `{segment}` names {step}, absent"
+                    ));
                     continue;
                 }
                 let n = step.trim_start_matches('§');
@@ -959,13 +965,7 @@ fn browser_tests() -> Vec<(String, String)> {
 /// name).
 fn browser_citations() -> Vec<(String, String, String)> {
     let mut out = Vec::new();
-    for proof in files("proofs", "md") {
-        let text = read(&proof);
-        let proof_name = proof
-            .file_name()
-            .expect("file name")
-            .to_string_lossy()
-            .into_owned();
+    for (proof_name, text) in proof_texts() {
         for cite in text.split(BROWSER_TESTS).skip(1) {
             let cite = cite.split('`').next().unwrap_or("");
             // A `.mjs` file: the pattern `<file> › <test name>` in the prose is no citation.
