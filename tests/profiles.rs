@@ -1558,14 +1558,14 @@ fn the_speed_scale_is_a_configuration_field() {
 const FIXED_SCALE: f64 = 0.4;
 
 /// Checks proofs/profiles.md §2 (c) for a switch with b1_s ≤ 0: a cart that switches facing away
-/// from p_I takes the jump back as g·a even though v_s·a_s > 0. The case of limits.md §2's first
-/// drawn switch facing back, unlimited, in a 1 kHz loop: p_1 = 0 at 0.59 m/s, the goal (0.5, 0, 0),
-/// γ = 1.48, k = 3.95, from (0.56 mm, 3.6 mm, 0); the start law brings the cart into ε of p_1
-/// turned round, and it switches onto the terminal leg with b1_s = −0.79, a_s = −0.50 m and
-/// v_s = −1.4e-3 m/s. From the switch to the arrival a keeps its sign (the cart does not pass p_n)
-/// and every sample's speed is within G·|a| (G = `stop_gain(γ)` = (B + 2)γ: the law's γB|a| plus
-/// the term g·a with |g| ≤ 2γ), so the speed term shrinks with a; the run arrives. (With a speed
-/// bump there, the rule before, a sample exceeded G·|a|.)
+/// from p_I with v_s·a_s > 0 takes the jump back as g·b1·a, not as a speed bump. The case of
+/// limits.md §2's first drawn switch facing back, unlimited, in a 1 kHz loop: p_1 = 0 at 0.59 m/s,
+/// the goal (0.5, 0, 0), γ = 1.48, k = 3.95, from (0.56 mm, 3.6 mm, 0); the start law brings the
+/// cart into ε of p_1 turned round, and it switches onto the terminal leg with b1_s = −0.79,
+/// a_s = −0.50 m and v_s = −1.4e-3 m/s. From the switch to the arrival a keeps its sign (the cart
+/// does not pass p_n) and every sample's speed is within G·|a| (G = `stop_gain(γ)` = (B + 2)γ:
+/// the law's γB|a| plus the term g·b1·a with |g| ≤ 2γ/B), so the speed term shrinks with a; the
+/// run arrives. (With a speed bump there, the rule before, a sample exceeded G·|a|.)
 #[test]
 fn a_switch_facing_away_from_the_point_takes_the_jump_back_as_g_a() {
     let waypoints = [Waypoint::new(
@@ -1621,11 +1621,24 @@ fn a_switch_facing_away_from_the_point_takes_the_jump_back_as_g_a() {
     );
 }
 
-/// The run of the fast switch facing away of proofs/profiles.md §2 (c) and N2: the cart drives
-/// back to the stop p_1 = 0 at about 1 m/s (γ = k = 2, half a metre ahead of it, long after the
-/// start) and is switched onto the terminal leg to (1, 0, 0) at (0.95, 0, 1.9), facing away from
-/// p_2, in a loop at period `h`.
-struct FastFacingAway {
+/// A switch facing away from p_2: the stop p_1 = 0 (speed `v1`, ε = 1 cm), the goal (`d`, 0, 0),
+/// γ = `gamma`, k = `k`; the cart drives to p_1 from `before` long after the start (the speed
+/// commanded there is the switch speed v_s) and is switched onto the terminal leg at `at`, in a
+/// loop at period `h`.
+#[derive(Debug, Clone, Copy)]
+struct FacingAway {
+    d: f64,
+    v1: f64,
+    gamma: f64,
+    k: f64,
+    before: Pose<f64>,
+    at: Pose<f64>,
+    h: f64,
+}
+
+/// The run of a [`FacingAway`] switch.
+#[derive(Debug)]
+struct FacingAwayRun {
     /// b1, a about p_2 at the switch, and the speed commanded just before it.
     b1_s: f64,
     a_s: f64,
@@ -1634,25 +1647,25 @@ struct FastFacingAway {
     speed_ratio: f64,
     /// The error pose about p_2 at the first sample whose a has not the sign of a_s.
     crossing: Option<(f64, f64)>,
-    /// The samples whose v has not the sign of the sample's before.
+    /// The samples whose v has the sign opposite to the last nonzero v before.
     sign_changes: usize,
     arrived: bool,
 }
 
-fn fast_facing_away(h: f64) -> FastFacingAway {
-    let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.01)];
-    let goal = Pose::new(1.0, 0.0, 0.0);
-    let gains = Gains::new(2.0, 2.0).expect("valid gains");
+fn facing_away(c: &FacingAway) -> FacingAwayRun {
+    let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), c.v1, 0.01)];
+    let goal = Pose::new(c.d, 0.0, 0.0);
+    let gains = Gains::new(c.gamma, c.k).expect("valid gains");
     let path = Path::new(&legs, goal, &gains).expect("valid path");
     let mut seq = Sequencer::new(path, Config::default()).expect("default config");
     let t0 = 10.0;
-    let v_s = seq.step(t0, &Pose::new(0.5, 0.0, 0.0)).command.v;
-    let mut q = Pose::new(0.95, 0.0, 1.9);
+    let v_s = seq.step(t0, &c.before).command.v;
+    let mut q = c.at;
     let e = circle::eval(&error_frame(&q, &goal));
     seq.advance_index(t0, &q);
     assert_eq!(seq.index(), 2);
     let g = stop_gain(gains.gamma());
-    let mut out = FastFacingAway {
+    let mut out = FacingAwayRun {
         b1_s: e.b1,
         a_s: e.a,
         v_s,
@@ -1662,11 +1675,11 @@ fn fast_facing_away(h: f64) -> FastFacingAway {
         arrived: false,
     };
     let mut last_v = v_s;
-    for k in 0..(T_MAX / h) as u32 {
+    for k in 0..(T_MAX / c.h) as u32 {
         if seq.arrived() {
             break;
         }
-        let step = seq.step(t0 + f64::from(k) * h, &q);
+        let step = seq.step(t0 + f64::from(k) * c.h, &q);
         out.speed_ratio = out
             .speed_ratio
             .max(step.command.v.abs() / (g * step.a.abs()));
@@ -1675,62 +1688,113 @@ fn fast_facing_away(h: f64) -> FastFacingAway {
             out.crossing = Some((q_e.x_e, q_e.y_e));
         }
         out.sign_changes += usize::from(step.command.v * last_v < 0.0);
-        last_v = step.command.v;
-        q = q.advance(step.command, h);
+        if step.command.v != 0.0 {
+            last_v = step.command.v;
+        }
+        q = q.advance(step.command, c.h);
     }
     out.arrived = seq.arrived();
     out
 }
 
-/// Checks proofs/profiles.md §2 (c) for a fast switch with b1_s ≤ 0 and a jump to take back
-/// ([`fast_facing_away`]: b1_s = −0.32, a_s = −0.05 m, v_s = −1.0 m/s, so v_s·a_s > 0): the jump
-/// is taken back as g·a with |g| ≤ 2γ (the cart, faster than the law over a short arc, jumps to
-/// the capped speed), not as a speed bump: in a 10 kHz loop every sample's speed from the switch
-/// on is within G·|a| (G = `stop_gain(γ)`; with the speed bump it was 14× |a| at the switch, 2.4
-/// G|a|), and the run arrives.
-#[test]
-fn a_fast_switch_facing_away_from_the_point_takes_the_jump_back_as_g_a() {
-    let r = fast_facing_away(1e-4);
-    assert!(r.b1_s <= 0.0, "b1_s = {}: facing away from p_2", r.b1_s);
-    assert!(r.v_s * r.a_s > 0.0, "v_s·a_s = {}", r.v_s * r.a_s);
-    assert!(r.speed_ratio <= 1.0, "|v| reached {} G|a|", r.speed_ratio);
-    assert!(r.arrived, "arrives");
+/// The fast switch facing away of proofs/profiles.md §2 (c): the cart drives back to the stop
+/// p_1 = 0 at about 1 m/s (γ = k = 2, half a metre ahead of it) and is switched onto the terminal
+/// leg to (1, 0, 0) at (0.95, 0, 1.9), facing away from p_2, in a loop at period `h`.
+fn fast_facing_away(h: f64) -> FacingAwayRun {
+    facing_away(&FacingAway {
+        d: 1.0,
+        v1: 0.0,
+        gamma: 2.0,
+        k: 2.0,
+        before: Pose::new(0.5, 0.0, 0.0),
+        at: Pose::new(0.95, 0.0, 1.9),
+        h,
+    })
 }
 
-/// The offset beside p_2 \[m\] beyond which [`fast_facing_away`] crosses p_2's y axis (𝒟):
-/// proofs/profiles.md N2 (2.27 cm measured).
-const CROSSING_OFFSET: f64 = 0.02;
+/// The samples at which a run from a switch facing away may reverse v, at most: proofs/profiles.md
+/// §11 (◇ measured: 1 on [`fast_facing_away`], the turn round, and 2 on switches whose v_s points
+/// the other way, in [`generated_fast_switches_facing_away_turn_round_without_chattering`]).
+const FACING_AWAY_SIGN_CHANGES: usize = 2;
 
-/// The samples at which [`fast_facing_away`] reverses v, at least, on 𝒟 at 10 kHz:
-/// proofs/profiles.md N2 (6922 measured, over 0.93 s).
-const CHATTER_SIGN_CHANGES: usize = 1000;
-
-/// Checks proofs/profiles.md §2 (Not claimed N2): a switch with b1_s ≤ 0 can cross 𝒟. The run of
-/// [`fast_facing_away`] at 10 kHz crosses p_2's y axis more than [`CROSSING_OFFSET`] beside p_2
-/// (|y_e| ≥ 2 cm, |x_e| below 1 % of it: beside p_2, not through it), where a changes sign, and
-/// reverses v at [`CHATTER_SIGN_CHANGES`] samples or more on it before it arrives.
+/// Checks proofs/profiles.md §11 for a fast switch with b1_s ≤ 0 ([`fast_facing_away`]:
+/// b1_s = −0.32, a_s = −0.05 m, v_s = −1.0 m/s): the jump is taken back as g·b1·a (capped);
+/// in a 10 kHz and a 1 kHz loop v reverses at no more than [`FACING_AWAY_SIGN_CHANGES`] samples
+/// (the g·a term reversed it at 6922 samples on p_2's y axis), every sample's speed from the
+/// switch on is within G·|a| (G = `stop_gain(γ)`; the speed bump reached 2.4 G|a|), and the run
+/// arrives.
 #[test]
-fn a_fast_switch_facing_away_from_the_point_can_cross_its_y_axis() {
-    let r = fast_facing_away(1e-4);
-    let Some((x_e, y_e)) = r.crossing else {
-        panic!("does not cross 𝒟")
+fn a_fast_switch_facing_away_from_the_point_turns_round_without_chattering() {
+    for h in [1e-4, 1e-3] {
+        let r = fast_facing_away(h);
+        assert!(r.b1_s <= 0.0, "b1_s = {}: facing away from p_2", r.b1_s);
+        assert!(r.v_s * r.a_s > 0.0, "v_s·a_s = {}", r.v_s * r.a_s);
+        assert!(r.sign_changes <= FACING_AWAY_SIGN_CHANGES, "h = {h}: {r:?}");
+        assert!(r.speed_ratio <= 1.0, "h = {h}: {r:?}");
+        assert!(r.arrived, "h = {h}: {r:?}");
+        println!("h = {h}: {r:?}");
+    }
+}
+
+/// Checks proofs/profiles.md §11 on generated fast switches facing away: the goal at d in
+/// [0.3, 2] m, v_1 = 0 or in [0.1, 1] m/s (at most 0.99·`TERMINAL_SPEED_RATIO`·γd), γ and k in [0.5, 4]; the cart commanded by the start
+/// law from (x, 0, 0), x in [−d, d] (|v_s| up to the path's speed scale), then switched within
+/// 5 cm of p_1 with a heading away from p_2 (θ within 1.4 rad of π, b1_s ≤ 0), in a 1 kHz loop:
+/// v reverses at no more than [`FACING_AWAY_SIGN_CHANGES`] samples, every sample's speed is
+/// within G·|a|, and the run arrives.
+#[test]
+fn generated_fast_switches_facing_away_turn_round_without_chattering() {
+    let case = (
+        0.3..=2.0f64,
+        prop_oneof![Just(0.0), 0.1..=1.0f64],
+        0.5..=4.0f64,
+        0.5..=4.0f64,
+        -1.0..=1.0f64,
+        (-0.05..=0.05f64, -0.05..=0.05f64, -1.4..=1.4f64),
+    );
+    runner(TRAJECTORY_CASES)
+        .run(&case, |(d, v1, gamma, k, u, (x, y, th))| {
+            let c = FacingAway {
+                d,
+                v1: v1.min(0.99 * TERMINAL_SPEED_RATIO * gamma * d),
+                gamma,
+                k,
+                before: Pose::new(u * d, 0.0, 0.0),
+                at: Pose::new(x, y, PI + th),
+                h: H,
+            };
+            let r = facing_away(&c);
+            prop_assume!(r.b1_s <= 0.0);
+            prop_assert!(r.sign_changes <= FACING_AWAY_SIGN_CHANGES, "{c:?}: {r:?}");
+            prop_assert!(r.speed_ratio <= 1.0, "{c:?}: {r:?}");
+            prop_assert!(r.arrived, "{c:?}: {r:?}");
+            Ok(())
+        })
+        .unwrap();
+}
+
+/// Checks proofs/profiles.md §11 on the generated case that the rule g·a held on 𝒟: the goal at
+/// (0.3, 0, 0), γ = 3.75, k = 0.5, v_1 = 0, the cart commanded at v_s = +1.01 m/s (a speed away
+/// from p_2, v_s·a_s < 0) and switched at (19 mm, 0, 3.36), b1_s = −0.98, a_s = −0.28 m: under g·a
+/// it crossed p_2's y axis 35 cm beside p_2 and reversed v at 24 samples at 1 kHz (222 at 10 kHz);
+/// under g·b1·a, at 1 kHz and 10 kHz, v reverses at no more than [`FACING_AWAY_SIGN_CHANGES`]
+/// samples, every sample's speed is within G·|a|, and the run arrives.
+#[test]
+fn a_generated_switch_facing_away_with_a_speed_away_does_not_chatter() {
+    let c = FacingAway {
+        d: 0.3,
+        v1: 0.0,
+        gamma: 3.7519775908925057,
+        k: 0.5,
+        before: Pose::new(-0.2704098142326804, 0.0, 0.0),
+        at: Pose::new(0.019322867133663435, 0.0, 3.358700009256561),
+        h: H,
     };
-    assert!(
-        y_e.abs() >= CROSSING_OFFSET && x_e.abs() <= 0.01 * y_e.abs(),
-        "crosses at ({x_e}, {y_e})"
-    );
-    assert!(
-        r.sign_changes >= CHATTER_SIGN_CHANGES,
-        "{} sign changes",
-        r.sign_changes
-    );
-    assert!(r.arrived, "arrives");
-    println!(
-        "crosses 𝒟 at x_e = {x_e:e}, y_e = {y_e} m; {} sign changes of v; at 1 kHz: {:?}",
-        r.sign_changes,
-        {
-            let k = fast_facing_away(1e-3);
-            (k.crossing, k.sign_changes, k.arrived)
-        }
-    );
+    for h in [H, 1e-4] {
+        let r = facing_away(&FacingAway { h, ..c });
+        assert!(r.b1_s < 0.0 && r.v_s * r.a_s < 0.0, "h = {h}: {r:?}");
+        assert!(r.sign_changes <= FACING_AWAY_SIGN_CHANGES, "h = {h}: {r:?}");
+        assert!(r.speed_ratio <= 1.0, "h = {h}: {r:?}");
+        assert!(r.arrived, "h = {h}: {r:?}");
+    }
 }

@@ -322,8 +322,9 @@ pub struct SequencerBase<S, T> {
     /// Whether p_I is a stop left only at rest (proofs/profiles.md §3).
     wait_for_rest: bool,
     /// Under [`ProfileFrom::Switch`], g = (v(t⁻) − v(t⁺))/a(t⁺) for a leg that enters a
-    /// feedback law at its switch: the law is given g·a·e^{−λτ} more, which makes up the jump
-    /// and vanishes with a (proofs/profiles.md §2). 0 otherwise.
+    /// feedback law at its switch: the law is given g·a·e^{−λτ} more (g·b1·a·e^{−λτ} under
+    /// `bump_b1`), which makes up the jump and vanishes with a (proofs/profiles.md §2). 0
+    /// otherwise.
     bump: T,
     /// Under [`ProfileFrom::Switch`], v(t⁻) − v(t⁺) for a leg that enters a feedback law at its
     /// switch moving away from p_I: added back as bump_v·e^{−μτ} (proofs/profiles.md §2). 0
@@ -332,6 +333,9 @@ pub struct SequencerBase<S, T> {
     /// μ = max(λ, |bump_v|/|a(t⁺)|) \[1/s\], the decay rate of `bump_v`: the bump then moves the
     /// cart at most |bump_v|/μ ≤ |a(t⁺)| further away.
     bump_rate: T,
+    /// Whether `bump` multiplies b1·a instead of a: the law's own shape, for a switch facing away
+    /// from p_I with a speed towards it (proofs/profiles.md §2 (c)).
+    bump_b1: bool,
     /// direction·x_e about p_I at the previous sample, for the crossing rule.
     prev_along: Option<T>,
     /// The time of the last step \[s\].
@@ -532,6 +536,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             bump: zero,
             bump_v: zero,
             bump_rate: config.lambda_start,
+            bump_b1: false,
             prev_along: None,
             t_last: zero,
             v_last: zero,
@@ -964,6 +969,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         self.bump = T::zero();
         self.bump_v = T::zero();
         self.bump_rate = self.config.lambda_start;
+        self.bump_b1 = false;
         let feedback_first = self.leg.as_ref().is_some_and(|leg| {
             leg.dwell == T::zero()
                 && !matches!(leg.profile, Profile::Cubic { .. } | Profile::Cubics { .. })
@@ -972,16 +978,26 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             // Towards p_I (v·a ≤ 0) the jump is taken back as g·a·e^{−λτ}, which vanishes with a
             // and cannot carry the cart past p_I; away from it as a speed bump_v·e^{−μτ} with
             // μ = max(λ, |bump_v|/|a|), which moves it at most |a| further away
-            // (proofs/profiles.md §2). The speed bump is "away" only while b1 keeps its sign: a
-            // cart that switches facing away from p_I (b1 ≤ 0) turns round under α̇ = −kα, and the
-            // speed bump would then carry it towards p_I and past it (a cart switching at rest
-            // onto the terminal leg, facing back, passed p_n at 0.13 m/s and ran 4.5 mm past it).
-            // There the jump is always taken back as g·a (proofs/limits.md §2).
-            // The gain of the bump is held to |g| ≤ 2γ, so that the law's rate γ f b1 − g e^{−λτ}
-            // stays within 3γB: a sampled loop that follows γ follows it (a faster cart over a
-            // shorter arc jumps to the capped speed instead).
+            // (proofs/profiles.md §2). The gain of the bump is held to |g| ≤ 2γ, so that the
+            // law's rate γ f b1 − g e^{−λτ} stays within 3γB: a sampled loop that follows γ
+            // follows it (a faster cart over a shorter arc jumps to the capped speed instead).
+            // A cart that switches facing away from p_I (b1 < 0) takes it back as
+            // g·b1·a·e^{−λτ}, g = jump/(b1 a) held to |g| ≤ 2γ/B: the speed is then
+            // −(γ f − g e^{−λτ})·b1·a, the law's own shape, which cannot be held on p_I's y axis 𝒟
+            // once its gain is positive (at once with a speed towards p_I). A speed bump would be
+            // "away" only while b1 keeps its sign, and carried a cart switching at rest onto the
+            // terminal leg facing back past p_n at 0.13 m/s (proofs/limits.md §2); the term g·a,
+            // which changes sign with a across 𝒟 where the law's b1 does too, held a fast such
+            // cart on 𝒟 and reversed v there at every other sample (proofs/profiles.md §2 (c)).
             let dv = v - self.evaluate(t, &z).command.v;
-            if v * z.a <= T::zero() || z.b1 <= T::zero() {
+            if z.b1 < T::zero() {
+                let g = dv / (z.b1 * z.a);
+                let cap = T::lit(2.0) * self.path.gains.gamma() / b1_bound::<T>();
+                if g.is_finite() {
+                    self.bump = g.max(-cap).min(cap);
+                    self.bump_b1 = true;
+                }
+            } else if v * z.a <= T::zero() || z.b1 <= T::zero() {
                 let g = dv / z.a;
                 let cap = T::lit(2.0) * self.path.gains.gamma();
                 self.bump = if g.is_finite() {
@@ -1219,11 +1235,13 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
                 v
             }
         };
+        // The bump of a switch facing away with a speed towards p_I multiplies b1·a (`bump_b1`).
+        let shape = |g: T| if self.bump_b1 { g * z.b1 } else { g };
         // The feedback family uses the bounded product b2·a (circle-map.md §3).
         let command = match law {
             Speed::Profile(v) => profile_command(k, cap(v), z),
             Speed::Feedback(f) => feedback_command(gains, f, z),
-            Speed::Blend { f, v, g } => add(feedback_command(gains, f, z), cap(v), g, z),
+            Speed::Blend { f, v, g } => add(feedback_command(gains, f, z), cap(v), shape(g), z),
             Speed::Cruise { v, w, g, u, vb } => {
                 let x = (self.path.gains.gamma() * z.a.abs() / v).saturate();
                 let mut f = cruise_factor(x, w);
@@ -1232,7 +1250,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
                 if speed > u {
                     f = f * (u / speed);
                 }
-                add(feedback_command(gains, f, z), cap(vb), g, z)
+                add(feedback_command(gains, f, z), cap(vb), shape(g), z)
             }
         };
         // The speed scale (proofs/profiles.md §10): v and ω by one factor, the curvature kept;
