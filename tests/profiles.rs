@@ -1047,8 +1047,9 @@ fn turn_round_holds(r: &TurnRound, lambda: f64, v_prev: f64, on_line: bool) -> R
 /// the faster v_m of v_{i−1} and v_i, gets the first cubic from v_s to v_m over
 /// τ_a = min(2/λ, |a_s|/(|v_m| + |v_s|)) ≤ 2/λ and the second from v_m to v_i: the cart backs at
 /// most |v_s|·τ_a/2, τ_f ≤ 2/λ + 2|a_s|/(|v_m| + |v_i|), and the second piece's mean speed is at
-/// least max(|v_s|, |v_{i−1}|, |v_i|)/2. The case (formerly N1; proofs/path-following.md N4): the
-/// line from p_1 = 0 to p_2 = (2.697, 0, 0) at 0.1 m/s, ε = 5 cm, γ = 1, k = 0.78, from
+/// least max(|v_s|, |v_{i−1}|, |v_i|)/2. The case (formerly N1; the former counterexample of
+/// proofs/path-following.md N4, now its regression test
+/// `default_rules_keep_the_deviation_bound_after_a_switch_moving_away_from_p_2`): the line from p_1 = 0 to p_2 = (2.697, 0, 0) at 0.1 m/s, ε = 5 cm, γ = 1, k = 0.78, from
 /// (0.027, 0.287) heading −1.92 rad, at 1 kHz. The Start phase switches 5 cm ahead of p_1 backing
 /// at v_s = −0.048 m/s; the single cubic of the earlier rule ran over 101 s and backed the cart
 /// more than 1 m behind p_1; now τ_f is within 2/λ of the printed rule's 27 s.
