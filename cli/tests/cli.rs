@@ -775,7 +775,9 @@ fn same_up_to_numbers(a: &str, b: &str) -> bool {
 
 /// Checks proofs/cli.md §1: whatever a field is replaced by, a line removed or duplicated, or an
 /// unknown key inserted, `check` exits 0 (and says valid) or 2 with one line `error: …`, never
-/// panics; and it agrees with `Scenario::from_toml` (numbers compared by value).
+/// panics; and it agrees with `Scenario::from_toml` (numbers compared by value), except that a
+/// text the loader accepts is rejected by `check` when its run leaves the bounds of the proofs
+/// or cannot be drawn (§8), which only a command that runs and draws it can see.
 #[test]
 fn mutated_scenarios_are_accepted_or_rejected_without_panic() {
     let mut runner = proptest::test_runner::TestRunner::new(config(96));
@@ -818,19 +820,48 @@ fn mutated_scenarios_are_accepted_or_rejected_without_panic() {
                     let lines: Vec<&str> = r.stderr.lines().collect();
                     prop_assert_eq!(lines.len(), 1, "{}", r.stderr);
                     prop_assert!(lines[0].starts_with("error: "), "{}", lines[0]);
-                    let e = library.expect_err("the library rejects it too");
-                    prop_assert!(
-                        same_up_to_numbers(lines[0], &format!("error: {}: {e}", file.display())),
-                        "{} vs {}",
-                        lines[0],
-                        e
-                    );
+                    match &library {
+                        Err(e) => prop_assert!(
+                            same_up_to_numbers(
+                                lines[0],
+                                &format!("error: {}: {e}", file.display())
+                            ),
+                            "{} vs {}",
+                            lines[0],
+                            e
+                        ),
+                        Ok(_) => prop_assert!(
+                            RUN_REJECTIONS.iter().any(|p| lines[0].contains(p)),
+                            "check rejects what the library loads: {}",
+                            lines[0]
+                        ),
+                    }
                 }
                 other => prop_assert!(false, "exit code {other:?}: {}\n{text}", r.stderr),
             }
             Ok(())
         })
         .expect("property");
+}
+
+/// What `check` says of a scenario that loads but whose run it rejects (proofs/cli.md §8).
+const RUN_REJECTIONS: [&str; 2] = ["left the bounds of the proofs", "cannot be drawn"];
+
+/// Checks proofs/cli.md §1: a fresh draw of `mutated_scenarios_are_accepted_or_rejected_without_panic`
+/// set the Dubins route's `radius` to 1e13 m. The loader accepts it (the route is planned and
+/// resolved), but its planned waypoints lie beyond the plot's ±1e12 m, so `check` rejects the
+/// run as one that cannot be drawn, with exit 2 and one line (§8).
+#[test]
+fn a_route_planned_beyond_the_plot_limit_loads_but_cannot_be_drawn() {
+    let text = edit(&shipped("route_dubins"), "radius = 1.0", "radius = 1e13");
+    Scenario::from_toml(&text).expect("the loader accepts it");
+    let dir = tempdir();
+    let file = dir.path().join("scenario.toml");
+    fs::write(&file, &text).expect("write");
+    let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    let line = error_line(&r);
+    assert!(line.contains("cannot be drawn"), "{line}");
 }
 
 // -------------------------------------------------------------------------------------------

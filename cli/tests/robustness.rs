@@ -577,6 +577,11 @@ const CORRIDOR_ALL_ARRIVE: f64 = 0.54;
 /// ... and some run does not at this one, 7.63 h_max.
 const CORRIDOR_SOME_FAIL: f64 = 0.55;
 
+/// ◇ How many of the 50 runs arrive at 0.65 s (γh = 1.3), as measured (none at an earlier
+/// revision, before the default rules left stops from rest and held every command to the
+/// path's speed scale).
+const CORRIDOR_ARRIVED_AT_0_65: usize = 2;
+
 /// The two periods above in units of h_max = 72.1 ms, to the two decimals that
 /// proofs/robustness.md §7 states.
 const CORRIDOR_BRACKET: [f64; 2] = [7.49, 7.63];
@@ -584,7 +589,7 @@ const CORRIDOR_BRACKET: [f64; 2] = [7.49, 7.63];
 /// Checks proofs/robustness.md §7: the ideal corridor (the shipped robustness scenario's start
 /// box and tolerances, 50 runs) arrives in every run at h = 1, 2, 4, 5, 6.66 h_max and at
 /// [`CORRIDOR_ALL_ARRIVE`] = 0.54 s = 7.49 h_max, in some but not all at [`CORRIDOR_SOME_FAIL`] =
-/// 0.55 s = 7.63 h_max, and in none at 0.65 s: the measured boundary lies in (7.49, 7.63] times
+/// 0.55 s = 7.63 h_max, and in [`CORRIDOR_ARRIVED_AT_0_65`] = 2 of 50 at 0.65 s: the measured boundary lies in (7.49, 7.63] times
 /// h_max = 72.1 ms ([`CORRIDOR_BRACKET`]).
 #[test]
 fn corridor_fails_first_between_7_49_and_7_63_h_max() {
@@ -617,7 +622,7 @@ fn corridor_fails_first_between_7_49_and_7_63_h_max() {
         } else if c.period <= CORRIDOR_SOME_FAIL {
             assert!(arrived < 50, "h = {}: {arrived} of 50 arrive", c.period);
         } else {
-            assert_eq!(arrived, 0, "h = {}", c.period);
+            assert_eq!(arrived, CORRIDOR_ARRIVED_AT_0_65, "h = {}", c.period);
         }
     }
 }
