@@ -722,6 +722,9 @@ fn sampled_limits_are_hard_and_runs_arrive() {
 /// (v in ±3 m/s, ω in ±6 rad/s, the limits and periods of [`limited_case`]), the previous command
 /// drawn within two reaches of s₀ times the desired one, s₀ ∈ [0, 1], so that both cases of
 /// proofs/limits.md §3 are frequent.
+/// Five drawn numbers.
+type Five = (f64, f64, f64, f64, f64);
+
 fn apply_case() -> impl Strategy<Value = (Command<f64>, Command<f64>, f64, Limits<f64>)> {
     (
         (
@@ -734,10 +737,7 @@ fn apply_case() -> impl Strategy<Value = (Command<f64>, Command<f64>, f64, Limit
         (0.05..=1.0, 0.2..=3.0, 0.1..=5.0, 0.5..=20.0, 1e-3..=2e-2),
     )
         .prop_map(
-            |((v, omega, s0, nv, nw), (v_max, omega_max, a_max, alpha_max, h)): (
-                (f64, f64, f64, f64, f64),
-                (f64, f64, f64, f64, f64),
-            )| {
+            |((v, omega, s0, nv, nw), (v_max, omega_max, a_max, alpha_max, h)): (Five, Five)| {
                 let limits = Limits::none()
                     .with_v_max(v_max)
                     .and_then(|l| l.with_omega_max(omega_max))

@@ -47,22 +47,17 @@ pub enum TerminalLaw {
 /// The speed scale of the default rules (proofs/profiles.md §10): under [`ProfileFrom::Switch`]
 /// a command whose |v| exceeds it is scaled down, v and ω by one factor, so that its curvature
 /// ω/v is kept. Set with [`Config::speed_scale`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum SpeedScale<T> {
     /// The largest |v_i| of the path's waypoints (the default); none on a path whose waypoint
     /// speeds are all 0.
+    #[default]
     Path,
     /// A speed \[m/s\] the user sets, finite and > 0.
     Fixed(T),
     /// No speed scale: the feedback laws command the speed they give (the rule before
     /// proofs/profiles.md §10).
     Off,
-}
-
-impl<T> Default for SpeedScale<T> {
-    fn default() -> Self {
-        Self::Path
-    }
 }
 
 /// The constants the paper leaves open, the rules chosen where it is loose, and the arrival
