@@ -1608,3 +1608,40 @@ fn a_route_with_near_identical_poses_runs_at_1_khz() {
         assert!(out.arrival_time.is_some(), "{mode:?}");
     }
 }
+
+/// Checks proofs/route.md §11: a route that stays within the resolution length of its start is
+/// refused as one that does not move (`RouteError::NoMotion`), by both planners. The case, a
+/// fresh draw of the near-identical routes ([`near_route`]) in CI before [`leaves_its_start`] kept
+/// such routes out of the generators: q_1 a stop 2.2e-6 m behind q_0 on its line, q_2 back at q_0 to
+/// 1e-10 m, r_min = 0.322 m and v_cruise = 0.554 m/s, so that ℓ_res ≈ 2.5e-2 m: q_1 merges into
+/// the goal, whose curve from q_0 is shorter than MIN_SEGMENT·r_min.
+#[test]
+fn a_route_within_the_resolution_of_its_start_does_not_move() {
+    let gains = Gains::new(1.3012482153395701, 1.8634004566945181).unwrap();
+    let planner = Planner::new(0.32224850208129, 0.5543185239156637, gains).unwrap();
+    let theta = -1.2429099491919509;
+    let route = [
+        RoutePose {
+            pose: Pose::new(-4.122960104069992, -3.1571172311925615, theta),
+            speed: None,
+        },
+        RoutePose {
+            pose: Pose::new(-4.122960796991768, -3.15711519417573, theta),
+            speed: Some(0.0),
+        },
+        RoutePose {
+            pose: Pose::new(-4.122960103967906, -3.1571172314926685, theta),
+            speed: None,
+        },
+    ];
+    let far = route
+        .iter()
+        .map(|r| (r.pose.x - route[0].pose.x).hypot(r.pose.y - route[0].pose.y))
+        .fold(0.0, f64::max);
+    assert!(far < 1e-3 * planner.resolution_length(), "{far}");
+    assert_eq!(planner.dubins(&route).unwrap_err(), RouteError::NoMotion);
+    assert_eq!(
+        planner.reeds_shepp(&route).unwrap_err(),
+        RouteError::NoMotion
+    );
+}

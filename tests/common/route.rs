@@ -30,6 +30,34 @@ pub const ROUTE_SPEED: RangeInclusive<f64> = 0.05..=1.0;
 pub const ROUTE_GAIN: RangeInclusive<f64> = 0.5..=4.0;
 /// Distances between collinear poses [m], log-uniform: down to 1e-6 m, a millionth of r_min.
 pub const ROUTE_STEP: RangeInclusive<f64> = 1e-6..=8.0;
+/// A drawn route leaves its start ([`leaves_its_start`]): some pose is at least this far from
+/// q_0 [m] or turned from θ_0 by at least [`ROUTE_MIN_TURN`], or the goal is at least
+/// [`ROUTE_GOAL_GAP`] from q_0. A route that stays within the resolution length of its start
+/// (at most 5e-2 m over [`ROUTE_CRUISE`] and the defaults) and ends where it began merges into
+/// q_0 and does not move (proofs/route.md §11), a refusal tested on its own.
+pub const ROUTE_MIN_EXTENT: f64 = 0.1;
+/// See [`ROUTE_MIN_EXTENT`] [rad].
+pub const ROUTE_MIN_TURN: f64 = 0.05;
+/// See [`ROUTE_MIN_EXTENT`] [m and rad]: 50 times MIN_SEGMENT·r_min at the largest r_min.
+pub const ROUTE_GOAL_GAP: f64 = 1e-7;
+
+/// Whether the route poses leave their start, in the sense of [`ROUTE_MIN_EXTENT`].
+pub fn leaves_its_start(poses: &[Pose<f64>]) -> bool {
+    let q0 = poses[0];
+    let gap = |p: &Pose<f64>| {
+        (
+            (p.x - q0.x).hypot(p.y - q0.y),
+            sordalen::wrap_angle(p.theta - q0.theta).abs(),
+        )
+    };
+    let (d, t) = gap(poses.last().expect("q_m"));
+    d >= ROUTE_GOAL_GAP
+        || t >= ROUTE_GOAL_GAP
+        || poses.iter().any(|p| {
+            let (d, t) = gap(p);
+            d >= ROUTE_MIN_EXTENT || t >= ROUTE_MIN_TURN
+        })
+}
 
 /// How a route pose is placed after its predecessor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,7 +123,8 @@ pub fn moving_kind() -> impl Strategy<Value = Next> {
 }
 
 /// The poses of a route: q_0 in the box, q_1 placed by [`moving_kind`] (so that the route moves:
-/// an all-equal route is an error, tested on its own), each later one by [`next_kind`].
+/// an all-equal route is an error, tested on its own), each later one by [`next_kind`]; the route
+/// leaves its start ([`leaves_its_start`]).
 pub fn route_poses() -> impl Strategy<Value = Vec<Pose<f64>>> {
     let step = |kind: BoxedStrategy<Next>| {
         (
@@ -121,6 +150,9 @@ pub fn route_poses() -> impl Strategy<Value = Vec<Pose<f64>>> {
                 poses.push(place(prev, kind, free, d, sign, turn));
             }
             poses
+        })
+        .prop_filter("the route leaves its start", |poses| {
+            leaves_its_start(poses)
         })
 }
 
@@ -248,12 +280,18 @@ pub fn near_route() -> impl Strategy<Value = Vec<RoutePose>> {
         route_pose_in_box(),
         prop::collection::vec(step, NEAR_POSES.start() - 1..=NEAR_POSES.end() - 1),
     )
-        .prop_flat_map(|(q0, steps)| {
+        .prop_map(|(q0, steps)| {
             let mut poses = vec![q0];
             for (kind, free, near, short) in steps {
                 let prev = *poses.last().expect("q_0");
                 poses.push(place_near(prev, kind, free, near, short));
             }
+            poses
+        })
+        .prop_filter("the route leaves its start", |poses| {
+            leaves_its_start(poses)
+        })
+        .prop_flat_map(|poses| {
             let m = poses.len() - 1;
             let speeds = prop::collection::vec(
                 prop_oneof![
