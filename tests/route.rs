@@ -216,7 +216,7 @@ fn any_route() -> impl Strategy<Value = Vec<RoutePose>> {
 /// its arc legs turn by at most Δ_max (merged legs by at most (Δ_max + π)/2), the accuracies keep
 /// the neighbourhoods at least half-way from the next y axis, and the heading mismatch is zero up
 /// to the round-off of the frames, but at the start of a merged leg, where it is at most
-/// [`MERGED_MISMATCH`]·ℓ_res/r_min more (◇ §11).
+/// [`MERGED_MISMATCH`]·ℓ_res/r_min more (◇ §11), and on the leg into the goal (not claimed, N1).
 #[test]
 fn every_planned_route_passes_path_new() {
     let worst_mismatch = Cell::new(0.0_f64);
@@ -269,6 +269,11 @@ fn every_planned_route_passes_path_new() {
                         let unit = planner.resolution_length() / planner.r_min();
                         max_in(&worst_merged, mismatch / unit);
                         tol += MERGED_MISMATCH * unit;
+                    } else if i + 1 == path.len() {
+                        // The leg into the goal, which is q_m exactly while the planned curve
+                        // ends within its own accuracy of it: the round-off bound is withdrawn
+                        // there (route.md N1).
+                        continue;
                     }
                     max_in(&worst_mismatch, mismatch / tol);
                     prop_assert!(
@@ -1644,4 +1649,32 @@ fn a_route_within_the_resolution_of_its_start_does_not_move() {
         planner.reeds_shepp(&route).unwrap_err(),
         RouteError::NoMotion
     );
+}
+
+/// Checks proofs/route.md §1 (Not claimed N1): the measured round-off bound of the heading mismatch
+/// fails on the leg into the goal. A fresh draw: the Dubins route from q_0 = (0, 0, 2.0896518257910905)
+/// to q_1 1.5e-6 m away, turned by 1.5e-6 rad, loops round; p_n is q_1 exactly while the planned
+/// curve ends about 1.5e-8 m from it, so at p_6, whose outgoing 0.78 m leg ends at p_n, the
+/// mismatch is 1.94e-8 rad against the bound's 1.02e-8 rad (every other waypoint: at most 1.2e-15).
+#[test]
+fn the_leg_into_the_goal_can_exceed_the_mismatch_round_off_bound() {
+    let gains = Gains::new(0.5, 0.5).unwrap();
+    let planner = Planner::new(1.0, 0.2, gains).unwrap();
+    let route = [
+        Pose::new(0.0, 0.0, 2.0896518257910905),
+        Pose::new(
+            7.555910955802798e-7,
+            -1.306986422871095e-6,
+            2.0896503161118485,
+        ),
+    ];
+    let planned = planner.dubins(&route).unwrap();
+    let path = planned.path().unwrap();
+    let stations = planned.stations();
+    let n = path.len();
+    let length = stations[n - 1] - stations[n - 2];
+    let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
+    let tol = (ROUTE_ROUNDING * scale(&planned) * 8.0 + 8.0 * tiny) / length + 16.0 * EPS;
+    let mismatch = path.heading_mismatch(n - 1).unwrap().abs();
+    assert!(mismatch > tol, "{mismatch} within {tol}");
 }
