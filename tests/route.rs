@@ -707,11 +707,8 @@ fn planner_with_leg_time() -> impl Strategy<Value = Planner> {
 /// Checks proofs/route.md §7: with T_min the planner's shortest leg time (the default
 /// `DEFAULT_MIN_LEG_TIME`, none, or drawn) and T = max(T_min, (1 + μ)2h/c) the resolution's
 /// (`Planner::leg_time`), every waypoint speed is at most ℓ/T for both adjacent legs of length ℓ
-/// (to [`STATION_ROUNDING`]); every cubic leg but merged ones and those at a waypoint whose speed
-/// the resolution lowered (`Route::slowed`, §11) lasts τ_f ≤ [`LEG_TIME_FACTOR`]·|d|/own,
-/// own = min(v_top, ω_max·r_min where it holds an arc, ℓ/T), but the leg into p_{n−2} (p_{n−3}
-/// after a braking waypoint p_{n−2}), which lasts τ_f ≤ [`BEFORE_LAST_PIECE_FACTOR`]·|d|/own; the
-/// terminal speed satisfies |v_{n−1}|(1 + B·ε_{n−1}/|d_{n−1}|) ≤ its cap, B = √(1 + π²/4); and
+/// (to [`STATION_ROUNDING`]); (the cubic legs' τ_f is not bounded: N2;) the terminal speed
+/// satisfies |v_{n−1}|(1 + B·ε_{n−1}/|d_{n−1}|) ≤ its cap, B = √(1 + π²/4); and
 /// the terminal leg is the last min(ℓ/2, 2v_c/γ) of the last piece, ℓ the piece's length (a
 /// braking leg cut from it included) and v_c its speed cap (the merged piece's where it was cut
 /// from one).
@@ -719,140 +716,116 @@ fn planner_with_leg_time() -> impl Strategy<Value = Planner> {
 fn leg_times_and_the_terminal_leg_are_as_planned() {
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         runner(common::cases(ROUTE_CASES))
-            .run(&(planner_with_leg_time(), any_route()), |(planner, route)| {
-                let planned = plan(kind, &planner, &route).unwrap();
-                let path = planned.path().unwrap();
-                let n = path.len();
-                // T = max(T_min, 2h/c), the shortest leg time with the resolution (route.md §11).
-                let t_min = planner.leg_time();
-                prop_assert!(t_min >= planner.min_leg_time());
-                let stations = planned.stations();
-                // The legs the resolution changed (route.md §11): merged legs, and legs at a
-                // waypoint whose speed the resolution cap lowered.
-                let resolved = |i: usize| {
-                    planned.merged_legs().contains(&i)
-                        || planned.slowed().contains(&(i - 1))
-                        || planned.slowed().contains(&i)
-                };
-                let braked = |i: usize| planned.brakes().contains(&i);
-                let slack = STATION_ROUNDING * planned.length();
-                let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
-                // ℓ_i of leg i (from p_{i−1} to p_i), 2 ≤ i ≤ n.
-                let len = |i: usize| stations[i - 1] - stations[i - 2];
-                // ω_max·r_min where a stretch of the curve from station a to b holds an arc (more
-                // than the rounding of it): a leg that a piece was merged into (route.md §11) can
-                // hold an arc away from its middle.
-                let span_cap = |a: f64, b: f64| {
-                    let mut at = 0.0;
-                    let mut cap = f64::INFINITY;
-                    for seg in planned.segments() {
-                        let overlap = (at + seg.length).min(b) - at.max(a);
-                        if seg.kind != SegmentKind::Straight
-                            && overlap > slack + 4.0 * tiny
-                            && let Some(w) = planner.omega_max()
-                        {
-                            cap = w * planner.r_min();
+            .run(
+                &(planner_with_leg_time(), any_route()),
+                |(planner, route)| {
+                    let planned = plan(kind, &planner, &route).unwrap();
+                    let path = planned.path().unwrap();
+                    let n = path.len();
+                    // T = max(T_min, 2h/c), the shortest leg time with the resolution (route.md §11).
+                    let t_min = planner.leg_time();
+                    prop_assert!(t_min >= planner.min_leg_time());
+                    let stations = planned.stations();
+                    let braked = |i: usize| planned.brakes().contains(&i);
+                    let slack = STATION_ROUNDING * planned.length();
+                    let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
+                    // ℓ_i of leg i (from p_{i−1} to p_i), 2 ≤ i ≤ n.
+                    let len = |i: usize| stations[i - 1] - stations[i - 2];
+                    // ω_max·r_min where a stretch of the curve from station a to b holds an arc (more
+                    // than the rounding of it): a leg that a piece was merged into (route.md §11) can
+                    // hold an arc away from its middle.
+                    let span_cap = |a: f64, b: f64| {
+                        let mut at = 0.0;
+                        let mut cap = f64::INFINITY;
+                        for seg in planned.segments() {
+                            let overlap = (at + seg.length).min(b) - at.max(a);
+                            if seg.kind != SegmentKind::Straight
+                                && overlap > slack + 4.0 * tiny
+                                && let Some(w) = planner.omega_max()
+                            {
+                                cap = w * planner.r_min();
+                            }
+                            at += seg.length;
                         }
-                        at += seg.length;
-                    }
-                    cap
-                };
-                let arc_cap = |i: usize| {
-                    let mid = match (leg_kind(&planned, i), planner.omega_max()) {
-                        (SegmentKind::Straight, _) | (_, None) => f64::INFINITY,
-                        (_, Some(w)) => w * planner.r_min(),
+                        cap
                     };
-                    mid.min(span_cap(stations[i - 2], stations[i - 1]))
-                };
-                let time_cap = |i: usize| (len(i) + slack) / t_min;
-                // own of leg i, from below: its length less the stations' rounding.
-                let own = |i: usize| {
-                    planner
-                        .top_speed()
-                        .min(arc_cap(i))
-                        .min((len(i) - slack) / t_min)
-                };
-                let speed = |i: usize| {
-                    if i < n {
-                        path.waypoints()[i - 1].v.abs()
-                    } else {
-                        0.0
-                    }
-                };
-                for i in 2..n {
-                    let v = speed(i);
-                    prop_assert!(
-                        v <= time_cap(i) && v <= time_cap(i + 1),
-                        "v_{i} = {v} above ℓ/T_min: ℓ = {}, {}, T_min = {t_min}",
-                        len(i),
-                        len(i + 1)
-                    );
-                }
-                // Every cubic leg: 4|d|/own, but the leg into p_{n−2}, before the last piece
-                // that the terminal leg was cut from: 8|d|/own.
-                for i in (2..n).filter(|&i| !resolved(i)) {
-                    if let Profile::Cubic { tau_f } = path.leg(i).unwrap().profile {
-                        let d = path.leg(i).unwrap().d.abs();
-                        let before_last = if braked(n - 2) { n - 3 } else { n - 2 };
-                        let factor = if i == before_last {
-                            BEFORE_LAST_PIECE_FACTOR
-                        } else {
-                            LEG_TIME_FACTOR
+                    let arc_cap = |i: usize| {
+                        let mid = match (leg_kind(&planned, i), planner.omega_max()) {
+                            (SegmentKind::Straight, _) | (_, None) => f64::INFINITY,
+                            (_, Some(w)) => w * planner.r_min(),
                         };
+                        mid.min(span_cap(stations[i - 2], stations[i - 1]))
+                    };
+                    let time_cap = |i: usize| (len(i) + slack) / t_min;
+                    let speed = |i: usize| {
+                        if i < n {
+                            path.waypoints()[i - 1].v.abs()
+                        } else {
+                            0.0
+                        }
+                    };
+                    for i in 2..n {
+                        let v = speed(i);
                         prop_assert!(
-                            tau_f * own(i) <= factor * d * (1.0 + 8.0 * EPS),
-                            "leg {i} of {n}: τ_f = {tau_f} above {factor}|d|/own = {} (v = {}, {})",
-                            factor * d / own(i),
-                            speed(i - 1),
-                            speed(i)
+                            v <= time_cap(i) && v <= time_cap(i + 1),
+                            "v_{i} = {v} above ℓ/T_min: ℓ = {}, {}, T_min = {t_min}",
+                            len(i),
+                            len(i + 1)
                         );
                     }
-                }
-                // The terminal leg: its entry speed with the factor, and where it starts.
-                let leg = path.leg(n).unwrap();
-                let (v, eps, d) = (leg.v_prev.abs(), path.eps(n - 1).unwrap(), leg.d.abs());
-                let mut cap = planner
-                    .top_speed()
-                    .min(arc_cap(n - 1))
-                    .min(arc_cap(n))
-                    .min(time_cap(n - 1))
-                    .min(time_cap(n));
-                let here = path.pose(n - 1).unwrap();
-                if let Some(rp) = route.iter().skip(1).find(|rp| rp.pose == here)
-                    && let Some(asked) = rp.speed
-                {
-                    cap = cap.min(asked);
-                }
-                prop_assert!(
-                    v * (1.0 + terminal_b() * eps / d) <= cap * (1.0 + 8.0 * EPS),
-                    "v_(n−1) = {v}, ε = {eps}, |d| = {d}: {} above the cap {cap}",
-                    v * (1.0 + terminal_b() * eps / d)
-                );
-                // The last piece: the terminal leg and the leg before it (and a braking leg
-                // cut from that one, route.md §11).
-                let last_piece = len(n - 1) + len(n) + if braked(n - 2) { len(n - 2) } else { 0.0 };
-                let v_c = planner.top_speed().min(arc_cap(n));
-                let l_t = (0.5 * last_piece).min(2.0 * v_c / planner.gains().gamma());
-                // A piece cut from a merged one keeps the least cap of the merged piece (route.md
-                // §11), which its own curve need not show: ω_max·r_min or none.
-                let v_all = planner
-                    .top_speed()
-                    .min(planner.omega_max().map_or(f64::INFINITY, |w| w * planner.r_min()));
-                let l_all = (0.5 * last_piece).min(2.0 * v_all / planner.gains().gamma());
-                let merged = planned.merged_legs().contains(&n) || planned.merged_legs().contains(&(n - 1));
-                prop_assert!(
-                    (len(n) - l_t).abs() <= 2.0 * slack + 4.0 * tiny
-                        || merged && (len(n) - l_all).abs() <= 2.0 * slack + 4.0 * tiny,
-                    "the terminal leg is {} m long, min(ℓ/2, 2v_c/γ) = {l_t} m",
-                    len(n)
-                );
-                Ok(())
-            })
+                    // The cubic legs' τ_f is not bounded: route.md N2 (its counterexamples are named
+                    // tests).
+                    // The terminal leg: its entry speed with the factor, and where it starts.
+                    let leg = path.leg(n).unwrap();
+                    let (v, eps, d) = (leg.v_prev.abs(), path.eps(n - 1).unwrap(), leg.d.abs());
+                    let mut cap = planner
+                        .top_speed()
+                        .min(arc_cap(n - 1))
+                        .min(arc_cap(n))
+                        .min(time_cap(n - 1))
+                        .min(time_cap(n));
+                    let here = path.pose(n - 1).unwrap();
+                    if let Some(rp) = route.iter().skip(1).find(|rp| rp.pose == here)
+                        && let Some(asked) = rp.speed
+                    {
+                        cap = cap.min(asked);
+                    }
+                    prop_assert!(
+                        v * (1.0 + terminal_b() * eps / d) <= cap * (1.0 + 8.0 * EPS),
+                        "v_(n−1) = {v}, ε = {eps}, |d| = {d}: {} above the cap {cap}",
+                        v * (1.0 + terminal_b() * eps / d)
+                    );
+                    // The last piece: the terminal leg and the leg before it (and a braking leg
+                    // cut from that one, route.md §11).
+                    let last_piece =
+                        len(n - 1) + len(n) + if braked(n - 2) { len(n - 2) } else { 0.0 };
+                    let v_c = planner.top_speed().min(arc_cap(n));
+                    let l_t = (0.5 * last_piece).min(2.0 * v_c / planner.gains().gamma());
+                    // A piece cut from a merged one keeps the least cap of the merged piece (route.md
+                    // §11), which its own curve need not show: ω_max·r_min or none.
+                    let v_all = planner.top_speed().min(
+                        planner
+                            .omega_max()
+                            .map_or(f64::INFINITY, |w| w * planner.r_min()),
+                    );
+                    let l_all = (0.5 * last_piece).min(2.0 * v_all / planner.gains().gamma());
+                    let merged = planned.merged_legs().contains(&n)
+                        || planned.merged_legs().contains(&(n - 1));
+                    prop_assert!(
+                        (len(n) - l_t).abs() <= 2.0 * slack + 4.0 * tiny
+                            || merged && (len(n) - l_all).abs() <= 2.0 * slack + 4.0 * tiny,
+                        "the terminal leg is {} m long, min(ℓ/2, 2v_c/γ) = {l_t} m",
+                        len(n)
+                    );
+                    Ok(())
+                },
+            )
             .unwrap();
     }
 }
 
-/// Checks proofs/route.md §7: the drawn case (kept in tests/route.proptest-regressions) where the
+/// Checks proofs/route.md §7 (Not claimed N2): the drawn case (kept in
+/// tests/route.proptest-regressions) where the
 /// leg before the last piece outlasts 4|d|/own: a Dubins route with T_min = 0.653 s whose 1.134 m
 /// line (own = v_cruise = 0.935 m/s) starts at 0.0635 m/s after a 0.041 m arc, and ends at
 /// 0.298 m/s = ℓ/T_min of the half of the last piece (0.389 m) that the terminal leg's cut leaves:
@@ -1677,4 +1650,33 @@ fn the_leg_into_the_goal_can_exceed_the_mismatch_round_off_bound() {
     let tol = (ROUTE_ROUNDING * scale(&planned) * 8.0 + 8.0 * tiny) / length + 16.0 * EPS;
     let mismatch = path.heading_mismatch(n - 1).unwrap().abs();
     assert!(mismatch > tol, "{mismatch} within {tol}");
+}
+
+/// Checks proofs/route.md §7 (Not claimed N2): a fresh draw where a cubic leg outlasts 4|d|/own
+/// away from the last piece: a Reeds–Shepp route of two poses whose leg 4 of 8 leaves a cusp at
+/// rest and ends at 0.317 m/s, below own/2 = 0.386 m/s, so that τ_f = 4.42 s against
+/// 4|d|/own = 3.63 s (the proof's premise, that after the cuts every piece has a cap of at least
+/// own/2 at one end, fails here).
+#[test]
+fn a_leg_from_a_cusp_can_outlast_4_l_over_own() {
+    let gains = Gains::new(0.5, 0.5).unwrap();
+    let planner = Planner::new(0.4462500681815691, 0.7726532840947404, gains).unwrap();
+    let route = [
+        Pose::new(1.2377149464188721, -3.2154098444488133, 1.2289632316336756),
+        Pose::new(0.6273946044512795, -3.1044932597510684, -0.7286095410568667),
+    ];
+    let planned = planner.reeds_shepp(&route).unwrap();
+    let path = planned.path().unwrap();
+    assert_eq!(path.len(), 8);
+    let leg = path.leg(4).unwrap();
+    let Profile::Cubic { tau_f } = leg.profile else {
+        panic!("a cubic leg: {leg:?}")
+    };
+    assert_eq!(path.waypoints()[2].v, 0.0, "leg 4 leaves a cusp at rest");
+    let own = planner.top_speed();
+    assert!(
+        tau_f > LEG_TIME_FACTOR * leg.d.abs() / own,
+        "{tau_f} within {}: {leg:?}",
+        LEG_TIME_FACTOR * leg.d.abs() / own
+    );
 }
