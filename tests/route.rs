@@ -91,6 +91,18 @@ fn plan(kind: Kind, planner: &Planner, route: &[RoutePose]) -> Result<Route, Rou
     }
 }
 
+/// A Dubins route whose goal lies within [`LOOP_BACK`] of q_0 but not at it, so that the curve
+/// loops round to it: there the planned curve ends only within its own computation of q_m, and
+/// the round-off bounds of route.md §1 and §2 are not claimed (route.md N1).
+fn dubins_loop_back(kind: Kind, route: &[RoutePose]) -> bool {
+    let (q0, qm) = (route[0].pose, route[route.len() - 1].pose);
+    let d = (qm.x - q0.x).hypot(qm.y - q0.y);
+    kind == Kind::Dubins && d > 0.0 && d <= LOOP_BACK
+}
+
+/// See [`dubins_loop_back`] [m]: both drawn cases of route.md N1 end 1.0e-6 and 1.5e-6 m from q_0.
+const LOOP_BACK: f64 = 1e-4;
+
 /// The coordinate scale C [m]: the largest coordinate magnitude of the route's curve, ≥ 1.
 fn scale(route: &Route) -> f64 {
     let r = route.segments().first().map_or(0.0, |s| s.radius);
@@ -216,7 +228,7 @@ fn any_route() -> impl Strategy<Value = Vec<RoutePose>> {
 /// its arc legs turn by at most Δ_max (merged legs by at most (Δ_max + π)/2), the accuracies keep
 /// the neighbourhoods at least half-way from the next y axis, and the heading mismatch is zero up
 /// to the round-off of the frames, but at the start of a merged leg, where it is at most
-/// [`MERGED_MISMATCH`]·ℓ_res/r_min more (◇ §11), and on the leg into the goal (not claimed, N1).
+/// [`MERGED_MISMATCH`]·ℓ_res/r_min more (◇ §11), except on a Dubins loop back (not claimed, N1).
 #[test]
 fn every_planned_route_passes_path_new() {
     let worst_mismatch = Cell::new(0.0_f64);
@@ -231,6 +243,7 @@ fn every_planned_route_passes_path_new() {
                 let path = planned
                     .path()
                     .map_err(|e| TestCaseError::fail(format!("{kind:?}: {e}")))?;
+                let loop_back = dubins_loop_back(kind, &route);
                 let c = scale(&planned);
                 let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
                 let stations = planned.stations();
@@ -269,11 +282,9 @@ fn every_planned_route_passes_path_new() {
                         let unit = planner.resolution_length() / planner.r_min();
                         max_in(&worst_merged, mismatch / unit);
                         tol += MERGED_MISMATCH * unit;
-                    } else if i + 1 == path.len() {
-                        // The leg into the goal, which is q_m exactly while the planned curve
-                        // ends within its own accuracy of it: the round-off bound is withdrawn
-                        // there (route.md N1).
-                        continue;
+                    }
+                    if loop_back {
+                        continue; // not claimed there (route.md N1)
                     }
                     max_in(&worst_mismatch, mismatch / tol);
                     prop_assert!(
@@ -304,6 +315,9 @@ fn dubins_waypoints_lie_on_the_planner_curve() {
     runner(common::cases(ROUTE_CASES))
         .run(&(planner(), any_route()), |(planner, route)| {
             let planned = planner.dubins(&route).unwrap();
+            if dubins_loop_back(Kind::Dubins, &route) {
+                return Ok(()); // not claimed there (route.md N1)
+            }
             let r = planner.r_min();
             let mut offsets = Vec::new();
             let mut total = 0.0;
@@ -369,6 +383,9 @@ fn waypoints_lie_on_the_integrated_curve() {
         runner(common::cases(ROUTE_CASES))
             .run(&(planner(), any_route()), |(planner, route)| {
                 let planned = plan(kind, &planner, &route).unwrap();
+                if dubins_loop_back(kind, &route) {
+                    return Ok(()); // not claimed there (route.md N1)
+                }
                 let r = planner.r_min();
                 let c = scale(&planned);
                 let n_seg = planned.segments().len() as f64;
@@ -1625,7 +1642,7 @@ fn a_route_within_the_resolution_of_its_start_does_not_move() {
 }
 
 /// Checks proofs/route.md §1 (Not claimed N1): the measured round-off bound of the heading mismatch
-/// fails on the leg into the goal. A fresh draw: the Dubins route from q_0 = (0, 0, 2.0896518257910905)
+/// fails on the leg into the goal of a Dubins loop back. A fresh draw: the Dubins route from q_0 = (0, 0, 2.0896518257910905)
 /// to q_1 1.5e-6 m away, turned by 1.5e-6 rad, loops round; p_n is q_1 exactly while the planned
 /// curve ends about 1.5e-8 m from it, so at p_6, whose outgoing 0.78 m leg ends at p_n, the
 /// mismatch is 1.94e-8 rad against the bound's 1.02e-8 rad (every other waypoint: at most 1.2e-15).
@@ -1679,4 +1696,35 @@ fn a_leg_from_a_cusp_can_outlast_4_l_over_own() {
         "{tau_f} within {}: {leg:?}",
         LEG_TIME_FACTOR * leg.d.abs() / own
     );
+}
+
+/// Checks proofs/route.md §2 (Not claimed N1): on a Dubins loop back to a pose 1.05e-6 m from
+/// q_0 (a fresh draw), the route's segments integrated from q_0 end 7.8e-9 m from q_m = p_n,
+/// beyond the round-off tolerance of §2 (4.0e-9 m).
+#[test]
+fn a_dubins_loop_back_ends_beyond_the_round_off_of_its_goal() {
+    let gains = Gains::new(0.5, 0.5).unwrap();
+    let planner = Planner::new(1.0, 0.2, gains).unwrap();
+    let route = [
+        RoutePose {
+            pose: Pose::new(0.0, 0.0, -2.0308189018266645),
+            speed: None,
+        },
+        RoutePose {
+            pose: Pose::new(
+                4.754656233984108e-7,
+                9.419945440942166e-7,
+                -2.030817846638871,
+            ),
+            speed: None,
+        },
+    ];
+    assert!(dubins_loop_back(Kind::Dubins, &route));
+    let planned = planner.dubins(&route).unwrap();
+    let c = scale(&planned);
+    let n_seg = planned.segments().len() as f64;
+    let tol = ROUTE_ROUNDING * c * (n_seg + 4.0) + 4.0 * MIN_SEGMENT_PER_RADIUS * planner.r_min();
+    let end = curve_at(&planned, route[0].pose, planned.length());
+    let gap = position_gap(&end, &route[1].pose);
+    assert!(gap > tol, "{gap} within {tol}");
 }
