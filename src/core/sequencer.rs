@@ -875,8 +875,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
                     self.window = Some(Window::open(t, q_e.theta_e));
                     step.phase = Phase::Align;
                 } else {
-                    step.phase = Phase::Align;
-                    step.command.omega = -self.heading_gain(q_e.theta_e) * q_e.theta_e;
+                    step = self.align_turn(&q_e, &z);
                 }
             }
             step.switch = switch;
@@ -888,13 +887,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             if self.final_approach(&q_e, rho) {
                 // Along p_n's axis, towards its y axis, heading onto θ_n: no use of the direction
                 // of the measured error, which is noise this close (proofs/noise.md §5).
-                step.command = self.speed_capped(
-                    Command {
-                        v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
-                        omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
-                    },
-                    self.speed_cap,
-                );
+                step.command = self.approach_command(&q_e);
             } else if rho < near {
                 // Off the axis within NEAR_RADII·r: the terminal law scaled by ρ/(NEAR_RADII·r),
                 // so that the noise of the measured direction, of order 1/ρ, enters ω no more than
@@ -1117,10 +1110,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             self.aligning = false;
             return None;
         }
-        let mut step = self.align(q_e, z);
-        step.phase = Phase::Align;
-        step.command.omega = -self.heading_gain(q_e.theta_e) * q_e.theta_e;
-        Some(step)
+        Some(self.align_turn(q_e, z))
     }
 
     /// Whether the arrival window is open: the cart held still while arrival is decided on the
@@ -1137,6 +1127,28 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         self.decided
             .filter(|_| self.arrived)
             .map(|e| from_error_frame(&e, &self.path.goal()))
+    }
+
+    /// The alignment turn at p_n whatever the heading: [`Self::align`]'s step in `Align` with
+    /// ω = −k θ_e, where arrival is not decided at this sample (a failed window's heading, the
+    /// hold after it, continuous use).
+    fn align_turn(&self, q_e: &ErrorPose<T>, z: &CircleMap<T>) -> Step<T> {
+        let mut step = self.align(q_e, z);
+        step.phase = Phase::Align;
+        step.command.omega = -self.heading_gain(q_e.theta_e) * q_e.theta_e;
+        step
+    }
+
+    /// The final approach's command (proofs/noise.md §5, proofs/simulator.md §2): along p_n's
+    /// axis towards its y axis, v = −γ x_e, heading onto θ_n, ω = −k θ_e, held to the speed scale.
+    fn approach_command(&self, q_e: &ErrorPose<T>) -> Command<T> {
+        self.speed_capped(
+            Command {
+                v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
+                omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
+            },
+            self.speed_cap,
+        )
     }
 
     /// Arrival at p_n: stop, turn onto θ_n with ω = −k θ_e, and report `Arrived` once
@@ -1286,22 +1298,13 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             return step;
         }
         if self.aligning {
-            let mut step = self.align(&q_e, &z);
-            step.phase = Phase::Align;
-            step.command.omega = -self.heading_gain(q_e.theta_e) * q_e.theta_e;
-            return step;
+            return self.align_turn(&q_e, &z);
         }
         let mut step = self.evaluate_in(phase_time, t, &z);
         if self.near && self.approach_guard(&q_e).is_some() {
             // The final approach, entered at a located event (proofs/simulator.md §2): along
             // p_n's axis towards its y axis, heading onto θ_n, as in sampled use (noise.md §5).
-            step.command = self.speed_capped(
-                Command {
-                    v: -(self.path.gains.gamma() * q_e.x_e).saturate(),
-                    omega: -(self.heading_gain(q_e.theta_e) * q_e.theta_e).saturate(),
-                },
-                self.speed_cap,
-            );
+            step.command = self.approach_command(&q_e);
         }
         step
     }

@@ -158,27 +158,31 @@ pub fn route_poses() -> impl Strategy<Value = Vec<Pose<f64>>> {
 
 /// A route with an optional speed at each interior pose (a stop, 0, one time in six of those).
 pub fn route() -> impl Strategy<Value = Vec<RoutePose>> {
-    route_poses().prop_flat_map(|poses| {
-        let m = poses.len() - 1;
-        let speeds = prop::collection::vec(
-            prop_oneof![
-                4 => Just(None),
-                1 => Just(Some(0.0)),
-                1 => ROUTE_SPEED.prop_map(Some),
-            ],
-            m + 1,
-        );
-        speeds.prop_map(move |speeds| {
-            poses
-                .iter()
-                .zip(speeds)
-                .enumerate()
-                .map(|(j, (&pose, speed))| RoutePose {
-                    pose,
-                    speed: if j == 0 || j == m { None } else { speed },
-                })
-                .collect()
-        })
+    route_poses().prop_flat_map(with_speeds)
+}
+
+/// `poses` with an optional speed at each interior pose: none (4 in 6), a stop (1 in 6), or one
+/// of [`ROUTE_SPEED`] (1 in 6).
+fn with_speeds(poses: Vec<Pose<f64>>) -> impl Strategy<Value = Vec<RoutePose>> {
+    let m = poses.len() - 1;
+    let speeds = prop::collection::vec(
+        prop_oneof![
+            4 => Just(None),
+            1 => Just(Some(0.0)),
+            1 => ROUTE_SPEED.prop_map(Some),
+        ],
+        m + 1,
+    );
+    speeds.prop_map(move |speeds| {
+        poses
+            .iter()
+            .zip(speeds)
+            .enumerate()
+            .map(|(j, (&pose, speed))| RoutePose {
+                pose,
+                speed: if j == 0 || j == m { None } else { speed },
+            })
+            .collect()
     })
 }
 
@@ -291,26 +295,5 @@ pub fn near_route() -> impl Strategy<Value = Vec<RoutePose>> {
         .prop_filter("the route leaves its start", |poses| {
             leaves_its_start(poses)
         })
-        .prop_flat_map(|poses| {
-            let m = poses.len() - 1;
-            let speeds = prop::collection::vec(
-                prop_oneof![
-                    4 => Just(None),
-                    1 => Just(Some(0.0)),
-                    1 => ROUTE_SPEED.prop_map(Some),
-                ],
-                m + 1,
-            );
-            speeds.prop_map(move |speeds| {
-                poses
-                    .iter()
-                    .zip(speeds)
-                    .enumerate()
-                    .map(|(j, (&pose, speed))| RoutePose {
-                        pose,
-                        speed: if j == 0 || j == m { None } else { speed },
-                    })
-                    .collect::<Vec<_>>()
-            })
-        })
+        .prop_flat_map(with_speeds)
 }
