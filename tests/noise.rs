@@ -986,3 +986,68 @@ fn window_waits_for_the_cart_to_stop_under_acceleration_limits() {
         }
     }
 }
+
+/// Checks proofs/noise.md §2: the arrival window as a user's own loop calls it, far from the
+/// origin and long after arrival. The corridor's terminal leg moved by (512345.6, 4212345.7),
+/// `Config::for_noise` at σ = 1 mm / 1 mrad, stepped at 100 Hz and 1 kHz for 40 s (over 30 s
+/// after arrival) with the measured pose the true one plus seeded Gaussian noise and the command
+/// held for h: over [`USER_LOOP_SEEDS`] seeds per rate every run arrives, then commands exactly
+/// zero at every later sample whatever it measures, and ends within twice the tolerances.
+#[test]
+fn windowed_arrival_holds_in_a_users_loop_far_from_the_origin() {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    let (dx, dy) = (512345.6, 4212345.7);
+    let (waypoints, goal, gains, start) = terminal_leg();
+    let moved = |p: Pose<f64>| Pose::new(p.x + dx, p.y + dy, p.theta);
+    let waypoints: Vec<Waypoint<f64>> = waypoints
+        .iter()
+        .map(|w| Waypoint {
+            pose: moved(w.pose),
+            ..*w
+        })
+        .collect();
+    let (goal, start) = (moved(goal), moved(start));
+    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let noise = Normal::new(0.0, WINDOW_SIGMA).expect("σ > 0");
+    for rate in [100.0, 1e3] {
+        let h = 1.0 / rate;
+        let config = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
+        for seed in 0..USER_LOOP_SEEDS {
+            let mut seq = Sequencer::new(path, config).expect("valid");
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let mut q = start;
+            let mut arrived_at = None;
+            for i in 0..=(40.0 * rate) as usize {
+                let t = i as f64 * h;
+                let measured = Pose::new(
+                    q.x + noise.sample(&mut rng),
+                    q.y + noise.sample(&mut rng),
+                    sordalen::wrap_angle(q.theta + noise.sample(&mut rng)),
+                );
+                let step = seq.step(t, &measured);
+                if arrived_at.is_some() {
+                    assert_eq!(
+                        (step.command.v, step.command.omega),
+                        (0.0, 0.0),
+                        "{rate} Hz, seed {seed}, t = {t}"
+                    );
+                } else if seq.arrived() {
+                    arrived_at = Some(t);
+                }
+                q = q.advance(step.command, h);
+            }
+            let t_arr = arrived_at.unwrap_or_else(|| panic!("{rate} Hz, seed {seed}: no arrival"));
+            assert!(t_arr < 10.0, "{rate} Hz, seed {seed}: arrived at {t_arr} s");
+            let e = error_frame(&q, &goal);
+            assert!(
+                e.x_e.hypot(e.y_e) <= 2.0 * config.arrival_distance
+                    && e.theta_e.abs() <= 2.0 * config.arrival_heading,
+                "{rate} Hz, seed {seed}: true error {e:?}"
+            );
+        }
+    }
+}
+
+/// Seeds per rate of [`windowed_arrival_holds_in_a_users_loop_far_from_the_origin`].
+const USER_LOOP_SEEDS: u64 = 40;
