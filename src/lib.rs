@@ -85,51 +85,30 @@ compile_error!(
     "sordalen needs the `std` feature or the `libm` feature for its floating-point functions"
 );
 
-// The source tree shows the layers: `core/` is the paper (Sections II and III, with the default
-// rules that the sequencer adds to it), `ext/` what extends it for a robot, `tools/` what sits on
-// top. The module paths stay flat (`sordalen::law`, `sordalen::limits`, `sordalen::sim`).
+// The module tree is the file tree, and it shows the layers (checked by tests/layers.rs):
+// `control` is the paper's law and sequencer with the rules and limits they run under (no_std,
+// allocation-free); `ext` extends it for a robot (route planning, nalgebra's types); `tools` sits
+// on top with std (the simulator, scenario files, figures, Monte Carlo sweeps). No module imports
+// from a layer above its own. The re-exports below keep the paths a user writes short
+// (`sordalen::law`, `sordalen::limits`, `sordalen::sim`).
 
-// The paper's core: eqs. (1)–(27), no_std, allocation-free.
-#[path = "core/circle.rs"]
-pub mod circle;
-#[path = "core/frame.rs"]
-pub mod frame;
-#[path = "core/law.rs"]
-pub mod law;
-#[path = "core/literal.rs"]
-pub mod literal;
-#[path = "core/path.rs"]
-pub mod path;
-#[path = "core/pose.rs"]
-pub mod pose;
-#[path = "core/real.rs"]
-pub mod real;
-#[path = "core/sequencer.rs"]
-pub mod sequencer;
+pub mod control;
+pub mod ext;
+pub mod tools;
 
-// What extends it: actuator limits (no_std), route planning and nalgebra's types.
+pub use control::{circle, frame, law, limits, literal, path, pose, real, sequencer};
 #[cfg(feature = "nalgebra")]
-#[path = "ext/interop.rs"]
-pub mod interop;
-#[path = "ext/limits.rs"]
-pub mod limits;
+pub use ext::interop;
 #[cfg(feature = "route")]
-#[path = "ext/route/mod.rs"]
-pub mod route;
-
-// The tools on top, with std: the simulator, scenario files, figures and Monte Carlo sweeps.
+pub use ext::route;
 #[cfg(feature = "plot")]
-#[path = "tools/plot.rs"]
-pub mod plot;
+pub use tools::plot;
 #[cfg(feature = "robustness")]
-#[path = "tools/robustness/mod.rs"]
-pub mod robustness;
+pub use tools::robustness;
 #[cfg(feature = "scenario")]
-#[path = "tools/scenario.rs"]
-pub mod scenario;
+pub use tools::scenario;
 #[cfg(feature = "sim")]
-#[path = "tools/sim.rs"]
-pub mod sim;
+pub use tools::sim;
 
 // The proofs of `proofs/`, in the API docs.
 #[cfg(doc)]
@@ -138,7 +117,7 @@ pub mod proofs;
 pub use circle::CircleMap;
 pub use frame::{ErrorPose, error_frame};
 pub use law::{ArrivalError, Gains, GainsError, PointLaw};
-pub use limits::Limits;
+pub use limits::{Limited, Limits, LimitsError};
 #[cfg(feature = "alloc")]
 pub use path::OwnedPath;
 pub use path::{Path, PathBase, PathError, Waypoint};
@@ -146,7 +125,7 @@ pub use pose::{Command, Pose, wrap_angle};
 pub use real::Real;
 #[cfg(feature = "alloc")]
 pub use sequencer::OwnedSequencer;
-pub use sequencer::{Phase, Sequencer, SequencerBase, Step};
+pub use sequencer::{Config, ConfigError, Phase, Sequencer, SequencerBase, Step};
 
 /// The README's examples, compiled and run as doctests.
 #[cfg(doctest)]

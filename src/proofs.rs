@@ -35,6 +35,9 @@ pub mod interop {}
 #[doc = "\n## The items of this proof\n\n- [`pose::wrap_angle`](crate::pose::wrap_angle)\n- [`Pose::advance`](crate::pose::Pose::advance)\n- [`frame::error_frame`](crate::frame::error_frame)\n- [`frame::from_error_frame`](crate::frame::from_error_frame)\n- [`ErrorPose::rate`](crate::frame::ErrorPose::rate)\n"]
 pub mod kinematics {}
 
+#[doc = include_str!("../proofs/layers.md")]
+pub mod layers {}
+
 #[doc = include_str!("../proofs/limits.md")]
 #[doc = "\n## The items of this proof\n\n- [`Limits::scale`](crate::limits::Limits::scale)\n- [`Limits::limit_velocity`](crate::limits::Limits::limit_velocity)\n- [`PointLaw::with_limits`](crate::law::PointLaw::with_limits)\n- [`Sequencer::with_limits`](crate::sequencer::Sequencer::with_limits)\n- [`Sequencer::clock`](crate::sequencer::Sequencer::clock)\n- [`sim`](crate::sim)\n- [`Limits::apply`](crate::limits::Limits::apply)\n- [`Limits::heading_gain`](crate::limits::Limits::heading_gain)\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n"]
 pub mod limits {}
@@ -43,7 +46,7 @@ pub mod limits {}
 pub mod mutation {}
 
 #[doc = include_str!("../proofs/noise.md")]
-#[doc = "\n## The items of this proof\n\n- [`Scenario::from_toml`](crate::scenario::Scenario::from_toml)\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n- [`Phase::Align`](crate::sequencer::Phase::Align)\n- [`sim::run_path`](crate::sim::run_path)\n- [`Noise`](crate::sim::Noise)\n- [`Sequencer::arrived`](crate::sequencer::Sequencer::arrived)\n- [`Sequencer::reengage`](crate::sequencer::Sequencer::reengage)\n- [`sequencer::NEAR_RADII`](crate::sequencer::NEAR_RADII)\n- [`PointLaw::command`](crate::law::PointLaw::command)\n- [`Config::arrival_window`](crate::sequencer::Config::arrival_window)\n- [`Config::for_noise`](crate::sequencer::Config::for_noise)\n- [`Sequencer::arrival_mean`](crate::sequencer::Sequencer::arrival_mean)\n"]
+#[doc = "\n## The items of this proof\n\n- [`Scenario::from_toml`](crate::scenario::Scenario::from_toml)\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n- [`Phase::Align`](crate::sequencer::Phase::Align)\n- [`sim::run_path`](crate::sim::run_path)\n- [`Noise`](crate::sim::Noise)\n- [`Sequencer::arrived`](crate::sequencer::Sequencer::arrived)\n- [`Sequencer::reengage`](crate::sequencer::Sequencer::reengage)\n- [`law::NEAR_RADII`](crate::law::NEAR_RADII)\n- [`PointLaw::command`](crate::law::PointLaw::command)\n- [`Config::arrival_window`](crate::sequencer::Config::arrival_window)\n- [`Config::for_noise`](crate::sequencer::Config::for_noise)\n- [`Sequencer::arrival_mean`](crate::sequencer::Sequencer::arrival_mean)\n"]
 pub mod noise {}
 
 #[doc = include_str!("../proofs/path-following.md")]

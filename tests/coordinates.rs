@@ -161,13 +161,13 @@ fn point_law_stops_and_aligns_inside_its_tolerances() {
             } else {
                 prop_assert_eq!(u.omega, -gains.k() * e.theta_e);
             }
-        } else if e.x_e.hypot(e.y_e) > sordalen::sequencer::NEAR_RADII * d {
+        } else if e.x_e.hypot(e.y_e) > sordalen::law::NEAR_RADII * d {
             prop_assert_eq!(u, law.raw_command(&q));
         } else if e.y_e.abs() <= d || (e.y_e.abs() <= 2.0 * d && e.x_e.abs() > d) {
             prop_assert_eq!(u.v, -(gains.gamma() * e.x_e));
             prop_assert_eq!(u.omega, -(gains.k() * e.theta_e));
         } else {
-            let s = e.x_e.hypot(e.y_e) / (sordalen::sequencer::NEAR_RADII * d);
+            let s = e.x_e.hypot(e.y_e) / (sordalen::law::NEAR_RADII * d);
             let raw = law.raw_command(&q);
             // The scale's norm and quotient and the product are each rounded once.
             let close = |a: f64, b: f64| (a - b).abs() <= SCALED_RAW_ULPS * f64::EPSILON * b.abs();
@@ -227,14 +227,14 @@ fn stop_and_align_holds_the_position_and_never_spins() {
         let outside = Pose::new(q_r.x + rho * dir2.cos(), q_r.y + rho * dir2.sin(), th2);
         let e = error_frame(&outside, &q_r);
         let rho_e = e.x_e.hypot(e.y_e);
-        if rho_e > r && rho_e <= sordalen::sequencer::NEAR_RADII * r {
+        if rho_e > r && rho_e <= sordalen::law::NEAR_RADII * r {
             let v = law.command(&outside).v;
             if e.y_e.abs() <= r || (e.y_e.abs() <= 2.0 * r && e.x_e.abs() > r) {
                 prop_assert_eq!(v, -(gains.gamma() * e.x_e));
                 prop_assert!(v.abs() <= gains.gamma() * rho_e);
             } else {
                 let bound = gains.gamma() * b1_max() * FRAC_PI_2 * rho_e * rho_e
-                    / (sordalen::sequencer::NEAR_RADII * r);
+                    / (sordalen::law::NEAR_RADII * r);
                 prop_assert!(v.abs() <= bound * (1.0 + ENTRY_ROUNDING), "|v| = {v:e} above {bound:e}");
             }
         }

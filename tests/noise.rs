@@ -286,7 +286,7 @@ const NOISE_BOUND_SIGMAS: f64 = 6.0;
 /// (2k + 2γ)·n̄_p/(`NEAR_RADII`·r) + (k + 2γ)·n̄_θ with n̄ = 6σ and r the arrival distance.
 fn omega_noise_bound(gains: &sordalen::Gains<f64>, r: f64, sigma_p: f64, sigma_th: f64) -> f64 {
     let (k, g) = (gains.k(), gains.gamma());
-    (2.0 * k + 2.0 * g) * NOISE_BOUND_SIGMAS * sigma_p / (sordalen::sequencer::NEAR_RADII * r)
+    (2.0 * k + 2.0 * g) * NOISE_BOUND_SIGMAS * sigma_p / (sordalen::law::NEAR_RADII * r)
         + (k + 2.0 * g) * NOISE_BOUND_SIGMAS * sigma_th
 }
 
@@ -601,7 +601,7 @@ fn the_terminal_law_is_scaled_within_the_near_radius_off_the_axis() {
     seq.step(0.0, &Pose::new(0.0, 0.0, 0.0));
     seq.advance_index(0.0, &Pose::new(0.0, 0.0, 0.0));
     assert_eq!(seq.index(), 2);
-    let near = sordalen::sequencer::NEAR_RADII * r;
+    let near = sordalen::law::NEAR_RADII * r;
     // (ρ, bearing from p_n, heading): within 8r off the axis (|y_e| ≥ 0.34ρ > r/2), and beyond 8r.
     for (rho, bearing, heading, scaled) in [
         (0.04, 2.8, 0.2, true),

@@ -10,7 +10,7 @@
 mod common;
 
 use proptest::prelude::*;
-use sordalen::sequencer::NEAR_RADII;
+use sordalen::law::NEAR_RADII;
 use sordalen::{Command, Gains, Limits, PointLaw, Pose, Real, error_frame};
 
 /// The command of `law` at `q` by the documented rule: eqs. (14)–(15) beyond NEAR_RADII·r, the

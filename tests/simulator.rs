@@ -2157,7 +2157,7 @@ fn stop_report(scenario: &sordalen::scenario::Scenario, run: &Outcome) -> StopRe
         .find(|s| matches!(s.phase, Phase::Align | Phase::Arrived))
         .map(|s| (s.t, error_frame(&s.pose, &goal).theta_e.abs()));
     let r = scenario.config().arrival_distance;
-    let near = sordalen::sequencer::NEAR_RADII * r * (1.0 + 1e-9);
+    let near = sordalen::law::NEAR_RADII * r * (1.0 + 1e-9);
     let entry = run.samples.iter().find(|s| {
         let e = error_frame(&s.pose, &goal);
         s.index == w.len() + 1 && e.x_e.hypot(e.y_e) <= near && e.y_e.abs() <= 0.5 * r

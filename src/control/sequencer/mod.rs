@@ -8,7 +8,7 @@
 use crate::circle::{self, CircleMap};
 use crate::frame::from_error_frame;
 use crate::frame::{ErrorPose, Frame};
-use crate::law::{Gains, arrival_floor, feedback_command};
+use crate::law::{Gains, NEAR_RADII, arrival_floor, feedback_command};
 use crate::limits::Limits;
 use crate::path::{Leg, PathBase, Profile, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
@@ -387,11 +387,6 @@ fn b1_bound<T: Real>() -> T {
 pub fn stop_gain<T: Real>(gamma: T) -> T {
     (b1_bound::<T>() + T::lit(2.0)) * gamma
 }
-
-/// The final approach of the default rules in sampled use (proofs/noise.md §5) starts within
-/// this many arrival distances r of p_n, with |y_e| ≤ r/2, and ends if |y_e| exceeds 2r, or r at
-/// p_n's y axis (|x_e| ≤ r); elsewhere within it the terminal law is scaled by ρ/(NEAR_RADII·r).
-pub const NEAR_RADII: f64 = 8.0;
 
 /// The arrival window (proofs/noise.md §2): opened at time `start` by a sample within both
 /// tolerances, it sums the measured errors about p_n of the samples after it, at which the cart

@@ -107,6 +107,13 @@ pub fn arrival_floor<T: Real>(reference: &Pose<T>) -> T {
     T::lit(1024.0) * T::epsilon() * reference.x.abs().max(reference.y.abs())
 }
 
+/// The near field of an arrival, in arrival distances r of the reference: within NEAR_RADII·r the
+/// point law's final approach (proofs/noise.md §7) and the sequencer's (proofs/noise.md §5) take
+/// over from eqs. (14)–(15). The sequencer's approach starts within it with |y_e| ≤ r/2 and ends
+/// if |y_e| exceeds 2r, or r at p_n's y axis (|x_e| ≤ r); elsewhere within it both laws scale
+/// eqs. (14)–(15) by ρ/(NEAR_RADII·r).
+pub const NEAR_RADII: f64 = 8.0;
+
 /// The smallest s with fl(√s) > NEAR_RADII·`r`: for ρ² = s in the plain range of
 /// [`Real::norm`], ρ > NEAR_RADII·r exactly when ρ² ≥ s, because the rounded square root is
 /// monotone. +∞, which turns the far-field form off, where the gains are above
@@ -114,7 +121,7 @@ pub fn arrival_floor<T: Real>(reference: &Pose<T>) -> T {
 /// a normal number.
 fn far_rho2<T: Real>(gains: &Gains<T>, r: T) -> T {
     let off = T::infinity();
-    let near = T::lit(crate::sequencer::NEAR_RADII) * r;
+    let near = T::lit(NEAR_RADII) * r;
     if gains.gamma >= T::NORM_BIG || gains.k >= T::NORM_BIG {
         return off;
     }
@@ -156,7 +163,7 @@ pub enum ArrivalError {
 /// q_r (proofs/point-arrival.md).
 ///
 /// [`PointLaw::command`] is eqs. (14)–(15) until the cart is close to q_r: near q_r's axis within
-/// [`crate::sequencer::NEAR_RADII`] arrival distances it drives along the axis (v = −γ·x_e,
+/// [`NEAR_RADII`] arrival distances it drives along the axis (v = −γ·x_e,
 /// ω = −k·θ_e, proofs/noise.md §7); within the arrival distance it stops translating (v = 0) and
 /// turns onto θ_r with ω = −k·θ_e, and once the heading is within the arrival heading it commands
 /// exactly zero. [`PointLaw::raw_command`] is
@@ -293,7 +300,7 @@ impl<T: Real> PointLaw<T> {
         circle::eval(&self.frame.error(q))
     }
 
-    /// The command at the pose `q`: eqs. (14)–(15) beyond [`crate::sequencer::NEAR_RADII`]
+    /// The command at the pose `q`: eqs. (14)–(15) beyond [`NEAR_RADII`]
     /// arrival distances r of q_r; within that, near q_r's axis (|y_e| ≤ r, or ≤ 2r while
     /// |x_e| > r) the final approach v = −γ·x_e, ω = −k·θ_e, which does not use the direction of
     /// the position error, and off it eqs. (14)–(15) scaled by ρ/(NEAR_RADII·r)
@@ -349,7 +356,7 @@ impl<T: Real> PointLaw<T> {
         let r = self.arrival_distance;
         let rho = T::norm(q_e.x_e, q_e.y_e);
         if rho > r {
-            let near = T::lit(crate::sequencer::NEAR_RADII) * r;
+            let near = T::lit(NEAR_RADII) * r;
             if rho > near {
                 let z = circle::eval(&q_e);
                 return point_command(&self.shaped(z.alpha), &z);
@@ -391,7 +398,7 @@ impl<T: Real> PointLaw<T> {
         }
     }
 
-    /// Whether `q_e`, within [`crate::sequencer::NEAR_RADII`]·r of q_r, is on the stateless final
+    /// Whether `q_e`, within [`NEAR_RADII`]·r of q_r, is on the stateless final
     /// approach (proofs/noise.md §7): |y_e| ≤ r, or |y_e| ≤ 2r while |x_e| > r. Without hysteresis
     /// it takes the sequencer's exit rule as its region: off the axis by more than r at q_r's y
     /// axis the approach, which holds y_e, cannot reach r.
@@ -428,7 +435,7 @@ impl<T: Real> PointLaw<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sequencer::NEAR_RADII;
+    use NEAR_RADII;
 
     /// The short form is an optimisation whose results are the full rule's (tests/point_step.rs);
     /// these check that it is taken where proofs/performance.md §4 says, which no result shows.

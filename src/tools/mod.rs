@@ -1,0 +1,15 @@
+//! The tools on top, with `std`: the simulator (`sim`), scenario files (`scenario`), figures
+//! (`plot`) and Monte Carlo sweeps (`robustness`), each behind the feature of its name, which the
+//! command-line tool `sordalen` (package `sordalen-cli`) uses.
+//!
+//! They import from [`crate::control`] and [`crate::ext`]; nothing below imports from them
+//! (tests/layers.rs).
+
+#[cfg(feature = "plot")]
+pub mod plot;
+#[cfg(feature = "robustness")]
+pub mod robustness;
+#[cfg(feature = "scenario")]
+pub mod scenario;
+#[cfg(feature = "sim")]
+pub mod sim;
