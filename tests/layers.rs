@@ -237,8 +237,14 @@ fn unit(full: &[String]) -> Option<(usize, String)> {
     Some((layer, full.get(1).cloned().unwrap_or_default()))
 }
 
+/// An import: the layer, the module below the layer, and the path as written.
+type Import = (usize, String, String);
+
+/// A module one level below a layer: (layer, module).
+type Unit = (usize, String);
+
 /// The imports of each file, resolved to (layer, module below the layer).
-fn imports(sources: &[Source]) -> Vec<(&Source, Vec<(usize, String, String)>)> {
+fn imports(sources: &[Source]) -> Vec<(&Source, Vec<Import>)> {
     let lib = sources
         .iter()
         .find(|s| s.module.is_empty())
@@ -351,7 +357,7 @@ fn no_module_imports_from_a_layer_above_its_own() {
 #[test]
 fn the_modules_of_a_layer_import_one_another_without_a_cycle() {
     let sources = sources();
-    let mut edges: BTreeMap<(usize, String), BTreeMap<(usize, String), String>> = BTreeMap::new();
+    let mut edges: BTreeMap<Unit, BTreeMap<Unit, String>> = BTreeMap::new();
     for (s, found) in imports(&sources) {
         let Some(own) = unit(&s.module) else { continue };
         for (layer, module, path) in found {
@@ -367,10 +373,10 @@ fn the_modules_of_a_layer_import_one_another_without_a_cycle() {
     }
     // Depth-first search for a back edge.
     fn visit(
-        node: &(usize, String),
-        edges: &BTreeMap<(usize, String), BTreeMap<(usize, String), String>>,
-        stack: &mut Vec<(usize, String)>,
-        done: &mut BTreeSet<(usize, String)>,
+        node: &Unit,
+        edges: &BTreeMap<Unit, BTreeMap<Unit, String>>,
+        stack: &mut Vec<Unit>,
+        done: &mut BTreeSet<Unit>,
     ) -> Option<String> {
         if let Some(at) = stack.iter().position(|n| n == node) {
             let cycle: Vec<String> = stack[at..]
