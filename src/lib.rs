@@ -96,7 +96,7 @@ pub mod control;
 pub mod ext;
 pub mod tools;
 
-pub use control::{circle, frame, law, limits, literal, path, pose, real, sequencer};
+pub use control::{circle, controller, frame, law, limits, literal, path, pose, real, sequencer};
 #[cfg(feature = "nalgebra")]
 pub use ext::interop;
 #[cfg(feature = "route")]
@@ -115,8 +115,9 @@ pub use tools::sim;
 pub mod proofs;
 
 pub use circle::CircleMap;
+pub use controller::{Controller, Hybrid};
 pub use frame::{ErrorPose, error_frame};
-pub use law::{ArrivalError, Gains, GainsError, PointLaw};
+pub use law::{ArrivalError, Gains, GainsError, PointController, PointLaw};
 pub use limits::{Limited, Limits, LimitsError};
 #[cfg(feature = "alloc")]
 pub use path::OwnedPath;

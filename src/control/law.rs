@@ -1,6 +1,8 @@
 //! The gains and the point-stabilisation law of Section II, eqs. (14)–(16).
 
 use crate::circle::{self, CircleMap};
+use crate::controller::{Controller, Event, Hybrid, Phase, Step};
+use crate::frame::ErrorPose;
 use crate::frame::Frame;
 use crate::limits::{Limited, Limits};
 use crate::pose::{Command, Pose};
@@ -429,6 +431,168 @@ impl<T: Real> PointLaw<T> {
     #[must_use]
     pub fn heading_gain(&self, e: T) -> T {
         self.limits.heading_gain(self.gains.k, e)
+    }
+}
+
+impl<T: Real> PointLaw<T> {
+    /// The law as a [`Controller`], stepped at the samples of a loop ([`PointController`]).
+    #[must_use]
+    pub fn controller(self) -> PointController<T> {
+        PointController {
+            law: self,
+            previous: Command::default(),
+            t_last: None,
+            sigma: T::zero(),
+            scale_last: T::one(),
+            phase: Phase::Start,
+        }
+    }
+}
+
+/// The point law stepped as a [`Controller`]: at each sample [`PointLaw::command`] of the measured
+/// pose after all the law's limits, the acceleration limits taken from the command of the last
+/// step (the first step starts from rest). Without limits its command is
+/// [`PointLaw::command`]'s, bit for bit.
+///
+/// Its arrival is the law's own stateless rule (proofs/point-arrival.md §2): a step is
+/// [`Phase::Arrived`] where the pose is within both arrival tolerances (the command is exactly
+/// zero), [`Phase::Align`] within the arrival distance, [`Phase::Start`] elsewhere, so a cart
+/// pushed away after arrival is driven back. In continuous time ([`Hybrid`]) the same rule is
+/// taken at its events, ρ = r and then |θ_e| = the arrival heading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointController<T> {
+    law: PointLaw<T>,
+    /// The command of the last step, after the limits.
+    previous: Command<T>,
+    /// The time of the last step; `None` before the first.
+    t_last: Option<T>,
+    /// The clock σ at the last step and the scale applied from it (proofs/limits.md §1).
+    sigma: T,
+    scale_last: T,
+    /// The phase: of the last step in sampled use, of the last event in continuous use.
+    phase: Phase,
+}
+
+impl<T: Real> PointController<T> {
+    /// The law it steps.
+    #[must_use]
+    pub const fn law(&self) -> &PointLaw<T> {
+        &self.law
+    }
+
+    /// The phase of the stateless rule at `q_e`.
+    fn phase_at(&self, q_e: &ErrorPose<T>) -> Phase {
+        if T::norm(q_e.x_e, q_e.y_e) > self.law.arrival_distance {
+            Phase::Start
+        } else if q_e.theta_e.abs() > self.law.arrival_heading {
+            Phase::Align
+        } else {
+            Phase::Arrived
+        }
+    }
+
+    fn step_of(
+        &self,
+        command: Command<T>,
+        phase: Phase,
+        q: &Pose<T>,
+        limited: Limited<T>,
+    ) -> Step<T> {
+        let z = self.law.circle_map(q);
+        Step {
+            command,
+            index: 1,
+            phase,
+            a: z.a,
+            alpha: z.alpha,
+            switch: None,
+            scale: limited.scale,
+            curvature_kept: limited.curvature_kept,
+        }
+    }
+}
+
+impl<T: Real> Controller<T> for PointController<T> {
+    fn step(&mut self, t: T, q: &Pose<T>) -> Step<T> {
+        let h = self.t_last.map_or(T::zero(), |t0| (t - t0).max(T::zero()));
+        let u = self.law.unlimited(q);
+        let limited = if self.law.limits.is_none() {
+            Limited {
+                command: u,
+                scale: T::one(),
+                curvature_kept: true,
+            }
+        } else {
+            self.law.limits.apply(u, self.previous, h)
+        };
+        if self.t_last.is_some() {
+            self.sigma = self.sigma + self.scale_last * h;
+        } else {
+            self.sigma = t;
+        }
+        self.scale_last = limited.scale;
+        self.t_last = Some(t);
+        if limited.command.v.is_finite() && limited.command.omega.is_finite() {
+            self.previous = limited.command;
+        }
+        self.phase = self.phase_at(&self.law.frame.error(q));
+        self.step_of(limited.command, self.phase, q, limited)
+    }
+
+    fn arrived(&self) -> bool {
+        self.phase == Phase::Arrived
+    }
+
+    fn limits(&self) -> &Limits<T> {
+        &self.law.limits
+    }
+
+    fn clock(&self, t: T) -> T {
+        if self.law.limits.is_none() {
+            t
+        } else {
+            let h = self.t_last.map_or(T::zero(), |t0| (t - t0).max(T::zero()));
+            self.sigma + self.scale_last * h
+        }
+    }
+}
+
+impl<T: Real> Hybrid<T> for PointController<T> {
+    fn command_at(&self, _phase_time: T, _t: T, q: &Pose<T>) -> Step<T> {
+        let q_e = self.law.frame.error(q);
+        let u = match self.phase {
+            Phase::Arrived => Command::default(),
+            Phase::Align => Command {
+                v: T::zero(),
+                omega: -(self.law.shaped(q_e.theta_e).k * q_e.theta_e).saturate(),
+            },
+            _ => self.law.unlimited(q),
+        };
+        let none = Limited {
+            command: u,
+            scale: T::one(),
+            curvature_kept: true,
+        };
+        self.step_of(u, self.phase, q, none)
+    }
+
+    fn guard(&self, _t: T, q: &Pose<T>) -> Option<T> {
+        let q_e = self.law.frame.error(q);
+        match self.phase {
+            Phase::Arrived => None,
+            Phase::Align => Some(q_e.theta_e.abs() - self.law.arrival_heading),
+            _ => Some(T::norm(q_e.x_e, q_e.y_e) - self.law.arrival_distance),
+        }
+    }
+
+    fn fire(&mut self, _t: T, _q: &Pose<T>) -> Event {
+        if self.phase == Phase::Align {
+            self.phase = Phase::Arrived;
+            Event::Arrived
+        } else {
+            self.phase = Phase::Align;
+            Event::Aligning
+        }
     }
 }
 

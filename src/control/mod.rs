@@ -9,6 +9,7 @@
 //! scalar they are generic over.
 
 pub mod circle;
+pub mod controller;
 pub mod frame;
 pub mod law;
 pub mod limits;

@@ -6,6 +6,7 @@
 //! nothing and never panics on finite input.
 
 use crate::circle::{self, CircleMap};
+pub use crate::controller::{Event, Phase, Step, Switch};
 use crate::frame::from_error_frame;
 use crate::frame::{ErrorPose, Frame};
 use crate::law::{Gains, NEAR_RADII, arrival_floor, feedback_command};
@@ -197,84 +198,6 @@ pub enum ConfigError {
         /// The allowed range, in words.
         range: &'static str,
     },
-}
-
-/// The phase of the sequencer (Section III).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Phase {
-    /// I = 1: converging to p_1 with v = −γ b1 a (1 − e^{−λt}), eq. (22).
-    Start,
-    /// Standing still at p_{I−1} for its stand-still time: v = 0.
-    StandStill,
-    /// On the cubic profile from v_{I−1} to v_I, eqs. (19)–(20).
-    Transit,
-    /// Holding v_I after τ_f, for the time ℑ of eq. (21).
-    Overrun,
-    /// After τ_f + ℑ without reaching p_I: v = −γ b1 a, eq. (21).
-    Feedback,
-    /// A leg from rest to rest after a stand-still: v = −γ b1 a (1 − e^{−λτ}).
-    Approach,
-    /// I = n: the terminal law, eq. (24).
-    Terminal,
-    /// Within the arrival distance of p_n: v = 0 and ω = −k θ_e turn the cart onto θ_n
-    /// (proofs/sequencer.md §4); with an arrival window ([`Config::arrival_window`]), also the
-    /// window itself, in which the cart is held still (v = 0, ω = 0).
-    Align,
-    /// At p_n within both arrival tolerances: the command is zero from then on.
-    Arrived,
-}
-
-/// What a continuous-time event did ([`Sequencer::fire`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Event {
-    /// The index advanced to `to`.
-    Switched {
-        /// The new I.
-        to: usize,
-    },
-    /// The cart came within the arrival distance of p_n and started aligning.
-    Aligning,
-    /// Under [`ProfileFrom::Switch`], the cart entered the final approach to p_n (within
-    /// [`NEAR_RADII`] arrival distances, |y_e| ≤ r/2: proofs/simulator.md §2, proofs/noise.md §5).
-    Approaching,
-    /// It left the final approach: |y_e| > 2r, or |y_e| > r at p_n's y axis (|x_e| ≤ r).
-    LeftApproach,
-    /// The heading came within the arrival tolerance: arrived.
-    Arrived,
-}
-
-/// Why the index advanced.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Switch {
-    /// |a| ≤ ε_I at this sample: the paper's rule.
-    Reached,
-    /// The cart crossed the y axis of p_I, in its direction of motion, between the previous sample
-    /// and this one without a sample inside the ε-neighbourhood (proofs/sequencer.md §5).
-    Crossed,
-}
-
-/// What one step of the sequencer decided.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Step<T> {
-    /// The command u = (v, ω) to hold until the next sample.
-    pub command: Command<T>,
-    /// I, the 1-based index of the point of attraction p_I after this step's switch, if any.
-    pub index: usize,
-    /// The phase after this step's switch.
-    pub phase: Phase,
-    /// The arc length a about p_I that the command used \[m\].
-    pub a: T,
-    /// The heading error α about p_I that the command used \[rad\].
-    pub alpha: T,
-    /// Whether, and why, the index advanced at this step.
-    pub switch: Option<Switch>,
-    /// The time scale s ∈ \[0, 1\] of the limits ([`Sequencer::with_limits`]): the command is
-    /// s times the law's, and the sequencer's clock advances by s times the time to the next
-    /// step. 1 without limits.
-    pub scale: T,
-    /// Whether the command is s times the law's ([`crate::limits::Limited::curvature_kept`]):
-    /// false only where an acceleration limit and the curvature conflicted. True without limits.
-    pub curvature_kept: bool,
 }
 
 /// The path-following controller of Section III.
@@ -1849,4 +1772,40 @@ pub fn cubic<T: Real>(v_prev: T, v_next: T, s: T) -> T {
     let v = v_prev + (v_next - v_prev) * s * s * (T::lit(3.0) - T::lit(2.0) * s);
     // Rounding can put v an ulp outside [v_prev, v_next] (and give a stop the wrong sign).
     v.max(v_prev.min(v_next)).min(v_prev.max(v_next))
+}
+
+impl<S: AsRef<[Waypoint<T>]>, T: Real> crate::controller::Controller<T> for SequencerBase<S, T> {
+    fn step(&mut self, t: T, q: &Pose<T>) -> Step<T> {
+        SequencerBase::step(self, t, q)
+    }
+    fn arrived(&self) -> bool {
+        SequencerBase::arrived(self)
+    }
+    fn limits(&self) -> &Limits<T> {
+        SequencerBase::limits(self)
+    }
+    fn clock(&self, t: T) -> T {
+        SequencerBase::clock(self, t)
+    }
+    fn arrival_pose(&self) -> Option<Pose<T>> {
+        self.arrival_mean()
+    }
+}
+
+impl<S: AsRef<[Waypoint<T>]>, T: Real> crate::controller::Hybrid<T> for SequencerBase<S, T> {
+    fn command_at(&self, phase_time: T, t: T, q: &Pose<T>) -> Step<T> {
+        SequencerBase::command_at(self, phase_time, t, q)
+    }
+    fn guard(&self, t: T, q: &Pose<T>) -> Option<T> {
+        SequencerBase::guard(self, t, q)
+    }
+    fn crossing_guard(&self, q: &Pose<T>) -> Option<T> {
+        SequencerBase::crossing_guard(self, q)
+    }
+    fn fire(&mut self, t: T, q: &Pose<T>) -> Event {
+        SequencerBase::fire(self, t, q)
+    }
+    fn next_breakpoint(&self, t: T) -> Option<T> {
+        SequencerBase::next_breakpoint(self, t)
+    }
 }
