@@ -87,7 +87,7 @@ fn sequencer_step(c: &mut Criterion) {
 
 fn simulation(c: &mut Criterion) {
     let (legs, goal, gains) = corridor();
-    let path = Path::new(&legs, goal, &gains).expect("valid corridor");
+    let path = Path::new(&legs, goal, gains).expect("valid corridor");
     let seq = Sequencer::new(path, Config::default()).expect("valid config");
     let mut g = c.benchmark_group("sim");
     g.sample_size(30);
@@ -110,7 +110,7 @@ fn simulation(c: &mut Criterion) {
 fn monte_carlo(c: &mut Criterion) {
     const RUNS: usize = 64;
     let (legs, goal, gains) = corridor();
-    let path = Path::new(&legs, goal, &gains).expect("valid corridor");
+    let path = Path::new(&legs, goal, gains).expect("valid corridor");
     let seq = Sequencer::new(path, Config::default()).expect("valid config");
     let mut next = uniform(0xC0FF_EE00_0000_0001);
     let starts: Vec<Pose<f64>> = (0..RUNS)

@@ -51,7 +51,7 @@ fn on_tick(c: &mut Controller, tick: u32, measured: &Pose<f32>) -> (f32, f32) {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let gains = Gains::new(2.0_f32, 2.0)?;
     let goal = Pose::new(2.0_f32, 0.5, 0.0);
-    let path = PathBase::new(WAYPOINTS, goal, &gains)?;
+    let path = PathBase::new(WAYPOINTS, goal, gains)?;
     // f32 resolves about 1e-3 m here; the defaults (√ε of f32) would be below the float grid.
     let config = Config {
         arrival_distance: 1e-3,

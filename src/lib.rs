@@ -35,7 +35,7 @@
 //!     Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001), // pose, v_i, ε_i
 //!     Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
 //! ];
-//! let path = Path::new(&legs, Pose::new(2.0, 3.0, 0.0), &Gains::new(2.0, 2.0)?)?;
+//! let path = Path::new(&legs, Pose::new(2.0, 3.0, 0.0), Gains::new(2.0, 2.0)?)?;
 //! let mut seq = Sequencer::new(path, Config::default())?; // the gains are the path's
 //! let mut q = Pose::new(0.9, 0.9, 0.5);
 //! for k in 0..60_000 {

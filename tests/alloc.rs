@@ -51,7 +51,7 @@ fn control_step_allocates_nothing() {
         w(4.0, 3.0, 0.0, 0.5, 0.01),
         w(5.0, 2.0, -FRAC_PI_2, 0.5, 0.01),
     ];
-    let path = Path::new(&legs, Pose::new(5.0, 1.0, -FRAC_PI_2), &gains).expect("valid path");
+    let path = Path::new(&legs, Pose::new(5.0, 1.0, -FRAC_PI_2), gains).expect("valid path");
     let mut seq = Sequencer::new(path, Config::default()).expect("valid config");
     let law = PointLaw::new(gains, Pose::new(5.0, 1.0, -FRAC_PI_2));
     let (h, mut q) = (1e-3, Pose::new(0.9, 0.9, 0.5));

@@ -187,7 +187,7 @@ fn t_star(alpha_0: f64, a_0: f64, gains: &Gains<f64>, tol: f64) -> f64 {
 fn t_star_arrival(law: &PointLaw<f64>, start: &Pose<f64>, config: &Config<f64>) -> f64 {
     let z = law.circle_map(start);
     let gains = law.gains();
-    t_star(z.alpha, z.a, gains, config.arrival_distance)
+    t_star(z.alpha, z.a, &gains, config.arrival_distance)
         + (PI / config.arrival_heading).ln().max(0.0) / gains.k()
 }
 
@@ -688,7 +688,7 @@ proptest! {
         }
         let corridor_gains = Gains::new(2.0, 2.0).expect("valid gains");
         let waypoints = corridor_waypoints();
-        let path = Path::new(&waypoints, CORRIDOR_GOAL, &corridor_gains).expect("valid corridor");
+        let path = Path::new(&waypoints, CORRIDOR_GOAL, corridor_gains).expect("valid corridor");
         let mut seq = Sequencer::new(path, Config::default()).expect("valid config");
         let mut t = 0.0f64;
         for (dt, pose) in probes {

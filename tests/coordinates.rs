@@ -308,7 +308,7 @@ fn simulator_runs_far_from_the_origin_as_near_it() {
     let config = corridor.config();
     for offset in OFFSETS {
         let (moved, goal) = moved(&path, offset);
-        let moved_path = Path::new(&moved, goal, &corridor.gains()).expect("valid");
+        let moved_path = Path::new(&moved, goal, corridor.gains()).expect("valid");
         assert_ne!(local_origin(&moved[0].pose), (0.0, 0.0));
         let seq = Sequencer::new(moved_path, config).expect("valid");
         let run =
@@ -354,7 +354,7 @@ fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
     let path = corridor.path().expect("a path");
     let run = |offset: (f64, f64)| {
         let (moved, goal) = moved(&path, offset);
-        let p = Path::new(&moved, goal, &corridor.gains()).expect("valid");
+        let p = Path::new(&moved, goal, corridor.gains()).expect("valid");
         let mut seq = Sequencer::new(p, Config::default()).expect("valid");
         let mut q = shift(&corridor.start(), offset);
         let (mut switches, mut arrived, mut after) = (Vec::new(), None, 0.0_f64);

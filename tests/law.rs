@@ -285,7 +285,7 @@ fn simulate(
             return Ok(n);
         }
         let z = circle::eval(&e);
-        let u = law::point_command(law.gains(), &z);
+        let u = law::point_command(&law.gains(), &z);
         let e_n = STEP_ROUNDING * EPS * (PI + 2.0 * (q.x.abs() + q.y.abs() + ref_size) / rho);
         let b = bound.get_or_insert(ZohBound {
             alpha0: z.alpha,

@@ -296,7 +296,7 @@ fn corridor_sequencer(path: Path<'_, f64>) -> Sequencer<'_, f64> {
 #[test]
 fn corridor_with_limits_traces_the_unlimited_curve() {
     let (waypoints, goal) = corridor();
-    let path = Path::new(&waypoints, goal, &corridor_gains()).expect("valid path");
+    let path = Path::new(&waypoints, goal, corridor_gains()).expect("valid path");
     let limits = Limits::none()
         .with_v_max(0.3)
         .and_then(|l| l.with_omega_max(0.5))
@@ -427,7 +427,7 @@ fn crosses_d(out: &Outcome, path: &Path<'_, f64>) -> bool {
 /// the same waypoints in the same order.
 fn continuous_twins(case: &LimitedCase) -> Result<(Outcome, Outcome, f64), TestCaseError> {
     let (waypoints, goal, gains) = &case.near.path;
-    let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+    let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
     let limits = Limits::none()
         .with_v_max(case.v_max)
         .and_then(|l| l.with_omega_max(case.omega_max))
@@ -471,7 +471,7 @@ struct MovingStats {
 fn check_moving_case(case: &LimitedCase, stats: &mut MovingStats) -> Result<(), TestCaseError> {
     let (free, lim, bound) = continuous_twins(case)?;
     let (waypoints, goal, gains) = &case.near.path;
-    let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+    let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
     stats.cases += 1;
     // The time bound is on reaching the arrival distance: the alignment after it starts from the
     // heading there, which at the default √ε distance is the round-off of the error's direction
@@ -650,7 +650,7 @@ fn sampled_limits_are_hard_and_runs_arrive() {
     runner(48)
         .run(&limited_case(valid_path_near_start()), |case| {
             let (waypoints, goal, gains) = &case.near.path;
-            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
             let limits = Limits::none()
                 .with_v_max(case.v_max)
                 .and_then(|l| l.with_omega_max(case.omega_max))
@@ -993,7 +993,7 @@ const ACCELERATION_BEND: f64 = 7.6e-3;
 #[test]
 fn acceleration_limits_bend_the_corridor_a_little() {
     let (waypoints, goal) = corridor();
-    let path = Path::new(&waypoints, goal, &corridor_gains()).expect("valid path");
+    let path = Path::new(&waypoints, goal, corridor_gains()).expect("valid path");
     let velocity = Limits::none()
         .with_v_max(0.3)
         .and_then(|l| l.with_omega_max(0.5))
@@ -1042,7 +1042,7 @@ fn a_slow_angular_limit_does_not_swing_at_the_goal() {
         0.010000000000000004,
     )];
     let gains = Gains::new(2.9152593853328606, 3.6509292262797524).expect("valid gains");
-    let path = Path::new(&waypoints, Pose::new(0.5, 0.0, 0.0), &gains).expect("valid path");
+    let path = Path::new(&waypoints, Pose::new(0.5, 0.0, 0.0), gains).expect("valid path");
     let limits = Limits::none()
         .with_v_max(0.9021984433252753)
         .and_then(|l| l.with_omega_max(1.7626138500923514))

@@ -260,7 +260,7 @@ fn generated_paths_arrive_under_noise() {
             |((waypoints, goal, gains), case)| {
                 let sigma_p = case.1;
                 let waypoints = accuracies_at_least(waypoints, 5.0 * sigma_p);
-                let path = Path::new(&waypoints, goal, &gains).expect("still valid");
+                let path = Path::new(&waypoints, goal, gains).expect("still valid");
                 noisy_run(path, waypoints[0].pose, 1200.0, case)
             },
         )
@@ -394,7 +394,7 @@ fn omega_after_the_last_switch_is_within_the_noise_bound() {
                 };
                 let sigma_p = case.1;
                 let waypoints = accuracies_at_least(waypoints, 5.0 * sigma_p);
-                let path = Path::new(&waypoints, goal, &gains).expect("still valid");
+                let path = Path::new(&waypoints, goal, gains).expect("still valid");
                 let run = loop_after_last_switch(path, start, duration, case);
                 prop_assert!(run.arrived, "no arrival: {case:?}");
                 let noise = omega_noise_bound(&gains, 5.0 * sigma_p, sigma_p, case.2);
@@ -433,7 +433,7 @@ fn noise_does_not_end_a_slow_final_approach() {
         -0.07051991913262035,
     );
     let gains = sordalen::Gains::new(0.52, 3.78).expect("valid");
-    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let path = Path::new(&waypoints, goal, gains).expect("valid");
     let (sigma_p, sigma_th, h) = (2.1e-3, 7.9e-4, 3.5e-3);
     let noise = omega_noise_bound(&gains, 5.0 * sigma_p, sigma_p, sigma_th);
     for seed in 0..50 {
@@ -565,7 +565,7 @@ fn omega_bound_on_a_drawn_backward_path() {
         0.0017497079351775691,
     );
     let waypoints = accuracies_at_least(waypoints, 5.0 * case.1);
-    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let path = Path::new(&waypoints, goal, gains).expect("valid");
     let run = loop_after_last_switch(path, waypoints[0].pose, 1200.0, case);
     let noise = omega_noise_bound(&gains, 5.0 * case.1, case.1, case.2);
     eprintln!(
@@ -591,7 +591,7 @@ fn the_terminal_law_is_scaled_within_the_near_radius_off_the_axis() {
     let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.3, 0.01)];
     let goal = Pose::new(1.0, 0.0, 0.0);
     let gains = sordalen::Gains::new(2.0, 2.0).expect("valid gains");
-    let path = Path::new(&legs, goal, &gains).expect("valid path");
+    let path = Path::new(&legs, goal, gains).expect("valid path");
     let r = 0.01;
     let config = Config {
         arrival_distance: r,
@@ -809,7 +809,7 @@ fn window_run(
 #[test]
 fn windowed_arrival_is_within_twice_the_tolerances_at_every_rate() {
     let (waypoints, goal, gains, start) = terminal_leg();
-    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let path = Path::new(&waypoints, goal, gains).expect("valid");
     for rate in WINDOW_RATES {
         let h = 1.0 / rate;
         let config = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
@@ -887,7 +887,7 @@ const FIRST_PASSAGE_EXCEEDANCES: [u64; 3] = [0, 8, 45];
 #[test]
 fn first_sample_arrival_errs_more_at_higher_rates() {
     let (waypoints, goal, gains, start) = terminal_leg();
-    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let path = Path::new(&waypoints, goal, gains).expect("valid");
     let config = Config {
         arrival_window: 0.0,
         ..Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, 1e-3)
@@ -941,7 +941,7 @@ fn window_waits_for_the_cart_to_stop_under_acceleration_limits() {
     use rand::SeedableRng;
     use rand_distr::{Distribution, Normal};
     let (waypoints, goal, gains, start) = terminal_leg();
-    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let path = Path::new(&waypoints, goal, gains).expect("valid");
     let h = 1e-3;
     let config = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
     let limits = sordalen::limits::Limits::none()
@@ -1008,7 +1008,7 @@ fn windowed_arrival_holds_in_a_users_loop_far_from_the_origin() {
         })
         .collect();
     let (goal, start) = (moved(goal), moved(start));
-    let path = Path::new(&waypoints, goal, &gains).expect("valid");
+    let path = Path::new(&waypoints, goal, gains).expect("valid");
     let noise = Normal::new(0.0, WINDOW_SIGMA).expect("σ > 0");
     for rate in [100.0, 1e3] {
         let h = 1.0 / rate;

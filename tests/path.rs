@@ -37,7 +37,7 @@ fn reject(
 ) -> PathError {
     let (mut waypoints, mut goal) = corridor();
     change(&mut waypoints, &mut goal);
-    match Path::new(&waypoints, goal, gains) {
+    match Path::new(&waypoints, goal, *gains) {
         Ok(_) => panic!("the changed corridor {waypoints:?} → {goal:?} was accepted"),
         Err(e) => e,
     }
@@ -64,7 +64,7 @@ fn every_path_error_is_reported_with_its_waypoint() {
     let gains = corridor_gains();
     {
         let (waypoints, goal) = corridor();
-        let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
+        let path = Path::new(&waypoints, goal, gains).expect("the corridor is valid");
         assert_eq!(path.len(), 6);
     }
     let mut seen = std::collections::BTreeSet::new();
@@ -73,7 +73,7 @@ fn every_path_error_is_reported_with_its_waypoint() {
     };
 
     // TooFewWaypoints: only p_n.
-    let e = Path::new(&[], Pose::new(5.0, 1.0, 0.0), &gains).expect_err("no waypoints");
+    let e = Path::new(&[], Pose::new(5.0, 1.0, 0.0), gains).expect_err("no waypoints");
     assert_eq!(e, PathError::TooFewWaypoints { count: 1 });
     assert_message(&e, &["at least two poses", "got 1"]);
     record(&e);
@@ -190,7 +190,7 @@ fn every_path_error_is_reported_with_its_waypoint() {
         waypoints[1].v = 0.0;
         waypoints[0].dwell = 1.0;
         assert!(
-            Path::new(&waypoints, goal, &gains).is_ok(),
+            Path::new(&waypoints, goal, gains).is_ok(),
             "a rest-to-rest leg after a stand-still"
         );
     }
@@ -282,7 +282,7 @@ fn heading_mismatch_is_alpha_about_the_next_pose() {
             eps: 0.1,
             dwell: 0.0,
         }];
-        let path = Path::new(&waypoints, Pose::new(2.0, 0.0, 0.0), &gains).expect("valid");
+        let path = Path::new(&waypoints, Pose::new(2.0, 0.0, 0.0), gains).expect("valid");
         assert_eq!(path.heading_mismatch(1), Some(delta), "δ = {delta}");
         assert_eq!(path.heading_mismatch(2), None);
         assert_eq!(path.heading_mismatch(0), None);
@@ -305,7 +305,7 @@ fn validation_is_invariant_under_power_of_two_units() {
             .iter()
             .map(|w| Waypoint { pose: scale(&w.pose), v: w.v * mu, eps: w.eps * lambda, dwell: w.dwell })
             .collect();
-        let path = Path::new(&scaled, scale(&goal), &gains);
+        let path = Path::new(&scaled, scale(&goal), gains);
         prop_assert!(
             path.is_ok(),
             "rejected at λ = 2^-{j}, μ = λ·2^-{l}: {:?} for {scaled:?} → {:?}",
@@ -323,7 +323,7 @@ fn validation_is_invariant_under_power_of_two_units() {
 #[test]
 fn valid_generated_paths_are_accepted() {
     proptest!(|((waypoints, goal, gains) in valid_path())| {
-        let path = Path::new(&waypoints, goal, &gains);
+        let path = Path::new(&waypoints, goal, gains);
         prop_assert!(path.is_ok(), "rejected: {:?} for {waypoints:?} → {goal:?}", path.err());
         let path = path.unwrap();
         prop_assert_eq!(path.len(), waypoints.len() + 1);

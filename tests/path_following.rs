@@ -240,7 +240,7 @@ fn every_waypoint_is_visited_in_order() {
     runner(TRAJECTORY_CASES)
         .run(&valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
-            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
             let n = path.len();
 
             let mut indices = vec![1];
@@ -322,7 +322,7 @@ fn no_overshoot_before_each_switch() {
     runner(TRAJECTORY_CASES)
         .run(&valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
-            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
             // σ·x_e about p_I for a pose on leg I (I ≥ 2).
             let along = |q: &Pose<f64>, i: usize| {
                 let leg = path.leg(i).expect("leg I");
@@ -425,7 +425,7 @@ fn last_leg_can_cross_the_goal_s_set_d_with_a_speed_jump() {
         -2.140_123_362_909_093_4,
     );
     let gains = Gains::new(3.130_073_000_217_335_4, 0.5).expect("valid gains");
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     let q0 = Pose::new(-0.006_676_693_331_665_842, -0.019_495_002_082_947_858, 0.0);
     let n = path.len();
     let arrival = config().arrival_distance;
@@ -626,7 +626,7 @@ fn deviation_bound_of_eq_27_holds() {
     runner(TRAJECTORY_CASES)
         .run(&valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
-            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
             let k = gains.k();
             // The helper on the nominal arcs: 0 at both ends, and a normal offset δ at the middle
             // is at distance δ.
@@ -727,7 +727,7 @@ fn deviation_bound_of_eq_27_holds() {
 fn deviation_bound_with_the_waypoint_speeds_fails_on_a_leg_from_rest() {
     let waypoints = [Waypoint::new(Pose::new(-1.0, 0.0, 0.0), 0.0, 1e-3)];
     let gains = Gains::new(1.0, 1.0).expect("valid gains");
-    let path = Path::new(&waypoints, Pose::new(0.0, 0.0, 0.0), &gains).expect("a valid path");
+    let path = Path::new(&waypoints, Pose::new(0.0, 0.0, 0.0), gains).expect("a valid path");
     assert_eq!(
         path.leg(2).expect("leg 2").profile,
         Profile::TerminalFromRest
@@ -778,7 +778,7 @@ fn geometric_step_of_eq_27_fails_on_a_strong_turn() {
     );
     let waypoints = [Waypoint::new(p1, 0.3, 1e-3)];
     let gains = Gains::new(1.0, 1.0).expect("valid gains");
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     let leg = path.leg(2).expect("leg 2");
     approx::assert_abs_diff_eq!(path.heading_mismatch(1).expect("p_1"), 0.0, epsilon = 1e-12);
     let q0 = Pose::new(p1.x, p1.y, p1.theta - 1.04);
@@ -1036,7 +1036,7 @@ fn speed_is_continuous_at_switches_within_the_derived_bound() {
     runner(TRAJECTORY_CASES)
         .run(&valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
-            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
             let out = continuous(path, case.start);
             let mut s = stats.get();
             check_switch_speeds(&path, gains, &out, &mut s)?;
@@ -1123,7 +1123,7 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
     .run(
         &state,
         |((waypoints, goal, gains), pick, which, u, r, beta, theta_e)| {
-            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
             let n = path.len();
             let index = 1 + pick % n;
             let mut seq = Sequencer::new(path, config()).expect("valid configuration");
@@ -1183,7 +1183,7 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
     runner(TRAJECTORY_CASES)
         .run(&valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
-            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
             sampled(path, case.start, H_FINE, |s| {
                 let i = s.after.index();
                 let z = map_about(&s.q, &pose(&path, i));
@@ -1258,7 +1258,7 @@ fn path_following_moves_with_a_rigid_motion() {
             &(valid_path_near_start(), rigid_motion()),
             |(case, motion)| {
                 let (waypoints, goal, gains) = &case.path;
-                let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+                let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
                 let moved_waypoints: Vec<Waypoint<f64>> = waypoints
                     .iter()
                     .map(|w| Waypoint {
@@ -1267,7 +1267,7 @@ fn path_following_moves_with_a_rigid_motion() {
                     })
                     .collect();
                 let moved_goal = move_pose(goal, motion);
-                let moved_path = Path::new(&moved_waypoints, moved_goal, gains)
+                let moved_path = Path::new(&moved_waypoints, moved_goal, *gains)
                     .expect("a rigid motion keeps a path valid");
                 let mut a = Sequencer::new(path, config()).expect("valid configuration");
                 let mut b = Sequencer::new(moved_path, config()).expect("valid configuration");
@@ -1429,7 +1429,7 @@ fn no_waypoint_is_skipped_at_coarse_rates() {
     runner(4 * TRAJECTORY_CASES)
         .run(&valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
-            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
             let mut s = stats.get();
             for h in H_COARSE {
                 check_coarse_run(path, case.start, h, &mut s)?;
@@ -1461,7 +1461,7 @@ fn start_switch_accepts_any_heading() {
         Waypoint::new(Pose::new(1.0, 0.0, 0.0), 0.5, 3e-3),
     ];
     let gains = Gains::new(1.5, 3.0).expect("valid gains");
-    let path = Path::new(&waypoints, Pose::new(2.0, 0.0, 0.0), &gains).expect("a valid path");
+    let path = Path::new(&waypoints, Pose::new(2.0, 0.0, 0.0), gains).expect("a valid path");
     let q0 = Pose::new(-1e-4, 2.5e-3, 0.0);
     let (mut alpha_at_switch, mut back, mut start_x) = (None, 0.0_f64, None);
     let end = sampled(path, q0, H_FINE, |s| {
@@ -1580,7 +1580,7 @@ fn cart_can_move_back_towards_a_passed_waypoint_inside_the_old_premise() {
         ),
     ];
     for (j, (waypoints, goal, gains, q0)) in cases.into_iter().enumerate() {
-        let path = Path::new(waypoints, goal, &gains).expect("a valid path");
+        let path = Path::new(waypoints, goal, gains).expect("a valid path");
         let falls: Vec<f64> = H_COARSE
             .iter()
             .map(|&h| largest_move_back(path, q0, h))
@@ -1631,7 +1631,7 @@ fn index_theorem_1_and_arrival_hold_on_the_wide_domain() {
     runner(WIDE_CASES)
         .run(&wide_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
-            let path = Path::new(waypoints, *goal, gains).expect("wide_valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("wide_valid_path is valid");
             let n = path.len();
             let (mut reached, mut crossed, mut t_last) = stats.get();
             for h in H_WIDE {
@@ -1717,7 +1717,7 @@ fn deviation_bound_of_eq_27_holds_on_the_wide_domain() {
     runner(WIDE_CASES)
         .run(&wide_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
-            let path = Path::new(waypoints, *goal, gains).expect("wide_valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("wide_valid_path is valid");
             let k = gains.k();
             let (mut legs, mut crossed_legs, mut ratio, mut geo) = worst.get();
             for dev in &sampled_deviations(path, case.start, H_FINE, T_MAX_WIDE)? {
@@ -1813,7 +1813,7 @@ fn default_rules_stay_before_a_stop_s_y_axis_until_the_switch() {
         ),
     ];
     let gains = Gains::new(0.5, 0.5).expect("valid gains");
-    let path = Path::new(&waypoints, Pose::new(1.5183624084663996, 0.0, 0.0), &gains)
+    let path = Path::new(&waypoints, Pose::new(1.5183624084663996, 0.0, 0.0), gains)
         .expect("a valid path");
     let q0 = Pose::new(0.003614513684286449, 0.012155877192397637, 0.0);
     let (mut past, mut switch) = (f64::NEG_INFINITY, None);
@@ -1864,8 +1864,8 @@ fn default_rules_keep_the_deviation_bound_after_a_switch_moving_away_from_p_2() 
         ),
     ];
     let gains = Gains::new(1.0, 0.7834760317427395).expect("valid gains");
-    let path = Path::new(&waypoints, Pose::new(3.196976247188892, 0.0, 0.0), &gains)
-        .expect("a valid path");
+    let path =
+        Path::new(&waypoints, Pose::new(3.196976247188892, 0.0, 0.0), gains).expect("a valid path");
     let q0 = Pose::new(
         0.027427307987953717,
         0.2868475322430303,
@@ -1946,8 +1946,8 @@ fn default_rules_speed_scale_carries_the_heading_error_beyond_the_deviation_boun
         w(2.740279285046112, 0.1, 0.010000000000000004, 0.0),
     ];
     let gains = Gains::new(0.5, 0.5).expect("valid gains");
-    let path = Path::new(&waypoints, Pose::new(3.240279285046112, 0.0, 0.0), &gains)
-        .expect("a valid path");
+    let path =
+        Path::new(&waypoints, Pose::new(3.240279285046112, 0.0, 0.0), gains).expect("a valid path");
     let q0 = Pose::new(0.0, 0.0, -0.05444731963210601);
     let k = gains.k();
     let mut legs = Vec::new();
@@ -2007,7 +2007,7 @@ fn rigid_pair(
     motion: (f64, f64, f64),
     config: Config<f64>,
 ) -> Rigid {
-    let path = Path::new(waypoints, goal, gains).expect("a valid path");
+    let path = Path::new(waypoints, goal, *gains).expect("a valid path");
     let moved: Vec<Waypoint<f64>> = waypoints
         .iter()
         .map(|w| Waypoint {
@@ -2016,7 +2016,7 @@ fn rigid_pair(
         })
         .collect();
     let moved_goal = move_pose(&goal, motion);
-    let moved_path = Path::new(&moved, moved_goal, gains).expect("a rigid motion keeps it valid");
+    let moved_path = Path::new(&moved, moved_goal, *gains).expect("a rigid motion keeps it valid");
     let mut a = Sequencer::new(path, config).expect("valid configuration");
     let mut b = Sequencer::new(moved_path, config).expect("valid configuration");
     let (mut qa, mut qb) = (q0, move_pose(&q0, motion));

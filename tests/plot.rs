@@ -252,7 +252,7 @@ fn corridor() -> (Vec<Pose<f64>>, Outcome) {
         Waypoint::new(Pose::new(5.0, 2.0, -FRAC_PI_2), 0.5, 0.01),
     ];
     let goal = Pose::new(5.0, 1.0, -FRAC_PI_2);
-    let path = Path::new(&legs, goal, &gains).expect("the corridor is a valid path");
+    let path = Path::new(&legs, goal, gains).expect("the corridor is a valid path");
     let seq = Sequencer::new(path, Config::default()).expect("sequencer");
     let settings = Settings {
         duration: 40.0,

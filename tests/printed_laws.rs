@@ -189,7 +189,7 @@ fn every_command_is_the_printed_law_of_its_phase() {
         scenario("cusp"),
     ];
     let late_gains = Gains::new(1.0, 0.05).expect("valid gains");
-    let late = Path::new(&LATE, Pose::new(4.0, 0.0, 0.0), &late_gains).expect("a valid line");
+    let late = Path::new(&LATE, Pose::new(4.0, 0.0, 0.0), late_gains).expect("a valid line");
     let mut paths: Vec<Path<'_, f64>> = scenarios
         .iter()
         .map(|s| s.path().expect("a path"))
@@ -341,7 +341,7 @@ fn alpha_decays_as_alpha0_exp_minus_kt_in_every_phase_along_runs() {
         scenario("cusp"),
     ];
     let late_gains = Gains::new(1.0, 0.05).expect("valid gains");
-    let late = Path::new(&LATE, Pose::new(4.0, 0.0, 0.0), &late_gains).expect("a valid line");
+    let late = Path::new(&LATE, Pose::new(4.0, 0.0, 0.0), late_gains).expect("a valid line");
     let mut paths: Vec<Path<'_, f64>> = scenarios
         .iter()
         .map(|s| s.path().expect("a path"))
@@ -400,7 +400,7 @@ fn alpha_decays_as_alpha0_exp_minus_kt_in_every_phase_along_runs() {
     common::runner(16, file!())
         .run(&common::strategies::valid_path_near_start(), |case| {
             let (waypoints, goal, gains) = &case.path;
-            let path = Path::new(waypoints, *goal, gains).expect("valid_path is valid");
+            let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
             let (_, w) = check_alpha_decay(path, case.start)?;
             drawn.set(drawn.get().max(w));
             Ok(())

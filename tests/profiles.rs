@@ -241,7 +241,7 @@ const EPSILON: f64 = f64::EPSILON;
 fn generated_paths_are_robot_ready() {
     runner(TRAJECTORY_CASES)
         .run(&path_and_start(), |((waypoints, goal, gains), start)| {
-            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
             let seq = Sequencer::new(path, Config::default()).expect("valid");
             let samples = user_loop(seq, start, H, T_MAX);
             robot_ready(&samples, &goal).map_err(TestCaseError::fail)
@@ -260,7 +260,7 @@ fn generated_paths_are_robot_ready() {
 fn cubic_starts_at_the_switch_speed_and_covers_the_measured_arc() {
     runner(TRAJECTORY_CASES)
         .run(&path_and_start(), |((waypoints, goal, gains), start)| {
-            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
             let mut seq = Sequencer::new(path, Config::default()).expect("valid");
             let mut q = start;
             let mut v_last = 0.0;
@@ -399,7 +399,7 @@ fn terminal_times(
     turn: f64,
 ) -> (f64, f64, f64) {
     let (waypoints, goal) = last_leg_path(v, eps, len, turn);
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid last leg");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid last leg");
     let seq = Sequencer::new(path, config).expect("valid");
     let samples = user_loop(seq, waypoints[0].pose, H, 2000.0);
     let switch = samples
@@ -654,7 +654,7 @@ fn turn_rate_is_bounded_everywhere() {
                 any::<u64>(),
             ),
             |(((waypoints, goal, gains), start), h, sigma, seed)| {
-                let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+                let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
                 let seq = Sequencer::new(path, Config::default()).expect("valid");
                 let step = (2..path.len())
                     .filter_map(|i| {
@@ -721,7 +721,7 @@ fn a_cart_beside_a_stop_does_not_circle_it() {
         -1.174725706816494,
     );
     let gains = Gains::new(0.5, 0.5).expect("valid gains");
-    let path = Path::new(&waypoints, goal, &gains).expect("valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("valid path");
     let seq = Sequencer::new(path, Config::default()).expect("valid");
     let start = Pose::new(
         -0.01275461493335673,
@@ -837,7 +837,7 @@ fn printed_rule_is_selectable_and_keeps_the_papers_switch_times() {
 fn stops_are_left_at_rest() {
     runner(TRAJECTORY_CASES)
         .run(&path_and_start(), |((waypoints, goal, gains), start)| {
-            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
             let config = Config::default();
             let seq = Sequencer::new(path, config).expect("valid");
             let samples = user_loop(seq, start, H, T_MAX);
@@ -861,7 +861,7 @@ fn a_nan_sample_does_not_poison_the_next_profile() {
         Waypoint::new(Pose::new(1.0, 2.0, core::f64::consts::FRAC_PI_2), 0.5, 0.01),
     ];
     let gains = Gains::new(2.0, 2.000_000_007_450_467).expect("valid");
-    let path = Path::new(&waypoints, Pose::new(2.0, 3.0, 0.0), &gains).expect("valid");
+    let path = Path::new(&waypoints, Pose::new(2.0, 3.0, 0.0), gains).expect("valid");
     let mut seq = Sequencer::new(path, Config::default()).expect("valid");
     let _ = seq.step(0.001, &Pose::new(f64::NAN, 0.949_999_816_715_717_1, 1.0));
     let s = seq.step(0.002, &Pose::new(1.0, 1.0, core::f64::consts::FRAC_PI_2));
@@ -891,7 +891,7 @@ fn an_away_speed_at_a_switch_moves_the_cart_at_most_its_arc_further_away() {
     let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.01)];
     let goal = Pose::new(1.0, 0.0, 0.0);
     let gains = Gains::new(2.0, 2.0).expect("valid gains");
-    let path = Path::new(&legs, goal, &gains).expect("valid path");
+    let path = Path::new(&legs, goal, gains).expect("valid path");
     let mut seq = Sequencer::new(path, Config::default()).expect("default config");
     // Half a metre ahead of p_1, long after the start: the law drives back at about γ·a = 1 m/s.
     let t0 = 10.0;
@@ -1065,7 +1065,7 @@ fn a_switch_speed_against_the_motion_turns_round_within_two_over_lambda() {
     ];
     let gains = Gains::new(1.0, 0.7834760317427395).expect("valid gains");
     let goal = Pose::new(3.196976247188892, 0.0, 0.0);
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     let q0 = Pose::new(
         0.027427307987953717,
         0.2868475322430303,
@@ -1109,7 +1109,7 @@ fn switch_speeds_against_the_motion_turn_round_within_two_over_lambda() {
             let gains = Gains::new(gamma, 2.0).expect("valid gains");
             let l3 = l3.max(v2 / (TERMINAL_SPEED_RATIO * gamma));
             let (waypoints, goal, gains) = line_of_three(l2, l3, v1, v2, gains);
-            let path = Path::new(&waypoints, goal, &gains).expect("a valid line");
+            let path = Path::new(&waypoints, goal, gains).expect("a valid line");
             let config = Config {
                 lambda_start: lambda,
                 ..Config::default()
@@ -1294,7 +1294,7 @@ fn stop_then_terminal() -> (Vec<Waypoint<f64>>, Pose<f64>, Gains<f64>) {
 #[test]
 fn the_leg_after_a_stop_starts_from_rest_within_the_speed_scale() {
     let (waypoints, goal, gains) = stop_then_terminal();
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     let config = Config::default();
     let seq = Sequencer::new(path, config).expect("valid");
     assert_eq!(seq.speed_scale(), Some(0.631));
@@ -1338,7 +1338,7 @@ fn stops_are_left_from_rest() {
     let cases = prop_oneof![path_and_start(), stop_before_goal()];
     runner(TRAJECTORY_CASES)
         .run(&cases, |((waypoints, goal, gains), start)| {
-            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
             let config = Config::default();
             let seq = Sequencer::new(path, config).expect("valid");
             let (samples, arrived) = leg_loop(seq, start, T_MAX);
@@ -1370,7 +1370,7 @@ fn no_leg_commands_more_than_the_speed_scale() {
     let cases = prop_oneof![path_and_start(), off_path_start(), stop_before_goal()];
     runner(TRAJECTORY_CASES)
         .run(&cases, |((waypoints, goal, gains), start)| {
-            let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+            let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
             let seq = Sequencer::new(path, Config::default()).expect("valid");
             let scale = waypoints.iter().map(|w| w.v.abs()).fold(0.0, f64::max);
             prop_assert_eq!(seq.speed_scale(), (scale > 0.0).then_some(scale));
@@ -1403,7 +1403,7 @@ fn a_long_terminal_leg_after_a_stop_at_a_high_gain_is_left_from_rest() {
     ];
     let gains = Gains::new(3.89451225404052, 0.5).expect("valid gains");
     let goal = Pose::new(-2.4665033406607733, 0.0, 0.0);
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     let config = Config::default();
     let seq = Sequencer::new(path, config).expect("valid");
     let (samples, arrived) = leg_loop(seq, Pose::new(0.0, 0.0, 0.0), T_MAX);
@@ -1435,7 +1435,7 @@ fn without_a_speed_scale_a_long_leg_from_rest_departs_at_the_law_s_rate() {
     let mut fastest: f64 = 0.0;
     for gamma in [0.5, 3.8] {
         let gains = Gains::new(gamma, 0.5).expect("valid gains");
-        let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+        let path = Path::new(&waypoints, goal, gains).expect("a valid path");
         let seq = Sequencer::new(path, config).expect("valid");
         assert_eq!(seq.speed_scale(), None, "no speed scale");
         let (samples, arrived) = leg_loop(seq, Pose::new(0.0, 0.0, 0.0), T_MAX);
@@ -1492,7 +1492,7 @@ fn a_fast_hump_after_a_backing_switch_stays_within_the_jump_requirement() {
     ];
     let goal = Pose::new(-0.8048659848758319, -2.1513608211497743, -1.386364058701755);
     let gains = Gains::new(2.9660889140788567, 0.7901527844659835).expect("valid gains");
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     let start = Pose::new(
         0.011881957114860177,
         0.028190154037980773,
@@ -1515,7 +1515,7 @@ fn the_speed_scale_is_a_configuration_field() {
     assert_eq!(Config::<f64>::default().speed_scale, SpeedScale::Path);
     assert_eq!(Config::<f64>::paper().speed_scale, SpeedScale::Off);
     let (waypoints, goal, gains) = stop_then_terminal();
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     let with = |speed_scale| Config {
         speed_scale,
         ..Config::default()
@@ -1576,7 +1576,7 @@ fn a_switch_facing_away_from_the_point_takes_the_jump_back_as_g_a() {
     )];
     let goal = Pose::new(0.5, 0.0, 0.0);
     let gains = Gains::new(1.4756190414361474, 3.9460752770900416).expect("valid gains");
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     let mut seq = Sequencer::new(path, Config::default()).expect("valid");
     let mut q = Pose::new(0.000556829396235108, 0.003590844033649504, 0.0);
     let mut samples = Vec::new();
@@ -1657,7 +1657,7 @@ fn facing_away(c: &FacingAway) -> FacingAwayRun {
     let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), c.v1, 0.01)];
     let goal = Pose::new(c.d, 0.0, 0.0);
     let gains = Gains::new(c.gamma, c.k).expect("valid gains");
-    let path = Path::new(&legs, goal, &gains).expect("valid path");
+    let path = Path::new(&legs, goal, gains).expect("valid path");
     let mut seq = Sequencer::new(path, Config::default()).expect("default config");
     let t0 = 10.0;
     let v_s = seq.step(t0, &c.before).command.v;

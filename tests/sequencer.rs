@@ -187,7 +187,7 @@ fn cubic_has_flat_ends_and_covers_the_leg() {
     );
     proptest!(|(((v1, v2), length, turn) in domain)| {
         let (waypoints, goal, gains) = arc_leg(v1, v2, length, turn);
-        let path = Path::new(&waypoints, goal, &gains).expect("a valid arc leg");
+        let path = Path::new(&waypoints, goal, gains).expect("a valid arc leg");
         let leg = path.leg(2).expect("leg 2");
         let Profile::Cubic { tau_f } = leg.profile else {
             return Err(TestCaseError::fail(format!("leg 2 is not a cubic: {leg:?}")));
@@ -282,7 +282,7 @@ fn terminal_law_starts_at_v_prev_with_zero_slope() {
         let (waypoints, goal, gains) = straight_terminal(v, length, gamma);
         let d = -v.signum() * length;
         let bound = -v / d;
-        let path = match Path::new(&waypoints, goal, &gains) {
+        let path = match Path::new(&waypoints, goal, gains) {
             Err(e) => {
                 prop_assert!(gamma <= bound, "rejected with γ = {gamma} > −v/d = {bound}: {e}");
                 prop_assert!(matches!(e, sordalen::PathError::TerminalGain { .. }), "{e:?}");
@@ -388,7 +388,7 @@ fn terminal_arc_length_has_the_corrected_closed_form() {
         let v = s * m;
         let gamma = m / length / (1.0 - delta_wanted);
         let (waypoints, goal, gains) = straight_terminal(v, length, gamma);
-        let path = Path::new(&waypoints, goal, &gains).expect("γ > −v/d by construction");
+        let path = Path::new(&waypoints, goal, gains).expect("γ > −v/d by construction");
         let leg = path.leg(2).expect("leg 2");
         let Profile::Terminal { delta, lambda } = leg.profile else {
             return Err(TestCaseError::fail(format!("not a terminal leg: {leg:?}")));
@@ -468,7 +468,7 @@ fn stand_still_holds_then_leaves() {
     }
     waypoints[4].v = 0.0;
     let gains = corridor_gains();
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     assert!(
         matches!(path.leg(2).unwrap().profile, Profile::Cubic { .. }),
         "{:?}",
@@ -601,7 +601,7 @@ const FINAL_ERROR: f64 = 1e-6;
 fn corridor_arrives_and_stays_without_spin() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
-    let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
+    let path = Path::new(&waypoints, goal, gains).expect("the corridor is valid");
     let cfg = config();
     let mut phases: Vec<Phase> = Vec::new();
     let mut align_entry: Option<f64> = None;
@@ -824,7 +824,7 @@ fn check_sampled_run(
 fn no_waypoint_is_skipped_at_coarse_rates() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
-    let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
+    let path = Path::new(&waypoints, goal, gains).expect("the corridor is valid");
     let mut crossed = 0;
     for h in H_COARSE {
         let log = check_sampled_run(path, CORRIDOR_START, h).unwrap();
@@ -837,7 +837,7 @@ fn no_waypoint_is_skipped_at_coarse_rates() {
 
     let crossed = core::cell::Cell::new(0);
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
-        let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+        let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
         for h in H_COARSE {
             crossed.set(crossed.get() + check_sampled_run(path, first_pose(&path), h)?.crossed);
         }
@@ -864,7 +864,7 @@ fn trajectory_config() -> ProptestConfig {
 fn each_switch_happens_once_when_a_is_within_eps() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
-    let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
+    let path = Path::new(&waypoints, goal, gains).expect("the corridor is valid");
     let log = check_sampled_run(path, CORRIDOR_START, H_FINE).unwrap();
     assert_eq!((log.reached, log.crossed), (5, 0), "{log:?}");
     // `advance_index` moves I by one up to n and is a no-op there: n − 1 calls from I = 1 reach n.
@@ -882,7 +882,7 @@ fn each_switch_happens_once_when_a_is_within_eps() {
     );
 
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
-        let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+        let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
         let log = check_sampled_run(path, first_pose(&path), H_FINE)?;
         prop_assert_eq!((log.reached, log.crossed), (path.len() - 1, 0), "{:?}", log);
     });
@@ -939,7 +939,7 @@ fn line_with_offset_start()
 fn crossing_rule_never_fires_before_the_paper_s_rule_in_continuous_time() {
     let kinds = core::cell::Cell::new((0_usize, 0_usize));
     proptest!(trajectory_config(), |((waypoints, goal, gains, q0) in line_with_offset_start())| {
-        let path = Path::new(&waypoints, goal, &gains).expect("a valid line");
+        let path = Path::new(&waypoints, goal, gains).expect("a valid line");
         let seq = Sequencer::new(path, config()).expect("valid configuration");
         let h = (path.eps(2).expect("ε_2") / (2.0 * waypoints[1].v)).min(H_FINE);
         let settings = sordalen::sim::Settings {
@@ -1031,7 +1031,7 @@ fn crossing_in_a_feedback_phase_is_located_within_one_step_of_the_jump() {
         Waypoint::new(Pose::new(1.5, 0.0, 0.0), v, 0.050_000_000_000_000_01),
     ];
     let gains = Gains::new(1.0, 0.105_950_122_771_529_74).expect("valid gains");
-    let path = Path::new(&waypoints, Pose::new(3.0, 0.0, 0.0), &gains).expect("a valid line");
+    let path = Path::new(&waypoints, Pose::new(3.0, 0.0, 0.0), gains).expect("a valid line");
     let q0 = Pose::new(0.0, 0.306_937_994_110_521_3, 2.638_336_013_025_231_4);
     let h = H_FINE;
     let settings = sordalen::sim::Settings {
@@ -1143,20 +1143,20 @@ fn theorem_1_state() -> impl Strategy<Value = (PathData, usize, f64, ErrorPose<f
 fn speeds_follow_the_path_signs_and_bounds() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
-    let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
+    let path = Path::new(&waypoints, goal, gains).expect("the corridor is valid");
     for h in [H_FINE, 0.1] {
         let checked = check_theorem_1_along(path, gains, CORRIDOR_START, h).unwrap();
         assert!(checked > 0);
     }
 
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
-        let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+        let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
         check_theorem_1_along(path, gains, first_pose(&path), H_FINE)?;
     });
 
     // Directly over the region: one evaluation per case, so the default number of cases.
     proptest!(|(((waypoints, goal, gains), index, tau, q_e) in theorem_1_state())| {
-        let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+        let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
         let mut seq = Sequencer::new(path, config()).expect("valid configuration");
         for _ in 1..index {
             seq.advance_index(0.0, &seq.target());
@@ -1355,13 +1355,13 @@ fn check_every_switch_speed(path: Path<'_, f64>, only_first: bool) -> Result<usi
 fn speed_is_continuous_at_intermediate_switches() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
-    let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
+    let path = Path::new(&waypoints, goal, gains).expect("the corridor is valid");
     assert_eq!(check_every_switch_speed(path, false).unwrap(), 3);
 
     // Lines and arcs: the switch at p_2; every case checks the one §8 covers, if its path has one.
     let checked = core::cell::Cell::new(0);
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_path())| {
-        let path = Path::new(&waypoints, goal, &gains).expect("valid_path is valid");
+        let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
         checked.set(checked.get() + check_every_switch_speed(path, true)?);
     });
     // A coverage guard over the cases (most paths have such a switch).
@@ -1372,7 +1372,7 @@ fn speed_is_continuous_at_intermediate_switches() {
     // Straight paths: every intermediate switch §8 covers, per case.
     checked.set(0);
     proptest!(trajectory_config(), |((waypoints, goal, gains) in valid_line_path())| {
-        let path = Path::new(&waypoints, goal, &gains).expect("valid_line_path is valid");
+        let path = Path::new(&waypoints, goal, gains).expect("valid_line_path is valid");
         checked.set(checked.get() + check_every_switch_speed(path, false)?);
     });
     assert!(
@@ -1391,7 +1391,7 @@ fn speed_is_continuous_at_intermediate_switches() {
 fn printed_theorem_1_bound_fails_beside_the_target() {
     let (waypoints, goal) = corridor();
     let gains = corridor_gains();
-    let path = Path::new(&waypoints, goal, &gains).expect("the corridor is valid");
+    let path = Path::new(&waypoints, goal, gains).expect("the corridor is valid");
     let mut seq = Sequencer::new(path, config()).expect("valid configuration");
     seq.advance_index(0.0, &seq.target()); // I = 2: the cubic from 0 to 0.5 m/s towards p_2.
     let Profile::Cubic { tau_f } = seq.leg().unwrap().profile else {
@@ -1445,7 +1445,7 @@ fn printed_deviation_bound_is_negative_when_reversing() {
     ];
     let goal = Pose::new(-4.0, 0.0, 0.0);
     let gains = corridor_gains();
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid reversing path");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid reversing path");
     let leg = path.leg(2).unwrap();
     assert_eq!(leg.direction, -1.0);
     let (v_i, v_next, k) = (leg.v_prev, leg.v_next, gains.k());
@@ -1500,7 +1500,7 @@ fn terminal_law_is_finite_where_v_squared_overflows() {
         3.434_895_488_225_756_3e165,
         -7.057_130_318_036_328e174,
     );
-    let path = Path::new(&waypoints, goal, &gains).expect("an accepted path");
+    let path = Path::new(&waypoints, goal, gains).expect("an accepted path");
     let leg = path.leg(2).expect("leg 2");
     let Profile::Terminal { delta, lambda } = leg.profile else {
         panic!("not a terminal leg: {leg:?}");

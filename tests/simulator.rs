@@ -77,7 +77,7 @@ const STOP_AND_GO_OVERRUN: f64 = 0.1;
 
 fn stop_and_go() -> Sequencer<'static, f64> {
     let gains = corridor_gains();
-    let path = Path::new(&STOP_AND_GO, STOP_AND_GO_GOAL, &gains).expect("a valid path");
+    let path = Path::new(&STOP_AND_GO, STOP_AND_GO_GOAL, gains).expect("a valid path");
     // The printed rules, whose overrun and full-gain feedback phases this run visits; the
     // corridor runs with the default rules.
     let config = Config {
@@ -134,7 +134,7 @@ fn corridor_gains() -> Gains<f64> {
 
 fn corridor() -> Sequencer<'static, f64> {
     let gains = corridor_gains();
-    let path = Path::new(&CORRIDOR, CORRIDOR_GOAL, &gains).expect("the corridor is a valid path");
+    let path = Path::new(&CORRIDOR, CORRIDOR_GOAL, gains).expect("the corridor is a valid path");
     Sequencer::new(path, Config::default()).expect("the default configuration is valid")
 }
 
@@ -670,7 +670,7 @@ fn literal_reference(
 /// The corridor under the printed rules, as [`Literal::corridor`] transcribes them.
 fn corridor_paper() -> Sequencer<'static, f64> {
     let gains = corridor_gains();
-    let path = Path::new(&CORRIDOR, CORRIDOR_GOAL, &gains).expect("the corridor is valid");
+    let path = Path::new(&CORRIDOR, CORRIDOR_GOAL, gains).expect("the corridor is valid");
     Sequencer::new(path, Config::paper()).expect("a valid configuration")
 }
 
@@ -1376,7 +1376,7 @@ fn line_beside() -> Path<'static, f64> {
         waypoint(2.0, 0.0, 0.0, 1.0, 0.05),
     ];
     let gains = Gains::new(1.0, 0.05).expect("valid gains");
-    Path::new(&LINE, Pose::new(4.0, 0.0, 0.0), &gains).expect("a valid line")
+    Path::new(&LINE, Pose::new(4.0, 0.0, 0.0), gains).expect("a valid line")
 }
 
 /// Checks proofs/simulator.md §2: the crossing rule is an event of the continuous mode too. On a
@@ -1445,7 +1445,7 @@ fn crossing_rule_fires_in_continuous_mode() {
     let waypoints = [waypoint(0.0, 0.0, 0.0, 1.0, 1.0)];
     let gains = Gains::new(1.0, 0.1).expect("valid gains");
     let goal = Pose::new(2.0, 0.0, 0.0);
-    let path = Path::new(&waypoints, goal, &gains).expect("a valid line");
+    let path = Path::new(&waypoints, goal, gains).expect("a valid line");
     let seq = Sequencer::new(path, Config::paper()).expect("valid configuration");
     let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(H, 300.0)).expect("valid");
     let beside = out.samples.windows(2).any(|w| {

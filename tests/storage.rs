@@ -32,8 +32,8 @@ proptest! {
         let goal = planned.goal();
         let gains = planned.gains();
         let legs: Vec<Waypoint<f64>> = planned.waypoints().to_vec();
-        let borrowed = Path::new(&legs, goal, &gains).expect("a planned route validates");
-        let boxed = PathBase::new(legs.clone().into_boxed_slice(), goal, &gains)
+        let borrowed = Path::new(&legs, goal, gains).expect("a planned route validates");
+        let boxed = PathBase::new(legs.clone().into_boxed_slice(), goal, gains)
             .expect("the same waypoints validate");
         let owned = planned.clone().into_path().expect("the same waypoints validate");
         prop_assert_eq!(borrowed.len(), owned.len());
@@ -75,8 +75,8 @@ fn array_storage_steps_as_the_slice() {
         Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
     ];
     let goal = Pose::new(2.0, 3.0, 0.0);
-    let slice = Path::new(&legs, goal, &gains).expect("valid path");
-    let array = PathBase::new(legs, goal, &gains).expect("valid path");
+    let slice = Path::new(&legs, goal, gains).expect("valid path");
+    let array = PathBase::new(legs, goal, gains).expect("valid path");
     assert_eq!(slice.len(), array.len());
     for i in 0..=slice.len() + 2 {
         assert_eq!(slice.leg(i), array.leg(i), "leg {i}");
@@ -108,13 +108,13 @@ fn a_sequencer_has_only_its_paths_gains() {
     let goal = Pose::new(2.0, 0.0, 0.0);
     for (gamma, k) in [(2.0, 2.0), (0.6, 4.6), (9.0, 0.3)] {
         let gains = Gains::new(gamma, k).expect("valid gains");
-        let path = Path::new(&legs, goal, &gains).expect("γ > 0.5 validates");
+        let path = Path::new(&legs, goal, gains).expect("γ > 0.5 validates");
         let seq = Sequencer::new(path, Config::default()).expect("default config");
-        assert_eq!(*seq.gains(), gains);
+        assert_eq!(seq.gains(), gains);
         assert_eq!(seq.path().gains(), gains);
-        let owned = OwnedPath::new(legs.to_vec(), goal, &gains).expect("γ > 0.5 validates");
+        let owned = OwnedPath::new(legs.to_vec(), goal, gains).expect("γ > 0.5 validates");
         assert_eq!(
-            *OwnedSequencer::new(owned, Config::default())
+            OwnedSequencer::new(owned, Config::default())
                 .expect("config")
                 .gains(),
             gains
@@ -122,11 +122,11 @@ fn a_sequencer_has_only_its_paths_gains() {
     }
     let slow = Gains::new(0.1, 2.0).expect("valid gains");
     assert!(matches!(
-        Path::new(&legs, goal, &slow),
+        Path::new(&legs, goal, slow),
         Err(PathError::TerminalGain { index: 3, .. })
     ));
     assert!(matches!(
-        OwnedPath::new(legs.to_vec(), goal, &slow),
+        OwnedPath::new(legs.to_vec(), goal, slow),
         Err(PathError::TerminalGain { index: 3, .. })
     ));
 }
@@ -144,7 +144,7 @@ fn the_simulator_runs_every_storage_alike() {
     .expect("the shipped corridor");
     let scenario = sordalen::scenario::Scenario::from_toml(&text).expect("a valid scenario");
     let path = scenario.path().expect("a path scenario");
-    let owned = OwnedPath::new(path.waypoints().to_vec(), path.goal(), &path.gains())
+    let owned = OwnedPath::new(path.waypoints().to_vec(), path.goal(), path.gains())
         .expect("the same waypoints validate");
     for mode in [
         Mode::Sampled { period: 1e-3 },
@@ -206,10 +206,10 @@ proptest! {
     /// error, and when accepted have the same legs, poses and accuracies.
     #[test]
     fn every_storage_accepts_and_refuses_alike((legs, goal, gains) in any_two_waypoints()) {
-        let slice = Path::new(&legs, goal, &gains);
-        let vec = OwnedPath::new(legs.to_vec(), goal, &gains);
-        let boxed = PathBase::new(legs.to_vec().into_boxed_slice(), goal, &gains);
-        let array = PathBase::new(legs, goal, &gains);
+        let slice = Path::new(&legs, goal, gains);
+        let vec = OwnedPath::new(legs.to_vec(), goal, gains);
+        let boxed = PathBase::new(legs.to_vec().into_boxed_slice(), goal, gains);
+        let array = PathBase::new(legs, goal, gains);
         // The same error: compared by its `Debug` form, since a `NonFinite` error carries the NaN
         // it found, which `PartialEq` never calls equal.
         let err = |e: Option<&PathError>| e.map(|e| format!("{e:?}"));
@@ -244,10 +244,10 @@ fn a_nan_speed_is_refused_alike_on_every_storage() {
     ];
     let gains = Gains::new(0.05, 2.0).expect("valid gains");
     let errors = [
-        Path::new(&legs, o, &gains).err(),
-        OwnedPath::new(legs.to_vec(), o, &gains).err(),
-        PathBase::new(legs.to_vec().into_boxed_slice(), o, &gains).err(),
-        PathBase::new(legs, o, &gains).err(),
+        Path::new(&legs, o, gains).err(),
+        OwnedPath::new(legs.to_vec(), o, gains).err(),
+        PathBase::new(legs.to_vec().into_boxed_slice(), o, gains).err(),
+        PathBase::new(legs, o, gains).err(),
     ]
     .map(|e| format!("{e:?}"));
     assert!(errors[0].contains("NonFinite"), "{}", errors[0]);

@@ -65,7 +65,7 @@ pub fn corridor_snapshots<'a>(
     goal: Pose<f64>,
     gains: &Gains<f64>,
 ) -> Vec<(Sequencer<'a, f64>, f64, Pose<f64>)> {
-    let path = Path::new(legs, goal, gains).expect("valid corridor");
+    let path = Path::new(legs, goal, *gains).expect("valid corridor");
     let mut seq = Sequencer::new(path, Config::default()).expect("valid config");
     let (h, mut q) = (1e-3, START);
     let mut snaps = Vec::new();

@@ -41,7 +41,7 @@ fuzz_target!(|data: &[u8]| {
     let (Some(x), Some(y), Some(th)) = (read(), read(), read()) else {
         return;
     };
-    let Ok(path) = Path::new(&waypoints, Pose::new(x, y, th), &gains) else {
+    let Ok(path) = Path::new(&waypoints, Pose::new(x, y, th), gains) else {
         return;
     };
     let Ok(mut seq) = Sequencer::new(path, Config::default()) else {

@@ -274,8 +274,8 @@ impl<T: Real> PointLaw<T> {
 
     /// The gains.
     #[must_use]
-    pub const fn gains(&self) -> &Gains<T> {
-        &self.gains
+    pub const fn gains(&self) -> Gains<T> {
+        self.gains
     }
 
     /// The reference q_r.

@@ -249,7 +249,7 @@ pub struct Leg<T> {
 ///     Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
 ///     Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
 /// ];
-/// let path = PathBase::new(legs, Pose::new(2.0, 3.0, 0.0), &Gains::new(2.0, 2.0)?)?;
+/// let path = PathBase::new(legs, Pose::new(2.0, 3.0, 0.0), Gains::new(2.0, 2.0)?)?;
 /// assert_eq!((path.len(), path.gains().gamma()), (3, 2.0));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
@@ -284,19 +284,19 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> PathBase<S, T> {
     ///     Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
     ///     Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
     /// ];
-    /// let path = Path::new(&legs, Pose::new(2.0, 3.0, 0.0), &Gains::new(2.0, 2.0)?)?;
+    /// let path = Path::new(&legs, Pose::new(2.0, 3.0, 0.0), Gains::new(2.0, 2.0)?)?;
     /// assert_eq!(path.len(), 3);
     /// assert!((path.leg(2).unwrap().d + 1.0).abs() < 1e-15); // d_1 = −1
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn new(waypoints: S, goal: Pose<T>, gains: &Gains<T>) -> Result<Self, PathError> {
+    pub fn new(waypoints: S, goal: Pose<T>, gains: Gains<T>) -> Result<Self, PathError> {
         if waypoints.as_ref().is_empty() {
             return Err(PathError::TooFewWaypoints { count: 1 });
         }
         let path = Self {
             waypoints,
             goal,
-            gains: *gains,
+            gains,
         };
         let n = path.len();
         for (k, w) in path.waypoints().iter().enumerate() {

@@ -497,7 +497,7 @@ pub fn run_point(
 ) -> Result<Outcome, SimError> {
     check_limits(law.limits(), settings)?;
     let origin = local_frame(law.reference(), [*law.reference(), start].into_iter());
-    let local = PointLaw::new(*law.gains(), translate(law.reference(), origin, -1.0))
+    let local = PointLaw::new(law.gains(), translate(law.reference(), origin, -1.0))
         .with_limits(*law.limits())
         .with_arrival(config.arrival_distance, config.arrival_heading)
         .map_err(|e| match e {

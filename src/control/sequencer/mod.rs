@@ -108,7 +108,7 @@ pub struct Config<T> {
     /// use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, sequencer::{Config, SpeedScale}};
     /// let gains = Gains::new(2.0, 2.0)?;
     /// let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.3, 0.01)];
-    /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), &gains)?;
+    /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), gains)?;
     /// let seq = Sequencer::new(path, Config::default())?;
     /// assert_eq!(seq.speed_scale(), Some(0.3)); // the largest |v_i|
     /// let off = Config { speed_scale: SpeedScale::Off, ..Config::default() };
@@ -210,7 +210,7 @@ pub enum ConfigError {
 ///     Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
 ///     Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
 /// ];
-/// let path = Path::new(&legs, Pose::new(2.0, 3.0, 0.0), &gains)?;
+/// let path = Path::new(&legs, Pose::new(2.0, 3.0, 0.0), gains)?;
 /// let mut seq = Sequencer::new(path, Config::default())?;
 /// let (mut q, h) = (Pose::new(0.9, 0.9, 0.5), 1e-3);
 /// for k in 0..60_000 {
@@ -377,7 +377,7 @@ pub type Sequencer<'a, T> = SequencerBase<&'a [Waypoint<T>], T>;
 /// }
 /// let gains = Gains::new(2.0, 2.0)?;
 /// let legs = vec![Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.001)];
-/// let path = OwnedPath::new(legs, Pose::new(1.0, 0.0, 0.0), &gains)?;
+/// let path = OwnedPath::new(legs, Pose::new(1.0, 0.0, 0.0), gains)?;
 /// let mut c = Controller { seq: OwnedSequencer::new(path, Config::default())? };
 /// assert_eq!(c.seq.gains().gamma(), 2.0);
 /// let _ = c.seq.step(0.0, &Pose::new(0.0, 0.0, 0.0));
@@ -551,7 +551,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, limits::Limits, sequencer::Config};
     /// let gains = Gains::new(2.0, 2.0)?;
     /// let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.0, 0.001)];
-    /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), &gains)?;
+    /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), gains)?;
     /// let limits = Limits::none().with_v_max(0.3)?.with_omega_max(0.5)?.with_accel_max(0.5)?;
     /// let mut seq = Sequencer::new(path, Config::default())?.with_limits(limits);
     /// let (mut q, h, mut last) = (Pose::new(0.0, -0.2, 0.0), 0.02, 0.0);
@@ -596,8 +596,8 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
 
     /// The gains.
     #[must_use]
-    pub fn gains(&self) -> &Gains<T> {
-        &self.path.gains
+    pub fn gains(&self) -> Gains<T> {
+        self.path.gains
     }
 
     /// The configuration.

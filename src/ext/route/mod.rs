@@ -1159,7 +1159,7 @@ impl Route {
     /// The path through the route's waypoints, validated for the route's gains (the planner's).
     /// A planned route always validates (proofs/route.md §1); the result is that check.
     pub fn path(&self) -> Result<Path<'_, f64>, PathError> {
-        Path::new(&self.waypoints, self.goal, &self.gains)
+        Path::new(&self.waypoints, self.goal, self.gains)
     }
 
     /// The path that owns the route's waypoints, for a sequencer that a struct can hold
@@ -1177,7 +1177,7 @@ impl Route {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn into_path(self) -> Result<OwnedPath<f64>, PathError> {
-        OwnedPath::new(self.waypoints, self.goal, &self.gains)
+        OwnedPath::new(self.waypoints, self.goal, self.gains)
     }
 
     /// The waypoints p_1..p_{n−1}.

@@ -768,7 +768,7 @@ impl Study {
             simulate_with(ctl, &setup, seed, &self.spread)
         } else {
             // Validated by the scenario: the translation is exact, so both succeed.
-            let seq = Path::new(&self.waypoints, self.goal, &self.gains)
+            let seq = Path::new(&self.waypoints, self.goal, self.gains)
                 .ok()
                 .and_then(|p| Sequencer::new(p, config).ok())
                 .map(|s| s.with_limits(self.limits));

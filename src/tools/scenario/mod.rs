@@ -625,7 +625,7 @@ impl Scenario {
             }
             Target::Point(goal)
         } else {
-            Path::new(&waypoints, goal, &gains).map_err(|e| path_error(e, n))?;
+            Path::new(&waypoints, goal, gains).map_err(|e| path_error(e, n))?;
             Target::Path { waypoints, goal }
         };
         // A route scenario starts at the route's first pose unless `[start]` says otherwise.
@@ -1000,7 +1000,7 @@ impl Scenario {
         match &self.target {
             Target::Point(_) => None,
             // Validated in `from_toml`: `ok()` drops nothing.
-            Target::Path { waypoints, goal } => Path::new(waypoints, *goal, &self.gains).ok(),
+            Target::Path { waypoints, goal } => Path::new(waypoints, *goal, self.gains).ok(),
         }
     }
 
@@ -1024,7 +1024,7 @@ impl Scenario {
             )
             .map_err(sim_error),
             Target::Path { waypoints, goal } => {
-                let path = Path::new(waypoints, *goal, &self.gains)
+                let path = Path::new(waypoints, *goal, self.gains)
                     .map_err(|e| path_error(e, waypoints.len() + 1))?;
                 let seq = Sequencer::new(path, self.config)
                     .map_err(|error| ScenarioError::Config { error })?
