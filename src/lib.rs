@@ -109,6 +109,8 @@ pub use tools::robustness;
 pub use tools::scenario;
 #[cfg(feature = "sim")]
 pub use tools::sim;
+#[cfg(feature = "scenario")]
+pub use tools::sweep;
 
 // The proofs of `proofs/`, in the API docs.
 #[cfg(doc)]

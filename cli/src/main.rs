@@ -27,6 +27,7 @@ use sordalen::robustness::{self as rob, Header, Report, RunRecord, Shard, Study}
 use sordalen::scenario::{self, Scenario, ScenarioError};
 use sordalen::sequencer::Config;
 use sordalen::sim::{self, Mode, Outcome, Settings};
+use sordalen::sweep;
 use sordalen::{Gains, PointLaw, Pose, circle, error_frame, law, wrap_angle};
 
 mod view;
@@ -1401,13 +1402,12 @@ fn robustness(
     let mut sweep = sweep.clone();
     if let Some(n) = runs {
         let cells = sweep.cells();
-        if n == 0 || n > scenario::MAX_RUNS_PER_CELL || n.saturating_mul(cells) > scenario::MAX_RUNS
-        {
+        if n == 0 || n > sweep::MAX_RUNS_PER_CELL || n.saturating_mul(cells) > sweep::MAX_RUNS {
             return Err(input(anyhow!(
                 "--runs: {n} is out of range (an integer from 1 to {}, and at most {:e} runs \
                  in all: the sweep has {cells} cells)",
-                scenario::MAX_RUNS_PER_CELL,
-                scenario::MAX_RUNS as f64
+                sweep::MAX_RUNS_PER_CELL,
+                sweep::MAX_RUNS as f64
             )));
         }
         sweep.runs = n;

@@ -685,8 +685,8 @@ fn robustness_table_parses_and_names_bad_fields() {
     assert_eq!(
         sw.heatmap,
         [
-            sordalen::scenario::Axis::Period,
-            sordalen::scenario::Axis::Latency
+            sordalen::sweep::Axis::Period,
+            sordalen::sweep::Axis::Latency
         ]
     );
     let text = fs::read_to_string(FsPath::new(ROOT).join("scenarios/robustness_corridor.toml"))

@@ -272,6 +272,20 @@ impl<T: Real> PointLaw<T> {
         })
     }
 
+    /// The same law, with its gains, limits and arrival tolerances, towards `reference` (the
+    /// arrival distance raised to [`arrival_floor`] of `reference` where that is larger): the
+    /// law of a translated frame, as the simulator's local frame uses it.
+    #[must_use]
+    pub fn with_reference(self, reference: Pose<T>) -> Self {
+        let arrival_distance = self.arrival_distance.max(arrival_floor(&reference));
+        Self {
+            frame: Frame::new(reference),
+            arrival_distance,
+            far_rho2: far_rho2(&self.gains, arrival_distance),
+            ..self
+        }
+    }
+
     /// The gains.
     #[must_use]
     pub const fn gains(&self) -> Gains<T> {

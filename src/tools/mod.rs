@@ -1,5 +1,5 @@
 //! The tools on top, with `std`: the simulator (`sim`), scenario files (`scenario`), figures
-//! (`plot`) and Monte Carlo sweeps (`robustness`), each behind the feature of its name, which the
+//! (`plot`), Monte Carlo sweeps (`robustness`) and their schema (`sweep`), each behind the feature of its name, which the
 //! command-line tool `sordalen` (package `sordalen-cli`) uses.
 //!
 //! They import from [`crate::control`] and [`crate::ext`]; nothing below imports from them
@@ -13,3 +13,5 @@ pub mod robustness;
 pub mod scenario;
 #[cfg(feature = "sim")]
 pub mod sim;
+#[cfg(feature = "scenario")]
+pub mod sweep;

@@ -217,6 +217,51 @@ fn check(field: &'static str, value: f64, ok: bool, range: &'static str) -> Resu
 }
 
 impl Settings {
+    /// Sampled data at the period `period` \[s\], without noise; set the duration with
+    /// [`Settings::for_duration`] (a duration left at 0 fails [`Settings::validate`]).
+    ///
+    /// ```
+    /// use sordalen::sim::{Mode, Settings};
+    /// let s = Settings::sampled(0.02).for_duration(30.0);
+    /// assert_eq!((s.mode, s.duration), (Mode::Sampled { period: 0.02 }, 30.0));
+    /// ```
+    #[must_use]
+    pub const fn sampled(period: f64) -> Self {
+        Self {
+            duration: 0.0,
+            mode: Mode::Sampled { period },
+            noise: None,
+        }
+    }
+
+    /// Continuous time, RK4 with the step `step` \[s\]; set the duration with
+    /// [`Settings::for_duration`].
+    #[must_use]
+    pub const fn continuous(step: f64) -> Self {
+        Self {
+            duration: 0.0,
+            mode: Mode::Continuous { step },
+            noise: None,
+        }
+    }
+
+    /// The same settings, simulating `duration` \[s\].
+    #[must_use]
+    pub const fn for_duration(self, duration: f64) -> Self {
+        Self { duration, ..self }
+    }
+
+    /// The same settings with measurement noise (sampled mode only).
+    #[must_use]
+    pub const fn with_noise(self, noise: Noise) -> Self {
+        Self {
+            noise: Some(noise),
+            ..self
+        }
+    }
+}
+
+impl Settings {
     /// Checks the settings (proofs/simulator.md §5) and returns the step or period \[s\].
     pub fn validate(&self) -> Result<f64, SimError> {
         check("duration", self.duration, self.duration > 0.0, "> 0")?;

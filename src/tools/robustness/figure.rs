@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{Axes, CellStats, Percentiles, Report, axis_position};
-use crate::scenario::Axis;
+use crate::sweep::Axis;
 
 /// Why the figure could not be drawn.
 #[derive(Debug, thiserror::Error)]

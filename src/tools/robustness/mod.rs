@@ -32,9 +32,10 @@ use crate::law::{Gains, PointLaw};
 use crate::limits::Limits;
 use crate::path::{Path, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
-use crate::scenario::{Axis, MAX_LATENCY, Scenario, StartSpread, Sweep};
+use crate::scenario::Scenario;
 use crate::sequencer::{Config, Phase, Sequencer, SequencerBase};
 use crate::sim::local_frame;
+use crate::sweep::{Axis, MAX_LATENCY, StartSpread, Sweep};
 
 #[cfg(feature = "plot")]
 pub mod figure;
