@@ -151,6 +151,20 @@ enum Failure {
     Other(anyhow::Error),
 }
 
+/// A run that cannot be drawn: the figure and the plotter's reason (proofs/cli.md §8). Invalid
+/// input, exit code 2, as every failure of [`prepare`].
+#[derive(Debug)]
+struct Undrawable {
+    /// The figure and the plotter's reason.
+    what: String,
+}
+
+impl std::fmt::Display for Undrawable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "simulation: the run cannot be drawn: {}", self.what)
+    }
+}
+
 fn input(e: impl Into<anyhow::Error>) -> Failure {
     Failure::Input(e.into())
 }
@@ -656,9 +670,13 @@ fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> {
     let outcome = scenario.run().map_err(invalid)?;
     let undrawable = |what: &'static str| {
         move |e: plot::PlotError| {
-            invalid(ScenarioError::Undrawable {
-                what: format!("{what}: {e}"),
-            })
+            input(anyhow!(
+                "{}: {}",
+                file.display(),
+                Undrawable {
+                    what: format!("{what}: {e}"),
+                }
+            ))
         }
     };
     let name = file.file_name().map_or_else(
