@@ -7,6 +7,7 @@ pub mod oracle;
 pub mod route;
 pub mod strategies;
 pub mod theorem;
+pub mod user_loop;
 
 /// `default` proptest cases, or `PROPTEST_CASES` when set.
 pub fn cases(default: u32) -> u32 {
