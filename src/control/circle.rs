@@ -32,6 +32,20 @@ use crate::frame::ErrorPose;
 use crate::pose::wrap_angle;
 use crate::real::Real;
 
+/// The bound B = √(1 + π²/4) ≈ 1.862 on |b1| over the whole plane (proofs/circle-map.md §2,
+/// Statement item 3): b1 = cos α − m(θ_d)·sin α with |m| ≤ π/2. The sequencer's turn caps and
+/// stop gain and the scenario checks derive their bounds from it.
+///
+/// ```
+/// use sordalen::circle;
+/// let b: f64 = circle::b1_bound();
+/// assert!((b - (1.0 + core::f64::consts::PI.powi(2) / 4.0).sqrt()).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn b1_bound<T: Real>() -> T {
+    (T::one() + T::PI() * T::PI() / T::lit(4.0)).sqrt()
+}
+
 /// The circle map at one error q_e: z = F(q_e) = (a, α) of eq. (9), the
 /// tangent angle θ_d, and the rows b1, b2 of B(q_e), eq. (11).
 /// Proof: [`proofs::circle_map`](crate::proofs::circle_map) (eqs. (6)–(13)).

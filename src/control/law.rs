@@ -68,6 +68,23 @@ impl<T: Real> Gains<T> {
     pub fn k(&self) -> T {
         self.k
     }
+
+    /// The sampling bound h_max = 1/(2·max(γ(1 + π²/4), k)) \[s\] of proofs/convergence.md §5:
+    /// the point law under a zero-order hold of period h ≤ h_max is the measured domain of that
+    /// section (γh and kh < 2 are necessary; 1 + π²/4 is the square of
+    /// [`circle::b1_bound`]).
+    ///
+    /// ```
+    /// use sordalen::Gains;
+    /// let gains = Gains::new(0.1, 2.0)?; // k = 2 > γ(1 + π²/4) ≈ 0.347
+    /// assert_eq!(gains.h_max(), 0.25);
+    /// # Ok::<(), sordalen::GainsError>(())
+    /// ```
+    #[must_use]
+    pub fn h_max(&self) -> T {
+        let c2 = T::one() + T::PI() * T::PI() / T::lit(4.0);
+        T::one() / (T::lit(2.0) * (self.gamma * c2).max(self.k))
+    }
 }
 
 /// The point law v = −γ·b1·a, eq. (14), and ω = −b2·v − k·α = γ·b1·(b2·a) − k·α,

@@ -298,17 +298,12 @@ pub struct SequencerBase<S, T> {
     speed_cap: T,
 }
 
-/// The bound B = √(1 + π²/4) on |b1| (proofs/circle-map.md §2).
-fn b1_bound<T: Real>() -> T {
-    (T::one() + T::PI() * T::PI() / T::lit(4.0)).sqrt()
-}
-
 /// The stop gain G = (B + 2)·γ \[1/s\] (proofs/profiles.md §8): into a stop left only at rest
 /// the speed terms that do not vanish with a are held to |v| ≤ G·|a|, so that
 /// |b2·v| ≤ G·|b2·a| ≤ (B + 2)γπ, within the floor of every leg's turn cap.
 #[must_use]
 pub fn stop_gain<T: Real>(gamma: T) -> T {
-    (b1_bound::<T>() + T::lit(2.0)) * gamma
+    (circle::b1_bound::<T>() + T::lit(2.0)) * gamma
 }
 
 /// The arrival window (proofs/noise.md §2): opened at time `start` by a sample within both
@@ -898,7 +893,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             let dv = v - self.evaluate(t, &z).command.v;
             if z.b1 < T::zero() {
                 let g = dv / (z.b1 * z.a);
-                let cap = T::lit(2.0) * self.path.gains.gamma() / b1_bound::<T>();
+                let cap = T::lit(2.0) * self.path.gains.gamma() / circle::b1_bound::<T>();
                 if g.is_finite() {
                     self.bump = g.max(-cap).min(cap);
                     self.bump_b1 = true;
@@ -944,7 +939,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
                 .get(self.index - 2)
                 .map_or(T::zero(), |w| w.v.abs()),
         );
-        let floor = (b1_bound::<T>() + T::lit(2.0)) * self.path.gains.gamma() * T::PI();
+        let floor = (circle::b1_bound::<T>() + T::lit(2.0)) * self.path.gains.gamma() * T::PI();
         let cap = floor.max(T::lit(2.0) * v_hat * kappa);
         if cap.is_finite() { cap } else { T::max_value() }
     }
