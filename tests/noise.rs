@@ -6,6 +6,7 @@ use sordalen::scenario::Scenario;
 use sordalen::sequencer::{Config, Phase};
 use sordalen::sim::{Mode, Noise, Settings, run_path};
 mod common;
+use common::user_loop::UserLoop;
 
 use sordalen::{Path, Pose, Sequencer, Waypoint, error_frame};
 
@@ -133,14 +134,9 @@ fn arrival_is_latched_until_reengaged() {
     let goal = path.goal();
     let mut seq = Sequencer::new(path, Config::default()).expect("valid");
     let h = 1e-3;
-    let mut q = scenario.start();
-    let mut k = 0;
-    while !seq.arrived() {
-        let step = seq.step(k as f64 * h, &q);
-        q = q.advance(step.command, h);
-        k += 1;
-        assert!(k < 100_000, "no arrival");
-    }
+    let mut run = UserLoop::new(&mut seq, scenario.start(), h);
+    assert!(run.until_arrived(99_999).is_some(), "no arrival");
+    let (q, mut k) = (run.pose(), run.k());
     // Pushed 0.2 m sideways and turned.
     let pushed = Pose::new(q.x, q.y + 0.2, q.theta + 0.5);
     for j in 0..1000 {
@@ -151,14 +147,9 @@ fn arrival_is_latched_until_reengaged() {
     k += 1000;
     seq.reengage(k as f64 * h);
     assert!(!seq.arrived());
-    let mut q = pushed;
-    let start = k;
-    while !seq.arrived() {
-        let step = seq.step(k as f64 * h, &q);
-        q = q.advance(step.command, h);
-        k += 1;
-        assert!(k - start < 200_000, "no second arrival");
-    }
+    let mut run = UserLoop::new(&mut seq, pushed, h).from_sample(k);
+    assert!(run.until_arrived(199_999).is_some(), "no second arrival");
+    let q = run.pose();
     let e = error_frame(&q, &goal);
     assert!(
         e.x_e.hypot(e.y_e) <= 1e-6 && e.theta_e.abs() <= 1e-6,
@@ -308,55 +299,44 @@ fn loop_after_last_switch(
     duration: f64,
     (seed, sigma_p, sigma_th, h): NoiseCase,
 ) -> AfterLastSwitch {
-    use rand::SeedableRng;
-    use rand_distr::{Distribution, Normal};
     let config = Config {
         arrival_distance: 5.0 * sigma_p,
         arrival_heading: 5.0 * sigma_th,
         ..Config::default()
     };
     let mut seq = Sequencer::new(path, config).expect("valid");
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let (noise_p, noise_th) = (
-        Normal::new(0.0, sigma_p).expect("σ > 0"),
-        Normal::new(0.0, sigma_th).expect("σ > 0"),
-    );
+    let noise = Noise {
+        seed,
+        position: sigma_p,
+        heading: sigma_th,
+    };
     let steps = (duration / h).ceil() as usize;
     let mut out = AfterLastSwitch {
         noisy: 0.0,
         nominal: 0.0,
         arrived: false,
     };
-    let mut q = start;
-    for i in 0..=steps {
-        let t = i as f64 * h;
-        let measured = Pose::new(
-            q.x + noise_p.sample(&mut rng),
-            q.y + noise_p.sample(&mut rng),
-            sordalen::wrap_angle(q.theta + noise_th.sample(&mut rng)),
-        );
-        let step = seq.step(t, &measured);
-        if seq.index() == path.len() {
-            if step.switch.is_some() {
-                let mut nominal = seq;
-                let mut q_n = q.advance(step.command, h);
-                for j in i + 1..=steps {
-                    let u = nominal.step(j as f64 * h, &q_n).command;
-                    out.nominal = out.nominal.max(u.omega.abs());
-                    if nominal.arrived() {
+    let mut run = UserLoop::new(&mut seq, start, h).with_noise(noise);
+    for _ in 0..=steps {
+        let s = run.sample();
+        if run.controller().index() == path.len() {
+            if s.step.switch.is_some() {
+                let mut nominal = *run.controller();
+                let continued = UserLoop::new(&mut nominal, s.next, h).from_sample(s.k + 1);
+                for n in continued.take(steps - s.k) {
+                    out.nominal = out.nominal.max(n.step.command.omega.abs());
+                    if n.arrived {
                         break;
                     }
-                    q_n = q_n.advance(u, h);
                 }
             } else {
-                out.noisy = out.noisy.max(step.command.omega.abs());
+                out.noisy = out.noisy.max(s.step.command.omega.abs());
             }
         }
-        if seq.arrived() {
+        if s.arrived {
             out.arrived = true;
             break;
         }
-        q = q.advance(step.command, h);
     }
     out
 }
@@ -463,27 +443,21 @@ fn point_law_loop(
     duration: f64,
     radius: f64,
 ) -> (f64, Pose<f64>) {
-    use rand::SeedableRng;
-    use rand_distr::{Distribution, Normal};
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut draw =
-        |sigma: f64| Normal::new(0.0, sigma).map_or(0.0, |n: Normal<f64>| n.sample(&mut rng));
-    let mut q = start;
+    let mut point = law.controller();
+    let noise = Noise {
+        seed,
+        position: sigma_p,
+        heading: sigma_th,
+    };
+    let mut run = UserLoop::new(&mut point, start, h).with_noise(noise);
     let mut omega_max = 0.0_f64;
-    for _ in 0..(duration / h).ceil() as usize {
-        let measured = Pose::new(
-            q.x + draw(sigma_p),
-            q.y + draw(sigma_p),
-            sordalen::wrap_angle(q.theta + draw(sigma_th)),
-        );
-        let u = law.command(&measured);
-        let e = error_frame(&q, law.reference());
+    for s in run.by_ref().take((duration / h).ceil() as usize) {
+        let e = error_frame(&s.pose, law.reference());
         if e.x_e.hypot(e.y_e) <= radius {
-            omega_max = omega_max.max(u.omega.abs());
+            omega_max = omega_max.max(s.step.command.omega.abs());
         }
-        q = q.advance(u, h);
     }
-    (omega_max, q)
+    (omega_max, run.pose())
 }
 
 /// Checks proofs/noise.md §7: `PointLaw::command` in a user's own loop at 50 Hz and 1 kHz under
@@ -938,8 +912,6 @@ fn corridor_window_figures() {
 /// the same at the ⌈τ_w/h⌉ samples that end at the arrival (the window's samples) as at the end.
 #[test]
 fn window_waits_for_the_cart_to_stop_under_acceleration_limits() {
-    use rand::SeedableRng;
-    use rand_distr::{Distribution, Normal};
     let (waypoints, goal, gains, start) = terminal_leg();
     let path = Path::new(&waypoints, goal, gains).expect("valid");
     let h = 1e-3;
@@ -949,28 +921,26 @@ fn window_waits_for_the_cart_to_stop_under_acceleration_limits() {
         .and_then(|l| l.with_alpha_max(2.0))
         .expect("valid");
     let m = window_samples(config.arrival_window, h) as usize;
-    let noise = Normal::new(0.0, WINDOW_SIGMA).expect("σ > 0");
+    let noise = |seed| Noise {
+        seed,
+        position: WINDOW_SIGMA,
+        heading: WINDOW_SIGMA,
+    };
     for seed in 0..20 {
         let mut seq = Sequencer::new(path, config)
             .expect("valid")
             .with_limits(limits);
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let mut q = start;
+        let mut run = UserLoop::new(&mut seq, start, h).with_noise(noise(seed));
         let mut poses = Vec::new();
-        let (mut i, mut moved_in_a_window) = (0, false);
-        while !seq.arrived() {
-            assert!(i < 60_000, "seed {seed}: no arrival");
-            let measured = Pose::new(
-                q.x + noise.sample(&mut rng),
-                q.y + noise.sample(&mut rng),
-                sordalen::wrap_angle(q.theta + noise.sample(&mut rng)),
-            );
-            let u = seq.step(i as f64 * h, &measured).command;
-            moved_in_a_window |= seq.settling() && (u.v, u.omega) != (0.0, 0.0);
-            poses.push(q);
-            q = q.advance(u, h);
-            i += 1;
+        let mut moved_in_a_window = false;
+        while !run.controller().arrived() {
+            assert!(run.k() < 60_000, "seed {seed}: no arrival");
+            let s = run.sample();
+            let u = s.step.command;
+            moved_in_a_window |= run.controller().settling() && (u.v, u.omega) != (0.0, 0.0);
+            poses.push(s.pose);
         }
+        let (q, i) = (run.pose(), run.k());
         assert!(
             moved_in_a_window,
             "seed {seed}: the limits never acted in a window"
@@ -995,8 +965,6 @@ fn window_waits_for_the_cart_to_stop_under_acceleration_limits() {
 /// zero at every later sample whatever it measures, and ends within twice the tolerances.
 #[test]
 fn windowed_arrival_holds_in_a_users_loop_far_from_the_origin() {
-    use rand::SeedableRng;
-    use rand_distr::{Distribution, Normal};
     let (dx, dy) = (512345.6, 4212345.7);
     let (waypoints, goal, gains, start) = terminal_leg();
     let moved = |p: Pose<f64>| Pose::new(p.x + dx, p.y + dy, p.theta);
@@ -1009,34 +977,31 @@ fn windowed_arrival_holds_in_a_users_loop_far_from_the_origin() {
         .collect();
     let (goal, start) = (moved(goal), moved(start));
     let path = Path::new(&waypoints, goal, gains).expect("valid");
-    let noise = Normal::new(0.0, WINDOW_SIGMA).expect("σ > 0");
+    let noise = |seed| Noise {
+        seed,
+        position: WINDOW_SIGMA,
+        heading: WINDOW_SIGMA,
+    };
     for rate in [100.0, 1e3] {
         let h = 1.0 / rate;
         let config = Config::default().for_noise(WINDOW_SIGMA, WINDOW_SIGMA, h);
         for seed in 0..USER_LOOP_SEEDS {
             let mut seq = Sequencer::new(path, config).expect("valid");
-            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-            let mut q = start;
+            let mut run = UserLoop::new(&mut seq, start, h).with_noise(noise(seed));
             let mut arrived_at = None;
-            for i in 0..=(40.0 * rate) as usize {
-                let t = i as f64 * h;
-                let measured = Pose::new(
-                    q.x + noise.sample(&mut rng),
-                    q.y + noise.sample(&mut rng),
-                    sordalen::wrap_angle(q.theta + noise.sample(&mut rng)),
-                );
-                let step = seq.step(t, &measured);
+            for s in run.by_ref().take((40.0 * rate) as usize + 1) {
+                let (t, step) = (s.t, s.step);
                 if arrived_at.is_some() {
                     assert_eq!(
                         (step.command.v, step.command.omega),
                         (0.0, 0.0),
                         "{rate} Hz, seed {seed}, t = {t}"
                     );
-                } else if seq.arrived() {
+                } else if s.arrived {
                     arrived_at = Some(t);
                 }
-                q = q.advance(step.command, h);
             }
+            let q = run.pose();
             let t_arr = arrived_at.unwrap_or_else(|| panic!("{rate} Hz, seed {seed}: no arrival"));
             assert!(t_arr < 10.0, "{rate} Hz, seed {seed}: arrived at {t_arr} s");
             let e = error_frame(&q, &goal);

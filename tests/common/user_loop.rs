@@ -28,6 +28,8 @@ pub struct Sample {
     pub step: Step<f64>,
     /// `Controller::arrived` after this step.
     pub arrived: bool,
+    /// The true pose at t + h: `pose.advance(step.command, h)`.
+    pub next: Pose<f64>,
 }
 
 /// A user's loop at the period `h` over the controller `c`, from the pose `start` at k = 0:
@@ -89,6 +91,27 @@ impl<'c, C: Controller<f64>> UserLoop<'c, C> {
         self.controller
     }
 
+    /// The next sample: the step at t = k·h, then the advance by h.
+    pub fn sample(&mut self) -> Sample {
+        let t = self.k as f64 * self.h;
+        let pose = self.q;
+        let measured = self.sensor.as_mut().map_or(pose, |m| m.measure(&pose));
+        let step = self.controller.step(t, &measured);
+        let next = pose.advance(step.command, self.h);
+        let sample = Sample {
+            k: self.k,
+            t,
+            pose,
+            measured,
+            step,
+            arrived: self.controller.arrived(),
+            next,
+        };
+        self.q = next;
+        self.k += 1;
+        sample
+    }
+
     /// Steps until the controller reports arrival, at most `max` samples: the arriving sample, or
     /// `None` if it did not arrive within them. The pose is then advanced past it, as in
     /// `while !c.arrived() { q = q.advance(c.step(k as f64 * h, &q).command, h); k += 1 }`.
@@ -112,21 +135,7 @@ impl<C: Controller<f64>> Iterator for UserLoop<'_, C> {
     type Item = Sample;
 
     fn next(&mut self) -> Option<Sample> {
-        let t = self.k as f64 * self.h;
-        let pose = self.q;
-        let measured = self.sensor.as_mut().map_or(pose, |m| m.measure(&pose));
-        let step = self.controller.step(t, &measured);
-        let sample = Sample {
-            k: self.k,
-            t,
-            pose,
-            measured,
-            step,
-            arrived: self.controller.arrived(),
-        };
-        self.q = pose.advance(step.command, self.h);
-        self.k += 1;
-        Some(sample)
+        Some(self.sample())
     }
 }
 
