@@ -15,7 +15,6 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use plotters::prelude::*;
-use sordalen::sequencer::Config;
 use sordalen::sim::{Mode, Settings, run_point};
 use sordalen::{Command, Gains, Limits, PointLaw, Pose};
 
@@ -55,7 +54,7 @@ fn continuous_curve(
         mode: Mode::Continuous { step: H },
         noise: None,
     };
-    let out = run_point(law, Config::default(), start, &settings)?;
+    let out = run_point(law, start, &settings)?;
     Ok(out.samples.iter().map(|s| (s.pose.x, s.pose.y)).collect())
 }
 

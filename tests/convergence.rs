@@ -217,8 +217,7 @@ fn sampled(period: f64, duration: f64) -> Settings {
 fn continuous_run(gains: Gains<f64>, start: Pose<f64>) -> (PointLaw<f64>, Outcome) {
     let law = PointLaw::new(gains, ORIGIN);
     let duration = t_star_arrival(&law, &start, &Config::default()) + 1.0;
-    let out =
-        run_point(law, Config::default(), start, &continuous(duration)).expect("valid settings");
+    let out = run_point(law, start, &continuous(duration)).expect("valid settings");
     (law, out)
 }
 
@@ -393,12 +392,12 @@ proptest! {
             Pose::new(start.x, start.y, start.theta + dth),
         ];
         for settings in [continuous(duration), sampled(fraction * h_max(&gains), duration)] {
-            let out = run_point(law, config, start, &settings).expect("valid settings");
+            let out = run_point(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &settings).expect("valid settings");
             let moved_out =
-                run_point(moved_law, config, moved(&start), &settings).expect("valid settings");
+                run_point(moved_law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), moved(&start), &settings).expect("valid settings");
             let twins: Vec<Outcome> = twin_starts
                 .iter()
-                .map(|q| run_point(law, config, *q, &settings).expect("valid settings"))
+                .map(|q| run_point(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), *q, &settings).expect("valid settings"))
                 .collect();
             let amp = amplification(&out, &twins, scale);
             let slot = usize::from(matches!(settings.mode, Mode::Sampled { .. }));
@@ -511,7 +510,7 @@ proptest! {
         let law = PointLaw::new(gains, reference);
         let h = fraction * h_max(&gains);
         let duration = 2.0 * t_star_arrival(&law, &start, &config) + 2.0 * h;
-        let out = run_point(law, config, start, &sampled(h, duration)).expect("valid settings");
+        let out = run_point(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &sampled(h, duration)).expect("valid settings");
         let bound = SAMPLED_ARRIVAL_RATIO * t_star_arrival(&law, &start, &config) + h;
         prop_assert!(
             out.arrival_time.is_some_and(|t| t <= bound),
@@ -562,17 +561,28 @@ proptest! {
 fn sampled_point_law_diverges_well_above_h_max() {
     let config = Config::default();
     let arrives = |law: PointLaw<f64>, start: Pose<f64>, h: f64| {
-        run_point(law, config, start, &sampled(h, 200.0))
-            .expect("valid settings")
-            .arrival_time
-            .is_some()
+        run_point(
+            law.with_arrival(config.arrival_distance, config.arrival_heading)
+                .expect("valid arrival tolerances"),
+            start,
+            &sampled(h, 200.0),
+        )
+        .expect("valid settings")
+        .arrival_time
+        .is_some()
     };
 
     // (i) γh = 3: x_n = (−2)^n x_0 exactly as far as rounding goes.
     let gains = Gains::new(1.0, 1.0).expect("valid gains");
     let law = PointLaw::new(gains, ORIGIN);
     let start = Pose::new(0.5, 0.0, 0.0);
-    let out = run_point(law, config, start, &sampled(3.0, 60.0)).expect("valid settings");
+    let out = run_point(
+        law.with_arrival(config.arrival_distance, config.arrival_heading)
+            .expect("valid arrival tolerances"),
+        start,
+        &sampled(3.0, 60.0),
+    )
+    .expect("valid settings");
     for (n, s) in out.samples.iter().take(20).enumerate() {
         let expected = 0.5 * (-2.0f64).powi(i32::try_from(n).expect("n < 20"));
         assert!(
@@ -590,7 +600,13 @@ fn sampled_point_law_diverges_well_above_h_max() {
     let start = Pose::new(1.0, 2.0, 0.5);
     let h = 1.5;
     // A whole number of periods, so that the last sample is not after a shortened period.
-    let out = run_point(law, config, start, &sampled(h, 600.0 * h)).expect("valid settings");
+    let out = run_point(
+        law.with_arrival(config.arrival_distance, config.arrival_heading)
+            .expect("valid arrival tolerances"),
+        start,
+        &sampled(h, 600.0 * h),
+    )
+    .expect("valid settings");
     assert!(out.arrival_time.is_none());
     let last = out.samples.last().expect("samples");
     let turns = last.command.omega * h / (2.0 * PI);
@@ -611,7 +627,13 @@ fn sampled_point_law_diverges_well_above_h_max() {
 
     // (iii) kh = 3 in the alignment: at the reference's position θ_e ↦ −2θ_e.
     let start = Pose::new(0.0, 0.0, 0.1);
-    let out = run_point(law, config, start, &sampled(h, 100.0)).expect("valid settings");
+    let out = run_point(
+        law.with_arrival(config.arrival_distance, config.arrival_heading)
+            .expect("valid arrival tolerances"),
+        start,
+        &sampled(h, 100.0),
+    )
+    .expect("valid settings");
     for (n, s) in out.samples.iter().take(4).enumerate() {
         let expected = 0.1 * (-2.0f64).powi(i32::try_from(n).expect("n < 4"));
         assert!(s.phase == Phase::Align);

@@ -3,6 +3,7 @@
 //! user's loop and in the simulator.
 
 mod common;
+use common::user_loop::UserLoop;
 
 use common::strategies::*;
 use core::f64::consts::{FRAC_PI_2, PI};
@@ -200,13 +201,12 @@ fn stop_and_align_holds_the_position_and_never_spins() {
         let h = kh / gains.k();
         let start = Pose::new(q_r.x + u * r * dir.cos(), q_r.y + u * r * dir.sin(), th);
         if error_frame(&start, &q_r).x_e.hypot(error_frame(&start, &q_r).y_e) <= r {
-            let mut q = start;
-            let mut previous = error_frame(&q, &q_r).theta_e;
+            let mut previous = error_frame(&start, &q_r).theta_e;
             let mut aligned_for = 0;
             let steps = (40.0 / kh) as usize + 50;
-            for _ in 0..steps {
-                let command = law.command(&q);
-                let next = q.advance(command, h);
+            let mut point = law.controller();
+            for s in UserLoop::new(&mut point, start, h).take(steps) {
+                let (q, command, next) = (s.pose, s.step.command, s.next);
                 prop_assert_eq!((next.x.to_bits(), next.y.to_bits()), (q.x.to_bits(), q.y.to_bits()));
                 let theta_e = error_frame(&next, &q_r).theta_e;
                 prop_assert!(theta_e.abs() <= previous.abs(), "|θ_e| grew from {previous:e} to {theta_e:e}");
@@ -218,7 +218,6 @@ fn stop_and_align_holds_the_position_and_never_spins() {
                     aligned_for += 1;
                 }
                 previous = theta_e;
-                q = next;
             }
             prop_assert!(aligned_for >= 50, "aligned for only {aligned_for} samples");
         }
@@ -333,8 +332,11 @@ fn simulator_runs_far_from_the_origin_as_near_it() {
         let goal = shift(&point.goal(), offset);
         let law = PointLaw::new(point.gains(), goal);
         let run = run_point(
-            law,
-            point.config(),
+            law.with_arrival(
+                point.config().arrival_distance,
+                point.config().arrival_heading,
+            )
+            .expect("valid arrival tolerances"),
             shift(&point.start(), offset),
             &point.settings(),
         )
@@ -356,11 +358,10 @@ fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
         let (moved, goal) = moved(&path, offset);
         let p = Path::new(&moved, goal, corridor.gains()).expect("valid");
         let mut seq = Sequencer::new(p, Config::default()).expect("valid");
-        let mut q = shift(&corridor.start(), offset);
+        let mut user = UserLoop::new(&mut seq, shift(&corridor.start(), offset), 1e-3);
         let (mut switches, mut arrived, mut after) = (Vec::new(), None, 0.0_f64);
-        for k in 0..60_000 {
-            let t = k as f64 * 1e-3;
-            let step = seq.step(t, &q);
+        for s in user.by_ref().take(60_000) {
+            let (t, step) = (s.t, s.step);
             if step.switch.is_some() {
                 switches.push(t);
             }
@@ -370,9 +371,8 @@ fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
                     .max(step.command.v.abs())
                     .max(step.command.omega.abs());
             }
-            q = q.advance(step.command, 1e-3);
         }
-        let e = error_frame(&q, &goal);
+        let e = error_frame(&user.pose(), &goal);
         (switches, arrived, after, e, seq.arrival_distance())
     };
     let (original, ..) = run((0.0, 0.0));

@@ -175,19 +175,12 @@ fn fig4_runs_with_limits_keep_their_curves() {
     let mut worst_gap: f64 = 0.0;
     let mut worst_time: f64 = 0.0;
     for start in fig4_starts() {
-        let free = run_point(
-            fig4_law(),
-            Config::default(),
-            start,
-            &continuous(30.0, 1e-3),
-        )
-        .expect("valid settings");
+        let free = run_point(fig4_law(), start, &continuous(30.0, 1e-3)).expect("valid settings");
         let t_free = free.arrival_time.expect("the unlimited run arrives");
         let (length, turn) = length_and_turn(&free);
         let bound = t_free + length / 0.5 + turn / 1.0;
         let lim = run_point(
             fig4_law().with_limits(limits),
-            Config::default(),
             start,
             &continuous(bound + 1.0, 1e-3),
         )
@@ -932,13 +925,7 @@ fn clipping_bends_the_path_scaling_does_not() {
     };
     let (mut bent, mut alpha_grew) = (0, 0);
     for start in fig4_starts() {
-        let free = run_point(
-            fig4_law(),
-            Config::default(),
-            start,
-            &continuous(20.0, 1e-3),
-        )
-        .expect("runs");
+        let free = run_point(fig4_law(), start, &continuous(20.0, 1e-3)).expect("runs");
         let curve: Vec<Pose<f64>> = free.samples.iter().map(|s| s.pose).collect();
         let scale = |u: Command<f64>, _| {
             let s = law.limits().scale(u);

@@ -278,13 +278,7 @@ fn fig4(n: usize, period: f64) -> Vec<Outcome> {
                 mode: Mode::Sampled { period },
                 noise: None,
             };
-            run_point(
-                law,
-                Config::default(),
-                Pose::new(phi.cos(), phi.sin(), FRAC_PI_2),
-                &settings,
-            )
-            .expect("run")
+            run_point(law, Pose::new(phi.cos(), phi.sin(), FRAC_PI_2), &settings).expect("run")
         })
         .collect()
 }

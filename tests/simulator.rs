@@ -829,8 +829,7 @@ fn run_point_matches_an_independent_transcription_of_the_point_law() {
             .expect("DOP853 integrates the point law");
             (t, y) = (t_at, *sol.y.last().expect("an end point"));
             let q_ref = pose_of(&y);
-            let out = run_point(law, Config::default(), start, &continuous(H, t_at))
-                .expect("valid settings");
+            let out = run_point(law, start, &continuous(H, t_at)).expect("valid settings");
             assert!(
                 out.arrival_time.is_none(),
                 "{start:?} arrived before t = {t_at}"
@@ -1194,13 +1193,8 @@ fn continuous_record_ends_at_the_duration() {
     );
 
     let law = fig4_law();
-    let out = run_point(
-        law,
-        Config::default(),
-        Pose::new(1.0, 0.0, FRAC_PI_2),
-        &continuous(H, 30.0),
-    )
-    .expect("valid settings");
+    let out = run_point(law, Pose::new(1.0, 0.0, FRAC_PI_2), &continuous(H, 30.0))
+        .expect("valid settings");
     let arrival = out.arrival_time.expect("arrives");
     assert!(arrival < 30.0);
     let n = out.samples.len();
@@ -1522,7 +1516,7 @@ fn sampled_mode_is_exact_between_samples() {
         let out = run_path(corridor(), start, &sampled(period, 5.0, None)).expect("valid settings");
         check_sampled_replay(&out)?;
         let law = fig4_law();
-        let out = run_point(law, Config::default(), start, &sampled(period, 5.0, None)).expect("valid settings");
+        let out = run_point(law, start, &sampled(period, 5.0, None)).expect("valid settings");
         for pair in out.samples.windows(2) {
             let (a, b) = (&pair[0], &pair[1]);
             prop_assert_eq!(b.pose, a.pose.advance(a.command, b.t - a.t));
@@ -1714,7 +1708,7 @@ fn settings_are_validated() {
     assert_eq!(run(settings), Err(SimError::NoiseNeedsSampled));
     let law = fig4_law();
     assert_eq!(
-        run_point(law, Config::default(), CORRIDOR_START, &settings),
+        run_point(law, CORRIDOR_START, &settings),
         Err(SimError::NoiseNeedsSampled)
     );
     // The boundary values are accepted: σ = 0, and the smallest positive duration and step.
@@ -1746,12 +1740,7 @@ fn settings_are_validated() {
         })
     );
     let at_reference = Pose::new(0.0, 0.0, 0.0);
-    let out = run_point(
-        law,
-        Config::default(),
-        at_reference,
-        &continuous(h, MAX_STEPS * h),
-    );
+    let out = run_point(law, at_reference, &continuous(h, MAX_STEPS * h));
     assert_eq!(out.map(|o| o.arrival_time), Ok(Some(0.0)));
 }
 
@@ -1813,8 +1802,7 @@ fn point_runs_of_fig4_arrive_with_alpha_decaying_at_rate_k() {
     let law = fig4_law();
     let k = law.gains().k();
     for start in fig4_starts() {
-        let out =
-            run_point(law, Config::default(), start, &continuous(H, 30.0)).expect("valid settings");
+        let out = run_point(law, start, &continuous(H, 30.0)).expect("valid settings");
         assert!(out.arrival_time.is_some(), "{start:?} arrives");
         let largest = |f: &dyn Fn(&Command<f64>) -> f64| {
             out.samples
@@ -1900,7 +1888,7 @@ fn a_blow_up_is_rejected() {
         (fig4, 0.7),
     ] {
         let law = PointLaw::new(gains, point.goal());
-        let outcome = run_point(law, Config::default(), start, &continuous(h, 30.0)).expect("runs");
+        let outcome = run_point(law, start, &continuous(h, 30.0)).expect("runs");
         match point.within_bounds(&outcome) {
             Err(ScenarioError::LeftBounds { t, .. }) => assert!(t <= 10.0 * h, "at {t} s"),
             other => panic!("γ = {}, h = {h}: {other:?}", gains.gamma()),

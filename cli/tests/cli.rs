@@ -1544,13 +1544,7 @@ fn demo_writes_figures_4_to_6_and_their_data() {
         let phi = 2.0 * PI * j as f64 / 16.0;
         let law = sordalen::PointLaw::new(gains, Pose::new(0.0, 0.0, 0.0));
         let start = Pose::new(phi.cos(), phi.sin(), FRAC_PI_2);
-        let run = run_point(
-            law,
-            sordalen::sequencer::Config::default(),
-            start,
-            &settings,
-        )
-        .expect("runs");
+        let run = run_point(law, start, &settings).expect("runs");
         let keep = sordalen::plot::downsample(&run.samples, 1_000);
         for i in keep {
             let s = &run.samples[i];

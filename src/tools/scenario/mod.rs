@@ -1019,13 +1019,11 @@ impl Scenario {
     pub fn run(&self) -> Result<Outcome> {
         let sim_error = |error| ScenarioError::Sim { error };
         match &self.target {
-            Target::Point(goal) => sim::run_point(
-                PointLaw::new(self.gains, *goal).with_limits(self.limits),
-                self.config,
-                self.start,
-                &self.settings,
-            )
-            .map_err(sim_error),
+            Target::Point(goal) => PointLaw::new(self.gains, *goal)
+                .with_limits(self.limits)
+                .with_arrival(self.config.arrival_distance, self.config.arrival_heading)
+                .map_err(|e| sim_error(e.into()))
+                .and_then(|law| sim::run_point(law, self.start, &self.settings).map_err(sim_error)),
             Target::Path { waypoints, goal } => {
                 let path = Path::new(waypoints, *goal, self.gains)
                     .map_err(|e| path_error(e, waypoints.len() + 1))?;
