@@ -1,0 +1,267 @@
+//! `check`: the validation of `simulate`, and the report of a scenario's derived quantities and
+//! input bounds (proofs/cli.md §6, §8, §9).
+
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::Path as FsPath;
+
+use sordalen::path::Profile;
+use sordalen::scenario::Scenario;
+use sordalen::sim::Mode;
+
+use super::pose_array;
+use super::simulate::prepare;
+use crate::error::{Failure, warn};
+use crate::output::print;
+
+/// A heading mismatch above this \[rad\] is reported by `check` (the corridor's are below 1e-15).
+pub(crate) const HEADING_MISMATCH_TOL: f64 = 1e-9;
+
+/// √(1 + π²/4): the bound on |b1| (circle-map.md §2).
+pub(crate) fn b1_bound() -> f64 {
+    (1.0 + PI * PI / 4.0).sqrt()
+}
+
+pub(crate) fn check(file: &FsPath) -> Result<(), Failure> {
+    // The same validation, run and drawing as `simulate` (proofs/cli.md §8); nothing is written.
+    let scenario = prepare(file, FsPath::new("out"))?.scenario;
+    let (text, mut warnings) = check_report(&scenario, &file.display().to_string());
+    warnings.extend(scenario.warnings());
+    warn(&warnings);
+    print(&text)
+}
+
+/// The report of `check` and its warnings (proofs/cli.md §6, proofs/sequencer.md §6).
+pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
+    let gains = scenario.gains();
+    let (gamma, k) = (gains.gamma(), gains.k());
+    let config = scenario.config();
+    let c = b1_bound();
+    let mut s = String::new();
+    let mut warnings = Vec::new();
+    let poses = scenario.poses();
+    let n = poses.len();
+    let a0 = scenario.start_arc_length();
+    let feedback_b2v = gamma * c * PI;
+    let limits = scenario.limits();
+    let _ = writeln!(s, "{name}: valid");
+    let _ = writeln!(
+        s,
+        "gains: gamma = {gamma:?} 1/s, k = {k:?} 1/s, lambda_start = {:?} 1/s, overrun = {:?} s",
+        config.lambda_start, config.overrun
+    );
+    let Some(path) = scenario.path() else {
+        let _ = writeln!(
+            s,
+            "point stabilisation (Section II law, eqs. (14)-(15)) to p1 = {:?}",
+            pose_array(&poses[0])
+        );
+        let _ = writeln!(s, "a(0) = {a0:?} m");
+        let _ = writeln!(
+            s,
+            "bounds (closed-loop.md §4): |v| <= gamma*sqrt(1+pi^2/4)*|a| = {:?}*|a| <= {:?} m/s, \
+             |omega| <= gamma*sqrt(1+pi^2/4)*pi + k*pi = {:?} rad/s",
+            gamma * c,
+            gamma * c * a0.abs(),
+            feedback_b2v + k * PI
+        );
+        limited_bounds(
+            &mut s,
+            &limits,
+            Some(gamma * c * a0.abs()),
+            feedback_b2v + k * PI,
+        );
+        return (s, warnings);
+    };
+    let legs: Vec<_> = (2..=n).filter_map(|i| path.leg(i)).collect();
+    let d: Vec<String> = legs.iter().map(|l| format!("{:?}", l.d)).collect();
+    let _ = writeln!(
+        s,
+        "path: n = {n} poses; leg 1 from the start to p1, leg i from p(i-1) to p(i)"
+    );
+    let _ = writeln!(s, "d = [{}]", d.join(", "));
+    let _ = writeln!(
+        s,
+        "leg 1 (start -> p1): law of eq. (22), a(0) = {a0:?} m\n  \
+         feedback:  |v| <= {:?}*|a| <= {:?} m/s, |b2 v| <= {feedback_b2v:?} rad/s, \
+         |omega| <= {:?} rad/s",
+        gamma * c,
+        gamma * c * a0.abs(),
+        feedback_b2v + k * PI
+    );
+    limited_bounds(
+        &mut s,
+        &limits,
+        Some(gamma * c * a0.abs()),
+        feedback_b2v + k * PI,
+    );
+    for leg in &legs {
+        let i = leg.index;
+        let _ = write!(
+            s,
+            "leg {i} (p{} -> p{i}): d_{} = {:?} m, ",
+            i - 1,
+            i - 1,
+            leg.d
+        );
+        if leg.dwell > 0.0 {
+            let _ = write!(s, "stand-still {:?} s, ", leg.dwell);
+        }
+        let mut profile = false;
+        match leg.profile {
+            Profile::Cubic { tau_f } => {
+                profile = true;
+                let _ = writeln!(
+                    s,
+                    "cubic eqs. (19)-(20) from v = {:?} to {:?} m/s, tau_f = {tau_f:?} s",
+                    leg.v_prev, leg.v_next
+                );
+            }
+            Profile::Cubics { v_mid, tau_f, .. } => {
+                profile = true;
+                let _ = writeln!(
+                    s,
+                    "cubics from v = {:?} through {v_mid:?} to {:?} m/s, tau_f = {tau_f:?} s",
+                    leg.v_prev, leg.v_next
+                );
+            }
+            Profile::Approach => {
+                let _ = writeln!(s, "from rest to rest, law of eq. (22)");
+            }
+            Profile::Terminal { delta, lambda } => {
+                let _ = writeln!(
+                    s,
+                    "terminal eq. (24) from v = {:?} m/s, delta = {delta:?}, lambda = {lambda:?} 1/s",
+                    leg.v_prev
+                );
+            }
+            Profile::TerminalFromRest => {
+                let _ = writeln!(s, "terminal from rest, law of eq. (22)");
+            }
+            Profile::Cruise { v_cruise, w, .. } => {
+                let _ = writeln!(
+                    s,
+                    "terminal cruise at {v_cruise:?} m/s, then eq. (14) below |a| = {:?} m",
+                    (1.0 - w) * v_cruise / gamma
+                );
+            }
+        }
+        if profile {
+            let v_max = leg.v_prev.abs().max(leg.v_next.abs());
+            let b2v = PI * v_max / leg.eps;
+            let _ = writeln!(
+                s,
+                "  profile:   |v| <= {v_max:?} m/s, |b2 v| < pi*{v_max:?}/{:?} = {b2v:?} rad/s, \
+                 |omega| < {:?} rad/s",
+                leg.eps,
+                b2v + k * PI
+            );
+            limited_bounds(&mut s, &limits, Some(v_max), b2v + k * PI);
+        }
+        let _ = writeln!(
+            s,
+            "  feedback:  |v| <= {:?}*|a| ({:?} m/s at |a| = |d_{}|), |b2 v| <= {feedback_b2v:?} \
+             rad/s, |omega| <= {:?} rad/s",
+            gamma * c,
+            gamma * c * leg.d.abs(),
+            i - 1,
+            feedback_b2v + k * PI
+        );
+        // |v| <= gamma*sqrt(1+pi^2/4)*|a| on the feedback phases has no fixed bound: |a| at the
+        // phase's start depends on the trajectory.
+        limited_bounds(&mut s, &limits, None, feedback_b2v + k * PI);
+    }
+    limits_line(&mut s, &limits, scenario.settings().mode);
+    for i in 1..n {
+        if let Some(alpha) = path
+            .heading_mismatch(i)
+            .filter(|a| a.abs() > HEADING_MISMATCH_TOL)
+        {
+            warnings.push(format!(
+                "waypoints[{i}]: heading mismatch alpha = {alpha:?} rad: theta_{i} is not the \
+                 tangent of the circle through p{i} to p{}, so the arc is not invariant",
+                i + 1
+            ));
+        }
+    }
+    (s, warnings)
+}
+
+/// The line `  limited: …` under a phase's bounds (proofs/cli.md §6): with velocity limits, |v|
+/// and |ω| are bounded by the smaller of the law's bound (`v_law`, `None` where it has no fixed
+/// value) and the limit, and the line says which one binds. Under an acceleration limit the
+/// command may lag the law's (where the limits win over the curvature), so there only the limits
+/// are claimed. Nothing without velocity limits.
+pub(crate) fn limited_bounds(
+    s: &mut String,
+    limits: &sordalen::Limits<f64>,
+    v_law: Option<f64>,
+    w_law: f64,
+) {
+    let lagging = limits.limits_acceleration();
+    let one = |name: &str, max: Option<f64>, law: Option<f64>, unit: &str| {
+        let max = max?;
+        Some(match law {
+            _ if lagging => format!("|{name}| <= {max:?} {unit} ({name}_max)"),
+            Some(law) if law <= max => format!(
+                "|{name}| <= {law:?} {unit} (the law's bound binds; {name}_max = {max:?} {unit})"
+            ),
+            Some(law) => format!(
+                "|{name}| <= {max:?} {unit} ({name}_max binds; the law's bound is {law:?} {unit})"
+            ),
+            None => format!("|{name}| <= {max:?} {unit} ({name}_max binds)"),
+        })
+    };
+    let parts: Vec<String> = [
+        one("v", limits.v_max(), v_law, "m/s"),
+        one("omega", limits.omega_max(), Some(w_law), "rad/s"),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if !parts.is_empty() {
+        let note = if lagging {
+            "; the law's bounds hold where the curvature is kept"
+        } else {
+            ""
+        };
+        let _ = writeln!(s, "  limited:   {}{note}", parts.join(", "));
+    }
+}
+
+/// The line `limits: …` of `check` (proofs/cli.md §6): the limits of the `[limits]` table and the
+/// bounds they make hard at every sample; nothing without limits.
+pub(crate) fn limits_line(s: &mut String, limits: &sordalen::Limits<f64>, mode: Mode) {
+    if limits.is_none() {
+        return;
+    }
+    let mut hard = Vec::new();
+    if let Some(v) = limits.v_max() {
+        hard.push(format!("|v| <= v_max = {v:?} m/s"));
+    }
+    if let Some(w) = limits.omega_max() {
+        hard.push(format!("|omega| <= omega_max = {w:?} rad/s"));
+    }
+    if let Mode::Sampled { period } = mode {
+        if let Some(a) = limits.accel_max() {
+            hard.push(format!(
+                "|dv| <= accel_max*h = {a:?}*{period:?} = {:?} m/s",
+                a * period
+            ));
+        }
+        if let Some(al) = limits.alpha_max() {
+            hard.push(format!(
+                "|d omega| <= alpha_max*h = {al:?}*{period:?} = {:?} rad/s",
+                al * period
+            ));
+        }
+    }
+    let _ = writeln!(
+        s,
+        "limits (proofs/limits.md): at every sample {}; where a limit binds the command is the \
+         law's scaled by one factor s, which keeps its curvature (where an acceleration limit \
+         and the curvature conflict, the limits win), and the controller's clock advances by \
+         s*dt",
+        hard.join(", ")
+    );
+}

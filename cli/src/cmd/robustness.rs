@@ -1,0 +1,172 @@
+//! `robustness` and `robustness merge`: the Monte Carlo sweep of a scenario's `[robustness]`
+//! table, whole or in shards, and the merge of shards (proofs/robustness.md).
+
+use std::fmt::Write as _;
+use std::fs;
+use std::path::{Path as FsPath, PathBuf};
+
+use anyhow::anyhow;
+
+use sordalen::robustness::{self as rob, Header, Report, RunRecord, Shard, Study};
+use sordalen::sweep;
+
+use super::{load, progress};
+use crate::error::{Failure, input, other};
+use crate::output::{Output, output, write_outputs};
+
+/// The outputs of `robustness` and `robustness merge` from the sorted records of a sweep.
+pub(crate) fn robustness_outputs(
+    header: &Header,
+    shard: Option<Shard>,
+    records: &[RunRecord],
+    out: &FsPath,
+) -> Result<(Vec<Output>, String), Failure> {
+    let cells = header.axes.cells();
+    let report = Report::new(header.clone(), shard, records);
+    let json = serde_json::to_string_pretty(&report).map_err(other)? + "\n";
+    let svg = rob::figure::svg(&report).map_err(|e| {
+        input(anyhow!(
+            "{}: the sweep cannot be drawn: {e}",
+            header.scenario
+        ))
+    })?;
+    let outputs = vec![
+        output("runs.csv", rob::runs_csv(&cells, records)),
+        output("cells.json", json),
+        output("robustness.svg", svg),
+    ];
+    let mut table = rob::table(header, records);
+    let shard_note = shard.map_or_else(String::new, |s| format!(" (shard {}/{})", s.k, s.n));
+    let _ = writeln!(
+        table,
+        "{}: {} runs in {} cells{shard_note}; h_max = {:?} s; wrote runs.csv, cells.json, robustness.svg to {}",
+        header.scenario,
+        records.len(),
+        cells.len(),
+        header.h_max,
+        out.display()
+    );
+    Ok((outputs, table))
+}
+
+pub(crate) fn robustness(
+    file: &FsPath,
+    out: &FsPath,
+    runs: Option<usize>,
+    shard: Option<Shard>,
+) -> Result<(), Failure> {
+    let scenario = load(file)?;
+    let Some(sweep) = scenario.robustness() else {
+        return Err(input(anyhow!(
+            "{}: robustness: missing (a [robustness] table is required)",
+            file.display()
+        )));
+    };
+    let mut sweep = sweep.clone();
+    if let Some(n) = runs {
+        let cells = sweep.cells();
+        if n == 0 || n > sweep::MAX_RUNS_PER_CELL || n.saturating_mul(cells) > sweep::MAX_RUNS {
+            return Err(input(anyhow!(
+                "--runs: {n} is out of range (an integer from 1 to {}, and at most {:e} runs \
+                 in all: the sweep has {cells} cells)",
+                sweep::MAX_RUNS_PER_CELL,
+                sweep::MAX_RUNS as f64
+            )));
+        }
+        sweep.runs = n;
+    }
+    let name = file.file_name().map_or_else(
+        || file.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let header = Header::new(&name, &scenario, &sweep);
+    let study = Study::new(&scenario, &sweep);
+    let cells = header.axes.cells();
+    let total = rob::shard_len(cells.len() * sweep.runs, shard);
+    let bar = progress(total);
+    let records = rob::run_sweep(&study, &cells, sweep.runs, sweep.seed, shard, &|| {
+        bar.inc(1)
+    });
+    bar.finish_and_clear();
+    let (outputs, table) = robustness_outputs(&header, shard, &records, out)?;
+    write_outputs(out, &outputs, &table)
+}
+
+/// Reads one shard's directory: its report's header and shard, and its records.
+pub(crate) fn read_shard(dir: &FsPath) -> Result<(Header, Option<Shard>, Vec<RunRecord>), Failure> {
+    let read = |name: &str| {
+        let p = dir.join(name);
+        fs::read_to_string(&p).map_err(|e| input(anyhow!("cannot read {}: {e}", p.display())))
+    };
+    /// What a merge needs of cells.json: the sweep and the shard, not the statistics.
+    #[derive(serde::Deserialize)]
+    struct ShardHeader {
+        #[serde(flatten)]
+        header: Header,
+        shard: Option<Shard>,
+    }
+    let cells_json = read("cells.json")?;
+    let report: ShardHeader = serde_json::from_str(&cells_json)
+        .map_err(|e| input(anyhow!("{}: {e}", dir.join("cells.json").display())))?;
+    let records = rob::parse_runs_csv(&read("runs.csv")?)
+        .map_err(|e| input(anyhow!("{}: {e}", dir.join("runs.csv").display())))?;
+    Ok((report.header, report.shard, records))
+}
+
+pub(crate) fn merge(dirs: &[PathBuf], out: &FsPath) -> Result<(), Failure> {
+    let mut header: Option<Header> = None;
+    let mut seen: Vec<Option<Shard>> = Vec::new();
+    let mut records = Vec::new();
+    for dir in dirs {
+        let (h, shard, rs) = read_shard(dir)?;
+        if header.as_ref().is_some_and(|first| *first != h) {
+            return Err(input(anyhow!(
+                "{}: cells.json describes another sweep than {}",
+                dir.display(),
+                dirs[0].display()
+            )));
+        }
+        if seen.contains(&shard) {
+            return Err(input(anyhow!(
+                "{}: shard {} given twice",
+                dir.display(),
+                shard.map_or_else(|| "(whole)".to_owned(), |s| format!("{}/{}", s.k, s.n))
+            )));
+        }
+        header = Some(h);
+        seen.push(shard);
+        records.extend(rs);
+    }
+    let Some(header) = header else {
+        return Err(input(anyhow!("merge: no directories given")));
+    };
+    // Either one whole sweep, or shards 1..N of one N, each once.
+    let n = seen.first().copied().flatten().map_or(1, |s| s.n);
+    let complete = if n == 1 {
+        seen.len() == 1
+    } else {
+        seen.len() == n && seen.iter().all(|s| s.is_some_and(|s| s.n == n))
+    };
+    if !complete {
+        return Err(input(anyhow!(
+            "merge: the directories are not the shards 1/{n} to {n}/{n} of one sweep"
+        )));
+    }
+    records.sort_by_key(|r| (r.cell, r.run));
+    let cells = header.axes.cells().len();
+    let runs = header.runs_per_cell;
+    let whole = records.len() == cells * runs
+        && records
+            .iter()
+            .enumerate()
+            .all(|(j, r)| r.cell == j / runs && r.run == j % runs);
+    if !whole {
+        return Err(input(anyhow!(
+            "merge: the shards hold {} runs, not each of the {} runs of the sweep once",
+            records.len(),
+            cells * runs
+        )));
+    }
+    let (outputs, table) = robustness_outputs(&header, None, &records, out)?;
+    write_outputs(out, &outputs, &table)
+}
