@@ -13,7 +13,7 @@ pub mod index {}
 pub mod circle_map {}
 
 #[doc = include_str!("../proofs/cli.md")]
-#[doc = "\n## The items of this proof\n\n- [`Scenario::from_toml`](crate::scenario::Scenario::from_toml)\n- [`Scenario::validate`](crate::scenario::Scenario::validate)\n- [`sim::check_step`](crate::sim::check_step)\n- [`ScenarioError::Undrawable`](crate::scenario::ScenarioError::Undrawable)\n- [`ScenarioError::Derived`](crate::scenario::ScenarioError::Derived)\n- [`Scenario::run`](crate::scenario::Scenario::run)\n- [`ScenarioError::AccelerationNeedsSampled`](crate::scenario::ScenarioError::AccelerationNeedsSampled)\n"]
+#[doc = "\n## The items of this proof\n\n- [`Scenario::from_toml`](crate::scenario::Scenario::from_toml)\n- [`Scenario::validate`](crate::scenario::Scenario::validate)\n- [`sim::check_step`](crate::sim::check_step)\n- [`ScenarioError::Derived`](crate::scenario::ScenarioError::Derived)\n- [`Scenario::run`](crate::scenario::Scenario::run)\n- [`ScenarioError::AccelerationNeedsSampled`](crate::scenario::ScenarioError::AccelerationNeedsSampled)\n"]
 pub mod cli {}
 
 #[doc = include_str!("../proofs/closed-loop.md")]

@@ -1,0 +1,563 @@
+//! The TOML reader: [`Scenario::from_toml`], one function per table, each error naming the field
+//! at fault (the schema is the module documentation of [`super`]).
+
+use crate::law::{Gains, GainsError};
+use crate::limits::Limits;
+use crate::path::{Path, Waypoint};
+use crate::pose::Pose;
+use crate::route::{Planner, Route, RouteError, RoutePose};
+use crate::sequencer::{Config, ProfileFrom, Sequencer, SpeedScale, TerminalLaw};
+use crate::sim::{Mode, Noise, Settings};
+use crate::sweep::Sweep;
+
+use super::checks::range;
+use super::error::{path_error, route_field};
+use super::fields::{Fields, syntax};
+use super::names::{LIMITS, MODE, PROFILE_FROM, TERMINAL};
+use super::{
+    MAX_STEPS, MAX_TEXT_BYTES, MAX_WAYPOINTS, Result, STEP_COUNT_RTOL, Scenario, ScenarioError,
+    Target,
+};
+
+/// The `[planner]` table, read before the gains it validates for are known.
+#[derive(Debug, Clone, Copy)]
+struct PlannerFields {
+    reeds_shepp: bool,
+    radius: f64,
+    cruise: f64,
+    omega_max: Option<f64>,
+    max_angle: Option<f64>,
+    accuracy: Option<f64>,
+    dwell: Option<f64>,
+    min_leg_time: Option<f64>,
+    rate: Option<f64>,
+}
+
+impl Scenario {
+    /// Parses and validates the TOML text of a scenario.
+    ///
+    /// ```
+    /// use sordalen::scenario::Scenario;
+    /// let text = r#"
+    ///     gains = { gamma = 1.35, k = 4.60 }
+    ///     start = { pose = [0.0, 1.0, 1.5707963267948966] }
+    ///     waypoints = [{ pose = [0.0, 0.0, 0.0] }]
+    ///     simulation = { duration = 30.0, mode = "continuous", step = 0.001 }
+    /// "#;
+    /// let scenario = Scenario::from_toml(text)?;
+    /// assert!(scenario.is_point());
+    /// assert!(scenario.run()?.arrival_time.is_some());
+    /// let bad = text.replace("k = 4.60", "k = nan");
+    /// assert!(Scenario::from_toml(&bad).unwrap_err().to_string().starts_with("gains.k: "));
+    /// # Ok::<(), sordalen::scenario::ScenarioError>(())
+    /// ```
+    pub fn from_toml(text: &str) -> Result<Self> {
+        if text.len() > MAX_TEXT_BYTES {
+            return Err(ScenarioError::TooLong {
+                bytes: text.len(),
+                limit: MAX_TEXT_BYTES,
+            });
+        }
+        let root: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| syntax(text, &e))?;
+        let root = Fields {
+            name: String::new(),
+            table: &root,
+        };
+        root.deny_unknown(
+            &[
+                "gains",
+                "start",
+                "waypoints",
+                "simulation",
+                "arrival",
+                "limits",
+                "robustness",
+                "route",
+                "planner",
+            ],
+            ROOT_FIELDS,
+        )?;
+        // Each table is read in the order of the file's schema, and its ranges checked in the
+        // order below, so that the first error reported is the same whatever the tables hold.
+        let g = root.table("gains")?;
+        let gains_fields = GainsFields::read(&g)?;
+        let has_route = root.table.contains_key("route");
+        let start = if has_route && !root.table.contains_key("start") {
+            None
+        } else {
+            let s = root.table("start")?;
+            s.deny_unknown(&["pose"], START_FIELDS)?;
+            Some(s.pose("pose")?)
+        };
+        let (route_poses, planner_fields) = Self::route_fields(&root)?;
+        let (waypoints, goal, n) = read_waypoints(&root, has_route)?;
+        let sim = root.table("simulation")?;
+        let sim_fields = SimulationFields::read(&sim)?;
+
+        // Ranges, in the order of the file.
+        let (gains, mut config) = gains_fields.check(&g)?;
+        read_arrival(&root, &mut config)?;
+        let limits = read_limits(&root)?;
+        let route = match planner_fields {
+            Some(fields) => Some(Self::plan(
+                &route_poses,
+                fields,
+                gains,
+                &limits,
+                sim_fields.step,
+            )?),
+            None => None,
+        };
+        let target = if let Some(route) = &route {
+            Target::Path {
+                waypoints: route.waypoints().to_vec(),
+                goal: route.goal(),
+            }
+        } else if waypoints.is_empty() {
+            // The point law decides arrival on one sample: it has no window (proofs/noise.md §2).
+            range(
+                "arrival.window".to_owned(),
+                config.arrival_window,
+                config.arrival_window == 0.0,
+                "0 for a point target",
+            )?;
+            Target::Point(goal)
+        } else {
+            Path::new(&waypoints, goal, gains).map_err(|e| path_error(e, n))?;
+            Target::Path { waypoints, goal }
+        };
+        // A route scenario starts at the route's first pose unless `[start]` says otherwise.
+        let start = start.unwrap_or_else(|| route_poses[0].pose);
+        let settings = sim_fields.check(&sim)?;
+        let scenario = Self {
+            gains,
+            config,
+            start,
+            target,
+            settings,
+            limits,
+            route,
+            robustness: None,
+        };
+        if let Some(path) = scenario.path() {
+            Sequencer::new(path, config).map_err(|error| ScenarioError::Config { error })?;
+        }
+        scenario.validate()?;
+        let robustness = root
+            .optional_table("robustness")?
+            .map(|t| Sweep::parse(&t, &scenario))
+            .transpose()?;
+        Ok(Self {
+            robustness,
+            ..scenario
+        })
+    }
+
+    /// Reads the `[[route]]` poses and the `[planner]` table, if the file has them: both or
+    /// neither, and never together with `[[waypoints]]`.
+    fn route_fields(root: &Fields<'_>) -> Result<(Vec<RoutePose>, Option<PlannerFields>)> {
+        let has_route = root.table.contains_key("route");
+        let has_planner = root.table.contains_key("planner");
+        if !has_route {
+            if has_planner {
+                return Err(ScenarioError::RouteOrWaypoints {
+                    field: "planner",
+                    message: "a [planner] table needs [[route]] poses",
+                });
+            }
+            return Ok((Vec::new(), None));
+        }
+        if root.table.contains_key("waypoints") {
+            return Err(ScenarioError::RouteOrWaypoints {
+                field: "waypoints",
+                message: "give either [[waypoints]] or [[route]] with a [planner], not both",
+            });
+        }
+        // Route poses are counted from 0, as q_0..q_m of proofs/route.md and in `RouteError`.
+        let entries = root.array_of_tables_from("route", 0)?;
+        if entries.len() > MAX_WAYPOINTS {
+            return Err(ScenarioError::TooManyWaypoints {
+                count: entries.len(),
+                limit: MAX_WAYPOINTS,
+            });
+        }
+        let mut poses = Vec::with_capacity(entries.len());
+        for r in &entries {
+            r.deny_unknown(&["pose", "velocity"], ROUTE_FIELDS)?;
+            let mut q = RoutePose::new(r.pose("pose")?);
+            if let Some(v) = r.optional_number("velocity")? {
+                q = q.with_speed(v);
+            }
+            poses.push(q);
+        }
+        if poses.len() < 2 {
+            return Err(ScenarioError::Route {
+                field: "route".to_owned(),
+                error: RouteError::TooFewPoses { count: poses.len() },
+            });
+        }
+        if !has_planner {
+            return Err(ScenarioError::Missing {
+                field: "planner".to_owned(),
+            });
+        }
+        let p = root.table("planner")?;
+        p.deny_unknown(&PLANNER_KEYS, PLANNER_FIELDS)?;
+        let reeds_shepp = match p.string("kind")? {
+            "dubins" => false,
+            "reeds_shepp" => true,
+            other => {
+                return Err(ScenarioError::Choice {
+                    field: p.field("kind"),
+                    value: other.to_owned(),
+                    expected: "\"dubins\", \"reeds_shepp\"",
+                });
+            }
+        };
+        let fields = PlannerFields {
+            reeds_shepp,
+            radius: p.number("radius")?,
+            cruise: p.number("cruise")?,
+            omega_max: p.optional_number("omega_max")?,
+            max_angle: p.optional_number("max_angle")?,
+            accuracy: p.optional_number("accuracy")?,
+            dwell: p.optional_number("dwell")?,
+            min_leg_time: p.optional_number("min_leg_time")?,
+            rate: p.optional_number("rate")?,
+        };
+        Ok((poses, Some(fields)))
+    }
+
+    /// Plans the route with the planner of `fields` for `gains` and the velocity limits of
+    /// `[limits]` (`Planner::with_limits`: the cruise speed lowered to v_max, ω_max from the
+    /// limits); the table's `omega_max`, if given, replaces the limits' ω_max for planning. The
+    /// legs are resolved for the table's `rate`, by default 1/`step` of `[simulation]` (a step
+    /// that is not finite and > 0 is refused later, and plans at `route::DEFAULT_RATE`).
+    fn plan(
+        route: &[RoutePose],
+        fields: PlannerFields,
+        gains: Gains<f64>,
+        limits: &Limits<f64>,
+        step: f64,
+    ) -> Result<Route> {
+        let err = |error: RouteError| ScenarioError::Route {
+            field: route_field(&error),
+            error,
+        };
+        let mut planner = Planner::new(fields.radius, fields.cruise, gains)
+            .and_then(|p| p.with_limits(limits))
+            .map_err(err)?;
+        if let Some(w) = fields.omega_max {
+            planner = planner.with_omega_max(w).map_err(err)?;
+        }
+        if let Some(a) = fields.max_angle {
+            planner = planner.with_max_angle(a).map_err(err)?;
+        }
+        if let Some(e) = fields.accuracy {
+            planner = planner.with_eps(e).map_err(err)?;
+        }
+        if let Some(t) = fields.dwell {
+            planner = planner.with_stop_dwell(t).map_err(err)?;
+        }
+        if let Some(t) = fields.min_leg_time {
+            planner = planner.with_min_leg_time(t).map_err(err)?;
+        }
+        let from_step =
+            (step.is_finite() && step > 0.0 && (1.0 / step).is_finite()).then(|| 1.0 / step);
+        if let Some(f) = fields.rate.or(from_step) {
+            planner = planner.with_rate(f).map_err(err)?;
+        }
+        if fields.reeds_shepp {
+            planner.reeds_shepp(route)
+        } else {
+            planner.dubins(route)
+        }
+        .map_err(err)
+    }
+}
+
+/// The `[gains]` table as read, before its ranges are checked.
+struct GainsFields {
+    gamma: f64,
+    k: f64,
+    lambda_start: f64,
+    overrun: f64,
+    profile_from: ProfileFrom,
+    terminal: TerminalLaw,
+    stop_speed: f64,
+    speed_scale: SpeedScale<f64>,
+}
+
+impl GainsFields {
+    /// Reads the `[gains]` table `g`: γ and k, and the sequencer's settings, each defaulting to
+    /// [`Config::default`]'s (λ and ℑ to 1).
+    fn read(g: &Fields<'_>) -> Result<Self> {
+        g.deny_unknown(
+            &[
+                "gamma",
+                "k",
+                "lambda_start",
+                "overrun",
+                "profile_from",
+                "terminal",
+                "stop_speed",
+                "speed_scale",
+            ],
+            GAINS_FIELDS,
+        )?;
+        let gamma = g.number("gamma")?;
+        let k = g.number("k")?;
+        let lambda_start = g.optional_number("lambda_start")?.unwrap_or(1.0);
+        let overrun = g.optional_number("overrun")?.unwrap_or(1.0);
+        let defaults = Config::<f64>::default();
+        let profile_from = g
+            .optional_choice("profile_from", &PROFILE_FROM)?
+            .unwrap_or(defaults.profile_from);
+        let terminal = g
+            .optional_choice("terminal", &TERMINAL)?
+            .unwrap_or(defaults.terminal);
+        let stop_speed = g
+            .optional_number("stop_speed")?
+            .unwrap_or(defaults.stop_speed);
+        let speed_scale = g.speed_scale("speed_scale", defaults.speed_scale)?;
+        Ok(Self {
+            gamma,
+            k,
+            lambda_start,
+            overrun,
+            profile_from,
+            terminal,
+            stop_speed,
+            speed_scale,
+        })
+    }
+
+    /// The gains ([`Gains::new`]) and the sequencer configuration with the default arrival
+    /// tolerances, each value checked in its range.
+    fn check(self, g: &Fields<'_>) -> Result<(Gains<f64>, Config<f64>)> {
+        let gains = Gains::new(self.gamma, self.k).map_err(|error| ScenarioError::Gains {
+            field: match error {
+                GainsError::Gamma { .. } => "gains.gamma",
+                GainsError::K { .. } => "gains.k",
+            },
+            error,
+        })?;
+        let (lambda_start, overrun, stop_speed) =
+            (self.lambda_start, self.overrun, self.stop_speed);
+        range(
+            g.field("lambda_start"),
+            lambda_start,
+            lambda_start > 0.0,
+            "> 0",
+        )?;
+        range(g.field("overrun"), overrun, overrun >= 0.0, ">= 0")?;
+        range(g.field("stop_speed"), stop_speed, stop_speed >= 0.0, ">= 0")?;
+        let defaults = Config::<f64>::default();
+        let config = Config {
+            lambda_start,
+            overrun,
+            profile_from: self.profile_from,
+            terminal: self.terminal,
+            stop_speed,
+            speed_scale: self.speed_scale,
+            arrival_distance: defaults.arrival_distance,
+            arrival_heading: defaults.arrival_heading,
+            arrival_window: defaults.arrival_window,
+        };
+        Ok((gains, config))
+    }
+}
+
+/// Reads the `[[waypoints]]` entries (none for a route): p_1..p_{n−1} with their speeds,
+/// accuracies and dwells, the goal p_n (a pose only), and n.
+fn read_waypoints(
+    root: &Fields<'_>,
+    has_route: bool,
+) -> Result<(Vec<Waypoint<f64>>, Pose<f64>, usize)> {
+    let entries = if has_route {
+        Vec::new()
+    } else {
+        root.array_of_tables("waypoints")?
+    };
+    let n = entries.len();
+    if n == 0 && !has_route {
+        return Err(ScenarioError::NoWaypoints);
+    }
+    if n > MAX_WAYPOINTS {
+        return Err(ScenarioError::TooManyWaypoints {
+            count: n,
+            limit: MAX_WAYPOINTS,
+        });
+    }
+    let mut waypoints = Vec::with_capacity(n.saturating_sub(1));
+    let mut goal = Pose::default();
+    for (j, w) in entries.iter().enumerate() {
+        let index = j + 1;
+        w.deny_unknown(&["pose", "velocity", "accuracy", "dwell"], WAYPOINT_FIELDS)?;
+        let pose = w.pose("pose")?;
+        if index == n {
+            for key in ["velocity", "accuracy", "dwell"] {
+                if w.table.contains_key(key) {
+                    return Err(ScenarioError::PoseOnly {
+                        field: w.field(key),
+                        index,
+                    });
+                }
+            }
+            goal = pose;
+        } else {
+            let v = w.number("velocity")?;
+            let eps = w.number("accuracy")?;
+            let dwell = w.optional_number("dwell")?.unwrap_or(0.0);
+            waypoints.push(Waypoint::new(pose, v, eps).with_dwell(dwell));
+        }
+    }
+    Ok((waypoints, goal, n))
+}
+
+/// The `[simulation]` table as read, before its ranges are checked.
+struct SimulationFields<'a> {
+    duration: f64,
+    mode: &'a str,
+    step: f64,
+    noise: Option<Noise>,
+}
+
+impl<'a> SimulationFields<'a> {
+    /// Reads the `[simulation]` table `sim`, with its optional `noise`.
+    fn read(sim: &Fields<'a>) -> Result<Self> {
+        sim.deny_unknown(&["duration", "mode", "step", "noise"], SIMULATION_FIELDS)?;
+        let duration = sim.number("duration")?;
+        let mode = sim.string("mode")?;
+        let step = sim.number("step")?;
+        let noise = match sim.optional_table("noise")? {
+            None => None,
+            Some(t) => {
+                t.deny_unknown(&["seed", "position", "heading"], NOISE_FIELDS)?;
+                Some(Noise {
+                    seed: t.seed("seed")?,
+                    position: t.number("position")?,
+                    heading: t.number("heading")?,
+                })
+            }
+        };
+        Ok(Self {
+            duration,
+            mode,
+            step,
+            noise,
+        })
+    }
+
+    /// The simulator's settings: the duration, the mode and its step, the step count within
+    /// [`MAX_STEPS`], and the noise (sampled mode only), each checked in its range.
+    fn check(self, sim: &Fields<'_>) -> Result<Settings> {
+        let Self {
+            duration,
+            mode,
+            step,
+            noise,
+        } = self;
+        range(sim.field("duration"), duration, duration > 0.0, "> 0")?;
+        let mode = MODE
+            .value(mode)
+            .ok_or_else(|| ScenarioError::Choice {
+                field: sim.field("mode"),
+                value: mode.to_owned(),
+                expected: MODE.expected,
+            })?
+            .with_step(step);
+        range(sim.field("step"), step, step > 0.0, "> 0")?;
+        let steps = duration / step;
+        if steps > MAX_STEPS * (1.0 + STEP_COUNT_RTOL) {
+            return Err(ScenarioError::TooManySteps {
+                steps,
+                limit: MAX_STEPS,
+            });
+        }
+        if let Some(noise) = noise {
+            if matches!(mode, Mode::Continuous { .. }) {
+                return Err(ScenarioError::NoiseNeedsSampled);
+            }
+            let p = noise.position;
+            let h = noise.heading;
+            range(sim.field("noise.position"), p, p >= 0.0, ">= 0")?;
+            range(sim.field("noise.heading"), h, h >= 0.0, ">= 0")?;
+        }
+        Ok(Settings {
+            duration,
+            mode,
+            noise,
+        })
+    }
+}
+
+/// Reads the optional `[arrival]` table into `config`'s arrival tolerances, each checked in its
+/// range (the defaults stay where the table gives none).
+fn read_arrival(root: &Fields<'_>, config: &mut Config<f64>) -> Result<()> {
+    if let Some(a) = root.optional_table("arrival")? {
+        a.deny_unknown(&["distance", "heading", "window"], ARRIVAL_FIELDS)?;
+        if let Some(w) = a.optional_number("window")? {
+            range(a.field("window"), w, w >= 0.0, ">= 0")?;
+            config.arrival_window = w;
+        }
+        if let Some(d) = a.optional_number("distance")? {
+            range(a.field("distance"), d, d > 0.0, "> 0")?;
+            config.arrival_distance = d;
+        }
+        if let Some(h) = a.optional_number("heading")? {
+            range(a.field("heading"), h, h > 0.0, "> 0")?;
+            config.arrival_heading = h;
+        }
+    }
+    Ok(())
+}
+
+/// Reads the optional `[limits]` table: each limit finite and > 0 ([`Limits::none`] without it).
+fn read_limits(root: &Fields<'_>) -> Result<Limits<f64>> {
+    let mut limits = Limits::none();
+    if let Some(l) = root.optional_table("limits")? {
+        l.deny_unknown(&LIMITS.map(|(key, _, _)| key), LIMITS_FIELDS)?;
+        for (key, set, _) in LIMITS {
+            let Some(x) = l.optional_number(key)? else {
+                continue;
+            };
+            range(l.field(key), x, x > 0.0, "> 0")?;
+            // Finite and > 0, so `set` cannot fail; its error is mapped all the same.
+            limits = set(limits, x).map_err(|_| ScenarioError::OutOfRange {
+                field: l.field(key),
+                value: x,
+                range: "> 0",
+            })?;
+        }
+    }
+    Ok(limits)
+}
+
+const ROOT_FIELDS: &str =
+    "gains, start, waypoints, route, planner, simulation, arrival, limits, robustness";
+const ROUTE_FIELDS: &str = "pose, velocity";
+const PLANNER_KEYS: [&str; 9] = [
+    "kind",
+    "radius",
+    "cruise",
+    "omega_max",
+    "max_angle",
+    "accuracy",
+    "dwell",
+    "min_leg_time",
+    "rate",
+];
+const PLANNER_FIELDS: &str =
+    "kind, radius, cruise, omega_max, max_angle, accuracy, dwell, min_leg_time, rate";
+
+const ARRIVAL_FIELDS: &str = "distance, heading, window";
+const LIMITS_FIELDS: &str = "v_max, omega_max, accel_max, alpha_max";
+const GAINS_FIELDS: &str =
+    "gamma, k, lambda_start, overrun, profile_from, terminal, stop_speed, speed_scale";
+const START_FIELDS: &str = "pose";
+const WAYPOINT_FIELDS: &str = "pose, velocity, accuracy, dwell";
+const SIMULATION_FIELDS: &str = "duration, mode, step, noise";
+const NOISE_FIELDS: &str = "seed, position, heading";
