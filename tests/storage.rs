@@ -3,6 +3,7 @@
 #![cfg(feature = "route")]
 
 mod common;
+use common::user_loop::UserLoop;
 
 use common::route::{planner, route};
 use proptest::prelude::*;
@@ -52,13 +53,12 @@ proptest! {
         let mut b = OwnedSequencer::new(owned, Config::default()).expect("default config");
         let mut c = SequencerBase::new(boxed, Config::default()).expect("default config");
         let p1 = legs[0].pose;
-        let mut q = Pose::new(p1.x + offset.0, p1.y + offset.1, p1.theta + offset.2);
-        for j in 0..SAMPLES {
-            let t = f64::from(j) * H;
-            let (sa, sb, sc) = (a.step(t, &q), b.step(t, &q), c.step(t, &q));
+        let q = Pose::new(p1.x + offset.0, p1.y + offset.1, p1.theta + offset.2);
+        for s in UserLoop::new(&mut a, q, H).take(SAMPLES as usize) {
+            let (t, q, sa) = (s.t, s.pose, s.step);
+            let (sb, sc) = (b.step(t, &q), c.step(t, &q));
             prop_assert_eq!(sa, sb, "Vec storage differs at t = {}", t);
             prop_assert_eq!(sa, sc, "Box storage differs at t = {}", t);
-            q = q.advance(sa.command, H);
         }
     }
 }
@@ -85,12 +85,11 @@ fn array_storage_steps_as_the_slice() {
     }
     let mut a = Sequencer::new(slice, Config::default()).expect("default config");
     let mut b = SequencerBase::new(array, Config::default()).expect("default config");
-    let (h, mut q) = (1e-3, Pose::new(0.9, 0.9, 0.5));
-    for k in 0..60_000 {
-        let t = f64::from(k) * h;
-        let (sa, sb) = (a.step(t, &q), b.step(t, &q));
+    let (h, q) = (1e-3, Pose::new(0.9, 0.9, 0.5));
+    for s in UserLoop::new(&mut a, q, h).take(60_000) {
+        let (t, sa) = (s.t, s.step);
+        let sb = b.step(t, &s.pose);
         assert_eq!(sa, sb, "t = {t}");
-        q = q.advance(sa.command, h);
     }
     assert!(a.arrived() && b.arrived());
 }
