@@ -1,12 +1,12 @@
 //! `check`: the validation of `simulate`, and the report of a scenario's derived quantities and
 //! input bounds (proofs/cli.md §6, §8, §9).
 
-use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::Path as FsPath;
 
+use sordalen::Limits;
 use sordalen::path::Profile;
-use sordalen::scenario::Scenario;
+use sordalen::scenario::{Bounds, Scenario};
 use sordalen::sim::Mode;
 
 use super::pose_array;
@@ -17,11 +17,6 @@ use crate::output::print;
 /// A heading mismatch above this \[rad\] is reported by `check` (the corridor's are below 1e-15).
 pub(crate) const HEADING_MISMATCH_TOL: f64 = 1e-9;
 
-/// √(1 + π²/4): the bound on |b1| (circle-map.md §2).
-pub(crate) fn b1_bound() -> f64 {
-    (1.0 + PI * PI / 4.0).sqrt()
-}
-
 pub(crate) fn check(file: &FsPath) -> Result<(), Failure> {
     // The same validation, run and drawing as `simulate` (proofs/cli.md §8); nothing is written.
     let scenario = prepare(file, FsPath::new("out"))?.scenario;
@@ -31,18 +26,20 @@ pub(crate) fn check(file: &FsPath) -> Result<(), Failure> {
     print(&text)
 }
 
-/// The report of `check` and its warnings (proofs/cli.md §6, proofs/sequencer.md §6).
+/// The report of `check` and its warnings (proofs/cli.md §6, proofs/sequencer.md §6). Every
+/// bound it prints is the library's ([`Scenario::bounds`]), the one that [`Scenario::validate`]
+/// checks: the report only prints them.
 pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<String>) {
     let gains = scenario.gains();
     let (gamma, k) = (gains.gamma(), gains.k());
     let config = scenario.config();
-    let c = b1_bound();
+    let bounds = scenario.bounds();
     let mut s = String::new();
     let mut warnings = Vec::new();
     let poses = scenario.poses();
     let n = poses.len();
-    let a0 = scenario.start_arc_length();
-    let feedback_b2v = gamma * c * PI;
+    let a0 = bounds.a0;
+    let feedback_b2v = bounds.b2v_feedback;
     let limits = scenario.limits();
     let _ = writeln!(s, "{name}: valid");
     let _ = writeln!(
@@ -61,20 +58,16 @@ pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<Stri
             s,
             "bounds (closed-loop.md §4): |v| <= gamma*sqrt(1+pi^2/4)*|a| = {:?}*|a| <= {:?} m/s, \
              |omega| <= gamma*sqrt(1+pi^2/4)*pi + k*pi = {:?} rad/s",
-            gamma * c,
-            gamma * c * a0.abs(),
-            feedback_b2v + k * PI
+            bounds.v_per_a, bounds.v_start, bounds.omega_feedback
         );
-        limited_bounds(
-            &mut s,
-            &limits,
-            Some(gamma * c * a0.abs()),
-            feedback_b2v + k * PI,
-        );
+        limited_bounds(&mut s, &limits, Some(bounds.v_start), bounds.omega_feedback);
         return (s, warnings);
     };
-    let legs: Vec<_> = (2..=n).filter_map(|i| path.leg(i)).collect();
-    let d: Vec<String> = legs.iter().map(|l| format!("{:?}", l.d)).collect();
+    let d: Vec<String> = bounds
+        .legs
+        .iter()
+        .map(|l| format!("{:?}", l.leg.d))
+        .collect();
     let _ = writeln!(
         s,
         "path: n = {n} poses; leg 1 from the start to p1, leg i from p(i-1) to p(i)"
@@ -85,17 +78,11 @@ pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<Stri
         "leg 1 (start -> p1): law of eq. (22), a(0) = {a0:?} m\n  \
          feedback:  |v| <= {:?}*|a| <= {:?} m/s, |b2 v| <= {feedback_b2v:?} rad/s, \
          |omega| <= {:?} rad/s",
-        gamma * c,
-        gamma * c * a0.abs(),
-        feedback_b2v + k * PI
+        bounds.v_per_a, bounds.v_start, bounds.omega_feedback
     );
-    limited_bounds(
-        &mut s,
-        &limits,
-        Some(gamma * c * a0.abs()),
-        feedback_b2v + k * PI,
-    );
-    for leg in &legs {
+    limited_bounds(&mut s, &limits, Some(bounds.v_start), bounds.omega_feedback);
+    for leg_bounds in &bounds.legs {
+        let leg = &leg_bounds.leg;
         let i = leg.index;
         let _ = write!(
             s,
@@ -107,10 +94,8 @@ pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<Stri
         if leg.dwell > 0.0 {
             let _ = write!(s, "stand-still {:?} s, ", leg.dwell);
         }
-        let mut profile = false;
         match leg.profile {
             Profile::Cubic { tau_f } => {
-                profile = true;
                 let _ = writeln!(
                     s,
                     "cubic eqs. (19)-(20) from v = {:?} to {:?} m/s, tau_f = {tau_f:?} s",
@@ -118,7 +103,6 @@ pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<Stri
                 );
             }
             Profile::Cubics { v_mid, tau_f, .. } => {
-                profile = true;
                 let _ = writeln!(
                     s,
                     "cubics from v = {:?} through {v_mid:?} to {:?} m/s, tau_f = {tau_f:?} s",
@@ -138,40 +122,38 @@ pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<Stri
             Profile::TerminalFromRest => {
                 let _ = writeln!(s, "terminal from rest, law of eq. (22)");
             }
-            Profile::Cruise { v_cruise, w, .. } => {
+            Profile::Cruise { v_cruise, .. } => {
                 let _ = writeln!(
                     s,
                     "terminal cruise at {v_cruise:?} m/s, then eq. (14) below |a| = {:?} m",
-                    (1.0 - w) * v_cruise / gamma
+                    leg_bounds.cruise_handover.unwrap_or(f64::NAN)
                 );
             }
         }
-        if profile {
-            let v_max = leg.v_prev.abs().max(leg.v_next.abs());
-            let b2v = PI * v_max / leg.eps;
+        if let Some(profile) = leg_bounds.profile {
+            let v_max = profile.v_max;
             let _ = writeln!(
                 s,
-                "  profile:   |v| <= {v_max:?} m/s, |b2 v| < pi*{v_max:?}/{:?} = {b2v:?} rad/s, \
+                "  profile:   |v| <= {v_max:?} m/s, |b2 v| < pi*{v_max:?}/{:?} = {:?} rad/s, \
                  |omega| < {:?} rad/s",
-                leg.eps,
-                b2v + k * PI
+                leg.eps, profile.b2v, profile.omega
             );
-            limited_bounds(&mut s, &limits, Some(v_max), b2v + k * PI);
+            limited_bounds(&mut s, &limits, Some(v_max), profile.omega);
         }
         let _ = writeln!(
             s,
             "  feedback:  |v| <= {:?}*|a| ({:?} m/s at |a| = |d_{}|), |b2 v| <= {feedback_b2v:?} \
              rad/s, |omega| <= {:?} rad/s",
-            gamma * c,
-            gamma * c * leg.d.abs(),
+            bounds.v_per_a,
+            leg_bounds.v_feedback,
             i - 1,
-            feedback_b2v + k * PI
+            bounds.omega_feedback
         );
         // |v| <= gamma*sqrt(1+pi^2/4)*|a| on the feedback phases has no fixed bound: |a| at the
         // phase's start depends on the trajectory.
-        limited_bounds(&mut s, &limits, None, feedback_b2v + k * PI);
+        limited_bounds(&mut s, &limits, None, bounds.omega_feedback);
     }
-    limits_line(&mut s, &limits, scenario.settings().mode);
+    limits_line(&mut s, &limits, scenario.settings().mode, &bounds);
     for i in 1..n {
         if let Some(alpha) = path
             .heading_mismatch(i)
@@ -192,12 +174,7 @@ pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<Stri
 /// value) and the limit, and the line says which one binds. Under an acceleration limit the
 /// command may lag the law's (where the limits win over the curvature), so there only the limits
 /// are claimed. Nothing without velocity limits.
-pub(crate) fn limited_bounds(
-    s: &mut String,
-    limits: &sordalen::Limits<f64>,
-    v_law: Option<f64>,
-    w_law: f64,
-) {
+pub(crate) fn limited_bounds(s: &mut String, limits: &Limits<f64>, v_law: Option<f64>, w_law: f64) {
     let lagging = limits.limits_acceleration();
     let one = |name: &str, max: Option<f64>, law: Option<f64>, unit: &str| {
         let max = max?;
@@ -230,8 +207,9 @@ pub(crate) fn limited_bounds(
 }
 
 /// The line `limits: …` of `check` (proofs/cli.md §6): the limits of the `[limits]` table and the
-/// bounds they make hard at every sample; nothing without limits.
-pub(crate) fn limits_line(s: &mut String, limits: &sordalen::Limits<f64>, mode: Mode) {
+/// bounds they make hard at every sample ([`Bounds::dv_per_sample`],
+/// [`Bounds::domega_per_sample`]); nothing without limits.
+pub(crate) fn limits_line(s: &mut String, limits: &Limits<f64>, mode: Mode, bounds: &Bounds) {
     if limits.is_none() {
         return;
     }
@@ -243,16 +221,14 @@ pub(crate) fn limits_line(s: &mut String, limits: &sordalen::Limits<f64>, mode: 
         hard.push(format!("|omega| <= omega_max = {w:?} rad/s"));
     }
     if let Mode::Sampled { period } = mode {
-        if let Some(a) = limits.accel_max() {
+        if let (Some(a), Some(dv)) = (limits.accel_max(), bounds.dv_per_sample) {
             hard.push(format!(
-                "|dv| <= accel_max*h = {a:?}*{period:?} = {:?} m/s",
-                a * period
+                "|dv| <= accel_max*h = {a:?}*{period:?} = {dv:?} m/s"
             ));
         }
-        if let Some(al) = limits.alpha_max() {
+        if let (Some(al), Some(dw)) = (limits.alpha_max(), bounds.domega_per_sample) {
             hard.push(format!(
-                "|d omega| <= alpha_max*h = {al:?}*{period:?} = {:?} rad/s",
-                al * period
+                "|d omega| <= alpha_max*h = {al:?}*{period:?} = {dw:?} rad/s"
             ));
         }
     }
