@@ -1,11 +1,15 @@
 //! The axes of the figures: the extent of the values and the plotting ranges, the tick spacings
 //! and their labels, the text styles and widths, and the map from data to document coordinates.
 
+use plotters::chart::MeshStyle;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::{CHAR_WIDTH, FONT, LIMIT, MAX_LABEL_CHARS, PlotError, TICK_SIZE, Y_LABEL_AREA, fpx};
+use super::{
+    CHAR_WIDTH, DESC_SIZE, FONT, GRID, LIMIT, MAX_LABEL_CHARS, PlotError, SVG_FONT_SCALE,
+    TICK_SIZE, Y_LABEL_AREA, fpx, upx,
+};
 use crate::pose::Pose;
 
 /// Extent of the finite values seen.
@@ -75,7 +79,7 @@ pub(super) fn font(size: f64) -> TextStyle<'static> {
 
 /// Estimated displayed width of `text` in a font of `plotters` size `size` [px].
 pub(super) fn text_width(text: &str, size: f64) -> i32 {
-    (text.chars().count() as f64 * CHAR_WIDTH * size / 1.24).ceil() as i32
+    (text.chars().count() as f64 * CHAR_WIDTH * size / SVG_FONT_SCALE).ceil() as i32
 }
 
 pub(super) fn clip_label(label: &str) -> String {
@@ -180,6 +184,19 @@ pub(super) fn label_area(ticks: &[f64], step: f64) -> i32 {
         .max()
         .unwrap_or(0);
     Y_LABEL_AREA.max(widest + 45)
+}
+
+/// The style of every chart's mesh: tick labels and axis descriptions in their fonts, 5 px tick
+/// marks, black axes, and a light grid at the ticks only.
+pub(super) fn style_mesh<X: Ranged, Y: Ranged, DB: DrawingBackend>(
+    mesh: &mut MeshStyle<'_, '_, X, Y, DB>,
+) {
+    mesh.label_style(font(TICK_SIZE))
+        .axis_desc_style(font(DESC_SIZE))
+        .set_all_tick_mark_size(upx(5))
+        .axis_style(BLACK.stroke_width(upx(1)))
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(GRID.stroke_width(upx(1)));
 }
 
 /// The affine map from data to document coordinates that plotters uses for a chart whose

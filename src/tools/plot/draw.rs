@@ -8,8 +8,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axes::{font, text_width};
 use super::{
-    ARROW_HEAD, FRAME, LEGEND_SIZE, PlotError, START_RADIUS, TITLE_SIZE, WAYPOINT_RADIUS, draw_err,
-    fpx, px, upx,
+    ARROW_HEAD, FRAME, LEGEND_SIZE, MARGIN, PlotError, START_RADIUS, SVG_FONT_SCALE, TITLE_SIZE,
+    WAYPOINT_RADIUS, draw_err, fpx, px, upx,
 };
 use crate::sim::Sample;
 
@@ -26,9 +26,7 @@ pub fn downsample(samples: &[Sample], max_points: usize) -> Vec<usize> {
     let k = n.div_ceil(max_points.max(1));
     let mut keep = Vec::with_capacity(n / k + 8);
     for i in 0..n {
-        let change = i > 0
-            && (samples[i].index != samples[i - 1].index
-                || samples[i].phase != samples[i - 1].phase);
+        let change = i > 0 && changes_at(samples, i);
         if change && keep.last() != Some(&(i - 1)) {
             keep.push(i - 1);
         }
@@ -70,11 +68,17 @@ pub(super) fn envelope(
     keep
 }
 
+/// Whether the index or the phase changes from sample `i − 1` to sample `i` (a switch, or the
+/// arrival), for `i` ≥ 1.
+fn changes_at(samples: &[Sample], i: usize) -> bool {
+    samples[i].index != samples[i - 1].index || samples[i].phase != samples[i - 1].phase
+}
+
 /// Marks the samples at which index or phase changes, and their predecessors.
 pub(super) fn changes(samples: &[Sample]) -> Vec<bool> {
     let mut keep = vec![false; samples.len()];
     for i in 1..samples.len() {
-        if samples[i].index != samples[i - 1].index || samples[i].phase != samples[i - 1].phase {
+        if changes_at(samples, i) {
             keep[i - 1] = true;
             keep[i] = true;
         }
@@ -99,8 +103,25 @@ pub(super) fn legend_size(entries: &[(Symbol, String)]) -> (i32, i32) {
         .map(|(_, t)| text_width(t, LEGEND_SIZE))
         .max()
         .unwrap_or(0);
-    let line_h = (LEGEND_SIZE / 1.24 * 1.6).round() as i32;
-    (text_w + 60, line_h * entries.len() as i32 + 12)
+    (
+        text_w + 60,
+        legend_line_height() * entries.len() as i32 + 12,
+    )
+}
+
+/// Height of one legend entry [px]: 1.6 times its font size.
+fn legend_line_height() -> i32 {
+    (LEGEND_SIZE / SVG_FONT_SCALE * 1.6).round() as i32
+}
+
+/// Width of the column right of the plot that a legend with `entries` takes, its margins
+/// included [px]; 0 without entries.
+pub(super) fn legend_column(entries: &[(Symbol, String)]) -> i32 {
+    if entries.is_empty() {
+        0
+    } else {
+        legend_size(entries).0 + 2 * MARGIN
+    }
 }
 
 /// Draws a legend with its upper left corner at `(x, y)` (document units).
@@ -110,7 +131,7 @@ pub(super) fn draw_legend(
     entries: &[(Symbol, String)],
 ) -> Result<(), PlotError> {
     let (w, h) = legend_size(entries);
-    let line_h = (LEGEND_SIZE / 1.24 * 1.6).round() as i32;
+    let line_h = legend_line_height();
     let corners = [(x, y), (x + px(w), y + px(h))];
     root.draw(&Rectangle::new(corners, WHITE.filled()))
         .map_err(draw_err)?;

@@ -5,16 +5,16 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axes::{
-    Axis, Extent, Frame, clip_label, finite_point, font, label_area, nice_step, tick_formatter,
-    ticks,
+    Axis, Extent, Frame, clip_label, finite_point, font, label_area, nice_step, style_mesh,
+    tick_formatter, ticks,
 };
 use super::draw::{
     Symbol, canvas, changes, downsample, draw_curve, draw_legend, draw_waypoint, envelope, finish,
-    legend_size, round,
+    legend_column, round,
 };
 use super::{
     ARRIVAL_RED, ARROW_LEN, COMMAND_BUCKETS, COMMANDS_HEIGHT, COMMANDS_PLOT_WIDTH, CURVE_GREY,
-    DESC_SIZE, GRID, LABEL_OFFSET, LIMIT_GOLD, MARGIN, MARK_SIZE, MAX_LEGEND_RUNS, MAX_PATH_POINTS,
+    LABEL_OFFSET, LIMIT_GOLD, MARGIN, MARK_SIZE, MAX_LEGEND_RUNS, MAX_PATH_POINTS,
     MIN_POINTS_PER_RUN, PALETTE, PLOT_MAX_SIDE, PLOT_MIN_SIDE, PLOT_PAD, PlotError, Run,
     START_RADIUS, SWITCH_GREY, SWITCH_LABEL_GAP, TICK_SIZE, TICK_SPACING, TITLE_AREA, X_LABEL_AREA,
     Y_LABEL_AREA, draw_err, fpx, px, upx,
@@ -134,11 +134,7 @@ pub fn path_svg_with_curve(
         1 => entries.push((Symbol::Waypoint, "target p1".into())),
         n => entries.push((Symbol::Waypoint, format!("waypoints p1..p{n}"))),
     }
-    let legend_col = if entries.is_empty() {
-        0
-    } else {
-        legend_size(&entries).0 + 2 * MARGIN
-    };
+    let legend_col = legend_column(&entries);
 
     let title_h = if title.is_empty() { 0 } else { TITLE_AREA };
     let width = MARGIN + Y_LABEL_AREA + pw + legend_col + MARGIN;
@@ -194,20 +190,13 @@ pub fn path_svg_with_curve(
             .build_cartesian_2d(Axis::new(x0, x1, step), Axis::new(y0, y1, step))
             .map_err(draw_err)?;
         let (fx, fy) = (tick_formatter(step), tick_formatter(step));
-        chart
-            .configure_mesh()
-            .x_label_formatter(&fx)
+        let mut mesh = chart.configure_mesh();
+        mesh.x_label_formatter(&fx)
             .y_label_formatter(&fy)
             .x_desc("x [m]")
-            .y_desc("y [m]")
-            .label_style(font(TICK_SIZE))
-            .axis_desc_style(font(DESC_SIZE))
-            .set_all_tick_mark_size(upx(5))
-            .axis_style(BLACK.stroke_width(upx(1)))
-            .light_line_style(TRANSPARENT)
-            .bold_line_style(GRID.stroke_width(upx(1)))
-            .draw()
-            .map_err(draw_err)?;
+            .y_desc("y [m]");
+        style_mesh(&mut mesh);
+        mesh.draw().map_err(draw_err)?;
 
         let frame = Frame::new(chart.plotting_area().get_pixel_range(), (x0, x1), (y0, y1));
         let to_doc = |p: &Pose<f64>| frame.map(p.x, p.y);
@@ -350,11 +339,7 @@ pub fn commands_svg_with_limits(
             "limits ±v_max, ±ω_max".into(),
         ));
     }
-    let legend_col = if legend.is_empty() {
-        0
-    } else {
-        legend_size(&legend).0 + 2 * MARGIN
-    };
+    let legend_col = legend_column(&legend);
 
     let width = MARGIN + Y_LABEL_AREA + COMMANDS_PLOT_WIDTH + legend_col + MARGIN;
     let height = COMMANDS_HEIGHT;
@@ -408,13 +393,8 @@ pub fn commands_svg_with_limits(
             let mut mesh = chart.configure_mesh();
             mesh.x_label_formatter(&fx)
                 .y_label_formatter(&fy)
-                .y_desc(desc)
-                .label_style(font(TICK_SIZE))
-                .axis_desc_style(font(DESC_SIZE))
-                .set_all_tick_mark_size(upx(5))
-                .axis_style(BLACK.stroke_width(upx(1)))
-                .light_line_style(TRANSPARENT)
-                .bold_line_style(GRID.stroke_width(upx(1)));
+                .y_desc(desc);
+            style_mesh(&mut mesh);
             if which == 1 {
                 mesh.x_desc("t [s]");
             }

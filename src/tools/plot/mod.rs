@@ -52,7 +52,8 @@ pub const COMMAND_BUCKETS: usize = 1_500;
 /// and `height`), so that the integer coordinates of the SVG backend resolve a quarter of a
 /// displayed pixel. The sizes below are in displayed pixels; [`px`] scales them.
 const SS: i32 = 4;
-/// Fonts in `plotters` units (the SVG backend writes `font-size = size / 1.24`), displayed size.
+/// Fonts in `plotters` units (the SVG backend writes `font-size = size /`
+/// [`SVG_FONT_SCALE`]), displayed size.
 const FONT: &str = "sans-serif";
 const TITLE_SIZE: f64 = 24.0;
 const TICK_SIZE: f64 = 17.0;
@@ -61,6 +62,8 @@ const LEGEND_SIZE: f64 = 17.0;
 const MARK_SIZE: f64 = 17.0;
 /// Approximate advance of one character, as a fraction of the SVG font size (sans-serif).
 const CHAR_WIDTH: f64 = 0.6;
+/// The SVG backend of `plotters` writes a font of size `size` as `font-size = size / 1.24`.
+const SVG_FONT_SCALE: f64 = 1.24;
 
 const MARGIN: i32 = 15;
 const TITLE_AREA: i32 = 40;
