@@ -1,0 +1,310 @@
+//! The planner and its settings: the turning radius, the cruise speed, the gains, the limits
+//! and the documented defaults, the speed and length caps derived from them, and the two curve
+//! families a route is planned with (Dubins and Reeds–Shepp).
+
+use super::{
+    DEFAULT_EPS_PER_RADIUS, DEFAULT_MAX_ANGLE, DEFAULT_MIN_LEG_TIME, DEFAULT_RATE,
+    RESOLUTION_MARGIN, Route, RouteError, RoutePose, Segment, SegmentKind, reeds_shepp,
+};
+use crate::law::Gains;
+use crate::limits::Limits;
+use crate::pose::{sinc, wrap_angle};
+
+/// Turns routes into validated paths: the minimum turning radius, the cruise speed, the gains
+/// the path is validated for, and the documented defaults of the other choices.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Planner {
+    pub(super) r_min: f64,
+    pub(super) v_cruise: f64,
+    pub(super) gains: Gains<f64>,
+    pub(super) omega_max: Option<f64>,
+    pub(super) max_angle: f64,
+    pub(super) eps: f64,
+    pub(super) dwell: f64,
+    pub(super) min_leg_time: f64,
+    pub(super) rate: f64,
+}
+
+fn setting(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    range: &'static str,
+) -> Result<(), RouteError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(RouteError::Setting {
+            field,
+            value,
+            range,
+        })
+    }
+}
+
+impl Planner {
+    /// A planner for the turning radius `r_min` \[m\] > 0 and the cruise speed `v_cruise` \[m/s\] > 0,
+    /// validating for `gains`; no angular-rate limit, Δ_max = π/2, ε = r_min/100, a shortest leg
+    /// time of 0.1 s, no stand-still at stops, legs resolved for a 1 kHz controller
+    /// ([`DEFAULT_RATE`]).
+    pub fn new(r_min: f64, v_cruise: f64, gains: Gains<f64>) -> Result<Self, RouteError> {
+        setting("r_min", r_min, r_min > 0.0, "> 0")?;
+        setting("v_cruise", v_cruise, v_cruise > 0.0, "> 0")?;
+        Ok(Self {
+            r_min,
+            v_cruise,
+            gains,
+            omega_max: None,
+            max_angle: DEFAULT_MAX_ANGLE,
+            eps: DEFAULT_EPS_PER_RADIUS * r_min,
+            dwell: 0.0,
+            min_leg_time: DEFAULT_MIN_LEG_TIME,
+            rate: DEFAULT_RATE,
+        })
+    }
+
+    /// The same planner with the angular-rate limit `omega_max` \[rad/s\] > 0: a leg on an arc of
+    /// radius R is driven at |v| ≤ ω_max·R.
+    pub fn with_omega_max(self, omega_max: f64) -> Result<Self, RouteError> {
+        setting("omega_max", omega_max, omega_max > 0.0, "> 0")?;
+        Ok(Self {
+            omega_max: Some(omega_max),
+            ..self
+        })
+    }
+
+    /// The same planner for the velocity limits of `limits` (proofs/route.md §10): the cruise
+    /// speed lowered to v_max, and ω_max (a leg on an arc of radius R at |v| ≤ ω_max·R) taken from
+    /// the limits where they set it. The acceleration limits are not used. Give the same limits to
+    /// `Sequencer::with_limits`.
+    pub fn with_limits(self, limits: &Limits<f64>) -> Result<Self, RouteError> {
+        let mut planner = self;
+        if let Some(v_max) = limits.v_max() {
+            // Finite and > 0: `Limits` holds no other value (`Limits::with_v_max`).
+            planner.v_cruise = planner.v_cruise.min(v_max);
+        }
+        match limits.omega_max() {
+            Some(w) => planner.with_omega_max(w),
+            None => Ok(planner),
+        }
+    }
+
+    /// The same planner with the maximum arc leg angle `max_angle` \[rad\] in (0, π).
+    pub fn with_max_angle(self, max_angle: f64) -> Result<Self, RouteError> {
+        setting(
+            "max_angle",
+            max_angle,
+            max_angle > 0.0 && max_angle < core::f64::consts::PI,
+            "in (0, pi)",
+        )?;
+        Ok(Self { max_angle, ..self })
+    }
+
+    /// The same planner with the accuracy `eps` \[m\] > 0 (an upper bound: short legs get less).
+    pub fn with_eps(self, eps: f64) -> Result<Self, RouteError> {
+        setting("eps", eps, eps > 0.0, "> 0")?;
+        Ok(Self { eps, ..self })
+    }
+
+    /// The same planner with a stand-still of `dwell` \[s\] ≥ 0 at every stop (p_1, cusps, route
+    /// poses of speed 0) except the goal.
+    pub fn with_stop_dwell(self, dwell: f64) -> Result<Self, RouteError> {
+        setting("dwell", dwell, dwell >= 0.0, ">= 0")?;
+        Ok(Self { dwell, ..self })
+    }
+
+    /// The same planner with the shortest leg time `min_leg_time` \[s\] ≥ 0 (0: none): the speeds
+    /// at both ends of a leg of arc length ℓ are at most ℓ/`min_leg_time`, so that its cubic profile
+    /// lasts τ_f ≥ `min_leg_time`.
+    pub fn with_min_leg_time(self, min_leg_time: f64) -> Result<Self, RouteError> {
+        setting("min_leg_time", min_leg_time, min_leg_time >= 0.0, ">= 0")?;
+        Ok(Self {
+            min_leg_time,
+            ..self
+        })
+    }
+
+    /// The shortest leg time \[s\].
+    #[must_use]
+    pub fn min_leg_time(&self) -> f64 {
+        self.min_leg_time
+    }
+
+    /// The same planner resolving its legs for the controller rate `rate` = 1/h \[Hz\] > 0 (default
+    /// [`DEFAULT_RATE`], 1 kHz; proofs/route.md §11): every waypoint p_i after p_1 gets
+    /// h·max(|v_{i−1}|, |v_i|) ≤ ε_i/2, the continuous run's step check at step h; pieces shorter
+    /// than [`Planner::resolution_length`] are merged into a neighbour driven the same way, and a
+    /// route pose whose curve is shorter is merged into its neighbour ([`Route::merges`]).
+    pub fn with_rate(self, rate: f64) -> Result<Self, RouteError> {
+        setting("rate", rate, rate > 0.0, "> 0")?;
+        Ok(Self { rate, ..self })
+    }
+
+    /// The rate 1/h \[Hz\] the legs are resolved for.
+    #[must_use]
+    pub fn rate(&self) -> f64 {
+        self.rate
+    }
+
+    /// The period h = 1/rate \[s\].
+    #[must_use]
+    pub fn period(&self) -> f64 {
+        1.0 / self.rate
+    }
+
+    /// The highest speed of a planned route \[m/s\]: min(v_cruise, (1 − margin)·ε/(2h)), so that
+    /// h·|v| ≤ ε/2 ([`RESOLUTION_MARGIN`]).
+    #[must_use]
+    pub fn top_speed(&self) -> f64 {
+        self.v_cruise.min(self.resolved_speed(self.eps))
+    }
+
+    /// The highest speed (1 − margin)·ε/(2h) \[m/s\] at which a waypoint of accuracy `eps` \[m\] is
+    /// resolved at the planner's rate, h·|v| ≤ ε/2 ([`RESOLUTION_MARGIN`], proofs/route.md §11):
+    /// the cap of [`Planner::top_speed`], of the brakes and of the slowed waypoints.
+    pub(super) fn resolved_speed(&self, eps: f64) -> f64 {
+        eps / (2.0 * self.period()) * (1.0 - RESOLUTION_MARGIN)
+    }
+
+    /// The shortest leg time the speeds are capped by \[s\]: max(T_min, (1 + margin)·2h/c), so
+    /// that on a leg of length ℓ the end speeds are at most ℓ/T ≤ c·ℓ/(2h) ([`Planner::leg_fraction`]).
+    #[must_use]
+    pub fn leg_time(&self) -> f64 {
+        self.min_leg_time
+            .max(2.0 * self.period() / self.leg_fraction() * (1.0 + RESOLUTION_MARGIN))
+    }
+
+    /// The resolution length ℓ_res = (1 + margin)·2h·v_top/c \[m\] (v_top = [`Planner::top_speed`],
+    /// c = [`Planner::leg_fraction`]): a leg at least this long has ε ≥ 2h·v_top at both its ends
+    /// as far as its own length goes, so a neighbour at any speed is resolved; shorter pieces are
+    /// merged (proofs/route.md §11).
+    #[must_use]
+    pub fn resolution_length(&self) -> f64 {
+        2.0 * self.period() * self.top_speed() / self.leg_fraction() * (1.0 + RESOLUTION_MARGIN)
+    }
+
+    /// r_min \[m\].
+    #[must_use]
+    pub fn r_min(&self) -> f64 {
+        self.r_min
+    }
+
+    /// v_cruise \[m/s\].
+    #[must_use]
+    pub fn v_cruise(&self) -> f64 {
+        self.v_cruise
+    }
+
+    /// The gains the planned paths are validated for.
+    #[must_use]
+    pub fn gains(&self) -> Gains<f64> {
+        self.gains
+    }
+
+    /// ω_max \[rad/s\], if set.
+    #[must_use]
+    pub fn omega_max(&self) -> Option<f64> {
+        self.omega_max
+    }
+
+    /// Δ_max \[rad\].
+    #[must_use]
+    pub fn max_angle(&self) -> f64 {
+        self.max_angle
+    }
+
+    /// The accuracy bound ε \[m\].
+    #[must_use]
+    pub fn eps(&self) -> f64 {
+        self.eps
+    }
+
+    /// The stand-still time at stops \[s\].
+    #[must_use]
+    pub fn stop_dwell(&self) -> f64 {
+        self.dwell
+    }
+
+    /// c = sinc(Δ_max)/8: ε_i ≤ c times the arc length of either leg at p_i (1/(4π) for
+    /// Δ_max = π/2).
+    #[must_use]
+    pub fn leg_fraction(&self) -> f64 {
+        0.125 * sinc(self.max_angle)
+    }
+
+    /// The cap ω_max·R on |v| for a leg on `seg`, or +∞.
+    pub(super) fn cap(&self, seg: &Segment) -> f64 {
+        match (seg.kind, self.omega_max) {
+            (SegmentKind::Straight, _) | (_, None) => f64::INFINITY,
+            (_, Some(w)) => w * seg.radius,
+        }
+    }
+
+    /// The shortest forward-only (Dubins) route through `route`.
+    ///
+    /// ```
+    /// use sordalen::route::Planner;
+    /// use sordalen::{Gains, Pose};
+    /// let planner = Planner::new(1.0, 0.5, Gains::new(2.0, 2.0)?)?;
+    /// let route = planner.dubins(&[Pose::new(0.0, 0.0, 0.0), Pose::new(0.0, 2.0, 3.14159)])?;
+    /// assert!((route.length() - core::f64::consts::PI).abs() < 1e-4); // a half circle
+    /// assert!(route.path()?.len() >= 3); // cut into legs of at most π/2
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn dubins<P: Into<RoutePose> + Copy>(&self, route: &[P]) -> Result<Route, RouteError> {
+        self.plan(route, |index, q0, q1| {
+            let from = dubins_paths::f64::PosRot::from_floats(q0.x, q0.y, q0.theta);
+            let to = dubins_paths::f64::PosRot::from_floats(q1.x, q1.y, q1.theta);
+            let path = dubins_paths::f64::DubinsPath::shortest_from(from, to, self.r_min)
+                .map_err(|_| RouteError::NoPath { index })?;
+            let kinds = path.path_type.to_segment_types().map(|k| match k {
+                dubins_paths::SegmentType::L => SegmentKind::Left,
+                dubins_paths::SegmentType::S => SegmentKind::Straight,
+                dubins_paths::SegmentType::R => SegmentKind::Right,
+            });
+            Ok((0..3).map(|i| (kinds[i], path.segment_length(i))).collect())
+        })
+    }
+
+    /// The shortest forwards-and-reversing (Reeds–Shepp) route through `route`.
+    pub fn reeds_shepp<P: Into<RoutePose> + Copy>(&self, route: &[P]) -> Result<Route, RouteError> {
+        self.plan(route, |index, q0, q1| {
+            let (sin, cos) = q0.theta.sin_cos();
+            let (dx, dy) = (q1.x - q0.x, q1.y - q0.y);
+            let x = (cos * dx + sin * dy) / self.r_min;
+            let y = (cos * dy - sin * dx) / self.r_min;
+            let phi = wrap_angle(q1.theta - q0.theta);
+            let word = reeds_shepp::shortest(x, y, phi).ok_or(RouteError::NoPath { index })?;
+            Ok((0..word.len)
+                .map(|i| (word.kinds[i], word.lengths[i] * self.r_min))
+                .collect())
+        })
+    }
+
+    pub(super) fn check(&self, route: &[RoutePose]) -> Result<(), RouteError> {
+        if route.len() < 2 {
+            return Err(RouteError::TooFewPoses { count: route.len() });
+        }
+        let m = route.len() - 1;
+        for (index, r) in route.iter().enumerate() {
+            for (field, value) in [("x", r.pose.x), ("y", r.pose.y), ("theta", r.pose.theta)] {
+                if !value.is_finite() {
+                    return Err(RouteError::NonFinite {
+                        index,
+                        field,
+                        value,
+                    });
+                }
+            }
+            if let Some(speed) = r.speed {
+                if !(speed.is_finite() && speed >= 0.0) {
+                    return Err(RouteError::Speed { index, speed });
+                }
+                if (index == 0 || index == m) && speed != 0.0 {
+                    return Err(RouteError::EndpointSpeed { index, speed });
+                }
+            }
+        }
+        Ok(())
+    }
+}
