@@ -7,8 +7,8 @@ use anyhow::anyhow;
 use serde::Serialize;
 
 use sordalen::plot::{self, Run};
-use sordalen::scenario::{Scenario, ScenarioError};
-use sordalen::sim::{self, Mode, Outcome};
+use sordalen::scenario::{self, Scenario, ScenarioError};
+use sordalen::sim::{self, Outcome};
 use sordalen::wrap_angle;
 
 use super::{final_error, load, pose_array};
@@ -144,10 +144,8 @@ pub(crate) fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> 
     );
     let goal = scenario.goal();
     let settings = scenario.settings();
-    let (mode, step) = match settings.mode {
-        Mode::Continuous { step } => ("continuous", step),
-        Mode::Sampled { period } => ("sampled", period),
-    };
+    // The `[simulation]` names of the mode, from the table the parser and the emitter use.
+    let (mode, step) = scenario::mode_key(settings.mode);
     let (final_distance, final_heading_error) = final_error(&outcome, &goal);
     let limits = scenario.limits();
     let activity = (!limits.is_none()).then(|| limit_activity(&outcome));
