@@ -196,28 +196,17 @@ fn h_max(gains: &Gains<f64>) -> f64 {
     0.5 / (gains.gamma() * B1_SQ_MAX).max(gains.k())
 }
 
-fn continuous(duration: f64) -> Settings {
-    Settings {
-        duration,
-        mode: Mode::Continuous { step: STEP },
-        noise: None,
-    }
-}
-
-fn sampled(period: f64, duration: f64) -> Settings {
-    Settings {
-        duration,
-        mode: Mode::Sampled { period },
-        noise: None,
-    }
-}
-
 /// The continuous run of the point law to q_r = (0, 0, 0) from `start`, long enough to arrive
 /// (T* of the alignment plus 1 s).
 fn continuous_run(gains: Gains<f64>, start: Pose<f64>) -> (PointLaw<f64>, Outcome) {
     let law = PointLaw::new(gains, ORIGIN);
     let duration = t_star_arrival(&law, &start, &Config::default()) + 1.0;
-    let out = run_point(law, start, &continuous(duration)).expect("valid settings");
+    let out = run_point(
+        law,
+        start,
+        &Settings::continuous(STEP).for_duration(duration),
+    )
+    .expect("valid settings");
     (law, out)
 }
 
@@ -391,7 +380,7 @@ proptest! {
             Pose::new(start.x, start.y + dp, start.theta),
             Pose::new(start.x, start.y, start.theta + dth),
         ];
-        for settings in [continuous(duration), sampled(fraction * h_max(&gains), duration)] {
+        for settings in [Settings::continuous(STEP).for_duration(duration), Settings::sampled(fraction * h_max(&gains)).for_duration(duration)] {
             let out = run_point(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &settings).expect("valid settings");
             let moved_out =
                 run_point(moved_law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), moved(&start), &settings).expect("valid settings");
@@ -510,7 +499,7 @@ proptest! {
         let law = PointLaw::new(gains, reference);
         let h = fraction * h_max(&gains);
         let duration = 2.0 * t_star_arrival(&law, &start, &config) + 2.0 * h;
-        let out = run_point(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &sampled(h, duration)).expect("valid settings");
+        let out = run_point(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &Settings::sampled(h).for_duration(duration)).expect("valid settings");
         let bound = SAMPLED_ARRIVAL_RATIO * t_star_arrival(&law, &start, &config) + h;
         prop_assert!(
             out.arrival_time.is_some_and(|t| t <= bound),
@@ -565,7 +554,7 @@ fn sampled_point_law_diverges_well_above_h_max() {
             law.with_arrival(config.arrival_distance, config.arrival_heading)
                 .expect("valid arrival tolerances"),
             start,
-            &sampled(h, 200.0),
+            &Settings::sampled(h).for_duration(200.0),
         )
         .expect("valid settings")
         .arrival_time
@@ -580,7 +569,7 @@ fn sampled_point_law_diverges_well_above_h_max() {
         law.with_arrival(config.arrival_distance, config.arrival_heading)
             .expect("valid arrival tolerances"),
         start,
-        &sampled(3.0, 60.0),
+        &Settings::sampled(3.0).for_duration(60.0),
     )
     .expect("valid settings");
     for (n, s) in out.samples.iter().take(20).enumerate() {
@@ -604,7 +593,7 @@ fn sampled_point_law_diverges_well_above_h_max() {
         law.with_arrival(config.arrival_distance, config.arrival_heading)
             .expect("valid arrival tolerances"),
         start,
-        &sampled(h, 600.0 * h),
+        &Settings::sampled(h).for_duration(600.0 * h),
     )
     .expect("valid settings");
     assert!(out.arrival_time.is_none());
@@ -631,7 +620,7 @@ fn sampled_point_law_diverges_well_above_h_max() {
         law.with_arrival(config.arrival_distance, config.arrival_heading)
             .expect("valid arrival tolerances"),
         start,
-        &sampled(h, 100.0),
+        &Settings::sampled(h).for_duration(100.0),
     )
     .expect("valid settings");
     for (n, s) in out.samples.iter().take(4).enumerate() {

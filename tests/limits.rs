@@ -17,7 +17,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
 use sordalen::limits::Limits;
 use sordalen::sequencer::Config;
-use sordalen::sim::{Mode, Outcome, Sample, Settings, run_path, run_point};
+use sordalen::sim::{Outcome, Sample, Settings, run_path, run_point};
 use sordalen::{Command, Gains, Path, Pose, Sequencer, wrap_angle};
 
 /// How far a limited continuous run may lie from its unlimited twin at equal clocks [m]: the
@@ -57,22 +57,6 @@ fn fig4_limits() -> Limits<f64> {
         .with_v_max(0.5)
         .and_then(|l| l.with_omega_max(1.0))
         .expect("valid limits")
-}
-
-fn continuous(duration: f64, step: f64) -> Settings {
-    Settings {
-        duration,
-        mode: Mode::Continuous { step },
-        noise: None,
-    }
-}
-
-fn sampled(duration: f64, period: f64) -> Settings {
-    Settings {
-        duration,
-        mode: Mode::Sampled { period },
-        noise: None,
-    }
 }
 
 /// ∫₀ᵀ max(1, |v|/v_max, |ω|/ω_max) dσ over the samples of the unlimited run `free` up to its
@@ -175,14 +159,19 @@ fn fig4_runs_with_limits_keep_their_curves() {
     let mut worst_gap: f64 = 0.0;
     let mut worst_time: f64 = 0.0;
     for start in fig4_starts() {
-        let free = run_point(fig4_law(), start, &continuous(30.0, 1e-3)).expect("valid settings");
+        let free = run_point(
+            fig4_law(),
+            start,
+            &Settings::continuous(1e-3).for_duration(30.0),
+        )
+        .expect("valid settings");
         let t_free = free.arrival_time.expect("the unlimited run arrives");
         let (length, turn) = length_and_turn(&free);
         let bound = t_free + length / 0.5 + turn / 1.0;
         let lim = run_point(
             fig4_law().with_limits(limits),
             start,
-            &continuous(bound + 1.0, 1e-3),
+            &Settings::continuous(1e-3).for_duration(bound + 1.0),
         )
         .expect("valid settings");
         check_velocity_limits(&lim, &limits).expect("within the limits");
@@ -295,11 +284,16 @@ fn corridor_with_limits_traces_the_unlimited_curve() {
         .and_then(|l| l.with_omega_max(0.5))
         .expect("valid limits");
     let start = Pose::new(0.9, 0.9, 0.5);
-    let free = run_path(corridor_sequencer(path), start, &continuous(60.0, 1e-3)).expect("runs");
+    let free = run_path(
+        corridor_sequencer(path),
+        start,
+        &Settings::continuous(1e-3).for_duration(60.0),
+    )
+    .expect("runs");
     let lim = run_path(
         corridor_sequencer(path).with_limits(limits),
         start,
-        &continuous(200.0, 1e-3),
+        &Settings::continuous(1e-3).for_duration(200.0),
     )
     .expect("runs");
     check_velocity_limits(&lim, &limits).expect("within the limits");
@@ -427,7 +421,12 @@ fn continuous_twins(case: &LimitedCase) -> Result<(Outcome, Outcome, f64), TestC
         .expect("valid limits");
     let seq = Sequencer::new(path, Config::default()).expect("valid");
     let step = continuous_step(&path);
-    let free = run_path(seq, case.near.start, &continuous(T_MAX, step)).expect("runs");
+    let free = run_path(
+        seq,
+        case.near.start,
+        &Settings::continuous(step).for_duration(T_MAX),
+    )
+    .expect("runs");
     let Some(t_free) = free.arrival_time else {
         return Err(TestCaseError::fail("the unlimited run does not arrive"));
     };
@@ -436,7 +435,7 @@ fn continuous_twins(case: &LimitedCase) -> Result<(Outcome, Outcome, f64), TestC
     let lim = run_path(
         seq.with_limits(limits),
         case.near.start,
-        &continuous(3.0 * bound + 60.0, step),
+        &Settings::continuous(step).for_duration(3.0 * bound + 60.0),
     )
     .expect("runs");
     check_velocity_limits(&lim, &limits)?;
@@ -651,7 +650,12 @@ fn sampled_limits_are_hard_and_runs_arrive() {
                 .and_then(|l| l.with_alpha_max(case.alpha_max))
                 .expect("valid limits");
             let seq = Sequencer::new(path, Config::default()).expect("valid");
-            let free = run_path(seq, case.near.start, &sampled(T_MAX, case.period)).expect("runs");
+            let free = run_path(
+                seq,
+                case.near.start,
+                &Settings::sampled(case.period).for_duration(T_MAX),
+            )
+            .expect("runs");
             let Some(t_free) = free.arrival_time else {
                 return Err(TestCaseError::fail("the unlimited run does not arrive"));
             };
@@ -664,7 +668,7 @@ fn sampled_limits_are_hard_and_runs_arrive() {
             let lim = run_path(
                 seq.with_limits(limits),
                 case.near.start,
-                &sampled(bound + 10.0, case.period),
+                &Settings::sampled(case.period).for_duration(bound + 10.0),
             )
             .expect("runs");
             check_velocity_limits(&lim, &limits)?;
@@ -925,7 +929,12 @@ fn clipping_bends_the_path_scaling_does_not() {
     };
     let (mut bent, mut alpha_grew) = (0, 0);
     for start in fig4_starts() {
-        let free = run_point(fig4_law(), start, &continuous(20.0, 1e-3)).expect("runs");
+        let free = run_point(
+            fig4_law(),
+            start,
+            &Settings::continuous(1e-3).for_duration(20.0),
+        )
+        .expect("runs");
         let curve: Vec<Pose<f64>> = free.samples.iter().map(|s| s.pose).collect();
         let scale = |u: Command<f64>, _| {
             let s = law.limits().scale(u);
@@ -991,21 +1000,34 @@ fn acceleration_limits_bend_the_corridor_a_little() {
         .expect("valid limits");
     let start = Pose::new(0.7, 0.8, 0.0);
     let seq = corridor_sequencer(path);
-    let curve: Vec<Pose<f64>> =
-        run_path(seq.with_limits(velocity), start, &continuous(200.0, 1e-3))
-            .expect("runs")
-            .samples
-            .iter()
-            .map(|s| s.pose)
-            .collect();
+    let curve: Vec<Pose<f64>> = run_path(
+        seq.with_limits(velocity),
+        start,
+        &Settings::continuous(1e-3).for_duration(200.0),
+    )
+    .expect("runs")
+    .samples
+    .iter()
+    .map(|s| s.pose)
+    .collect();
     let poses = |o: &Outcome| o.samples.iter().map(|s| s.pose).collect::<Vec<_>>();
-    let limited = run_path(seq.with_limits(all), start, &sampled(200.0, 0.02)).expect("runs");
+    let limited = run_path(
+        seq.with_limits(all),
+        start,
+        &Settings::sampled(0.02).for_duration(200.0),
+    )
+    .expect("runs");
     check_velocity_limits(&limited, &all).expect("within the velocity limits");
     check_acceleration_limits(&limited, &all).expect("within the acceleration limits");
     assert!(limited.arrival_time.is_some(), "no arrival");
     let bend = max_distance_to_polygon(&curve, &poses(&limited));
-    let free = run_path(seq, start, &sampled(200.0, 0.02)).expect("runs");
-    let scaled = run_path(seq.with_limits(velocity), start, &sampled(200.0, 0.02)).expect("runs");
+    let free = run_path(seq, start, &Settings::sampled(0.02).for_duration(200.0)).expect("runs");
+    let scaled = run_path(
+        seq.with_limits(velocity),
+        start,
+        &Settings::sampled(0.02).for_duration(200.0),
+    )
+    .expect("runs");
     let d_free = max_distance_to_polygon(&curve, &poses(&free));
     let d_scaled = max_distance_to_polygon(&curve, &poses(&scaled));
     println!(
@@ -1038,7 +1060,12 @@ fn a_slow_angular_limit_does_not_swing_at_the_goal() {
         .expect("valid limits");
     let seq = Sequencer::new(path, Config::default()).expect("valid");
     let start = Pose::new(0.0, 0.0, -0.2927330021377556);
-    let out = run_path(seq.with_limits(limits), start, &sampled(60.0, 1e-3)).expect("runs");
+    let out = run_path(
+        seq.with_limits(limits),
+        start,
+        &Settings::sampled(1e-3).for_duration(60.0),
+    )
+    .expect("runs");
     check_velocity_limits(&out, &limits).expect("within the velocity limits");
     check_acceleration_limits(&out, &limits).expect("within the acceleration limits");
     assert_eq!(
