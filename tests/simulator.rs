@@ -20,6 +20,7 @@ use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
+use sordalen::Hybrid;
 use sordalen::sequencer::{Config, Event};
 use sordalen::sim::{MAX_STEPS, Mode, Noise, Outcome, Settings, SimError, run_path, run_point};
 use sordalen::{
@@ -136,22 +137,6 @@ fn corridor() -> Sequencer<'static, f64> {
     let gains = corridor_gains();
     let path = Path::new(&CORRIDOR, CORRIDOR_GOAL, gains).expect("the corridor is a valid path");
     Sequencer::new(path, Config::default()).expect("the default configuration is valid")
-}
-
-fn continuous(step: f64, duration: f64) -> Settings {
-    Settings {
-        duration,
-        mode: Mode::Continuous { step },
-        noise: None,
-    }
-}
-
-fn sampled(period: f64, duration: f64, noise: Option<Noise>) -> Settings {
-    Settings {
-        duration,
-        mode: Mode::Sampled { period },
-        noise,
-    }
 }
 
 fn run_corridor(settings: &Settings) -> Outcome {
@@ -717,8 +702,12 @@ fn continuous_matches_an_independent_transcription_of_the_printed_rules() {
     }
 
     let run = |duration: f64| {
-        run_path(corridor_paper(), CORRIDOR_START, &continuous(H, duration))
-            .expect("valid settings")
+        run_path(
+            corridor_paper(),
+            CORRIDOR_START,
+            &Settings::continuous(H).for_duration(duration),
+        )
+        .expect("valid settings")
     };
     let out = run(PAPER_CORRIDOR_DURATION);
     let rk4 = events_of(&out);
@@ -829,7 +818,8 @@ fn run_point_matches_an_independent_transcription_of_the_point_law() {
             .expect("DOP853 integrates the point law");
             (t, y) = (t_at, *sol.y.last().expect("an end point"));
             let q_ref = pose_of(&y);
-            let out = run_point(law, start, &continuous(H, t_at)).expect("valid settings");
+            let out = run_point(law, start, &Settings::continuous(H).for_duration(t_at))
+                .expect("valid settings");
             assert!(
                 out.arrival_time.is_none(),
                 "{start:?} arrived before t = {t_at}"
@@ -949,7 +939,7 @@ fn check_against_reference(scenario: &Scenario, fixed_times: &[f64]) {
     }
     assert!(at_goal(&exact.events[n + 1].2, &scenario.goal));
 
-    let out = scenario.run(&continuous(H, CORRIDOR_DURATION));
+    let out = scenario.run(&Settings::continuous(H).for_duration(CORRIDOR_DURATION));
     let rk4 = events_of(&out);
     let kinds: Vec<Event> = rk4.iter().map(|e| e.1).collect();
     assert_eq!(kinds, expected, "{name}: RK4 events");
@@ -980,7 +970,9 @@ fn check_against_reference(scenario: &Scenario, fixed_times: &[f64]) {
         "{name}: alignment {t_align} vs {t_align_ref}"
     );
     for &(t, q_ref) in &exact.at {
-        let q = scenario.run(&continuous(H, t)).final_pose();
+        let q = scenario
+            .run(&Settings::continuous(H).for_duration(t))
+            .final_pose();
         assert!(
             position_gap(&q, &q_ref) <= POSITION_TOL,
             "{name}, t = {t}: {q:?} vs {q_ref:?}"
@@ -1011,7 +1003,7 @@ const STOP_AND_GO_TIMES: [f64; 7] = [0.25, 2.0, 4.55, 5.0, 8.0, 11.5, 15.0];
 #[test]
 fn continuous_matches_adaptive_reference_across_clock_phases() {
     let scenario = &SCENARIOS[1];
-    let out = scenario.run(&continuous(H, CORRIDOR_DURATION));
+    let out = scenario.run(&Settings::continuous(H).for_duration(CORRIDOR_DURATION));
     let visited = |p: Phase| out.samples.iter().any(|s| s.phase == p);
     // Not `Align`: the cart reaches the arrival distance within the heading tolerance (the final
     // approach of §2, the compensated summation of §1), and it arrives at once.
@@ -1061,7 +1053,7 @@ fn halving_the_step_cuts_the_error_sixteenfold() {
     let errors: Vec<f64> = HALVINGS
         .iter()
         .map(|&h| {
-            let q = run_corridor(&continuous(h, SMOOTH_END)).final_pose();
+            let q = run_corridor(&Settings::continuous(h).for_duration(SMOOTH_END)).final_pose();
             position_gap(&q, &q_ref).max(heading_gap(&q, &q_ref))
         })
         .collect();
@@ -1077,7 +1069,7 @@ fn halving_the_step_cuts_the_error_sixteenfold() {
     }
 
     let switch_errors = |h: f64| -> Vec<f64> {
-        let out = run_corridor(&continuous(h, CORRIDOR_DURATION - 20.0));
+        let out = run_corridor(&Settings::continuous(h).for_duration(CORRIDOR_DURATION - 20.0));
         assert_eq!(
             out.switches.len(),
             5,
@@ -1150,7 +1142,10 @@ const REPLAY_TOL: f64 = 1e-13;
 fn every_continuous_step_is_one_classical_rk4_step() {
     for scenario in &SCENARIOS {
         for h in [H, 0.01] {
-            let (x, th) = replay_rk4(scenario, &scenario.run(&continuous(h, CORRIDOR_DURATION)));
+            let (x, th) = replay_rk4(
+                scenario,
+                &scenario.run(&Settings::continuous(h).for_duration(CORRIDOR_DURATION)),
+            );
             let name = scenario.name;
             assert!(
                 x <= REPLAY_TOL && th <= REPLAY_TOL,
@@ -1181,7 +1176,7 @@ const GUARD_TOL: f64 = 1e-11;
 /// arrives near 13 s of 30).
 #[test]
 fn continuous_record_ends_at_the_duration() {
-    let out = run_corridor(&continuous(H, 1.0005));
+    let out = run_corridor(&Settings::continuous(H).for_duration(1.0005));
     assert!(out.arrival_time.is_none());
     let last = out.samples.last().expect("samples");
     assert_eq!(last.t, 1.0005);
@@ -1193,8 +1188,12 @@ fn continuous_record_ends_at_the_duration() {
     );
 
     let law = fig4_law();
-    let out = run_point(law, Pose::new(1.0, 0.0, FRAC_PI_2), &continuous(H, 30.0))
-        .expect("valid settings");
+    let out = run_point(
+        law,
+        Pose::new(1.0, 0.0, FRAC_PI_2),
+        &Settings::continuous(H).for_duration(30.0),
+    )
+    .expect("valid settings");
     let arrival = out.arrival_time.expect("arrives");
     assert!(arrival < 30.0);
     let n = out.samples.len();
@@ -1213,7 +1212,7 @@ fn continuous_record_ends_at_the_duration() {
 #[test]
 fn events_are_located_to_a_nanosecond() {
     for (scenario, h) in SCENARIOS.iter().flat_map(|s| [(s, H), (s, 0.01)]) {
-        let out = scenario.run(&continuous(h, CORRIDOR_DURATION));
+        let out = scenario.run(&Settings::continuous(h).for_duration(CORRIDOR_DURATION));
         let events = fired_events((scenario.sequencer)(), &out);
         let kinds: Vec<Event> = events.iter().map(|e| e.1).filter(listed).collect();
         assert_eq!(
@@ -1320,9 +1319,9 @@ fn events_are_located_to_a_nanosecond() {
 /// The reported limit is ε_i/(2·max(|v_{i−1}|, |v_i|)), checked where that factor is not 1.
 #[test]
 fn no_switch_is_missed_at_coarse_steps() {
-    let fine = run_corridor(&continuous(0.001, CORRIDOR_DURATION));
+    let fine = run_corridor(&Settings::continuous(0.001).for_duration(CORRIDOR_DURATION));
     for h in [0.005, 0.01] {
-        let out = run_corridor(&continuous(h, CORRIDOR_DURATION));
+        let out = run_corridor(&Settings::continuous(h).for_duration(CORRIDOR_DURATION));
         assert_eq!(out.switches.len(), fine.switches.len());
         for (c, f) in out.switches.iter().zip(&fine.switches) {
             assert!(
@@ -1338,7 +1337,7 @@ fn no_switch_is_missed_at_coarse_steps() {
         let err = run_path(
             corridor(),
             CORRIDOR_START,
-            &continuous(h, CORRIDOR_DURATION),
+            &Settings::continuous(h).for_duration(CORRIDOR_DURATION),
         );
         assert!(
             matches!(err, Err(SimError::StepTooCoarse { index: 2, .. })),
@@ -1349,7 +1348,11 @@ fn no_switch_is_missed_at_coarse_steps() {
     let path = line_beside();
     let run_line = |h: f64| {
         let seq = Sequencer::new(path, Config::default()).expect("valid configuration");
-        run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(h, 1.0))
+        run_path(
+            seq,
+            Pose::new(0.5, 0.0, -2.0),
+            &Settings::continuous(h).for_duration(1.0),
+        )
     };
     assert!(run_line(0.025).is_ok());
     assert_eq!(
@@ -1389,7 +1392,12 @@ fn crossing_rule_fires_in_continuous_mode() {
     let p_2 = path.pose(2).expect("p_2");
     for h in [1e-3, 4e-3] {
         let seq = Sequencer::new(path, Config::paper()).expect("valid configuration");
-        let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(h, 600.0)).expect("valid");
+        let out = run_path(
+            seq,
+            Pose::new(0.5, 0.0, -2.0),
+            &Settings::continuous(h).for_duration(600.0),
+        )
+        .expect("valid");
         let goal = path.goal();
         assert!(out.arrival_time.is_some(), "h = {h}: no arrival");
         assert!(
@@ -1441,7 +1449,12 @@ fn crossing_rule_fires_in_continuous_mode() {
     let goal = Pose::new(2.0, 0.0, 0.0);
     let path = Path::new(&waypoints, goal, gains).expect("a valid line");
     let seq = Sequencer::new(path, Config::paper()).expect("valid configuration");
-    let out = run_path(seq, Pose::new(0.5, 0.0, -2.0), &continuous(H, 300.0)).expect("valid");
+    let out = run_path(
+        seq,
+        Pose::new(0.5, 0.0, -2.0),
+        &Settings::continuous(H).for_duration(300.0),
+    )
+    .expect("valid");
     let beside = out.samples.windows(2).any(|w| {
         let (e0, e1) = (
             error_frame(&w[0].pose, &goal),
@@ -1509,14 +1522,14 @@ const PERIOD: core::ops::RangeInclusive<f64> = 1e-3..=0.1;
 /// sequencer replayed over the same samples; on the corridor and from random starts and periods.
 #[test]
 fn sampled_mode_is_exact_between_samples() {
-    let out = run_corridor(&sampled(H, CORRIDOR_DURATION, None));
+    let out = run_corridor(&Settings::sampled(H).for_duration(CORRIDOR_DURATION));
     assert!(out.arrival_time.is_some(), "the sampled corridor arrives");
     check_sampled_replay(&out).expect("corridor replay");
     proptest!(|(start in pose_in_box(), period in PERIOD)| {
-        let out = run_path(corridor(), start, &sampled(period, 5.0, None)).expect("valid settings");
+        let out = run_path(corridor(), start, &Settings::sampled(period).for_duration(5.0)).expect("valid settings");
         check_sampled_replay(&out)?;
         let law = fig4_law();
-        let out = run_point(law, start, &sampled(period, 5.0, None)).expect("valid settings");
+        let out = run_point(law, start, &Settings::sampled(period).for_duration(5.0)).expect("valid settings");
         for pair in out.samples.windows(2) {
             let (a, b) = (&pair[0], &pair[1]);
             prop_assert_eq!(b.pose, a.pose.advance(a.command, b.t - a.t));
@@ -1531,15 +1544,11 @@ fn sampled_mode_is_exact_between_samples() {
 // §4 Noise.
 
 fn noisy(seed: u64, position: f64, heading: f64) -> Settings {
-    sampled(
-        H,
-        20.0,
-        Some(Noise {
-            seed,
-            position,
-            heading,
-        }),
-    )
+    Settings::sampled(H).for_duration(20.0).with_noise(Noise {
+        seed,
+        position,
+        heading,
+    })
 }
 
 /// Checks proofs/simulator.md §4: the same seed gives the same outcome, different seeds give
@@ -1556,7 +1565,7 @@ fn noise_is_seeded_and_reproducible() {
     );
     let b = run_corridor(&noisy(8, 1e-3, 1e-3));
     assert_ne!(a.samples, b.samples, "another seed, another outcome");
-    let quiet = run_corridor(&sampled(H, 20.0, None));
+    let quiet = run_corridor(&Settings::sampled(H).for_duration(20.0));
     for seed in [0, 7, u64::MAX] {
         assert_eq!(
             run_corridor(&noisy(seed, 0.0, 0.0)),
@@ -1676,10 +1685,14 @@ fn settings_are_validated() {
         other => panic!("{fields:?} = {value}: {other:?}"),
     };
     for &v in &bad {
-        out_of_range(run(continuous(H, v)), &["duration"], v);
-        out_of_range(run(sampled(H, v, None)), &["duration"], v);
-        out_of_range(run(continuous(v, 1.0)), &["step"], v);
-        out_of_range(run(sampled(v, 1.0, None)), &["period"], v);
+        out_of_range(
+            run(Settings::continuous(H).for_duration(v)),
+            &["duration"],
+            v,
+        );
+        out_of_range(run(Settings::sampled(H).for_duration(v)), &["duration"], v);
+        out_of_range(run(Settings::continuous(v).for_duration(1.0)), &["step"], v);
+        out_of_range(run(Settings::sampled(v).for_duration(1.0)), &["period"], v);
     }
     for v in [f64::NAN, f64::INFINITY, -1e-300, -1.0] {
         let position = Some(Noise {
@@ -1687,13 +1700,27 @@ fn settings_are_validated() {
             position: v,
             heading: 0.0,
         });
-        out_of_range(run(sampled(H, 1.0, position)), &["noise.position"], v);
+        out_of_range(
+            run(Settings {
+                noise: position,
+                ..Settings::sampled(H).for_duration(1.0)
+            }),
+            &["noise.position"],
+            v,
+        );
         let heading = Some(Noise {
             seed: 1,
             position: 0.0,
             heading: v,
         });
-        out_of_range(run(sampled(H, 1.0, heading)), &["noise.heading"], v);
+        out_of_range(
+            run(Settings {
+                noise: heading,
+                ..Settings::sampled(H).for_duration(1.0)
+            }),
+            &["noise.heading"],
+            v,
+        );
     }
     let noise = Some(Noise {
         seed: 1,
@@ -1712,8 +1739,14 @@ fn settings_are_validated() {
         Err(SimError::NoiseNeedsSampled)
     );
     // The boundary values are accepted: σ = 0, and the smallest positive duration and step.
-    assert!(run(sampled(H, 1.0, noise)).is_ok());
-    assert!(run(continuous(f64::MIN_POSITIVE, f64::MIN_POSITIVE)).is_ok());
+    assert!(
+        run(Settings {
+            noise: noise,
+            ..Settings::sampled(H).for_duration(1.0)
+        })
+        .is_ok()
+    );
+    assert!(run(Settings::continuous(f64::MIN_POSITIVE).for_duration(f64::MIN_POSITIVE)).is_ok());
 
     // duration/step above MAX_STEPS is rejected before anything runs, with the quotient (exact
     // here: h = 2⁻¹⁰), and +∞ when the quotient overflows; exactly MAX_STEPS is accepted (a
@@ -1722,25 +1755,29 @@ fn settings_are_validated() {
     let h = 2.0_f64.powi(-10);
     let too_many = (MAX_STEPS + 1.0) * h;
     assert_eq!(
-        run(continuous(h, too_many)),
+        run(Settings::continuous(h).for_duration(too_many)),
         Err(SimError::TooManySteps {
             steps: MAX_STEPS + 1.0
         })
     );
     assert_eq!(
-        run(sampled(h, too_many, None)),
+        run(Settings::sampled(h).for_duration(too_many)),
         Err(SimError::TooManySteps {
             steps: MAX_STEPS + 1.0
         })
     );
     assert_eq!(
-        run(continuous(1e-300, 1e300)),
+        run(Settings::continuous(1e-300).for_duration(1e300)),
         Err(SimError::TooManySteps {
             steps: f64::INFINITY
         })
     );
     let at_reference = Pose::new(0.0, 0.0, 0.0);
-    let out = run_point(law, at_reference, &continuous(h, MAX_STEPS * h));
+    let out = run_point(
+        law,
+        at_reference,
+        &Settings::continuous(h).for_duration(MAX_STEPS * h),
+    );
     assert_eq!(out.map(|o| o.arrival_time), Ok(Some(0.0)));
 }
 
@@ -1759,8 +1796,8 @@ const FINAL_POSE_TOL: f64 = 1e-6;
 /// switch at the same waypoints within a few h of each other, and end within 1e-6 of each other.
 #[test]
 fn continuous_and_sampled_agree_at_fine_rates() {
-    let c = run_corridor(&continuous(H, CORRIDOR_DURATION));
-    let s = run_corridor(&sampled(H, CORRIDOR_DURATION, None));
+    let c = run_corridor(&Settings::continuous(H).for_duration(CORRIDOR_DURATION));
+    let s = run_corridor(&Settings::sampled(H).for_duration(CORRIDOR_DURATION));
     assert!(
         c.arrival_time.is_some() && s.arrival_time.is_some(),
         "both arrive"
@@ -1802,7 +1839,8 @@ fn point_runs_of_fig4_arrive_with_alpha_decaying_at_rate_k() {
     let law = fig4_law();
     let k = law.gains().k();
     for start in fig4_starts() {
-        let out = run_point(law, start, &continuous(H, 30.0)).expect("valid settings");
+        let out = run_point(law, start, &Settings::continuous(H).for_duration(30.0))
+            .expect("valid settings");
         assert!(out.arrival_time.is_some(), "{start:?} arrives");
         let largest = |f: &dyn Fn(&Command<f64>) -> f64| {
             out.samples
@@ -1888,7 +1926,8 @@ fn a_blow_up_is_rejected() {
         (fig4, 0.7),
     ] {
         let law = PointLaw::new(gains, point.goal());
-        let outcome = run_point(law, start, &continuous(h, 30.0)).expect("runs");
+        let outcome =
+            run_point(law, start, &Settings::continuous(h).for_duration(30.0)).expect("runs");
         match point.within_bounds(&outcome) {
             Err(ScenarioError::LeftBounds { t, .. }) => assert!(t <= 10.0 * h, "at {t} s"),
             other => panic!("γ = {}, h = {h}: {other:?}", gains.gamma()),
