@@ -14,7 +14,7 @@ use sordalen::sim::{Mode, Outcome, Sample, Settings, SwitchRecord, run_path, run
 use sordalen::{Command, Gains, Limits, Path, Phase, PointLaw, Pose, Sequencer, Waypoint};
 
 /// Fill of the waypoint markers (black), and the stroke colours of the first run (Tableau blue),
-/// of the switch lines and of the arrival line, as `src/tools/plot.rs` writes them.
+/// of the switch lines and of the arrival line, as `src/tools/plot/mod.rs` defines them.
 const WAYPOINT_FILL: &str = "#000000";
 const FIRST_RUN: &str = "#1F77B4";
 const SWITCH_GREY: &str = "#969696";
@@ -24,17 +24,17 @@ const SECOND_RUN: &str = "#FF7F0E";
 const LIMIT_GOLD: &str = "#BE8C00";
 /// The grid lines, which span the plotting area.
 const GRID_GREY: &str = "#E1E1E1";
-/// Document units per displayed pixel (`SS` in src/tools/plot.rs).
+/// Document units per displayed pixel (`SS` in src/tools/plot/mod.rs).
 const UNITS_PER_PX: f64 = 4.0;
 /// Least distance of every drawn point from the frame of the path figure [displayed px]
-/// (`PLOT_PAD` in src/tools/plot.rs).
+/// (`PLOT_PAD` in src/tools/plot/mod.rs).
 const PLOT_PAD: f64 = 44.0;
 /// Longest segment of a simplified curve [displayed px] (`SIMPLIFY_MAX_LEN`).
 const SIMPLIFY_MAX_LEN: f64 = 6.0;
 /// Least distance between two switch labels [displayed px] (`SWITCH_LABEL_GAP`).
 const SWITCH_LABEL_GAP: f64 = 26.0;
 /// Displayed length of the heading arrows and distance of the waypoint labels from their markers
-/// [px] (`ARROW_LEN`, `LABEL_OFFSET` in src/tools/plot.rs).
+/// [px] (`ARROW_LEN`, `LABEL_OFFSET` in src/tools/plot/mod.rs).
 const ARROW_LEN: f64 = 30.0;
 const LABEL_OFFSET: f64 = 17.0;
 
@@ -609,7 +609,7 @@ proptest! {
                 "p{} drawn at {:?}, expected ({px}, {py})", i + 1, m[i]);
             // Number: the text p_i at LABEL_OFFSET from the marker along the normal to θ_i
             // (−sin θ, −cos θ) in document coordinates, on the side away from the centroid
-            // (the same f64 arithmetic as src/tools/plot.rs, so ties fall alike). Marker and
+            // (the same f64 arithmetic as src/tools/plot/figures.rs, so ties fall alike). Marker and
             // label are each rounded once: ≤ 2·ROUNDING per coordinate.
             let normal = (-p.theta.sin(), -p.theta.cos());
             let away = (p.x - centroid.0, centroid.1 - p.y);
