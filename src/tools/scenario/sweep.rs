@@ -47,28 +47,26 @@ impl Sweep {
         let (gamma, k) = (scenario.gains.gamma(), scenario.gains.k());
         let period = t.axis("period", file_step, |field, h| {
             range(field.clone(), h, h > 0.0, "> 0")?;
-            for (gain, value) in [("gamma", gamma), ("k", k)] {
-                if value * h >= 2.0 {
-                    return Err(ScenarioError::OutOfRange {
-                        field,
-                        value: h,
-                        range: if gain == "gamma" {
-                            "gamma*h < 2: the sampled loop cannot converge beyond (proofs/convergence.md §5)"
-                        } else {
-                            "k*h < 2: the sampled loop cannot converge beyond (proofs/convergence.md §5)"
-                        },
-                    });
-                }
-            }
+            // h and the gains are finite, so the products are not NaN.
+            range(
+                field.clone(),
+                h,
+                gamma * h < 2.0,
+                "gamma*h < 2: the sampled loop cannot converge beyond (proofs/convergence.md §5)",
+            )?;
+            range(
+                field.clone(),
+                h,
+                k * h < 2.0,
+                "k*h < 2: the sampled loop cannot converge beyond (proofs/convergence.md §5)",
+            )?;
             let steps = settings.duration / h;
-            if steps > MAX_STEPS * (1.0 + STEP_COUNT_RTOL) {
-                return Err(ScenarioError::OutOfRange {
-                    field,
-                    value: h,
-                    range: "duration / h <= 2e6 samples",
-                });
-            }
-            Ok(())
+            range(
+                field,
+                h,
+                steps <= MAX_STEPS * (1.0 + STEP_COUNT_RTOL),
+                "duration / h <= 2e6 samples",
+            )
         })?;
         let file_noise = settings
             .noise
@@ -139,20 +137,18 @@ impl Sweep {
             .iter()
             .try_fold(1usize, |acc, &a| acc.checked_mul(sweep.len(a)))
             .filter(|&c| c <= MAX_CELLS);
-        if cells.is_none() {
-            return Err(ScenarioError::OutOfRange {
-                field: t.name.clone(),
-                value: Axis::ALL.iter().map(|&a| sweep.len(a) as f64).product(),
-                range: "at most 100000 cells (the product of the axes' lengths)",
-            });
-        }
-        if runs.saturating_mul(sweep.cells()) > MAX_RUNS {
-            return Err(ScenarioError::OutOfRange {
-                field: t.field("runs"),
-                value: runs as f64,
-                range: "at most 1e9 runs in all (runs times the number of cells)",
-            });
-        }
+        range(
+            t.name.clone(),
+            Axis::ALL.iter().map(|&a| sweep.len(a) as f64).product(),
+            cells.is_some(),
+            "at most 100000 cells (the product of the axes' lengths)",
+        )?;
+        range(
+            t.field("runs"),
+            runs as f64,
+            runs.saturating_mul(sweep.cells()) <= MAX_RUNS,
+            "at most 1e9 runs in all (runs times the number of cells)",
+        )?;
         sweep.heatmap = match t.table.get("heatmap") {
             None => {
                 let mut many = Axis::ALL.into_iter().filter(|&a| sweep.len(a) > 1);
@@ -347,13 +343,7 @@ impl Fields<'_> {
                 r.deny_unknown(&["from", "to"], INT_RANGE_FIELDS)?;
                 let from = int(r.field("from"), r.required("from")?)?;
                 let to = int(r.field("to"), r.required("to")?)?;
-                if to < from {
-                    return Err(ScenarioError::OutOfRange {
-                        field: r.field("to"),
-                        value: to as f64,
-                        range: ">= from",
-                    });
-                }
+                range(r.field("to"), to as f64, to >= from, ">= from")?;
                 Ok((from..=to).collect())
             }
             Some(other) => Err(self.type_error(
