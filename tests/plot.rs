@@ -10,7 +10,7 @@ use core::f64::consts::{FRAC_PI_2, PI};
 use proptest::prelude::*;
 use sordalen::plot::{self, Run, commands_svg, downsample, path_svg};
 use sordalen::sequencer::Config;
-use sordalen::sim::{Mode, Outcome, Sample, Settings, SwitchRecord, run_path, run_point};
+use sordalen::sim::{Outcome, Sample, Settings, SwitchRecord, run_path, run_point};
 use sordalen::{Command, Gains, Limits, Path, Phase, PointLaw, Pose, Sequencer, Waypoint};
 
 /// Fill of the waypoint markers (black), and the stroke colours of the first run (Tableau blue),
@@ -254,11 +254,7 @@ fn corridor() -> (Vec<Pose<f64>>, Outcome) {
     let goal = Pose::new(5.0, 1.0, -FRAC_PI_2);
     let path = Path::new(&legs, goal, gains).expect("the corridor is a valid path");
     let seq = Sequencer::new(path, Config::default()).expect("sequencer");
-    let settings = Settings {
-        duration: 40.0,
-        mode: Mode::Sampled { period: 1e-3 },
-        noise: None,
-    };
+    let settings = Settings::sampled(1e-3).for_duration(40.0);
     let out = run_path(seq, Pose::new(0.9, 0.9, 0.5), &settings).expect("run");
     let mut wps: Vec<Pose<f64>> = legs.iter().map(|w| w.pose).collect();
     wps.push(goal);
@@ -273,11 +269,7 @@ fn fig4(n: usize, period: f64) -> Vec<Outcome> {
         .map(|i| {
             let phi = 2.0 * PI * i as f64 / n as f64;
             let law = PointLaw::new(gains, Pose::new(0.0, 0.0, 0.0));
-            let settings = Settings {
-                duration: 20.0,
-                mode: Mode::Sampled { period },
-                noise: None,
-            };
+            let settings = Settings::sampled(period).for_duration(20.0);
             run_point(law, Pose::new(phi.cos(), phi.sin(), FRAC_PI_2), &settings).expect("run")
         })
         .collect()

@@ -266,7 +266,7 @@ const ALPHA_DECAY_NEAR: f64 = 1e-2;
 /// τ the time since the switch onto leg I (since t = 0 on I = 1) and α(0) the value at that
 /// switch's located pose. Returns the phases seen and the largest |Δα|·min(ρ, 1 cm).
 fn check_alpha_decay(path: Path<'_, f64>, start: Pose<f64>) -> Result<(Seen, f64), TestCaseError> {
-    use sordalen::sim::{Mode, Settings, run_path};
+    use sordalen::sim::{Settings, run_path};
     let k = path.gains().k();
     let step = (2..path.len())
         .filter_map(|i| {
@@ -275,11 +275,7 @@ fn check_alpha_decay(path: Path<'_, f64>, start: Pose<f64>) -> Result<(Seen, f64
         })
         .fold(H, f64::min);
     let seq = Sequencer::new(path, Config::paper()).expect("the printed rules are valid");
-    let settings = Settings {
-        duration: T_MAX,
-        mode: Mode::Continuous { step },
-        noise: None,
-    };
+    let settings = Settings::continuous(step).for_duration(T_MAX);
     let out = run_path(seq, start, &settings).expect("the step is accepted");
     prop_assert!(out.arrival_time.is_some(), "no arrival within T_MAX");
     let alpha_at = |i: usize, q: &Pose<f64>| {

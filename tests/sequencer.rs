@@ -942,11 +942,7 @@ fn crossing_rule_never_fires_before_the_paper_s_rule_in_continuous_time() {
         let path = Path::new(&waypoints, goal, gains).expect("a valid line");
         let seq = Sequencer::new(path, config()).expect("valid configuration");
         let h = (path.eps(2).expect("ε_2") / (2.0 * waypoints[1].v)).min(H_FINE);
-        let settings = sordalen::sim::Settings {
-            duration: 120.0,
-            mode: sordalen::sim::Mode::Continuous { step: h },
-            noise: None,
-        };
+        let settings = sordalen::sim::Settings::continuous(h).for_duration(120.0);
         let out = sordalen::sim::run_path(seq, q0, &settings).expect("the step is accepted");
         let (mut reached, mut crossed) = kinds.get();
         let mut leg_start = 0.0;
@@ -1034,11 +1030,7 @@ fn crossing_in_a_feedback_phase_is_located_within_one_step_of_the_jump() {
     let path = Path::new(&waypoints, Pose::new(3.0, 0.0, 0.0), gains).expect("a valid line");
     let q0 = Pose::new(0.0, 0.306_937_994_110_521_3, 2.638_336_013_025_231_4);
     let h = H_FINE;
-    let settings = sordalen::sim::Settings {
-        duration: 120.0,
-        mode: sordalen::sim::Mode::Continuous { step: h },
-        noise: None,
-    };
+    let settings = sordalen::sim::Settings::continuous(h).for_duration(120.0);
     let seq = Sequencer::new(path, config()).expect("valid configuration");
     let out = sordalen::sim::run_path(seq, q0, &settings).expect("the step is accepted");
     let to_3 = out
