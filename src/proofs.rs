@@ -50,7 +50,7 @@ pub mod mutation {}
 pub mod noise {}
 
 #[doc = include_str!("../proofs/path-following.md")]
-#[doc = "\n## The items of this proof\n\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n- [`sim::run_path`](crate::sim::run_path)\n- [`Sequencer::crossing_guard`](crate::sequencer::Sequencer::crossing_guard)\n- [`Profile::Terminal`](crate::path::Profile::Terminal)\n- [`Sequencer::evaluate`](crate::sequencer::Sequencer::evaluate)\n- [`sim::SwitchRecord`](crate::sim::SwitchRecord)\n- [`Frame::error`](crate::frame::Frame::error)\n- [`Switch::Crossed`](crate::sequencer::Switch::Crossed)\n"]
+#[doc = "\n## The items of this proof\n\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n- [`sim::run_path`](crate::sim::run_path)\n- [`Sequencer::crossing_guard`](crate::controller::Hybrid::crossing_guard)\n- [`Profile::Terminal`](crate::path::Profile::Terminal)\n- [`Sequencer::evaluate`](crate::sequencer::Sequencer::evaluate)\n- [`sim::SwitchRecord`](crate::sim::SwitchRecord)\n- [`Frame::error`](crate::frame::Frame::error)\n- [`Switch::Crossed`](crate::sequencer::Switch::Crossed)\n"]
 pub mod path_following {}
 
 #[doc = include_str!("../proofs/performance.md")]
@@ -66,7 +66,7 @@ pub mod plot {}
 pub mod point_arrival {}
 
 #[doc = include_str!("../proofs/profiles.md")]
-#[doc = "\n## The items of this proof\n\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n- [`Sequencer::guard`](crate::sequencer::Sequencer::guard)\n- [`Sequencer::evaluate`](crate::sequencer::Sequencer::evaluate)\n- [`Config::paper`](crate::sequencer::Config::paper)\n"]
+#[doc = "\n## The items of this proof\n\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n- [`Sequencer::guard`](crate::controller::Hybrid::guard)\n- [`Sequencer::evaluate`](crate::sequencer::Sequencer::evaluate)\n- [`Config::paper`](crate::sequencer::Config::paper)\n"]
 pub mod profiles {}
 
 #[doc = include_str!("../proofs/robustness.md")]
@@ -82,7 +82,7 @@ pub mod route {}
 pub mod sequencer {}
 
 #[doc = include_str!("../proofs/simulator.md")]
-#[doc = "\n## The items of this proof\n\n- [`sim::run_path`](crate::sim::run_path)\n- [`Sequencer::command_at`](crate::sequencer::Sequencer::command_at)\n- [`sim::run_point`](crate::sim::run_point)\n- [`Sequencer::guard`](crate::sequencer::Sequencer::guard)\n- [`Sequencer::crossing_guard`](crate::sequencer::Sequencer::crossing_guard)\n- [`sim::Noise`](crate::sim::Noise)\n- [`Settings`](crate::sim::Settings)\n- [`Scenario::validate`](crate::scenario::Scenario::validate)\n- [`Scenario::run`](crate::scenario::Scenario::run)\n- [`Scenario::within_bounds`](crate::scenario::Scenario::within_bounds)\n- [`Scenario::warnings`](crate::scenario::Scenario::warnings)\n"]
+#[doc = "\n## The items of this proof\n\n- [`sim::run_path`](crate::sim::run_path)\n- [`Sequencer::command_at`](crate::controller::Hybrid::command_at)\n- [`sim::run_point`](crate::sim::run_point)\n- [`Sequencer::guard`](crate::controller::Hybrid::guard)\n- [`Sequencer::crossing_guard`](crate::controller::Hybrid::crossing_guard)\n- [`sim::Noise`](crate::sim::Noise)\n- [`Settings`](crate::sim::Settings)\n- [`Scenario::validate`](crate::scenario::Scenario::validate)\n- [`Scenario::run`](crate::scenario::Scenario::run)\n- [`Scenario::within_bounds`](crate::scenario::Scenario::within_bounds)\n- [`Scenario::warnings`](crate::scenario::Scenario::warnings)\n"]
 pub mod simulator {}
 
 #[doc = include_str!("../proofs/singular-sets.md")]

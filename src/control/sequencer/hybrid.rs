@@ -7,7 +7,7 @@ use super::Sequencer;
 use super::profile::{cubic_times, overrun_of};
 use super::{ProfileFrom, SequencerBase};
 use crate::circle;
-use crate::controller::{Event, Phase, Step};
+use crate::controller::{Event, Hybrid, Phase, Step};
 use crate::frame::ErrorPose;
 use crate::law::NEAR_RADII;
 use crate::path::Waypoint;
@@ -15,12 +15,37 @@ use crate::pose::Pose;
 use crate::real::Real;
 
 impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
+    /// Continuous-time use: the event function of the final approach about p_n for the error
+    /// `q_e` (proofs/simulator.md §2): on the terminal leg under [`ProfileFrom::Switch`], before
+    /// the alignment, max(ρ − [`NEAR_RADII`]·r, |y_e| − r/2) outside the approach (≤ 0 in its
+    /// entry region) and min(2r − |y_e|, max(r − |y_e|, |x_e| − r)) inside it (≤ 0 in its exit
+    /// region), the region and hysteresis of the sampled rule; `None` elsewhere.
+    fn approach_guard(&self, q_e: &ErrorPose<T>) -> Option<T> {
+        let applies = self.index == self.path.len()
+            && self.config.profile_from == ProfileFrom::Switch
+            && !self.aligning
+            && !self.arrived;
+        if !applies {
+            return None;
+        }
+        let r = self.arrival_distance;
+        let lateral = q_e.y_e.abs();
+        Some(if self.near {
+            (T::lit(2.0) * r - lateral).min((r - lateral).max(q_e.x_e.abs() - r))
+        } else {
+            (T::norm(q_e.x_e, q_e.y_e) - T::lit(NEAR_RADII) * r).max(lateral - r * T::lit(0.5))
+        })
+    }
+}
+
+/// The continuous-time view (proofs/simulator.md): an integrator with event location calls these
+/// between and at events; a sampled loop calls [`Sequencer::step`] only.
+impl<S: AsRef<[Waypoint<T>]>, T: Real> Hybrid<T> for SequencerBase<S, T> {
     /// Continuous-time use: the command at time `t` and pose `q` in the current mode, with the
     /// phase of the leg taken at `phase_time` (so that an integrator step that ends on a
     /// breakpoint keeps the phase it started in). No switching, no latching: the right-hand side
     /// of the switched system between events.
-    #[must_use]
-    pub fn command_at(&self, phase_time: T, t: T, q: &Pose<T>) -> Step<T> {
+    fn command_at(&self, phase_time: T, t: T, q: &Pose<T>) -> Step<T> {
         let q_e = self.frame.error(q);
         let z = circle::eval(&q_e);
         if self.arrived {
@@ -43,36 +68,13 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         step
     }
 
-    /// Continuous-time use: the event function of the final approach about p_n for the error
-    /// `q_e` (proofs/simulator.md §2): on the terminal leg under [`ProfileFrom::Switch`], before
-    /// the alignment, max(ρ − [`NEAR_RADII`]·r, |y_e| − r/2) outside the approach (≤ 0 in its
-    /// entry region) and min(2r − |y_e|, max(r − |y_e|, |x_e| − r)) inside it (≤ 0 in its exit
-    /// region), the region and hysteresis of the sampled rule; `None` elsewhere.
-    fn approach_guard(&self, q_e: &ErrorPose<T>) -> Option<T> {
-        let applies = self.index == self.path.len()
-            && self.config.profile_from == ProfileFrom::Switch
-            && !self.aligning
-            && !self.arrived;
-        if !applies {
-            return None;
-        }
-        let r = self.arrival_distance;
-        let lateral = q_e.y_e.abs();
-        Some(if self.near {
-            (T::lit(2.0) * r - lateral).min((r - lateral).max(q_e.x_e.abs() - r))
-        } else {
-            (T::norm(q_e.x_e, q_e.y_e) - T::lit(NEAR_RADII) * r).max(lateral - r * T::lit(0.5))
-        })
-    }
-
     /// Continuous-time use: the event function of the current mode at time `t` and pose `q`,
-    /// whose crossing of zero from above calls for [`Sequencer::fire`]: |a| − ε_I while I < n
+    /// whose crossing of zero from above calls for [`Hybrid::fire`]: |a| − ε_I while I < n
     /// (at a stop that is left only at rest, the larger of that and |v| − `stop_speed`); at
     /// I = n the distance to p_n less the arrival distance (under [`ProfileFrom::Switch`] the
     /// smaller of that and the final approach's entry or exit guard, proofs/simulator.md §2),
     /// then, while aligning, |θ_e| less `arrival_heading`. `None` once arrived.
-    #[must_use]
-    pub fn guard(&self, t: T, q: &Pose<T>) -> Option<T> {
+    fn guard(&self, t: T, q: &Pose<T>) -> Option<T> {
         if self.arrived {
             return None;
         }
@@ -101,8 +103,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// motion. A coarse integrator step can carry the cart across the whole ε-neighbourhood; the
     /// crossing then counts as reaching p_I, as in sampled use (proofs/sequencer.md §5). `None`
     /// where the rule does not apply, and at a stop left only at rest (proofs/profiles.md §3).
-    #[must_use]
-    pub fn crossing_guard(&self, q: &Pose<T>) -> Option<T> {
+    fn crossing_guard(&self, q: &Pose<T>) -> Option<T> {
         if self.arrived || self.aligning || self.index >= self.path.len() {
             return None;
         }
@@ -117,7 +118,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// (the guard reached zero): switches to p_{I+1}, fitting its profile to `q` and to the speed
     /// v(t⁻), or starts aligning at p_n (within the arrival distance), or enters or leaves the
     /// final approach (its guard ≤ 0 outside the arrival distance), or arrives.
-    pub fn fire(&mut self, t: T, q: &Pose<T>) -> Event {
+    fn fire(&mut self, t: T, q: &Pose<T>) -> Event {
         let v = self.command_at(t, t, q).command.v;
         self.t_last = t;
         self.v_last = v;
@@ -150,8 +151,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// Continuous-time use: the first time after `t` at which the phase of the current leg
     /// changes by the clock alone (end of the stand-still, τ_f, τ_f + ℑ), or the profile joins
     /// its two cubics (τ_a), if any.
-    #[must_use]
-    pub fn next_breakpoint(&self, t: T) -> Option<T> {
+    fn next_breakpoint(&self, t: T) -> Option<T> {
         let leg = self
             .leg
             .as_ref()
@@ -168,23 +168,5 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             .flatten()
             .filter(|&b| b > t)
             .fold(None, |m: Option<T>, b| Some(m.map_or(b, |m| m.min(b))))
-    }
-}
-
-impl<S: AsRef<[Waypoint<T>]>, T: Real> crate::controller::Hybrid<T> for SequencerBase<S, T> {
-    fn command_at(&self, phase_time: T, t: T, q: &Pose<T>) -> Step<T> {
-        SequencerBase::command_at(self, phase_time, t, q)
-    }
-    fn guard(&self, t: T, q: &Pose<T>) -> Option<T> {
-        SequencerBase::guard(self, t, q)
-    }
-    fn crossing_guard(&self, q: &Pose<T>) -> Option<T> {
-        SequencerBase::crossing_guard(self, q)
-    }
-    fn fire(&mut self, t: T, q: &Pose<T>) -> Event {
-        SequencerBase::fire(self, t, q)
-    }
-    fn next_breakpoint(&self, t: T) -> Option<T> {
-        SequencerBase::next_breakpoint(self, t)
     }
 }

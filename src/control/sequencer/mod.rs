@@ -6,6 +6,8 @@
 //! nothing and never panics on finite input.
 
 use crate::circle;
+#[cfg(doc)]
+use crate::controller::Hybrid;
 pub use crate::controller::{Event, Phase, Step, Switch};
 use crate::frame::{ErrorPose, Frame};
 use crate::law::{Gains, arrival_floor};
@@ -257,8 +259,8 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// sequencer is bit for bit the unlimited one.
     ///
     /// [`Sequencer::step`] takes the caller's time t and keeps σ itself. The continuous-time
-    /// entry points ([`Sequencer::command_at`], [`Sequencer::guard`], [`Sequencer::fire`],
-    /// [`Sequencer::next_breakpoint`]) take σ, and return the unlimited command: the integrator
+    /// entry points ([`Hybrid::command_at`], [`Hybrid::guard`], [`Hybrid::fire`],
+    /// [`Hybrid::next_breakpoint`]) take σ, and return the unlimited command: the integrator
     /// scales it by [`Limits::scale`] and advances σ at the rate s (proofs/limits.md §2).
     ///
     /// ```

@@ -5,6 +5,8 @@
 
 use super::{Config, ProfileFrom, SequencerBase, SpeedScale, TerminalLaw, stop_gain};
 use crate::circle::CircleMap;
+#[cfg(doc)]
+use crate::controller::Hybrid;
 use crate::controller::{Phase, Step};
 use crate::law::{Gains, feedback_command};
 use crate::path::{Leg, Profile, Waypoint};
@@ -503,13 +505,18 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
 
     /// The command of the current phase at time `t` for the circle map `z` about p_I, without
     /// switching or arrival checks: the right-hand side the continuous-time simulator integrates.
+    ///
+    /// Hidden from the documentation: the integrator's view is [`Hybrid::command_at`]; this
+    /// stays public for the tests that evaluate a leg's speed law at a chosen circle map
+    /// (tests/sequencer.rs, tests/profiles.rs, tests/path_following.rs, tests/noise.rs).
+    #[doc(hidden)]
     #[must_use]
     pub fn evaluate(&self, t: T, z: &CircleMap<T>) -> Step<T> {
         self.evaluate_in(t, t, z)
     }
 
     /// [`Sequencer::evaluate`] with the phase taken at `phase_time` and the speed law evaluated
-    /// at `t` (see [`Sequencer::command_at`]).
+    /// at `t` (see [`Hybrid::command_at`]).
     pub(super) fn evaluate_in(&self, phase_time: T, t: T, z: &CircleMap<T>) -> Step<T> {
         let (phase, law) = match &self.leg {
             None => (

@@ -169,6 +169,11 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// Advances I by one at time `t`, with the cart at `q` (no-op at I = n). τ restarts from 0;
     /// under [`ProfileFrom::Switch`] the new leg's profile is fitted to `q` and to the speed of
     /// the last command.
+    ///
+    /// Hidden from the documentation: not a user's call (the step switches by itself); it stays
+    /// public for the tests that set up a leg at a chosen pose and time (tests/sequencer.rs,
+    /// tests/profiles.rs, tests/path_following.rs, tests/noise.rs).
+    #[doc(hidden)]
     pub fn advance_index(&mut self, t: T, q: &Pose<T>) {
         self.switch(t, q, self.v_last);
     }
