@@ -94,6 +94,7 @@ impl Scenario {
     /// the law ([`MAX_TURN_PER_STEP`]), the sampled period against the
     /// limits beyond which the loop cannot converge, and every derived quantity (τ_f, δ, λ, d and
     /// the input bounds that `check` prints) finite and in range. [`Scenario::from_toml`] calls it.
+    /// The derived quantities are those of [`Scenario::bounds`].
     pub fn validate(&self) -> Result<()> {
         let sim_error = |error| ScenarioError::Sim { error };
         self.settings.validate().map_err(sim_error)?;

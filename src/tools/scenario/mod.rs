@@ -62,7 +62,7 @@
 //! `noise = { seed = 1, position = 0.001, heading = 0.001 }` under `[simulation]`.
 //!
 //! An optional `[robustness]` table describes a Monte Carlo sweep over plant imperfections for
-//! the `robustness` module ([`Sweep`](crate::sweep::Sweep), proofs/robustness.md).
+//! the `robustness` module ([`Sweep`], proofs/robustness.md).
 //!
 //! Validation is complete at [`Scenario::from_toml`] (which ends with [`Scenario::validate`]):
 //! unknown fields, missing fields, wrong types, NaN and infinities, out-of-range values, steps the
