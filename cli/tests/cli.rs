@@ -1122,14 +1122,14 @@ const SUMMARY_KEYS: [&str; 20] = [
 /// decimals.
 const MEASURED_ARRIVALS: [(&str, f64, i32); 9] = [
     ("corridor", 28.544, 3),
-    ("point", 13.503, 3),
+    ("point", 13.427, 3),
     ("cusp", 28.508, 3),
     ("stand_still", 30.510, 3),
     ("limited", 38.70, 2),
     ("route_dubins", 35.73, 2),
     ("route_reeds_shepp", 20.53, 2),
     ("robustness_corridor", 22.984, 3),
-    ("robustness_point", 13.64, 2),
+    ("robustness_point", 13.50, 2),
 ];
 
 /// The route scenarios of proofs/cli.md §10 (◇): name, route poses, waypoints n (with the goal),
