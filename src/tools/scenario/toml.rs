@@ -79,8 +79,8 @@ impl Scenario {
             ],
             ROOT_FIELDS,
         )?;
-        // Each table is read in the order of the file's schema, and its ranges checked in the
-        // order below, so that the first error reported is the same whatever the tables hold.
+        // First every table is read (types, unknown and missing fields), then the values are
+        // checked in their ranges: this order decides which error a file with several reports.
         let g = root.table("gains")?;
         let gains_fields = GainsFields::read(&g)?;
         let has_route = root.table.contains_key("route");
