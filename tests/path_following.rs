@@ -24,7 +24,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
 use sordalen::path::Profile;
 use sordalen::sequencer::{Config, Phase, Switch};
-use sordalen::sim::{self, Mode, Outcome, Settings};
+use sordalen::sim::{self, Outcome, Settings};
 use sordalen::{
     Command, ErrorPose, Gains, Path, Pose, Sequencer, Step, Waypoint, circle, error_frame,
     wrap_angle,
@@ -198,13 +198,7 @@ fn continuous_step(path: &Path<'_, f64>) -> f64 {
 /// The continuous run of `path` from `q0` for [`T_MAX`] (it stops at arrival).
 fn continuous(path: Path<'_, f64>, q0: Pose<f64>) -> Outcome {
     let seq = Sequencer::new(path, config()).expect("the default configuration is valid");
-    let settings = Settings {
-        duration: T_MAX,
-        mode: Mode::Continuous {
-            step: continuous_step(&path),
-        },
-        noise: None,
-    };
+    let settings = Settings::continuous(continuous_step(&path)).for_duration(T_MAX);
     sim::run_path(seq, q0, &settings).expect("the step is within the accepted limit")
 }
 

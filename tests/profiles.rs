@@ -201,11 +201,7 @@ fn shipped_paths_are_robot_ready() {
         if let Err(e) = robot_ready(&samples, &goal) {
             panic!("{name}, user's loop at 1 kHz: {e}");
         }
-        let settings = Settings {
-            duration: 120.0,
-            mode: Mode::Continuous { step: H },
-            noise: None,
-        };
+        let settings = Settings::continuous(H).for_duration(120.0);
         let out = run_path(seq, scenario.start(), &settings).expect("valid settings");
         assert!(out.arrival_time.is_some(), "{name}, continuous: no arrival");
         let stop_speed = scenario.config().stop_speed;
@@ -728,11 +724,7 @@ fn a_cart_beside_a_stop_does_not_circle_it() {
         0.006766923568557496,
         -0.031080908888908024,
     );
-    let settings = Settings {
-        duration: T_MAX,
-        mode: Mode::Continuous { step: H },
-        noise: None,
-    };
+    let settings = Settings::continuous(H).for_duration(T_MAX);
     let out = run_path(seq, start, &settings).expect("valid settings");
     assert!(out.arrival_time.is_some(), "no arrival");
     let worst = out

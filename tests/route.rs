@@ -920,11 +920,8 @@ fn planned_routes_arrive_in_closed_loop() {
                 for config in [Config::paper(), Config::default()] {
                     let printed = config == Config::paper();
                     let seq = Sequencer::new(path, config).unwrap();
-                    let settings = Settings {
-                        duration: run_time(&path, gains.gamma()),
-                        mode: Mode::Sampled { period: H },
-                        noise: None,
-                    };
+                    let settings =
+                        Settings::sampled(H).for_duration(run_time(&path, gains.gamma()));
                     let out = sim::run_path(seq, route[0].pose, &settings).unwrap();
                     prop_assert!(
                         out.arrival_time.is_some(),
@@ -1157,11 +1154,7 @@ fn degenerate_routes_plan_as_documented() {
         assert!(planned.length() > 0.0);
         let path = planned.path().unwrap();
         let seq = Sequencer::new(path, Config::default()).unwrap();
-        let settings = Settings {
-            duration: run_time(&path, 2.0),
-            mode: Mode::Sampled { period: H },
-            noise: None,
-        };
+        let settings = Settings::sampled(H).for_duration(run_time(&path, 2.0));
         let out = sim::run_path(seq, a, &settings).unwrap();
         assert!(out.arrival_time.is_some());
     }
@@ -1212,11 +1205,7 @@ fn a_terminal_leg_after_a_tiny_leg_arrives() {
     let leg = path.leg(path.len()).unwrap();
     assert!(leg.v_prev.abs() >= 0.4 * 0.5 * leg.d.abs(), "{leg:?}");
     let seq = Sequencer::new(path, Config::default()).unwrap();
-    let settings = Settings {
-        duration: run_time(&path, 0.5),
-        mode: Mode::Sampled { period: H },
-        noise: None,
-    };
+    let settings = Settings::sampled(H).for_duration(run_time(&path, 0.5));
     let out = sim::run_path(seq, route[0], &settings).unwrap();
     assert!(out.arrival_time.is_some());
 }
@@ -1242,11 +1231,8 @@ fn a_nominal_run_of_a_limited_plan_never_needs_v_max() {
                     let path = planned.path().unwrap();
                     let gains = planned.gains();
                     let (omega_max, v_max) = (limits.omega_max().unwrap(), limits.v_max());
-                    let settings = Settings {
-                        duration: run_time(&path, gains.gamma()),
-                        mode: Mode::Sampled { period: H },
-                        noise: None,
-                    };
+                    let settings =
+                        Settings::sampled(H).for_duration(run_time(&path, gains.gamma()));
                     let free = Sequencer::new(path, Config::default()).unwrap();
                     let out = sim::run_path(free, route[0].pose, &settings).unwrap();
                     prop_assert!(out.arrival_time.is_some(), "{kind:?}: no arrival");
@@ -1334,11 +1320,7 @@ fn check_resolution(
             0.5 * eps
         );
     }
-    let settings = Settings {
-        duration: 1.0,
-        mode: Mode::Continuous { step: h },
-        noise: None,
-    };
+    let settings = Settings::continuous(h).for_duration(1.0);
     prop_assert!(
         sim::check_step(&path, &settings).is_ok(),
         "refused at step {h}"
@@ -1567,11 +1549,7 @@ fn a_route_with_near_identical_poses_runs_at_1_khz() {
         }
     })
     .collect();
-    let step = Settings {
-        duration: 1.0,
-        mode: Mode::Continuous { step: 1e-3 },
-        noise: None,
-    };
+    let step = Settings::continuous(1e-3).for_duration(1.0);
     let fine = planner.with_rate(1e7).unwrap().dubins(&route).unwrap();
     assert!(fine.merges().is_empty());
     let refused = sim::check_step(&fine.path().unwrap(), &step);
