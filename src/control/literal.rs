@@ -5,7 +5,8 @@
 //! what an implementation copied from the paper computes: it loses all precision near y_e = 0,
 //! divides by zero on the y_e axis and at the origin (returning NaN or ±∞ there), and is kept only
 //! to measure the real step against it (`benches/control.rs`, `tests/literal.rs`). Use
-//! [`crate::PointLaw`] to control a cart.
+//! [`crate::PointLaw`] to control a cart. Hidden from the API documentation; it stays public only
+//! because those tests and benches, outside the crate, call it.
 
 use crate::pose::{Command, Pose};
 use crate::real::Real;

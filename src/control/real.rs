@@ -21,17 +21,25 @@ mod sealed {
 pub trait Real:
     Float + FloatConst + Debug + Display + Default + Send + Sync + 'static + sealed::Sealed
 {
+    // The five constants below are the range analysis of the crate's own forms (circle-map.md
+    // §5, singular-sets.md): hidden from the documentation, public only because the tests that
+    // place states at those boundaries (tests/point_step.rs and others) name them.
     /// Below this magnitude, x² + y² may lose precision to underflow.
+    #[doc(hidden)]
     const NORM_SMALL: Self;
     /// Above this magnitude, x² + y² may overflow.
+    #[doc(hidden)]
     const NORM_BIG: Self;
     /// A power of two that brings any finite value below [`Real::NORM_SMALL`] to at least it
     /// without overflow: 2^600 for f64, 2^100 for f32.
+    #[doc(hidden)]
     const SCALE_UP: Self;
     /// The reciprocal of [`Real::SCALE_UP`], which brings any finite value above
     /// [`Real::NORM_BIG`] below it without underflow of the larger component.
+    #[doc(hidden)]
     const SCALE_DOWN: Self;
     /// √ε: below this |φ|, φ/sin φ = 1 + φ²/6 rounds to 1.
+    #[doc(hidden)]
     const SQRT_EPSILON: Self;
 
     /// The value of an `f64` literal in this type, rounded to nearest.

@@ -235,6 +235,10 @@ fn cruise<T: Real>(v: T, v_n: T, a: T, b1: T, gamma: T) -> Option<Profile<T>> {
 /// The factor f = ψ_w(x)/x of the cruise law (proofs/profiles.md §5): 1 for x ≤ 1 − w (eq. (14)
 /// itself), 1/x for x ≥ 1 + w (cruise at V), and between them the quadratic bend
 /// ψ_w(x) = x − (x − 1 + w)²/(4w), which joins the two with a continuous slope.
+///
+/// Hidden from the documentation: a part of the sequencer's terminal law, public only for
+/// tests/profiles.rs, which checks its shape (proofs/profiles.md §5).
+#[doc(hidden)]
 #[must_use]
 pub fn cruise_factor<T: Real>(x: T, w: T) -> T {
     let one = T::one();
@@ -438,6 +442,10 @@ pub(super) fn leg_phase<T: Real>(
 }
 
 /// The cubic of eq. (19) at s = τ/τ_f ∈ [0, 1]: v_{i−1} + Δv (3s² − 2s³).
+///
+/// Hidden from the documentation: a part of the sequencer's profiles, public only for
+/// tests/sequencer.rs, which checks it against eqs. (19)–(20).
+#[doc(hidden)]
 #[must_use]
 pub fn cubic<T: Real>(v_prev: T, v_next: T, s: T) -> T {
     let s = s.max(T::zero()).min(T::one());
