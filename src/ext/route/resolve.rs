@@ -309,13 +309,16 @@ impl Planner {
         // planner does not bound, and the cubic of a long leg between two slow waypoints (after a
         // short leg, or at a route pose with a low speed) does not crawl the whole leg.
         let own = |p: &Piece| v_top.min(p.cap).min(p.len / t_leg);
+        // The speed cap at the waypoint between the legs `a` and `b` where it is no stop: the caps
+        // `own` of both legs and the speed asked there (proofs/route.md §7).
+        let between =
+            |a: &Piece, b: &Piece| own(a).min(own(b)).min(a.asked.unwrap_or(f64::INFINITY));
         let stop = stops(&pieces);
         let node = |k: usize| {
             if stop[k] {
                 return 0.0;
             }
-            let asked = pieces[k - 1].asked.unwrap_or(f64::INFINITY);
-            own(&pieces[k - 1]).min(own(&pieces[k])).min(asked)
+            between(&pieces[k - 1], &pieces[k])
         };
         let mut cut = Vec::with_capacity(pieces.len() + 4);
         for (k, p) in pieces.iter().enumerate() {
@@ -359,14 +362,7 @@ impl Planner {
                 let v = if stop[k] {
                     0.0
                 } else {
-                    let mut speed = v_top
-                        .min(pieces[k - 1].cap)
-                        .min(pieces[k].cap)
-                        .min(len(k - 1) / t_leg)
-                        .min(len(k) / t_leg);
-                    if let Some(asked) = pieces[k - 1].asked {
-                        speed = speed.min(asked);
-                    }
+                    let mut speed = between(&pieces[k - 1], &pieces[k]);
                     if k + 1 == n {
                         // The terminal law starts at v_{n−1}·b1·a/d_{n−1}, and the switch onto it
                         // happens at |a| ≤ |d_{n−1}| + B·ε_{n−1} (proofs/route.md §7).
