@@ -7,6 +7,11 @@
 //! closed or full). `check` and `simulate` share one validation, `prepare` (proofs/cli.md §8).
 //! Outputs are built in memory first, staged, the summary printed, and only then moved into place
 //! (proofs/cli.md §3).
+//!
+//! By job: this file holds the flags (clap) and the dispatch to the commands; [`error`] the
+//! failures, their exit codes and the one-line report; [`output`] stdout and the staged writing of
+//! the outputs; [`cmd`] one module per command (`simulate`, `plan`, `check`, `eval`, `demo`,
+//! `robustness`) and what they share. [`view`] builds the page view.html.
 
 use std::path::{Path as FsPath, PathBuf};
 use std::process::ExitCode;
