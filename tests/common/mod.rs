@@ -4,6 +4,7 @@
 pub mod arc;
 pub mod curve;
 pub mod oracle;
+pub mod printed_point;
 pub mod route;
 pub mod strategies;
 pub mod theorem;

@@ -364,9 +364,9 @@ pub fn run_path<S: AsRef<[Waypoint<f64>]>>(
         .and_then(|p| Sequencer::new(p, *seq.config()).ok())
         .map(|s| s.with_limits(*seq.limits()));
     let Some(local_seq) = local_seq else {
-        return run(seq, start, settings);
+        return run_checked(seq, start, settings);
     };
-    let out = run(local_seq, translate(&start, origin, -1.0), settings)?;
+    let out = run_checked(local_seq, translate(&start, origin, -1.0), settings)?;
     Ok(translate_outcome(out, origin))
 }
 
@@ -415,7 +415,7 @@ pub fn run_point(
     check_limits(law.limits(), settings)?;
     let origin = local_frame(law.reference(), [*law.reference(), start].into_iter());
     let local = law.with_reference(translate(law.reference(), origin, -1.0));
-    let out = run(
+    let out = run_checked(
         local.controller(),
         translate(&start, origin, -1.0),
         settings,
@@ -423,10 +423,22 @@ pub fn run_point(
     Ok(translate_outcome(out, origin))
 }
 
-/// Closes the loop with `controller` from `start` under `settings`: the continuous mode through
-/// its [`Hybrid`] view (with its clock integrated under limits), the sampled mode through
-/// [`Controller::step`](crate::controller::Controller::step).
-fn run<C: Hybrid<f64>>(
+/// Closes the loop with any `controller` from `start` under `settings`, in the caller's frame:
+/// the continuous mode through its [`Hybrid`] view (with its clock integrated under limits), the
+/// sampled mode through [`Controller::step`](crate::controller::Controller::step). [`run_path`]
+/// and [`run_point`] are this in the local frame; acceleration limits need the sampled mode
+/// ([`check_limits`]).
+pub fn run<C: Hybrid<f64>>(
+    controller: C,
+    start: Pose<f64>,
+    settings: &Settings,
+) -> Result<Outcome, SimError> {
+    check_limits(controller.limits(), settings)?;
+    run_checked(controller, start, settings)
+}
+
+/// [`run`] after the limits' check.
+fn run_checked<C: Hybrid<f64>>(
     mut controller: C,
     start: Pose<f64>,
     settings: &Settings,
