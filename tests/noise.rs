@@ -4,7 +4,7 @@
 
 use sordalen::scenario::Scenario;
 use sordalen::sequencer::{Config, Phase};
-use sordalen::sim::{Mode, Noise, Settings, run_path};
+use sordalen::sim::{Noise, Settings, run_path};
 mod common;
 use common::user_loop::UserLoop;
 
@@ -89,15 +89,13 @@ fn corridor_arrives_under_odometry_noise() {
     let mut omega_max = 0.0_f64;
     for seed in 0..20 {
         let seq = Sequencer::new(path, config).expect("valid");
-        let settings = Settings {
-            duration: 60.0,
-            mode: Mode::Sampled { period: 1e-3 },
-            noise: Some(Noise {
+        let settings = Settings::sampled(1e-3)
+            .for_duration(60.0)
+            .with_noise(Noise {
                 seed,
                 position: SIGMA_POSITION,
                 heading: SIGMA_HEADING,
-            }),
-        };
+            });
         let out = run_path(seq, scenario.start(), &settings).expect("runs");
         let arrival = out.arrival_time.expect("every run arrives");
         let last_switch = out.switches.last().expect("switches").t;
@@ -195,15 +193,13 @@ fn noisy_run(
     }
     .for_noise(sigma_p, sigma_th, h);
     let seq = Sequencer::new(path, config).expect("valid");
-    let settings = Settings {
-        duration,
-        mode: Mode::Sampled { period: h },
-        noise: Some(Noise {
+    let settings = Settings::sampled(h)
+        .for_duration(duration)
+        .with_noise(Noise {
             seed,
             position: sigma_p,
             heading: sigma_th,
-        }),
-    };
+        });
     let out = run_path(seq, start, &settings).expect("runs");
     let arrival = out.arrival_time;
     prop_assert!(
@@ -728,15 +724,13 @@ fn window_run(
 ) -> WindowRun {
     let goal = path.goal();
     let seq = Sequencer::new(path, config).expect("valid");
-    let settings = Settings {
-        duration,
-        mode: Mode::Sampled { period: h },
-        noise: Some(Noise {
+    let settings = Settings::sampled(h)
+        .for_duration(duration)
+        .with_noise(Noise {
             seed,
             position: WINDOW_SIGMA,
             heading: WINDOW_SIGMA,
-        }),
-    };
+        });
     let out = run_path(seq, start, &settings).expect("runs");
     let arrival = out.arrival_time.unwrap_or(f64::INFINITY);
     let arrived_then_zero = out.arrival_time.is_some()

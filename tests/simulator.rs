@@ -1695,43 +1695,33 @@ fn settings_are_validated() {
         out_of_range(run(Settings::sampled(v).for_duration(1.0)), &["period"], v);
     }
     for v in [f64::NAN, f64::INFINITY, -1e-300, -1.0] {
-        let position = Some(Noise {
+        let position = Noise {
             seed: 1,
             position: v,
             heading: 0.0,
-        });
+        };
         out_of_range(
-            run(Settings {
-                noise: position,
-                ..Settings::sampled(H).for_duration(1.0)
-            }),
+            run(Settings::sampled(H).for_duration(1.0).with_noise(position)),
             &["noise.position"],
             v,
         );
-        let heading = Some(Noise {
+        let heading = Noise {
             seed: 1,
             position: 0.0,
             heading: v,
-        });
+        };
         out_of_range(
-            run(Settings {
-                noise: heading,
-                ..Settings::sampled(H).for_duration(1.0)
-            }),
+            run(Settings::sampled(H).for_duration(1.0).with_noise(heading)),
             &["noise.heading"],
             v,
         );
     }
-    let noise = Some(Noise {
+    let noise = Noise {
         seed: 1,
         position: 0.0,
         heading: 0.0,
-    });
-    let settings = Settings {
-        duration: 1.0,
-        mode: Mode::Continuous { step: H },
-        noise,
     };
+    let settings = Settings::continuous(H).for_duration(1.0).with_noise(noise);
     assert_eq!(run(settings), Err(SimError::NoiseNeedsSampled));
     let law = fig4_law();
     assert_eq!(
@@ -1739,13 +1729,7 @@ fn settings_are_validated() {
         Err(SimError::NoiseNeedsSampled)
     );
     // The boundary values are accepted: σ = 0, and the smallest positive duration and step.
-    assert!(
-        run(Settings {
-            noise: noise,
-            ..Settings::sampled(H).for_duration(1.0)
-        })
-        .is_ok()
-    );
+    assert!(run(Settings::sampled(H).for_duration(1.0).with_noise(noise)).is_ok());
     assert!(run(Settings::continuous(f64::MIN_POSITIVE).for_duration(f64::MIN_POSITIVE)).is_ok());
 
     // duration/step above MAX_STEPS is rejected before anything runs, with the quotient (exact
