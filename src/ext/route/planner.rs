@@ -25,6 +25,8 @@ pub struct Planner {
     pub(super) rate: f64,
 }
 
+/// `Ok` if the setting `field` = `value` is finite and `ok` (in `range`), else
+/// [`RouteError::Setting`].
 fn setting(
     field: &'static str,
     value: f64,
@@ -281,6 +283,8 @@ impl Planner {
         })
     }
 
+    /// Checks the route poses before planning: at least two, finite coordinates, speeds finite and
+    /// ≥ 0, and 0 or unset at q_0 and q_m ([`RouteError`] names the first that fails).
     pub(super) fn check(&self, route: &[RoutePose]) -> Result<(), RouteError> {
         if route.len() < 2 {
             return Err(RouteError::TooFewPoses { count: route.len() });
