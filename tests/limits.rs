@@ -8,9 +8,9 @@
 
 mod common;
 use common::curve::max_gap_at_clock;
+use common::fixtures::{corridor, corridor_gains};
 use common::strategies::{
-    NearStart, corridor, corridor_gains, fig4_law, fig4_starts, valid_moving_path_near_start,
-    valid_path_near_start,
+    NearStart, fig4_law, fig4_starts, valid_moving_path_near_start, valid_path_near_start,
 };
 
 use proptest::prelude::*;

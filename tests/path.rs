@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::fixtures::{corridor, corridor_gains};
 use common::strategies::*;
 use core::f64::consts::FRAC_PI_2;
 use proptest::prelude::*;

@@ -10,6 +10,7 @@
 
 mod common;
 
+use common::fixtures::{corridor, corridor_gains};
 use common::strategies::*;
 use common::theorem::{BOUND_SLACK, check_theorem_1};
 use core::f64::consts::{FRAC_PI_2, PI};

@@ -3,6 +3,7 @@
 
 pub mod arc;
 pub mod curve;
+pub mod fixtures;
 pub mod oracle;
 pub mod printed_point;
 pub mod route;

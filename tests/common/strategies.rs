@@ -979,28 +979,6 @@ fn near_start_within(
     })
 }
 
-// ---------------------------------------------------------------------------
-// The paper's corridor (Fig. 5, Section III), shared by the path and sequencer tests.
-
-/// The corridor of the paper (Fig. 5): p_1..p_5 with V = [0, 0.5, 0.5, 0.5, 0.5] and
-/// ε = [0.001, 0.01, 0.01, 0.01, 0.01], and the goal p_6.
-pub fn corridor() -> (Vec<sordalen::Waypoint<f64>>, Pose<f64>) {
-    use sordalen::Waypoint;
-    let waypoints = vec![
-        Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
-        Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
-        Waypoint::new(Pose::new(2.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(4.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(5.0, 2.0, -FRAC_PI_2), 0.5, 0.01),
-    ];
-    (waypoints, Pose::new(5.0, 1.0, -FRAC_PI_2))
-}
-
-/// The corridor's gains, γ = k = 2.
-pub fn corridor_gains() -> Gains<f64> {
-    Gains::new(2.0, 2.0).expect("γ = k = 2 are valid gains")
-}
-
 /// One edit of one number of a scenario file (cli/tests/cli.rs, proofs/cli.md §8).
 #[derive(Debug, Clone)]
 pub enum NumericEdit {
