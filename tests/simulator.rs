@@ -5,6 +5,7 @@
 #![cfg(feature = "sim")]
 
 mod common;
+use common::fixtures::{CORRIDOR, CORRIDOR_GOAL, CORRIDOR_START, corridor_gains};
 use common::oracle;
 use common::strategies::*;
 
@@ -30,18 +31,6 @@ use sordalen::{
 // ---------------------------------------------------------------------------------------------
 // The corridor of Fig. 5 and the Fig. 4 set.
 
-/// p_1..p_5 of the corridor with V = [0, 0.5, 0.5, 0.5, 0.5] and ε = [0.001, 0.01, …].
-static CORRIDOR: [Waypoint<f64>; 5] = [
-    waypoint(1.0, 1.0, FRAC_PI_2, 0.0, 0.001),
-    waypoint(1.0, 2.0, FRAC_PI_2, 0.5, 0.01),
-    waypoint(2.0, 3.0, 0.0, 0.5, 0.01),
-    waypoint(4.0, 3.0, 0.0, 0.5, 0.01),
-    waypoint(5.0, 2.0, -FRAC_PI_2, 0.5, 0.01),
-];
-/// p_6, the goal of the corridor.
-const CORRIDOR_GOAL: Pose<f64> = Pose::new(5.0, 1.0, -FRAC_PI_2);
-/// The start q_0 of the corridor run.
-const CORRIDOR_START: Pose<f64> = Pose::new(0.9, 0.9, 0.5);
 /// Long enough for the corridor to arrive (it does at ≈ 34 s at h = 1 ms).
 const CORRIDOR_DURATION: f64 = 40.0;
 /// The step of the continuous runs and the period of its sampled runs [s].
@@ -127,10 +116,6 @@ impl Scenario {
             .chain([Event::Aligning, Event::Arrived])
             .collect()
     }
-}
-
-fn corridor_gains() -> Gains<f64> {
-    Gains::new(2.0, 2.0).expect("γ = k = 2 are valid gains")
 }
 
 fn corridor() -> Sequencer<'static, f64> {
@@ -1868,8 +1853,7 @@ fn point_runs_of_fig4_arrive_with_alpha_decaying_at_rate_k() {
 /// The shipped scenario `name` with `from` replaced by `to` (once).
 #[cfg(feature = "scenario")]
 fn shipped_with(name: &str, edits: &[(&str, &str)]) -> String {
-    let path = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let mut text = std::fs::read_to_string(path).expect("shipped scenario");
+    let mut text = common::fixtures::shipped_text(name);
     for (from, to) in edits {
         assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
         text = text.replacen(from, to, 1);
