@@ -11,7 +11,7 @@
 //!   held u_c; between samples the cart moves on the arc of the mean of u_a over the sample,
 //!   which makes θ and the arc length ∫v exact (proofs/robustness.md §1);
 //! - a multiplicative actuator mismatch: the cart executes (s_v·v, s_ω·ω) of the lagged command;
-//! - an initial-pose distribution about the start ([`StartSpread`]).
+//! - an initial-pose distribution about the start ([`StartSpread`](crate::sweep::StartSpread)).
 //!
 //! [`simulate`] is its own lean sampled loop: it records only what the statistics need (a
 //! [`RunRecord`]), and stops at arrival once the rest of the run is known in closed form. The run

@@ -140,10 +140,10 @@ pub struct Sample {
     pub pose: Pose<f64>,
     /// The command applied from this instant.
     pub command: Command<f64>,
-    /// The time scale s ∈ \[0, 1\] of the limits at this instant ([`Limited::scale`]): the command
+    /// The time scale s ∈ \[0, 1\] of the limits at this instant ([`Limited::scale`](crate::limits::Limited::scale)): the command
     /// is s times the law's where the curvature is kept. 1 without limits.
     pub scale: f64,
-    /// Whether the command is s times the law's ([`Limited::curvature_kept`]; false only where an
+    /// Whether the command is s times the law's ([`Limited::curvature_kept`](crate::limits::Limited::curvature_kept); false only where an
     /// acceleration limit and the curvature conflicted, sampled mode).
     pub curvature_kept: bool,
     /// I, the 1-based point of attraction (1 for the point law).
@@ -154,7 +154,7 @@ pub struct Sample {
 
 impl Sample {
     /// Whether a limit changed the law's command at this instant: s < 1 or the curvature not
-    /// kept ([`Limited::is_active`]).
+    /// kept ([`Limited::is_active`](crate::limits::Limited::is_active)).
     #[must_use]
     pub fn is_limited(&self) -> bool {
         self.scale < 1.0 || !self.curvature_kept

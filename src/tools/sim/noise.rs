@@ -43,7 +43,7 @@ impl Measurement {
 
 /// The pose the controller measured at each sample of a sampled run with `noise`
 /// ([`Measurement`] replayed over `outcome.samples`): the recorded true pose plus the same draws.
-/// For a run in a translated local frame ([`run_path`]) it equals the measurement up to the
+/// For a run in a translated local frame ([`run_path`](super::run_path)) it equals the measurement up to the
 /// rounding of the translation.
 #[must_use]
 pub fn measured_poses(outcome: &Outcome, noise: Noise) -> Vec<Pose<f64>> {
