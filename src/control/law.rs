@@ -4,7 +4,7 @@ use crate::circle::{self, CircleMap};
 use crate::controller::{Controller, Event, Hybrid, Phase, Step};
 use crate::frame::ErrorPose;
 use crate::frame::Frame;
-use crate::limits::{Limited, Limits};
+use crate::limits::{Limited, Limiter, Limits};
 use crate::pose::{Command, Pose};
 use crate::real::Real;
 
@@ -471,10 +471,7 @@ impl<T: Real> PointLaw<T> {
     pub fn controller(self) -> PointController<T> {
         PointController {
             law: self,
-            previous: Command::default(),
-            t_last: None,
-            sigma: T::zero(),
-            scale_last: T::one(),
+            limiter: None,
             phase: Phase::Start,
         }
     }
@@ -493,13 +490,10 @@ impl<T: Real> PointLaw<T> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointController<T> {
     law: PointLaw<T>,
-    /// The command of the last step, after the limits.
-    previous: Command<T>,
-    /// The time of the last step; `None` before the first.
-    t_last: Option<T>,
-    /// The clock σ at the last step and the scale applied from it (proofs/limits.md §1).
-    sigma: T,
-    scale_last: T,
+    /// Under limits, the last command applied, the time of the last step and the clock σ
+    /// ([`Limiter`], proofs/limits.md §1), from rest at the first step; `None` before it, and
+    /// without limits.
+    limiter: Option<Limiter<T>>,
     /// The phase: of the last step in sampled use, of the last event in continuous use.
     phase: Phase,
 }
@@ -545,7 +539,6 @@ impl<T: Real> PointController<T> {
 
 impl<T: Real> Controller<T> for PointController<T> {
     fn step(&mut self, t: T, q: &Pose<T>) -> Step<T> {
-        let h = self.t_last.map_or(T::zero(), |t0| (t - t0).max(T::zero()));
         let u = self.law.unlimited(q);
         let limited = if self.law.limits.is_none() {
             Limited {
@@ -554,18 +547,11 @@ impl<T: Real> Controller<T> for PointController<T> {
                 curvature_kept: true,
             }
         } else {
-            self.law.limits.apply(u, self.previous, h)
+            // The first step starts from rest, over no time.
+            let limiter = self.limiter.get_or_insert(Limiter::at_rest(t));
+            let (h, _) = limiter.advance(t);
+            limiter.apply(&self.law.limits, u, h)
         };
-        if self.t_last.is_some() {
-            self.sigma = self.sigma + self.scale_last * h;
-        } else {
-            self.sigma = t;
-        }
-        self.scale_last = limited.scale;
-        self.t_last = Some(t);
-        if limited.command.v.is_finite() && limited.command.omega.is_finite() {
-            self.previous = limited.command;
-        }
         self.phase = self.phase_at(&self.law.frame.error(q));
         self.step_of(limited.command, self.phase, q, limited)
     }
@@ -579,12 +565,7 @@ impl<T: Real> Controller<T> for PointController<T> {
     }
 
     fn clock(&self, t: T) -> T {
-        if self.law.limits.is_none() {
-            t
-        } else {
-            let h = self.t_last.map_or(T::zero(), |t0| (t - t0).max(T::zero()));
-            self.sigma + self.scale_last * h
-        }
+        self.limiter.map_or(t, |limiter| limiter.clock(t))
     }
 }
 

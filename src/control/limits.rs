@@ -74,6 +74,92 @@ impl<T> Limited<T> {
     }
 }
 
+/// "Apply the limits and remember the command", the state a controller keeps to step under
+/// [`Limits`] at the samples of a loop (proofs/limits.md §1–§3): the last command applied (the
+/// reference of the acceleration limits; zero at the start, the cart at rest), the caller's time
+/// of the last step, and the clock σ that the velocity scaling slows, σ = t − Σ(1 − s)·Δt with
+/// the scale s of each command held until the next step. The sequencer and the point law's
+/// controller ([`crate::law::PointController`]) both step through it; without limits they do not
+/// use it (their clock is t itself).
+///
+/// ```
+/// use sordalen::{Command, limits::{Limiter, Limits}};
+/// let limits = Limits::none().with_v_max(0.5)?;
+/// let mut limiter = Limiter::at_rest(0.0);
+/// let (dt, sigma) = limiter.advance(0.0);
+/// let u = limiter.apply(&limits, Command { v: 1.0, omega: 0.0 }, dt);
+/// assert_eq!((u.scale, u.command.v, sigma), (0.5, 0.5, 0.0));
+/// // Over the next 0.1 s the cart ran at half the law's speed: its clock moved 0.05 s.
+/// assert_eq!(limiter.clock(0.1), 0.05);
+/// assert_eq!(limiter.advance(0.1), (0.1, 0.05));
+/// # Ok::<(), sordalen::limits::LimitsError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limiter<T> {
+    /// The last command applied, after the limits (zero before the first: the cart at rest).
+    previous: Command<T>,
+    /// The caller's time of the last step \[s\] (the start before the first).
+    t_last: T,
+    /// The time \[s\] by which the clock σ is behind the caller's t at the last step: the sum
+    /// of (1 − s)·Δt over the steps so far.
+    lag: T,
+    /// The time scale of the last command (1 before the first).
+    scale_last: T,
+}
+
+impl<T: Real> Limiter<T> {
+    /// At rest at the caller's time `start` \[s\]: the first step's interval runs from it, and
+    /// the clock is t until a command is scaled.
+    #[must_use]
+    pub fn at_rest(start: T) -> Self {
+        Self {
+            previous: Command::default(),
+            t_last: start,
+            lag: T::zero(),
+            scale_last: T::one(),
+        }
+    }
+
+    /// A step at the caller's time `t` \[s\]: the interval Δt since the last step (0 should
+    /// the time go backwards or be NaN), and the clock σ at `t`. Over that interval the cart
+    /// moved at s times the law's command, so the clock moved s·Δt (proofs/limits.md §2).
+    #[inline]
+    pub fn advance(&mut self, t: T) -> (T, T) {
+        let dt = (t - self.t_last).max(T::zero());
+        self.lag = self.lag + (T::one() - self.scale_last) * dt;
+        self.t_last = t;
+        (dt, t - self.lag)
+    }
+
+    /// The `desired` command after `limits` ([`Limits::apply`]), from the last command applied
+    /// over the interval `dt` of [`Limiter::advance`]; a finite result is remembered as the last
+    /// command, and its scale as the clock's rate until the next step.
+    #[inline]
+    pub fn apply(&mut self, limits: &Limits<T>, desired: Command<T>, dt: T) -> Limited<T> {
+        let limited = limits.apply(desired, self.previous, dt);
+        if limited.command.v.is_finite() && limited.command.omega.is_finite() {
+            self.previous = limited.command;
+        }
+        self.scale_last = limited.scale;
+        limited
+    }
+
+    /// The clock σ \[s\] at the caller's time `t` (the time of a step to come, or of the last
+    /// one): t less the time lost to scaling, Σ(1 − s)·Δt, with the last command's scale held
+    /// from the last step to `t`.
+    #[must_use]
+    pub fn clock(&self, t: T) -> T {
+        let dt = (t - self.t_last).max(T::zero());
+        t - (self.lag + (T::one() - self.scale_last) * dt)
+    }
+
+    /// The last command applied, after the limits (zero before the first).
+    #[must_use]
+    pub fn previous(&self) -> Command<T> {
+        self.previous
+    }
+}
+
 impl<T: Real> Limits<T> {
     /// No limits.
     #[must_use]

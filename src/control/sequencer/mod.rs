@@ -11,9 +11,9 @@ use crate::controller::Hybrid;
 pub use crate::controller::{Event, Phase, Step, Switch};
 use crate::frame::{ErrorPose, Frame};
 use crate::law::{Gains, arrival_floor};
-use crate::limits::Limits;
+use crate::limits::{Limiter, Limits};
 use crate::path::{Leg, PathBase, Waypoint};
-use crate::pose::{Command, Pose};
+use crate::pose::Pose;
 use crate::real::Real;
 
 mod config;
@@ -108,15 +108,10 @@ pub struct SequencerBase<S, T> {
     near: bool,
     /// The actuator limits (proofs/limits.md); none by default.
     limits: Limits<T>,
-    /// Under limits, the time \[s\] by which the sequencer's clock σ is behind the caller's t
-    /// at the last step: the sum of (1 − s)·Δt over the steps so far (exactly 0 without limits).
-    lag: T,
-    /// The caller's time of the last step \[s\].
-    wall_last: T,
-    /// The time scale of the last command (1 before the first).
-    scale_last: T,
-    /// The last command applied, after the limits (zero before the first: the cart at rest).
-    applied: Command<T>,
+    /// Under limits, the last command applied, the caller's time of the last step and the
+    /// sequencer's clock σ ([`Limiter`]), from rest at t = 0; untouched without limits (the last
+    /// command applied then reads zero).
+    limiter: Limiter<T>,
     /// Under [`ProfileFrom::Switch`], the turn cap W of the current leg \[rad/s\]: a speed term
     /// that does not vanish with a (a profile, the overrun, a blend from speed) is held to
     /// |b2·v| ≤ W, so that a cart beside p_I does not circle it (proofs/profiles.md §8). +MAX
@@ -232,10 +227,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             hold: None,
             near: false,
             limits: Limits::none(),
-            lag: zero,
-            wall_last: zero,
-            scale_last: T::one(),
-            applied: Command::default(),
+            limiter: Limiter::at_rest(zero),
             turn_cap: T::max_value(),
             speed_cap: T::max_value(),
         };
@@ -300,8 +292,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         if self.limits.is_none() {
             return t;
         }
-        let dt = (t - self.wall_last).max(T::zero());
-        t - (self.lag + (T::one() - self.scale_last) * dt)
+        self.limiter.clock(t)
     }
 
     /// The path.

@@ -36,20 +36,13 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         }
         // Over the last interval the cart moved at s times the law's command: the clock moved
         // s·Δt (proofs/limits.md §2).
-        let dt = (t - self.wall_last).max(T::zero());
-        self.lag = self.lag + (T::one() - self.scale_last) * dt;
-        self.wall_last = t;
-        let sigma = t - self.lag;
+        let (dt, sigma) = self.limiter.advance(t);
         let mut step = self.step_inner(sigma, q);
         // The law's own speed, in the sequencer's clock, is what the next profile starts from.
         if step.command.v.is_finite() {
             self.v_last = step.command.v;
         }
-        let limited = self.limits.apply(step.command, self.applied, dt);
-        if limited.command.v.is_finite() && limited.command.omega.is_finite() {
-            self.applied = limited.command;
-        }
-        self.scale_last = limited.scale;
+        let limited = self.limiter.apply(&self.limits, step.command, dt);
         step.command = limited.command;
         step.scale = limited.scale;
         step.curvature_kept = limited.curvature_kept;

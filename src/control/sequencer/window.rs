@@ -65,7 +65,8 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     pub(super) fn settle(&mut self, t: T, q_e: &ErrorPose<T>, z: &CircleMap<T>) -> Option<Step<T>> {
         let zero = T::zero();
         let mut w = self.window?;
-        if self.applied.v == zero && self.applied.omega == zero {
+        let applied = self.limiter.previous();
+        if applied.v == zero && applied.omega == zero {
             w.add(q_e);
         } else {
             // Under acceleration limits the cart is still stopping: the window starts afresh.
