@@ -15,14 +15,14 @@
 
 mod common;
 
+use common::fixtures::{CORRIDOR, CORRIDOR_GOAL, corridor_path};
 use common::strategies::*;
 use core::f64::consts::{FRAC_PI_2, PI};
 use proptest::prelude::*;
 use sordalen::sequencer::{Config, Phase};
 use sordalen::sim::{EVENT_TIME_TOL, Mode, Outcome, Sample, Settings, run_point};
 use sordalen::{
-    Command, ErrorPose, Gains, Path, PointLaw, Pose, Sequencer, Waypoint, circle, error_frame,
-    wrap_angle,
+    Command, ErrorPose, Gains, PointLaw, Pose, Sequencer, circle, error_frame, wrap_angle,
 };
 
 const EPS: f64 = f64::EPSILON;
@@ -636,22 +636,9 @@ fn sampled_point_law_diverges_well_above_h_max() {
     assert!(arrives(law, start, h_max(&gains)));
 }
 
-/// The corridor of Fig. 5: p_1..p_5 with V and ε, and the goal p_6.
-fn corridor_waypoints() -> [Waypoint<f64>; 5] {
-    [
-        Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
-        Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
-        Waypoint::new(Pose::new(2.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(4.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(5.0, 2.0, -FRAC_PI_2), 0.5, 0.01),
-    ]
-}
-
-const CORRIDOR_GOAL: Pose<f64> = Pose::new(5.0, 1.0, -FRAC_PI_2);
-
 /// Poses about the corridor's waypoints and goal ([`pose_about`] one of them).
 fn corridor_pose() -> impl Strategy<Value = Pose<f64>> {
-    let mut poses: Vec<Pose<f64>> = corridor_waypoints().iter().map(|w| w.pose).collect();
+    let mut poses: Vec<Pose<f64>> = CORRIDOR.iter().map(|w| w.pose).collect();
     poses.push(CORRIDOR_GOAL);
     proptest::sample::select(poses).prop_flat_map(pose_about)
 }
@@ -697,9 +684,7 @@ proptest! {
             let u = law.command(&pose);
             prop_assert!(command_is_finite(&u), "{u:?} at {pose:?} towards {q_r:?}");
         }
-        let corridor_gains = Gains::new(2.0, 2.0).expect("valid gains");
-        let waypoints = corridor_waypoints();
-        let path = Path::new(&waypoints, CORRIDOR_GOAL, corridor_gains).expect("valid corridor");
+        let path = corridor_path();
         let mut seq = Sequencer::new(path, Config::default()).expect("valid config");
         let mut t = 0.0f64;
         for (dt, pose) in probes {

@@ -3,6 +3,7 @@
 //! user's loop and in the simulator.
 
 mod common;
+use common::fixtures::shipped_text;
 use common::user_loop::UserLoop;
 
 use common::strategies::*;
@@ -249,11 +250,6 @@ const OFFSETS: [(f64, f64); 2] = [(512_345.6, 4_212_345.7), (-3.0e6, 1.0e6)];
 /// The requirement on the switch times of a translated run against the original [s].
 const SWITCH_TIME_REQUIRED: f64 = 1e-5;
 
-fn shipped(name: &str) -> String {
-    std::fs::read_to_string(format!("{}/scenarios/{name}", env!("CARGO_MANIFEST_DIR")))
-        .expect("a shipped scenario")
-}
-
 /// `p` moved by (dx, dy).
 fn shift(p: &Pose<f64>, (dx, dy): (f64, f64)) -> Pose<f64> {
     Pose::new(p.x + dx, p.y + dy, p.theta)
@@ -300,7 +296,7 @@ fn moved(path: &Path<'_, f64>, offset: (f64, f64)) -> (Vec<Waypoint<f64>>, Pose<
 /// tolerances (plus the grid of the recorded global pose).
 #[test]
 fn simulator_runs_far_from_the_origin_as_near_it() {
-    let corridor = Scenario::from_toml(&shipped("corridor.toml")).expect("valid");
+    let corridor = Scenario::from_toml(&shipped_text("corridor.toml")).expect("valid");
     let path = corridor.path().expect("a path");
     let seq = Sequencer::new(path, corridor.config()).expect("valid");
     let original = run_path(seq, corridor.start(), &corridor.settings()).expect("runs");
@@ -327,7 +323,7 @@ fn simulator_runs_far_from_the_origin_as_near_it() {
     // The point scenario: arrival at the original's tolerances. (Its arrival time is not
     // compared: rounding the moved goal and start to the grid at the offset, ~1e-9 m, turns the
     // direction of the last 1.5e-8 m of approach, and with it the heading left to align.)
-    let point = Scenario::from_toml(&shipped("point.toml")).expect("valid");
+    let point = Scenario::from_toml(&shipped_text("point.toml")).expect("valid");
     for offset in OFFSETS {
         let goal = shift(&point.goal(), offset);
         let law = PointLaw::new(point.gains(), goal);
@@ -352,7 +348,7 @@ fn simulator_runs_far_from_the_origin_as_near_it() {
 /// coordinates, and below 1e-6 m) and 1e-6 rad, and then commands exactly zero.
 #[test]
 fn sequencer_arrives_far_from_the_origin_in_a_users_loop() {
-    let corridor = Scenario::from_toml(&shipped("corridor.toml")).expect("valid");
+    let corridor = Scenario::from_toml(&shipped_text("corridor.toml")).expect("valid");
     let path = corridor.path().expect("a path");
     let run = |offset: (f64, f64)| {
         let (moved, goal) = moved(&path, offset);
@@ -587,7 +583,7 @@ fn moved_toml(text: &str, (dx, dy): (f64, f64)) -> String {
 /// The shipped scenario `name` moved by `offset` in `mode` ("continuous" or "sampled", at the
 /// file's step): `Scenario::run`, with its run-time bounds.
 fn run_moved(name: &str, offset: (f64, f64), mode: &str) -> sordalen::sim::Outcome {
-    let text = moved_toml(&shipped(name), offset)
+    let text = moved_toml(&shipped_text(name), offset)
         .replace("mode = \"continuous\"", &format!("mode = \"{mode}\""));
     Scenario::from_toml(&text)
         .expect("valid")

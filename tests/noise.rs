@@ -11,11 +11,7 @@ use common::user_loop::UserLoop;
 use sordalen::{Path, Pose, Sequencer, Waypoint, error_frame};
 
 fn corridor_text() -> String {
-    std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/corridor.toml"
-    ))
-    .expect("the corridor")
+    common::fixtures::shipped_text("corridor")
 }
 
 /// Checks proofs/noise.md §1: an `[arrival]` table sets the sequencer's arrival tolerances and
@@ -42,9 +38,7 @@ fn arrival_table_sets_the_tolerances() {
             .arrival_window,
         0.05
     );
-    let point =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/point.toml"))
-            .expect("the point scenario");
+    let point = common::fixtures::shipped_text("point");
     let e = Scenario::from_toml(&format!("{point}\n[arrival]\nwindow = 0.05\n"))
         .expect_err("a point target has no window")
         .to_string();

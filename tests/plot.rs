@@ -5,13 +5,14 @@
 
 mod common;
 
+use common::fixtures::{CORRIDOR, CORRIDOR_GOAL, CORRIDOR_START, corridor_sequencer};
 use common::strategies::*;
 use core::f64::consts::{FRAC_PI_2, PI};
 use proptest::prelude::*;
 use sordalen::plot::{self, Run, commands_svg, downsample, path_svg};
 use sordalen::sequencer::Config;
 use sordalen::sim::{Outcome, Sample, Settings, SwitchRecord, run_path, run_point};
-use sordalen::{Command, Gains, Limits, Path, Phase, PointLaw, Pose, Sequencer, Waypoint};
+use sordalen::{Command, Gains, Limits, Phase, PointLaw, Pose};
 
 /// Fill of the waypoint markers (black), and the stroke colours of the first run (Tableau blue),
 /// of the switch lines and of the arrival line, as `src/tools/plot/mod.rs` defines them.
@@ -243,21 +244,11 @@ fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
 // Runs.
 
 fn corridor() -> (Vec<Pose<f64>>, Outcome) {
-    let gains = Gains::new(2.0, 2.0).expect("gains");
-    let legs = [
-        Waypoint::new(Pose::new(1.0, 1.0, FRAC_PI_2), 0.0, 0.001),
-        Waypoint::new(Pose::new(1.0, 2.0, FRAC_PI_2), 0.5, 0.01),
-        Waypoint::new(Pose::new(2.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(4.0, 3.0, 0.0), 0.5, 0.01),
-        Waypoint::new(Pose::new(5.0, 2.0, -FRAC_PI_2), 0.5, 0.01),
-    ];
-    let goal = Pose::new(5.0, 1.0, -FRAC_PI_2);
-    let path = Path::new(&legs, goal, gains).expect("the corridor is a valid path");
-    let seq = Sequencer::new(path, Config::default()).expect("sequencer");
+    let seq = corridor_sequencer(Config::default());
     let settings = Settings::sampled(1e-3).for_duration(40.0);
-    let out = run_path(seq, Pose::new(0.9, 0.9, 0.5), &settings).expect("run");
-    let mut wps: Vec<Pose<f64>> = legs.iter().map(|w| w.pose).collect();
-    wps.push(goal);
+    let out = run_path(seq, CORRIDOR_START, &settings).expect("run");
+    let mut wps: Vec<Pose<f64>> = CORRIDOR.iter().map(|w| w.pose).collect();
+    wps.push(CORRIDOR_GOAL);
     (wps, out)
 }
 

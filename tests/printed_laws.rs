@@ -3,13 +3,13 @@
 //! its own from the paper's equations, with the circle map about p_I.
 
 mod common;
+use common::fixtures::shipped;
 
 use core::f64::consts::PI;
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use sordalen::frame::Frame;
 use sordalen::path::Profile;
-use sordalen::scenario::Scenario;
 use sordalen::sequencer::{Config, Phase};
 use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, circle};
 
@@ -25,12 +25,6 @@ const B2A_ROUNDING: f64 = 16.0 * EPS * PI;
 /// Sample period [s] and the longest run [s] (the late line, with k = 0.05 s⁻¹, takes minutes).
 const H: f64 = 1e-3;
 const T_MAX: f64 = 600.0;
-
-fn scenario(name: &str) -> Scenario {
-    let file = format!("{}/scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&file).expect("a shipped scenario");
-    Scenario::from_toml(&text).expect("a valid scenario")
-}
 
 /// Which phases a run went through, as a bit set of `Phase as u32`.
 type Seen = u32;
@@ -183,11 +177,7 @@ fn bit(p: Phase) -> Seen {
 /// [`ROUNDINGS`]; and the runs go through every phase of the printed rules.
 #[test]
 fn every_command_is_the_printed_law_of_its_phase() {
-    let scenarios = [
-        scenario("corridor"),
-        scenario("stand_still"),
-        scenario("cusp"),
-    ];
+    let scenarios = [shipped("corridor"), shipped("stand_still"), shipped("cusp")];
     let late_gains = Gains::new(1.0, 0.05).expect("valid gains");
     let late = Path::new(&LATE, Pose::new(4.0, 0.0, 0.0), late_gains).expect("a valid line");
     let mut paths: Vec<Path<'_, f64>> = scenarios
@@ -331,11 +321,7 @@ fn check_alpha_decay(path: Path<'_, f64>, start: Pose<f64>) -> Result<(Seen, f64
 /// paths and of generated paths near p_1 (`valid_path_near_start`).
 #[test]
 fn alpha_decays_as_alpha0_exp_minus_kt_in_every_phase_along_runs() {
-    let scenarios = [
-        scenario("corridor"),
-        scenario("stand_still"),
-        scenario("cusp"),
-    ];
+    let scenarios = [shipped("corridor"), shipped("stand_still"), shipped("cusp")];
     let late_gains = Gains::new(1.0, 0.05).expect("valid gains");
     let late = Path::new(&LATE, Pose::new(4.0, 0.0, 0.0), late_gains).expect("a valid line");
     let mut paths: Vec<Path<'_, f64>> = scenarios

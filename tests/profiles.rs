@@ -6,6 +6,7 @@
 
 mod common;
 
+use common::fixtures::shipped;
 use common::strategies::*;
 use core::f64::consts::PI;
 use proptest::prelude::*;
@@ -170,12 +171,6 @@ fn path_and_start() -> impl Strategy<Value = (PathData, Pose<f64>)> {
         let start = Pose::new(p1.x + r * dir.cos(), p1.y + r * dir.sin(), p1.theta + dth);
         (data, start)
     })
-}
-
-fn shipped(name: &str) -> Scenario {
-    let path = format!("{}/scenarios/{name}", env!("CARGO_MANIFEST_DIR"));
-    Scenario::from_toml(&std::fs::read_to_string(path).expect("a shipped scenario"))
-        .expect("a valid scenario")
 }
 
 const PATH_SCENARIOS: [&str; 3] = ["corridor.toml", "cusp.toml", "stand_still.toml"];
@@ -747,11 +742,7 @@ fn a_cart_beside_a_stop_does_not_circle_it() {
 /// times.
 #[test]
 fn printed_rule_is_selectable_and_keeps_the_papers_switch_times() {
-    let base = std::fs::read_to_string(format!(
-        "{}/scenarios/corridor.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("the corridor");
+    let base = common::fixtures::shipped_text("corridor");
     let printed_text = base.replace(
         "[gains]\n",
         "[gains]\nprofile_from = \"waypoint\"\nterminal = \"eq24\"\n",

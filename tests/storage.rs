@@ -136,12 +136,7 @@ fn a_sequencer_has_only_its_paths_gains() {
 #[test]
 fn the_simulator_runs_every_storage_alike() {
     use sordalen::sim::{Mode, Settings, run_path};
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/corridor.toml"
-    ))
-    .expect("the shipped corridor");
-    let scenario = sordalen::scenario::Scenario::from_toml(&text).expect("a valid scenario");
+    let scenario = common::fixtures::shipped("corridor");
     let path = scenario.path().expect("a path scenario");
     let owned = OwnedPath::new(path.waypoints().to_vec(), path.goal(), path.gains())
         .expect("the same waypoints validate");
