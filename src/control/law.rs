@@ -6,7 +6,7 @@ use crate::frame::ErrorPose;
 use crate::frame::Frame;
 use crate::limits::{Limited, Limiter, Limits};
 use crate::pose::{Command, Pose};
-use crate::real::Real;
+use crate::real::{self, Real};
 
 /// Why a gain was rejected.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -43,17 +43,9 @@ impl<T: Real> Gains<T> {
     /// assert!(matches!(Gains::new(1.0, f64::NAN), Err(GainsError::K { .. })));
     /// ```
     pub fn new(gamma: T, k: T) -> Result<Self, GainsError> {
-        let valid = |g: T| g.is_finite() && g > T::zero();
-        if !valid(gamma) {
-            return Err(GainsError::Gamma {
-                gamma: gamma.to_f64().unwrap_or(f64::NAN),
-            });
-        }
-        if !valid(k) {
-            return Err(GainsError::K {
-                k: k.to_f64().unwrap_or(f64::NAN),
-            });
-        }
+        let gamma =
+            real::positive("gamma", gamma).map_err(|e| GainsError::Gamma { gamma: e.value })?;
+        let k = real::positive("k", k).map_err(|e| GainsError::K { k: e.value })?;
         Ok(Self { gamma, k })
     }
 
@@ -269,17 +261,10 @@ impl<T: Real> PointLaw<T> {
     /// The same law with arrival tolerances `distance` \[m\] (raised to [`arrival_floor`] of the
     /// reference where that is larger) and `heading` \[rad\], both finite and > 0.
     pub fn with_arrival(self, distance: T, heading: T) -> Result<Self, ArrivalError> {
-        let valid = |x: T| x.is_finite() && x > T::zero();
-        if !valid(distance) {
-            return Err(ArrivalError::Distance {
-                distance: distance.to_f64().unwrap_or(f64::NAN),
-            });
-        }
-        if !valid(heading) {
-            return Err(ArrivalError::Heading {
-                heading: heading.to_f64().unwrap_or(f64::NAN),
-            });
-        }
+        let distance = real::positive("distance", distance)
+            .map_err(|e| ArrivalError::Distance { distance: e.value })?;
+        let heading = real::positive("heading", heading)
+            .map_err(|e| ArrivalError::Heading { heading: e.value })?;
         let arrival_distance = distance.max(arrival_floor(self.frame.reference()));
         Ok(Self {
             arrival_distance,

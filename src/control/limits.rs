@@ -24,7 +24,7 @@
 //! ```
 
 use crate::pose::Command;
-use crate::real::Real;
+use crate::real::{self, Real};
 
 /// Why a limit was rejected.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -173,14 +173,12 @@ impl<T: Real> Limits<T> {
     }
 
     fn checked(field: &'static str, value: T) -> Result<Option<T>, LimitsError> {
-        if value.is_finite() && value > T::zero() {
-            Ok(Some(value))
-        } else {
-            Err(LimitsError::OutOfRange {
-                field,
-                value: value.to_f64().unwrap_or(f64::NAN),
+        real::positive(field, value)
+            .map(Some)
+            .map_err(|e| LimitsError::OutOfRange {
+                field: e.field,
+                value: e.value,
             })
-        }
     }
 
     /// These limits with |v| ≤ `v_max` \[m/s\], finite and > 0.

@@ -74,6 +74,65 @@ pub trait Real:
     }
 }
 
+/// A value rejected by [`check`]: NaN, infinite, or outside its range. Each constructor's error
+/// reports it in its own words ([`crate::GainsError`], [`crate::ArrivalError`],
+/// [`crate::LimitsError`], [`crate::ConfigError`]); the generic message is
+/// "{field} = {value} is out of range ({range})".
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("{field} = {value} is out of range ({range})")]
+pub struct OutOfRange {
+    /// The field or parameter.
+    pub field: &'static str,
+    /// The rejected value, as an `f64`.
+    pub value: f64,
+    /// The allowed range, in words (`"> 0"`, `">= 0"`, …).
+    pub range: &'static str,
+}
+
+/// The one "finite and in range" check of the crate's validated constructors: `value` if it is
+/// finite and `ok` (the range condition, evaluated by the caller), else [`OutOfRange`] with
+/// `field`, the value as an `f64` and `range` in words.
+///
+/// ```
+/// use sordalen::real::{OutOfRange, check};
+/// assert_eq!(check("k", 2.0, 2.0 > 0.0, "> 0"), Ok(2.0));
+/// let nan = check("k", f64::NAN, true, "> 0").unwrap_err();
+/// assert!(nan.value.is_nan() && nan.field == "k");
+/// assert_eq!(
+///     check("k", 0.0_f32, 0.0 > 0.0, "> 0"),
+///     Err(OutOfRange { field: "k", value: 0.0, range: "> 0" })
+/// );
+/// ```
+#[inline]
+pub fn check<T: Real>(
+    field: &'static str,
+    value: T,
+    ok: bool,
+    range: &'static str,
+) -> Result<T, OutOfRange> {
+    if value.is_finite() && ok {
+        Ok(value)
+    } else {
+        Err(OutOfRange {
+            field,
+            value: value.to_f64().unwrap_or(f64::NAN),
+            range,
+        })
+    }
+}
+
+/// [`check`] for the range > 0.
+#[inline]
+pub fn positive<T: Real>(field: &'static str, value: T) -> Result<T, OutOfRange> {
+    check(field, value, value > T::zero(), "> 0")
+}
+
+/// [`check`] for the range ≥ 0 (`">= 0"` in words).
+#[inline]
+pub fn non_negative<T: Real>(field: &'static str, value: T) -> Result<T, OutOfRange> {
+    check(field, value, value >= T::zero(), ">= 0")
+}
+
 impl Real for f32 {
     const NORM_SMALL: Self = pow2_f32(-50); // squares ≥ 2^-100, normal
     const NORM_BIG: Self = pow2_f32(60); // squares ≤ 2^121, finite

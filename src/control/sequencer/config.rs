@@ -4,7 +4,7 @@
 
 #[cfg(doc)]
 use super::Sequencer;
-use crate::real::Real;
+use crate::real::{self, OutOfRange, Real};
 
 /// Where a leg's speed profile takes its start values from (proofs/profiles.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -164,6 +164,22 @@ impl<T: Real> Config<T> {
             ..self
         }
     }
+
+    /// Every field finite and in its range (the check of [`Sequencer::new`]): λ, the arrival
+    /// distance and heading and a fixed speed scale > 0; the overrun, the arrival window and the
+    /// stop speed ≥ 0.
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        real::positive("lambda_start", self.lambda_start)?;
+        real::non_negative("overrun", self.overrun)?;
+        real::positive("arrival_distance", self.arrival_distance)?;
+        real::positive("arrival_heading", self.arrival_heading)?;
+        real::non_negative("arrival_window", self.arrival_window)?;
+        real::non_negative("stop_speed", self.stop_speed)?;
+        if let SpeedScale::Fixed(v) = self.speed_scale {
+            real::positive("speed_scale", v)?;
+        }
+        Ok(())
+    }
 }
 
 /// The tolerances of the noise rule, in σ (proofs/noise.md §2; [`Config::for_noise`]).
@@ -189,4 +205,14 @@ pub enum ConfigError {
         /// The allowed range, in words.
         range: &'static str,
     },
+}
+
+impl From<OutOfRange> for ConfigError {
+    fn from(e: OutOfRange) -> Self {
+        Self::OutOfRange {
+            field: e.field,
+            value: e.value,
+            range: e.range,
+        }
+    }
 }

@@ -156,52 +156,8 @@ pub type OwnedSequencer<T> = SequencerBase<alloc::vec::Vec<Waypoint<T>>, T>;
 impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// The sequencer at I = 1, t = 0, driving `path` with the gains it was validated for.
     pub fn new(path: PathBase<S, T>, config: Config<T>) -> Result<Self, ConfigError> {
-        let check = |field: &'static str, value: T, ok: bool, range: &'static str| {
-            if value.is_finite() && ok {
-                Ok(())
-            } else {
-                Err(ConfigError::OutOfRange {
-                    field,
-                    value: value.to_f64().unwrap_or(f64::NAN),
-                    range,
-                })
-            }
-        };
+        config.validate()?;
         let zero = T::zero();
-        check(
-            "lambda_start",
-            config.lambda_start,
-            config.lambda_start > zero,
-            "> 0",
-        )?;
-        check("overrun", config.overrun, config.overrun >= zero, ">= 0")?;
-        check(
-            "arrival_distance",
-            config.arrival_distance,
-            config.arrival_distance > zero,
-            "> 0",
-        )?;
-        check(
-            "arrival_heading",
-            config.arrival_heading,
-            config.arrival_heading > zero,
-            "> 0",
-        )?;
-        check(
-            "arrival_window",
-            config.arrival_window,
-            config.arrival_window >= zero,
-            ">= 0",
-        )?;
-        check(
-            "stop_speed",
-            config.stop_speed,
-            config.stop_speed >= zero,
-            ">= 0",
-        )?;
-        if let SpeedScale::Fixed(v) = config.speed_scale {
-            check("speed_scale", v, v > zero, "> 0")?;
-        }
         let arrival_distance = config.arrival_distance.max(arrival_floor(&path.goal()));
         let frame = Frame::new(path.pose(1).unwrap_or(path.goal()));
         let mut seq = Self {
