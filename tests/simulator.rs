@@ -5,18 +5,15 @@
 #![cfg(feature = "sim")]
 
 mod common;
+use common::dop853::{self, Controlled, Reference, State, Switched, dop853, pose_of, state_of};
 use common::fixtures::{CORRIDOR, CORRIDOR_GOAL, CORRIDOR_START, corridor_gains};
 use common::oracle;
 use common::strategies::*;
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
-use differential_equations::control::ControlFlag;
-use differential_equations::interpolate::Interpolation;
-use differential_equations::methods::ExplicitRungeKutta;
-use differential_equations::ode::{ODE, OrdinaryNumericalMethod, solve_ode};
-use differential_equations::solout::{DefaultSolout, Solout};
-use differential_equations::solution::Solution;
+use differential_equations::ode::{ODE, solve_ode};
+use differential_equations::solout::DefaultSolout;
 use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -189,157 +186,23 @@ fn fired_events(mut seq: Sequencer<'static, f64>, out: &Outcome) -> Vec<(f64, Ev
 }
 
 // ---------------------------------------------------------------------------------------------
-// The reference: the switched system integrated mode by mode with DOP853.
-
-type State = [f64; 3];
-
-fn pose_of(y: &State) -> Pose<f64> {
-    Pose::new(y[0], y[1], y[2])
-}
-
-fn state_of(q: &Pose<f64>) -> State {
-    [q.x, q.y, q.theta]
-}
-
-/// One mode of the switched system: the sequencer between two events, its phase taken at
-/// `phase_time` (any time strictly inside the mode's clock interval).
-struct ModeRhs<'s> {
-    seq: &'s Sequencer<'static, f64>,
-    phase_time: f64,
-}
-
-impl ODE<f64, State> for ModeRhs<'_> {
-    fn diff(&self, t: f64, y: &State, dydt: &mut State) {
-        let q = pose_of(y);
-        *dydt = state_of(&q.rate(self.seq.command_at(self.phase_time, t, &q).command));
-    }
-}
-
-/// Event detection on DOP853's accepted step ends: stops at the first step whose start has
-/// guard > 0 and whose end has guard ≤ 0, and keeps that step as the bracket. Step ends carry the
-/// integrator's controlled accuracy; the dense output of differential-equations 0.7.0 does not
-/// (proofs/simulator.md §1), so the event is then located by re-integration, not interpolation.
-struct GuardBracket<'s> {
-    seq: &'s Sequencer<'static, f64>,
-    end: State,
-    bracket: Option<(f64, State, f64)>,
-}
-
-impl Solout<f64, State> for GuardBracket<'_> {
-    fn solout<I>(
-        &mut self,
-        t_curr: f64,
-        t_prev: f64,
-        y_curr: &State,
-        y_prev: &State,
-        _interpolator: &mut I,
-        _solution: &mut Solution<f64, State>,
-    ) -> ControlFlag<f64, State>
-    where
-        I: Interpolation<f64, State> + ?Sized,
-    {
-        self.end = *y_curr;
-        let guard = |t: f64, y: &State| self.seq.guard(t, &pose_of(y));
-        let crossed = t_curr > t_prev
-            && guard(t_prev, y_prev).is_some_and(|g| g > 0.0)
-            && guard(t_curr, y_curr).is_some_and(|g| g <= 0.0);
-        if crossed {
-            self.bracket = Some((t_prev, *y_prev, t_curr));
-            return ControlFlag::Terminate;
-        }
-        ControlFlag::Continue
-    }
-}
-
-fn dop853(tol: f64) -> impl OrdinaryNumericalMethod<f64, State> + Interpolation<f64, State> {
-    ExplicitRungeKutta::dop853()
-        .rtol(tol)
-        .atol(tol)
-        .max_steps(10_000_000)
-}
-
-/// y(t_f) of the mode `rhs` (the crate's or the transcription's) from (t_0, y_0): the end point
-/// of a DOP853 solve.
-fn integrate<R: ODE<f64, State>>(rhs: &R, t0: f64, y0: &State, tf: f64, tol: f64) -> State {
-    let sol = solve_ode(&mut dop853(tol), rhs, t0, tf, y0, &mut DefaultSolout::new())
-        .expect("DOP853 integrates one mode");
-    *sol.y.last().expect("a solve records its end point")
-}
-
-/// What the reference saw: every event with its time and pose, the poses at the requested times,
-/// and the number of accepted DOP853 steps.
-#[derive(Debug, Default)]
-struct Reference {
-    events: Vec<(f64, Event, Pose<f64>)>,
-    at: Vec<(f64, Pose<f64>)>,
-    steps: usize,
-}
+// The reference: the switched system integrated mode by mode with DOP853 (common::dop853).
 
 /// Integrates the switched system of `seq` from `start` with DOP853 at rtol = atol = `tol`:
 /// each mode until its guard crosses zero from above, its next clock breakpoint, the next time of
 /// `at`, or `t_end`; an event is located by bisection on the re-integrated end state to 1e-14
-/// relative, fired with `Sequencer::fire`, and the integration restarts in the new mode.
+/// relative, fired with `Sequencer::fire`, and the integration restarts in the new mode. The
+/// events recorded are those [`listed`] names.
 fn reference(
-    mut seq: Sequencer<'static, f64>,
+    seq: Sequencer<'static, f64>,
     start: Pose<f64>,
     t_end: f64,
     at: &[f64],
     tol: f64,
 ) -> Reference {
-    let mut out = Reference::default();
-    let (mut t, mut y) = (0.0, state_of(&start));
-    loop {
-        while seq.guard(t, &pose_of(&y)).is_some_and(|g| g <= 0.0) {
-            let event = seq.fire(t, &pose_of(&y));
-            if listed(&event) {
-                out.events.push((t, event, pose_of(&y)));
-            }
-        }
-        if t >= t_end || seq.guard(t, &pose_of(&y)).is_none() {
-            return out;
-        }
-        let mut t_stop = t_end;
-        if let Some(b) = seq.next_breakpoint(t) {
-            t_stop = t_stop.min(b);
-        }
-        if let Some(&o) = at.iter().find(|&&o| o > t) {
-            t_stop = t_stop.min(o);
-        }
-        let rhs = ModeRhs {
-            seq: &seq,
-            phase_time: 0.5 * (t + t_stop),
-        };
-        let mut detect = GuardBracket {
-            seq: &seq,
-            end: y,
-            bracket: None,
-        };
-        let sol = solve_ode(&mut dop853(tol), &rhs, t, t_stop, &y, &mut detect)
-            .expect("DOP853 integrates one mode");
-        out.steps += sol.steps.accepted;
-        let Some((t_a, y_a, t_b)) = detect.bracket else {
-            (t, y) = (t_stop, detect.end);
-            if at.contains(&t_stop) {
-                out.at.push((t, pose_of(&y)));
-            }
-            continue;
-        };
-        let (mut lo, mut hi, mut y_hi) = (t_a, t_b, integrate(&rhs, t_a, &y_a, t_b, tol));
-        while hi - lo > 1e-14 * hi.max(1.0) {
-            let mid = 0.5 * (lo + hi);
-            let y_mid = integrate(&rhs, t_a, &y_a, mid, tol);
-            if seq.guard(mid, &pose_of(&y_mid)).is_some_and(|g| g > 0.0) {
-                lo = mid;
-            } else {
-                (hi, y_hi) = (mid, y_mid);
-            }
-        }
-        (t, y) = (hi, y_hi);
-        let event = seq.fire(t, &pose_of(&y));
-        if listed(&event) {
-            out.events.push((t, event, pose_of(&y)));
-        }
-    }
+    let mut out = dop853::reference(&mut Controlled(seq), start, t_end, at, tol);
+    out.events.retain(|(_, event, _)| listed(event));
+    out
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -528,37 +391,45 @@ impl ODE<f64, State> for LiteralRhs<'_> {
     }
 }
 
-/// Event detection of the transcription on DOP853's accepted step ends (as [`GuardBracket`]).
-struct LiteralBracket<'l> {
+/// The transcription as a switched system: its current mode, entered by [`Literal::next`].
+struct LiteralSystem<'l> {
     lit: &'l Literal,
     mode: LitMode,
-    end: State,
-    bracket: Option<(f64, State, f64)>,
 }
 
-impl Solout<f64, State> for LiteralBracket<'_> {
-    fn solout<I>(
-        &mut self,
-        t_curr: f64,
-        t_prev: f64,
-        y_curr: &State,
-        y_prev: &State,
-        _interpolator: &mut I,
-        _solution: &mut Solution<f64, State>,
-    ) -> ControlFlag<f64, State>
-    where
-        I: Interpolation<f64, State> + ?Sized,
-    {
-        self.end = *y_curr;
-        let guard = |y: &State| self.lit.guard(self.mode, &pose_of(y));
-        let crossed = t_curr > t_prev
-            && guard(y_prev).is_some_and(|g| g > 0.0)
-            && guard(y_curr).is_some_and(|g| g <= 0.0);
-        if crossed {
-            self.bracket = Some((t_prev, *y_prev, t_curr));
-            return ControlFlag::Terminate;
+impl Switched for LiteralSystem<'_> {
+    fn rhs(&self, phase_time: f64) -> impl ODE<f64, State> + '_ {
+        LiteralRhs {
+            lit: self.lit,
+            mode: self.mode,
+            phase_time,
         }
-        ControlFlag::Continue
+    }
+    fn guard(&self, _t: f64, q: &Pose<f64>) -> Option<f64> {
+        self.lit.guard(self.mode, q)
+    }
+    /// The next mode, its event labelled with the crate's [`Event`] names.
+    fn fire(&mut self, t: f64, _q: &Pose<f64>) -> Event {
+        let next = self.lit.next(self.mode, t);
+        let event = match next {
+            LitMode::Leg { i, .. } => Event::Switched { to: i },
+            LitMode::Terminal { .. } => Event::Switched { to: self.lit.n() },
+            LitMode::Align => Event::Aligning,
+            LitMode::Start | LitMode::Arrived => Event::Arrived,
+        };
+        self.mode = next;
+        event
+    }
+    fn finished(&self, _t: f64, _q: &Pose<f64>) -> bool {
+        self.mode == LitMode::Arrived
+    }
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        let later = self
+            .lit
+            .breakpoints(self.mode)
+            .into_iter()
+            .filter(|&b| b > t);
+        Some(later.fold(f64::INFINITY, f64::min))
     }
 }
 
@@ -572,69 +443,11 @@ fn literal_reference(
     at: &[f64],
     tol: f64,
 ) -> Reference {
-    let mut out = Reference::default();
-    let (mut t, mut y, mut mode) = (0.0, state_of(&start), LitMode::Start);
-    let fire = |t: f64, y: &State, mode: &mut LitMode, out: &mut Reference| {
-        let next = lit.next(*mode, t);
-        let event = match next {
-            LitMode::Leg { i, .. } => Event::Switched { to: i },
-            LitMode::Terminal { .. } => Event::Switched { to: lit.n() },
-            LitMode::Align => Event::Aligning,
-            LitMode::Start | LitMode::Arrived => Event::Arrived,
-        };
-        out.events.push((t, event, pose_of(y)));
-        *mode = next;
+    let mut system = LiteralSystem {
+        lit,
+        mode: LitMode::Start,
     };
-    loop {
-        while lit.guard(mode, &pose_of(&y)).is_some_and(|g| g <= 0.0) {
-            fire(t, &y, &mut mode, &mut out);
-        }
-        if t >= t_end || mode == LitMode::Arrived {
-            return out;
-        }
-        let mut t_stop = t_end;
-        for b in lit.breakpoints(mode) {
-            if b > t {
-                t_stop = t_stop.min(b);
-            }
-        }
-        if let Some(&o) = at.iter().find(|&&o| o > t) {
-            t_stop = t_stop.min(o);
-        }
-        let rhs = LiteralRhs {
-            lit,
-            mode,
-            phase_time: 0.5 * (t + t_stop),
-        };
-        let mut detect = LiteralBracket {
-            lit,
-            mode,
-            end: y,
-            bracket: None,
-        };
-        let sol = solve_ode(&mut dop853(tol), &rhs, t, t_stop, &y, &mut detect)
-            .expect("DOP853 integrates one mode");
-        out.steps += sol.steps.accepted;
-        let Some((t_a, y_a, t_b)) = detect.bracket else {
-            (t, y) = (t_stop, detect.end);
-            if at.contains(&t_stop) {
-                out.at.push((t, pose_of(&y)));
-            }
-            continue;
-        };
-        let (mut lo, mut hi, mut y_hi) = (t_a, t_b, integrate(&rhs, t_a, &y_a, t_b, tol));
-        while hi - lo > 1e-14 * hi.max(1.0) {
-            let mid = 0.5 * (lo + hi);
-            let y_mid = integrate(&rhs, t_a, &y_a, mid, tol);
-            if lit.guard(mode, &pose_of(&y_mid)).is_some_and(|g| g > 0.0) {
-                lo = mid;
-            } else {
-                (hi, y_hi) = (mid, y_mid);
-            }
-        }
-        (t, y) = (hi, y_hi);
-        fire(t, &y, &mut mode, &mut out);
-    }
+    dop853::reference(&mut system, start, t_end, at, tol)
 }
 
 /// The corridor under the printed rules, as [`Literal::corridor`] transcribes them.
