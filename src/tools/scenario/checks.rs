@@ -6,6 +6,7 @@ use crate::circle;
 use crate::frame::error_frame;
 use crate::path::Profile;
 use crate::pose::Pose;
+use crate::real;
 use crate::sequencer::Phase;
 use crate::sim::{self, Mode, Outcome};
 
@@ -371,21 +372,24 @@ impl Scenario {
     }
 }
 
-/// A range check: `ok` says whether `value` of `field` is in `range`.
+/// The range check of the scenario layer: `value` of `field` must be finite and `ok` (the range
+/// condition, `range` in words), decided by the crate's one check [`real::check`]; the error is
+/// [`ScenarioError::OutOfRange`] with the field as the file names it (`waypoints[3].velocity`,
+/// not a static name, so the check's own field is left empty). Every value it is given was read
+/// finite ([`Fields`](super::fields::Fields)), so the range alone decides.
 pub(super) fn range(field: String, value: f64, ok: bool, range: &'static str) -> Result<()> {
-    if ok {
-        Ok(())
-    } else {
-        Err(ScenarioError::OutOfRange {
+    real::check("", value, ok, range)
+        .map(drop)
+        .map_err(|_| ScenarioError::OutOfRange {
             field,
             value,
             range,
         })
-    }
 }
 
 /// A derived quantity's check: `value` of `quantity`, derived from `field`, must be finite and
-/// `ok` ([`ScenarioError::Derived`], whose `range` says what it must be).
+/// `ok` ([`real::check`]); the error is [`ScenarioError::Derived`], whose `range` says what it
+/// must be.
 fn derived(
     field: String,
     quantity: String,
@@ -393,14 +397,12 @@ fn derived(
     ok: bool,
     range: &'static str,
 ) -> Result<()> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(ScenarioError::Derived {
+    real::check("", value, ok, range)
+        .map(drop)
+        .map_err(|_| ScenarioError::Derived {
             field,
             quantity,
             value,
             range,
         })
-    }
 }
