@@ -31,6 +31,7 @@ use crate::law::{ArrivalError, PointLaw};
 use crate::limits::Limits;
 use crate::path::{Path, PathBase, Waypoint};
 use crate::pose::{Command, Pose};
+use crate::real::{self, OutOfRange};
 use crate::sequencer::{Phase, Sequencer, SequencerBase};
 
 use frame::{translate, translate_outcome};
@@ -217,15 +218,20 @@ impl Outcome {
     }
 }
 
+/// The crate's one range check ([`real::check`]: finite and `ok`) as a [`SimError`].
 fn check(field: &'static str, value: f64, ok: bool, range: &'static str) -> Result<(), SimError> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(SimError::OutOfRange {
-            field,
-            value,
-            range,
-        })
+    real::check(field, value, ok, range)?;
+    Ok(())
+}
+
+impl From<OutOfRange> for SimError {
+    /// A setting out of range, with the same field, value and range.
+    fn from(e: OutOfRange) -> Self {
+        Self::OutOfRange {
+            field: e.field,
+            value: e.value,
+            range: e.range,
+        }
     }
 }
 
