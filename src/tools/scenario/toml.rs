@@ -524,8 +524,7 @@ fn read_limits(root: &Fields<'_>) -> Result<Limits<f64>> {
             let Some(x) = l.optional_number(key)? else {
                 continue;
             };
-            range(l.field(key), x, x > 0.0, "> 0")?;
-            // Finite and > 0, so `set` cannot fail; its error is mapped all the same.
+            // The setter's check (finite and > 0, `real::positive`) is the range check here.
             limits = set(limits, x).map_err(|_| ScenarioError::OutOfRange {
                 field: l.field(key),
                 value: x,
