@@ -66,7 +66,8 @@
 //!
 //! Validation is complete at [`Scenario::from_toml`] (which ends with [`Scenario::validate`]):
 //! unknown fields, missing fields, wrong types, NaN and infinities, out-of-range values, steps the
-//! simulator cannot resolve, derived quantities that overflow, and every [`PathError`](crate::path::PathError) are
+//! simulator cannot resolve, derived quantities that overflow, and every
+//! [`PathError`](crate::path::PathError) are
 //! reported as a [`ScenarioError`] whose message starts with the field at fault; what only the
 //! run can show (a trajectory that leaves the bounds of the proofs) [`Scenario::run`] reports: `gains.k`, `start.pose.theta`,
 //! `waypoints[3].velocity`, `simulation.step`. Waypoints are counted from 1, as p_i in the paper
