@@ -199,6 +199,9 @@ pub struct PointLaw<T> {
     gains: Gains<T>,
     frame: Frame<T>,
     arrival_distance: T,
+    /// The arrival distance asked for (√ε by default, or [`PointLaw::with_arrival`]'s), before
+    /// the floor of the reference's coordinates: [`PointLaw::with_reference`] floors it anew.
+    arrival_asked: T,
     arrival_heading: T,
     limits: Limits<T>,
     /// The smallest ρ² whose rounded square root exceeds NEAR_RADII·r, where the far-field
@@ -218,6 +221,7 @@ impl<T: Real> PointLaw<T> {
             gains,
             frame: Frame::new(reference),
             arrival_distance,
+            arrival_asked: tol,
             arrival_heading: tol,
             limits: Limits::none(),
             far_rho2: far_rho2(&gains, arrival_distance),
@@ -268,6 +272,7 @@ impl<T: Real> PointLaw<T> {
         let arrival_distance = distance.max(arrival_floor(self.frame.reference()));
         Ok(Self {
             arrival_distance,
+            arrival_asked: distance,
             arrival_heading: heading,
             far_rho2: far_rho2(&self.gains, arrival_distance),
             ..self
@@ -275,11 +280,13 @@ impl<T: Real> PointLaw<T> {
     }
 
     /// The same law, with its gains, limits and arrival tolerances, towards `reference` (the
-    /// arrival distance raised to [`arrival_floor`] of `reference` where that is larger): the
-    /// law of a translated frame, as the simulator's local frame uses it.
+    /// arrival distance asked for, by [`PointLaw::new`] or [`PointLaw::with_arrival`], raised to
+    /// [`arrival_floor`] of `reference` where that is larger: the floor is the new reference's,
+    /// proofs/coordinates.md §3): the law of a translated frame, as the simulator's local frame
+    /// uses it.
     #[must_use]
     pub fn with_reference(self, reference: Pose<T>) -> Self {
-        let arrival_distance = self.arrival_distance.max(arrival_floor(&reference));
+        let arrival_distance = self.arrival_asked.max(arrival_floor(&reference));
         Self {
             frame: Frame::new(reference),
             arrival_distance,
