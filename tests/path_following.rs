@@ -1229,12 +1229,48 @@ fn theorem_1_bounds_hold_over_the_claimed_region() {
 /// (proofs/path-following.md N5).
 const RIGID_POSITION_PER_SAMPLE: f64 = 8.0 * EPS;
 
-/// The largest heading difference of the moved run [rad] while the cart is farther than 1 mm (in
-/// |a|) from its target. Measured (◇): worst 4.6e-10 rad over 1024 cases at 1 kHz; set at 20×
-/// that. Under the default rules the same bound (proofs/path-following.md §8): worst 6.3e-9 rad
-/// over eleven fresh runs of 128 cases, 7.1e-9 rad over five of 1024. (Nearer the target θ_d = 2 arctan(y_e/x_e) is ill-conditioned, |∇θ_d| = 2/ρ, and the
+/// The largest heading difference of the moved run [rad] while the cart is farther than
+/// [`RIGID_NEAR`] (in |a|) from its target, beyond the difference it carried out of the last
+/// such neighbourhood it was in ([`Carried`]). Measured (◇): worst 4.6e-10 rad over 1024 cases
+/// at 1 kHz; set at 20× that. Under the default rules the same bound (proofs/path-following.md
+/// §8). (Nearer the target θ_d = 2 arctan(y_e/x_e) is ill-conditioned, |∇θ_d| = 2/ρ, and the
 /// headings of the two runs may differ more; the arrival at the moved goal is checked instead.)
 const RIGID_HEADING_FAR: f64 = 1e-8;
+
+/// The distance from the target (in |a|) within which the headings of a moved run are not
+/// compared [m] (proofs/path-following.md §6).
+const RIGID_NEAR: f64 = 1e-3;
+
+/// The heading difference of a moved run carried out of the [`RIGID_NEAR`]-neighbourhood of a
+/// target (proofs/path-following.md §6): the difference at the first compared sample after
+/// uncompared ones (at a switch out of a stop, or where the cart leaves the neighbourhood). There
+/// θ_d is ill-conditioned (|∇θ_d| = 2/ρ), and a stop left at rest brings the cart within ρ ≈ 5 µm
+/// of the stop; the difference picked up is carried over the switch onto the next leg, where the
+/// closed loop does not let it grow: α̇ = −s·kα with s ∈ (0, 1] in every phase
+/// (proofs/profiles.md §8, §10), so |δα| is non-increasing (the sampled factor 1 − s·k·h ∈
+/// (0, 1) for kh < 1).
+#[derive(Debug, Default, Clone, Copy)]
+struct Carried {
+    /// The difference carried out of the last neighbourhood left [rad].
+    now: f64,
+    /// The largest difference carried out of a neighbourhood in the run [rad].
+    largest: f64,
+    /// Whether the last sample was within [`RIGID_NEAR`] of its target (its heading not compared).
+    near: bool,
+}
+
+impl Carried {
+    /// At a sample with the heading difference `dth`, `near` its target or not: the difference
+    /// carried into this sample's comparison (0 before the cart was first near a target).
+    fn at(&mut self, near: bool, dth: f64) -> f64 {
+        if self.near && !near {
+            self.now = dth;
+            self.largest = self.largest.max(dth);
+        }
+        self.near = near;
+        self.now
+    }
+}
 
 /// Checks proofs/path-following.md §6: moving the path and the start by one rigid motion moves the
 /// sampled (1 kHz) trajectory by it: the moved run has the same indices and switches at every
@@ -1242,11 +1278,13 @@ const RIGID_HEADING_FAR: f64 = 1e-8;
 /// consecutive ones: where a phase ends, its end time is rounded differently in the two runs,
 /// [`rotated_run_s_phases_can_differ_at_a_single_sample_where_a_cubic_ends`]), its poses are the
 /// moved poses within
-/// [`RIGID_POSITION_PER_SAMPLE`]·C per sample elapsed (headings within [`RIGID_HEADING_FAR`] while
-/// the cart is > 1 mm from its target), and both arrive at the moved goal.
+/// [`RIGID_POSITION_PER_SAMPLE`]·C per sample elapsed (headings within [`RIGID_HEADING_FAR`] of the
+/// difference carried out of the last [`RIGID_NEAR`]-neighbourhood of a target, [`Carried`], while
+/// the cart is farther than [`RIGID_NEAR`] from its target), and both arrive at the moved goal.
 #[test]
 fn path_following_moves_with_a_rigid_motion() {
     let worst = core::cell::Cell::new((0.0_f64, 0.0_f64));
+    let carried_worst = core::cell::Cell::new(0.0_f64);
     runner(TRAJECTORY_CASES)
         .run(
             &(valid_path_near_start(), rigid_motion()),
@@ -1267,6 +1305,7 @@ fn path_following_moves_with_a_rigid_motion() {
                 let mut b = Sequencer::new(moved_path, config()).expect("valid configuration");
                 let (mut qa, mut qb) = (case.start, move_pose(&case.start, motion));
                 let (mut pos_worst, mut head_worst) = worst.get();
+                let mut carried = Carried::default();
                 let mut j: u32 = 0;
                 let (mut done_a, mut done_b) = (false, false);
                 let mut phase_differed = false;
@@ -1304,13 +1343,15 @@ fn path_following_moves_with_a_rigid_motion() {
                             "position differs by {dist:e} > {allowed:e} at t = {t}"
                         );
                         pos_worst = pos_worst.max(dist / (c * EPS * f64::from(j + 1)));
-                        if map_about(&qa, &pose(&path, sa.index)).a.abs() > 1e-3 {
-                            let dth = wrap_angle(expect.theta - qb.theta).abs();
+                        let dth = wrap_angle(expect.theta - qb.theta).abs();
+                        let near = map_about(&qa, &pose(&path, sa.index)).a.abs() <= RIGID_NEAR;
+                        let brought = carried.at(near, dth);
+                        if !near {
                             prop_assert!(
-                                dth <= RIGID_HEADING_FAR,
-                                "heading differs by {dth:e} at t = {t}"
+                                dth <= RIGID_HEADING_FAR + brought,
+                                "heading differs by {dth:e} at t = {t}, {brought:e} carried"
                             );
-                            head_worst = head_worst.max(dth);
+                            head_worst = head_worst.max(dth - brought);
                         }
                     }
                     done_a |= sa.phase == Phase::Arrived;
@@ -1325,13 +1366,15 @@ fn path_following_moves_with_a_rigid_motion() {
                         && e.theta_e.abs() <= config().arrival_heading
                 );
                 worst.set((pos_worst, head_worst));
+                carried_worst.set(carried_worst.get().max(carried.largest));
                 Ok(())
             },
         )
         .unwrap();
     let (pos, head) = worst.get();
     eprintln!(
-        "§6: worst position difference {pos:.3} ε·C per sample, worst far heading difference {head:e} rad"
+        "§6: worst position difference {pos:.3} ε·C per sample, worst far heading difference {head:e} rad beyond the carried one (largest carried {:e} rad)",
+        carried_worst.get()
     );
 }
 
@@ -1781,8 +1824,9 @@ fn no_overshoot_before_each_switch_under_the_default_rules() {
 /// Checks proofs/path-following.md §8: under the default rules the checks of
 /// [`path_following_moves_with_a_rigid_motion`] but the position bound (which fails under these
 /// rules, Not claimed N5): the same indices and switches at every sample until the alignment at
-/// p_n, the same phases but at single samples, headings within [`RIGID_HEADING_FAR`] while
-/// |a| > 1 mm, and arrival at the moved goal.
+/// p_n, the same phases but at single samples, headings within [`RIGID_HEADING_FAR`] of the
+/// difference carried out of the last [`RIGID_NEAR`]-neighbourhood of a target ([`Carried`])
+/// while |a| > [`RIGID_NEAR`], and arrival at the moved goal.
 #[test]
 fn path_following_moves_with_a_rigid_motion_under_the_default_rules() {
     under_default_rules(path_following_moves_with_a_rigid_motion);
@@ -1983,8 +2027,14 @@ struct Rigid {
     position: f64,
     /// The time of that sample [s].
     position_t: f64,
-    /// The largest heading difference while |a| > 1 mm [rad].
+    /// The largest heading difference while |a| > [`RIGID_NEAR`] [rad].
     heading: f64,
+    /// The largest heading difference beyond the one carried ([`Carried`]) while
+    /// |a| > [`RIGID_NEAR`] [rad].
+    beyond: f64,
+    /// The largest heading difference carried out of a [`RIGID_NEAR`]-neighbourhood [rad], and
+    /// the time it was carried out [s].
+    carried: (f64, f64),
     /// The samples at which the phases differed.
     phases_differ: u32,
 }
@@ -2015,6 +2065,7 @@ fn rigid_pair(
     let mut b = Sequencer::new(moved_path, config).expect("valid configuration");
     let (mut qa, mut qb) = (q0, move_pose(&q0, motion));
     let (mut position, mut position_t, mut heading) = (0.0_f64, 0.0, 0.0_f64);
+    let (mut beyond, mut carry, mut carried) = (0.0_f64, Carried::default(), (0.0_f64, 0.0));
     let (mut phase_differed, mut phases_differ) = (false, 0_u32);
     let (mut done_a, mut done_b) = (false, false);
     let mut j: u32 = 0;
@@ -2040,8 +2091,15 @@ fn rigid_pair(
             if r > position {
                 (position, position_t) = (r, t);
             }
-            if map_about(&qa, &pose(&path, sa.index)).a.abs() > 1e-3 {
-                heading = heading.max(wrap_angle(expect.theta - qb.theta).abs());
+            let dth = wrap_angle(expect.theta - qb.theta).abs();
+            let near = map_about(&qa, &pose(&path, sa.index)).a.abs() <= RIGID_NEAR;
+            let brought = carry.at(near, dth);
+            if carry.largest > carried.0 {
+                carried = (carry.largest, t);
+            }
+            if !near {
+                heading = heading.max(dth);
+                beyond = beyond.max(dth - brought);
             }
         }
         done_a |= sa.phase == Phase::Arrived;
@@ -2059,6 +2117,8 @@ fn rigid_pair(
         position,
         position_t,
         heading,
+        beyond,
+        carried,
         phases_differ,
     }
 }
@@ -2091,6 +2151,109 @@ fn default_rules_rotated_run_keeps_headings_within_1e_8() {
         "worst heading difference {heading:e} rad"
     );
     eprintln!("§8: worst heading difference {heading:e} rad");
+}
+
+/// Checks proofs/path-following.md §8: ◇ under the default rules a moved run carries the heading
+/// difference it picked up within [`RIGID_NEAR`] of a stop left at rest over the switch onto the
+/// next leg, and within [`RIGID_HEADING_FAR`] of that difference afterwards ([`Carried`]). The case
+/// (a fresh draw of [`path_following_moves_with_a_rigid_motion_under_the_default_rules`], kept in
+/// the regression file): four waypoints, the first backing at 0.503 m/s, the stop p_2 with a
+/// dwell of 0.81 s, p_3 at 0.163 m/s, and the stop p_4 (left at rest, the goal 0.5 m behind
+/// it), γ = 3.64, k = 3.88, from 4.8 cm beside p_1, moved by (−74.9 m, −82.0 m, −2.952 rad), at
+/// 1 kHz. The cart comes to rest a few µm from p_4 (the switch needs |v| ≤ `stop_speed`), where
+/// |∇θ_d| = 2/ρ amplifies the rounding of the positions, and at the switch (t = 54.049 s) the
+/// headings differ by 1.07e-8 rad, above [`RIGID_HEADING_FAR`], with the cart 0.5 m from the
+/// goal; by t = 55 s they differ by 2.6e-10 rad. Indices, switches and phases agree at every
+/// sample, both runs arrive, and the printed rules keep the headings within
+/// [`RIGID_HEADING_FAR`] on the same case.
+#[test]
+fn default_rules_rotated_run_carries_a_heading_difference_out_of_a_stop() {
+    let w = |x: f64, y: f64, theta: f64, v: f64, eps: f64, dwell: f64| Waypoint {
+        dwell,
+        ..Waypoint::new(Pose::new(x, y, theta), v, eps)
+    };
+    let waypoints = [
+        w(
+            0.0,
+            0.0,
+            -1.119762453479895,
+            -0.5027211032433001,
+            0.0015685887501677809,
+            0.0,
+        ),
+        w(
+            1.1101314422037867,
+            1.2109872021033121,
+            2.7774068691201057,
+            0.0,
+            0.010000000000000004,
+            0.8065767874671704,
+        ),
+        w(
+            -0.824792027379337,
+            0.2940017829364814,
+            -1.8922847044739637,
+            0.16292380867724623,
+            0.005111142596280394,
+            0.0,
+        ),
+        w(
+            -1.1420074480653861,
+            -0.7366893780201877,
+            -1.8464470497998848,
+            0.0,
+            0.010000000000000004,
+            0.0,
+        ),
+    ];
+    let goal = Pose::new(
+        -1.0059208722470772,
+        -0.25556523200167036,
+        -1.8464470497998848,
+    );
+    let gains = Gains::new(3.6397246116180013, 3.8823889456898093).expect("valid gains");
+    let motion = (-74.86929273487613, -81.99051294611698, -2.9515232815393895);
+    let q0 = Pose::new(
+        0.04476365563790605,
+        0.01622654001140397,
+        -1.0870826268116625,
+    );
+    // The distance from the stop p_4 at the switch onto the last leg.
+    let mut rho = f64::NAN;
+    under_default_rules(|| {
+        let path = Path::new(&waypoints, goal, gains).expect("a valid path");
+        let p4 = pose(&path, 4);
+        sampled(path, q0, H_FINE, |v| {
+            if v.step.switch.is_some() && v.step.index == 5 {
+                rho = (v.q.x - p4.x).hypot(v.q.y - p4.y);
+            }
+            Ok(())
+        })
+        .expect("the run completes");
+    });
+    assert!(rho < RIGID_NEAR, "ρ at the switch {rho:e} m");
+    let r = rigid_pair(&waypoints, goal, &gains, q0, motion, Config::default());
+    let (carried, t) = r.carried;
+    assert!(
+        carried > RIGID_HEADING_FAR && r.heading > RIGID_HEADING_FAR,
+        "carried {carried:e} rad, worst {:e} rad",
+        r.heading
+    );
+    assert!(
+        r.beyond <= RIGID_HEADING_FAR,
+        "{:e} rad beyond the carried difference",
+        r.beyond
+    );
+    let printed = rigid_pair(&waypoints, goal, &gains, q0, motion, Config::paper());
+    assert!(
+        printed.heading <= RIGID_HEADING_FAR,
+        "printed rules: {:e} rad",
+        printed.heading
+    );
+    eprintln!(
+        "§8: {carried:e} rad carried out of p_4 at t = {t} (ρ = {rho:e} m), {:e} rad beyond it; printed rules {:e} rad",
+        r.beyond, printed.heading
+    );
 }
 
 /// Checks proofs/path-following.md §8 (Not claimed N5): under the default rules the positions of
