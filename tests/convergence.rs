@@ -4,7 +4,8 @@
 //! motion, the sampling period up to which the zero-order hold converges, and finite commands for
 //! every finite input.
 //!
-//! The continuous runs use `sim::run_point` (RK4 at [`STEP`], arrival events located), towards the
+//! The runs are the simulator's of the printed law, eqs. (14)–(15) with a latched stop-and-align
+//! (`common::printed_point::run`, `sim::run`: RK4 at [`STEP`], arrival events located), towards the
 //! reference q_r = (0, 0, 0), where the error frame is the identity bit for bit; a general q_r is
 //! the same closed loop moved rigidly (proofs/kinematics.md §3), which
 //! `trajectory_moves_with_a_rigid_motion` checks in floating point.
@@ -20,7 +21,7 @@ use common::strategies::*;
 use core::f64::consts::{FRAC_PI_2, PI};
 use proptest::prelude::*;
 use sordalen::sequencer::{Config, Phase};
-use sordalen::sim::{EVENT_TIME_TOL, Mode, Outcome, Sample, Settings, run_point};
+use sordalen::sim::{EVENT_TIME_TOL, Mode, Outcome, Sample, Settings};
 use sordalen::{
     Command, ErrorPose, Gains, PointLaw, Pose, Sequencer, circle, error_frame, wrap_angle,
 };
@@ -201,7 +202,7 @@ fn h_max(gains: &Gains<f64>) -> f64 {
 fn continuous_run(gains: Gains<f64>, start: Pose<f64>) -> (PointLaw<f64>, Outcome) {
     let law = PointLaw::new(gains, ORIGIN);
     let duration = t_star_arrival(&law, &start, &Config::default()) + 1.0;
-    let out = run_point(
+    let out = common::printed_point::run(
         law,
         start,
         &Settings::continuous(STEP).for_duration(duration),
@@ -381,12 +382,12 @@ proptest! {
             Pose::new(start.x, start.y, start.theta + dth),
         ];
         for settings in [Settings::continuous(STEP).for_duration(duration), Settings::sampled(fraction * h_max(&gains)).for_duration(duration)] {
-            let out = run_point(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &settings).expect("valid settings");
+            let out = common::printed_point::run(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &settings).expect("valid settings");
             let moved_out =
-                run_point(moved_law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), moved(&start), &settings).expect("valid settings");
+                common::printed_point::run(moved_law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), moved(&start), &settings).expect("valid settings");
             let twins: Vec<Outcome> = twin_starts
                 .iter()
-                .map(|q| run_point(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), *q, &settings).expect("valid settings"))
+                .map(|q| common::printed_point::run(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), *q, &settings).expect("valid settings"))
                 .collect();
             let amp = amplification(&out, &twins, scale);
             let slot = usize::from(matches!(settings.mode, Mode::Sampled { .. }));
@@ -499,7 +500,7 @@ proptest! {
         let law = PointLaw::new(gains, reference);
         let h = fraction * h_max(&gains);
         let duration = 2.0 * t_star_arrival(&law, &start, &config) + 2.0 * h;
-        let out = run_point(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &Settings::sampled(h).for_duration(duration)).expect("valid settings");
+        let out = common::printed_point::run(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &Settings::sampled(h).for_duration(duration)).expect("valid settings");
         let bound = SAMPLED_ARRIVAL_RATIO * t_star_arrival(&law, &start, &config) + h;
         prop_assert!(
             out.arrival_time.is_some_and(|t| t <= bound),
@@ -550,7 +551,7 @@ proptest! {
 fn sampled_point_law_diverges_well_above_h_max() {
     let config = Config::default();
     let arrives = |law: PointLaw<f64>, start: Pose<f64>, h: f64| {
-        run_point(
+        common::printed_point::run(
             law.with_arrival(config.arrival_distance, config.arrival_heading)
                 .expect("valid arrival tolerances"),
             start,
@@ -565,7 +566,7 @@ fn sampled_point_law_diverges_well_above_h_max() {
     let gains = Gains::new(1.0, 1.0).expect("valid gains");
     let law = PointLaw::new(gains, ORIGIN);
     let start = Pose::new(0.5, 0.0, 0.0);
-    let out = run_point(
+    let out = common::printed_point::run(
         law.with_arrival(config.arrival_distance, config.arrival_heading)
             .expect("valid arrival tolerances"),
         start,
@@ -589,7 +590,7 @@ fn sampled_point_law_diverges_well_above_h_max() {
     let start = Pose::new(1.0, 2.0, 0.5);
     let h = 1.5;
     // A whole number of periods, so that the last sample is not after a shortened period.
-    let out = run_point(
+    let out = common::printed_point::run(
         law.with_arrival(config.arrival_distance, config.arrival_heading)
             .expect("valid arrival tolerances"),
         start,
@@ -616,7 +617,7 @@ fn sampled_point_law_diverges_well_above_h_max() {
 
     // (iii) kh = 3 in the alignment: at the reference's position θ_e ↦ −2θ_e.
     let start = Pose::new(0.0, 0.0, 0.1);
-    let out = run_point(
+    let out = common::printed_point::run(
         law.with_arrival(config.arrival_distance, config.arrival_heading)
             .expect("valid arrival tolerances"),
         start,
