@@ -5,8 +5,20 @@ use sordalen::scenario::Scenario;
 use sordalen::sequencer::Config;
 use sordalen::{Gains, Path, Pose, Sequencer, Waypoint};
 
+/// The workspace's root: the nearest directory at or above the compiling package's that holds
+/// `scenarios/` (the package itself for the library's tests).
+pub fn root() -> std::path::PathBuf {
+    let here = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    here.ancestors()
+        .find(|d| d.join("scenarios").is_dir())
+        .unwrap_or(here)
+        .to_path_buf()
+}
+
 /// The directory of the shipped scenario files.
-pub const SCENARIOS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios");
+pub fn scenarios() -> std::path::PathBuf {
+    root().join("scenarios")
+}
 
 /// The file name of the shipped scenario `name`: `name` itself if it ends in `.toml`, else
 /// `name.toml`.
@@ -20,7 +32,7 @@ fn file_name(name: &str) -> String {
 
 /// The path of the shipped scenario `name` (`"corridor"` or `"corridor.toml"`).
 pub fn shipped_file(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(SCENARIOS).join(file_name(name))
+    scenarios().join(file_name(name))
 }
 
 /// The text of the shipped scenario `name` (`"corridor"` or `"corridor.toml"`).
@@ -36,7 +48,7 @@ pub fn shipped(name: &str) -> Scenario {
 
 /// Every shipped scenario as (file name, scenario), in file name order.
 pub fn all_shipped() -> Vec<(String, Scenario)> {
-    let mut names: Vec<String> = std::fs::read_dir(SCENARIOS)
+    let mut names: Vec<String> = std::fs::read_dir(scenarios())
         .expect("scenarios/ is readable")
         .map(|e| {
             e.expect("an entry")
