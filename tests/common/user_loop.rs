@@ -6,9 +6,10 @@
 //! [`UserLoop`] is an iterator over the loop's samples, so that a test keeps its own checks in
 //! the body of a `for` and stops where it likes; it runs on after arrival as long as it is asked
 //! to. Options: measurement noise ([`UserLoop::with_noise`], the simulator's own
-//! [`Measurement`]), a first sample other than k = 0 ([`UserLoop::from_sample`]), and a recorder
-//! ([`UserLoop::record`]). Every sample's numbers are those of the plain loop: t is `k as f64 * h`
-//! and the pose advances by `q.advance(step.command, h)` after the step, in that order.
+//! [`Measurement`]), a first sample other than k = 0 ([`UserLoop::from_sample`]), a start time
+//! ([`UserLoop::starting_at`]: t = t0 + k·h) and a recorder ([`UserLoop::record`]). Every
+//! sample's numbers are those of the plain loop: t is `k as f64 * h` (t0 + that) and the pose
+//! advances by `q.advance(step.command, h)` after the step, in that order.
 
 use sordalen::sim::{Measurement, Noise};
 use sordalen::{Controller, Pose, Step};
@@ -38,6 +39,7 @@ pub struct Sample {
 pub struct UserLoop<'c, C> {
     controller: &'c mut C,
     h: f64,
+    t0: f64,
     k: usize,
     q: Pose<f64>,
     sensor: Option<Measurement>,
@@ -50,6 +52,7 @@ impl<'c, C: Controller<f64>> UserLoop<'c, C> {
         Self {
             controller,
             h,
+            t0: 0.0,
             k: 0,
             q: start,
             sensor: None,
@@ -69,6 +72,17 @@ impl<'c, C: Controller<f64>> UserLoop<'c, C> {
     /// The same loop, its first sample at k (t = k·h), to continue a run.
     pub fn from_sample(self, k: usize) -> Self {
         Self { k, ..self }
+    }
+
+    /// The same loop, its samples at t = t0 + k·h (the loop of a test that starts its controller
+    /// at t0 > 0). At t0 = 0 the times are k·h exactly.
+    pub fn starting_at(self, t0: f64) -> Self {
+        Self { t0, ..self }
+    }
+
+    /// The time of the next sample, t0 + k·h.
+    pub fn t_next(&self) -> f64 {
+        self.t0 + self.k as f64 * self.h
     }
 
     /// The true pose now: the start, or the pose after the last sample's advance.
@@ -93,7 +107,7 @@ impl<'c, C: Controller<f64>> UserLoop<'c, C> {
 
     /// The next sample: the step at t = k·h, then the advance by h.
     pub fn sample(&mut self) -> Sample {
-        let t = self.k as f64 * self.h;
+        let t = self.t_next();
         let pose = self.q;
         let measured = self.sensor.as_mut().map_or(pose, |m| m.measure(&pose));
         let step = self.controller.step(t, &measured);
