@@ -8,6 +8,7 @@ mod common;
 
 use common::fixtures::shipped;
 use common::strategies::*;
+use common::user_loop::UserLoop;
 use core::f64::consts::PI;
 use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
@@ -69,19 +70,20 @@ struct Sample {
 /// A user's loop: `Sequencer::step(t, &q)` at period `h`, the command held for one period
 /// (`Pose::advance`), until `AFTER_ARRIVAL` after arrival or `t_max`.
 fn user_loop(mut seq: Sequencer<'_, f64>, start: Pose<f64>, h: f64, t_max: f64) -> Vec<Sample> {
-    let mut q = start;
     let mut out = Vec::new();
     let mut arrived_at = None;
-    for k in 0.. {
-        let t = k as f64 * h;
+    let mut run = UserLoop::new(&mut seq, start, h);
+    loop {
+        let t = run.t_next();
         if t > t_max || arrived_at.is_some_and(|a| t > a + AFTER_ARRIVAL) {
             break;
         }
-        let step = seq.step(t, &q);
+        let s = run.sample();
+        let (q, step) = (s.pose, s.step);
         if step.phase == Phase::Arrived && arrived_at.is_none() {
             arrived_at = Some(t);
         }
-        let profile_max = seq.leg().map_or(0.0, |leg| {
+        let profile_max = run.controller().leg().map_or(0.0, |leg| {
             let mid = match leg.profile {
                 Profile::Cubics { v_mid, .. } => v_mid.abs(),
                 _ => 0.0,
@@ -97,7 +99,6 @@ fn user_loop(mut seq: Sequencer<'_, f64>, start: Pose<f64>, h: f64, t_max: f64) 
             phase: step.phase,
             profile_max,
         });
-        q = q.advance(step.command, h);
     }
     out
 }
@@ -253,13 +254,13 @@ fn cubic_starts_at_the_switch_speed_and_covers_the_measured_arc() {
         .run(&path_and_start(), |((waypoints, goal, gains), start)| {
             let path = Path::new(&waypoints, goal, gains).expect("valid_path is valid");
             let mut seq = Sequencer::new(path, Config::default()).expect("valid");
-            let mut q = start;
+            let mut run = UserLoop::new(&mut seq, start, H);
             let mut v_last = 0.0;
-            for k in 0..(T_MAX / H) as usize {
-                let t = k as f64 * H;
-                let step = seq.step(t, &q);
+            for _ in 0..(T_MAX / H) as usize {
+                let s = run.sample();
+                let (q, step) = (s.pose, s.step);
                 if step.switch.is_some() {
-                    let leg = *seq.leg().expect("a leg after a switch");
+                    let leg = *run.controller().leg().expect("a leg after a switch");
                     if let (
                         Profile::Cubics {
                             v_mid,
@@ -295,7 +296,6 @@ fn cubic_starts_at_the_switch_speed_and_covers_the_measured_arc() {
                     break;
                 }
                 v_last = step.command.v;
-                q = q.advance(step.command, H);
             }
             Ok(())
         })
@@ -881,19 +881,18 @@ fn an_away_speed_at_a_switch_moves_the_cart_at_most_its_arc_further_away() {
     let v_s = seq.step(t0, &Pose::new(0.5, 0.0, 0.0)).command.v;
     assert!(v_s < -0.99, "driving back to p_1 at {v_s} m/s");
     let a_s: f64 = 0.01;
-    let mut q = Pose::new(goal.x - a_s, 0.0, 0.0);
+    let q = Pose::new(goal.x - a_s, 0.0, 0.0);
     seq.advance_index(t0, &q);
     assert_eq!(seq.index(), 2);
     let h = 1e-4;
     let mu = (v_s / a_s).abs();
     let mut behind: f64 = 0.0;
-    for k in 0..200_000 {
-        let step = seq.step(t0 + f64::from(k) * h, &q);
+    for s in UserLoop::new(&mut seq, q, h).starting_at(t0).take(200_000) {
+        let (k, step) = (s.k, s.step);
         if k == 0 {
             assert_eq!(step.command.v, v_s, "v(0⁺) = v_s");
         }
-        q = q.advance(step.command, h);
-        behind = behind.max(goal.x - q.x);
+        behind = behind.max(goal.x - s.next.x);
     }
     assert!(
         behind <= 2.0 * a_s * (1.0 + mu * h),
@@ -960,19 +959,19 @@ fn against_the_motion(
         panic!("two cubics from the switch: {:?}", leg.profile)
     };
     let a_s = circle::eval(&error_frame(&q, &path.pose(2).expect("p_2"))).a;
-    let (mut q, mut backed, mut leg_time) = (q, 0.0, None);
-    for k in 0.. {
-        let t = t0 + f64::from(k) * H;
-        if seq.arrived() || t > t0 + T_MAX {
+    let (mut backed, mut leg_time) = (0.0, None);
+    let mut run = UserLoop::new(&mut seq, q, H).starting_at(t0);
+    loop {
+        let t = run.t_next();
+        if run.controller().arrived() || t > t0 + T_MAX {
             break;
         }
-        let step = seq.step(t, &q);
+        let step = run.sample().step;
         if step.index == 2 {
             backed += (-leg.direction * step.command.v).max(0.0) * H;
         } else if leg_time.is_none() {
             leg_time = Some(t - t0);
         }
-        q = q.advance(step.command, H);
     }
     TurnRound {
         v_s,
@@ -1138,22 +1137,21 @@ struct LegSample {
 
 /// A user's loop as [`user_loop`], recording the live leg and a at every sample.
 fn leg_loop(mut seq: Sequencer<'_, f64>, start: Pose<f64>, t_max: f64) -> (Vec<LegSample>, bool) {
-    let mut q = start;
     let mut out = Vec::new();
-    for k in 0.. {
-        let t = f64::from(k) * H;
-        if t > t_max || seq.arrived() {
+    let mut run = UserLoop::new(&mut seq, start, H);
+    loop {
+        let t = run.t_next();
+        if t > t_max || run.controller().arrived() {
             break;
         }
-        let step = seq.step(t, &q);
+        let step = run.sample().step;
         out.push(LegSample {
             t,
             v: step.command.v,
             a: step.a,
             index: step.index,
-            leg: seq.leg().copied(),
+            leg: run.controller().leg().copied(),
         });
-        q = q.advance(step.command, H);
     }
     (out, seq.arrived())
 }
@@ -1561,15 +1559,15 @@ fn a_switch_facing_away_from_the_point_takes_the_jump_back_as_g_a() {
     let gains = Gains::new(1.4756190414361474, 3.9460752770900416).expect("valid gains");
     let path = Path::new(&waypoints, goal, gains).expect("a valid path");
     let mut seq = Sequencer::new(path, Config::default()).expect("valid");
-    let mut q = Pose::new(0.000556829396235108, 0.003590844033649504, 0.0);
+    let q = Pose::new(0.000556829396235108, 0.003590844033649504, 0.0);
     let mut samples = Vec::new();
-    for k in 0..(T_MAX / H) as u32 {
-        if seq.arrived() {
+    let mut run = UserLoop::new(&mut seq, q, H);
+    for _ in 0..(T_MAX / H) as u32 {
+        if run.controller().arrived() {
             break;
         }
-        let step = seq.step(f64::from(k) * H, &q);
-        samples.push((q, step));
-        q = q.advance(step.command, H);
+        let s = run.sample();
+        samples.push((s.pose, s.step));
     }
     assert!(seq.arrived(), "arrives");
     let s = samples
@@ -1644,7 +1642,7 @@ fn facing_away(c: &FacingAway) -> FacingAwayRun {
     let mut seq = Sequencer::new(path, Config::default()).expect("default config");
     let t0 = 10.0;
     let v_s = seq.step(t0, &c.before).command.v;
-    let mut q = c.at;
+    let q = c.at;
     let e = circle::eval(&error_frame(&q, &goal));
     seq.advance_index(t0, &q);
     assert_eq!(seq.index(), 2);
@@ -1659,11 +1657,13 @@ fn facing_away(c: &FacingAway) -> FacingAwayRun {
         arrived: false,
     };
     let mut last_v = v_s;
-    for k in 0..(T_MAX / c.h) as u32 {
-        if seq.arrived() {
+    let mut run = UserLoop::new(&mut seq, q, c.h).starting_at(t0);
+    for _ in 0..(T_MAX / c.h) as u32 {
+        if run.controller().arrived() {
             break;
         }
-        let step = seq.step(t0 + f64::from(k) * c.h, &q);
+        let s = run.sample();
+        let (q, step) = (s.pose, s.step);
         out.speed_ratio = out
             .speed_ratio
             .max(step.command.v.abs() / (g * step.a.abs()));
@@ -1675,7 +1675,6 @@ fn facing_away(c: &FacingAway) -> FacingAwayRun {
         if step.command.v != 0.0 {
             last_v = step.command.v;
         }
-        q = q.advance(step.command, c.h);
     }
     out.arrived = seq.arrived();
     out
