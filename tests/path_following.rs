@@ -19,6 +19,7 @@ mod common;
 use common::arc::distance_to_arc;
 use common::strategies::*;
 use common::theorem::{B1_MAX, BOUND_SLACK, check_theorem_1};
+use common::user_loop::UserLoop;
 use core::f64::consts::{FRAC_PI_2, PI};
 use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
@@ -152,10 +153,9 @@ fn sampled_until<'a>(
     mut visit: impl FnMut(&Visit<'_, 'a>) -> Result<(), TestCaseError>,
 ) -> Result<End, TestCaseError> {
     let mut seq = Sequencer::new(path, config()).expect("the default configuration is valid");
-    let mut q = q0;
-    let mut j: u32 = 0;
+    let mut user = UserLoop::new(&mut seq, q0, h);
     loop {
-        let t = f64::from(j) * h;
+        let (t, q) = (user.t_next(), user.pose());
         if t > t_max {
             return Ok(End {
                 arrived: false,
@@ -163,13 +163,13 @@ fn sampled_until<'a>(
                 q,
             });
         }
-        let before = seq;
-        let step = seq.step(t, &q);
+        let before = *user.controller();
+        let step = user.sample().step;
         visit(&Visit {
             t,
             q,
             before: &before,
-            after: &seq,
+            after: user.controller(),
             step,
         })?;
         if step.phase == Phase::Arrived {
@@ -179,8 +179,6 @@ fn sampled_until<'a>(
                 q,
             });
         }
-        q = q.advance(step.command, h);
-        j += 1;
     }
 }
 
@@ -1244,7 +1242,7 @@ const RIGID_NEAR: f64 = 1e-3;
 /// The heading difference of a moved run carried out of the [`RIGID_NEAR`]-neighbourhood of a
 /// target (proofs/path-following.md §6): the difference at the first compared sample after
 /// uncompared ones (at a switch out of a stop, or where the cart leaves the neighbourhood). There
-/// θ_d is ill-conditioned (|∇θ_d| = 2/ρ), and a stop left at rest brings the cart within ρ ≈ 5 µm
+/// θ_d is ill-conditioned (|∇θ_d| = 2/ρ), and a stop left at rest brings the cart within a few µm
 /// of the stop; the difference picked up is carried over the switch onto the next leg, where the
 /// closed loop does not let it grow: α̇ = −s·kα with s ∈ (0, 1] in every phase
 /// (proofs/profiles.md §8, §10), so |δα| is non-increasing (the sampled factor 1 − s·k·h ∈

@@ -13,6 +13,7 @@ mod common;
 use common::fixtures::{corridor, corridor_gains};
 use common::strategies::*;
 use common::theorem::{BOUND_SLACK, check_theorem_1};
+use common::user_loop::UserLoop;
 use core::f64::consts::{FRAC_PI_2, PI};
 use core::ops::RangeInclusive;
 use proptest::prelude::*;
@@ -89,28 +90,26 @@ fn run<'a>(
     mut visit: impl FnMut(&Sample<'_, 'a>) -> Result<(), TestCaseError>,
 ) -> Result<RunEnd<'a>, TestCaseError> {
     let mut seq = Sequencer::new(path, config()).expect("the default configuration is valid");
-    let mut q = q0;
-    let mut j: u64 = 0;
+    let mut user = UserLoop::new(&mut seq, q0, h);
     loop {
-        #[allow(clippy::cast_precision_loss)]
-        let t = j as f64 * h;
+        let (t, q) = (user.t_next(), user.pose());
         if t > t_end {
+            let seq = *user.controller();
             return Ok(RunEnd { seq, q, t });
         }
-        let before = seq;
-        let step = seq.step(t, &q);
+        let before = *user.controller();
+        let step = user.sample().step;
         visit(&Sample {
             t,
             q,
             before: &before,
-            after: &seq,
+            after: user.controller(),
             step,
         })?;
         if until_arrived && step.phase == Phase::Arrived {
+            let seq = *user.controller();
             return Ok(RunEnd { seq, q, t });
         }
-        q = q.advance(step.command, h);
-        j += 1;
     }
 }
 
