@@ -4,6 +4,7 @@
 
 mod common;
 use common::fixtures::shipped;
+use common::user_loop::UserLoop;
 
 use core::f64::consts::PI;
 use proptest::prelude::*;
@@ -39,10 +40,11 @@ fn check_run(path: Path<'_, f64>, start: Pose<f64>) -> Result<Seen, TestCaseErro
     let config = Config::paper();
     let lambda_start = config.lambda_start;
     let mut seq = Sequencer::new(path, config).expect("the printed rules are valid");
-    let (mut q, mut t_switch, mut seen) = (start, 0.0_f64, 0);
-    for j in 0..=(T_MAX / H) as u32 {
-        let t = f64::from(j) * H;
-        let step = seq.step(t, &q);
+    let mut user = UserLoop::new(&mut seq, start, H);
+    let (mut t_switch, mut seen) = (0.0_f64, 0);
+    for _ in 0..=(T_MAX / H) as u32 {
+        let s = user.sample();
+        let (t, q, step) = (s.t, s.pose, s.step);
         if step.switch.is_some() {
             t_switch = t;
         }
@@ -51,7 +53,6 @@ fn check_run(path: Path<'_, f64>, start: Pose<f64>) -> Result<Seen, TestCaseErro
             if step.phase == Phase::Arrived {
                 return Ok(seen);
             }
-            q = q.advance(step.command, H);
             continue;
         }
         let target = path.pose(step.index).expect("p_I");
@@ -134,7 +135,6 @@ fn check_run(path: Path<'_, f64>, start: Pose<f64>) -> Result<Seen, TestCaseErro
             v,
             expected
         );
-        q = q.advance(step.command, H);
     }
     Err(TestCaseError::fail("no arrival within T_MAX"))
 }
