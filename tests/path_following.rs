@@ -1301,17 +1301,18 @@ fn path_following_moves_with_a_rigid_motion() {
                     .expect("a rigid motion keeps a path valid");
                 let mut a = Sequencer::new(path, config()).expect("valid configuration");
                 let mut b = Sequencer::new(moved_path, config()).expect("valid configuration");
-                let (mut qa, mut qb) = (case.start, move_pose(&case.start, motion));
+                let mut ua = UserLoop::new(&mut a, case.start, H_FINE);
+                let mut ub = UserLoop::new(&mut b, move_pose(&case.start, motion), H_FINE);
                 let (mut pos_worst, mut head_worst) = worst.get();
                 let mut carried = Carried::default();
                 let mut j: u32 = 0;
                 let (mut done_a, mut done_b) = (false, false);
                 let mut phase_differed = false;
                 while !(done_a && done_b) {
-                    let t = f64::from(j) * H_FINE;
+                    let t = ua.t_next();
                     prop_assert!(t <= T_MAX, "did not arrive");
-                    let sa = a.step(t, &qa);
-                    let sb = b.step(t, &qb);
+                    let (xa, xb) = (ua.sample(), ub.sample());
+                    let (qa, qb, sa, sb) = (xa.pose, xb.pose, xa.step, xb.step);
                     let aligning = |s: &Step<f64>| matches!(s.phase, Phase::Align | Phase::Arrived);
                     if !aligning(&sa) && !aligning(&sb) {
                         prop_assert_eq!(
@@ -1354,11 +1355,9 @@ fn path_following_moves_with_a_rigid_motion() {
                     }
                     done_a |= sa.phase == Phase::Arrived;
                     done_b |= sb.phase == Phase::Arrived;
-                    qa = qa.advance(sa.command, H_FINE);
-                    qb = qb.advance(sb.command, H_FINE);
                     j += 1;
                 }
-                let e = error_frame(&qb, &moved_goal);
+                let e = error_frame(&ub.pose(), &moved_goal);
                 prop_assert!(
                     e.x_e.hypot(e.y_e) <= config().arrival_distance
                         && e.theta_e.abs() <= config().arrival_heading
@@ -1673,13 +1672,13 @@ fn index_theorem_1_and_arrival_hold_on_the_wide_domain() {
                 let mut indices = vec![1];
                 let mut prev_along: Option<f64> = None;
                 let mut seq = Sequencer::new(path, config()).expect("the configuration is valid");
-                let mut q = case.start;
-                let mut j: u32 = 0;
+                let mut user = UserLoop::new(&mut seq, case.start, h);
                 let end = loop {
-                    let t = f64::from(j) * h;
+                    let (t, q) = (user.t_next(), user.pose());
                     prop_assert!(t <= T_MAX_WIDE, "h = {h}: did not arrive by t = {t}");
-                    let before = seq;
-                    let step = seq.step(t, &q);
+                    let before = *user.controller();
+                    let step = user.sample().step;
+                    let seq = user.controller();
                     let (old, new) = (before.index(), seq.index());
                     match step.switch {
                         None => prop_assert_eq!(new, old, "h = {}: moved at t = {}", h, t),
@@ -1719,8 +1718,6 @@ fn index_theorem_1_and_arrival_hold_on_the_wide_domain() {
                     if step.phase == Phase::Arrived {
                         break (t, q);
                     }
-                    q = q.advance(step.command, h);
-                    j += 1;
                 };
                 prop_assert_eq!(&indices, &(1..=n).collect::<Vec<_>>(), "h = {}", h);
                 check_arrived(&path, &end.1)?;
@@ -1920,15 +1917,12 @@ fn default_rules_keep_the_deviation_bound_after_a_switch_moving_away_from_p_2() 
         RULES.set(rules);
         let mut seq = Sequencer::new(path, config()).expect("valid configuration");
         RULES.set(Rules::Paper);
-        let mut q = q0;
         let mut v_s = None;
-        for j in 0..u32::MAX {
-            let step = seq.step(f64::from(j) * H_FINE, &q);
-            if step.switch.is_some() {
-                v_s = Some(step.command.v);
+        for s in UserLoop::new(&mut seq, q0, H_FINE).take(u32::MAX as usize) {
+            if s.step.switch.is_some() {
+                v_s = Some(s.step.command.v);
                 break;
             }
-            q = q.advance(step.command, H_FINE);
         }
         let dev = *legs.iter().find(|d| d.index == 2).expect("leg 2");
         let (bound, _) = deviation_bound(&path, k, &dev, (k * H_FINE).exp());
@@ -2061,16 +2055,18 @@ fn rigid_pair(
     let moved_path = Path::new(&moved, moved_goal, *gains).expect("a rigid motion keeps it valid");
     let mut a = Sequencer::new(path, config).expect("valid configuration");
     let mut b = Sequencer::new(moved_path, config).expect("valid configuration");
-    let (mut qa, mut qb) = (q0, move_pose(&q0, motion));
+    let mut ua = UserLoop::new(&mut a, q0, H_FINE);
+    let mut ub = UserLoop::new(&mut b, move_pose(&q0, motion), H_FINE);
     let (mut position, mut position_t, mut heading) = (0.0_f64, 0.0, 0.0_f64);
     let (mut beyond, mut carry, mut carried) = (0.0_f64, Carried::default(), (0.0_f64, 0.0));
     let (mut phase_differed, mut phases_differ) = (false, 0_u32);
     let (mut done_a, mut done_b) = (false, false);
     let mut j: u32 = 0;
     while !(done_a && done_b) {
-        let t = f64::from(j) * H_FINE;
+        let t = ua.t_next();
         assert!(t <= T_MAX, "did not arrive");
-        let (sa, sb) = (a.step(t, &qa), b.step(t, &qb));
+        let (xa, xb) = (ua.sample(), ub.sample());
+        let (qa, qb, sa, sb) = (xa.pose, xb.pose, xa.step, xb.step);
         let aligning = |s: &Step<f64>| matches!(s.phase, Phase::Align | Phase::Arrived);
         if !aligning(&sa) && !aligning(&sb) {
             assert_eq!((sa.index, sa.switch), (sb.index, sb.switch), "at t = {t}");
@@ -2102,11 +2098,9 @@ fn rigid_pair(
         }
         done_a |= sa.phase == Phase::Arrived;
         done_b |= sb.phase == Phase::Arrived;
-        qa = qa.advance(sa.command, H_FINE);
-        qb = qb.advance(sb.command, H_FINE);
         j += 1;
     }
-    let e = error_frame(&qb, &moved_goal);
+    let e = error_frame(&ub.pose(), &moved_goal);
     assert!(
         e.x_e.hypot(e.y_e) <= config.arrival_distance && e.theta_e.abs() <= config.arrival_heading,
         "the moved run did not arrive at the moved goal"
