@@ -139,7 +139,7 @@ fn arrival_is_latched_until_reengaged() {
     k += 1000;
     seq.reengage(k as f64 * h);
     assert!(!seq.arrived());
-    let mut run = UserLoop::new(&mut seq, pushed, h).from_sample(k);
+    let mut run = UserLoop::new(&mut seq, pushed, h).at_sample(k);
     assert!(run.until_arrived(199_999).is_some(), "no second arrival");
     let q = run.pose();
     let e = error_frame(&q, &goal);
@@ -312,7 +312,7 @@ fn loop_after_last_switch(
         if run.controller().index() == path.len() {
             if s.step.switch.is_some() {
                 let mut nominal = *run.controller();
-                let continued = UserLoop::new(&mut nominal, s.next, h).from_sample(s.k + 1);
+                let continued = UserLoop::new(&mut nominal, s.next, h).at_sample(s.k + 1);
                 for n in continued.take(steps - s.k) {
                     out.nominal = out.nominal.max(n.step.command.omega.abs());
                     if n.arrived {

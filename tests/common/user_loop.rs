@@ -6,7 +6,7 @@
 //! [`UserLoop`] is an iterator over the loop's samples, so that a test keeps its own checks in
 //! the body of a `for` and stops where it likes; it runs on after arrival as long as it is asked
 //! to. Options: measurement noise ([`UserLoop::with_noise`], the simulator's own
-//! [`Measurement`]), a first sample other than k = 0 ([`UserLoop::from_sample`]), a start time
+//! [`Measurement`]), a first sample other than k = 0 ([`UserLoop::at_sample`]), a start time
 //! ([`UserLoop::starting_at`]: t = t0 + k·h) and a recorder ([`UserLoop::record`]). Every
 //! sample's numbers are those of the plain loop: t is `k as f64 * h` (t0 + that) and the pose
 //! advances by `q.advance(step.command, h)` after the step, in that order.
@@ -70,7 +70,7 @@ impl<'c, C: Controller<f64>> UserLoop<'c, C> {
     }
 
     /// The same loop, its first sample at k (t = k·h), to continue a run.
-    pub fn from_sample(self, k: usize) -> Self {
+    pub fn at_sample(self, k: usize) -> Self {
         Self { k, ..self }
     }
 
