@@ -79,8 +79,17 @@ pub(crate) fn robustness(
         || file.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    let header = Header::new(&name, &scenario, &sweep);
-    let study = Study::new(&scenario, &sweep);
+    let plan = rob::Plan {
+        waypoints: scenario.waypoints(),
+        goal: scenario.goal(),
+        start: scenario.start(),
+        gains: scenario.gains(),
+        config: scenario.config(),
+        limits: scenario.limits(),
+        duration: scenario.settings().duration,
+    };
+    let header = Header::new(&name, &plan, &sweep);
+    let study = Study::new(&plan, &sweep);
     let cells = header.axes.cells();
     let total = rob::shard_len(cells.len() * sweep.runs, shard);
     let bar = progress(total);

@@ -26,7 +26,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::law::Gains;
+use crate::limits::Limits;
+use crate::path::Waypoint;
 use crate::pose::Pose;
+use crate::sequencer::Config;
 use crate::sweep::{Axis, Sweep};
 
 mod csv;
@@ -40,6 +44,38 @@ pub use csv::{CsvError, RUNS_HEADER, parse_runs_csv, runs_csv};
 pub use plant::{delay_margin, lag_factors};
 pub use run::{LegArc, Shard, Study, run_sweep, shard_len, simulate};
 pub use stats::{CellStats, Header, Percentiles, Report, h_max, table};
+
+/// What a sweep runs, as plain inputs (`sordalen robustness` fills it from a scenario file; the
+/// module does not read files): the waypoints p_1..p_{n−1} (empty for the point law) and the goal
+/// p_n (the point law's reference), the start about which the runs' starts are drawn, the gains,
+/// the sequencer's configuration (for the point law, its arrival tolerances), the actuator limits
+/// and the simulated time of each run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plan<'a> {
+    /// p_1..p_{n−1} with their speeds and accuracies; empty for point stabilisation.
+    pub waypoints: &'a [Waypoint<f64>],
+    /// p_n, the goal (the reference q_r of the point law).
+    pub goal: Pose<f64>,
+    /// The nominal start.
+    pub start: Pose<f64>,
+    /// γ and k.
+    pub gains: Gains<f64>,
+    /// The configuration; each cell raises its arrival tolerances to its noise
+    /// ([`Study::config`]).
+    pub config: Config<f64>,
+    /// The actuator limits (proofs/limits.md), [`Limits::none`] for none.
+    pub limits: Limits<f64>,
+    /// The simulated time of each run \[s\].
+    pub duration: f64,
+}
+
+impl Plan<'_> {
+    /// Whether it is point stabilisation (no waypoint before the goal).
+    #[must_use]
+    pub fn is_point(&self) -> bool {
+        self.waypoints.is_empty()
+    }
+}
 
 /// The plant imperfections of one cell (proofs/robustness.md §1). [`Default`] is the ideal cart.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,4 +1,4 @@
-//! The runs of a sweep: a scenario prepared in the simulator's local frame ([`Study`]), the lean
+//! The runs of a sweep: a [`Plan`] prepared in the simulator's local frame ([`Study`]), the lean
 //! sampled loop of one run, the nominal arcs its deviation is measured from ([`LegArc`]), and the
 //! parallel sweep over the cells ([`run_sweep`], [`Shard`]).
 
@@ -14,13 +14,12 @@ use crate::law::{Gains, PointLaw};
 use crate::limits::Limits;
 use crate::path::{Path, Waypoint};
 use crate::pose::{Command, Pose, wrap_angle};
-use crate::scenario::Scenario;
 use crate::sequencer::{Config, Sequencer};
 use crate::sim::{Measurement, Noise, local_frame};
 use crate::sweep::{StartSpread, Sweep};
 
 use super::plant::{Actuators, draw_start, lag_factors};
-use super::{Cell, Imperfections, RunRecord, mix64, run_seed};
+use super::{Cell, Imperfections, Plan, RunRecord, mix64, run_seed};
 
 /// The nominal arc of leg i, in the frame of p_i (the circle of p_i's family through p_{i−1}).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -241,7 +240,7 @@ struct RunOutcome {
     in_order: bool,
 }
 
-/// A scenario prepared for a sweep: its path moved to the local frame of the simulator
+/// A [`Plan`] prepared for a sweep: its path moved to the local frame of the simulator
 /// ([`crate::sim::local_frame`], proofs/coordinates.md §3), the nominal arcs, the gains and configuration.
 #[derive(Debug, Clone)]
 pub struct Study {
@@ -262,29 +261,28 @@ pub struct Study {
 }
 
 impl Study {
-    /// The study of `scenario` with the initial-pose distribution and the arrival rule of
-    /// `sweep`.
+    /// The study of `plan` with the initial-pose distribution and the arrival rule of `sweep`.
     #[must_use]
-    pub fn new(scenario: &Scenario, sweep: &Sweep) -> Self {
+    pub fn new(plan: &Plan<'_>, sweep: &Sweep) -> Self {
         // The simulator's own frame (`sim::local_frame`, anchored at p_1, or at the target of a
         // point scenario), so that a sweep far from the origin runs as `simulate` does.
-        let first = scenario.poses()[0];
-        let inputs = scenario
-            .waypoints()
+        let first = plan.waypoints.first().map_or(plan.goal, |w| w.pose);
+        let inputs = plan
+            .waypoints
             .iter()
             .map(|w| w.pose)
-            .chain([scenario.goal(), scenario.start()]);
+            .chain([plan.goal, plan.start]);
         let origin = local_frame(&first, inputs);
         let local = |p: &Pose<f64>| Pose::new(p.x - origin.0, p.y - origin.1, p.theta);
-        let waypoints: Vec<Waypoint<f64>> = scenario
-            .waypoints()
+        let waypoints: Vec<Waypoint<f64>> = plan
+            .waypoints
             .iter()
             .map(|w| Waypoint {
                 pose: local(&w.pose),
                 ..*w
             })
             .collect();
-        let goal = local(&scenario.goal());
+        let goal = local(&plan.goal);
         let mut poses: Vec<Pose<f64>> = waypoints.iter().map(|w| w.pose).collect();
         poses.push(goal);
         let legs: Vec<LegArc> = if waypoints.is_empty() {
@@ -298,17 +296,17 @@ impl Study {
         let eps_prev = waypoints.iter().map(|w| w.eps).collect();
         Self {
             origin,
-            gains: scenario.gains(),
-            config: scenario.config(),
-            start: local(&scenario.start()),
+            gains: plan.gains,
+            config: plan.config,
+            start: local(&plan.start),
             waypoints,
             goal,
-            duration: scenario.settings().duration,
+            duration: plan.duration,
             legs,
             eps_prev,
             spread: sweep.start,
             arrival_sigmas: sweep.arrival_sigmas,
-            limits: scenario.limits(),
+            limits: plan.limits,
         }
     }
 

@@ -6,10 +6,9 @@ use std::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 
 use crate::law::Gains;
-use crate::scenario::Scenario;
 use crate::sweep::{Axis, Sweep};
 
-use super::{Axes, Cell, RunRecord, Shard, axis_position};
+use super::{Axes, Cell, Plan, RunRecord, Shard, axis_position};
 
 /// Nearest-rank percentiles of a sample: the smallest value with at least p % of the sample at or
 /// below it (no interpolation, so a merged report reproduces them exactly).
@@ -158,16 +157,16 @@ pub struct Header {
 }
 
 impl Header {
-    /// The header of a sweep of `scenario` named `name`.
+    /// The header of a sweep of `plan` from the scenario file named `name`.
     #[must_use]
-    pub fn new(name: &str, scenario: &Scenario, sweep: &Sweep) -> Self {
+    pub fn new(name: &str, plan: &Plan<'_>, sweep: &Sweep) -> Self {
         Self {
             scenario: name.to_owned(),
-            kind: if scenario.is_point() { "point" } else { "path" }.to_owned(),
-            gamma: scenario.gains().gamma(),
-            k: scenario.gains().k(),
-            duration: scenario.settings().duration,
-            h_max: h_max(&scenario.gains()),
+            kind: if plan.is_point() { "point" } else { "path" }.to_owned(),
+            gamma: plan.gains.gamma(),
+            k: plan.gains.k(),
+            duration: plan.duration,
+            h_max: h_max(&plan.gains),
             seed: sweep.seed,
             runs_per_cell: sweep.runs,
             heatmap: sweep.heatmap.map(|a| a.key().to_owned()),
