@@ -6,9 +6,11 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use core::f64::consts::FRAC_PI_2;
+mod common;
+use common::fixtures::{CORRIDOR_GOAL, corridor_gains, corridor_path};
+
 use sordalen::sequencer::Config;
-use sordalen::{ErrorPose, Gains, Path, PointLaw, Pose, Sequencer, Waypoint, circle};
+use sordalen::{ErrorPose, PointLaw, Pose, Sequencer, circle};
 
 struct Counting;
 
@@ -42,18 +44,8 @@ fn allocations() -> u64 {
 /// heap allocation, over a whole corridor run at 1 kHz (every phase, every switch, arrival).
 #[test]
 fn control_step_allocates_nothing() {
-    let gains = Gains::new(2.0, 2.0).expect("valid gains");
-    let w = |x, y, th, v, eps| Waypoint::new(Pose::new(x, y, th), v, eps);
-    let legs = [
-        w(1.0, 1.0, FRAC_PI_2, 0.0, 0.001),
-        w(1.0, 2.0, FRAC_PI_2, 0.5, 0.01),
-        w(2.0, 3.0, 0.0, 0.5, 0.01),
-        w(4.0, 3.0, 0.0, 0.5, 0.01),
-        w(5.0, 2.0, -FRAC_PI_2, 0.5, 0.01),
-    ];
-    let path = Path::new(&legs, Pose::new(5.0, 1.0, -FRAC_PI_2), gains).expect("valid path");
-    let mut seq = Sequencer::new(path, Config::default()).expect("valid config");
-    let law = PointLaw::new(gains, Pose::new(5.0, 1.0, -FRAC_PI_2));
+    let mut seq = Sequencer::new(corridor_path(), Config::default()).expect("valid config");
+    let law = PointLaw::new(corridor_gains(), CORRIDOR_GOAL);
     let (h, mut q) = (1e-3, Pose::new(0.9, 0.9, 0.5));
 
     let before = allocations();
