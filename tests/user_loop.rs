@@ -6,8 +6,7 @@
 
 mod common;
 
-use std::path::Path as FsPath;
-
+use common::fixtures::all_shipped;
 use common::user_loop::UserLoop;
 use sordalen::scenario::Scenario;
 use sordalen::sim::{self, Mode, Outcome, Settings, local_frame};
@@ -25,30 +24,6 @@ const USER_LOOP_TOL: f64 = 0.0;
 /// within one ulp of T of h. Over N samples the positions then part by at most
 /// N·max|v|·HOLD_ULPS·ulp(T) and the headings by N·max|ω|·HOLD_ULPS·ulp(T) before feedback.
 const HOLD_ULPS: f64 = 1.0;
-/// The shipped scenarios.
-fn shipped() -> Vec<(String, Scenario)> {
-    let dir = FsPath::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .expect("scenarios/ is readable")
-        .map(|e| e.expect("an entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
-        .into_iter()
-        .map(|p| {
-            let text = std::fs::read_to_string(&p).expect("readable");
-            let name = p
-                .file_name()
-                .expect("a name")
-                .to_string_lossy()
-                .into_owned();
-            let scenario = Scenario::from_toml(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
-            (name, scenario)
-        })
-        .collect()
-}
-
 /// The scenario's settings in sampled mode: its own if it is sampled, else its RK4 step as the
 /// period, for the same duration.
 fn sampled(scenario: &Scenario) -> Settings {
@@ -112,7 +87,7 @@ fn compare<C: Controller<f64>>(
 fn a_users_loop_runs_what_simulate_runs() {
     let mut point_seen = false;
     let mut corridor_seen = false;
-    for (name, scenario) in shipped() {
+    for (name, scenario) in all_shipped() {
         let settings = sampled(&scenario);
         let start = scenario.start();
         let inputs = scenario
