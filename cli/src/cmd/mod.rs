@@ -54,7 +54,11 @@ pub(crate) fn pose_array(p: &Pose<f64>) -> [f64; 3] {
 
 /// Distance to the goal \[m\] and |heading error| \[rad\] of the last pose.
 pub(crate) fn final_error(outcome: &Outcome, goal: &Pose<f64>) -> (f64, f64) {
-    let q = outcome.final_pose();
+    pose_error(&outcome.final_pose(), goal)
+}
+
+/// Distance of `q` to the goal \[m\] and its |heading error| \[rad\].
+pub(crate) fn pose_error(q: &Pose<f64>, goal: &Pose<f64>) -> (f64, f64) {
     (
         (q.x - goal.x).hypot(q.y - goal.y),
         wrap_angle(q.theta - goal.theta).abs(),

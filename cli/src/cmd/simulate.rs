@@ -9,9 +9,8 @@ use serde::Serialize;
 use sordalen::plot::{self, Run};
 use sordalen::scenario::{self, Scenario, ScenarioError};
 use sordalen::sim::{self, Outcome};
-use sordalen::wrap_angle;
 
-use super::{final_error, load, pose_array};
+use super::{final_error, load, pose_array, pose_error};
 use crate::error::{Failure, Undrawable, input, other, warn};
 use crate::output::{Output, output, write_outputs};
 use crate::view;
@@ -161,12 +160,8 @@ pub(crate) fn prepare(file: &FsPath, out: &FsPath) -> Result<Prepared, Failure> 
         final_heading_error,
         arrived: outcome.arrival_time.is_some(),
         arrival_time: outcome.arrival_time,
-        arrival_measured_distance: outcome
-            .arrival_measured
-            .map(|q| (q.x - goal.x).hypot(q.y - goal.y)),
-        arrival_measured_heading_error: outcome
-            .arrival_measured
-            .map(|q| wrap_angle(q.theta - goal.theta).abs()),
+        arrival_measured_distance: outcome.arrival_measured.map(|q| pose_error(&q, &goal).0),
+        arrival_measured_heading_error: outcome.arrival_measured.map(|q| pose_error(&q, &goal).1),
         max_abs_v: outcome.max_abs_v(),
         max_abs_omega: outcome.max_abs_omega(),
         switch_times: outcome.switches.iter().map(|s| s.t).collect(),
