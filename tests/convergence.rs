@@ -5,9 +5,9 @@
 //! every finite input.
 //!
 //! The runs are the simulator's of the printed law, eqs. (14)–(15) with a latched stop-and-align
-//! (`common::printed_point::run`, `sim::run`: RK4 at [`STEP`], arrival events located), towards the
-//! reference q_r = (0, 0, 0), where the error frame is the identity bit for bit; a general q_r is
-//! the same closed loop moved rigidly (proofs/kinematics.md §3), which
+//! (`sim::run` of `PointLaw::paper_controller`: RK4 at [`STEP`], arrival events located),
+//! towards the reference q_r = (0, 0, 0), where the error frame is the identity bit for bit; a
+//! general q_r is the same closed loop moved rigidly (proofs/kinematics.md §3), which
 //! `trajectory_moves_with_a_rigid_motion` checks in floating point.
 //!
 //! The trajectory-level properties run [`TRAJECTORY_CASES`] proptest cases rather than the default
@@ -202,8 +202,8 @@ fn h_max(gains: &Gains<f64>) -> f64 {
 fn continuous_run(gains: Gains<f64>, start: Pose<f64>) -> (PointLaw<f64>, Outcome) {
     let law = PointLaw::new(gains, ORIGIN);
     let duration = t_star_arrival(&law, &start, &Config::default()) + 1.0;
-    let out = common::printed_point::run(
-        law,
+    let out = sordalen::sim::run(
+        law.paper_controller(),
         start,
         &Settings::continuous(STEP).for_duration(duration),
     )
@@ -382,12 +382,12 @@ proptest! {
             Pose::new(start.x, start.y, start.theta + dth),
         ];
         for settings in [Settings::continuous(STEP).for_duration(duration), Settings::sampled(fraction * h_max(&gains)).for_duration(duration)] {
-            let out = common::printed_point::run(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &settings).expect("valid settings");
+            let out = sordalen::sim::run(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances").paper_controller(), start, &settings).expect("valid settings");
             let moved_out =
-                common::printed_point::run(moved_law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), moved(&start), &settings).expect("valid settings");
+                sordalen::sim::run(moved_law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances").paper_controller(), moved(&start), &settings).expect("valid settings");
             let twins: Vec<Outcome> = twin_starts
                 .iter()
-                .map(|q| common::printed_point::run(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), *q, &settings).expect("valid settings"))
+                .map(|q| sordalen::sim::run(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances").paper_controller(), *q, &settings).expect("valid settings"))
                 .collect();
             let amp = amplification(&out, &twins, scale);
             let slot = usize::from(matches!(settings.mode, Mode::Sampled { .. }));
@@ -500,7 +500,7 @@ proptest! {
         let law = PointLaw::new(gains, reference);
         let h = fraction * h_max(&gains);
         let duration = 2.0 * t_star_arrival(&law, &start, &config) + 2.0 * h;
-        let out = common::printed_point::run(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances"), start, &Settings::sampled(h).for_duration(duration)).expect("valid settings");
+        let out = sordalen::sim::run(law.with_arrival(config.arrival_distance, config.arrival_heading).expect("valid arrival tolerances").paper_controller(), start, &Settings::sampled(h).for_duration(duration)).expect("valid settings");
         let bound = SAMPLED_ARRIVAL_RATIO * t_star_arrival(&law, &start, &config) + h;
         prop_assert!(
             out.arrival_time.is_some_and(|t| t <= bound),
@@ -551,9 +551,10 @@ proptest! {
 fn sampled_point_law_diverges_well_above_h_max() {
     let config = Config::default();
     let arrives = |law: PointLaw<f64>, start: Pose<f64>, h: f64| {
-        common::printed_point::run(
+        sordalen::sim::run(
             law.with_arrival(config.arrival_distance, config.arrival_heading)
-                .expect("valid arrival tolerances"),
+                .expect("valid arrival tolerances")
+                .paper_controller(),
             start,
             &Settings::sampled(h).for_duration(200.0),
         )
@@ -566,9 +567,10 @@ fn sampled_point_law_diverges_well_above_h_max() {
     let gains = Gains::new(1.0, 1.0).expect("valid gains");
     let law = PointLaw::new(gains, ORIGIN);
     let start = Pose::new(0.5, 0.0, 0.0);
-    let out = common::printed_point::run(
+    let out = sordalen::sim::run(
         law.with_arrival(config.arrival_distance, config.arrival_heading)
-            .expect("valid arrival tolerances"),
+            .expect("valid arrival tolerances")
+            .paper_controller(),
         start,
         &Settings::sampled(3.0).for_duration(60.0),
     )
@@ -590,9 +592,10 @@ fn sampled_point_law_diverges_well_above_h_max() {
     let start = Pose::new(1.0, 2.0, 0.5);
     let h = 1.5;
     // A whole number of periods, so that the last sample is not after a shortened period.
-    let out = common::printed_point::run(
+    let out = sordalen::sim::run(
         law.with_arrival(config.arrival_distance, config.arrival_heading)
-            .expect("valid arrival tolerances"),
+            .expect("valid arrival tolerances")
+            .paper_controller(),
         start,
         &Settings::sampled(h).for_duration(600.0 * h),
     )
@@ -617,9 +620,10 @@ fn sampled_point_law_diverges_well_above_h_max() {
 
     // (iii) kh = 3 in the alignment: at the reference's position θ_e ↦ −2θ_e.
     let start = Pose::new(0.0, 0.0, 0.1);
-    let out = common::printed_point::run(
+    let out = sordalen::sim::run(
         law.with_arrival(config.arrival_distance, config.arrival_heading)
-            .expect("valid arrival tolerances"),
+            .expect("valid arrival tolerances")
+            .paper_controller(),
         start,
         &Settings::sampled(h).for_duration(100.0),
     )
