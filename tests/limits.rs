@@ -159,8 +159,8 @@ fn fig4_runs_with_limits_keep_their_curves() {
     let mut worst_gap: f64 = 0.0;
     let mut worst_time: f64 = 0.0;
     for start in fig4_starts() {
-        let free = common::printed_point::run(
-            fig4_law(),
+        let free = sordalen::sim::run(
+            fig4_law().paper_controller(),
             start,
             &Settings::continuous(1e-3).for_duration(30.0),
         )
@@ -168,8 +168,8 @@ fn fig4_runs_with_limits_keep_their_curves() {
         let t_free = free.arrival_time.expect("the unlimited run arrives");
         let (length, turn) = length_and_turn(&free);
         let bound = t_free + length / 0.5 + turn / 1.0;
-        let lim = common::printed_point::run(
-            fig4_law().with_limits(limits),
+        let lim = sordalen::sim::run(
+            fig4_law().with_limits(limits).paper_controller(),
             start,
             &Settings::continuous(1e-3).for_duration(bound + 1.0),
         )
