@@ -1621,9 +1621,12 @@ fn point_runs_of_fig4_arrive_with_alpha_decaying_at_rate_k() {
     let law = fig4_law();
     let k = law.gains().k();
     for start in fig4_starts() {
-        let out =
-            common::printed_point::run(law, start, &Settings::continuous(H).for_duration(30.0))
-                .expect("valid settings");
+        let out = sordalen::sim::run(
+            law.paper_controller(),
+            start,
+            &Settings::continuous(H).for_duration(30.0),
+        )
+        .expect("valid settings");
         assert!(out.arrival_time.is_some(), "{start:?} arrives");
         let largest = |f: &dyn Fn(&Command<f64>) -> f64| {
             out.samples
