@@ -6,7 +6,6 @@ pub mod curve;
 pub mod dop853;
 pub mod fixtures;
 pub mod oracle;
-pub mod printed_point;
 pub mod route;
 pub mod strategies;
 pub mod theorem;
