@@ -26,22 +26,20 @@ pub struct Planner {
 }
 
 /// `Ok` if the setting `field` = `value` is finite and `ok` (in `range`), else
-/// [`RouteError::Setting`].
+/// [`RouteError::Setting`]: the crate's one range check, [`crate::real::check`].
 fn setting(
     field: &'static str,
     value: f64,
     ok: bool,
     range: &'static str,
 ) -> Result<(), RouteError> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(RouteError::Setting {
-            field,
-            value,
-            range,
+    crate::real::check(field, value, ok, range)
+        .map(|_| ())
+        .map_err(|e| RouteError::Setting {
+            field: e.field,
+            value: e.value,
+            range: e.range,
         })
-    }
 }
 
 impl Planner {
