@@ -730,6 +730,40 @@ fn robustness_table_parses_and_names_bad_fields() {
     }
 }
 
+/// Checks proofs/robustness.md §2: a count out of its range names its own limit: `runs` from 1
+/// to `MAX_RUNS_PER_CELL`, a range's `steps` from 1 to `MAX_RANGE_STEPS` (the steps had said the
+/// runs' limit).
+#[test]
+fn a_count_out_of_range_names_its_own_limit() {
+    let text = fs::read_to_string(FsPath::new(ROOT).join("scenarios/robustness_corridor.toml"))
+        .expect("shipped");
+    let steps = sordalen::sweep::MAX_RANGE_STEPS + 1;
+    for (bad, words) in [
+        (
+            format!("period = {{ from = 0.001, to = 0.1, steps = {steps} }}"),
+            format!("an integer from 1 to {}", sordalen::sweep::MAX_RANGE_STEPS),
+        ),
+        (
+            format!("runs = {}", sordalen::sweep::MAX_RUNS_PER_CELL + 1),
+            format!(
+                "an integer from 1 to {}",
+                sordalen::sweep::MAX_RUNS_PER_CELL
+            ),
+        ),
+    ] {
+        let line = if bad.starts_with("runs") {
+            "runs = 200"
+        } else {
+            "period = [0.001, 0.01, 0.05, 0.1, 0.2]"
+        };
+        assert!(text.contains(line), "the shipped sweep has `{line}`");
+        let e = Scenario::from_toml(&text.replace(line, &bad))
+            .expect_err(&bad)
+            .to_string();
+        assert!(e.ends_with(&format!("({words})")), "{e}");
+    }
+}
+
 /// Checks proofs/robustness.md §5: robustness.svg is one SVG document with the success rate of
 /// every pair of the heat map's axes written in its square, the proved h_max marked when the
 /// period is an axis, and the two distribution panels.

@@ -10,6 +10,15 @@ use super::fields::{Fields, kind};
 use super::names::mode_key;
 use super::{MAX_STEPS, Result, STEP_COUNT_RTOL, Scenario, ScenarioError};
 
+/// The range of `runs` in words; the numbers are [`MAX_RUNS_PER_CELL`]'s.
+const RUNS_RANGE: &str = "an integer from 1 to 10000000";
+
+/// The range of a range's `steps` in words; the numbers are [`MAX_RANGE_STEPS`]'s.
+const STEPS_RANGE: &str = "an integer from 1 to 1000";
+
+// The words above name the limits they check.
+const _: () = assert!(MAX_RUNS_PER_CELL == 10_000_000 && MAX_RANGE_STEPS == 1_000);
+
 const ROBUSTNESS_FIELDS: &str = "runs, seed, period, noise, latency, s_v, s_omega, tau_a, \
                                  arrival_sigmas, heatmap, start";
 const RANGE_FIELDS: &str = "from, to, steps, scale";
@@ -36,7 +45,7 @@ impl Sweep {
             ],
             ROBUSTNESS_FIELDS,
         )?;
-        let runs = t.count("runs", 1, MAX_RUNS_PER_CELL)?;
+        let runs = t.count("runs", 1, MAX_RUNS_PER_CELL, RUNS_RANGE)?;
         let seed = if t.table.contains_key("seed") {
             t.seed("seed")?
         } else {
@@ -185,7 +194,7 @@ impl Sweep {
 
 impl Fields<'_> {
     /// An integer in [lo, hi] at `key`.
-    fn count(&self, key: &str, lo: usize, hi: usize) -> Result<usize> {
+    fn count(&self, key: &str, lo: usize, hi: usize, range: &'static str) -> Result<usize> {
         match self.required(key)? {
             toml::Value::Integer(i) => usize::try_from(*i)
                 .ok()
@@ -193,7 +202,7 @@ impl Fields<'_> {
                 .ok_or_else(|| ScenarioError::OutOfRange {
                     field: self.field(key),
                     value: *i as f64,
-                    range: "an integer from 1 to 10000000",
+                    range,
                 }),
             other => Err(self.type_error(key, "an integer", other)),
         }
@@ -229,7 +238,7 @@ impl Fields<'_> {
                 r.deny_unknown(&["from", "to", "steps", "scale"], RANGE_FIELDS)?;
                 let from = r.number("from")?;
                 let to = r.number("to")?;
-                let steps = r.count("steps", 1, MAX_RANGE_STEPS)?;
+                let steps = r.count("steps", 1, MAX_RANGE_STEPS, STEPS_RANGE)?;
                 let log = match r.optional_string("scale")? {
                     None | Some("linear") => false,
                     Some("log") => true,
