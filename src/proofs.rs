@@ -21,7 +21,7 @@ pub mod cli {}
 pub mod closed_loop {}
 
 #[doc = include_str!("../proofs/convergence.md")]
-#[doc = "\n## The items of this proof\n\n- [`sim::run_point`](crate::sim::run_point)\n- [`PointLaw::command`](crate::law::PointLaw::command)\n- [`circle::eval`](crate::circle::eval)\n- [`sequencer::Config`](crate::sequencer::Config)\n- [`Frame::error`](crate::frame::Frame::error)\n- [`Pose::advance`](crate::pose::Pose::advance)\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n"]
+#[doc = "\n## The items of this proof\n\n- [`PointLaw::paper_controller`](crate::law::PointLaw::paper_controller)\n- [`PointLaw::raw_command`](crate::law::PointLaw::raw_command)\n- [`circle::eval`](crate::circle::eval)\n- [`sequencer::Config`](crate::sequencer::Config)\n- [`Frame::error`](crate::frame::Frame::error)\n- [`Pose::advance`](crate::pose::Pose::advance)\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n"]
 pub mod convergence {}
 
 #[doc = include_str!("../proofs/coordinates.md")]

@@ -64,8 +64,11 @@ pub(crate) fn demo(out: &FsPath) -> Result<(), Failure> {
                 .map(|j| {
                     let phi = 2.0 * PI * j as f64 / FIG4_RUNS as f64;
                     let start = Pose::new(phi.cos(), phi.sin(), FRAC_PI_2);
-                    let law = PointLaw::new(gains, origin);
-                    let run = sim::run_point(law, start, &FIG4_SETTINGS);
+                    // The paper's Fig. 4 is the printed law, eqs. (14)–(15) up to the arrival
+                    // distance (with a latched stop-and-align there); the reference is the
+                    // origin, so the caller's frame is the local one.
+                    let law = PointLaw::new(gains, origin).paper_controller();
+                    let run = sim::run(law, start, &FIG4_SETTINGS);
                     bar.inc(1);
                     run.map(|outcome| Row {
                         label: format!("fig4 start at {:.1} deg", phi.to_degrees()),
