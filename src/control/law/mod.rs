@@ -70,7 +70,7 @@ impl<T: Real> Gains<T> {
     /// The sampling bound h_max = 1/(2·max(γ(1 + π²/4), k)) \[s\] of proofs/convergence.md §5:
     /// the point law under a zero-order hold of period h ≤ h_max is the measured domain of that
     /// section (γh and kh < 2 are necessary; 1 + π²/4 is the square of
-    /// [`circle::b1_bound`]).
+    /// [`circle::b1_bound`](crate::circle::b1_bound)).
     ///
     /// ```
     /// use sordalen::Gains;
