@@ -307,6 +307,7 @@ pub(super) enum Speed<T> {
 /// `bumps` = (g, bump_v, μ) is the jump at the switch taken back by the feedback laws, with the
 /// decay rate μ of bump_v
 /// (proofs/profiles.md §2), (0, 0) under [`ProfileFrom::Waypoint`].
+#[inline]
 pub(super) fn leg_phase<T: Real>(
     leg: &Leg<T>,
     tau_phase: T,
