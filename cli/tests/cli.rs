@@ -1529,10 +1529,11 @@ fn demo_writes_figures_4_to_6_and_their_data() {
         "five switch times: {corridor}"
     );
 
-    // The data, row for row: the library's runs of §5 (the point law of Fig. 4 from
-    // φ_j = 2πj/16, θ(0) = π/2, continuous RK4 with 1 ms steps for 30 s; the shipped corridor),
-    // thinned by `plot::downsample` to 1000 and 5000 samples.
-    use sordalen::sim::{Mode, Settings, run_point};
+    // The data, row for row: the library's runs of §5 (the printed point law of Fig. 4,
+    // `PointLaw::paper_controller`, from φ_j = 2πj/16, θ(0) = π/2, continuous RK4 with 1 ms
+    // steps for 30 s; the shipped corridor), thinned by `plot::downsample` to 1000 and 5000
+    // samples.
+    use sordalen::sim::{Mode, Settings, run};
     let gains = Gains::new(1.35, 4.60).expect("the gains of Fig. 4");
     let settings = Settings {
         duration: 30.0,
@@ -1544,7 +1545,7 @@ fn demo_writes_figures_4_to_6_and_their_data() {
         let phi = 2.0 * PI * j as f64 / 16.0;
         let law = sordalen::PointLaw::new(gains, Pose::new(0.0, 0.0, 0.0));
         let start = Pose::new(phi.cos(), phi.sin(), FRAC_PI_2);
-        let run = run_point(law, start, &settings).expect("runs");
+        let run = run(law.paper_controller(), start, &settings).expect("runs");
         let keep = sordalen::plot::downsample(&run.samples, 1_000);
         for i in keep {
             let s = &run.samples[i];
