@@ -185,8 +185,10 @@ fn any_planner() -> impl Strategy<Value = Planner> {
 /// nominal circle by about its length times the jump).
 const MERGED_MISMATCH: f64 = 4.0;
 
-/// A merged leg's |d| (the nominal arc's length) differs from its planned length ℓ by at most
-/// this many ℓ_res (◇ measured, proofs/route.md §11: worst 0.77 over 2×4000 routes measured here).
+/// The bound on a merged leg's ||d| − ℓ| (|d| the nominal arc's length, ℓ its planned length)
+/// that proofs/route.md withdrew (N3), in ℓ_res: measured within 0.79 over 2×4000 routes, it
+/// fails on a fresh draw
+/// ([`a_merged_leg_of_two_short_pieces_can_be_off_its_length_by_more_than_l_res`]).
 const MERGED_LENGTH: f64 = 1.0;
 
 /// A route pose merged into a waypoint is within this many ℓ_res of it, and within this many
@@ -374,11 +376,11 @@ fn dubins_waypoints_lie_on_the_planner_curve() {
 
 /// Checks proofs/route.md §2: every route's segments, integrated independently from q_0, pass
 /// every waypoint at its station and end at q_m, and the legs' arc lengths |d_{i−1}| add up to the
-/// route's length (a merged leg by its planned length; both planners); ◇ a merged leg's |d| is
-/// within [`MERGED_LENGTH`]·ℓ_res of its planned length (§11).
+/// route's length (a merged leg by its planned length; both planners). A merged leg's |d| against
+/// its planned length is measured and printed, not asserted (route.md N3).
 #[test]
 fn waypoints_lie_on_the_integrated_curve() {
-    let worst_merged = Cell::new(0.0_f64);
+    let (worst_two, worst_merged) = (Cell::new(0.0_f64), Cell::new(0.0_f64));
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         runner(common::cases(ROUTE_CASES))
             .run(&(planner(), any_route()), |(planner, route)| {
@@ -409,22 +411,22 @@ fn waypoints_lie_on_the_integrated_curve() {
                 let legs = leg_sum(&planned, &path);
                 let tol = 1e-12 * total + 16.0 * MIN_SEGMENT_PER_RADIUS * r;
                 prop_assert!((legs - total).abs() <= tol, "Σ|d| = {legs} against {total}");
-                // ◇ A merged leg's |d| against its planned length (route.md §11).
+                // A merged leg's |d| against its planned length: measured only (route.md N3).
                 let st = planned.stations();
                 for &i in planned.merged_legs() {
                     let gap = (path.leg(i).unwrap().d.abs() - (st[i - 1] - st[i - 2])).abs();
-                    max_in(&worst_merged, gap / planner.resolution_length());
-                    prop_assert!(
-                        gap <= MERGED_LENGTH * planner.resolution_length(),
-                        "merged leg {i}: |d| off its length by {gap}"
-                    );
+                    let held = segments_held(&planned, st[i - 2], st[i - 1]).len();
+                    let worst = if held <= 2 { &worst_two } else { &worst_merged };
+                    max_in(worst, gap / planner.resolution_length());
                 }
                 Ok(())
             })
             .unwrap();
     }
     println!(
-        "worst ||d| − ℓ| on merged legs {:.3} ℓ_res",
+        "worst ||d| − ℓ| on merged legs (not claimed, route.md N3): {:.3} ℓ_res on legs of two \
+         segments, {:.3} ℓ_res on legs of more",
+        worst_two.get(),
         worst_merged.get()
     );
 }
@@ -1705,4 +1707,72 @@ fn a_dubins_loop_back_ends_beyond_the_round_off_of_its_goal() {
     let end = curve_at(&planned, route[0].pose, planned.length());
     let gap = position_gap(&end, &route[1].pose);
     assert!(gap > tol, "{gap} within {tol}");
+}
+
+/// Checks proofs/route.md §11 (Not claimed N3): a fresh draw where a merged leg's |d| differs
+/// from its planned length by more than [`MERGED_LENGTH`]·ℓ_res. On the Reeds–Shepp route, leg 7
+/// (p_6 to p_7 = q_2, reversing) is a quarter circle of 0.460 m with two pieces shorter than
+/// ℓ_res = 2.14e-2 m merged into it, a 2.06e-2 m line and a 2.09e-2 m arc of the other sense that
+/// ends at q_2: |d| = 0.4779 m against 0.5016 m planned, off by 2.37e-2 m = 1.107 ℓ_res, and the
+/// planned curve lies up to 2.48e-2 m from the leg's nominal arc. The leg's start mismatch,
+/// 0.201 rad, is within the bound that stays claimed ([`MERGED_MISMATCH`]·ℓ_res/r_min = 0.292).
+/// The planner before the module's split into files plans this route bit for bit the same.
+#[test]
+fn a_merged_leg_of_two_short_pieces_can_be_off_its_length_by_more_than_l_res() {
+    let gains = Gains::new(0.5, 0.5).unwrap();
+    let planner = Planner::new(0.2928873686972046, 0.8520716207881409, gains).unwrap();
+    let route = [
+        Pose::new(0.0, 0.0, 0.0),
+        Pose::new(
+            -2.4134572249582353,
+            1.3376459803927754,
+            -0.06425296924708328,
+        ),
+        Pose::new(-1.9884092037507364, 1.5770358387769146, -2.632807885527728),
+        Pose::new(1.764552657855923, 4.7486347354707785, 3.1144138291893),
+    ];
+    let planned = planner.reeds_shepp(&route).unwrap();
+    let path = planned.path().unwrap();
+    let l_res = planner.resolution_length();
+    assert_eq!(planned.merged_legs(), &[7]);
+    assert!(
+        planned.merges().is_empty(),
+        "every route pose is a waypoint"
+    );
+    assert_eq!(path.pose(7).unwrap(), route[2]);
+    let st = planned.stations();
+    let (s0, s1) = (st[5], st[6]);
+    // The leg's segments: one at least ℓ_res long and two shorter ones merged into it.
+    let held = segments_held(&planned, s0, s1);
+    assert_eq!(held.len(), 3, "{held:?}");
+    assert!(
+        held[0] >= l_res && held[1] < l_res && held[2] < l_res,
+        "{held:?}"
+    );
+    let gap = (path.leg(7).unwrap().d.abs() - (s1 - s0)).abs();
+    assert!(
+        gap > MERGED_LENGTH * l_res,
+        "{gap} within {}",
+        MERGED_LENGTH * l_res
+    );
+    let mismatch = path.heading_mismatch(6).unwrap().abs();
+    assert!(mismatch <= MERGED_MISMATCH * l_res / planner.r_min());
+}
+
+/// The lengths of the route's segments that the stretch of curve from station `s0` to `s1`
+/// holds (each clipped to the stretch, and counted if longer than the stations' rounding
+/// [`STATION_ROUNDING`]·L), in order.
+fn segments_held(route: &Route, s0: f64, s1: f64) -> Vec<f64> {
+    let tiny = STATION_ROUNDING * route.length();
+    let mut at = 0.0;
+    let mut held = Vec::new();
+    for seg in route.segments() {
+        let (a, b) = (at, at + seg.length);
+        let clipped = b.min(s1) - a.max(s0);
+        if clipped > tiny {
+            held.push(clipped);
+        }
+        at = b;
+    }
+    held
 }
