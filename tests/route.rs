@@ -103,6 +103,27 @@ fn dubins_loop_back(kind: Kind, route: &[RoutePose]) -> bool {
 /// See [`dubins_loop_back`] [m]: both drawn cases of route.md N1 end 1.0e-6 and 1.5e-6 m from q_0.
 const LOOP_BACK: f64 = 1e-4;
 
+/// The route poses q_{j+1} (j ≥ 0) of a Dubins route that lie within [`LOOP_BACK`] of their
+/// predecessor q_j but not at the same point: the pair's curve loops round to a pose just off
+/// q_j and ends only within its own computation of q_{j+1}, while the planner ends the pair at
+/// q_{j+1} exactly and starts the next pair there. The round-off bounds of route.md §1 on the leg
+/// into such a pose and of §2 at it are not claimed (route.md N1); the curve of §2, integrated
+/// from q_0, restarts at it ([`curve_at_from`]).
+fn loop_back_ends(kind: Kind, route: &[RoutePose]) -> Vec<Pose<f64>> {
+    if kind != Kind::Dubins {
+        return Vec::new();
+    }
+    route
+        .windows(2)
+        .filter(|w| {
+            let (a, b) = (w[0].pose, w[1].pose);
+            let d = (b.x - a.x).hypot(b.y - a.y);
+            d > 0.0 && d <= LOOP_BACK
+        })
+        .map(|w| w[1].pose)
+        .collect()
+}
+
 /// The coordinate scale C [m]: the largest coordinate magnitude of the route's curve, ≥ 1.
 fn scale(route: &Route) -> f64 {
     let r = route.segments().first().map_or(0.0, |s| s.radius);
@@ -152,9 +173,19 @@ fn curvature(kind: SegmentKind, r: f64) -> f64 {
 /// The pose at arc length `s` along the route's segments, each integrated by [`integrate`] from
 /// the end of the previous one (starting at q_0), not from the stored start poses.
 fn curve_at(route: &Route, q0: Pose<f64>, s: f64) -> Pose<f64> {
+    curve_at_from(route, q0, s, &[])
+}
+
+/// [`curve_at`], restarted at each of the route poses `restarts` where a segment starts at it
+/// (bit for bit): the end of a Dubins loop back ([`loop_back_ends`]), where the planner starts
+/// the next pair from the route pose itself.
+fn curve_at_from(route: &Route, q0: Pose<f64>, s: f64, restarts: &[Pose<f64>]) -> Pose<f64> {
     let mut q = q0;
     let mut rest = s;
     for seg in route.segments() {
+        if let Some(&p) = restarts.iter().find(|&&p| p == seg.start) {
+            q = p;
+        }
         let kappa = curvature(seg.kind, seg.radius);
         if rest <= seg.length {
             return integrate(q, kappa, seg.direction, rest);
@@ -246,6 +277,7 @@ fn every_planned_route_passes_path_new() {
                     .path()
                     .map_err(|e| TestCaseError::fail(format!("{kind:?}: {e}")))?;
                 let loop_back = dubins_loop_back(kind, &route);
+                let ends = loop_back_ends(kind, &route);
                 let c = scale(&planned);
                 let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
                 let stations = planned.stations();
@@ -285,7 +317,7 @@ fn every_planned_route_passes_path_new() {
                         max_in(&worst_merged, mismatch / unit);
                         tol += MERGED_MISMATCH * unit;
                     }
-                    if loop_back {
+                    if loop_back || ends.contains(&next) {
                         continue; // not claimed there (route.md N1)
                     }
                     max_in(&worst_mismatch, mismatch / tol);
@@ -381,6 +413,7 @@ fn dubins_waypoints_lie_on_the_planner_curve() {
 #[test]
 fn waypoints_lie_on_the_integrated_curve() {
     let (worst_two, worst_merged) = (Cell::new(0.0_f64), Cell::new(0.0_f64));
+    let (drawn, skipped) = (Cell::new(0usize), Cell::new(0usize));
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         runner(common::cases(ROUTE_CASES))
             .run(&(planner(), any_route()), |(planner, route)| {
@@ -388,6 +421,7 @@ fn waypoints_lie_on_the_integrated_curve() {
                 if dubins_loop_back(kind, &route) {
                     return Ok(()); // not claimed there (route.md N1)
                 }
+                let ends = loop_back_ends(kind, &route);
                 let r = planner.r_min();
                 let c = scale(&planned);
                 let n_seg = planned.segments().len() as f64;
@@ -395,7 +429,12 @@ fn waypoints_lie_on_the_integrated_curve() {
                 let path = planned.path().unwrap();
                 for (i, &s) in planned.stations().iter().enumerate() {
                     let q = path.pose(i + 1).unwrap();
-                    let oracle = curve_at(&planned, route[0].pose, s);
+                    if ends.contains(&q) {
+                        skipped.set(skipped.get() + 1);
+                        continue; // the end of a loop back: not claimed (route.md N1)
+                    }
+                    drawn.set(drawn.get() + 1);
+                    let oracle = curve_at_from(&planned, route[0].pose, s, &ends);
                     prop_assert!(
                         position_gap(&q, &oracle) <= tol,
                         "{kind:?} p_{}: {} m off the curve (tolerance {tol})",
@@ -404,9 +443,11 @@ fn waypoints_lie_on_the_integrated_curve() {
                     );
                     prop_assert!(heading_gap(&q, &oracle) <= tol / r + 1e-12);
                 }
-                let end = curve_at(&planned, route[0].pose, planned.length());
+                let end = curve_at_from(&planned, route[0].pose, planned.length(), &ends);
                 let goal = route.last().unwrap().pose;
-                prop_assert!(position_gap(&end, &goal) <= tol);
+                if !ends.contains(&goal) {
+                    prop_assert!(position_gap(&end, &goal) <= tol);
+                }
                 let total = planned.length();
                 let legs = leg_sum(&planned, &path);
                 let tol = 1e-12 * total + 16.0 * MIN_SEGMENT_PER_RADIUS * r;
@@ -428,6 +469,11 @@ fn waypoints_lie_on_the_integrated_curve() {
          segments, {:.3} ℓ_res on legs of more",
         worst_two.get(),
         worst_merged.get()
+    );
+    println!(
+        "{} of {} waypoints left out as the end of a Dubins loop back (route.md N1)",
+        skipped.get(),
+        skipped.get() + drawn.get()
     );
 }
 
@@ -1775,4 +1821,51 @@ fn segments_held(route: &Route, s0: f64, s1: f64) -> Vec<f64> {
         at = b;
     }
     held
+}
+
+/// Checks proofs/route.md §2 (Not claimed N1): a loop back at a route pose other than the goal. On
+/// a Dubins route whose q_1 lies 1.41e-6 m behind q_0 (a fresh draw), the pair's loop integrated
+/// from q_0 ends 6.75e-9 m from q_1 = p_6, beyond §2's round-off tolerance (3.98e-9 m), and so
+/// does the curve integrated from q_0 at every later waypoint; restarted at q_1, where the
+/// planner starts the next pair, it passes them within the tolerance and ends at q_2.
+#[test]
+fn a_dubins_loop_back_to_an_inner_route_pose_ends_beyond_its_round_off() {
+    let gains = Gains::new(0.5, 0.5).unwrap();
+    let planner = Planner::new(0.9952982385872138, 0.2, gains).unwrap();
+    let route = [
+        RoutePose::new(Pose::new(0.0, 0.0, 0.9481363037992958)),
+        RoutePose::new(Pose::new(
+            -8.226199780631804e-7,
+            -1.1435506923839147e-6,
+            0.9481348951077702,
+        )),
+        RoutePose::new(Pose::new(
+            -3.643177050684382,
+            -2.0280449291435954,
+            -0.5666650816364674,
+        )),
+    ];
+    assert!(!dubins_loop_back(Kind::Dubins, &route));
+    let ends = loop_back_ends(Kind::Dubins, &route);
+    assert_eq!(ends, [route[1].pose]);
+    let planned = planner.dubins(&route).unwrap();
+    let path = planned.path().unwrap();
+    let c = scale(&planned);
+    let n_seg = planned.segments().len() as f64;
+    let tol = ROUTE_ROUNDING * c * (n_seg + 4.0) + 4.0 * MIN_SEGMENT_PER_RADIUS * planner.r_min();
+    let st = planned.stations();
+    assert_eq!(path.pose(6).unwrap(), route[1].pose);
+    let gap = position_gap(
+        &path.pose(6).unwrap(),
+        &curve_at(&planned, route[0].pose, st[5]),
+    );
+    assert!(gap > tol, "{gap} within {tol}");
+    for (i, &s) in st.iter().enumerate().skip(6) {
+        let q = path.pose(i + 1).unwrap();
+        assert!(position_gap(&q, &curve_at(&planned, route[0].pose, s)) > tol);
+        let restarted = curve_at_from(&planned, route[0].pose, s, &ends);
+        assert!(position_gap(&q, &restarted) <= tol, "p_{}", i + 1);
+    }
+    let end = curve_at_from(&planned, route[0].pose, planned.length(), &ends);
+    assert!(position_gap(&end, &route[2].pose) <= tol);
 }
