@@ -371,12 +371,22 @@ fn limited_case(paths: impl Strategy<Value = NearStart>) -> impl Strategy<Value 
         )
 }
 
-/// The RK4 step for a continuous run of `path`: 1 ms, or the largest step the simulator accepts.
+/// The share of the simulator's largest continuous step, ε_i/(2·max(|v_{i−1}|, |v_i|)), that the
+/// generated continuous runs take (proofs/limits.md §2, N2). At the largest step the cart moves
+/// ε_i/2 per step as it reaches p_i's neighbourhood, where the field turns at a rate of order
+/// |v|/|a|, and RK4's error, fourth order in the step, has a large constant: step halving on the
+/// drawn case of [`the_largest_step_leaves_the_unlimited_twin_beyond_the_bound`] puts the
+/// unlimited run's error at 2.1e-5 m at 1 ms, 1.3e-6 m at 0.5 ms and 9.8e-8 m at 0.25 ms. A
+/// quarter of the step divides it by 4⁴ = 256.
+const STEP_SHARE: f64 = 0.25;
+
+/// The RK4 step for a continuous run of `path`: 1 ms, or [`STEP_SHARE`] of the largest step the
+/// simulator accepts ([`sordalen::sim::check_step`]), whichever is smaller.
 fn continuous_step(path: &Path<'_, f64>) -> f64 {
     (2..path.len())
         .filter_map(|i| {
             let (leg, eps) = (path.leg(i)?, path.eps(i)?);
-            Some(eps / (2.0 * leg.v_prev.abs().max(leg.v_next.abs())))
+            Some(STEP_SHARE * eps / (2.0 * leg.v_prev.abs().max(leg.v_next.abs())))
         })
         .fold(1e-3, f64::min)
 }
@@ -415,12 +425,21 @@ fn crosses_d(out: &Outcome, path: &Path<'_, f64>) -> bool {
 fn continuous_twins(case: &LimitedCase) -> Result<(Outcome, Outcome, f64), TestCaseError> {
     let (waypoints, goal, gains) = &case.near.path;
     let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
+    continuous_twins_at(case, continuous_step(&path))
+}
+
+/// [`continuous_twins`] at the RK4 step `step`.
+fn continuous_twins_at(
+    case: &LimitedCase,
+    step: f64,
+) -> Result<(Outcome, Outcome, f64), TestCaseError> {
+    let (waypoints, goal, gains) = &case.near.path;
+    let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
     let limits = Limits::none()
         .with_v_max(case.v_max)
         .and_then(|l| l.with_omega_max(case.omega_max))
         .expect("valid limits");
     let seq = Sequencer::new(path, Config::default()).expect("valid");
-    let step = continuous_step(&path);
     let free = run_path(
         seq,
         case.near.start,
@@ -461,7 +480,18 @@ struct MovingStats {
 /// distance reached within T + L/v_max + Θ/ω_max, arrival; and, unless either run crosses 𝒟
 /// ([`crosses_d`]), a gap at equal clocks of at most [`MOVING_PATH_GAP`].
 fn check_moving_case(case: &LimitedCase, stats: &mut MovingStats) -> Result<(), TestCaseError> {
-    let (free, lim, bound) = continuous_twins(case)?;
+    let (waypoints, goal, gains) = &case.near.path;
+    let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
+    check_moving_case_at(case, continuous_step(&path), stats)
+}
+
+/// [`check_moving_case`] at the RK4 step `step`.
+fn check_moving_case_at(
+    case: &LimitedCase,
+    step: f64,
+    stats: &mut MovingStats,
+) -> Result<(), TestCaseError> {
+    let (free, lim, bound) = continuous_twins_at(case, step)?;
     let (waypoints, goal, gains) = &case.near.path;
     let path = Path::new(waypoints, *goal, *gains).expect("valid_path is valid");
     stats.cases += 1;
@@ -1079,4 +1109,119 @@ fn a_slow_angular_limit_does_not_swing_at_the_goal() {
     );
     let t = out.arrival_time.expect("arrives");
     println!("arrives at {t} s");
+}
+
+/// The drawn case of [`a_fast_pass_by_a_small_neighbourhood_keeps_the_unlimited_curve`] and
+/// [`the_largest_step_leaves_the_unlimited_twin_beyond_the_bound`]: p_1 at the origin, p_2 with
+/// ε = 1.46 mm passed at 0.726 m/s and then a turn of 2.4 rad onto the 3.8 m line through p_3 … p_n,
+/// γ = 0.5, k = 1.2, the start at p_1, |v| ≤ 0.05 m/s, |ω| ≤ 0.2 rad/s.
+fn fast_pass_case() -> LimitedCase {
+    use sordalen::Waypoint;
+    let point = |x, y, theta, v, eps| Waypoint::new(Pose::new(x, y, theta), v, eps);
+    let line = -0.8191745760046723;
+    let waypoints = vec![
+        point(0.0, 0.0, 0.0, 0.1, 0.010000000000000004),
+        point(
+            0.31967535082836235,
+            0.31752634940654345,
+            1.5640512309378618,
+            0.7255693732779172,
+            0.0014600426408876755,
+        ),
+        point(
+            0.6827462159239561,
+            0.45936759530180793,
+            line,
+            0.1,
+            0.010000000000000004,
+        ),
+        point(
+            2.5935505653619906,
+            -1.585081865495247,
+            line,
+            0.1,
+            0.010000000000000004,
+        ),
+        point(
+            2.934962805423957,
+            -1.9503730949764246,
+            line,
+            0.1,
+            0.010000000000000004,
+        ),
+    ];
+    let goal = Pose::new(3.2763750454859233, -2.315664324457602, line);
+    let gains = Gains::new(0.5, 1.2001311526128702).expect("valid gains");
+    LimitedCase {
+        near: NearStart {
+            path: (waypoints, goal, gains),
+            start: Pose::new(0.0, 0.0, 0.0),
+        },
+        v_max: 0.05,
+        omega_max: 0.2,
+        accel_max: 0.1,
+        alpha_max: 0.5,
+        period: 1e-3,
+    }
+}
+
+/// Checks proofs/limits.md §2 on a failing draw of [`limited_paths_keep_the_unlimited_curve`]
+/// (gap 2.1e-5 m at 1 ms, N2): p_2 (ε = 1.46 mm) passed at 0.726 m/s, where the simulator's
+/// largest step is 1.006 ms. At [`STEP_SHARE`] of it (0.25 ms) neither run crosses 𝒟, both keep
+/// every check of [`check_moving_case`], and the gap is 1.0e-7 m, within [`MOVING_PATH_GAP`].
+#[test]
+fn a_fast_pass_by_a_small_neighbourhood_keeps_the_unlimited_curve() {
+    let case = fast_pass_case();
+    let (waypoints, goal, gains) = &case.near.path;
+    let path = Path::new(waypoints, *goal, *gains).expect("valid path");
+    assert!((continuous_step(&path) - 2.515e-4).abs() < 1e-7, "the step");
+    let mut stats = MovingStats::default();
+    check_moving_case(&case, &mut stats).expect("the checks of §2 hold");
+    assert_eq!(stats.crossing, 0, "a run crosses 𝒟");
+    println!("gap {:e} m", stats.worst_gap);
+}
+
+/// Checks proofs/limits.md §2 (Not claimed N2): the twins at the simulator's largest step are not
+/// held to [`MOVING_PATH_GAP`]. The case of
+/// [`a_fast_pass_by_a_small_neighbourhood_keeps_the_unlimited_curve`] at 1 ms (the largest step
+/// 1.006 ms): the unlimited run reaches p_2's neighbourhood 4.5e-6 rad off in heading, which the
+/// 3.8 m line after the turn carries to a gap of 2.1e-5 m, beyond the bound. The unlimited run at
+/// an eighth of the step lies as far (2.1e-5 m) from the unlimited one at 1 ms, and within 5.6e-9
+/// m of the limited one (within [`CURVE_TOL`]): the gap is the unlimited run's own RK4 error.
+/// Neither run crosses 𝒟 and every other check of [`check_moving_case`] holds.
+#[test]
+fn the_largest_step_leaves_the_unlimited_twin_beyond_the_bound() {
+    let case = fast_pass_case();
+    let (waypoints, goal, gains) = &case.near.path;
+    let path = Path::new(waypoints, *goal, *gains).expect("valid path");
+    let limits = Limits::none()
+        .with_v_max(case.v_max)
+        .and_then(|l| l.with_omega_max(case.omega_max))
+        .expect("valid limits");
+    let step = 1e-3;
+    let mut stats = MovingStats::default();
+    let checked = check_moving_case_at(&case, step, &mut stats);
+    assert!(
+        matches!(&checked, Err(TestCaseError::Fail(r)) if r.message().starts_with("gap")),
+        "only the gap fails: {checked:?}"
+    );
+    let (free, lim, _) = continuous_twins_at(&case, step).expect("runs");
+    assert!(
+        !crosses_d(&free, &path) && !crosses_d(&lim, &path),
+        "crosses 𝒟"
+    );
+    let gap = max_gap_at_clock(&free.samples, &lim.samples);
+    let seq = Sequencer::new(path, Config::default()).expect("valid");
+    let fine = run_path(
+        seq,
+        case.near.start,
+        &Settings::continuous(step / 8.0).for_duration(T_MAX),
+    )
+    .expect("runs");
+    let own = max_gap_at_clock(&fine.samples, &free.samples);
+    let limited = max_gap_at_clock(&fine.samples, &lim.samples);
+    println!("gap {gap:e} m; the unlimited run's own {own:e} m, the limited run's {limited:e} m");
+    assert!(gap > MOVING_PATH_GAP, "gap {gap:e} m");
+    assert!(own > MOVING_PATH_GAP, "the unlimited run {own:e} m off");
+    assert!(limited <= CURVE_TOL, "the limited run {limited:e} m off");
 }
