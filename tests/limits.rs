@@ -1194,10 +1194,6 @@ fn the_largest_step_leaves_the_unlimited_twin_beyond_the_bound() {
     let case = fast_pass_case();
     let (waypoints, goal, gains) = &case.near.path;
     let path = Path::new(waypoints, *goal, *gains).expect("valid path");
-    let limits = Limits::none()
-        .with_v_max(case.v_max)
-        .and_then(|l| l.with_omega_max(case.omega_max))
-        .expect("valid limits");
     let step = 1e-3;
     let mut stats = MovingStats::default();
     let checked = check_moving_case_at(&case, step, &mut stats);
