@@ -19,9 +19,9 @@ use core::ops::RangeInclusive;
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use sordalen::path::Profile;
-use sordalen::sequencer::{Config, Phase, Switch, cubic};
+use sordalen::sequencer::{Config, Event, Phase, Switch, cubic};
 use sordalen::{
-    Command, ErrorPose, Gains, Path, Pose, Sequencer, Step, Waypoint, circle, error_frame,
+    Command, ErrorPose, Gains, Hybrid, Path, Pose, Sequencer, Step, Waypoint, circle, error_frame,
     wrap_angle,
 };
 
@@ -925,6 +925,21 @@ fn line_with_offset_start()
         })
 }
 
+/// The phase of the RK4 step that ended at the located switch `r`: `replay` is the sequencer
+/// replayed through the run's earlier switches (on leg I), asked at the switch's instant and pose.
+/// The simulator cuts its steps at the phase ends (`Hybrid::next_breakpoint`) and a phase's end
+/// belongs to the phase that ends there, so this is the phase the whole step ran in. The last
+/// recorded sample can say otherwise: a sample at the overrun's end reports `Overrun`, and the
+/// step after it runs in the feedback phase.
+fn step_phase(replay: &Sequencer<'_, f64>, r: &sordalen::sim::SwitchRecord) -> Phase {
+    replay.command_at(r.t, r.t, &r.pose).phase
+}
+
+/// Whether `phase` is one whose speed law depends on the pose (not a profile phase).
+fn is_feedback(phase: Phase) -> bool {
+    !matches!(phase, Phase::Transit | Phase::Overrun | Phase::StandStill)
+}
+
 /// Checks proofs/sequencer.md §5: in continuous time (`sim::run_path`, RK4 with located events)
 /// the crossing rule never fires before the paper's rule would have. At every switch away from
 /// p_I (1 < I < n) of a run from an off-line start: if |a| ≤ ε_I at the switch pose it is the
@@ -933,8 +948,9 @@ fn line_with_offset_start()
 /// on p_I's y axis (|x_e| ≤ [`CROSSING_X_TOL`], plus h·γπ|y_e| when a feedback law's jump across
 /// the axis falls inside the RK4 step) beside p_I with (π/2)|y_e| ≈ |a| > ε_I, and at
 /// every recorded step of the leg before it |a| > ε_I (the paper's rule had not fired, and the
-/// cart crossed the axis outside the neighbourhood, where that rule never fires). Per case; over
-/// the cases both rules must have fired (a coverage guard).
+/// cart crossed the axis outside the neighbourhood, where that rule never fires). The phase of
+/// the located step is the one [`step_phase`] replays, not the phase of the last recorded sample.
+/// Per case; over the cases both rules must have fired (a coverage guard).
 #[test]
 fn crossing_rule_never_fires_before_the_paper_s_rule_in_continuous_time() {
     let kinds = core::cell::Cell::new((0_usize, 0_usize));
@@ -946,6 +962,7 @@ fn crossing_rule_never_fires_before_the_paper_s_rule_in_continuous_time() {
         let out = sordalen::sim::run_path(seq, q0, &settings).expect("the step is accepted");
         let (mut reached, mut crossed) = kinds.get();
         let mut leg_start = 0.0;
+        let mut replay = seq;
         for r in &out.switches {
             let old = r.to_index - 1;
             let (p_old, eps) = (path.pose(old).expect("p_I"), path.eps(old).expect("ε_I"));
@@ -976,9 +993,7 @@ fn crossing_rule_never_fires_before_the_paper_s_rule_in_continuous_time() {
                     // stages straddle it is discontinuous in its length, and the located end
                     // lies up to h·γπ|y_e| past the axis (simulator.md, Assumptions). On the
                     // profile phases v does not depend on the pose and the field is continuous.
-                    let feedback = before.last().is_some_and(|s| {
-                        !matches!(s.phase, Phase::Transit | Phase::Overrun | Phase::StandStill)
-                    });
+                    let feedback = is_feedback(step_phase(&replay, r));
                     let jump = if feedback {
                         h * gains.gamma() * PI * e.y_e.abs()
                     } else {
@@ -1001,6 +1016,7 @@ fn crossing_rule_never_fires_before_the_paper_s_rule_in_continuous_time() {
                     }
                 }
             }
+            prop_assert_eq!(replay.fire(r.t, &r.pose), Event::Switched { to: r.to_index });
             leg_start = r.t;
         }
         kinds.set((reached, crossed));
@@ -1061,6 +1077,88 @@ fn crossing_in_a_feedback_phase_is_located_within_one_step_of_the_jump() {
     );
     eprintln!(
         "crossing in {phase:?}: x_e = {:e} m past the axis, |y_e| = {:.3} m, h·γπ|y_e| = {jump:e} m",
+        e.x_e,
+        e.y_e.abs()
+    );
+}
+
+/// Checks proofs/sequencer.md §5 (the second case kept in the regression file): on the line of
+/// [`line_with_offset_start`] with L = 2.385 m, v = 0.996 m/s, ε_2 = 5 cm, γ = 8.40, k = 0.0139,
+/// from (0.418, 0.115, 2.003), the heading decays so slowly that the overrun ends with the cart
+/// still 1.03 m beside p_2's y axis, 3.9 mm before it; the feedback phase begins at that instant,
+/// and the crossing rule fires in the next RK4 step, 1.016 m beside p_2 (|a| = 1.595 > ε_2, and
+/// |a| > ε_2 at every recorded step of the leg). The last recorded sample, at the overrun's end,
+/// reports `Overrun`; the located step ran in `Feedback` ([`step_phase`]), and its end lies past
+/// the axis by more than [`CROSSING_X_TOL`] (the property failed here when it took the sample's
+/// phase for the step's) but within the derived h·γπ|y_e| of an RK4 step across the law's jump.
+#[test]
+fn a_crossing_in_the_step_after_the_overrun_ends_is_a_feedback_crossing() {
+    let v: f64 = 0.996_108_899_183_261_8;
+    let waypoints = [
+        Waypoint::new(Pose::new(0.0, 0.0, 0.0), v, 1.0),
+        Waypoint::new(
+            Pose::new(2.384_881_820_943_788, 0.0, 0.0),
+            v,
+            0.050_000_000_000_000_01,
+        ),
+    ];
+    let gains = Gains::new(8.396_625_617_953_184, 0.013_925_115_018_201_015).expect("valid gains");
+    let path = Path::new(
+        &waypoints,
+        Pose::new(4.769_763_641_887_576, 0.0, 0.0),
+        gains,
+    )
+    .expect("a line");
+    let q0 = Pose::new(
+        0.418_231_974_208_079_2,
+        0.115_199_229_536_563_88,
+        2.003_276_745_015_85,
+    );
+    let (p_2, eps) = (path.pose(2).expect("p_2"), path.eps(2).expect("ε_2"));
+    let h = (eps / (2.0 * v)).min(H_FINE);
+    let settings = sordalen::sim::Settings::continuous(h).for_duration(120.0);
+    let seq = Sequencer::new(path, config()).expect("valid configuration");
+    let out = sordalen::sim::run_path(seq, q0, &settings).expect("the step is accepted");
+    let [onto_2, onto_3] = out.switches[..2] else {
+        panic!("two switches: {:?}", out.switches);
+    };
+    assert_eq!((onto_2.to_index, onto_2.t, onto_3.to_index), (2, 0.0, 3));
+    let mut replay = seq;
+    assert_eq!(
+        replay.fire(onto_2.t, &onto_2.pose),
+        Event::Switched { to: 2 }
+    );
+    let e = error_frame(&onto_3.pose, &p_2);
+    let a = circle::eval(&e).a;
+    assert!(a.abs() > eps, "|a| = {a}: reached, not crossed");
+    let before: Vec<_> = out
+        .samples
+        .iter()
+        .filter(|s| s.index == 2 && s.t < onto_3.t)
+        .collect();
+    for s in &before {
+        let a_s = map_about(&s.pose, &p_2).a.abs();
+        assert!(a_s > eps, "|a| = {a_s:e} ≤ ε at t = {}", s.t);
+    }
+    let last = before.last().expect("a recorded step on leg 2");
+    assert_eq!(
+        last.phase,
+        Phase::Overrun,
+        "the sample at the overrun's end"
+    );
+    assert_eq!(
+        step_phase(&replay, &onto_3),
+        Phase::Feedback,
+        "the step's phase"
+    );
+    let jump = h * gains.gamma() * PI * e.y_e.abs();
+    assert!(
+        e.x_e > CROSSING_X_TOL && e.x_e <= CROSSING_X_TOL + jump,
+        "x_e = {:e} at the switch, h·γπ|y_e| = {jump:e}",
+        e.x_e
+    );
+    eprintln!(
+        "crossing after the overrun's end: x_e = {:e} m past the axis, |y_e| = {:.3} m, h·γπ|y_e| = {jump:e} m",
         e.x_e,
         e.y_e.abs()
     );
