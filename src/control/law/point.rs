@@ -229,17 +229,28 @@ impl<T: Real> PointLaw<T> {
     /// [`PointLaw::command`] without the limits.
     #[inline(always)]
     pub(super) fn unlimited(&self, q: &Pose<T>) -> Command<T> {
-        if let Some(u) = self.far_command(q) {
+        if let Some((u, _)) = self.far_command(q) {
             return u;
         }
         self.near_command(q)
+    }
+
+    /// [`PointLaw::unlimited`] with the circle map of `q`: the one the far-field command used
+    /// (the generic form [`circle::eval`] takes there, so the same values), else evaluated
+    /// apart, for a controller that reports a and α without mapping the pose twice.
+    #[inline(always)]
+    pub(super) fn unlimited_with_map(&self, q: &Pose<T>) -> (Command<T>, CircleMap<T>) {
+        if let Some(far) = self.far_command(q) {
+            return far;
+        }
+        (self.near_command(q), self.circle_map(q))
     }
 
     /// [`PointLaw::unlimited`] where the error is in the circle map's generic range and
     /// ρ > NEAR_RADII·r, decided on ρ² against `far_rho2` without the square root: the same
     /// values (proofs/performance.md §4).
     #[inline(always)]
-    fn far_command(&self, q: &Pose<T>) -> Option<Command<T>> {
+    fn far_command(&self, q: &Pose<T>) -> Option<(Command<T>, CircleMap<T>)> {
         let (x, y) = self.frame.error_position(q);
         let (ax, ay) = (x.abs(), y.abs());
         let in_range =
@@ -251,10 +262,11 @@ impl<T: Real> PointLaw<T> {
         // eq. (14) as `feedback_command` forms it with f = 1, whose saturations cannot bind
         // here: |a| < 2^502, |b1| < 2, |b2·a| ≤ π and γ, k < NORM_BIG (see `far_rho2`).
         let g = self.shaped(z.alpha);
-        Some(Command {
+        let u = Command {
             v: -(g.gamma * (z.b1 * z.a)),
             omega: g.gamma * (z.b1 * z.b2_a) - g.k * z.alpha,
-        })
+        };
+        Some((u, z))
     }
 
     /// [`PointLaw::unlimited`] everywhere: within NEAR_RADII·r, and off the generic range.

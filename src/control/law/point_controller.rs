@@ -2,7 +2,8 @@
 //! ([`PointLaw::controller`]) or the printed law with a latched stop-and-align
 //! ([`PointLaw::paper_controller`]).
 
-use super::PointLaw;
+use super::{PointLaw, point_command};
+use crate::circle::CircleMap;
 use crate::controller::{Controller, Event, Hybrid, Phase, Step};
 use crate::frame::ErrorPose;
 use crate::limits::{Limited, Limiter, Limits};
@@ -62,37 +63,18 @@ impl<T: Real> PointLaw<T> {
             law: self,
             limiter: None,
             phase: Phase::Start,
-            rule: Rule::Printed(PrintedClock {
-                t_last: T::zero(),
-                sigma: T::zero(),
-                scale_last: T::one(),
-            }),
+            rule: Rule::Printed,
         }
     }
 }
 
 /// The rule a [`PointController`] steps.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Rule<T> {
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Rule {
     /// [`PointLaw::command`]'s stateless rule ([`PointLaw::controller`]).
     Stateless,
-    /// The printed law with the latched stop-and-align arrival ([`PointLaw::paper_controller`]),
-    /// with its clock under limits.
-    Printed(PrintedClock<T>),
-}
-
-/// The clock σ of the printed rule under limits (proofs/limits.md §1): σ advances by s·Δt over
-/// each interval, s the scale of the command held over it, summed as σ ← σ + s·Δt. (The
-/// [`Limiter`]'s own clock, t − Σ(1 − s)·Δt, is the same in real arithmetic but not in floating
-/// point: this is the printed loop's arithmetic, kept bit for bit.)
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct PrintedClock<T> {
-    /// The caller's time of the last step \[s\].
-    t_last: T,
-    /// σ at the last step \[s\].
-    sigma: T,
-    /// The scale of the last command (1 before the first).
-    scale_last: T,
+    /// The printed law with the latched stop-and-align arrival ([`PointLaw::paper_controller`]).
+    Printed,
 }
 
 /// The point law stepped as a [`Controller`], with one of two rules: the stateless rule of
@@ -119,13 +101,13 @@ pub struct PointController<T> {
     law: PointLaw<T>,
     /// Under limits, the last command applied, the time of the last step and the clock σ
     /// ([`Limiter`], proofs/limits.md §1), from rest at the first step; `None` before it, and
-    /// without limits. The printed rule keeps its clock in [`Rule::Printed`].
+    /// without limits; both rules step it.
     limiter: Option<Limiter<T>>,
     /// The phase: of the last step in sampled use, of the last event in continuous use; latched
     /// by the printed rule's events.
     phase: Phase,
     /// The rule: stateless, or printed and latched.
-    rule: Rule<T>,
+    rule: Rule,
 }
 
 impl<T: Real> PointController<T> {
@@ -139,12 +121,12 @@ impl<T: Real> PointController<T> {
     /// stateless one ([`PointLaw::controller`]).
     #[must_use]
     pub const fn is_paper(&self) -> bool {
-        matches!(self.rule, Rule::Printed(_))
+        matches!(self.rule, Rule::Printed)
     }
 
-    /// The printed rule's command at `q`, before the limits: zero once arrived, the alignment
-    /// turn once aligning, eqs. (14)–(15) before.
-    fn printed_command(&self, q: &Pose<T>) -> Command<T> {
+    /// The printed rule's command at `q`, whose circle map is `z`, before the limits: zero once
+    /// arrived, the alignment turn once aligning, eqs. (14)–(15) before.
+    fn printed_command(&self, z: &CircleMap<T>, q: &Pose<T>) -> Command<T> {
         match self.phase {
             Phase::Arrived => Command::default(),
             Phase::Align => {
@@ -154,7 +136,8 @@ impl<T: Real> PointController<T> {
                     omega: -(self.law.heading_gain(theta_e) * theta_e).saturate(),
                 }
             }
-            _ => self.law.shaped_raw_command(q),
+            // `PointLaw::shaped_raw_command` on the map already made.
+            _ => point_command(&self.law.shaped(z.alpha), z),
         }
     }
 
@@ -164,30 +147,25 @@ impl<T: Real> PointController<T> {
         while self.guard(t, q).is_some_and(|g| g <= T::zero()) {
             self.fire(t, q);
         }
-        let u = self.printed_command(q);
-        let limited = match (&mut self.rule, self.law.limits.is_none()) {
-            (Rule::Printed(clock), false) => {
-                let first = self.limiter.is_none();
-                // The first step starts from rest, over no time, its clock at t.
-                let limiter = self.limiter.get_or_insert(Limiter::at_rest(t));
-                let (h, _) = limiter.advance(t);
-                if first {
-                    clock.sigma = t;
-                    clock.t_last = t;
-                }
-                clock.sigma = clock.sigma + clock.scale_last * (t - clock.t_last);
-                clock.t_last = t;
-                let limited = limiter.apply(&self.law.limits, u, h);
-                clock.scale_last = limited.scale;
-                limited
-            }
-            _ => Limited {
+        let z = self.law.circle_map(q);
+        let u = self.printed_command(&z, q);
+        let limited = self.limited(t, u);
+        self.step_of(limited.command, self.phase, &z, limited)
+    }
+
+    /// The command `u` at time `t` after the law's limits, stepped through the [`Limiter`] (the
+    /// first step starts from rest, over no time); `u` itself without limits.
+    fn limited(&mut self, t: T, u: Command<T>) -> Limited<T> {
+        if self.law.limits.is_none() {
+            return Limited {
                 command: u,
                 scale: T::one(),
                 curvature_kept: true,
-            },
-        };
-        self.step_of(limited.command, self.phase, q, limited)
+            };
+        }
+        let limiter = self.limiter.get_or_insert(Limiter::at_rest(t));
+        let (h, _) = limiter.advance(t);
+        limiter.apply(&self.law.limits, u, h)
     }
 
     /// The phase of the stateless rule at `q_e`.
@@ -205,10 +183,9 @@ impl<T: Real> PointController<T> {
         &self,
         command: Command<T>,
         phase: Phase,
-        q: &Pose<T>,
+        z: &CircleMap<T>,
         limited: Limited<T>,
     ) -> Step<T> {
-        let z = self.law.circle_map(q);
         Step {
             command,
             index: 1,
@@ -227,21 +204,10 @@ impl<T: Real> Controller<T> for PointController<T> {
         if self.is_paper() {
             return self.printed_step(t, q);
         }
-        let u = self.law.unlimited(q);
-        let limited = if self.law.limits.is_none() {
-            Limited {
-                command: u,
-                scale: T::one(),
-                curvature_kept: true,
-            }
-        } else {
-            // The first step starts from rest, over no time.
-            let limiter = self.limiter.get_or_insert(Limiter::at_rest(t));
-            let (h, _) = limiter.advance(t);
-            limiter.apply(&self.law.limits, u, h)
-        };
+        let (u, z) = self.law.unlimited_with_map(q);
+        let limited = self.limited(t, u);
         self.phase = self.phase_at(&self.law.frame.error(q));
-        self.step_of(limited.command, self.phase, q, limited)
+        self.step_of(limited.command, self.phase, &z, limited)
     }
 
     fn arrived(&self) -> bool {
@@ -253,33 +219,34 @@ impl<T: Real> Controller<T> for PointController<T> {
     }
 
     fn clock(&self, t: T) -> T {
-        match (self.rule, self.limiter) {
-            (Rule::Printed(clock), Some(_)) => {
-                clock.sigma + clock.scale_last * (t - clock.t_last).max(T::zero())
-            }
-            (_, limiter) => limiter.map_or(t, |limiter| limiter.clock(t)),
-        }
+        self.limiter.map_or(t, |limiter| limiter.clock(t))
     }
 }
 
 impl<T: Real> Hybrid<T> for PointController<T> {
     fn command_at(&self, _phase_time: T, _t: T, q: &Pose<T>) -> Step<T> {
         let q_e = self.law.frame.error(q);
-        let u = match self.phase {
-            _ if self.is_paper() => self.printed_command(q),
-            Phase::Arrived => Command::default(),
-            Phase::Align => Command {
-                v: T::zero(),
-                omega: -(self.law.shaped(q_e.theta_e).k * q_e.theta_e).saturate(),
-            },
-            _ => self.law.unlimited(q),
+        let (u, z) = match self.phase {
+            _ if self.is_paper() => {
+                let z = self.law.circle_map(q);
+                (self.printed_command(&z, q), z)
+            }
+            Phase::Arrived => (Command::default(), self.law.circle_map(q)),
+            Phase::Align => (
+                Command {
+                    v: T::zero(),
+                    omega: -(self.law.shaped(q_e.theta_e).k * q_e.theta_e).saturate(),
+                },
+                self.law.circle_map(q),
+            ),
+            _ => self.law.unlimited_with_map(q),
         };
         let none = Limited {
             command: u,
             scale: T::one(),
             curvature_kept: true,
         };
-        self.step_of(u, self.phase, q, none)
+        self.step_of(u, self.phase, &z, none)
     }
 
     fn guard(&self, _t: T, q: &Pose<T>) -> Option<T> {
