@@ -149,15 +149,7 @@ fn monte_carlo(c: &mut Criterion) {
             + "[robustness]\nruns = 64\nstart = { distribution = \"box\", spread = [0.1, 0.1, 1.5] }\n";
         let scenario = Scenario::from_toml(&text).expect("valid scenario");
         let sweep = scenario.robustness().expect("a sweep").clone();
-        let plan = robustness::Plan {
-            waypoints: scenario.waypoints(),
-            goal: scenario.goal(),
-            start: scenario.start(),
-            gains: scenario.gains(),
-            config: scenario.config(),
-            limits: scenario.limits(),
-            duration: scenario.settings().duration,
-        };
+        let plan = scenario.sweep_plan();
         let study = Study::new(&plan, &sweep);
         let cells = Axes::of(&sweep).cells();
         b.iter(|| {

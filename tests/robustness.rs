@@ -44,23 +44,10 @@ fn point(gamma: f64, k: f64, start: [f64; 3], duration: f64, step: f64, extra: &
     Scenario::from_toml(&text).unwrap_or_else(|e| panic!("{e}\n{text}"))
 }
 
-/// The plain inputs of a sweep of `scenario`, as `sordalen robustness` fills them.
-fn plan(scenario: &Scenario) -> robustness::Plan<'_> {
-    robustness::Plan {
-        waypoints: scenario.waypoints(),
-        goal: scenario.goal(),
-        start: scenario.start(),
-        gains: scenario.gains(),
-        config: scenario.config(),
-        limits: scenario.limits(),
-        duration: scenario.settings().duration,
-    }
-}
-
 /// Every record of the sweep of `scenario`.
 fn sweep(scenario: &Scenario) -> (Vec<Cell>, Vec<RunRecord>) {
     let sweep = scenario.robustness().expect("a [robustness] table");
-    let study = Study::new(&plan(scenario), sweep);
+    let study = Study::new(&scenario.sweep_plan(), sweep);
     let cells = Axes::of(sweep).cells();
     let records = robustness::run_sweep(&study, &cells, sweep.runs, sweep.seed, None, &|| {});
     (cells, records)
@@ -92,7 +79,7 @@ fn ideal_plant_is_the_simulators_sampled_run() {
          start = { distribution = \"box\", spread = [0.02, 0.02, 0.2] }\n",
     );
     let sw = scenario.robustness().expect("sweep");
-    let study = Study::new(&plan(&scenario), sw);
+    let study = Study::new(&scenario.sweep_plan(), sw);
     let path = scenario.path().expect("a path");
     let poses = scenario.poses();
     let k = scenario.gains().k();
@@ -212,7 +199,7 @@ fn the_sweep_runs_in_the_simulators_frame_far_from_the_origin() {
             .expect("valid scenario");
         assert_ne!(scenario.start().x, 0.9, "moved");
         let sw = scenario.robustness().expect("sweep");
-        let study = Study::new(&plan(&scenario), sw);
+        let study = Study::new(&scenario.sweep_plan(), sw);
         let path = scenario.path().expect("a path");
         let (cells, records) = sweep(&scenario);
         assert_eq!(records.len(), 2);
@@ -298,7 +285,7 @@ fn small_sweep() -> Scenario {
 fn records_do_not_depend_on_threads_or_shards() {
     let scenario = small_sweep();
     let sw = scenario.robustness().expect("sweep");
-    let study = Study::new(&plan(&scenario), sw);
+    let study = Study::new(&scenario.sweep_plan(), sw);
     let cells = Axes::of(sw).cells();
     let on = |threads: usize, shard: Option<Shard>| {
         rayon::ThreadPoolBuilder::new()
@@ -771,10 +758,10 @@ fn a_count_out_of_range_names_its_own_limit() {
 fn figure_labels_every_map_square_and_marks_h_max() {
     let scenario = small_sweep();
     let sw = scenario.robustness().expect("sweep");
-    let study = Study::new(&plan(&scenario), sw);
+    let study = Study::new(&scenario.sweep_plan(), sw);
     let cells = Axes::of(sw).cells();
     let records = robustness::run_sweep(&study, &cells, sw.runs, sw.seed, None, &|| {});
-    let header = robustness::Header::new("small.toml", &plan(&scenario), sw);
+    let header = robustness::Header::new("small.toml", &scenario.sweep_plan(), sw);
     let report = robustness::Report::new(header, None, &records);
     let svg = robustness::figure::svg(&report).expect("drawn");
     let doc = roxmltree::Document::parse(&svg).expect("valid XML");

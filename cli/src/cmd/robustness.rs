@@ -79,15 +79,7 @@ pub(crate) fn robustness(
         || file.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    let plan = rob::Plan {
-        waypoints: scenario.waypoints(),
-        goal: scenario.goal(),
-        start: scenario.start(),
-        gains: scenario.gains(),
-        config: scenario.config(),
-        limits: scenario.limits(),
-        duration: scenario.settings().duration,
-    };
+    let plan = scenario.sweep_plan();
     let header = Header::new(&name, &plan, &sweep);
     let study = Study::new(&plan, &sweep);
     let cells = header.axes.cells();

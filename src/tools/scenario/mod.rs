@@ -201,6 +201,22 @@ impl Scenario {
         self.robustness.as_ref()
     }
 
+    /// The plain inputs of a sweep of the file, as [`crate::robustness`] takes them (its
+    /// waypoints, goal, start, gains, configuration, limits and simulated time).
+    #[cfg(feature = "robustness")]
+    #[must_use]
+    pub fn sweep_plan(&self) -> crate::robustness::Plan<'_> {
+        crate::robustness::Plan {
+            waypoints: self.waypoints(),
+            goal: self.goal(),
+            start: self.start(),
+            gains: self.gains(),
+            config: self.config(),
+            limits: self.limits(),
+            duration: self.settings().duration,
+        }
+    }
+
     /// The gains γ, k.
     #[must_use]
     pub fn gains(&self) -> Gains<f64> {
