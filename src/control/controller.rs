@@ -2,7 +2,7 @@
 //! arrival ([`Controller`]), which the point law ([`crate::law::PointController`]) and the
 //! sequencer ([`crate::Sequencer`]) implement, and its continuous-time view for an integrator
 //! with event location ([`Hybrid`]). The simulator, the robustness sweep and the command line
-//! drive controllers through these traits only, so that what they run is what a user's loop runs.
+//! drive controllers through these traits only, so that they run the controller a user's loop runs.
 //!
 //! ```
 //! use sordalen::{Controller, Gains, PointLaw, Pose};
