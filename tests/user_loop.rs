@@ -122,6 +122,15 @@ fn a_users_loop_runs_what_simulate_runs() {
             let gap = compare(&name, &out, seq(), start, &settings);
             (out, gap)
         };
+        if matches!(scenario.settings().mode, Mode::Sampled { .. }) {
+            // The file is sampled: what the loop above was compared with is what `simulate`
+            // runs, `Scenario::run`.
+            let run = scenario.run().expect("the shipped scenario runs");
+            assert!(
+                run.samples == out.samples,
+                "{name}: Scenario::run is not the run compared"
+            );
+        }
         let duration = settings.duration;
         let ulp = duration.next_up() - duration;
         let n = out.samples.len() as f64;
