@@ -70,7 +70,7 @@ pub mod point_arrival {}
 pub mod profiles {}
 
 #[doc = include_str!("../proofs/robustness.md")]
-#[doc = "\n## The items of this proof\n\n- [`robustness::Study::run`](crate::robustness::Study::run)\n- [`robustness::lag_factors`](crate::robustness::lag_factors)\n- [`robustness::run_seed`](crate::robustness::run_seed)\n- [`robustness::run_sweep`](crate::robustness::run_sweep)\n- [`robustness::parse_runs_csv`](crate::robustness::parse_runs_csv)\n- [`Percentiles::of`](crate::robustness::Percentiles::of)\n- [`sweep::Sweep`](crate::sweep::Sweep)\n- [`robustness::LegArc::distance`](crate::robustness::LegArc::distance)\n- [`robustness::delay_margin`](crate::robustness::delay_margin)\n- [`robustness::h_max`](crate::robustness::h_max)\n"]
+#[doc = "\n## The items of this proof\n\n- [`robustness::Study::run`](crate::robustness::Study::run)\n- [`robustness::lag_factors`](crate::robustness::lag_factors)\n- [`robustness::run_seed`](crate::robustness::run_seed)\n- [`robustness::run_sweep`](crate::robustness::run_sweep)\n- [`robustness::parse_runs_csv`](crate::robustness::parse_runs_csv)\n- [`Percentiles::of`](crate::robustness::Percentiles::of)\n- [`sweep::Sweep`](crate::sweep::Sweep)\n- [`robustness::LegArc::distance`](crate::robustness::LegArc::distance)\n- [`robustness::delay_margin`](crate::robustness::delay_margin)\n- [`Gains::h_max`](crate::law::Gains::h_max)\n"]
 pub mod robustness {}
 
 #[doc = include_str!("../proofs/route.md")]

@@ -13,7 +13,7 @@ use std::path::Path as FsPath;
 
 use proptest::prelude::*;
 use sordalen::robustness::{
-    self, Axes, Cell, Imperfections, LegArc, RunRecord, Shard, Study, delay_margin, h_max, run_seed,
+    self, Axes, Cell, Imperfections, LegArc, RunRecord, Shard, Study, delay_margin, run_seed,
 };
 use sordalen::scenario::Scenario;
 use sordalen::sim::{self, Mode, Noise, Settings};
@@ -535,7 +535,7 @@ const POINT_SOME_FAIL: f64 = 3.2;
 #[test]
 fn point_law_fails_first_between_3_1_and_3_2_h_max() {
     let (gamma, k) = (1.35, 4.60);
-    let hm = h_max(&sordalen::Gains::new(gamma, k).expect("gains"));
+    let hm = sordalen::Gains::new(gamma, k).expect("gains").h_max();
     let factors = [1.0, 2.0, 3.0, POINT_ALL_ARRIVE, POINT_SOME_FAIL];
     let periods: Vec<String> = factors.iter().map(|f| format!("{:?}", f * hm)).collect();
     let scenario = point(
@@ -593,7 +593,7 @@ fn corridor_fails_first_between_7_49_and_7_63_h_max() {
          [robustness]\nruns = 50\nseed = 4\nperiod = [0.0721, 0.144, 0.288, 0.36, 0.48, 0.54, 0.55, 0.65]\n\
          start = { distribution = \"box\", spread = [0.02, 0.02, 0.1] }\n",
     );
-    let hm = h_max(&scenario.gains());
+    let hm = scenario.gains().h_max();
     assert!((hm - 0.0721).abs() < 1e-4);
     for (h, f) in [CORRIDOR_ALL_ARRIVE, CORRIDOR_SOME_FAIL]
         .iter()
@@ -874,7 +874,7 @@ fn shipped_sweeps_are_the_described_grids() {
     let point = load("robustness_point.toml");
     assert!(point.is_point() && point.run().expect("runs").arrival_time.is_some());
     let sw = point.robustness().expect("sweep");
-    let hm = h_max(&point.gains());
+    let hm = point.gains().h_max();
     let factors: Vec<f64> = sw.period.iter().map(|h| h / hm).collect();
     assert!(
         (factors[0] - 0.5).abs() < 1e-3 && (factors[7] - 4.0).abs() < 1e-3,

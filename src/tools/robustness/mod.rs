@@ -43,7 +43,7 @@ mod stats;
 pub use csv::{CsvError, RUNS_HEADER, parse_runs_csv, runs_csv};
 pub use plant::{delay_margin, lag_factors};
 pub use run::{LegArc, Shard, Study, run_sweep, shard_len, simulate};
-pub use stats::{CellStats, Header, Percentiles, Report, h_max, table};
+pub use stats::{CellStats, Header, Percentiles, Report, table};
 
 /// What a sweep runs, as plain inputs (`sordalen robustness` fills it from a scenario file; the
 /// module does not read files): the waypoints p_1..p_{n−1} (empty for the point law) and the goal

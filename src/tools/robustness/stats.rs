@@ -5,7 +5,6 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::law::Gains;
 use crate::sweep::{Axis, Sweep};
 
 use super::{Axes, Cell, Plan, RunRecord, Shard, axis_position};
@@ -124,13 +123,6 @@ impl CellStats {
     }
 }
 
-/// The sampling bound h_max of proofs/convergence.md §5 \[s\]: [`Gains::h_max`], the one
-/// definition, named here for the sweep's report.
-#[must_use]
-pub fn h_max(gains: &Gains<f64>) -> f64 {
-    gains.h_max()
-}
-
 /// What `cells.json` says about the sweep besides its cells.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Header {
@@ -166,7 +158,7 @@ impl Header {
             gamma: plan.gains.gamma(),
             k: plan.gains.k(),
             duration: plan.duration,
-            h_max: h_max(&plan.gains),
+            h_max: plan.gains.h_max(),
             seed: sweep.seed,
             runs_per_cell: sweep.runs,
             heatmap: sweep.heatmap.map(|a| a.key().to_owned()),
