@@ -103,6 +103,8 @@ pub use ext::interop;
 pub use ext::route;
 #[cfg(feature = "plot")]
 pub use tools::plot;
+#[cfg(feature = "sim")]
+pub use tools::pursuit;
 #[cfg(feature = "robustness")]
 pub use tools::robustness;
 #[cfg(feature = "scenario")]

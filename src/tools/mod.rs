@@ -7,6 +7,8 @@
 
 #[cfg(feature = "plot")]
 pub mod plot;
+#[cfg(feature = "sim")]
+pub mod pursuit;
 #[cfg(feature = "robustness")]
 pub mod robustness;
 #[cfg(feature = "scenario")]
