@@ -69,6 +69,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod fit;
 mod planner;
 pub mod reeds_shepp;
 mod resolve;
@@ -80,6 +81,9 @@ use crate::law::Gains;
 use crate::path::{OwnedPath, Path, PathError, Waypoint};
 use crate::pose::Pose;
 
+pub use fit::{
+    DEFAULT_FIT_HEADING_TOLERANCE, DEFAULT_FIT_TOLERANCE, DensePose, Fit, FitReport, Fitted,
+};
 pub use planner::Planner;
 pub use segment::{Segment, SegmentKind};
 

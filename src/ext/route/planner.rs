@@ -2,6 +2,7 @@
 //! and the documented defaults, the speed and length caps derived from them, and the two curve
 //! families a route is planned with (Dubins and Reeds–Shepp).
 
+use super::fit::{DensePose, Fit, Fitted};
 use super::{
     DEFAULT_EPS_PER_RADIUS, DEFAULT_MAX_ANGLE, DEFAULT_MIN_LEG_TIME, DEFAULT_RATE,
     RESOLUTION_MARGIN, Route, RouteError, RoutePose, Segment, SegmentKind, reeds_shepp,
@@ -23,11 +24,12 @@ pub struct Planner {
     pub(super) dwell: f64,
     pub(super) min_leg_time: f64,
     pub(super) rate: f64,
+    pub(super) a_lat: Option<f64>,
 }
 
 /// `Ok` if the setting `field` = `value` is finite and `ok` (in `range`), else
 /// [`RouteError::Setting`]: the crate's one range check, [`crate::real::check`].
-fn setting(
+pub(super) fn setting(
     field: &'static str,
     value: f64,
     ok: bool,
@@ -60,6 +62,7 @@ impl Planner {
             dwell: 0.0,
             min_leg_time: DEFAULT_MIN_LEG_TIME,
             rate: DEFAULT_RATE,
+            a_lat: None,
         })
     }
 
@@ -232,12 +235,64 @@ impl Planner {
         0.125 * sinc(self.max_angle)
     }
 
-    /// The cap ω_max·R on |v| for a leg on `seg`, or +∞.
+    /// The cap on |v| for a leg on `seg`: on an arc of radius R, ω_max·R where ω_max is set and
+    /// √(a_lat·R) where the lateral-acceleration cap is set (proofs/fit.md §7); +∞ on a line or
+    /// where neither is set.
     pub(super) fn cap(&self, seg: &Segment) -> f64 {
-        match (seg.kind, self.omega_max) {
-            (SegmentKind::Straight, _) | (_, None) => f64::INFINITY,
-            (_, Some(w)) => w * seg.radius,
+        if seg.kind == SegmentKind::Straight {
+            return f64::INFINITY;
         }
+        let turn = match self.omega_max {
+            None => f64::INFINITY,
+            Some(w) => w * seg.radius,
+        };
+        match self.a_lat {
+            None => turn,
+            Some(a) => turn.min((a * seg.radius).sqrt()),
+        }
+    }
+
+    /// The same planner with the lateral-acceleration cap `a_lat` \[m/s²\] > 0: a leg on an arc
+    /// of radius R is driven at |v| ≤ √(a_lat·R), so that v²/R ≤ a_lat (proofs/fit.md §7).
+    pub fn with_lateral_accel(self, a_lat: f64) -> Result<Self, RouteError> {
+        setting("a_lat", a_lat, a_lat > 0.0, "> 0")?;
+        Ok(Self {
+            a_lat: Some(a_lat),
+            ..self
+        })
+    }
+
+    /// The lateral-acceleration cap a_lat \[m/s²\], if set.
+    #[must_use]
+    pub fn lateral_accel(&self) -> Option<f64> {
+        self.a_lat
+    }
+
+    /// The dense poses fitted with lines and arcs of radius ≥ r_min (the planner's r_min is the
+    /// curvature cap 1/r_min), then cut into legs with speeds exactly as every route is
+    /// (proofs/fit.md). The curve starts at the first pose exactly and ends at the last pose's
+    /// position exactly, with the curve's tangent as the goal heading; the Hausdorff distance
+    /// between it and the input polyline (duplicates dropped) is at most `fit.tolerance()`.
+    ///
+    /// ```
+    /// use sordalen::route::{DensePose, Fit, Planner};
+    /// use sordalen::Gains;
+    /// let planner = Planner::new(0.5, 0.4, Gains::new(2.0, 2.0)?)?;
+    /// // A quarter circle of radius 2 m, a pose every 2 cm, no headings.
+    /// let poses: Vec<DensePose> = (0..=157)
+    ///     .map(|i| {
+    ///         let a = i as f64 * 0.01;
+    ///         DensePose::new(2.0 * a.sin(), 2.0 - 2.0 * a.cos())
+    ///     })
+    ///     .collect();
+    /// let fitted = planner.fit(&poses, &Fit::new())?;
+    /// assert!(fitted.report.max_deviation <= 0.01);
+    /// assert!(fitted.report.pieces <= 2);
+    /// fitted.route.path()?;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn fit(&self, poses: &[DensePose], fit: &Fit) -> Result<Fitted, RouteError> {
+        super::fit::run(self, poses, fit)
     }
 
     /// The shortest forward-only (Dubins) route through `route`.

@@ -69,8 +69,6 @@ impl Planner {
             (q1.x - q0.x).hypot(q1.y - q0.y) <= tiny
                 && wrap_angle(q1.theta - q0.theta).abs() <= MIN_SEGMENT_PER_RADIUS
         };
-        let v_top = self.top_speed();
-        let t_leg = self.leg_time();
         let l_res = self.resolution_length();
 
         // The route poses driven to (proofs/route.md §11): a pose whose curve from the last kept
@@ -110,6 +108,38 @@ impl Planner {
             }
             kept.push(m);
         }
+        self.build(&route, &kept, &absorbed, |j, q0, q1| {
+            Ok(pair(j, q0, q1)?
+                .into_iter()
+                .map(|(kind, signed)| (kind, signed, self.r_min))
+                .collect())
+        })
+    }
+
+    /// The second half of every route (proofs/route.md §1, §5–§7, §11; proofs/fit.md §6): from
+    /// the route poses driven to (`kept`, each with the route poses `absorbed` into it) and the
+    /// curve of each pair of them (`pair`: kind, signed length, < 0 reversing, and radius of each
+    /// segment, driven from the first pose of the pair) to the pieces, the legs, their speeds and
+    /// accuracies, the brakes, the resolution at the planner's rate, and the validated route.
+    pub(super) fn build<F>(
+        &self,
+        route: &[RoutePose],
+        kept: &[usize],
+        absorbed: &[Vec<usize>],
+        pair: F,
+    ) -> Result<Route, RouteError>
+    where
+        F: Fn(usize, &Pose<f64>, &Pose<f64>) -> Result<Vec<(SegmentKind, f64, f64)>, RouteError>,
+    {
+        let m = route.len() - 1;
+        let tiny = MIN_SEGMENT_PER_RADIUS * self.r_min;
+        let is_tiny = |q0: &Pose<f64>, q1: &Pose<f64>| {
+            (q1.x - q0.x).hypot(q1.y - q0.y) <= tiny
+                && wrap_angle(q1.theta - q0.theta).abs() <= MIN_SEGMENT_PER_RADIUS
+        };
+        let v_top = self.top_speed();
+        let t_leg = self.leg_time();
+        let l_res = self.resolution_length();
         let asked_at = |t: usize| -> Option<f64> {
             core::iter::once(t)
                 .chain(absorbed[t].iter().copied())
@@ -146,7 +176,7 @@ impl Planner {
             }
             let first_piece = pieces.len();
             let mut pose = q0;
-            for (kind, signed) in pair(j, &q0, &q1)? {
+            for (kind, signed, radius) in pair(j, &q0, &q1)? {
                 if signed == 0.0 {
                     continue;
                 }
@@ -155,7 +185,7 @@ impl Planner {
                     kind,
                     length: signed.abs(),
                     direction: if signed < 0.0 { -1.0 } else { 1.0 },
-                    radius: self.r_min,
+                    radius,
                 };
                 pose = seg.end();
                 let index = segments.len();
