@@ -47,6 +47,9 @@
 //! # Ok::<(), sordalen::pursuit::PursuitError>(())
 //! ```
 
+#[cfg(feature = "route")]
+pub mod compare;
+
 use crate::controller::{Controller, Event, Hybrid, Phase, Step, Switch};
 use crate::limits::{Limited, Limiter, Limits};
 use crate::pose::{Command, Pose};

@@ -1,0 +1,326 @@
+//! The side-by-side comparison of proofs/pursuit.md (features `sim` and `route`): the sequencer
+//! on the fitted path and [`PurePursuit`] on the input polyline, in the same simulator
+//! ([`sim::run`], sampled at [`PERIOD`]), under the same limits, from the same start (the first
+//! input pose, with the heading the fit gave it), measured against the same input polyline.
+//!
+//! The numbers of the README's table are [`table`] of [`compare`] over the shipped dense
+//! scenarios and [`generated`]; `examples/dense_compare.rs` prints them and draws the figure, and
+//! tests/pursuit.rs checks that the README's rows are what this computes.
+
+use core::f64::consts::{FRAC_PI_2, PI};
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Uniform};
+
+use crate::law::Gains;
+use crate::limits::Limits;
+use crate::path::PathError;
+use crate::pose::{Pose, wrap_angle};
+use crate::route::{DensePose, Fit, Fitted, Planner, RouteError};
+use crate::sequencer::{Config, ConfigError, OwnedSequencer};
+use crate::sim::{self, Outcome, Settings, SimError};
+
+use super::{PurePursuit, PursuitError};
+
+/// The sampling period of both followers \[s\]: 50 Hz, a common rate of a nav2 controller
+/// server (`controller_frequency` 20 Hz by default; 50 Hz is within what users run).
+pub const PERIOD: f64 = 0.02;
+
+/// Each run lasts this many times the time the fitted path takes at the cruise speed, plus
+/// [`TIME_MARGIN`]: long enough for both followers to arrive, and to show that they stay.
+pub const TIME_FACTOR: f64 = 3.0;
+
+/// See [`TIME_FACTOR`] \[s\].
+pub const TIME_MARGIN: f64 = 30.0;
+
+/// One path to compare on: the dense poses, the planner and fit for the sequencer, and the limits
+/// both followers run under.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// The name in the table.
+    pub name: String,
+    /// The dense poses.
+    pub poses: Vec<DensePose>,
+    /// The planner of the fit (its rate is set to 1/[`PERIOD`] and its velocity limits to
+    /// [`Case::limits`] by [`compare`]); its cruise speed is the pursuit's too.
+    pub planner: Planner,
+    /// The fit's settings.
+    pub fit: Fit,
+    /// The limits of both followers.
+    pub limits: Limits<f64>,
+}
+
+/// What one run measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Figures {
+    /// The largest distance of the cart from the input polyline \[m\], over the samples up to
+    /// arrival (all of them without arrival).
+    pub max_deviation: f64,
+    /// The root mean square of the same distances \[m\].
+    pub rms_deviation: f64,
+    /// The follower's arrival time by its own rule \[s\], `None` if it did not arrive.
+    pub time_to_goal: Option<f64>,
+    /// The distance of the final pose (the end of the run) from the last input pose \[m\].
+    pub position_error: f64,
+    /// |θ − θ_goal| at the end of the run, wrapped, with θ_goal the heading of the fitted
+    /// path's goal (the last pose's, given or derived) \[rad\].
+    pub heading_error: f64,
+}
+
+/// Both followers on one [`Case`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    /// The case's name.
+    pub name: String,
+    /// The input polyline.
+    pub polyline: Vec<(f64, f64)>,
+    /// The fit.
+    pub fitted: Fitted,
+    /// The sequencer's run (default rules, on the fitted path).
+    pub ours: Outcome,
+    /// The pure-pursuit run (on the input polyline).
+    pub pursuit: Outcome,
+    /// The sequencer's figures.
+    pub ours_figures: Figures,
+    /// The pure-pursuit figures.
+    pub pursuit_figures: Figures,
+}
+
+/// Why a comparison could not run.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum CompareError {
+    /// The planner or the fit refused.
+    #[error(transparent)]
+    Route(#[from] RouteError),
+    /// The fitted path did not validate.
+    #[error(transparent)]
+    Path(#[from] PathError),
+    /// The sequencer's configuration was refused.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The simulator refused.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// The pursuit follower refused the polyline.
+    #[error(transparent)]
+    Pursuit(#[from] PursuitError),
+}
+
+/// Distance from `p` to the segment `a`–`b` \[m\].
+fn to_segment(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let u = super::project(a, b, p);
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    (p.0 - a.0 - u * dx).hypot(p.1 - a.1 - u * dy)
+}
+
+/// The distance from `p` to the polyline through `points` \[m\] (to its one point if it has
+/// one).
+#[must_use]
+pub fn distance_to_polyline(p: (f64, f64), points: &[(f64, f64)]) -> f64 {
+    match points {
+        [] => f64::INFINITY,
+        [a] => super::dist(*a, p),
+        _ => points
+            .windows(2)
+            .map(|w| to_segment(p, w[0], w[1]))
+            .fold(f64::INFINITY, f64::min),
+    }
+}
+
+/// The figures of `run` against the input `polyline` and the goal pose `goal`.
+#[must_use]
+pub fn figures(run: &Outcome, polyline: &[(f64, f64)], goal: Pose<f64>) -> Figures {
+    let until = run.arrival_time.unwrap_or(f64::INFINITY);
+    let distances: Vec<f64> = run
+        .samples
+        .iter()
+        .filter(|s| s.t <= until)
+        .map(|s| distance_to_polyline((s.pose.x, s.pose.y), polyline))
+        .collect();
+    let n = distances.len().max(1) as f64;
+    let q = run.final_pose();
+    Figures {
+        max_deviation: distances.iter().copied().fold(0.0, f64::max),
+        rms_deviation: (distances.iter().map(|d| d * d).sum::<f64>() / n).sqrt(),
+        time_to_goal: run.arrival_time,
+        position_error: (q.x - goal.x).hypot(q.y - goal.y),
+        heading_error: wrap_angle(q.theta - goal.theta).abs(),
+    }
+}
+
+/// Both followers on `case`: the fit for the rate 1/[`PERIOD`] under the case's limits, the
+/// sequencer (`Config::default()`, the limits) on the fitted path and [`PurePursuit`] (the
+/// planner's cruise speed after the limits, the limits) on the input polyline, both from the
+/// fitted path's first pose (the first input pose) for [`TIME_FACTOR`]·length/cruise +
+/// [`TIME_MARGIN`] seconds at [`PERIOD`].
+pub fn compare(case: &Case) -> Result<Comparison, CompareError> {
+    let planner = case
+        .planner
+        .with_rate(1.0 / PERIOD)?
+        .with_limits(&case.limits)?;
+    let fitted = planner.fit(&case.poses, &case.fit)?;
+    let polyline: Vec<(f64, f64)> = case.poses.iter().map(|p| (p.x, p.y)).collect();
+    let route = &fitted.route;
+    let start = route.waypoints().first().map_or(route.goal(), |w| w.pose);
+    let goal = route.goal();
+    let settings = Settings::sampled(PERIOD)
+        .for_duration(TIME_FACTOR * route.length() / planner.v_cruise() + TIME_MARGIN);
+    let ours = OwnedSequencer::new(route.clone().into_path()?, Config::default())?
+        .with_limits(case.limits);
+    let pursuit = PurePursuit::new(&polyline, planner.v_cruise())?.with_limits(case.limits);
+    let ours = sim::run(ours, start, &settings)?;
+    let pursuit = sim::run(pursuit, start, &settings)?;
+    let ours_figures = figures(&ours, &polyline, goal);
+    let pursuit_figures = figures(&pursuit, &polyline, goal);
+    Ok(Comparison {
+        name: case.name.clone(),
+        polyline,
+        fitted,
+        ours,
+        pursuit,
+        ours_figures,
+        pursuit_figures,
+    })
+}
+
+/// The README's table of `comparisons`, as markdown: a header, then two rows per case (the
+/// sequencer's, then the pursuit's), each figure rounded as printed.
+#[must_use]
+pub fn table(comparisons: &[Comparison]) -> String {
+    let mut out = String::from(
+        "| Path | Follower | Max deviation [m] | RMS deviation [m] | Time to goal [s] | \
+         Final position error [m] | Final heading error [rad] |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for c in comparisons {
+        for (follower, f) in [
+            ("sequencer, fitted path", &c.ours_figures),
+            ("pure pursuit, L = 0.6 m", &c.pursuit_figures),
+        ] {
+            let time = f
+                .time_to_goal
+                .map_or_else(|| "—".to_owned(), |t| format!("{t:.2}"));
+            out.push_str(&format!(
+                "| {} | {follower} | {:.4} | {:.4} | {time} | {:.1e} | {:.1e} |\n",
+                c.name, f.max_deviation, f.rms_deviation, f.position_error, f.heading_error
+            ));
+        }
+    }
+    out
+}
+
+/// The gains of the generated cases: γ = 2, k = 2 s⁻¹, the README's.
+fn gains() -> Gains<f64> {
+    // Finite and > 0.
+    Gains::new(2.0, 2.0).unwrap_or_else(|_| unreachable!("γ = 2, k = 2 are valid gains"))
+}
+
+/// The limits of the generated cases: |v| ≤ 0.5 m/s, |ω| ≤ 1.5 rad/s, |dv/dt| ≤ 1 m/s².
+#[must_use]
+pub fn generated_limits() -> Limits<f64> {
+    Limits::none()
+        .with_v_max(0.5)
+        .and_then(|l| l.with_omega_max(1.5))
+        .and_then(|l| l.with_accel_max(1.0))
+        .unwrap_or_else(|_| unreachable!("finite positive limits"))
+}
+
+/// The poses of a unicycle driven from `start` through `pieces` of (direction ±1, curvature
+/// \[1/m\], length \[m\]), every `spacing` \[m\] of arc length, each with the heading the cart
+/// faces, the positions moved by noise uniform in ±`noise` \[m\] (ChaCha8 seeded with `seed`).
+#[must_use]
+pub fn driven(
+    start: Pose<f64>,
+    pieces: &[(f64, f64, f64)],
+    spacing: f64,
+    noise: f64,
+    seed: u64,
+) -> Vec<DensePose> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let jitter = Uniform::new_inclusive(-noise, noise).ok();
+    let mut draw = || jitter.as_ref().map_or(0.0, |u| u.sample(&mut rng));
+    let mut q = start;
+    let mut out = vec![DensePose::from(q)];
+    for &(dir, kappa, length) in pieces {
+        let steps = (length / spacing).round().max(1.0) as usize;
+        let ds = length / steps as f64;
+        for _ in 0..steps {
+            let u = crate::pose::Command {
+                v: dir * ds,
+                omega: dir * kappa * ds,
+            };
+            q = q.advance(u, 1.0);
+            out.push(DensePose::new(q.x + draw(), q.y + draw()).with_heading(q.theta));
+        }
+    }
+    out
+}
+
+/// A grid planner's staircase: unit moves on a grid of `cell` \[m\] from (0, 0), `moves` of
+/// (dx, dy) in cells, every cell centre a pose without heading (NavFn-like).
+#[must_use]
+pub fn staircase(cell: f64, moves: &[(i32, i32)]) -> Vec<DensePose> {
+    let (mut i, mut j) = (0_i32, 0_i32);
+    let mut out = vec![DensePose::new(0.0, 0.0)];
+    for &(di, dj) in moves {
+        i += di;
+        j += dj;
+        out.push(DensePose::new(cell * f64::from(i), cell * f64::from(j)));
+    }
+    out
+}
+
+/// The generated cases of the table: an S-curve sampled every 2 cm with ±2 mm noise, a grid
+/// staircase of 5 cm cells, and a three-point turn with two cusps, under [`generated_limits`],
+/// r_min = 0.5 m, v_cruise = 0.5 m/s, the default fit.
+#[must_use]
+pub fn generated() -> Vec<Case> {
+    let planner = Planner::new(0.5, 0.5, gains())
+        .unwrap_or_else(|_| unreachable!("r_min = 0.5 m, v_cruise = 0.5 m/s are valid"));
+    let s_curve = driven(
+        Pose::new(0.0, 0.0, 0.0),
+        &[
+            (1.0, 0.0, 0.5),
+            (1.0, 1.0, FRAC_PI_2),
+            (1.0, -1.0, FRAC_PI_2),
+            (1.0, 0.0, 0.5),
+        ],
+        0.02,
+        0.002,
+        27,
+    );
+    // Right and up, in a pattern a grid search gives for a line of slope about 2/3.
+    let moves: Vec<(i32, i32)> = (0..60)
+        .map(|i| if i % 3 == 2 { (0, 1) } else { (1, 0) })
+        .chain((0..20).map(|_| (0, 1)))
+        .collect();
+    let stairs = staircase(0.05, &moves);
+    let turn = driven(
+        Pose::new(0.0, 0.0, 0.0),
+        &[
+            (1.0, 0.0, 0.8),
+            (1.0, 1.25, PI / 3.0),
+            (-1.0, -1.25, PI / 4.0),
+            (-1.0, 0.0, 0.3),
+            (1.0, 0.0, 1.0),
+        ],
+        0.02,
+        0.0,
+        0,
+    );
+    [
+        ("S-curve, 2 cm, ±2 mm noise", s_curve),
+        ("grid staircase, 5 cm cells", stairs),
+        ("three-point turn, 2 cusps", turn),
+    ]
+    .into_iter()
+    .map(|(name, poses)| Case {
+        name: name.to_owned(),
+        poses,
+        planner,
+        fit: Fit::new(),
+        limits: generated_limits(),
+    })
+    .collect()
+}
