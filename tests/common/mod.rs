@@ -3,6 +3,7 @@
 
 pub mod arc;
 pub mod curve;
+pub mod dense;
 pub mod dop853;
 pub mod fixtures;
 pub mod oracle;
