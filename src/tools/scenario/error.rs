@@ -129,11 +129,51 @@ pub enum ScenarioError {
         /// The planner's error, whose message names the route pose (counted from 0, q_0..q_m).
         error: RouteError,
     },
+    /// A pose file of `[dense]` has a bad entry: the file as the scenario names it, where
+    /// (`line 7, y` for CSV, `poses[3].pose.orientation` for JSON), and what is wrong.
+    #[error("dense.file: {file}, {at}: {message}")]
+    PoseFile {
+        /// The file as `dense.file` gives it.
+        file: String,
+        /// The line and field (CSV), or the entry and field (JSON).
+        at: String,
+        /// What is wrong, in words.
+        message: String,
+    },
+    /// A pose file of `[dense]` cannot be read as a whole: missing, unreadable, not UTF-8, too
+    /// long, without poses, or with too many.
+    #[error("dense.file: {file}: {message}")]
+    PoseFileUnreadable {
+        /// The file as `dense.file` gives it.
+        file: String,
+        /// What is wrong, in words.
+        message: String,
+    },
+    /// The fit of the dense path failed at an input pose ([`Planner::fit`](crate::route::Planner::fit)).
+    #[error("dense.file: {file}, {at} (input pose {index}): {error}")]
+    Fit {
+        /// The file as `dense.file` gives it.
+        file: String,
+        /// Where the pose was read: `line L` (CSV) or `poses[i]` (JSON).
+        at: String,
+        /// The input pose, counted from 0.
+        index: usize,
+        /// The fit's error, which names the pose too.
+        error: RouteError,
+    },
+    /// The scenario file itself cannot be read ([`Scenario::from_file`](super::Scenario::from_file)).
+    #[error("cannot read scenario {file}: {message}")]
+    Unreadable {
+        /// The scenario file.
+        file: String,
+        /// Why, in words.
+        message: String,
+    },
     /// The file gives both `[[waypoints]]` and `[[route]]`, or a `[planner]` without a route, or a
     /// route without a planner.
     #[error("{field}: {message}")]
     RouteOrWaypoints {
-        /// `route`, `planner` or `waypoints`.
+        /// `route`, `planner`, `waypoints`, `dense` or `planner.kind`.
         field: &'static str,
         /// What is wrong, in words.
         message: &'static str,
@@ -234,6 +274,7 @@ pub(super) fn route_field(error: &RouteError) -> String {
                 "r_min" => "radius",
                 "v_cruise" => "cruise",
                 "eps" => "accuracy",
+                "a_lat" => "lateral_accel",
                 "v_max" => return "limits.v_max".to_owned(),
                 other => other,
             }
@@ -244,9 +285,9 @@ pub(super) fn route_field(error: &RouteError) -> String {
         }
         RouteError::NoPath { index } => format!("route[{}].pose", index + 1),
         RouteError::TooManyLegs { .. } => "planner.max_angle".to_owned(),
-        RouteError::TooFewPoses { .. } | RouteError::NoMotion | RouteError::Invalid(_) => {
-            "route".to_owned()
-        }
+        // The route as a whole: too few poses, no motion, an invalid planned path (and any
+        // error of the dense fit, whose scenario errors name the pose file instead).
+        _ => "route".to_owned(),
     }
 }
 

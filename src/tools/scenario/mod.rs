@@ -88,6 +88,7 @@ mod emit;
 mod error;
 mod fields;
 mod names;
+mod poses;
 mod sweep;
 mod toml;
 
@@ -98,6 +99,7 @@ pub use checks::{
 };
 pub use error::ScenarioError;
 pub use names::mode_key;
+pub use poses::{PoseFile, PoseFormat, QUATERNION_NORM_TOL, yaw};
 
 use crate::circle;
 use crate::frame::error_frame;
@@ -105,7 +107,7 @@ use crate::law::{Gains, PointLaw};
 use crate::limits::Limits;
 use crate::path::{Path, Waypoint};
 use crate::pose::Pose;
-use crate::route::Route;
+use crate::route::{Fit, FitReport, Route};
 use crate::sequencer::{Config, Sequencer};
 use crate::sim::{self, Outcome, Settings};
 use crate::sweep::Sweep;
@@ -153,10 +155,27 @@ pub struct Scenario {
     target: Target,
     settings: Settings,
     limits: Limits<f64>,
-    /// The planned route of a `[[route]]` scenario, whose waypoints are the path's.
+    /// The planned route of a `[[route]]` scenario, or the fitted route of a `[dense]` one,
+    /// whose waypoints are the path's.
     route: Option<Route>,
+    /// The dense path of a `[dense]` scenario: its input poses and what the fit did.
+    dense: Option<Dense>,
     /// The `[robustness]` sweep, if the file has one.
     robustness: Option<Sweep>,
+}
+
+/// The dense path of a `[dense]` scenario: the pose file, its poses, the fit's settings and what
+/// the fit did ([`Planner::fit`](crate::route::Planner::fit)).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dense {
+    /// The pose file as `dense.file` names it (relative to the scenario file's directory).
+    pub file: String,
+    /// The input poses, and where each was read.
+    pub input: PoseFile,
+    /// The fit's tolerances.
+    pub fit: Fit,
+    /// What the fit did: pieces, max deviation, cusps, duplicates, derived headings.
+    pub report: FitReport,
 }
 
 impl core::str::FromStr for Scenario {
@@ -168,10 +187,17 @@ impl core::str::FromStr for Scenario {
 }
 
 impl Scenario {
-    /// The planned route of a `[[route]]` scenario (`None` for `[[waypoints]]`).
+    /// The planned route of a `[[route]]` scenario, or the fitted route of a `[dense]` one
+    /// (`None` for `[[waypoints]]`).
     #[must_use]
     pub fn route(&self) -> Option<&Route> {
         self.route.as_ref()
+    }
+
+    /// The dense path of a `[dense]` scenario, its input poses and its fit (`None` otherwise).
+    #[must_use]
+    pub fn dense(&self) -> Option<&Dense> {
+        self.dense.as_ref()
     }
 
     /// The planned curve of a `[[route]]` scenario sampled for drawing: each arc every

@@ -7,6 +7,8 @@ use crate::limits::{Limits, LimitsError};
 use crate::sequencer::{ProfileFrom, SpeedScale, TerminalLaw};
 use crate::sim::Mode;
 
+use super::poses::PoseFormat;
+
 /// The values of an enum with their names in the file, and the names as an error lists them.
 pub(super) struct Names<T: 'static> {
     /// Each value with its name.
@@ -58,6 +60,12 @@ pub(super) const TERMINAL: Names<TerminalLaw> = names!(
 pub(super) const SPEED_SCALE: Names<SpeedScale<f64>> = names!(
     SpeedScale::Path => "path",
     SpeedScale::Off => "off",
+);
+
+/// `dense.format` ([`PoseFormat`]); without it the file's extension decides.
+pub(super) const POSE_FORMAT: Names<PoseFormat> = names!(
+    PoseFormat::Csv => "csv",
+    PoseFormat::NavPath => "json",
 );
 
 /// The kinds of `simulation.mode`; the step of `[simulation]` is the RK4 step of the one and the

@@ -5,7 +5,9 @@ use crate::law::{Gains, GainsError};
 use crate::limits::Limits;
 use crate::path::{Path, Waypoint};
 use crate::pose::Pose;
-use crate::route::{Planner, Route, RouteError, RoutePose};
+use std::path::Path as FsPath;
+
+use crate::route::{Fit, Fitted, Planner, Route, RouteError, RoutePose};
 use crate::sequencer::{Config, ProfileFrom, Sequencer, SpeedScale, TerminalLaw};
 use crate::sim::{Mode, Noise, Settings};
 use crate::sweep::Sweep;
@@ -13,16 +15,28 @@ use crate::sweep::Sweep;
 use super::checks::range;
 use super::error::{path_error, route_field};
 use super::fields::{Fields, syntax};
-use super::names::{LIMITS, MODE, PROFILE_FROM, TERMINAL};
+use super::names::{LIMITS, MODE, POSE_FORMAT, PROFILE_FROM, TERMINAL};
+use super::poses::{PoseFormat, read_pose_file};
 use super::{
-    MAX_STEPS, MAX_TEXT_BYTES, MAX_WAYPOINTS, Result, STEP_COUNT_RTOL, Scenario, ScenarioError,
-    Target,
+    Dense, MAX_STEPS, MAX_TEXT_BYTES, MAX_WAYPOINTS, Result, STEP_COUNT_RTOL, Scenario,
+    ScenarioError, Target,
 };
+
+/// The `kind` of a `[planner]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum PlannerKind {
+    /// `"dubins"`: [`Planner::dubins`] through the `[[route]]` poses.
+    Dubins,
+    /// `"reeds_shepp"`: [`Planner::reeds_shepp`] through the `[[route]]` poses.
+    ReedsShepp,
+    /// `"fit"`: [`Planner::fit`] of the `[dense]` path.
+    Fit,
+}
 
 /// The `[planner]` table, read before the gains it validates for are known.
 #[derive(Debug, Clone, Copy)]
 struct PlannerFields {
-    reeds_shepp: bool,
+    kind: PlannerKind,
     radius: f64,
     cruise: f64,
     omega_max: Option<f64>,
@@ -30,7 +44,17 @@ struct PlannerFields {
     accuracy: Option<f64>,
     dwell: Option<f64>,
     min_leg_time: Option<f64>,
+    lateral_accel: Option<f64>,
     rate: Option<f64>,
+}
+
+/// The `[dense]` table, read before the planner it is fitted with is built.
+#[derive(Debug, Clone)]
+struct DenseFields {
+    file: String,
+    format: Option<PoseFormat>,
+    tolerance: Option<f64>,
+    heading_tolerance: Option<f64>,
 }
 
 impl Scenario {
@@ -52,6 +76,48 @@ impl Scenario {
     /// # Ok::<(), sordalen::scenario::ScenarioError>(())
     /// ```
     pub fn from_toml(text: &str) -> Result<Self> {
+        Self::read(text, None)
+    }
+
+    /// Parses and validates the TOML text of a scenario read from the directory `dir`: the pose
+    /// file of a `[dense]` table is read relative to `dir` (an absolute path as it is). Otherwise
+    /// as [`Scenario::from_toml`], which refuses a relative pose file, having no directory.
+    pub fn from_toml_in(text: &str, dir: &FsPath) -> Result<Self> {
+        Self::read(text, Some(dir))
+    }
+
+    /// Reads and validates the scenario file `file` ([`Scenario::from_toml_in`] of its text and
+    /// its directory). A file that cannot be read, is not UTF-8 or is longer than
+    /// [`MAX_TEXT_BYTES`] is a [`ScenarioError::Unreadable`] or [`ScenarioError::TooLong`].
+    pub fn from_file(file: &FsPath) -> Result<Self> {
+        use std::io::Read as _;
+        let unreadable = |message: String| ScenarioError::Unreadable {
+            file: file.display().to_string(),
+            message,
+        };
+        let mut bytes = Vec::new();
+        std::fs::File::open(file)
+            .and_then(|f| f.take(MAX_TEXT_BYTES as u64 + 1).read_to_end(&mut bytes))
+            .map_err(|e| unreadable(e.to_string()))?;
+        if bytes.len() > MAX_TEXT_BYTES {
+            return Err(ScenarioError::TooLong {
+                bytes: std::fs::metadata(file).map_or(bytes.len(), |m| {
+                    usize::try_from(m.len()).unwrap_or(usize::MAX)
+                }),
+                limit: MAX_TEXT_BYTES,
+            });
+        }
+        let text = String::from_utf8(bytes)
+            .map_err(|_| unreadable("stream did not contain valid UTF-8".to_owned()))?;
+        let dir = file
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(FsPath::new("."));
+        Self::read(&text, Some(dir))
+    }
+
+    /// [`Scenario::from_toml`] with the directory that pose files are read from, if known.
+    fn read(text: &str, dir: Option<&FsPath>) -> Result<Self> {
         if text.len() > MAX_TEXT_BYTES {
             return Err(ScenarioError::TooLong {
                 bytes: text.len(),
@@ -76,6 +142,7 @@ impl Scenario {
                 "robustness",
                 "route",
                 "planner",
+                "dense",
             ],
             ROOT_FIELDS,
         )?;
@@ -83,8 +150,9 @@ impl Scenario {
         // checked in their ranges: this order decides which error a file with several reports.
         let g = root.table("gains")?;
         let gains_fields = GainsFields::read(&g)?;
-        let has_route = root.table.contains_key("route");
-        let start = if has_route && !root.table.contains_key("start") {
+        // A route or a dense path is planned: its first pose is the default start.
+        let planned = root.table.contains_key("route") || root.table.contains_key("dense");
+        let start = if planned && !root.table.contains_key("start") {
             None
         } else {
             let s = root.table("start")?;
@@ -92,7 +160,8 @@ impl Scenario {
             Some(s.pose("pose")?)
         };
         let (route_poses, planner_fields) = Self::route_fields(&root)?;
-        let (waypoints, goal, n) = read_waypoints(&root, has_route)?;
+        let dense_fields = read_dense(&root)?;
+        let (waypoints, goal, n) = read_waypoints(&root, planned)?;
         let sim = root.table("simulation")?;
         let sim_fields = SimulationFields::read(&sim)?;
 
@@ -100,15 +169,24 @@ impl Scenario {
         let (gains, mut config) = gains_fields.check(&g)?;
         read_arrival(&root, &mut config)?;
         let limits = read_limits(&root)?;
-        let route = match planner_fields {
-            Some(fields) => Some(Self::plan(
-                &route_poses,
-                fields,
-                gains,
-                &limits,
-                sim_fields.step,
-            )?),
-            None => None,
+        let (route, dense) = match (planner_fields, dense_fields) {
+            (Some(fields), Some(dense)) => {
+                let (route, dense) =
+                    Self::fit(&dense, dir, fields, gains, &limits, sim_fields.step)?;
+                (Some(route), Some(dense))
+            }
+            (Some(fields), None) => (
+                Some(Self::plan(
+                    &route_poses,
+                    fields,
+                    gains,
+                    &limits,
+                    sim_fields.step,
+                )?),
+                None,
+            ),
+            // `route_fields` refuses a `[dense]` table without a `[planner]`.
+            (None, _) => (None, None),
         };
         let target = if let Some(route) = &route {
             Target::Path {
@@ -128,8 +206,16 @@ impl Scenario {
             Path::new(&waypoints, goal, gains).map_err(|e| path_error(e, n))?;
             Target::Path { waypoints, goal }
         };
-        // A route scenario starts at the route's first pose unless `[start]` says otherwise.
-        let start = start.unwrap_or_else(|| route_poses[0].pose);
+        // A route scenario starts at the route's first pose unless `[start]` says otherwise, a
+        // dense one at the fitted path's first waypoint p_1 (the first input pose, with its
+        // heading as fitted).
+        let start = start.unwrap_or_else(|| match &dense {
+            Some(_) => route
+                .as_ref()
+                .and_then(|r| r.waypoints().first().map(|w| w.pose))
+                .unwrap_or(goal),
+            None => route_poses[0].pose,
+        });
         let settings = sim_fields.check(&sim)?;
         let scenario = Self {
             gains,
@@ -139,6 +225,7 @@ impl Scenario {
             settings,
             limits,
             route,
+            dense,
             robustness: None,
         };
         if let Some(path) = scenario.path() {
@@ -157,11 +244,50 @@ impl Scenario {
 
     /// Reads the `[[route]]` poses and the `[planner]` table, if the file has them: both or
     /// neither, and never together with `[[waypoints]]`.
+    /// With a `[dense]` table instead of `[[route]]`: its `[planner]` (of kind `"fit"`) and no
+    /// poses; neither `[[route]]` nor `[[waypoints]]` beside it.
     fn route_fields(root: &Fields<'_>) -> Result<(Vec<RoutePose>, Option<PlannerFields>)> {
         let has_route = root.table.contains_key("route");
         let has_planner = root.table.contains_key("planner");
+        if root.table.contains_key("dense") {
+            if has_route {
+                return Err(ScenarioError::RouteOrWaypoints {
+                    field: "dense",
+                    message: "give either [[route]] poses or a [dense] path, not both",
+                });
+            }
+            if root.table.contains_key("waypoints") {
+                return Err(ScenarioError::RouteOrWaypoints {
+                    field: "waypoints",
+                    message: "give either [[waypoints]] or a [dense] path with a [planner], not both",
+                });
+            }
+            if !has_planner {
+                return Err(ScenarioError::Missing {
+                    field: "planner".to_owned(),
+                });
+            }
+            let fields = Self::planner_fields(root)?;
+            if fields.kind != PlannerKind::Fit {
+                return Err(ScenarioError::RouteOrWaypoints {
+                    field: "planner.kind",
+                    message: "a [dense] path is fitted: kind = \"fit\"",
+                });
+            }
+            return Ok((Vec::new(), Some(fields)));
+        }
         if !has_route {
             if has_planner {
+                let kind = root
+                    .table
+                    .get("planner")
+                    .and_then(|p| p.get("kind"))
+                    .and_then(toml::Value::as_str);
+                if kind == Some("fit") {
+                    return Err(ScenarioError::Missing {
+                        field: "dense".to_owned(),
+                    });
+                }
                 return Err(ScenarioError::RouteOrWaypoints {
                     field: "planner",
                     message: "a [planner] table needs [[route]] poses",
@@ -203,21 +329,34 @@ impl Scenario {
                 field: "planner".to_owned(),
             });
         }
+        let fields = Self::planner_fields(root)?;
+        if fields.kind == PlannerKind::Fit {
+            return Err(ScenarioError::RouteOrWaypoints {
+                field: "planner.kind",
+                message: "kind = \"fit\" fits a [dense] path; [[route]] poses are planned by \"dubins\" or \"reeds_shepp\"",
+            });
+        }
+        Ok((poses, Some(fields)))
+    }
+
+    /// Reads the `[planner]` table: its kind and settings, each checked for its type only.
+    fn planner_fields(root: &Fields<'_>) -> Result<PlannerFields> {
         let p = root.table("planner")?;
         p.deny_unknown(&PLANNER_KEYS, PLANNER_FIELDS)?;
-        let reeds_shepp = match p.string("kind")? {
-            "dubins" => false,
-            "reeds_shepp" => true,
+        let kind = match p.string("kind")? {
+            "dubins" => PlannerKind::Dubins,
+            "reeds_shepp" => PlannerKind::ReedsShepp,
+            "fit" => PlannerKind::Fit,
             other => {
                 return Err(ScenarioError::Choice {
                     field: p.field("kind"),
                     value: other.to_owned(),
-                    expected: "\"dubins\", \"reeds_shepp\"",
+                    expected: "\"dubins\", \"reeds_shepp\", \"fit\"",
                 });
             }
         };
-        let fields = PlannerFields {
-            reeds_shepp,
+        Ok(PlannerFields {
+            kind,
             radius: p.number("radius")?,
             cruise: p.number("cruise")?,
             omega_max: p.optional_number("omega_max")?,
@@ -225,9 +364,9 @@ impl Scenario {
             accuracy: p.optional_number("accuracy")?,
             dwell: p.optional_number("dwell")?,
             min_leg_time: p.optional_number("min_leg_time")?,
+            lateral_accel: p.optional_number("lateral_accel")?,
             rate: p.optional_number("rate")?,
-        };
-        Ok((poses, Some(fields)))
+        })
     }
 
     /// Plans the route with the planner of `fields` for `gains` and the velocity limits of
@@ -242,6 +381,27 @@ impl Scenario {
         limits: &Limits<f64>,
         step: f64,
     ) -> Result<Route> {
+        let planner = Self::planner(fields, gains, limits, step)?;
+        if fields.kind == PlannerKind::ReedsShepp {
+            planner.reeds_shepp(route)
+        } else {
+            planner.dubins(route)
+        }
+        .map_err(|error| ScenarioError::Route {
+            field: route_field(&error),
+            error,
+        })
+    }
+
+    /// The planner of `fields` for `gains`, the velocity limits of `[limits]` and the rate of
+    /// the table or of `step` (as [`Scenario::plan`] describes), each setting's error naming its
+    /// field.
+    fn planner(
+        fields: PlannerFields,
+        gains: Gains<f64>,
+        limits: &Limits<f64>,
+        step: f64,
+    ) -> Result<Planner> {
         let err = |error: RouteError| ScenarioError::Route {
             field: route_field(&error),
             error,
@@ -264,17 +424,129 @@ impl Scenario {
         if let Some(t) = fields.min_leg_time {
             planner = planner.with_min_leg_time(t).map_err(err)?;
         }
+        if let Some(a) = fields.lateral_accel {
+            planner = planner.with_lateral_accel(a).map_err(err)?;
+        }
         let from_step =
             (step.is_finite() && step > 0.0 && (1.0 / step).is_finite()).then(|| 1.0 / step);
         if let Some(f) = fields.rate.or(from_step) {
             planner = planner.with_rate(f).map_err(err)?;
         }
-        if fields.reeds_shepp {
-            planner.reeds_shepp(route)
-        } else {
-            planner.dubins(route)
+        Ok(planner)
+    }
+
+    /// Fits the dense path of `dense` with the planner of `fields` (built as for a route,
+    /// [`Scenario::planner`]) and the fit settings of the table: the pose file is read relative
+    /// to `dir` ([`read_pose_file`]), and an error of the fit at an input pose names the pose's
+    /// line (CSV) or entry (JSON).
+    fn fit(
+        dense: &DenseFields,
+        dir: Option<&FsPath>,
+        fields: PlannerFields,
+        gains: Gains<f64>,
+        limits: &Limits<f64>,
+        step: f64,
+    ) -> Result<(Route, Dense)> {
+        let planner = Self::planner(fields, gains, limits, step)?;
+        let setting = |field: &str, error: RouteError| match error {
+            RouteError::Setting { value, range, .. } => ScenarioError::OutOfRange {
+                field: format!("dense.{field}"),
+                value,
+                range,
+            },
+            error => ScenarioError::Route {
+                field: format!("dense.{field}"),
+                error,
+            },
+        };
+        let mut fit = Fit::new();
+        if let Some(t) = dense.tolerance {
+            fit = fit.with_tolerance(t).map_err(|e| setting("tolerance", e))?;
         }
-        .map_err(err)
+        if let Some(h) = dense.heading_tolerance {
+            fit = fit
+                .with_heading_tolerance(h)
+                .map_err(|e| setting("heading_tolerance", e))?;
+        }
+        let name = dense.file.as_str();
+        let given = FsPath::new(name);
+        let file = if given.is_absolute() {
+            given.to_path_buf()
+        } else if let Some(dir) = dir {
+            dir.join(given)
+        } else {
+            return Err(ScenarioError::PoseFileUnreadable {
+                file: name.to_owned(),
+                message: "a relative path is read from the scenario file's directory, which a \
+                          text alone does not have (load it with Scenario::from_file or \
+                          Scenario::from_toml_in)"
+                    .to_owned(),
+            });
+        };
+        let format = match dense.format.or_else(|| PoseFormat::of_file(given)) {
+            Some(format) => format,
+            None => {
+                return Err(ScenarioError::Missing {
+                    field: "dense.format (the file name ends neither in .csv nor in .json)"
+                        .to_owned(),
+                });
+            }
+        };
+        let input = read_pose_file(&file, name, format)?;
+        let Fitted { route, report } =
+            planner
+                .fit(&input.poses, &fit)
+                .map_err(|error| match fit_index(&error) {
+                    Some(index) => ScenarioError::Fit {
+                        file: name.to_owned(),
+                        at: input.location(index),
+                        index,
+                        error,
+                    },
+                    None => ScenarioError::Route {
+                        field: match error {
+                            RouteError::Setting { .. } => route_field(&error),
+                            _ => "dense.file".to_owned(),
+                        },
+                        error,
+                    },
+                })?;
+        Ok((
+            route,
+            Dense {
+                file: dense.file.clone(),
+                input,
+                fit,
+                report,
+            },
+        ))
+    }
+}
+
+/// Reads the optional `[dense]` table: `file` (a string), `format` (`"csv"` or `"json"`,
+/// optional), `tolerance` and `heading_tolerance` (numbers, optional; their ranges are the fit's,
+/// checked when the planner is built).
+fn read_dense(root: &Fields<'_>) -> Result<Option<DenseFields>> {
+    let Some(d) = root.optional_table("dense")? else {
+        return Ok(None);
+    };
+    d.deny_unknown(
+        &["file", "format", "tolerance", "heading_tolerance"],
+        DENSE_FIELDS,
+    )?;
+    Ok(Some(DenseFields {
+        file: d.string("file")?.to_owned(),
+        format: d.optional_choice("format", &POSE_FORMAT)?,
+        tolerance: d.optional_number("tolerance")?,
+        heading_tolerance: d.optional_number("heading_tolerance")?,
+    }))
+}
+
+/// The input pose (counted from 0) that an error of the fit names, if it names one.
+fn fit_index(error: &RouteError) -> Option<usize> {
+    match *error {
+        RouteError::NonFinite { index, .. } => Some(index),
+        _ => None,
     }
 }
 
@@ -370,19 +642,19 @@ impl GainsFields {
     }
 }
 
-/// Reads the `[[waypoints]]` entries (none for a route): p_1..p_{n−1} with their speeds,
-/// accuracies and dwells, the goal p_n (a pose only), and n.
+/// Reads the `[[waypoints]]` entries (none for a route or a dense path, `planned`):
+/// p_1..p_{n−1} with their speeds, accuracies and dwells, the goal p_n (a pose only), and n.
 fn read_waypoints(
     root: &Fields<'_>,
-    has_route: bool,
+    planned: bool,
 ) -> Result<(Vec<Waypoint<f64>>, Pose<f64>, usize)> {
-    let entries = if has_route {
+    let entries = if planned {
         Vec::new()
     } else {
         root.array_of_tables("waypoints")?
     };
     let n = entries.len();
-    if n == 0 && !has_route {
+    if n == 0 && !planned {
         return Err(ScenarioError::NoWaypoints);
     }
     if n > MAX_WAYPOINTS {
@@ -536,9 +808,9 @@ fn read_limits(root: &Fields<'_>) -> Result<Limits<f64>> {
 }
 
 const ROOT_FIELDS: &str =
-    "gains, start, waypoints, route, planner, simulation, arrival, limits, robustness";
+    "gains, start, waypoints, route, planner, dense, simulation, arrival, limits, robustness";
 const ROUTE_FIELDS: &str = "pose, velocity";
-const PLANNER_KEYS: [&str; 9] = [
+const PLANNER_KEYS: [&str; 10] = [
     "kind",
     "radius",
     "cruise",
@@ -547,10 +819,11 @@ const PLANNER_KEYS: [&str; 9] = [
     "accuracy",
     "dwell",
     "min_leg_time",
+    "lateral_accel",
     "rate",
 ];
-const PLANNER_FIELDS: &str =
-    "kind, radius, cruise, omega_max, max_angle, accuracy, dwell, min_leg_time, rate";
+const PLANNER_FIELDS: &str = "kind, radius, cruise, omega_max, max_angle, accuracy, dwell, min_leg_time, lateral_accel, rate";
+const DENSE_FIELDS: &str = "file, format, tolerance, heading_tolerance";
 
 const ARRIVAL_FIELDS: &str = "distance, heading, window";
 const LIMITS_FIELDS: &str = "v_max, omega_max, accel_max, alpha_max";
