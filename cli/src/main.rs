@@ -60,10 +60,11 @@ enum Command {
         /// The scenario file (TOML).
         scenario: PathBuf,
     },
-    /// Plan the `[[route]]` of a scenario file and write the equivalent `[[waypoints]]`
-    /// scenario (to stdout, or to FILE with --out).
+    /// Plan the `[[route]]` (or fit the `[dense]` path) of a scenario file and write the
+    /// equivalent `[[waypoints]]` scenario (to stdout, or to FILE with --out).
     Plan {
-        /// The scenario file (TOML) with `[[route]]` poses and a `[planner]` table.
+        /// The scenario file (TOML) with `[[route]]` poses or a `[dense]` table, and a
+        /// `[planner]` table.
         scenario: PathBuf,
         /// The scenario file to write; stdout if not given.
         #[arg(long, value_name = "FILE")]

@@ -6,7 +6,7 @@ use std::path::Path as FsPath;
 
 use sordalen::Limits;
 use sordalen::path::Profile;
-use sordalen::scenario::{Bounds, Scenario};
+use sordalen::scenario::{Bounds, Dense, Scenario};
 use sordalen::sim::Mode;
 
 use super::pose_array;
@@ -68,6 +68,11 @@ pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<Stri
         .iter()
         .map(|l| format!("{:?}", l.leg.d))
         .collect();
+    if let Some(dense) = scenario.dense() {
+        for line in fit_lines(scenario, dense) {
+            let _ = writeln!(s, "{line}");
+        }
+    }
     let _ = writeln!(
         s,
         "path: n = {n} poses; leg 1 from the start to p1, leg i from p(i-1) to p(i)"
@@ -167,6 +172,49 @@ pub(crate) fn check_report(scenario: &Scenario, name: &str) -> (String, Vec<Stri
         }
     }
     (s, warnings)
+}
+
+/// What the fit of a dense scenario did (proofs/cli.md §11), a line each: the input, the pieces
+/// of the fitted curve, the legs, the largest deviation against the tolerance, the cusps, the
+/// duplicates dropped and the headings derived, each input pose named by its index and where the
+/// file has it (`line L` of a CSV file, `poses[i]` of JSON). `check` prints them, `plan` writes
+/// them as comments.
+pub(crate) fn fit_lines(scenario: &Scenario, dense: &Dense) -> Vec<String> {
+    let report = &dense.report;
+    let poses = |indices: &[usize]| -> String {
+        if indices.is_empty() {
+            return "none".to_owned();
+        }
+        let named: Vec<String> = indices
+            .iter()
+            .map(|&i| format!("{i} ({})", dense.input.location(i)))
+            .collect();
+        format!("{} at input poses {}", indices.len(), named.join(", "))
+    };
+    let legs = scenario.waypoints().len();
+    vec![
+        format!(
+            "fit of {}: {} input poses, {} pieces (lines and arcs), n = {} waypoints ({legs} legs \
+             after leg 1)",
+            dense.file,
+            report.input,
+            report.pieces,
+            legs + 1
+        ),
+        format!(
+            "fit: max deviation {:?} m from the input polyline (tolerance {:?} m), heading \
+             tolerance {:?} rad",
+            report.max_deviation,
+            dense.fit.tolerance(),
+            dense.fit.heading_tolerance()
+        ),
+        format!("fit: cusps: {}", poses(&report.cusps)),
+        format!("fit: duplicates dropped: {}", poses(&report.duplicates)),
+        format!(
+            "fit: derived headings: {} of {} poses",
+            report.derived_headings, report.input
+        ),
+    ]
 }
 
 /// The line `  limited: …` under a phase's bounds (proofs/cli.md §6): with velocity limits, |v|

@@ -45,7 +45,12 @@ pub(crate) fn load(file: &FsPath) -> Result<Scenario, Failure> {
             "stream did not contain valid UTF-8",
         ))
     })?;
-    Scenario::from_toml(&text).map_err(invalid)
+    // Pose files of a `[dense]` table are read relative to the scenario file's directory.
+    let dir = file
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(FsPath::new("."));
+    Scenario::from_toml_in(&text, dir).map_err(invalid)
 }
 
 pub(crate) fn pose_array(p: &Pose<f64>) -> [f64; 3] {
