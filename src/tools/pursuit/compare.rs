@@ -7,7 +7,7 @@
 //! scenarios and [`generated`]; `examples/dense_compare.rs` prints them and draws the figure, and
 //! tests/pursuit.rs checks that the README's rows are what this computes.
 
-use core::f64::consts::{FRAC_PI_2, PI};
+use core::f64::consts::FRAC_PI_2;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -17,7 +17,7 @@ use crate::law::Gains;
 use crate::limits::Limits;
 use crate::path::PathError;
 use crate::pose::{Pose, wrap_angle};
-use crate::route::{DensePose, Fit, Fitted, Planner, RouteError};
+use crate::route::{DensePose, Fit, Fitted, Planner, Route, RouteError};
 use crate::sequencer::{Config, ConfigError, OwnedSequencer};
 use crate::sim::{self, Outcome, Settings, SimError};
 
@@ -34,21 +34,45 @@ pub const TIME_FACTOR: f64 = 3.0;
 /// See [`TIME_FACTOR`] \[s\].
 pub const TIME_MARGIN: f64 = 30.0;
 
-/// One path to compare on: the dense poses, the planner and fit for the sequencer, and the limits
-/// both followers run under.
+/// One path to compare on: the dense poses, the route fitted to them for the sequencer, the
+/// limits both followers run under and the sampling period of both.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
     /// The name in the table.
     pub name: String,
     /// The dense poses.
     pub poses: Vec<DensePose>,
-    /// The planner of the fit (its rate is set to 1/[`PERIOD`] and its velocity limits to
-    /// [`Case::limits`] by [`compare`]); its cruise speed is the pursuit's too.
-    pub planner: Planner,
-    /// The fit's settings.
-    pub fit: Fit,
+    /// The route fitted to them (planned for the rate 1/`period` and the limits).
+    pub route: Route,
+    /// The cruise speed of both followers \[m/s\]: the planner's, after the limits.
+    pub cruise: f64,
     /// The limits of both followers.
     pub limits: Limits<f64>,
+    /// The sampling period of both \[s\].
+    pub period: f64,
+}
+
+impl Case {
+    /// The case of `poses` fitted by `planner` (at the rate 1/[`PERIOD`], under the velocity
+    /// limits of `limits`) with `fit`, sampled at [`PERIOD`].
+    pub fn fitted(
+        name: &str,
+        poses: Vec<DensePose>,
+        planner: Planner,
+        fit: &Fit,
+        limits: Limits<f64>,
+    ) -> Result<Self, RouteError> {
+        let planner = planner.with_rate(1.0 / PERIOD)?.with_limits(&limits)?;
+        let Fitted { route, .. } = planner.fit(&poses, fit)?;
+        Ok(Self {
+            name: name.to_owned(),
+            poses,
+            route,
+            cruise: planner.v_cruise(),
+            limits,
+            period: PERIOD,
+        })
+    }
 }
 
 /// What one run measured.
@@ -75,8 +99,8 @@ pub struct Comparison {
     pub name: String,
     /// The input polyline.
     pub polyline: Vec<(f64, f64)>,
-    /// The fit.
-    pub fitted: Fitted,
+    /// The fitted route the sequencer followed.
+    pub route: Route,
     /// The sequencer's run (default rules, on the fitted path).
     pub ours: Outcome,
     /// The pure-pursuit run (on the input polyline).
@@ -149,26 +173,20 @@ pub fn figures(run: &Outcome, polyline: &[(f64, f64)], goal: Pose<f64>) -> Figur
     }
 }
 
-/// Both followers on `case`: the fit for the rate 1/[`PERIOD`] under the case's limits, the
-/// sequencer (`Config::default()`, the limits) on the fitted path and [`PurePursuit`] (the
-/// planner's cruise speed after the limits, the limits) on the input polyline, both from the
-/// fitted path's first pose (the first input pose) for [`TIME_FACTOR`]·length/cruise +
-/// [`TIME_MARGIN`] seconds at [`PERIOD`].
+/// Both followers on `case`: the sequencer (`Config::default()`, the case's limits) on the
+/// fitted route and [`PurePursuit`] (the case's cruise speed and limits) on the input polyline,
+/// both from the route's first pose (the first input pose, with the heading the fit gave it),
+/// for [`TIME_FACTOR`]·length/cruise + [`TIME_MARGIN`] seconds, sampled at the case's period.
 pub fn compare(case: &Case) -> Result<Comparison, CompareError> {
-    let planner = case
-        .planner
-        .with_rate(1.0 / PERIOD)?
-        .with_limits(&case.limits)?;
-    let fitted = planner.fit(&case.poses, &case.fit)?;
     let polyline: Vec<(f64, f64)> = case.poses.iter().map(|p| (p.x, p.y)).collect();
-    let route = &fitted.route;
+    let route = &case.route;
     let start = route.waypoints().first().map_or(route.goal(), |w| w.pose);
     let goal = route.goal();
-    let settings = Settings::sampled(PERIOD)
-        .for_duration(TIME_FACTOR * route.length() / planner.v_cruise() + TIME_MARGIN);
+    let settings = Settings::sampled(case.period)
+        .for_duration(TIME_FACTOR * route.length() / case.cruise + TIME_MARGIN);
     let ours = OwnedSequencer::new(route.clone().into_path()?, Config::default())?
         .with_limits(case.limits);
-    let pursuit = PurePursuit::new(&polyline, planner.v_cruise())?.with_limits(case.limits);
+    let pursuit = PurePursuit::new(&polyline, case.cruise)?.with_limits(case.limits);
     let ours = sim::run(ours, start, &settings)?;
     let pursuit = sim::run(pursuit, start, &settings)?;
     let ours_figures = figures(&ours, &polyline, goal);
@@ -176,7 +194,7 @@ pub fn compare(case: &Case) -> Result<Comparison, CompareError> {
     Ok(Comparison {
         name: case.name.clone(),
         polyline,
-        fitted,
+        route: route.clone(),
         ours,
         pursuit,
         ours_figures,
@@ -272,12 +290,11 @@ pub fn staircase(cell: f64, moves: &[(i32, i32)]) -> Vec<DensePose> {
 }
 
 /// The generated cases of the table: an S-curve sampled every 2 cm with ±2 mm noise, a grid
-/// staircase of 5 cm cells, and a three-point turn with two cusps, under [`generated_limits`],
-/// r_min = 0.5 m, v_cruise = 0.5 m/s, the default fit.
-#[must_use]
-pub fn generated() -> Vec<Case> {
-    let planner = Planner::new(0.5, 0.5, gains())
-        .unwrap_or_else(|_| unreachable!("r_min = 0.5 m, v_cruise = 0.5 m/s are valid"));
+/// staircase of 5 cm cells (fitted at 6 cm, 1.2 cells, as tests/common/dense.rs fits
+/// staircases), and a three-point turn with two cusps, under [`generated_limits`], r_min =
+/// 0.5 m, v_cruise = 0.5 m/s, the default fit otherwise.
+pub fn generated() -> Result<Vec<Case>, RouteError> {
+    let planner = Planner::new(0.5, 0.5, gains())?;
     let s_curve = driven(
         Pose::new(0.0, 0.0, 0.0),
         &[
@@ -290,18 +307,18 @@ pub fn generated() -> Vec<Case> {
         0.002,
         27,
     );
-    // Right and up, in a pattern a grid search gives for a line of slope about 2/3.
+    // Right and up, as a grid search gives a line of slope 1/2, then a gentler bend.
     let moves: Vec<(i32, i32)> = (0..60)
         .map(|i| if i % 3 == 2 { (0, 1) } else { (1, 0) })
-        .chain((0..20).map(|_| (0, 1)))
+        .chain((0..40).map(|i| if i % 2 == 1 { (0, 1) } else { (1, 0) }))
         .collect();
     let stairs = staircase(0.05, &moves);
     let turn = driven(
         Pose::new(0.0, 0.0, 0.0),
         &[
             (1.0, 0.0, 0.8),
-            (1.0, 1.25, PI / 3.0),
-            (-1.0, -1.25, PI / 4.0),
+            (1.0, 1.25, 0.8),
+            (-1.0, -1.25, 0.6),
             (-1.0, 0.0, 0.3),
             (1.0, 0.0, 1.0),
         ],
@@ -309,18 +326,28 @@ pub fn generated() -> Vec<Case> {
         0.0,
         0,
     );
-    [
-        ("S-curve, 2 cm, ±2 mm noise", s_curve),
-        ("grid staircase, 5 cm cells", stairs),
-        ("three-point turn, 2 cusps", turn),
-    ]
-    .into_iter()
-    .map(|(name, poses)| Case {
-        name: name.to_owned(),
-        poses,
-        planner,
-        fit: Fit::new(),
-        limits: generated_limits(),
-    })
-    .collect()
+    let fit = Fit::new();
+    Ok(vec![
+        Case::fitted(
+            "S-curve, 2 cm, ±2 mm noise",
+            s_curve,
+            planner,
+            &fit,
+            generated_limits(),
+        )?,
+        Case::fitted(
+            "grid staircase, 5 cm cells",
+            stairs,
+            planner,
+            &fit.with_tolerance(0.06)?,
+            generated_limits(),
+        )?,
+        Case::fitted(
+            "three-point turn, 2 cusps",
+            turn,
+            planner,
+            &fit,
+            generated_limits(),
+        )?,
+    ])
 }
