@@ -1,0 +1,97 @@
+"""Properties of the Python surface (hypothesis): `Sequencer.step` raises nothing and commands
+finite numbers on finite input; the batch functions equal the element-wise calls, bit for bit."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings, strategies as st
+from hypothesis.extra.numpy import arrays
+
+import sordalen as so
+
+finite = st.floats(allow_nan=False, allow_infinity=False)
+# Poses a cart visits, and beyond: every scale from round-off to far beyond a map.
+coordinate = st.one_of(
+    st.floats(-1e3, 1e3, allow_nan=False),
+    st.floats(-1e-9, 1e-9, allow_nan=False),
+    finite,
+)
+pose = st.tuples(coordinate, coordinate, finite)
+
+
+def bits(a):
+    return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
+
+
+def corridor():
+    half = math.pi / 2
+    legs = [
+        so.Waypoint((1.0, 1.0, half), 0.0, 0.001),
+        so.Waypoint((1.0, 2.0, half), 0.5, 0.01),
+        so.Waypoint((2.0, 3.0, 0.0), 0.5, 0.01),
+    ]
+    return so.Path(legs, (4.0, 3.0, 0.0), so.Gains(2.0, 2.0))
+
+
+PATH = corridor()
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(finite, pose), min_size=1, max_size=40), st.booleans())
+def test_sequencer_step_is_finite_on_finite_input(steps, paper):
+    seq = so.Sequencer(PATH, paper=paper)
+    for t, q in steps:
+        s = seq.step(t, q)
+        assert math.isfinite(s.v) and math.isfinite(s.omega), (t, q, s)
+        assert 1 <= s.index <= 4 and s.phase in so.PHASES
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(finite, pose), min_size=1, max_size=20))
+def test_sequencer_step_under_limits_is_finite_and_within_them(steps):
+    seq = so.Sequencer(PATH, limits=so.Limits(v_max=0.3, omega_max=0.5))
+    for t, q in steps:
+        s = seq.step(t, q)
+        assert abs(s.v) <= 0.3 and abs(s.omega) <= 0.5, (t, q, s)
+
+
+law_strategy = st.builds(
+    lambda g, k, r, lim: so.PointLaw(
+        so.Gains(g, k), r, limits=so.Limits(v_max=0.5, omega_max=1.0) if lim else None
+    ),
+    st.floats(1e-3, 1e3),
+    st.floats(1e-3, 1e3),
+    st.tuples(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6), st.floats(-4.0, 4.0)),
+    st.booleans(),
+)
+poses_strategy = st.integers(0, 64).flatmap(
+    lambda n: arrays(np.float64, (n, 3), elements=coordinate)
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(law_strategy, poses_strategy)
+def test_batch_commands_equal_the_elementwise_calls(law, poses):
+    batch = law.commands(poses)
+    assert batch.shape == (len(poses), 2) and batch.dtype == np.float64
+    one_by_one = np.array([law.command(row) for row in poses], dtype=np.float64).reshape(-1, 2)
+    assert np.array_equal(bits(batch), bits(one_by_one))
+
+
+@settings(max_examples=300, deadline=None)
+@given(law_strategy, poses_strategy)
+def test_batch_circle_maps_equal_the_elementwise_calls(law, poses):
+    batch = law.circle_maps(poses)
+    maps = [law.circle_map(row) for row in poses]
+    for name in ("theta_d", "a", "alpha", "b1", "b2", "b2_a"):
+        expected = np.array([getattr(z, name) for z in maps], dtype=np.float64)
+        assert batch[name].shape == (len(poses),)
+        assert np.array_equal(bits(batch[name]), bits(expected)), name
+
+
+@settings(max_examples=50, deadline=None)
+@given(law_strategy, poses_strategy)
+def test_batch_takes_non_contiguous_arrays(law, poses):
+    wide = np.zeros((len(poses), 6))
+    wide[:, ::2] = poses  # a strided view: every other column
+    assert np.array_equal(bits(law.commands(wide[:, ::2])), bits(law.commands(poses)))
