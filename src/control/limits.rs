@@ -13,6 +13,11 @@
 //! command is the nearest reachable one, per axis ([`Limits::apply`], proofs/limits.md §3).
 //! All four limits are hard at every sample.
 //!
+//! A speed limit that changes while running ([`SpeedLimit`], set on the sequencer with
+//! `set_speed_limit`) acts through the same time scaling: its own scale ([`SpeedLimit::scale`])
+//! caps the one of the limits ([`Limits::apply_capped`]), and a change of it is blended in over
+//! [`SPEED_LIMIT_RAMP`] ([`SpeedRamp`], proofs/limits.md §6–§10).
+//!
 //! ```
 //! use sordalen::{Command, limits::Limits};
 //! let limits = Limits::none().with_v_max(0.5)?.with_omega_max(1.0)?;
@@ -32,7 +37,15 @@ pub enum LimitsError {
     /// A limit is NaN, infinite or not > 0.
     #[error("limit {field} must be finite and > 0, got {value}")]
     OutOfRange {
-        /// The limit: `v_max`, `omega_max`, `accel_max` or `alpha_max`.
+        /// The limit: `v_max`, `omega_max`, `accel_max`, `alpha_max` or `speed_limit`.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// A share is NaN, infinite or outside (0, 1].
+    #[error("limit {field} must be finite and in (0, 1], got {value}")]
+    NotAShare {
+        /// The limit: `speed_fraction`.
         field: &'static str,
         /// The rejected value.
         value: f64,
@@ -120,6 +133,18 @@ impl<T: Real> Limiter<T> {
         }
     }
 
+    /// Continuing a run that stepped without a limiter: the last step at the caller's time
+    /// `t_last` \[s\] applied `previous`, and the clock was t itself so far (no time lost to
+    /// scaling). `Limiter::continuing(start, Command::default())` is [`Limiter::at_rest`]`(start)`.
+    #[must_use]
+    pub fn continuing(t_last: T, previous: Command<T>) -> Self {
+        let finite = previous.v.is_finite() && previous.omega.is_finite();
+        Self {
+            previous: if finite { previous } else { Command::default() },
+            ..Self::at_rest(t_last)
+        }
+    }
+
     /// A step at the caller's time `t` \[s\]: the interval Δt since the last step (0 should
     /// the time go backwards or be NaN), and the clock σ at `t`. Over that interval the cart
     /// moved at s times the law's command, so the clock moved s·Δt (proofs/limits.md §2).
@@ -137,6 +162,26 @@ impl<T: Real> Limiter<T> {
     #[inline]
     pub fn apply(&mut self, limits: &Limits<T>, desired: Command<T>, dt: T) -> Limited<T> {
         let limited = limits.apply(desired, self.previous, dt);
+        self.remember(limited)
+    }
+
+    /// [`Limiter::apply`] under the further scale cap `cap` ([`Limits::apply_capped`]): the
+    /// step of a controller under a speed limit.
+    #[inline]
+    pub fn apply_capped(
+        &mut self,
+        limits: &Limits<T>,
+        desired: Command<T>,
+        dt: T,
+        cap: T,
+    ) -> Limited<T> {
+        let limited = limits.apply_capped(desired, self.previous, dt, cap);
+        self.remember(limited)
+    }
+
+    /// `limited` remembered: a finite command as the last applied, its scale as the clock's rate.
+    #[inline]
+    fn remember(&mut self, limited: Limited<T>) -> Limited<T> {
         if limited.command.v.is_finite() && limited.command.omega.is_finite() {
             self.previous = limited.command;
         }
@@ -291,7 +336,20 @@ impl<T: Real> Limits<T> {
     /// unchanged, here and in [`Limits::apply`].
     #[must_use]
     pub fn limit_velocity(&self, desired: Command<T>) -> Limited<T> {
-        let s = self.scale(desired);
+        self.limit_velocity_capped(desired, T::one())
+    }
+
+    /// [`Limits::limit_velocity`] with the scale at most `cap` ∈ (0, 1] as well (a speed limit's
+    /// scale, [`SpeedRamp::advance`]): s = min([`Limits::scale`]`(desired)`, `cap`). A `cap` that
+    /// is NaN or outside (0, 1] caps nothing.
+    #[must_use]
+    pub fn limit_velocity_capped(&self, desired: Command<T>, cap: T) -> Limited<T> {
+        let cap = if cap > T::zero() && cap <= T::one() {
+            cap
+        } else {
+            T::one()
+        };
+        let s = self.scale(desired).min(cap);
         let command = if s == T::one() {
             desired
         } else {
@@ -333,14 +391,41 @@ impl<T: Real> Limits<T> {
     /// within them.
     #[must_use]
     pub fn apply(&self, desired: Command<T>, previous: Command<T>, h: T) -> Limited<T> {
+        self.apply_capped(desired, previous, h, T::one())
+    }
+
+    /// [`Limits::apply`] under a further cap `cap` ∈ (0, 1] on the scale (a speed limit's scale,
+    /// [`SpeedRamp::advance`]; proofs/limits.md §7). The scales within reach of `previous` are
+    /// those of [`Limits::apply`], an interval \[lo, hi\] that does not depend on `cap`; the
+    /// scale is the one of them nearest `cap`, max(lo, min(`cap`, hi)): `cap` itself where it is
+    /// within reach, hi where hi < `cap`, and lo, the slowest reachable command on the ray, where
+    /// the acceleration limits cannot slow the cart down to `cap` at this sample. So the
+    /// curvature is kept at exactly the samples at which [`Limits::apply`] keeps it; where it
+    /// is not, the command is min(`cap`, s(u))·u moved per axis into reach. Without acceleration
+    /// limits the scale is min(s(u), `cap`) ([`Limits::limit_velocity_capped`]). With `cap` = 1
+    /// this is [`Limits::apply`], bit for bit; a `cap` that is NaN or outside (0, 1] caps
+    /// nothing.
+    #[must_use]
+    pub fn apply_capped(
+        &self,
+        desired: Command<T>,
+        previous: Command<T>,
+        h: T,
+        cap: T,
+    ) -> Limited<T> {
         let zero = T::zero();
+        let cap = if cap > zero && cap <= T::one() {
+            cap
+        } else {
+            T::one()
+        };
         let s_vel = self.scale(desired);
         let scaled = |s: T| Command {
             v: desired.v * s,
             omega: desired.omega * s,
         };
         if !(self.limits_acceleration() && desired.v.is_finite() && desired.omega.is_finite()) {
-            return self.limit_velocity(desired);
+            return self.limit_velocity_capped(desired, cap);
         }
         // No time (or a NaN or negative period): no change.
         let h = if h > zero { h } else { zero };
@@ -361,7 +446,9 @@ impl<T: Real> Limits<T> {
             .zip(interval(desired.omega, previous.omega, dw))
             .map(|((a0, b0), (a1, b1))| (a0.max(a1).max(zero), b0.min(b1).min(s_vel)))
             .filter(|(lo, hi)| lo <= hi);
-        if let Some((_, s)) = feasible {
+        if let Some((lo, hi)) = feasible {
+            // The reachable scale nearest the cap (hi itself for a cap of 1).
+            let s = hi.min(cap).max(lo);
             // (p + r)/d can be −0.0: the scale is reported as +0.
             let s = if s == zero { zero } else { s };
             let command = self.clamp_velocity(self.clamp_reach(scaled(s), previous, dv, dw));
@@ -371,7 +458,8 @@ impl<T: Real> Limits<T> {
                 curvature_kept: true,
             };
         }
-        let command = self.clamp_velocity(self.clamp_reach(scaled(s_vel), previous, dv, dw));
+        let command =
+            self.clamp_velocity(self.clamp_reach(scaled(s_vel.min(cap)), previous, dv, dw));
         let ratio = |applied: T, wanted: T| (applied / wanted).max(zero).min(T::one());
         let scale = if desired.v != zero {
             ratio(command.v, desired.v)
@@ -404,5 +492,205 @@ impl<T: Real> Limits<T> {
             v: clamp(u.v, previous.v, dv),
             omega: clamp(u.omega, previous.omega, dw),
         }
+    }
+}
+
+/// The time \[s\] of the caller's clock over which a change of [`SpeedLimit`] is blended in
+/// ([`SpeedRamp`], proofs/limits.md §8): the blend's weight r rises by Δt/`SPEED_LIMIT_RAMP` at a
+/// step Δt after the last, so that the change moves v by at most (Δt/`SPEED_LIMIT_RAMP`)·|v| of
+/// the law's command at one sample, on top of what the law's own change does through the limits.
+pub const SPEED_LIMIT_RAMP: f64 = 1.0;
+
+/// A speed limit that may change while running, as a navigation stack sets one (nav2's
+/// `setSpeedLimit(limit, percentage)`), given to the sequencer with `set_speed_limit`
+/// (proofs/limits.md §6–§10). It acts as the velocity limits do, by one scale g ∈ (0, 1] on the
+/// whole command u = (v, ω) of the law ([`SpeedLimit::scale`]), which keeps the curvature and
+/// slows the sequencer's clock to g; combined with the [`Limits`] by the smaller of the two
+/// scales ([`Limits::apply_capped`]).
+///
+/// ```
+/// use sordalen::{Command, limits::SpeedLimit};
+/// let u = Command { v: 0.8, omega: 0.4 };
+/// assert_eq!(SpeedLimit::Absolute(0.2).scale(u), 0.25); // |v| ≤ 0.2: (0.2, 0.1)
+/// assert_eq!(SpeedLimit::Fraction(0.5).scale(u), 0.5); // every speed halved: (0.4, 0.2)
+/// assert_eq!(SpeedLimit::<f64>::None.scale(u), 1.0);
+/// assert!(SpeedLimit::Fraction(1.5).validate().is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum SpeedLimit<T> {
+    /// No speed limit: the scale is 1.
+    #[default]
+    None,
+    /// |v| ≤ this \[m/s\], finite and > 0, like a v_max that can change: the scale
+    /// min(1, c/|v|), with ω scaled by it too. At rest (v = 0, a stand-still, a turn on the spot)
+    /// it scales nothing.
+    Absolute(T),
+    /// Every speed of the run times p, finite and in (0, 1]: the law's whole command, the path's
+    /// speeds and its turn rates, the turns on the spot included, is multiplied by p before the
+    /// [`Limits`], which then bind where they ask for less (min(p, s(u))·u). The clock then runs
+    /// at most at the rate p: a stand-still of T seconds lasts T/p.
+    Fraction(T),
+}
+
+impl<T: Real> SpeedLimit<T> {
+    /// This limit if its value is valid: `Absolute(c)` with c finite and > 0
+    /// ([`LimitsError::OutOfRange`], field `speed_limit`), `Fraction(p)` with p finite and in
+    /// (0, 1] ([`LimitsError::NotAShare`], field `speed_fraction`).
+    pub fn validate(self) -> Result<Self, LimitsError> {
+        match self {
+            Self::None => Ok(self),
+            Self::Absolute(c) => real::positive("speed_limit", c)
+                .map(Self::Absolute)
+                .map_err(|e| LimitsError::OutOfRange {
+                    field: e.field,
+                    value: e.value,
+                }),
+            Self::Fraction(p) => real::check(
+                "speed_fraction",
+                p,
+                p > T::zero() && p <= T::one(),
+                "(0, 1]",
+            )
+            .map(Self::Fraction)
+            .map_err(|e| LimitsError::NotAShare {
+                field: e.field,
+                value: e.value,
+            }),
+        }
+    }
+
+    /// The scale g ∈ (0, 1] of this limit for the law's command `u`: 1 for `None`,
+    /// min(1, c/|v|) for `Absolute(c)`, p for `Fraction(p)` (proofs/limits.md §6). 1 for a
+    /// non-finite speed, and for a value that [`SpeedLimit::validate`] rejects.
+    #[must_use]
+    pub fn scale(&self, u: Command<T>) -> T {
+        let one = T::one();
+        let s = match *self {
+            Self::None => one,
+            Self::Absolute(c) if u.v.abs() > c => c / u.v.abs(),
+            Self::Absolute(_) => one,
+            Self::Fraction(p) => p,
+        };
+        if s > T::zero() && s <= one { s } else { one }
+    }
+}
+
+/// A speed limit and the blend of its last change (proofs/limits.md §8): the state a controller
+/// keeps to step under a [`SpeedLimit`] that changes while running.
+///
+/// It holds the rule in force `to`, the rule `from` it is blended from, the weight r ∈ \[0, 1\]
+/// of the blend and the scale of the last step. At each step r rises by Δt/[`SPEED_LIMIT_RAMP`]
+/// (to at most 1) and the scale for the law's command u is
+/// g = g_from(u) + r·(g_to(u) − g_from(u)) (held between the two), and g_to(u) once r = 1. A
+/// change made at r = 1 blends from the rule in force; a change made during a blend blends from
+/// `Fraction(g)` with g the scale of the last step, where the blend stood. Setting the rule that
+/// is in force or being blended to changes nothing.
+///
+/// ```
+/// use sordalen::{Command, limits::{SPEED_LIMIT_RAMP, SpeedLimit, SpeedRamp}};
+/// let u = Command { v: 1.0, omega: 0.0 };
+/// let mut ramp = SpeedRamp::new();
+/// ramp.set(SpeedLimit::Fraction(0.5))?;
+/// // A quarter of the ramp later the scale is a quarter of the way from 1 to 0.5.
+/// assert_eq!(ramp.advance(SPEED_LIMIT_RAMP / 4.0, u), 0.875);
+/// assert_eq!(ramp.advance(SPEED_LIMIT_RAMP, u), 0.5);
+/// assert!(!ramp.ramping());
+/// # Ok::<(), sordalen::limits::LimitsError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedRamp<T> {
+    /// The rule blended from.
+    from: SpeedLimit<T>,
+    /// The rule in force once the blend is done.
+    to: SpeedLimit<T>,
+    /// The weight r ∈ \[0, 1\] of `to` in the blend.
+    weight: T,
+    /// The scale of the last step (1 before the first).
+    last: T,
+}
+
+impl<T: Real> Default for SpeedRamp<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Real> SpeedRamp<T> {
+    /// No speed limit, no blend.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            from: SpeedLimit::None,
+            to: SpeedLimit::None,
+            weight: T::one(),
+            last: T::one(),
+        }
+    }
+
+    /// The rule in force, or being blended to.
+    #[must_use]
+    pub fn limit(&self) -> SpeedLimit<T> {
+        self.to
+    }
+
+    /// Whether a change is being blended in (r < 1).
+    #[must_use]
+    pub fn ramping(&self) -> bool {
+        self.weight < T::one()
+    }
+
+    /// The weight r ∈ \[0, 1\] of the rule set in the blend.
+    #[must_use]
+    pub fn weight(&self) -> T {
+        self.weight
+    }
+
+    /// The scale of the last step ([`SpeedRamp::advance`]; 1 before the first).
+    #[must_use]
+    pub fn last_scale(&self) -> T {
+        self.last
+    }
+
+    /// Sets the rule `limit` ([`SpeedLimit::validate`]; an invalid one changes nothing): the
+    /// blend restarts at r = 0 from the rule in force, or, during a blend, from `Fraction` of the
+    /// last step's scale. A no-op for the rule already set.
+    pub fn set(&mut self, limit: SpeedLimit<T>) -> Result<(), LimitsError> {
+        let limit = limit.validate()?;
+        if limit == self.to {
+            return Ok(());
+        }
+        self.from = if self.ramping() {
+            SpeedLimit::Fraction(self.last)
+        } else {
+            self.to
+        };
+        self.to = limit;
+        self.weight = T::zero();
+        Ok(())
+    }
+
+    /// The scale at the weight `r` for the law's command `u`: the blend of §8, held between
+    /// g_from(u) and g_to(u) against rounding; g_to(u) at r ≥ 1.
+    #[must_use]
+    pub fn scale_at(&self, r: T, u: Command<T>) -> T {
+        let to = self.to.scale(u);
+        if r >= T::one() {
+            return to;
+        }
+        let from = self.from.scale(u);
+        (from + r * (to - from)).max(from.min(to)).min(from.max(to))
+    }
+
+    /// A step Δt = `dt` \[s\] after the last (the caller's clock): r rises by
+    /// Δt/[`SPEED_LIMIT_RAMP`] to at most 1, and the scale for the law's command `u` is returned
+    /// and remembered. A `dt` that is NaN or negative counts as 0.
+    #[inline]
+    pub fn advance(&mut self, dt: T, u: Command<T>) -> T {
+        if self.ramping() {
+            let dt = dt.max(T::zero());
+            self.weight = (self.weight + dt / T::lit(SPEED_LIMIT_RAMP)).min(T::one());
+        }
+        self.last = self.scale_at(self.weight, u);
+        self.last
     }
 }

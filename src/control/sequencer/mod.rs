@@ -11,9 +11,9 @@ use crate::controller::Hybrid;
 pub use crate::controller::{Event, Phase, Step, Switch};
 use crate::frame::{ErrorPose, Frame};
 use crate::law::{Gains, arrival_floor};
-use crate::limits::{Limiter, Limits};
+use crate::limits::{Limiter, Limits, LimitsError, SpeedLimit, SpeedRamp};
 use crate::path::{Leg, PathBase, Waypoint};
-use crate::pose::Pose;
+use crate::pose::{Command, Pose};
 use crate::real::Real;
 
 mod config;
@@ -90,6 +90,9 @@ pub struct SequencerBase<S, T> {
     t_last: T,
     /// The speed of the last command \[m/s\] (0 before the first).
     v_last: T,
+    /// Without a limiter, the turn rate of the last command \[rad/s\] (0 before the first): with
+    /// `v_last`, the command a speed limit set later starts its limiter from.
+    omega_last: T,
     /// Within the arrival distance of p_n (latched).
     aligning: bool,
     /// At p_n (latched).
@@ -112,6 +115,10 @@ pub struct SequencerBase<S, T> {
     /// sequencer's clock σ ([`Limiter`]), from rest at t = 0; untouched without limits (the last
     /// command applied then reads zero).
     limiter: Limiter<T>,
+    /// The speed limit and the blend of its last change (proofs/limits.md §6–§10), once one has
+    /// been set ([`Sequencer::set_speed_limit`]); `None` before, when the step is the one of
+    /// the sequencer without it.
+    speed: Option<SpeedRamp<T>>,
     /// Under [`ProfileFrom::Switch`], the turn cap W of the current leg \[rad/s\]: a speed term
     /// that does not vanish with a (a profile, the overrun, a blend from speed) is held to
     /// |b2·v| ≤ W, so that a cart beside p_I does not circle it (proofs/profiles.md §8). +MAX
@@ -176,6 +183,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             prev_along: None,
             t_last: zero,
             v_last: zero,
+            omega_last: zero,
             aligning: false,
             arrived: false,
             window: None,
@@ -184,6 +192,7 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
             near: false,
             limits: Limits::none(),
             limiter: Limiter::at_rest(zero),
+            speed: None,
             turn_cap: T::max_value(),
             speed_cap: T::max_value(),
         };
@@ -245,10 +254,99 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// Σ(1 − s)·Δt, with the last command's scale held from the last step to `t`.
     #[must_use]
     pub fn clock(&self, t: T) -> T {
-        if self.limits.is_none() {
+        if !self.limited() {
             return t;
         }
         self.limiter.clock(t)
+    }
+
+    /// Whether the step runs through the [`Limiter`]: under [`Limits`], or once a speed limit has
+    /// been set.
+    pub(super) fn limited(&self) -> bool {
+        !self.limits.is_none() || self.speed.is_some()
+    }
+
+    /// Sets the speed limit to `limit` at any time between two steps (proofs/limits.md §6–§10);
+    /// an invalid value is an error ([`SpeedLimit::validate`]) and changes nothing.
+    ///
+    /// The limit acts as the velocity limits do, through the time scaling: its scale g
+    /// ([`SpeedLimit::scale`]) caps the scale of the [`Limits`], one factor s on (v, ω), so the
+    /// cart keeps the curve and the switches of the run without it, and the sequencer's clock σ
+    /// advances by s·Δt ([`Sequencer::clock`]). A change is blended in over
+    /// [`SPEED_LIMIT_RAMP`](crate::limits::SPEED_LIMIT_RAMP) seconds of the caller's time
+    /// ([`SpeedRamp`]), so that v does not jump: at one sample the change moves it by at most
+    /// Δt/`SPEED_LIMIT_RAMP` times the law's |v|, and under an acceleration limit the command
+    /// stays within it, on the ray of the law's command wherever it would without the speed
+    /// limit ([`Limits::apply_capped`]). Setting the limit in force again changes nothing.
+    ///
+    /// Set on a sequencer without [`Limits`], the first limit starts the [`Limiter`] from the
+    /// last step: its time, its command, and the clock t itself so far. A sequencer on which no
+    /// speed limit was ever set (or only `SpeedLimit::None`) is bit for bit the one without.
+    /// After `SpeedLimit::None` is set and its blend is done the scale of the speed limit is 1 and
+    /// the sequencer is the one of [`Sequencer::with_limits`], on the clock it has reached.
+    ///
+    /// The continuous-time entry points ([`Hybrid`]) do not see the speed limit: they take σ and
+    /// return the law's command, as under [`Limits`]; the simulator's continuous mode scales that
+    /// by the [`Limits`] alone, so a speed limit acts in sampled use ([`Sequencer::step`]).
+    ///
+    /// ```
+    /// use sordalen::{Gains, Path, Pose, Sequencer, Waypoint, limits::SpeedLimit, sequencer::Config};
+    /// let gains = Gains::new(2.0, 2.0)?;
+    /// let legs = [Waypoint::new(Pose::new(0.0, 0.0, 0.0), 0.5, 0.001)];
+    /// let path = Path::new(&legs, Pose::new(3.0, 0.0, 0.0), gains)?;
+    /// let mut seq = Sequencer::new(path, Config::default())?;
+    /// let (mut q, h, mut last) = (Pose::new(0.0, 0.0, 0.0), 0.02, 0.0);
+    /// for k in 0..2_000 {
+    ///     if k == 100 {
+    ///         seq.set_speed_limit(SpeedLimit::Absolute(0.2))?;
+    ///     }
+    ///     let u = seq.step(k as f64 * h, &q).command;
+    ///     assert!((u.v - last).abs() < 0.05); // no jump
+    ///     if k >= 200 {
+    ///         assert!(u.v <= 0.2 * (1.0 + 1e-15)); // the blend is done
+    ///     }
+    ///     last = u.v;
+    ///     q = q.advance(u, h);
+    /// }
+    /// assert_eq!(seq.speed_limit(), SpeedLimit::Absolute(0.2));
+    /// assert!(seq.arrived() && (q.x - 3.0).hypot(q.y) < 1e-6);
+    /// assert!(seq.set_speed_limit(SpeedLimit::Fraction(0.0)).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn set_speed_limit(&mut self, limit: SpeedLimit<T>) -> Result<(), LimitsError> {
+        let limit = limit.validate()?;
+        if let Some(ramp) = self.speed.as_mut() {
+            return ramp.set(limit);
+        }
+        if limit == SpeedLimit::None {
+            return Ok(());
+        }
+        if self.limits.is_none() {
+            // Without limits the clock was t itself and the limiter untouched: it starts at the
+            // last step, with its command.
+            let last = Command {
+                v: self.v_last,
+                omega: self.omega_last,
+            };
+            self.limiter = Limiter::continuing(self.t_last, last);
+        }
+        let mut ramp = SpeedRamp::new();
+        ramp.set(limit)?;
+        self.speed = Some(ramp);
+        Ok(())
+    }
+
+    /// The speed limit in force, or being blended in (`SpeedLimit::None` if none was set).
+    #[must_use]
+    pub fn speed_limit(&self) -> SpeedLimit<T> {
+        self.speed.map_or(SpeedLimit::None, |ramp| ramp.limit())
+    }
+
+    /// The speed limit with the state of its blend ([`SpeedRamp`]: the weight, the scale of the
+    /// last step), once one has been set.
+    #[must_use]
+    pub fn speed_ramp(&self) -> Option<&SpeedRamp<T>> {
+        self.speed.as_ref()
     }
 
     /// The path.

@@ -22,16 +22,18 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     ///
     /// `t` is the time since the start, non-decreasing from one call to the next.
     ///
-    /// Under [`Sequencer::with_limits`] the command is within the limits, and the phase, τ and
-    /// [`Sequencer::switch_time`] are on the sequencer's clock ([`Sequencer::clock`]).
+    /// Under [`Sequencer::with_limits`] and [`Sequencer::set_speed_limit`] the command is within
+    /// the limits, and the phase, τ and [`Sequencer::switch_time`] are on the sequencer's clock
+    /// ([`Sequencer::clock`]).
     pub fn step(&mut self, t: T, q: &Pose<T>) -> Step<T> {
-        if self.limits.is_none() {
+        if !self.limited() {
             let step = self.step_inner(t, q);
             // A non-finite measurement gives a non-finite command, which is not the speed the
             // next profile starts from.
             if step.command.v.is_finite() {
                 self.v_last = step.command.v;
             }
+            self.omega_last = step.command.omega;
             return step;
         }
         // Over the last interval the cart moved at s times the law's command: the clock moved
@@ -42,7 +44,15 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
         if step.command.v.is_finite() {
             self.v_last = step.command.v;
         }
-        let limited = self.limiter.apply(&self.limits, step.command, dt);
+        // Under a speed limit its scale caps that of the limits (proofs/limits.md §7).
+        let limited = match self.speed.as_mut() {
+            None => self.limiter.apply(&self.limits, step.command, dt),
+            Some(ramp) => {
+                let cap = ramp.advance(dt, step.command);
+                self.limiter
+                    .apply_capped(&self.limits, step.command, dt, cap)
+            }
+        };
         step.command = limited.command;
         step.scale = limited.scale;
         step.curvature_kept = limited.curvature_kept;
