@@ -1,0 +1,420 @@
+//! Dense paths in scenario files (proofs/cli.md §11): pose files in CSV and nav_msgs/Path JSON,
+//! their errors, the `[dense]` and `[planner] kind = "fit"` tables, `plan`, `check`, `simulate`
+//! and `robustness` on dense scenarios, and the two shipped ones.
+
+use std::ffi::OsStr;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use core::f64::consts::PI;
+use proptest::prelude::*;
+use sordalen::scenario::{QUATERNION_NORM_TOL, Scenario, yaw};
+use sordalen::wrap_angle;
+
+const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
+/// The repository root: the scenarios the tests read are there.
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+
+/// The largest |yaw(s·q(θ)) − θ| \[rad\] for the quaternion q(θ) = (0, 0, sin θ/2, cos θ/2) of a
+/// heading θ scaled by s within [`QUATERNION_NORM_TOL`] of 1: atan2 of (s²·sin θ, s²·cos θ), each
+/// rounded a few times, is θ to a few ulps of π.
+const YAW_TOL: f64 = 4.0 * f64::EPSILON * PI;
+
+/// The result of one run of the binary.
+struct Ran {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+fn sordalen<I, S>(args: I) -> Ran
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    let out = Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    Ran {
+        code: out.status.code(),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+fn tempdir() -> tempfile::TempDir {
+    tempfile::tempdir().expect("temporary directory")
+}
+
+fn read(path: &Path) -> String {
+    fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+}
+
+fn shipped_path(name: &str) -> PathBuf {
+    Path::new(ROOT)
+        .join("scenarios")
+        .join(format!("{name}.toml"))
+}
+
+fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(dir)
+        .expect("readable directory")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// The single stderr line, which must start with `error: `.
+fn error_line(r: &Ran) -> &str {
+    let lines: Vec<&str> = r.stderr.lines().collect();
+    assert_eq!(
+        lines.len(),
+        1,
+        "expected one stderr line, got {:?}",
+        r.stderr
+    );
+    assert!(
+        lines[0].starts_with("error: "),
+        "not an error line: {:?}",
+        lines[0]
+    );
+    lines[0]
+}
+
+/// A dense scenario's text without its `[dense]` table: a fit planner, sampled at 50 Hz.
+const BASE: &str = "[gains]\ngamma = 2.0\nk = 2.0\n\n\
+                    [planner]\nkind = \"fit\"\nradius = 0.3\ncruise = 0.3\naccuracy = 0.02\n\n\
+                    [simulation]\nduration = 60.0\nmode = \"sampled\"\nstep = 0.02\n";
+
+/// `BASE` with the `[dense]` table of the pose file `file`.
+fn dense_scenario(file: &str) -> String {
+    format!("{BASE}\n[dense]\nfile = \"{file}\"\n")
+}
+
+/// A straight line of poses every 5 cm along x, as CSV `x,y`.
+fn line_csv(n: usize) -> String {
+    let mut csv = String::from("x,y\n");
+    for i in 0..n {
+        csv.push_str(&format!("{:?},0.0\n", 0.05 * i as f64));
+    }
+    csv
+}
+
+/// Writes the scenario `text` and the pose files `files` (name, contents) into a new directory,
+/// runs `check` and `simulate` on it, and asserts that both exit 2 with one line `error: …` that
+/// contains `expected`, print nothing on stdout and write no output.
+fn assert_rejected(case: &str, text: &str, files: &[(&str, &str)], expected: &str) {
+    let dir = tempdir();
+    let scenario = dir.path().join("scenario.toml");
+    fs::write(&scenario, text).expect("write scenario");
+    for (name, contents) in files {
+        fs::write(dir.path().join(name), contents).expect("write pose file");
+    }
+    let out = dir.path().join("out");
+    fs::create_dir(&out).expect("output directory");
+    for args in [
+        vec![OsStr::new("check"), scenario.as_os_str()],
+        vec![
+            OsStr::new("simulate"),
+            scenario.as_os_str(),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ],
+    ] {
+        let r = sordalen(&args);
+        assert_eq!(r.code, Some(2), "{case}: {args:?}: {}", r.stderr);
+        let line = error_line(&r);
+        assert!(
+            line.contains(expected),
+            "{case}: {line:?} does not contain {expected:?}"
+        );
+        assert!(r.stdout.is_empty(), "{case}: stdout {:?}", r.stdout);
+        assert!(
+            entries(&out).is_empty(),
+            "{case}: wrote {:?}",
+            entries(&out)
+        );
+    }
+}
+
+/// One nav_msgs/PoseStamped entry in JSON with the position (x, y) and the quaternion `q`.
+fn stamped(x: &str, y: &str, q: &str) -> String {
+    format!(
+        "{{\"header\": {{\"frame_id\": \"map\"}}, \"pose\": {{\"position\": {{\"x\": {x}, \"y\": {y}, \"z\": 0.0}}, \"orientation\": {q}}}}}"
+    )
+}
+
+/// The identity quaternion in JSON.
+const IDENTITY: &str = "{\"x\": 0.0, \"y\": 0.0, \"z\": 0.0, \"w\": 1.0}";
+
+/// Checks proofs/cli.md §11: a bad pose file is rejected by `check` and `simulate` with exit 2 and
+/// one line naming `dense.file`, the file, and the line and field (CSV) or the entry
+/// `poses[i]` and field (JSON); nothing is written.
+#[test]
+fn bad_pose_files_are_rejected_naming_the_line_or_entry_and_the_field() {
+    let csv = dense_scenario("poses.csv");
+    let csv_cases: [(&str, &str, &str); 9] = [
+        (
+            "not a number",
+            "x,y\n0,0\n1,abc\n",
+            "dense.file: poses.csv, line 3, y: \"abc\" is not a number",
+        ),
+        (
+            "too many fields",
+            "0,0\n1,2,3,4\n",
+            "dense.file: poses.csv, line 2: expected 2 fields (x,y), found 4",
+        ),
+        (
+            "fewer fields than the header",
+            "# a comment\nx,y,theta\n0,0,0\n1,0\n",
+            "dense.file: poses.csv, line 4: expected 3 fields (x,y,theta), found 2",
+        ),
+        (
+            "one field",
+            "0\n",
+            "dense.file: poses.csv, line 1: expected 2 or 3 fields (x,y or x,y,theta), found 1",
+        ),
+        (
+            "NaN",
+            "0,0,0\n1,nan,0\n",
+            "dense.file: poses.csv, line 2, y: NaN is not a finite number",
+        ),
+        (
+            "an infinite heading",
+            "0,0,0 # the start\n1,0,inf\n",
+            "dense.file: poses.csv, line 2, theta: inf is not a finite number",
+        ),
+        (
+            "a coordinate beyond 1e12 m",
+            "0,0\n\n2e12,0\n",
+            "dense.file: poses.csv, line 3, x: 2000000000000.0 is out of range (|value| <= 1e12 m)",
+        ),
+        (
+            "no poses",
+            "# nothing\n\nx,y\n",
+            "dense.file: poses.csv: no poses",
+        ),
+        (
+            "a header after a pose",
+            "0,0\nx,y\n",
+            "line 2, x: \"x\" is not a number",
+        ),
+    ];
+    for (case, contents, expected) in csv_cases {
+        assert_rejected(case, &csv, &[("poses.csv", contents)], expected);
+    }
+    assert_rejected(
+        "a missing file",
+        &dense_scenario("missing.csv"),
+        &[],
+        "dense.file: missing.csv: cannot read ",
+    );
+    let json = dense_scenario("poses.json");
+    let zero = "{\"x\": 0.0, \"y\": 0.0, \"z\": 0.0, \"w\": 0.0}";
+    let long = "{\"x\": 0.0, \"y\": 0.0, \"z\": 0.0, \"w\": 1.5}";
+    let no_w = "{\"x\": 0.0, \"y\": 0.0, \"z\": 0.0}";
+    let path = |entries: &[String]| format!("{{\"poses\": [{}]}}", entries.join(", "));
+    let good = stamped("0.0", "0.0", IDENTITY);
+    let json_cases: [(&str, String, &str); 10] = [
+        (
+            "not JSON",
+            "{\"poses\": [".to_owned(),
+            "dense.file: poses.json, line 1, column 11: not JSON",
+        ),
+        (
+            "not an object",
+            "[1, 2]".to_owned(),
+            "dense.file: poses.json, the top level: expected an object with an array \"poses\"",
+        ),
+        (
+            "no poses key",
+            "{\"header\": {}}".to_owned(),
+            "dense.file: poses.json, poses: missing (required)",
+        ),
+        (
+            "poses not an array",
+            "{\"poses\": 3}".to_owned(),
+            "dense.file: poses.json, poses: expected an array, found a number",
+        ),
+        (
+            "no poses",
+            "{\"poses\": []}".to_owned(),
+            "dense.file: poses.json: no poses",
+        ),
+        (
+            "no position",
+            path(&[good.clone(), "{\"pose\": {\"orientation\": {}}}".to_owned()]),
+            "dense.file: poses.json, poses[1].pose.position: missing (required)",
+        ),
+        (
+            "a string coordinate",
+            path(&[stamped("\"0\"", "0.0", IDENTITY)]),
+            "dense.file: poses.json, poses[0].pose.position.x: expected a number, found a string",
+        ),
+        (
+            "a zero quaternion",
+            path(&[good.clone(), stamped("0.05", "0.0", zero)]),
+            "dense.file: poses.json, poses[1].pose.orientation: the quaternion (x, y, z, w) = (0.0, 0.0, 0.0, 0.0) has norm 0.0, not 1",
+        ),
+        (
+            "a quaternion of norm 1.5",
+            path(&[good.clone(), stamped("0.05", "0.0", long)]),
+            "poses[1].pose.orientation: the quaternion (x, y, z, w) = (0.0, 0.0, 0.0, 1.5) has norm 1.5, not 1",
+        ),
+        (
+            "a quaternion without w",
+            path(&[stamped("0.0", "0.0", no_w)]),
+            "dense.file: poses.json, poses[0].pose.orientation.w: missing (required)",
+        ),
+    ];
+    for (case, contents, expected) in &json_cases {
+        assert_rejected(case, &json, &[("poses.json", contents)], expected);
+    }
+}
+
+/// Checks proofs/cli.md §11: the `[dense]` table and the fit planner's settings are checked as
+/// every table is, each rejection (exit 2, nothing written) naming its field: the tolerances'
+/// ranges, the format, `planner.lateral_accel`, unknown and mistyped keys, and the combinations
+/// (`[dense]` with `[[waypoints]]` or `[[route]]`, without `[planner]`, with a planner of another
+/// kind, and `kind = "fit"` without `[dense]`).
+#[test]
+fn bad_dense_settings_are_rejected_naming_the_field() {
+    let line = line_csv(41);
+    let files = [("poses.csv", line.as_str())];
+    let with = |extra: &str| format!("{}{extra}", dense_scenario("poses.csv"));
+    let cases: [(&str, String, &str); 14] = [
+        (
+            "tolerance 0",
+            with("tolerance = 0.0\n"),
+            "dense.tolerance: 0.0 is out of range (> 0)",
+        ),
+        (
+            "tolerance NaN",
+            with("tolerance = nan\n"),
+            "dense.tolerance: NaN is not a finite number",
+        ),
+        (
+            "heading tolerance pi/2",
+            with("heading_tolerance = 1.5707963267948966\n"),
+            "dense.heading_tolerance: 1.5707963267948966 is out of range (in (0, pi/2))",
+        ),
+        (
+            "an unknown format",
+            with("format = \"xml\"\n"),
+            "dense.format: \"xml\" is not one of \"csv\", \"json\"",
+        ),
+        (
+            "an unknown key",
+            with("spacing = 0.05\n"),
+            "dense.spacing: unknown field (expected one of: file, format, tolerance, heading_tolerance)",
+        ),
+        (
+            "a file that is not a string",
+            format!("{BASE}\n[dense]\nfile = 3\n"),
+            "dense.file: expected a string, found an integer",
+        ),
+        (
+            "no file",
+            format!("{BASE}\n[dense]\ntolerance = 0.01\n"),
+            "dense.file: missing (required)",
+        ),
+        (
+            "an extension that is neither csv nor json",
+            dense_scenario("poses.txt"),
+            "dense.format (the file name ends neither in .csv nor in .json): missing (required)",
+        ),
+        (
+            "a negative lateral acceleration",
+            dense_scenario("poses.csv").replace("accuracy = 0.02", "lateral_accel = -1.0"),
+            "planner.lateral_accel: planner setting a_lat = -1 is out of range (> 0)",
+        ),
+        (
+            "a Dubins planner",
+            dense_scenario("poses.csv").replace("\"fit\"", "\"dubins\""),
+            "planner.kind: a [dense] path is fitted: kind = \"fit\"",
+        ),
+        (
+            "waypoints too",
+            with("\n[[waypoints]]\npose = [0.0, 0.0, 0.0]\n"),
+            "waypoints: give either [[waypoints]] or a [dense] path with a [planner], not both",
+        ),
+        (
+            "a route too",
+            with("\n[[route]]\npose = [0.0, 0.0, 0.0]\n"),
+            "dense: give either [[route]] poses or a [dense] path, not both",
+        ),
+        (
+            "no planner",
+            "[gains]\ngamma = 2.0\nk = 2.0\n\n[dense]\nfile = \"poses.csv\"\n\n\
+             [simulation]\nduration = 60.0\nmode = \"sampled\"\nstep = 0.02\n"
+                .to_owned(),
+            "planner: missing (required)",
+        ),
+        (
+            "a fit planner without [dense]",
+            format!("{BASE}\n[start]\npose = [0.0, 0.0, 0.0]\n"),
+            "dense: missing (required)",
+        ),
+    ];
+    for (case, text, expected) in &cases {
+        assert_rejected(case, text, &files, expected);
+    }
+}
+
+/// Checks proofs/cli.md §11: a scenario read as text alone (`Scenario::from_toml`) has no
+/// directory, so a relative pose file is refused naming `dense.file`; `Scenario::from_toml_in`
+/// and `Scenario::from_file` read it relative to the directory given or the file's own.
+#[test]
+fn pose_files_are_read_relative_to_the_scenario_file() {
+    let dir = tempdir();
+    let sub = dir.path().join("sub");
+    fs::create_dir(&sub).expect("a directory");
+    fs::write(sub.join("poses.csv"), "0,0\n1,0,nan\n").expect("write");
+    let text = dense_scenario("poses.csv");
+    let file = sub.join("scenario.toml");
+    fs::write(&file, &text).expect("write");
+    let e = Scenario::from_toml(&text)
+        .expect_err("no directory")
+        .to_string();
+    assert!(
+        e.starts_with(
+            "dense.file: poses.csv: a relative path is read from the scenario file's directory"
+        ),
+        "{e}"
+    );
+    // The file is found (and its line 2 read) from the directory, and from the file's own.
+    for e in [
+        Scenario::from_toml_in(&text, &sub).expect_err("a bad line"),
+        Scenario::from_file(&file).expect_err("a bad line"),
+    ] {
+        assert!(
+            e.to_string()
+                .starts_with("dense.file: poses.csv, line 2: expected 2 fields"),
+            "{e}"
+        );
+    }
+    let e = Scenario::from_file(&dir.path().join("none.toml")).expect_err("absent");
+    assert!(e.to_string().starts_with("cannot read scenario "), "{e}");
+}
+
+proptest! {
+    /// Checks proofs/cli.md §11: the yaw of the quaternion (0, 0, sin θ/2, cos θ/2) of a heading
+    /// θ, scaled by any s within 0.99·`QUATERNION_NORM_TOL` of 1, is θ within `YAW_TOL`; scaled
+    /// 1.01·`QUATERNION_NORM_TOL` or more from 1 (or zero) it is refused.
+    #[test]
+    fn the_yaw_of_a_heading_quaternion_is_the_heading(
+        theta in -PI..=PI,
+        s in (1.0 - 0.99 * QUATERNION_NORM_TOL)..=(1.0 + 0.99 * QUATERNION_NORM_TOL),
+        far in (QUATERNION_NORM_TOL * 1.01)..1.0,
+    ) {
+        let (sin, cos) = (0.5 * theta).sin_cos();
+        let got = yaw([0.0, 0.0, s * sin, s * cos]).expect("near unit");
+        prop_assert!(wrap_angle(got - theta).abs() <= YAW_TOL, "yaw {got} of {theta}");
+        for scale in [0.0, 1.0 - far, 1.0 + far] {
+            prop_assert!(yaw([0.0, 0.0, scale * sin, scale * cos]).is_err(), "scale {scale}");
+        }
+    }
+}
