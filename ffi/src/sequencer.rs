@@ -4,9 +4,23 @@
 use crate::error::{SordalenStatus, guard};
 use crate::handle;
 use crate::path::SordalenPath;
+use crate::types::invalid;
 use crate::types::{SordalenConfig, SordalenLimits, SordalenPose, SordalenStep, finite};
+use sordalen::limits::SpeedLimit;
 use sordalen::sequencer::Config;
 use sordalen::{OwnedSequencer, Pose};
+
+/// The kind of a speed limit (`sordalen_sequencer_set_speed_limit`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SordalenSpeedLimit {
+    /// No speed limit (the value is not read).
+    None = 0,
+    /// |v| ≤ the value (m/s), finite and > 0.
+    Absolute = 1,
+    /// Every speed of the run times the value, finite and in (0, 1].
+    Fraction = 2,
+}
 
 /// A sequencer that owns a copy of its path: an opaque handle made by `sordalen_sequencer_new`
 /// and freed by `sordalen_sequencer_free`.
@@ -146,6 +160,40 @@ pub unsafe extern "C" fn sordalen_sequencer_reengage(
         // SAFETY: the caller's promise on `seq`.
         let seq = unsafe { handle::borrow_mut(seq, "seq") }?;
         seq.seq.reengage(finite("t", t)?);
+        Ok(())
+    })
+}
+
+/// Sets the speed limit of `seq` at any time between two steps: `kind` is one of the
+/// `SordalenSpeedLimit` constants, `value` its speed (m/s) or fraction (not read for
+/// `SORDALEN_SPEED_LIMIT_NONE`). It acts through the curvature-keeping time scaling of the
+/// limits and is blended in over the Rust crate's `SPEED_LIMIT_RAMP` seconds, so that v does not
+/// jump (the Rust `Sequencer::set_speed_limit`). An invalid value is an error and changes
+/// nothing. Allocates nothing.
+///
+/// # Safety
+/// `seq` must be null or a live handle, not used by another thread during the call.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sordalen_sequencer_set_speed_limit(
+    seq: *mut SordalenSequencer,
+    kind: u32,
+    value: f64,
+) -> SordalenStatus {
+    guard("sordalen_sequencer_set_speed_limit", || {
+        // SAFETY: the caller's promise on `seq`.
+        let seq = unsafe { handle::borrow_mut(seq, "seq") }?;
+        let limit = match kind {
+            0 => SpeedLimit::None,
+            1 => SpeedLimit::Absolute(value),
+            2 => SpeedLimit::Fraction(value),
+            other => {
+                return Err(invalid(
+                    "kind",
+                    format!("{other} is not 0 (none), 1 (absolute) or 2 (fraction)"),
+                ));
+            }
+        };
+        seq.seq.set_speed_limit(limit)?;
         Ok(())
     })
 }
