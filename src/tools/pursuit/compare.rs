@@ -53,8 +53,34 @@ pub struct Case {
 }
 
 impl Case {
+    /// The case of `poses` and the `route` fitted to them, under `limits`: both followers at
+    /// the route's top speed (the largest |v_i| of its waypoints: the planner's cruise speed
+    /// after the limits, wherever a leg is long enough to reach it), sampled at the rate the
+    /// route was planned for.
+    #[must_use]
+    pub fn from_route(
+        name: &str,
+        poses: Vec<DensePose>,
+        route: Route,
+        limits: Limits<f64>,
+    ) -> Self {
+        let cruise = route
+            .waypoints()
+            .iter()
+            .map(|w| w.v.abs())
+            .fold(0.0, f64::max);
+        Self {
+            name: name.to_owned(),
+            poses,
+            cruise,
+            period: 1.0 / route.rate(),
+            route,
+            limits,
+        }
+    }
+
     /// The case of `poses` fitted by `planner` (at the rate 1/[`PERIOD`], under the velocity
-    /// limits of `limits`) with `fit`, sampled at [`PERIOD`].
+    /// limits of `limits`) with `fit` ([`Case::from_route`]).
     pub fn fitted(
         name: &str,
         poses: Vec<DensePose>,
@@ -64,15 +90,45 @@ impl Case {
     ) -> Result<Self, RouteError> {
         let planner = planner.with_rate(1.0 / PERIOD)?.with_limits(&limits)?;
         let Fitted { route, .. } = planner.fit(&poses, fit)?;
-        Ok(Self {
-            name: name.to_owned(),
-            poses,
-            route,
-            cruise: planner.v_cruise(),
-            limits,
-            period: PERIOD,
-        })
+        Ok(Self::from_route(name, poses, route, limits))
     }
+
+    /// The case of a dense scenario file (`[dense]`): its input poses, its fitted route and its
+    /// limits ([`Case::from_route`]), named `name`.
+    #[cfg(feature = "scenario")]
+    pub fn from_scenario(name: &str, file: &std::path::Path) -> Result<Self, CompareError> {
+        let scenario = crate::scenario::Scenario::from_file(file)?;
+        let (Some(dense), Some(route)) = (scenario.dense(), scenario.route()) else {
+            return Err(CompareError::NotDense);
+        };
+        Ok(Self::from_route(
+            name,
+            dense.input.poses.clone(),
+            route.clone(),
+            scenario.limits(),
+        ))
+    }
+}
+
+/// The shipped dense scenarios, relative to the crate's root, with their names in the table.
+pub const SHIPPED: [(&str, &str); 2] = [
+    ("room (NavFn-like grid path)", "scenarios/dense_room.toml"),
+    (
+        "parking (Hybrid-A*-like, 2 cusps)",
+        "scenarios/dense_parking.toml",
+    ),
+];
+
+/// The cases of the README's table: the [`SHIPPED`] scenarios under `root` (the crate's root),
+/// then [`generated`].
+#[cfg(feature = "scenario")]
+pub fn readme_cases(root: &std::path::Path) -> Result<Vec<Case>, CompareError> {
+    let mut out = Vec::new();
+    for (name, file) in SHIPPED {
+        out.push(Case::from_scenario(name, &root.join(file))?);
+    }
+    out.extend(generated()?);
+    Ok(out)
 }
 
 /// What one run measured.
@@ -112,8 +168,15 @@ pub struct Comparison {
 }
 
 /// Why a comparison could not run.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CompareError {
+    /// The scenario file could not be read.
+    #[cfg(feature = "scenario")]
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
+    /// The scenario file has no `[dense]` path.
+    #[error("the scenario has no [dense] path")]
+    NotDense,
     /// The planner or the fit refused.
     #[error(transparent)]
     Route(#[from] RouteError),
