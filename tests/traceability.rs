@@ -1,7 +1,7 @@
 //! Proofs and tests point at each other (proofs/README.md §index).
 //!
 //! - Every `tests/<file>.rs::<name>` cited in `proofs/*.md` is a test function in that file.
-//! - Every test function in `tests/*.rs` and `cli/tests/*.rs` has a doc comment that starts
+//! - Every test function in `tests/*.rs`, `cli/tests/*.rs` and `ffi/tests/*.rs` has a doc comment that starts
 //!   `/// Checks proofs/<file>.md §<n>`, naming a proof file that exists and a section that file
 //!   has, and is cited by that proof file.
 //! - Every numbered equation of the paper and Theorem 1 has one row in `proofs/README.md` §eqs,
@@ -126,8 +126,9 @@ fn citations() -> Vec<(String, String, String)> {
     out
 }
 
-/// The test directories: the library's, and the command-line tool's (its tests need its binary).
-const TEST_DIRS: [&str; 2] = ["tests", "cli/tests"];
+/// The test directories: the library's, the command-line tool's (its tests need its binary), and
+/// the C ABI's (its tests build and run the C and C++ programs).
+const TEST_DIRS: [&str; 3] = ["tests", "cli/tests", "ffi/tests"];
 
 fn all_tests() -> BTreeMap<(String, String), TestFn> {
     TEST_DIRS
@@ -757,6 +758,9 @@ fn every_proof_reference_names_an_existing_section() {
         "cli/src",
         "tests",
         "cli/tests",
+        "ffi/src",
+        "ffi/tests",
+        "python/src",
         "benches",
         "examples",
     ] {

@@ -43,7 +43,8 @@ pub fn shipped_text(name: &str) -> String {
 
 /// The shipped scenario `name` (`"corridor"` or `"corridor.toml"`), parsed.
 pub fn shipped(name: &str) -> Scenario {
-    Scenario::from_toml(&shipped_text(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+    // Through the file, so that a dense scenario reads its pose file from its own directory.
+    Scenario::from_file(&shipped_file(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
 /// Every shipped scenario as (file name, scenario), in file name order.
