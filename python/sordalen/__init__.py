@@ -25,6 +25,8 @@ import numpy as np
 from ._sordalen import (
     PHASES,
     CircleMap,
+    FitReport,
+    Fitted,
     Gains,
     Limits,
     Path,
@@ -42,6 +44,8 @@ from . import _sordalen
 __all__ = [
     "PHASES",
     "CircleMap",
+    "FitReport",
+    "Fitted",
     "Gains",
     "Limits",
     "Path",
@@ -59,14 +63,13 @@ __all__ = [
     "simulate",
 ]
 
-for _name in ("Fit", "FitReport", "Fitted", "DensePose"):
-    if hasattr(_sordalen, _name):
-        globals()[_name] = getattr(_sordalen, _name)
-        __all__.append(_name)
-
 _PHASE_NAMES = np.array(PHASES)
 
 Scenario = Union[str, "os.PathLike[str]", Dict[str, Any]]
+
+
+def _fspath(p):
+    return None if p is None else os.fspath(p)
 
 
 @dataclass(frozen=True)
@@ -98,18 +101,24 @@ class Simulation:
         return len(self.t)
 
 
-def simulate(scenario: Scenario, *, name: Optional[str] = None) -> Simulation:
+def simulate(
+    scenario: Scenario,
+    *,
+    name: Optional[str] = None,
+    directory: Optional[Union[str, "os.PathLike[str]"]] = None,
+) -> Simulation:
     """Run a scenario as ``sordalen simulate`` does and return its trajectory as arrays.
 
     ``scenario`` is a file path (a ``str`` without a newline, or a ``pathlib.Path``), TOML text
     (a ``str`` with a newline) or a dict in the layout of a scenario file (for example what
     ``tomllib.load`` gives). ``name`` is the scenario's name in the summary (default: the file
-    name, or ``"scenario"``). The run releases the GIL. Raises :class:`SordalenError` naming
-    the field on invalid input.
+    name, or ``"scenario"``). A ``[dense]`` pose file is read relative to the scenario file's
+    directory, or for text and dicts to ``directory``. The run releases the GIL. Raises
+    :class:`SordalenError` naming the field on invalid input.
     """
     import json
 
-    raw = _sordalen._simulate(scenario, name)
+    raw = _sordalen._simulate(scenario, name, _fspath(directory))
     codes = raw["phase_code"]
     return Simulation(
         t=raw["t"],
@@ -186,15 +195,18 @@ def robustness(
     runs: Optional[int] = None,
     shard: Optional[Tuple[int, int]] = None,
     name: Optional[str] = None,
+    directory: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Sweep:
     """Run the ``[robustness]`` sweep of a scenario, or one shard of it.
 
     ``runs`` replaces the runs per cell; ``shard=(k, n)`` runs only the runs whose global index
     j = cell*runs + run has j mod n = k - 1 (1 <= k <= n), as ``--shard K/N`` does. The runs go
     in parallel on all cores with the GIL released; the result is the same on any number of
-    threads and shards. Merge shards with :func:`merge`.
+    threads and shards. Merge shards with :func:`merge`. ``name`` and ``directory`` as for
+    :func:`simulate`.
     """
-    return _sweep(_sordalen._robustness(scenario, runs, tuple(shard) if shard else None, name))
+    shard = tuple(shard) if shard is not None else None
+    return _sweep(_sordalen._robustness(scenario, runs, shard, name, _fspath(directory)))
 
 
 def merge(shards: Sequence[Union[Sweep, str, "os.PathLike[str]"]]) -> Sweep:

@@ -190,6 +190,29 @@ class Route:
     def pose_at(self, s: float) -> Tuple[float, float, float]: ...
 
 RoutePoseLike = Union[PoseLike, Tuple[float, float, float, float]]
+DensePoseLike = Union[Tuple[float, float], Tuple[float, float, Optional[float]], Sequence[float]]
+
+class FitReport:
+    """What the fit of a dense path did."""
+    @property
+    def input(self) -> int: ...
+    @property
+    def pieces(self) -> int: ...
+    @property
+    def max_deviation(self) -> float: ...
+    @property
+    def cusps(self) -> List[int]: ...
+    @property
+    def duplicates(self) -> List[int]: ...
+    @property
+    def derived_headings(self) -> int: ...
+
+class Fitted:
+    """A fitted dense path: its route and the fit's report."""
+    @property
+    def route(self) -> Route: ...
+    @property
+    def report(self) -> FitReport: ...
 
 class Planner:
     """Routes from a few poses and a turning radius into validated paths."""
@@ -206,9 +229,20 @@ class Planner:
         dwell: Optional[float] = None,
         min_leg_time: Optional[float] = None,
         rate: Optional[float] = None,
+        lateral_accel: Optional[float] = None,
     ) -> None: ...
     def dubins(self, poses: Sequence[RoutePoseLike]) -> Route: ...
     def reeds_shepp(self, poses: Sequence[RoutePoseLike]) -> Route: ...
+    def fit(
+        self,
+        poses: Union[Sequence[DensePoseLike], npt.NDArray[np.float64]],
+        *,
+        tolerance: Optional[float] = None,
+        heading_tolerance: Optional[float] = None,
+    ) -> Fitted:
+        """A dense path fitted with lines and arcs of radius >= r_min within tolerance [m]."""
+    @property
+    def lateral_accel(self) -> Optional[float]: ...
     @property
     def r_min(self) -> float: ...
     @property
@@ -235,7 +269,12 @@ class Simulation:
     warnings: List[str]
     def __len__(self) -> int: ...
 
-def simulate(scenario: Scenario, *, name: Optional[str] = None) -> Simulation:
+def simulate(
+    scenario: Scenario,
+    *,
+    name: Optional[str] = None,
+    directory: Optional[Union[str, "os.PathLike[str]"]] = None,
+) -> Simulation:
     """Run a scenario as ``sordalen simulate`` does."""
 
 @dataclass(frozen=True)
@@ -256,6 +295,7 @@ def robustness(
     runs: Optional[int] = None,
     shard: Optional[Tuple[int, int]] = None,
     name: Optional[str] = None,
+    directory: Optional[Union[str, "os.PathLike[str]"]] = None,
 ) -> Sweep:
     """Run the [robustness] sweep of a scenario, or its shard (k, n)."""
 

@@ -30,6 +30,8 @@ fn _sordalen(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sequencer::StepResult>()?;
     m.add_class::<planner::Planner>()?;
     m.add_class::<planner::Route>()?;
+    m.add_class::<planner::FitReport>()?;
+    m.add_class::<planner::Fitted>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(robustness::robustness, m)?)?;
     m.add_function(wrap_pyfunction!(robustness::merge, m)?)?;

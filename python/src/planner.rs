@@ -5,7 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use sordalen::Pose;
-use sordalen::route::{self, RoutePose};
+use sordalen::route::{self, DensePose, Fit, RoutePose};
 
 use crate::errors::error;
 use crate::types::{Gains, Limits, Path, Waypoint, numbers, pose_tuple};
@@ -29,12 +29,35 @@ impl<'a, 'py> FromPyObject<'a, 'py> for RoutePoseArg {
     }
 }
 
+/// A pose of a dense path: (x, y) without a heading, (x, y, theta), or (x, y, None).
+struct DensePoseArg(DensePose);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for DensePoseArg {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> Result<Self, Self::Error> {
+        if obj.len().ok() == Some(3) {
+            let x: f64 = obj.get_item(0)?.extract()?;
+            let y: f64 = obj.get_item(1)?.extract()?;
+            let theta = obj.get_item(2)?;
+            let pose = DensePose::new(x, y);
+            return Ok(Self(if theta.is_none() {
+                pose
+            } else {
+                pose.with_heading(theta.extract()?)
+            }));
+        }
+        let [x, y] = numbers::<2>(&obj, "dense pose")?;
+        Ok(Self(DensePose::new(x, y)))
+    }
+}
+
 /// Turns routes into validated paths: the minimum turning radius r_min [m], the cruise speed
 /// v_cruise [m/s] and the gains the path is validated for; optional: omega_max [rad/s] (|v| <=
 /// omega_max*R on arcs), limits (drive at most v_max), max_angle [rad] (the longest arc leg),
 /// eps [m] (an upper bound on every accuracy), dwell [s] (stand-still at stops), min_leg_time
-/// [s] and rate [Hz] (the controller rate legs are resolved for, default 1000). Errors name the
-/// setting or the 0-based route pose.
+/// [s], rate [Hz] (the controller rate legs are resolved for, default 1000) and lateral_accel
+/// [m/s^2] (|v| <= sqrt(a_lat*R) on arcs). Errors name the setting or the 0-based route pose.
 #[pyclass(module = "sordalen", frozen, from_py_object)]
 #[derive(Debug, Clone, Copy)]
 pub struct Planner {
@@ -44,7 +67,7 @@ pub struct Planner {
 #[pymethods]
 impl Planner {
     #[new]
-    #[pyo3(signature = (r_min, v_cruise, gains, *, omega_max=None, limits=None, max_angle=None, eps=None, dwell=None, min_leg_time=None, rate=None))]
+    #[pyo3(signature = (r_min, v_cruise, gains, *, omega_max=None, limits=None, max_angle=None, eps=None, dwell=None, min_leg_time=None, rate=None, lateral_accel=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         r_min: f64,
@@ -57,6 +80,7 @@ impl Planner {
         dwell: Option<f64>,
         min_leg_time: Option<f64>,
         rate: Option<f64>,
+        lateral_accel: Option<f64>,
     ) -> PyResult<Self> {
         let mut p = route::Planner::new(r_min, v_cruise, gains.inner).map_err(error)?;
         if let Some(v) = omega_max {
@@ -80,6 +104,9 @@ impl Planner {
         if let Some(v) = rate {
             p = p.with_rate(v).map_err(error)?;
         }
+        if let Some(v) = lateral_accel {
+            p = p.with_lateral_accel(v).map_err(error)?;
+        }
         Ok(Self { inner: p })
     }
 
@@ -100,6 +127,52 @@ impl Planner {
         py.detach(|| planner.reeds_shepp(&poses))
             .map(|inner| Route { inner })
             .map_err(error)
+    }
+
+    /// A dense path (poses every few centimetres, from a grid planner or a recorded drive)
+    /// fitted with lines and arcs of radius >= r_min within `tolerance` [m] (default 0.01) of
+    /// the polyline, then cut into legs as every route is. Each pose is (x, y), (x, y, theta)
+    /// or (x, y, None); a heading farther than `heading_tolerance` [rad] (default pi/6) from the
+    /// direction of travel is derived instead. An (N, 2) or (N, 3) array works too. Errors name
+    /// the 0-based input pose.
+    #[pyo3(signature = (poses, *, tolerance=None, heading_tolerance=None))]
+    fn fit(
+        &self,
+        py: Python<'_>,
+        poses: Vec<DensePoseArg>,
+        tolerance: Option<f64>,
+        heading_tolerance: Option<f64>,
+    ) -> PyResult<Fitted> {
+        let mut fit = Fit::new();
+        if let Some(t) = tolerance {
+            fit = fit.with_tolerance(t).map_err(error)?;
+        }
+        if let Some(t) = heading_tolerance {
+            fit = fit.with_heading_tolerance(t).map_err(error)?;
+        }
+        let poses: Vec<DensePose> = poses.into_iter().map(|p| p.0).collect();
+        let planner = self.inner;
+        let fitted = py.detach(|| planner.fit(&poses, &fit)).map_err(error)?;
+        let r = fitted.report;
+        Ok(Fitted {
+            route: Route {
+                inner: fitted.route,
+            },
+            report: FitReport {
+                input: r.input,
+                pieces: r.pieces,
+                max_deviation: r.max_deviation,
+                cusps: r.cusps,
+                duplicates: r.duplicates,
+                derived_headings: r.derived_headings,
+            },
+        })
+    }
+
+    /// The lateral-acceleration cap [m/s^2], if set.
+    #[getter]
+    fn lateral_accel(&self) -> Option<f64> {
+        self.inner.lateral_accel()
     }
 
     #[getter]
@@ -210,6 +283,55 @@ impl Route {
             self.inner.waypoints().len(),
             self.inner.length(),
             self.inner.cusps()
+        )
+    }
+}
+
+/// What the fit of a dense path did: the poses given (input), the lines and arcs of the fitted
+/// curve (pieces), the Hausdorff distance bound it checked [m] (max_deviation, at most the
+/// tolerance), the input indices where the direction of travel reverses (cusps), those dropped
+/// as duplicates, and how many headings were derived.
+#[pyclass(module = "sordalen", frozen, get_all, eq)]
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitReport {
+    pub input: usize,
+    pub pieces: usize,
+    pub max_deviation: f64,
+    pub cusps: Vec<usize>,
+    pub duplicates: Vec<usize>,
+    pub derived_headings: usize,
+}
+
+#[pymethods]
+impl FitReport {
+    fn __repr__(&self) -> String {
+        format!(
+            "FitReport(input={}, pieces={}, max_deviation={:?}, cusps={:?}, duplicates={:?}, derived_headings={})",
+            self.input,
+            self.pieces,
+            self.max_deviation,
+            self.cusps,
+            self.duplicates,
+            self.derived_headings
+        )
+    }
+}
+
+/// A fitted dense path: the planned `route` and the fit's `report`.
+#[pyclass(module = "sordalen", frozen, get_all)]
+#[derive(Debug, Clone)]
+pub struct Fitted {
+    pub route: Route,
+    pub report: FitReport,
+}
+
+#[pymethods]
+impl Fitted {
+    fn __repr__(&self) -> String {
+        format!(
+            "Fitted({}, {})",
+            self.route.__repr__(),
+            self.report.__repr__()
         )
     }
 }

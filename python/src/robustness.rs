@@ -139,13 +139,14 @@ fn outputs<'py>(
 /// Runs a scenario's `[robustness]` sweep, or its shard (k, n): the runs whose global index
 /// j = cell*runs + run has j mod n = k - 1. The raw result, which `sordalen.robustness` wraps.
 #[pyfunction]
-#[pyo3(name = "_robustness", signature = (scenario, runs=None, shard=None, name=None))]
+#[pyo3(name = "_robustness", signature = (scenario, runs=None, shard=None, name=None, directory=None))]
 pub fn robustness<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     runs: Option<usize>,
     shard: Option<(usize, usize)>,
     name: Option<String>,
+    directory: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let shard = shard
         .map(|(k, n)| {
@@ -159,7 +160,7 @@ pub fn robustness<'py>(
             }
         })
         .transpose()?;
-    let loaded = load(py, scenario, name)?;
+    let loaded = load(py, scenario, name, directory)?;
     let Some(sweep) = loaded.scenario.robustness() else {
         return Err(loaded.error("robustness: missing (a [robustness] table is required)"));
     };

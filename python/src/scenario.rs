@@ -42,8 +42,15 @@ enum Source {
     Text(String),
 }
 
-/// Reads the scenario argument; `name` overrides the scenario's name.
-pub fn load(py: Python<'_>, obj: &Bound<'_, PyAny>, name: Option<String>) -> PyResult<Loaded> {
+/// Reads the scenario argument; `name` overrides the scenario's name, and `directory` is where
+/// the pose file of a `[dense]` table is read from for TOML text or a dict (for a file: the
+/// file's own directory, as the command line reads it).
+pub fn load(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    name: Option<String>,
+    directory: Option<std::path::PathBuf>,
+) -> PyResult<Loaded> {
     let source = if let Ok(dict) = obj.cast::<PyDict>() {
         Source::Text(dict_to_toml(dict)?)
     } else if let Ok(s) = obj.cast::<PyString>() {
@@ -64,7 +71,10 @@ pub fn load(py: Python<'_>, obj: &Bound<'_, PyAny>, name: Option<String>) -> PyR
     match source {
         Source::Text(text) => {
             let scenario = py
-                .detach(|| Scenario::from_toml(&text))
+                .detach(|| match &directory {
+                    Some(dir) => Scenario::from_toml_in(&text, dir),
+                    None => Scenario::from_toml(&text),
+                })
                 .map_err(|e| invalid(None, e))?;
             Ok(Loaded {
                 scenario,
@@ -75,8 +85,14 @@ pub fn load(py: Python<'_>, obj: &Bound<'_, PyAny>, name: Option<String>) -> PyR
         Source::File(path) => {
             let label = path.display().to_string();
             let text = read(&path)?;
+            // Pose files of a `[dense]` table are read relative to the scenario file's directory.
+            let dir = path
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(std::path::Path::new("."))
+                .to_owned();
             let scenario = py
-                .detach(|| Scenario::from_toml(&text))
+                .detach(|| Scenario::from_toml_in(&text, &dir))
                 .map_err(|e| invalid(Some(&label), e))?;
             let file_name = path
                 .file_name()
@@ -186,10 +202,10 @@ fn value(v: &Bound<'_, PyAny>, field: &str) -> PyResult<toml::Value> {
             return value(&list, field);
         }
     }
-    if v.hasattr("__index__")? {
-        if let Ok(i) = v.call_method0("__index__").and_then(|i| i.extract::<i64>()) {
-            return Ok(V::Integer(i));
-        }
+    if v.hasattr("__index__")?
+        && let Ok(i) = v.call_method0("__index__").and_then(|i| i.extract::<i64>())
+    {
+        return Ok(V::Integer(i));
     }
     if let Ok(x) = v.extract::<f64>() {
         return Ok(V::Float(x));

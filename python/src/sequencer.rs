@@ -4,9 +4,10 @@
 use pyo3::prelude::*;
 
 use sordalen::OwnedSequencer;
+use sordalen::limits::SpeedLimit;
 use sordalen::sequencer::Config;
 
-use crate::errors::field_error;
+use crate::errors::{error, field_error};
 use crate::types::{Limits, Path, PoseArg, pose_tuple};
 
 /// What one step of the sequencer decided: the command (v, omega) to hold until the next
@@ -154,6 +155,38 @@ impl Sequencer {
     /// Drive again from time t [s] after arrival: a cart pushed away is brought back.
     fn reengage(&mut self, t: f64) {
         self.inner.reengage(t);
+    }
+
+    /// A speed limit that can change while running, blended in without a jump:
+    /// `absolute=c` (|v| <= c [m/s], omega scaled with v, so the curvature is kept),
+    /// `fraction=p` (every speed and turn rate times p in (0, 1]), or neither (no speed limit).
+    /// It acts in `step` (sampled use). Raises `SordalenError` on a value out of range or on both
+    /// given.
+    #[pyo3(signature = (*, absolute=None, fraction=None))]
+    fn set_speed_limit(&mut self, absolute: Option<f64>, fraction: Option<f64>) -> PyResult<()> {
+        let limit = match (absolute, fraction) {
+            (None, None) => SpeedLimit::None,
+            (Some(c), None) => SpeedLimit::Absolute(c),
+            (None, Some(p)) => SpeedLimit::Fraction(p),
+            (Some(_), Some(_)) => {
+                return Err(field_error(
+                    "speed limit",
+                    "give absolute or fraction, not both",
+                ));
+            }
+        };
+        self.inner.set_speed_limit(limit).map_err(error)
+    }
+
+    /// The speed limit in force or being blended in: ("none", None), ("absolute", c) or
+    /// ("fraction", p).
+    #[getter]
+    fn speed_limit(&self) -> (&'static str, Option<f64>) {
+        match self.inner.speed_limit() {
+            SpeedLimit::None => ("none", None),
+            SpeedLimit::Absolute(c) => ("absolute", Some(c)),
+            SpeedLimit::Fraction(p) => ("fraction", Some(p)),
+        }
     }
 
     /// I, the 1-based index of the current point of attraction p_I.

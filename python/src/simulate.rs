@@ -169,13 +169,14 @@ impl Columns {
 /// Runs a scenario (a file path, TOML text or a dict) as `sordalen simulate` does; the raw
 /// result, which `sordalen.simulate` wraps in a `Simulation`.
 #[pyfunction]
-#[pyo3(name = "_simulate", signature = (scenario, name=None))]
+#[pyo3(name = "_simulate", signature = (scenario, name=None, directory=None))]
 pub fn simulate<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     name: Option<String>,
+    directory: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let loaded = load(py, scenario, name)?;
+    let loaded = load(py, scenario, name, directory)?;
     let sc = &loaded.scenario;
     let run = py.detach(|| {
         sc.run().map(|outcome| {

@@ -13,7 +13,7 @@ settings.register_profile("sordalen", database=None, print_blob=True)
 settings.load_profile("sordalen")
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-SCENARIOS = sorted((ROOT / "scenarios").glob("*.toml"))
+SCENARIOS = sorted((ROOT / "scenarios").rglob("*.toml"))
 
 
 def sordalen_bin():

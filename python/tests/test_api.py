@@ -152,3 +152,18 @@ def test_help_shows_the_docstrings():
     assert "Section III" in so.Sequencer.__doc__
     assert "GIL" in so.simulate.__doc__
     assert "(N, 2)" in so.PointLaw.commands.__doc__
+
+
+def test_the_readme_example_runs(monkeypatch):
+    """The example of python/README.md (and of the top README's "From Python"), as pasted."""
+    import pathlib
+    import re
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    text = (root / "python" / "README.md").read_text()
+    code = re.search(r"```python\n(.*?)```", text, re.S).group(1)
+    monkeypatch.chdir(root)
+    namespace = {}
+    exec(compile(code, "README.md", "exec"), namespace)
+    assert namespace["uv"].shape == (len(namespace["run"]), 2)
+    assert namespace["run"].summary["arrived"]
