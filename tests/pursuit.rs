@@ -339,3 +339,63 @@ fn the_figures_measure_the_run_against_the_input_polyline() {
     assert_eq!(f.position_error, 0.0);
     assert!((f.heading_error - wrap_angle(0.3_f64).abs()).abs() < 1e-15);
 }
+
+/// The bound of the closed loop on fitted paths beyond the fit's tolerance \[m\]: tests/fit_loop.rs's
+/// `LOOP_DEVIATION`, the figure proofs/pursuit.md §6 states.
+const LOOP_DEVIATION: f64 = 0.02;
+
+/// The fit's tolerance of smooth paths and paths with cusps \[m\] (tests/common/dense.rs's
+/// `DENSE_TOLERANCE`, the default fit's).
+const DENSE_TOLERANCE: f64 = 0.01;
+
+/// Plain pursuit's corner cut on the first run of the three-point turn, at least \[m\]
+/// (measured here: 4.74e-2 m).
+const CORNER_CUT: f64 = 0.045;
+
+/// Its overshoot at a cusp under a_max = 1 m/s², at least \[m\] (measured here: 0.129 m; v²/(2a_max)
+/// = 0.125 m at 0.5 m/s).
+const CUSP_OVERSHOOT: f64 = 0.12;
+
+/// Checks proofs/pursuit.md N1: plain pursuit has no deviation bound of the kind §6 states for
+/// the sequencer: on the generated three-point turn of the comparison (an arc of radius 0.8 m,
+/// two cusps, a pose every 2 cm), at 0.5 m/s and 50 Hz, it cuts the arc of its first run by more
+/// than `CORNER_CUT` without limits, and under the comparison's limits overshoots a cusp by more
+/// than `CUSP_OVERSHOOT`, both more than the fit's tolerance plus `LOOP_DEVIATION`.
+#[test]
+fn plain_pursuit_leaves_the_path_by_more_than_the_loop_bound() {
+    let poses = compare::driven(
+        Pose::new(0.0, 0.0, 0.0),
+        &[
+            (1.0, 0.0, 0.8),
+            (1.0, 1.25, 0.8),
+            (-1.0, -1.25, 0.6),
+            (-1.0, 0.0, 0.3),
+            (1.0, 0.0, 1.0),
+        ],
+        0.02,
+        0.0,
+        0,
+    );
+    let polyline: Vec<(f64, f64)> = poses.iter().map(|p| (p.x, p.y)).collect();
+    let goal = poses[poses.len() - 1];
+    let goal = Pose::new(goal.x, goal.y, 0.0);
+    for (limits, first_run_only, least) in [
+        (Limits::none(), true, CORNER_CUT),
+        (compare::generated_limits(), false, CUSP_OVERSHOOT),
+    ] {
+        let pursuit = PurePursuit::new(&polyline, 0.5)
+            .unwrap()
+            .with_limits(limits);
+        let start = pursuit.start();
+        let mut run =
+            sim::run(pursuit, start, &Settings::sampled(0.02).for_duration(60.0)).unwrap();
+        assert!(run.arrival_time.is_some());
+        if first_run_only {
+            run.samples.retain(|s| s.index == 1);
+        }
+        let f = compare::figures(&run, &polyline, goal);
+        eprintln!("{limits:?}: max deviation {:.4} m", f.max_deviation);
+        assert!(f.max_deviation > least);
+        assert!(least > DENSE_TOLERANCE + LOOP_DEVIATION);
+    }
+}
