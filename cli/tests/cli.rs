@@ -1191,7 +1191,10 @@ fn every_shipped_scenario_arrives_at_its_measured_time() {
             rounds_to(t, time, decimals),
             "{name}: arrives at {t} s, quoted {time}"
         );
-        let config = Scenario::from_toml(&shipped(name)).expect("valid").config();
+        // From the file: a dense scenario reads its pose file from the file's directory.
+        let config = Scenario::from_file(&shipped_path(name))
+            .expect("valid")
+            .config();
         let (d, h) = (
             summary["final_distance"].as_f64().expect("a number"),
             summary["final_heading_error"]

@@ -195,10 +195,11 @@ pub(crate) fn fit_lines(scenario: &Scenario, dense: &Dense) -> Vec<String> {
     vec![
         format!(
             "fit of {}: {} input poses, {} pieces (lines and arcs), n = {} waypoints ({legs} legs \
-             after leg 1)",
+             from p1 to p{})",
             dense.file,
             report.input,
             report.pieces,
+            legs + 1,
             legs + 1
         ),
         format!(

@@ -57,6 +57,29 @@
 //! pose = [1.0, 4.0, 3.141592653589793]
 //! ```
 //!
+//! Or a file may give a dense path, a pose every few centimetres as a global planner gives it, in
+//! a pose file, fitted at load with lines and arcs by [`Planner::fit`](crate::route::Planner::fit)
+//! ([`Scenario::dense`]); the `[planner]` table is then of kind `"fit"`, with the settings above
+//! and `lateral_accel` (`Planner::with_lateral_accel`, optional, also for the other kinds), and
+//! `[start]` defaults to the fitted path's first waypoint:
+//!
+//! ```toml
+//! [planner]
+//! kind = "fit"
+//! radius = 0.3                     # the fitted arcs' radius is at least this [m]
+//! cruise = 0.3
+//! [dense]
+//! file = "dense/room.csv"          # relative to the scenario file's directory
+//! format = "csv"                   # or "json"; optional, by default from the extension
+//! tolerance = 0.04                 # [m] > 0, optional, default route::DEFAULT_FIT_TOLERANCE
+//! heading_tolerance = 0.5          # [rad] in (0, π/2), optional
+//! ```
+//!
+//! The pose file is CSV `x,y[,theta]` or JSON shaped like a `nav_msgs/Path` message (the module
+//! `poses.rs`, [`PoseFormat`]). A relative `file` needs the scenario's directory:
+//! [`Scenario::from_file`] and [`Scenario::from_toml_in`] know it, [`Scenario::from_toml`] does
+//! not and refuses one.
+//!
 //! A file with exactly one `[[waypoints]]` entry (a pose only) is point stabilisation to that pose
 //! with the law of Section II ([`sim::run_point`]). Sampled runs may add measurement noise:
 //! `noise = { seed = 1, position = 0.001, heading = 0.001 }` under `[simulation]`.
@@ -78,7 +101,7 @@
 //! reader, [`Scenario::from_toml`]), `fields.rs` (typed access to a TOML table, with the field
 //! names of errors), `names.rs` (the names of the enums in the file, read and written from one
 //! table each), `sweep.rs` (the `[robustness]` table's reader), `emit.rs`
-//! ([`Scenario::to_waypoints_toml`]), `checks.rs` ([`Scenario::validate`],
+//! ([`Scenario::to_waypoints_toml`]), `poses.rs` (the pose files of `[dense]`), `checks.rs` ([`Scenario::validate`],
 //! [`Scenario::warnings`], [`Scenario::within_bounds`] and the range checks) and `bounds.rs`
 //! ([`Scenario::bounds`], the derived bounds that the checks use and `check` prints).
 

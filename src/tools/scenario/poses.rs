@@ -101,14 +101,7 @@ pub(super) fn read_pose_file(file: &FsPath, name: &str, format: PoseFormat) -> R
     })?;
     match format {
         PoseFormat::Csv => read_csv(&text, name),
-        // Until the `scenario` feature names serde_json itself, JSON is read where the
-        // `robustness` feature brings it (the command line and the tests do).
-        #[cfg(feature = "robustness")]
         PoseFormat::NavPath => read_nav_path(&text, name),
-        #[cfg(not(feature = "robustness"))]
-        PoseFormat::NavPath => Err(unreadable(
-            "reading JSON needs the feature robustness (serde_json)".to_owned(),
-        )),
     }
 }
 
@@ -216,7 +209,6 @@ pub(super) fn read_csv(text: &str, name: &str) -> Result<PoseFile> {
     Ok(PoseFile { poses, lines })
 }
 
-#[cfg(feature = "robustness")]
 /// The JSON type of a value, in words.
 fn json_kind(v: &serde_json::Value) -> &'static str {
     match v {
@@ -229,7 +221,6 @@ fn json_kind(v: &serde_json::Value) -> &'static str {
     }
 }
 
-#[cfg(feature = "robustness")]
 /// The object `v` at `at` of the file `name`, else an error naming it.
 fn object<'v>(
     name: &str,
@@ -247,7 +238,6 @@ fn object<'v>(
 }
 
 /// The `nav_msgs/Path` reader (module documentation): `text` of the file `name`.
-#[cfg(feature = "robustness")]
 pub(super) fn read_nav_path(text: &str, name: &str) -> Result<PoseFile> {
     use serde_json::Value;
     let root: Value = serde_json::from_str(text).map_err(|e| {
