@@ -212,6 +212,32 @@ fn bad_pose_files_are_rejected_naming_the_line_or_entry_and_the_field() {
         &[],
         "dense.file: missing.csv: cannot read ",
     );
+    // A right-angle corner with r_min = 1 m cannot be fitted within 1 cm: the error names the
+    // input pose and its line (the header is line 1, so pose i is on line i + 2).
+    let mut corner = line_csv(41);
+    for i in 1..=40 {
+        corner.push_str(&format!("2.0,{:?}\n", 0.05 * f64::from(i)));
+    }
+    let sharp = dense_scenario("poses.csv").replace("radius = 0.3", "radius = 1.0");
+    let dir = tempdir();
+    let file = dir.path().join("scenario.toml");
+    fs::write(&file, &sharp).expect("write");
+    fs::write(dir.path().join("poses.csv"), &corner).expect("write");
+    let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    let line = error_line(&r);
+    let at = line
+        .split_once("dense.file: poses.csv, line ")
+        .map(|(_, rest)| rest)
+        .unwrap_or_else(|| panic!("{line}"));
+    let (file_line, rest) = at.split_once(" (input pose ").expect("the input pose");
+    let index = rest.split_once(')').expect("closed").0;
+    let (file_line, index): (usize, usize) = (
+        file_line.parse().expect("a line"),
+        index.parse().expect("an index"),
+    );
+    assert_eq!(file_line, index + 2, "{line}");
+    assert!((1..81).contains(&index), "{line}");
     let json = dense_scenario("poses.json");
     let zero = "{\"x\": 0.0, \"y\": 0.0, \"z\": 0.0, \"w\": 0.0}";
     let long = "{\"x\": 0.0, \"y\": 0.0, \"z\": 0.0, \"w\": 1.5}";
@@ -417,4 +443,204 @@ proptest! {
             prop_assert!(yaw([0.0, 0.0, scale * sin, scale * cos]).is_err(), "scale {scale}");
         }
     }
+}
+
+/// The two shipped dense scenarios, with their pose files and the cusps of their fits.
+const SHIPPED_DENSE: [(&str, &str, usize); 2] = [
+    ("dense_room", "dense/room.csv", 0),
+    ("dense_parking", "dense/parking.json", 2),
+];
+
+/// The sampling period of the shipped dense scenarios \[s\]: 50 Hz, a robot's control rate.
+const SHIPPED_PERIOD: f64 = 0.02;
+
+/// Checks proofs/cli.md §11: `plan` writes the `[[waypoints]]` form of each shipped dense
+/// scenario, with the fit's report as comment lines; it loads with the same waypoints, goal,
+/// start, gains, configuration, settings and limits bit for bit, and `simulate` writes the same
+/// trajectory.csv for it as for the dense scenario, byte for byte.
+#[test]
+fn plan_writes_a_dense_scenario_that_runs_as_the_fit() {
+    for (name, file, _) in SHIPPED_DENSE {
+        let dense = Scenario::from_file(&shipped_path(name)).expect("valid");
+        let r = sordalen([OsStr::new("plan"), shipped_path(name).as_os_str()]);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        let text = r.stdout;
+        assert!(
+            text.contains(&format!("# fit of {file}: ")) && !text.contains("[dense]"),
+            "{name}: {text}"
+        );
+        let planned = Scenario::from_toml(&text).expect("the planned scenario loads");
+        assert!(
+            planned.route().is_none() && planned.dense().is_none(),
+            "{name}"
+        );
+        assert_eq!(planned.waypoints(), dense.waypoints(), "{name}");
+        assert_eq!(planned.goal(), dense.goal(), "{name}");
+        assert_eq!(planned.start(), dense.start(), "{name}");
+        assert_eq!(planned.gains(), dense.gains(), "{name}");
+        assert_eq!(planned.config(), dense.config(), "{name}");
+        assert_eq!(planned.settings(), dense.settings(), "{name}");
+        assert_eq!(planned.limits(), dense.limits(), "{name}");
+        let dir = tempdir();
+        let planned_file = dir.path().join("planned.toml");
+        fs::write(&planned_file, &text).expect("write");
+        let mut trajectories = Vec::new();
+        for (k, scenario) in [shipped_path(name), planned_file].iter().enumerate() {
+            let out = dir.path().join(format!("out{k}"));
+            let r = sordalen([
+                OsStr::new("simulate"),
+                scenario.as_os_str(),
+                OsStr::new("--out"),
+                out.as_os_str(),
+            ]);
+            assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+            trajectories.push(read(&out.join("trajectory.csv")));
+        }
+        assert!(
+            trajectories[0] == trajectories[1],
+            "{name}: the runs differ"
+        );
+    }
+}
+
+/// Checks proofs/cli.md §11: `check` on each shipped dense scenario exits 0 and prints the fit's
+/// report as the library has it (`Scenario::dense`): the input poses, the pieces, the waypoints,
+/// the max deviation and the tolerance, the cusps and the duplicates with the line or entry of
+/// each, the derived headings; the fitted headings give no heading-mismatch warning.
+#[test]
+fn check_reports_the_fit() {
+    for (name, file, _) in SHIPPED_DENSE {
+        let scenario = Scenario::from_file(&shipped_path(name)).expect("valid");
+        let dense = scenario.dense().expect("a dense scenario");
+        let report = &dense.report;
+        let r = sordalen([OsStr::new("check"), shipped_path(name).as_os_str()]);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        assert!(
+            !r.stderr.contains("heading mismatch"),
+            "{name}: {}",
+            r.stderr
+        );
+        let named = |indices: &[usize]| {
+            if indices.is_empty() {
+                return "none".to_owned();
+            }
+            let each: Vec<String> = indices
+                .iter()
+                .map(|&i| format!("{i} ({})", dense.input.location(i)))
+                .collect();
+            format!("{} at input poses {}", indices.len(), each.join(", "))
+        };
+        let n = scenario.waypoints().len() + 1;
+        for line in [
+            format!(
+                "fit of {file}: {} input poses, {} pieces (lines and arcs), n = {n} waypoints",
+                report.input, report.pieces
+            ),
+            format!(
+                "fit: max deviation {:?} m from the input polyline (tolerance {:?} m), heading tolerance {:?} rad",
+                report.max_deviation,
+                dense.fit.tolerance(),
+                dense.fit.heading_tolerance()
+            ),
+            format!("fit: cusps: {}", named(&report.cusps)),
+            format!("fit: duplicates dropped: {}", named(&report.duplicates)),
+            format!(
+                "fit: derived headings: {} of {} poses",
+                report.derived_headings, report.input
+            ),
+        ] {
+            assert!(
+                r.stdout.contains(&line),
+                "{name}: no line {line:?} in\n{}",
+                r.stdout
+            );
+        }
+    }
+}
+
+/// Checks proofs/cli.md §11 ◇: each shipped dense scenario is sampled at 50 Hz
+/// (`SHIPPED_PERIOD`), its fit lies within its tolerance of the input polyline with the cusps of
+/// `SHIPPED_DENSE` (none in the room, two in the parking manoeuvre, each a stop), the room's CSV
+/// has no headings (all derived), the parking file's nav_msgs/Path all of them, and `simulate`
+/// arrives within the arrival tolerances (the times are in cli.rs's `MEASURED_ARRIVALS`).
+#[test]
+fn the_shipped_dense_scenarios_arrive() {
+    for (name, _, cusps) in SHIPPED_DENSE {
+        let scenario = Scenario::from_file(&shipped_path(name)).expect("valid");
+        assert_eq!(
+            scenario.settings().mode,
+            sordalen::sim::Mode::Sampled {
+                period: SHIPPED_PERIOD
+            },
+            "{name}"
+        );
+        let dense = scenario.dense().expect("a dense scenario");
+        let report = &dense.report;
+        assert!(
+            report.max_deviation <= dense.fit.tolerance(),
+            "{name}: {report:?}"
+        );
+        assert_eq!(report.cusps.len(), cusps, "{name}: {report:?}");
+        let route = scenario.route().expect("the fitted route");
+        assert_eq!(route.cusps(), cusps, "{name}");
+        let with_heading = dense
+            .input
+            .poses
+            .iter()
+            .filter(|p| p.theta.is_some())
+            .count();
+        assert_eq!(
+            with_heading,
+            if name == "dense_room" {
+                0
+            } else {
+                report.input
+            },
+            "{name}"
+        );
+        let dir = tempdir();
+        let r = sordalen([
+            OsStr::new("simulate"),
+            shipped_path(name).as_os_str(),
+            OsStr::new("--out"),
+            dir.path().as_os_str(),
+        ]);
+        assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
+        let summary: serde_json::Value =
+            serde_json::from_str(&read(&dir.path().join("summary.json"))).expect("json");
+        assert_eq!(summary["arrived"], true, "{name}");
+        let config = scenario.config();
+        let d = summary["final_distance"].as_f64().expect("a number");
+        let h = summary["final_heading_error"].as_f64().expect("a number");
+        assert!(
+            d <= config.arrival_distance && h <= config.arrival_heading,
+            "{name}: {d:e} m, {h:e} rad"
+        );
+    }
+}
+
+/// Checks proofs/cli.md §11: `robustness` runs the sweep of a dense scenario (the parking
+/// manoeuvre with a small `[robustness]` table, its pose file named by an absolute path): exit 0,
+/// one row of runs.csv per run.
+#[test]
+fn robustness_runs_a_dense_scenario() {
+    let pose_file = Path::new(ROOT).join("scenarios/dense/parking.json");
+    let text = read(&shipped_path("dense_parking")).replace(
+        "file = \"dense/parking.json\"",
+        &format!("file = {:?}", pose_file.to_str().expect("utf-8")),
+    ) + "\n[robustness]\nruns = 3\nseed = 5\nperiod = [0.02]\n\
+         start = { distribution = \"box\", spread = [0.01, 0.01, 0.02] }\n";
+    let dir = tempdir();
+    let file = dir.path().join("parking_sweep.toml");
+    fs::write(&file, text).expect("write");
+    let out = dir.path().join("out");
+    let r = sordalen([
+        OsStr::new("robustness"),
+        file.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let runs = read(&out.join("runs.csv"));
+    assert_eq!(runs.lines().count(), 1 + 3, "{runs}");
 }

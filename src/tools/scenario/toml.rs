@@ -505,6 +505,11 @@ impl Scenario {
                     },
                     None => ScenarioError::Route {
                         field: match error {
+                            // The fit's own settings are the `[dense]` table's.
+                            RouteError::Setting {
+                                field: key @ ("tolerance" | "heading_tolerance"),
+                                ..
+                            } => format!("dense.{key}"),
                             RouteError::Setting { .. } => route_field(&error),
                             _ => "dense.file".to_owned(),
                         },
@@ -545,7 +550,8 @@ fn read_dense(root: &Fields<'_>) -> Result<Option<DenseFields>> {
 /// The input pose (counted from 0) that an error of the fit names, if it names one.
 fn fit_index(error: &RouteError) -> Option<usize> {
     match *error {
-        RouteError::NonFinite { index, .. } => Some(index),
+        // The fit's `NoPath` names the input pose it could not get past within the tolerance.
+        RouteError::NonFinite { index, .. } | RouteError::NoPath { index } => Some(index),
         _ => None,
     }
 }
