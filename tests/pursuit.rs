@@ -399,3 +399,72 @@ fn plain_pursuit_leaves_the_path_by_more_than_the_loop_bound() {
         assert!(least > DENSE_TOLERANCE + LOOP_DEVIATION);
     }
 }
+
+/// The continuous run's arrival time against the sampled 1 kHz run's, at most \[s\]: two
+/// periods (◇ measured here: at most 8.2e-4 s over 10 × 32 cases).
+const CONTINUOUS_ARRIVAL_GAP: f64 = 2e-3;
+
+/// The distance between their final positions beyond what the cart drives at the cruise speed
+/// in `CONTINUOUS_ARRIVAL_GAP`, at most \[m\].
+const CONTINUOUS_FINAL_GAP: f64 = 1e-4;
+
+/// Checks proofs/pursuit.md §8: ◇ the continuous-time view integrated by the simulator's RK4
+/// (1 ms steps, events located) follows the sampled loop at 1 kHz: over S-curves of 1 to 3 arcs
+/// of radius 1–3 m, a point every 1–10 cm, cruise v 0.2–1 m/s, both arrive, within
+/// `CONTINUOUS_ARRIVAL_GAP` of each other, and end within v·`CONTINUOUS_ARRIVAL_GAP` +
+/// `CONTINUOUS_FINAL_GAP` of each other.
+#[test]
+fn the_continuous_view_follows_the_sampled_loop() {
+    let worst = core::cell::Cell::new((0.0_f64, f64::NEG_INFINITY));
+    common::runner(common::cases(LOOP_CASES), file!())
+        .run(
+            &(
+                1.0..3.0_f64,
+                0.3..1.5_f64,
+                1usize..4,
+                0.01..0.1_f64,
+                0.2..1.0_f64,
+            ),
+            |(r, angle, turns, spacing, cruise)| {
+                let points = s_curve(r, angle, turns, spacing);
+                let pursuit = PurePursuit::new(&points, cruise).unwrap();
+                let start = pursuit.start();
+                let duration = 60.0 + 3.0 * r * angle * turns as f64 / cruise;
+                let c = sim::run(
+                    pursuit.clone(),
+                    start,
+                    &Settings::continuous(1e-3).for_duration(duration),
+                )
+                .unwrap();
+                let s = sim::run(
+                    pursuit,
+                    start,
+                    &Settings::sampled(1e-3).for_duration(duration),
+                )
+                .unwrap();
+                let (Some(tc), Some(ts)) = (c.arrival_time, s.arrival_time) else {
+                    return Err(TestCaseError::fail("did not arrive"));
+                };
+                let (qc, qs) = (c.final_pose(), s.final_pose());
+                let gap = (qc.x - qs.x).hypot(qc.y - qs.y);
+                let w = worst.get();
+                let beyond = gap - cruise * CONTINUOUS_ARRIVAL_GAP;
+                worst.set((w.0.max((tc - ts).abs()), w.1.max(beyond)));
+                prop_assert!(
+                    (tc - ts).abs() <= CONTINUOUS_ARRIVAL_GAP,
+                    "arrival {tc} against {ts}"
+                );
+                prop_assert!(
+                    beyond <= CONTINUOUS_FINAL_GAP,
+                    "final positions {gap} m apart"
+                );
+                Ok(())
+            },
+        )
+        .unwrap();
+    let w = worst.get();
+    eprintln!(
+        "continuous against sampled: arrival {:.2e} s, final beyond v·gap {:.2e} m",
+        w.0, w.1
+    );
+}
