@@ -468,3 +468,37 @@ fn the_continuous_view_follows_the_sampled_loop() {
         w.0, w.1
     );
 }
+
+/// The header line of the README's comparison table, as `compare::table` prints it.
+fn table_header() -> String {
+    compare::table(&[])
+        .lines()
+        .next()
+        .unwrap_or_default()
+        .to_owned()
+}
+
+/// Checks proofs/pursuit.md §7: the README's table of the comparison is, line by line, what
+/// `compare::table` prints for `compare::readme_cases` now (the shipped dense scenarios and the
+/// generated cases).
+#[test]
+fn the_readme_table_is_what_the_comparison_computes() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cases = compare::readme_cases(root).expect("the README's cases");
+    let comparisons: Vec<_> = cases
+        .iter()
+        .map(|c| compare::compare(c).expect("a comparison"))
+        .collect();
+    let computed = compare::table(&comparisons);
+    let readme = std::fs::read_to_string(root.join("README.md")).expect("README.md");
+    let header = table_header();
+    let start = readme.find(&header).unwrap_or_else(|| {
+        panic!("README.md has no comparison table (header {header:?}); the table now:\n{computed}")
+    });
+    let shown: Vec<&str> = readme[start..]
+        .lines()
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    let computed_lines: Vec<&str> = computed.lines().collect();
+    assert_eq!(shown, computed_lines, "the table now:\n{computed}");
+}
