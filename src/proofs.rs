@@ -28,6 +28,9 @@ pub mod convergence {}
 #[doc = "\n## The items of this proof\n\n- [`Frame::error`](crate::frame::Frame::error)\n- [`law::arrival_floor`](crate::law::arrival_floor)\n- [`Sequencer::arrival_distance`](crate::sequencer::Sequencer::arrival_distance)\n- [`sim::local_origin`](crate::sim::local_origin)\n- [`sim::run_path`](crate::sim::run_path)\n- [`sim::run_point`](crate::sim::run_point)\n"]
 pub mod coordinates {}
 
+#[doc = include_str!("../proofs/ffi.md")]
+pub mod ffi {}
+
 #[doc = include_str!("../proofs/interop.md")]
 pub mod interop {}
 

@@ -68,7 +68,8 @@ thread_local! {
 /// library's messages has one) is replaced by a space.
 fn set_last_error(message: &str) {
     let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
-    LAST_ERROR.with(|last| *last.borrow_mut() = text);
+    // During the thread's teardown there is no thread-local any more: the message is dropped.
+    let _ = LAST_ERROR.try_with(|last| *last.borrow_mut() = text);
 }
 
 /// Runs the body of an entry point named `name`: its `Ok` is `SORDALEN_STATUS_OK`; its `Err`
@@ -101,7 +102,11 @@ pub fn guard(name: &str, body: impl FnOnce() -> Result<(), Error>) -> SordalenSt
 #[unsafe(no_mangle)]
 pub extern "C" fn sordalen_last_error() -> *const c_char {
     // The thread-local outlives the call; its buffer moves only when a later failure replaces it.
-    LAST_ERROR.with(|last| last.borrow().as_ptr())
+    // During the thread's teardown (no thread-local any more) the message is "".
+    catch_unwind(|| LAST_ERROR.try_with(|last| last.borrow().as_ptr()).ok())
+        .ok()
+        .flatten()
+        .unwrap_or(c"".as_ptr())
 }
 
 /// Copies the message of the last failed call on the calling thread, NUL-terminated, into

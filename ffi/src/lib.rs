@@ -20,8 +20,9 @@
 //!   the platform's allocator; the crate's `no_std` core is not reachable through this ABI.
 //!
 //! This crate allows `unsafe`, which the `sordalen` crate forbids: the boundary dereferences the
-//! caller's raw pointers. Every dereference is in [`handle`], each block small with its SAFETY
-//! comment; the other modules call those functions.
+//! caller's raw pointers. Every dereference is in [`handle`] (and the copy of the message in
+//! [`error`]), each block small with its SAFETY comment; the other modules call those
+//! functions.
 
 #![allow(unsafe_code)]
 
@@ -44,6 +45,7 @@ pub const SORDALEN_ABI_VERSION: u32 = 1;
 /// from. Allocates nothing.
 #[unsafe(no_mangle)]
 pub extern "C" fn sordalen_abi_version() -> u32 {
+    // A constant: nothing here can panic.
     SORDALEN_ABI_VERSION
 }
 
@@ -51,5 +53,6 @@ pub extern "C" fn sordalen_abi_version() -> u32 {
 /// "0.1.0" (static: never freed). Allocates nothing.
 #[unsafe(no_mangle)]
 pub extern "C" fn sordalen_version() -> *const core::ffi::c_char {
+    // A constant: nothing here can panic.
     concat!(env!("CARGO_PKG_VERSION"), "\0").as_ptr().cast()
 }
