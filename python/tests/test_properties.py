@@ -95,3 +95,60 @@ def test_batch_takes_non_contiguous_arrays(law, poses):
     wide = np.zeros((len(poses), 6))
     wide[:, ::2] = poses  # a strided view: every other column
     assert np.array_equal(bits(law.commands(wide[:, ::2])), bits(law.commands(poses)))
+
+
+# Fields of a scenario dict, how the error names them (waypoints counted from 1, as p_i), and
+# values out of their range: every field refuses NaN and infinities; the gains, the accuracy and
+# the step refuse <= 0, the overrun < 0, coordinates beyond 1e12 m; headings take any finite value.
+non_finite = st.sampled_from([float("nan"), float("inf"), float("-inf")])
+not_positive = st.one_of(non_finite, st.floats(max_value=0.0, allow_nan=False))
+negative = st.one_of(non_finite, st.floats(max_value=-1e-300, allow_nan=False))
+too_far = st.one_of(non_finite, st.floats(min_value=1.0000001e12), st.floats(max_value=-1.0000001e12))
+BAD_FIELDS = [
+    (("gains", "gamma"), "gains.gamma", not_positive),
+    (("gains", "k"), "gains.k", not_positive),
+    (("gains", "lambda_start"), "gains.lambda_start", not_positive),
+    (("gains", "overrun"), "gains.overrun", negative),
+    (("simulation", "duration"), "simulation.duration", not_positive),
+    (("simulation", "step"), "simulation.step", not_positive),
+    (("waypoints", 0, "accuracy"), "waypoints[1].accuracy", not_positive),
+    (("waypoints", 2, "accuracy"), "waypoints[3].accuracy", not_positive),
+    (("start", "pose", 0), "start.pose.x", too_far),
+    (("start", "pose", 2), "start.pose.theta", non_finite),
+    (("waypoints", 1, "pose", 1), "waypoints[2].pose.y", too_far),
+    (("waypoints", 4, "pose", 0), "waypoints[5].pose.x", too_far),
+]
+
+
+def corridor_dict():
+    import pathlib
+
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        import tomli as tomllib
+
+    with open(pathlib.Path(__file__).resolve().parents[2] / "scenarios" / "corridor.toml", "rb") as f:
+        return tomllib.load(f)
+
+
+CORRIDOR = corridor_dict()
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.data())
+def test_a_bad_value_raises_an_error_naming_its_field(data):
+    import copy
+
+    import pytest
+
+    path, name, values = data.draw(st.sampled_from(BAD_FIELDS))
+    bad = data.draw(values)
+    d = copy.deepcopy(CORRIDOR)
+    target = d
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = bad
+    with pytest.raises(so.SordalenError) as e:
+        so.simulate(d)
+    assert str(e.value).startswith(name + ":"), (name, bad, str(e.value))
