@@ -356,7 +356,7 @@ const CORNER_CUT: f64 = 0.045;
 /// = 0.125 m at 0.5 m/s).
 const CUSP_OVERSHOOT: f64 = 0.12;
 
-/// Checks proofs/pursuit.md N1: plain pursuit has no deviation bound of the kind §6 states for
+/// Checks proofs/pursuit.md §6 (Not claimed N1): plain pursuit has no deviation bound of the kind §6 states for
 /// the sequencer: on the generated three-point turn of the comparison (an arc of radius 0.8 m,
 /// two cusps, a pose every 2 cm), at 0.5 m/s and 50 Hz, it cuts the arc of its first run by more
 /// than `CORNER_CUT` without limits, and under the comparison's limits overshoots a cusp by more
