@@ -77,6 +77,8 @@ write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/sordalenConfigVers
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/sordalenConfig.cmake"
               "${CMAKE_CURRENT_BINARY_DIR}/sordalenConfigVersion.cmake"
         DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/sordalen")
+file(RELATIVE_PATH SORDALEN_PC_INCLUDE "/${CMAKE_INSTALL_LIBDIR}/pkgconfig"
+     "/${CMAKE_INSTALL_INCLUDEDIR}")
 configure_file(cmake/sordalen.pc.in "${CMAKE_CURRENT_BINARY_DIR}/sordalen.pc" @ONLY)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/sordalen.pc"
         DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
