@@ -9,37 +9,101 @@
 //! at the first pose exactly and ends at the last pose's position exactly, and the Hausdorff
 //! distance between it and the input polyline is at most the tolerance (proofs/fit.md §1).
 
-use crate::pose::Pose;
+mod curve;
+mod prepare;
 
-use super::{Planner, Route, RouteError};
+use crate::pose::{Pose, wrap_angle};
 
-/// The fit of `poses` for `planner` (`Planner::fit`).
+use super::{MIN_SEGMENT_PER_RADIUS, Planner, Route, RouteError, RoutePose, SegmentKind};
+
+pub use curve::{
+    BAND_PER_TOLERANCE, DENSIFY_PER_TOLERANCE, MAX_DENSE_POINTS, MAX_PIECE_TURN, WORK_PER_POINT,
+};
+pub use prepare::{DUPLICATE_PER_TOLERANCE, WINDOW_PER_TOLERANCE};
+
+/// The fit of `poses` for `planner` (`Planner::fit`, proofs/fit.md).
 pub(super) fn run(planner: &Planner, poses: &[DensePose], fit: &Fit) -> Result<Fitted, RouteError> {
-    for (index, p) in poses.iter().enumerate() {
-        for (field, value) in [("x", p.x), ("y", p.y), ("theta", p.theta.unwrap_or(0.0))] {
-            if !value.is_finite() {
-                return Err(RouteError::NonFinite {
-                    index,
-                    field,
-                    value,
-                });
-            }
+    let prep = prepare::prepare(poses, fit)?;
+    let dense = curve::densify(&prep, fit.tolerance())?;
+    let settings = curve::Settings {
+        r_min: planner.r_min(),
+        tol: fit.tolerance(),
+        heading_tol: fit.heading_tolerance(),
+    };
+    let (x0, y0) = prep.points[0];
+    let start = Pose::new(x0, y0, prep.start_heading);
+    let (pieces, bound) = curve::fit_curve(&settings, &dense, start, prep.first_direction)
+        .map_err(|stuck| RouteError::NoPath {
+            index: prep.index[dense.src[stuck.0]],
+        })?;
+
+    // The route poses: the start, every cusp, the goal; and, where a run between them would
+    // end where it starts (a closed loop, which a route pair cannot be), the start of its middle
+    // piece. Each is the fitted curve's pose there, bit for bit as `Planner::build` drives the
+    // segments from it, but the goal, which is the last input position exactly with the
+    // curve's tangent.
+    let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
+    let is_tiny = |q0: &Pose<f64>, q1: &Pose<f64>| {
+        (q1.x - q0.x).hypot(q1.y - q0.y) <= tiny
+            && wrap_angle(q1.theta - q0.theta).abs() <= MIN_SEGMENT_PER_RADIUS
+    };
+    let mut cuts = vec![0usize];
+    for k in 1..pieces.len() {
+        if pieces[k].seg.direction != pieces[k - 1].seg.direction {
+            cuts.push(k);
         }
     }
-    if poses.len() < 2 {
-        return Err(RouteError::TooFewPoses { count: poses.len() });
+    cuts.push(pieces.len());
+    let mut bounds = vec![0usize];
+    for w in cuts.windows(2) {
+        let (from, to) = (w[0], w[1]);
+        if to - from >= 2 && is_tiny(&pieces[from].seg.start, &pieces[to - 1].seg.end()) {
+            bounds.push(from + (to - from) / 2);
+        }
+        bounds.push(to);
     }
-    let _ = (planner, fit);
-    Err(RouteError::NoPath { index: 0 })
+    let mut route: Vec<RoutePose> = bounds[..bounds.len() - 1]
+        .iter()
+        .map(|&k| RoutePose::new(pieces[k].seg.start))
+        .collect();
+    let (xn, yn) = prep.points[prep.points.len() - 1];
+    let end = pieces[pieces.len() - 1].seg.end();
+    route.push(RoutePose::new(Pose::new(xn, yn, end.theta)));
+    let groups: Vec<Vec<(SegmentKind, f64, f64)>> = bounds
+        .windows(2)
+        .map(|w| {
+            pieces[w[0]..w[1]]
+                .iter()
+                .map(|p| (p.seg.kind, p.seg.direction * p.seg.length, p.seg.radius))
+                .collect()
+        })
+        .collect();
+    let m = route.len() - 1;
+    let kept: Vec<usize> = (0..=m).collect();
+    let absorbed = vec![Vec::new(); m + 1];
+    let route = planner.build(&route, &kept, &absorbed, |j, _, _| Ok(groups[j].clone()))?;
+    Ok(Fitted {
+        route,
+        report: FitReport {
+            input: poses.len(),
+            pieces: pieces.len(),
+            max_deviation: bound,
+            cusps: prep.cusps.iter().map(|&c| prep.index[c]).collect(),
+            duplicates: prep.duplicates,
+            derived_headings: prep.derived,
+        },
+    })
 }
 
 /// The default lateral tolerance of the fit \[m\]: the Hausdorff distance between the fitted
 /// curve and the input polyline is at most this.
 pub const DEFAULT_FIT_TOLERANCE: f64 = 0.01;
 
-/// The default heading tolerance \[rad\]: π/6. A given heading farther than this from the
-/// direction of travel of the points (forwards or backwards) is replaced by the derived one.
-pub const DEFAULT_FIT_HEADING_TOLERANCE: f64 = core::f64::consts::FRAC_PI_6;
+/// The default heading tolerance \[rad\]: 0.1. A given heading farther than this from the
+/// direction of travel of the points (forwards or backwards; the chord over
+/// ±[`WINDOW_PER_TOLERANCE`] tolerances) is replaced by that direction. The chord of a path
+/// sampled with ±3 mm of noise at the default tolerance is within 0.075 rad of its tangent.
+pub const DEFAULT_FIT_HEADING_TOLERANCE: f64 = 0.1;
 
 /// A pose of a dense path: position, heading optional.
 #[derive(Debug, Clone, Copy, PartialEq)]
