@@ -194,7 +194,7 @@ fn bad_pose_files_are_rejected_naming_the_line_or_entry_and_the_field() {
         ),
         (
             "no poses",
-            "# nothing\n\nx,y\n",
+            "\u{feff}# nothing\n\nX,Y,Yaw\n",
             "dense.file: poses.csv: no poses",
         ),
         (

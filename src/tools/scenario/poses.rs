@@ -3,8 +3,8 @@
 //! the line (CSV) or the entry `poses[i]` (JSON), and the field.
 //!
 //! CSV: one pose a line, `x,y` or `x,y,theta` (metres, metres, radians), every line with the same
-//! number of fields; an optional header line `x,y` or `x,y,theta` first; blank lines and
-//! everything after a `#` are ignored. JSON: an object with an array `poses`, each entry
+//! number of fields; an optional header line `x,y`, `x,y,theta` or `x,y,yaw` first (any case; a
+//! byte-order mark before it is dropped); blank lines and everything after a `#` are ignored. JSON: an object with an array `poses`, each entry
 //! `{"pose": {"position": {"x": .., "y": ..}, "orientation": {"x": .., "y": .., "z": .., "w": ..}}}`;
 //! `header`, `stamp`, `position.z` and any other key are ignored, and an entry without
 //! `orientation` has no heading. The heading of a quaternion q = (x, y, z, w) is its yaw,
@@ -153,6 +153,8 @@ pub(super) fn read_csv(text: &str, name: &str) -> Result<PoseFile> {
     let mut lines = Vec::new();
     // The number of fields of every line, fixed by the header or the first pose.
     let mut width: Option<usize> = None;
+    // A byte-order mark, as spreadsheet programs write one, is not part of the first field.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     for (k, raw) in text.lines().enumerate() {
         let line = k + 1;
         let content = raw.split('#').next().unwrap_or("").trim();
@@ -162,7 +164,7 @@ pub(super) fn read_csv(text: &str, name: &str) -> Result<PoseFile> {
         let cells: Vec<&str> = content.split(',').map(str::trim).collect();
         if width.is_none() && poses.is_empty() {
             let lower: Vec<String> = cells.iter().map(|c| c.to_ascii_lowercase()).collect();
-            if lower == ["x", "y"] || lower == ["x", "y", "theta"] {
+            if lower == ["x", "y"] || lower == ["x", "y", "theta"] || lower == ["x", "y", "yaw"] {
                 width = Some(cells.len());
                 continue;
             }
