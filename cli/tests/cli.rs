@@ -1118,10 +1118,12 @@ const SUMMARY_KEYS: [&str; 20] = [
 ];
 
 /// Every shipped scenario with the arrival time `simulate` reports, to the decimals that
-/// proofs/cli.md §4, §9 and §10 quote (◇ measured for the f64 build on x86-64): name, time [s],
+/// proofs/cli.md §4, §9, §10 and §11 quote (◇ measured for the f64 build on x86-64): name, time [s],
 /// decimals.
-const MEASURED_ARRIVALS: [(&str, f64, i32); 9] = [
+const MEASURED_ARRIVALS: [(&str, f64, i32); 11] = [
     ("corridor", 28.544, 3),
+    ("dense_parking", 42.50, 2),
+    ("dense_room", 49.82, 2),
     ("point", 13.427, 3),
     ("cusp", 28.508, 3),
     ("stand_still", 30.510, 3),
@@ -1151,7 +1153,7 @@ fn rounds_to(x: f64, quoted: f64, decimals: i32) -> bool {
     (x - quoted).abs() <= 0.5 * 10f64.powi(-decimals)
 }
 
-/// Checks proofs/cli.md §4 ◇: each of the 9 shipped scenarios (every file of scenarios/) arrives
+/// Checks proofs/cli.md §4 ◇: each of the 11 shipped scenarios (every file of scenarios/) arrives
 /// under `simulate`, within its arrival tolerances, at the time `MEASURED_ARRIVALS` quotes; the
 /// route scenarios of §10 have the poses, waypoints, cusps and peak commands of
 /// `MEASURED_ROUTES`, and limited.toml (§9) ends `LIMITED_FINAL` from its goal, with
