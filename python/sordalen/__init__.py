@@ -63,9 +63,13 @@ __all__ = [
     "simulate",
 ]
 
+PHASES = tuple(PHASES)
 _PHASE_NAMES = np.array(PHASES)
 
 Scenario = Union[str, "os.PathLike[str]", Dict[str, Any]]
+PoseLike = Union[Tuple[float, float, float], Sequence[float], np.ndarray]
+RoutePoseLike = Union[PoseLike, Tuple[float, float, float, float]]
+DensePoseLike = Union[Tuple[float, float], Tuple[float, float, Optional[float]], Sequence[float]]
 
 
 def _fspath(p):

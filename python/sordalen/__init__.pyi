@@ -2,12 +2,34 @@
 
 import os
 from dataclasses import dataclass
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+
+__all__ = [
+    "PHASES",
+    "CircleMap",
+    "FitReport",
+    "Fitted",
+    "Gains",
+    "Limits",
+    "Path",
+    "Planner",
+    "PointLaw",
+    "Route",
+    "Sequencer",
+    "Simulation",
+    "SordalenError",
+    "StepResult",
+    "Sweep",
+    "Waypoint",
+    "merge",
+    "robustness",
+    "simulate",
+]
 
 PoseLike = Union[Tuple[float, float, float], Sequence[float], npt.NDArray[np.float64]]
 """A pose (x [m], y [m], theta [rad]): a tuple, a list or a numpy row."""
@@ -21,9 +43,10 @@ PHASES: Tuple[str, ...]
 class SordalenError(ValueError):
     """Invalid input: the message names the field, waypoint or route pose at fault."""
 
+@final
 class Gains:
     """The gains gamma and k of eqs. (14)-(15), both finite and > 0 [1/s]."""
-    def __init__(self, gamma: float, k: float) -> None: ...
+    def __new__(cls, gamma: float, k: float) -> Gains: ...
     @property
     def gamma(self) -> float: ...
     @property
@@ -32,16 +55,17 @@ class Gains:
     def h_max(self) -> float:
         """1/(2 max(gamma(1 + pi^2/4), k)) [s]."""
 
+@final
 class Limits:
     """Actuator limits, each optional, finite and > 0; velocity limits keep the curvature."""
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
         v_max: Optional[float] = None,
         omega_max: Optional[float] = None,
         accel_max: Optional[float] = None,
         alpha_max: Optional[float] = None,
-    ) -> None: ...
+    ) -> Limits: ...
     @property
     def v_max(self) -> Optional[float]: ...
     @property
@@ -51,9 +75,10 @@ class Limits:
     @property
     def alpha_max(self) -> Optional[float]: ...
 
+@final
 class Waypoint:
     """p_i: pose, speed v_i [m/s] (0 a stop, < 0 reversing), accuracy eps_i [m], dwell [s]."""
-    def __init__(self, pose: PoseLike, v: float, eps: float, dwell: float = 0.0) -> None: ...
+    def __new__(cls, pose: PoseLike, v: float, eps: float, dwell: float = 0.0) -> Waypoint: ...
     @property
     def pose(self) -> Tuple[float, float, float]: ...
     @property
@@ -63,9 +88,10 @@ class Waypoint:
     @property
     def dwell(self) -> float: ...
 
+@final
 class Path:
     """A validated path p_1..p_n with the gains it was validated for."""
-    def __init__(self, waypoints: Sequence[Waypoint], goal: PoseLike, gains: Gains) -> None: ...
+    def __new__(cls, waypoints: Sequence[Waypoint], goal: PoseLike, gains: Gains) -> Path: ...
     @property
     def waypoints(self) -> List[Waypoint]: ...
     @property
@@ -75,6 +101,7 @@ class Path:
     def poses(self) -> List[Tuple[float, float, float]]: ...
     def __len__(self) -> int: ...
 
+@final
 class CircleMap:
     """The circle map of a pose about the reference, eqs. (6)-(13)."""
     @property
@@ -90,16 +117,17 @@ class CircleMap:
     @property
     def b2_a(self) -> float: ...
 
+@final
 class PointLaw:
     """The Section II point law towards one reference pose, with its arrival rule."""
-    def __init__(
-        self,
+    def __new__(
+        cls,
         gains: Gains,
-        reference: PoseLike = (0.0, 0.0, 0.0),
+        reference: PoseLike = ...,  # (0.0, 0.0, 0.0)
         *,
         limits: Optional[Limits] = None,
         arrival: Optional[Tuple[float, float]] = None,
-    ) -> None: ...
+    ) -> PointLaw: ...
     @property
     def gains(self) -> Gains: ...
     @property
@@ -118,6 +146,7 @@ class PointLaw:
     def circle_maps(self, poses: npt.NDArray[np.float64]) -> Dict[str, npt.NDArray[np.float64]]:
         """``circle_map`` for each row: theta_d, a, alpha, b1, b2, b2_a as (N,) arrays."""
 
+@final
 class StepResult:
     """What one sequencer step decided."""
     @property
@@ -140,16 +169,17 @@ class StepResult:
     @property
     def scale(self) -> float: ...
 
+@final
 class Sequencer:
     """The Section III sequencer on a path it owns."""
-    def __init__(
-        self,
+    def __new__(
+        cls,
         path: Path,
         *,
         paper: bool = False,
         limits: Optional[Limits] = None,
         arrival: Optional[Tuple[float, float]] = None,
-    ) -> None: ...
+    ) -> Sequencer: ...
     def step(self, t: float, pose: PoseLike) -> StepResult: ...
     @property
     def arrived(self) -> bool: ...
@@ -173,6 +203,7 @@ class Sequencer:
     @property
     def speed_scale(self) -> Optional[float]: ...
 
+@final
 class Route:
     """A planned route: validated waypoints, goal, gains and the planned curve."""
     def path(self) -> Path: ...
@@ -192,6 +223,7 @@ class Route:
 RoutePoseLike = Union[PoseLike, Tuple[float, float, float, float]]
 DensePoseLike = Union[Tuple[float, float], Tuple[float, float, Optional[float]], Sequence[float]]
 
+@final
 class FitReport:
     """What the fit of a dense path did."""
     @property
@@ -207,6 +239,7 @@ class FitReport:
     @property
     def derived_headings(self) -> int: ...
 
+@final
 class Fitted:
     """A fitted dense path: its route and the fit's report."""
     @property
@@ -214,10 +247,11 @@ class Fitted:
     @property
     def report(self) -> FitReport: ...
 
+@final
 class Planner:
     """Routes from a few poses and a turning radius into validated paths."""
-    def __init__(
-        self,
+    def __new__(
+        cls,
         r_min: float,
         v_cruise: float,
         gains: Gains,
@@ -230,7 +264,7 @@ class Planner:
         min_leg_time: Optional[float] = None,
         rate: Optional[float] = None,
         lateral_accel: Optional[float] = None,
-    ) -> None: ...
+    ) -> Planner: ...
     def dubins(self, poses: Sequence[RoutePoseLike]) -> Route: ...
     def reeds_shepp(self, poses: Sequence[RoutePoseLike]) -> Route: ...
     def fit(
@@ -266,7 +300,7 @@ class Simulation:
     switches: Dict[str, np.ndarray]
     summary: Dict[str, Any]
     summary_json: str
-    warnings: List[str]
+    warnings: List[str] = ...
     def __len__(self) -> int: ...
 
 def simulate(
