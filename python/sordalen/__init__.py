@@ -76,7 +76,7 @@ def _fspath(p):
     return None if p is None else os.fspath(p)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Simulation:
     """A scenario run, as ``sordalen simulate`` writes it.
 
@@ -141,7 +141,7 @@ def simulate(
     )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Sweep:
     """A robustness sweep or one shard of it, as ``sordalen robustness`` writes it.
 

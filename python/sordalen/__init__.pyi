@@ -286,7 +286,7 @@ class Planner:
     @property
     def resolution_length(self) -> float: ...
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Simulation:
     t: npt.NDArray[np.float64]
     x: npt.NDArray[np.float64]
@@ -311,7 +311,7 @@ def simulate(
 ) -> Simulation:
     """Run a scenario as ``sordalen simulate`` does."""
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Sweep:
     runs: Dict[str, np.ndarray]
     cells: List[Dict[str, Any]]
