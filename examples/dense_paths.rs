@@ -126,10 +126,10 @@ fn parking_json() -> String {
     let mut json = format!("{{\n  \"header\": {header},\n  \"poses\": [\n");
     for (i, q) in poses.iter().enumerate() {
         let (s, c) = (0.5 * q.theta).sin_cos();
-        let _ = write!(
+        let _ = writeln!(
             json,
             "    {{\"header\": {header}, \"pose\": {{\"position\": {{\"x\": {:?}, \"y\": {:?}, \"z\": 0.0}}, \
-             \"orientation\": {{\"x\": 0.0, \"y\": 0.0, \"z\": {s:?}, \"w\": {c:?}}}}}}}{}\n",
+             \"orientation\": {{\"x\": 0.0, \"y\": 0.0, \"z\": {s:?}, \"w\": {c:?}}}}}}}{}",
             q.x,
             q.y,
             if i + 1 < poses.len() { "," } else { "" }

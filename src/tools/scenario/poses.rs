@@ -314,19 +314,19 @@ pub(super) fn read_nav_path(text: &str, name: &str) -> Result<PoseFile> {
                 .ok_or_else(|| bad(name, at_p.clone(), "missing (required)".to_owned()))?,
             &at_p,
         )?;
-        let x = number(&position, &at_p, "x")?;
+        let x = number(position, &at_p, "x")?;
         let x = coordinate(name, || format!("{at_p}.x"), x)?;
-        let y = number(&position, &at_p, "y")?;
+        let y = number(position, &at_p, "y")?;
         let y = coordinate(name, || format!("{at_p}.y"), y)?;
         let mut dense = DensePose::new(x, y);
         if let Some(o) = pose.get("orientation") {
             let at_o = format!("{at}.orientation");
             let o = object(name, o, &at_o)?;
             let q = [
-                number(&o, &at_o, "x")?,
-                number(&o, &at_o, "y")?,
-                number(&o, &at_o, "z")?,
-                number(&o, &at_o, "w")?,
+                number(o, &at_o, "x")?,
+                number(o, &at_o, "y")?,
+                number(o, &at_o, "z")?,
+                number(o, &at_o, "w")?,
             ];
             dense = dense.with_heading(yaw(q).map_err(|message| bad(name, at_o, message))?);
         }
