@@ -81,7 +81,7 @@ fn box_distance(x: f64, y: f64, b: (f64, f64, f64, f64)) -> f64 {
 }
 
 /// room.csv's text.
-fn room_csv() -> String {
+pub fn room_csv() -> String {
     let mut cells = vec![ROOM_CORNERS[0]];
     for w in ROOM_CORNERS.windows(2) {
         cells.extend(raster(w[0], w[1]));
@@ -108,7 +108,7 @@ fn room_csv() -> String {
 }
 
 /// parking.json's text.
-fn parking_json() -> String {
+pub fn parking_json() -> String {
     let gains = Gains::new(2.0, 2.0).expect("gains");
     let planner = Planner::new(PARKING_RADIUS, 0.3, gains).expect("planner");
     let route = planner

@@ -2,6 +2,11 @@
 //! their errors, the `[dense]` and `[planner] kind = "fit"` tables, `plan`, `check`, `simulate`
 //! and `robustness` on dense scenarios, and the two shipped ones.
 
+// The generator of the shipped pose files, compiled here to compare its output with them.
+#[allow(dead_code)]
+#[path = "../../examples/dense_paths.rs"]
+mod dense_paths;
+
 use std::ffi::OsStr;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -643,4 +648,71 @@ fn robustness_runs_a_dense_scenario() {
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let runs = read(&out.join("runs.csv"));
     assert_eq!(runs.lines().count(), 1 + 3, "{runs}");
+}
+
+/// Checks proofs/cli.md §11: the shipped pose files scenarios/dense/room.csv and
+/// scenarios/dense/parking.json are exactly what examples/dense_paths.rs generates.
+#[test]
+fn the_shipped_pose_files_are_the_generators_output() {
+    let dir = Path::new(ROOT).join("scenarios/dense");
+    assert!(
+        read(&dir.join("room.csv")) == dense_paths::room_csv(),
+        "room.csv"
+    );
+    assert!(
+        read(&dir.join("parking.json")) == dense_paths::parking_json(),
+        "parking.json"
+    );
+}
+
+/// Checks proofs/cli.md §11: a nav_msgs/Path with identity orientations for every pose but the
+/// last (as nav2's NavFn publishes it; here the room's grid path) is read with the heading 0 at
+/// those poses, which the fit finds inconsistent with the path where it runs more than the
+/// heading tolerance off the x axis and derives; the scenario loads, fits within its tolerance
+/// and arrives.
+#[test]
+fn navfn_identity_orientations_are_headings_the_fit_derives() {
+    let csv = read(&Path::new(ROOT).join("scenarios/dense/room.csv"));
+    let points: Vec<(String, String)> = csv
+        .lines()
+        .filter(|l| !l.starts_with('#') && *l != "x,y")
+        .map(|l| {
+            let (x, y) = l.split_once(',').expect("x,y");
+            (x.to_owned(), y.to_owned())
+        })
+        .collect();
+    let last = "{\"x\": 0.0, \"y\": 0.0, \"z\": 0.5, \"w\": 0.8660254037844386}";
+    let entries: Vec<String> = points
+        .iter()
+        .enumerate()
+        .map(|(i, (x, y))| stamped(x, y, if i + 1 < points.len() { IDENTITY } else { last }))
+        .collect();
+    let dir = tempdir();
+    fs::write(
+        dir.path().join("navfn.json"),
+        format!("{{\"poses\": [{}]}}", entries.join(",\n")),
+    )
+    .expect("write");
+    let text = read(&shipped_path("dense_room")).replace("dense/room.csv", "navfn.json");
+    let file = dir.path().join("navfn.toml");
+    fs::write(&file, text).expect("write");
+    let scenario = Scenario::from_file(&file).expect("valid");
+    let dense = scenario.dense().expect("dense");
+    assert!(dense.input.poses.iter().all(|p| p.theta.is_some()));
+    assert_eq!(dense.input.poses[0].theta, Some(0.0));
+    let report = &dense.report;
+    assert!(report.max_deviation <= dense.fit.tolerance(), "{report:?}");
+    // The room's path runs at 11° and more off the x axis for most of its length.
+    assert!(report.derived_headings > 0, "{report:?}");
+    let out = dir.path().join("out");
+    let r = sordalen([
+        OsStr::new("simulate"),
+        file.as_os_str(),
+        OsStr::new("--out"),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&out.join("summary.json"))).expect("json");
+    assert_eq!(summary["arrived"], true);
 }
