@@ -310,7 +310,7 @@ fn bad_pose_files_are_rejected_naming_the_line_or_entry_and_the_field() {
 /// every table is, each rejection (exit 2, nothing written) naming its field: the tolerances'
 /// ranges, the format, `planner.lateral_accel`, unknown and mistyped keys, and the combinations
 /// (`[dense]` with `[[waypoints]]` or `[[route]]`, without `[planner]`, with a planner of another
-/// kind, and `kind = "fit"` without `[dense]`).
+/// kind, and `kind = "fit"` without `[dense]`); `lateral_accel` of a Dubins planner too.
 #[test]
 fn bad_dense_settings_are_rejected_naming_the_field() {
     let line = line_csv(41);
@@ -393,6 +393,15 @@ fn bad_dense_settings_are_rejected_naming_the_field() {
     for (case, text, expected) in &cases {
         assert_rejected(case, text, &files, expected);
     }
+    // `lateral_accel` is a planner setting of every kind.
+    let dubins = read(&shipped_path("route_dubins"))
+        .replace("[planner]\n", "[planner]\nlateral_accel = 0.0\n");
+    assert_rejected(
+        "a Dubins planner with a zero lateral acceleration",
+        &dubins,
+        &[],
+        "planner.lateral_accel: planner setting a_lat = 0 is out of range (> 0)",
+    );
 }
 
 /// Checks proofs/cli.md §11: a scenario read as text alone (`Scenario::from_toml`) has no
@@ -564,7 +573,7 @@ fn check_reports_the_fit() {
 }
 
 /// Checks proofs/cli.md §11 ◇: each shipped dense scenario is sampled at 50 Hz
-/// (`SHIPPED_PERIOD`), its fit lies within its tolerance of the input polyline with the cusps of
+/// (`SHIPPED_PERIOD`) and starts at p_1, the first input position; its fit lies within its tolerance of the input polyline with the cusps of
 /// `SHIPPED_DENSE` (none in the room, two in the parking manoeuvre, each a stop), the room's CSV
 /// has no headings (all derived), the parking file's nav_msgs/Path all of them, and `simulate`
 /// arrives within the arrival tolerances (the times are in cli.rs's `MEASURED_ARRIVALS`).
@@ -588,6 +597,11 @@ fn the_shipped_dense_scenarios_arrive() {
         assert_eq!(report.cusps.len(), cusps, "{name}: {report:?}");
         let route = scenario.route().expect("the fitted route");
         assert_eq!(route.cusps(), cusps, "{name}");
+        // Without `[start]` the run starts at p_1, the first input position.
+        let p1 = scenario.waypoints()[0].pose;
+        assert_eq!(scenario.start(), p1, "{name}");
+        let q0 = dense.input.poses[0];
+        assert_eq!((p1.x, p1.y), (q0.x, q0.y), "{name}");
         let with_heading = dense
             .input
             .poses
