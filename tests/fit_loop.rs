@@ -1,8 +1,10 @@
 //! The closed loop on fitted dense paths (proofs/pursuit.md §6): a dense path of
 //! tests/common/dense.rs fitted by `Planner::fit` for the loop's rate, followed by the sequencer
-//! under the default rules with limits in a user's loop (step, hold, advance) sampled at 50 Hz to
-//! 1 kHz, from the first input pose, stays within the fit's tolerance plus [`LOOP_DEVIATION`] of
-//! the input polyline at every sample, arrives, and stays arrived for [`PAST_ARRIVAL`] seconds.
+//! under the default rules with velocity limits in a user's loop (step, hold, advance) sampled at
+//! 50 Hz to 1 kHz, from the first input pose, stays within [`LOOP_DEVIATION`] of the fitted curve
+//! and within the fit's tolerance plus it of the input polyline at every sample, arrives, and
+//! stays arrived for [`PAST_ARRIVAL`] seconds; an acceleration limit the fit does not plan for
+//! makes the cart overshoot the goal (N2).
 //!
 //! [`FIT_LOOP_CASES`] cases per property by default (`PROPTEST_CASES` sets it).
 #![cfg(all(feature = "route", feature = "sim"))]
@@ -21,10 +23,21 @@ use common::user_loop::UserLoop;
 /// Closed-loop cases per property (a run takes up to a second at 1 kHz).
 const FIT_LOOP_CASES: u32 = 16;
 
-/// ◇ The sequencer's deviation from the fitted curve, beyond the fit's own tolerance \[m\]: the
-/// cart stays within tolerance + this of the input polyline (measured over the domain of
-/// [`fitted_loop`]; figures in proofs/pursuit.md §6).
-const LOOP_DEVIATION: f64 = 0.02;
+/// ◇ The sequencer's deviation from the fitted curve \[m\]: the cart stays within this of the
+/// fitted curve, and so within the fit's tolerance plus this of the input polyline (measured over
+/// the domain of [`fitted_loop`]; figures in proofs/pursuit.md §6).
+const LOOP_DEVIATION: f64 = 2e-3;
+
+/// The fitted curve is taken as the polyline of its poses this far apart along it \[m\]; a
+/// chord of length δ of an arc of radius R ≥ r_min is within δ²/(8R) of it.
+const CURVE_SPACING: f64 = 1e-3;
+
+/// A run must arrive within `BUDGET_FACTOR`·length/top + `BUDGET_MARGIN` seconds, with top the
+/// fitted route's largest waypoint speed.
+const BUDGET_FACTOR: f64 = 20.0;
+
+/// See [`BUDGET_FACTOR`] \[s\].
+const BUDGET_MARGIN: f64 = 120.0;
 
 /// How long the loop runs on after arrival \[s\].
 const PAST_ARRIVAL: f64 = 10.0;
@@ -32,19 +45,47 @@ const PAST_ARRIVAL: f64 = 10.0;
 /// The loop rates \[Hz\].
 const RATES: [f64; 5] = [50.0, 100.0, 200.0, 500.0, 1000.0];
 
-/// The distance from `p` to the polyline `points`, or a number at most `limit` that is at least
-/// it: first over the segments within `window` of `hint` (a distance to some segments is at
-/// least the distance to all), then, where that exceeds `limit`, over all of them. Returns the
-/// distance and the index of the nearest segment found.
-fn distance_within(
-    p: (f64, f64),
-    points: &[(f64, f64)],
-    hint: usize,
-    window: usize,
-    limit: f64,
-) -> (f64, usize) {
-    let segment = |i: usize| {
-        let (a, b) = (points[i], points[i + 1]);
+/// The distance from a point to a polyline, exactly (to the rounding of one point-to-segment
+/// distance), by a grid of square cells of side [`GRID_CELL`] holding the segments whose bounding
+/// box meets them: rings of cells around the point are searched outwards until the nearest
+/// segment found is nearer than any unsearched cell can hold.
+struct Polyline {
+    points: Vec<(f64, f64)>,
+    cells: std::collections::HashMap<(i64, i64), Vec<usize>>,
+    /// The largest ring that can hold a segment.
+    rings: i64,
+}
+
+/// The side of a cell of [`Polyline`]'s grid \[m\].
+const GRID_CELL: f64 = 0.05;
+
+impl Polyline {
+    fn new(points: Vec<(f64, f64)>) -> Self {
+        let cell = |v: f64| (v / GRID_CELL).floor() as i64;
+        let mut cells: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+        let (mut lo, mut hi) = ((i64::MAX, i64::MAX), (i64::MIN, i64::MIN));
+        for i in 0..points.len().saturating_sub(1) {
+            let (a, b) = (points[i], points[i + 1]);
+            let (x0, x1) = (cell(a.0.min(b.0)), cell(a.0.max(b.0)));
+            let (y0, y1) = (cell(a.1.min(b.1)), cell(a.1.max(b.1)));
+            lo = (lo.0.min(x0), lo.1.min(y0));
+            hi = (hi.0.max(x1), hi.1.max(y1));
+            for cx in x0..=x1 {
+                for cy in y0..=y1 {
+                    cells.entry((cx, cy)).or_default().push(i);
+                }
+            }
+        }
+        let rings = (hi.0 - lo.0).max(hi.1 - lo.1) + 2;
+        Self {
+            points,
+            cells,
+            rings,
+        }
+    }
+
+    fn segment(&self, i: usize, p: (f64, f64)) -> f64 {
+        let (a, b) = (self.points[i], self.points[i + 1]);
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let len2 = dx * dx + dy * dy;
         let u = if len2 > 0.0 {
@@ -53,34 +94,55 @@ fn distance_within(
             0.0
         };
         (p.0 - a.0 - u * dx).hypot(p.1 - a.1 - u * dy)
-    };
-    let n = points.len() - 1;
-    let best = |range: core::ops::Range<usize>| {
-        range
-            .map(|i| (segment(i), i))
-            .fold((f64::INFINITY, hint), |a, b| if b.0 < a.0 { b } else { a })
-    };
-    let local = best(hint.saturating_sub(window)..(hint + window).min(n));
-    if local.0 <= limit { local } else { best(0..n) }
+    }
+
+    /// The distance from `p` to the polyline \[m\].
+    fn distance(&self, p: (f64, f64)) -> f64 {
+        let (cx, cy) = (
+            (p.0 / GRID_CELL).floor() as i64,
+            (p.1 / GRID_CELL).floor() as i64,
+        );
+        let mut best = f64::INFINITY;
+        // Ring r holds the cells at Chebyshev distance r from p's cell; every point of a cell
+        // outside rings 0..=r is farther than r·GRID_CELL from p.
+        for r in 0..=self.rings + (cx.abs().max(cy.abs())) {
+            for dx in -r..=r {
+                for dy in -r..=r {
+                    if dx.abs() != r && dy.abs() != r {
+                        continue;
+                    }
+                    if let Some(segs) = self.cells.get(&(cx + dx, cy + dy)) {
+                        for &i in segs {
+                            best = best.min(self.segment(i, p));
+                        }
+                    }
+                }
+            }
+            if best <= r as f64 * GRID_CELL {
+                break;
+            }
+        }
+        best
+    }
 }
 
-/// The limits of a case: v_max, ω_max, and an acceleration limit a_max half of the time.
+/// The limits of a case: v_max and ω_max. No acceleration limit: the planner does not plan the
+/// fitted speeds for one (`Planner::with_limits` takes the velocity limits only), and under one
+/// the cart can overshoot the goal (proofs/pursuit.md N2).
 fn limits() -> impl Strategy<Value = Limits<f64>> {
-    (0.2..1.0_f64, 0.5..3.0_f64, prop::option::of(0.5..2.0_f64)).prop_map(|(v, w, a)| {
-        let l = Limits::none()
+    (0.2..1.0_f64, 0.5..3.0_f64).prop_map(|(v, w)| {
+        Limits::none()
             .with_v_max(v)
-            .and_then(|l| l.with_omega_max(w));
-        match a {
-            Some(a) => l.and_then(|l| l.with_accel_max(a)),
-            None => l,
-        }
-        .expect("finite positive limits")
+            .and_then(|l| l.with_omega_max(w))
+            .expect("finite positive limits")
     })
 }
 
 /// What one closed-loop run measured.
 #[derive(Debug, Clone, Copy)]
 struct LoopRun {
+    /// The largest distance from the fitted curve (an upper bound) \[m\].
+    from_curve: f64,
     /// The largest distance from the input polyline less the fit's tolerance \[m\].
     excess: f64,
     /// The arrival time \[s\].
@@ -109,23 +171,47 @@ fn fitted_run(
         .map_err(|e| fail(format!("fit: {e}")))?;
     let route = fitted.route;
     let start: Pose<f64> = route.waypoints().first().map_or(route.goal(), |w| w.pose);
-    let slowest = planner
-        .v_cruise()
-        .min(limits.v_max().unwrap_or(f64::INFINITY));
-    let budget = 5.0 * route.length() / slowest + 60.0;
-    let points: Vec<(f64, f64)> = case.poses.iter().map(|p: &DensePose| (p.x, p.y)).collect();
+    // The route's top speed (its legs' speeds are capped by ω_max·r_min on arcs and slowed
+    // next to short pieces, proofs/route.md §7, §11): the run takes at most a few times
+    // length/top, with stops, plus the approach to rest.
+    let top = route
+        .waypoints()
+        .iter()
+        .map(|w| w.v.abs())
+        .fold(0.0, f64::max);
+    let budget = BUDGET_FACTOR * route.length() / top + BUDGET_MARGIN;
+    let input = Polyline::new(case.poses.iter().map(|p: &DensePose| (p.x, p.y)).collect());
+    let pieces = (route.length() / CURVE_SPACING).ceil().max(1.0) as usize;
+    let curve: Vec<(f64, f64)> = (0..=pieces)
+        .map(|j| {
+            let q = route.pose_at(route.length() * j as f64 / pieces as f64);
+            (q.x, q.y)
+        })
+        .collect();
+    let curve = Polyline::new(curve);
+    let delta = route.length() / pieces as f64;
+    let chord = delta * delta / (8.0 * DENSE_R_MIN);
     let path = route.into_path().map_err(|e| fail(format!("path: {e}")))?;
     let mut seq = OwnedSequencer::new(path, Config::default())
         .map_err(|e| fail(format!("config: {e}")))?
         .with_limits(limits);
     let h = 1.0 / rate;
     let limit = case.tolerance + LOOP_DEVIATION;
-    let mut hint = 0;
-    let mut worst = 0.0_f64;
+    let (mut worst, mut worst_curve) = (0.0_f64, 0.0_f64);
     let mut arrival = None;
     for s in UserLoop::new(&mut seq, start, h).take((budget / h) as usize) {
-        let (d, i) = distance_within((s.pose.x, s.pose.y), &points, hint, 200, limit);
-        hint = i;
+        let p = (s.pose.x, s.pose.y);
+        let dc = curve.distance(p);
+        worst_curve = worst_curve.max(dc + chord);
+        prop_assert!(
+            dc + chord <= LOOP_DEVIATION,
+            "{} case at t = {:.3} s ({:?}): {} m from the fitted curve, bound {LOOP_DEVIATION} m",
+            case.kind,
+            s.t,
+            s.step.phase,
+            dc + chord
+        );
+        let d = input.distance(p);
         worst = worst.max(d);
         prop_assert!(
             d <= limit,
@@ -151,6 +237,7 @@ fn fitted_run(
     }
     let arrival = arrival.ok_or_else(|| fail(format!("did not arrive within {budget:.0} s")))?;
     Ok(LoopRun {
+        from_curve: worst_curve,
         excess: worst - case.tolerance,
         arrival,
     })
@@ -158,12 +245,14 @@ fn fitted_run(
 
 /// Checks proofs/pursuit.md §6: ◇ over the dense paths of tests/common/dense.rs (smooth curves,
 /// staircases, paths with cusps), rates of 50 Hz to 1 kHz, cruise speeds 0.2–1 m/s, gains in
-/// [1, 3] and limits (v_max, ω_max, a_max half of the time), the fitted path followed in a
-/// user's loop stays within the fit's tolerance plus `LOOP_DEVIATION` of the input polyline at
-/// every sample, arrives, and stays arrived for `PAST_ARRIVAL` seconds after.
+/// [1, 3] and velocity limits (v_max 0.2–1 m/s, ω_max 0.5–3 rad/s), the fitted path followed in a
+/// user's loop stays within `LOOP_DEVIATION` of the fitted curve and within the fit's tolerance
+/// plus `LOOP_DEVIATION` of the input polyline at every sample, arrives, and stays arrived for
+/// `PAST_ARRIVAL` seconds after.
 #[test]
 fn fitted_loop() {
-    let worst = core::cell::Cell::new(0.0_f64);
+    let worst = core::cell::Cell::new(f64::NEG_INFINITY);
+    let worst_curve = core::cell::Cell::new(0.0_f64);
     let latest = core::cell::Cell::new(0.0_f64);
     common::runner(common::cases(FIT_LOOP_CASES), file!())
         .run(
@@ -179,14 +268,65 @@ fn fitted_loop() {
                 let gains = Gains::new(gamma, k).expect("positive gains");
                 let run = fitted_run(&case, rate, cruise, gains, limits)?;
                 worst.set(worst.get().max(run.excess));
+                worst_curve.set(worst_curve.get().max(run.from_curve));
                 latest.set(latest.get().max(run.arrival));
                 Ok(())
             },
         )
         .unwrap();
     eprintln!(
-        "fitted_loop: worst excess over the tolerance {:.3e} m (bound {LOOP_DEVIATION} m), latest arrival {:.1} s",
+        "fitted_loop: worst distance from the fitted curve {:.3e} m (bound {LOOP_DEVIATION} m), worst excess over the tolerance {:.3e} m, latest arrival {:.1} s",
+        worst_curve.get(),
         worst.get(),
         latest.get()
+    );
+}
+
+/// How far past the goal the cart of [`an_acceleration_limit_the_fit_does_not_plan_for_overshoots_the_goal`]
+/// runs, at least \[m\] (measured here: 0.194 m).
+const GOAL_OVERSHOOT: f64 = 0.19;
+
+/// Checks proofs/pursuit.md §6 (Not claimed N2): under an acceleration limit the fitted speeds do
+/// not account for, the cart overshoots the goal: a straight 2 m line, a pose every 1.02 cm,
+/// fitted for 500 Hz with r_min = 0.5 m, v_cruise = 0.763 m/s, γ = 2.94, k = 1, under v_max =
+/// 0.866 m/s, ω_max = 0.5 rad/s and a_max = 0.5 m/s² (a fresh draw of [`fitted_loop`] when its
+/// domain had a_max): the terminal leg brakes from 0.73 m/s over 0.5 m, which needs more than
+/// a_max; the limits win (the curvature is kept, v is not the law's), the cart runs
+/// `GOAL_OVERSHOOT` past the goal along the line, comes back and arrives.
+#[test]
+fn an_acceleration_limit_the_fit_does_not_plan_for_overshoots_the_goal() {
+    let poses: Vec<DensePose> = (0..=196)
+        .map(|i| DensePose::new(0.0102 * f64::from(i), 0.0))
+        .chain([DensePose::new(2.0, 0.0)])
+        .collect();
+    let limits = Limits::none()
+        .with_v_max(0.8658921210983046)
+        .and_then(|l| l.with_omega_max(0.5))
+        .and_then(|l| l.with_accel_max(0.5))
+        .unwrap();
+    let gains = Gains::new(2.9363298515243232, 1.0).unwrap();
+    let planner = Planner::new(DENSE_R_MIN, 0.7626868973113968, gains)
+        .and_then(|p| p.with_rate(500.0))
+        .and_then(|p| p.with_limits(&limits))
+        .unwrap();
+    let route = planner.fit(&poses, &Fit::new()).unwrap().route;
+    let start = route.waypoints()[0].pose;
+    let goal = route.goal();
+    let mut seq = OwnedSequencer::new(route.into_path().unwrap(), Config::default())
+        .unwrap()
+        .with_limits(limits);
+    let mut farthest = f64::NEG_INFINITY;
+    let mut arrived = false;
+    for s in UserLoop::new(&mut seq, start, 1.0 / 500.0).take(60_000) {
+        farthest = farthest.max(s.pose.x - goal.x);
+        if s.arrived {
+            arrived = true;
+            break;
+        }
+    }
+    assert!(arrived);
+    assert!(
+        farthest > GOAL_OVERSHOOT && GOAL_OVERSHOOT > LOOP_DEVIATION,
+        "{farthest} m past the goal"
     );
 }

@@ -340,14 +340,6 @@ fn the_figures_measure_the_run_against_the_input_polyline() {
     assert!((f.heading_error - wrap_angle(0.3_f64).abs()).abs() < 1e-15);
 }
 
-/// The bound of the closed loop on fitted paths beyond the fit's tolerance \[m\]: tests/fit_loop.rs's
-/// `LOOP_DEVIATION`, the figure proofs/pursuit.md §6 states.
-const LOOP_DEVIATION: f64 = 0.02;
-
-/// The fit's tolerance of smooth paths and paths with cusps \[m\] (tests/common/dense.rs's
-/// `DENSE_TOLERANCE`, the default fit's).
-const DENSE_TOLERANCE: f64 = 0.01;
-
 /// Plain pursuit's corner cut on the first run of the three-point turn, at least \[m\]
 /// (measured here: 4.74e-2 m).
 const CORNER_CUT: f64 = 0.045;
@@ -360,7 +352,8 @@ const CUSP_OVERSHOOT: f64 = 0.12;
 /// the sequencer: on the generated three-point turn of the comparison (an arc of radius 0.8 m,
 /// two cusps, a pose every 2 cm), at 0.5 m/s and 50 Hz, it cuts the arc of its first run by more
 /// than `CORNER_CUT` without limits, and under the comparison's limits overshoots a cusp by more
-/// than `CUSP_OVERSHOOT`, both more than the fit's tolerance plus `LOOP_DEVIATION`.
+/// than `CUSP_OVERSHOOT`: both many times the 1 cm + 2 mm that §6 measures for the sequencer on
+/// a fitted path.
 #[test]
 fn plain_pursuit_leaves_the_path_by_more_than_the_loop_bound() {
     let poses = compare::driven(
@@ -396,7 +389,6 @@ fn plain_pursuit_leaves_the_path_by_more_than_the_loop_bound() {
         let f = compare::figures(&run, &polyline, goal);
         eprintln!("{limits:?}: max deviation {:.4} m", f.max_deviation);
         assert!(f.max_deviation > least);
-        assert!(least > DENSE_TOLERANCE + LOOP_DEVIATION);
     }
 }
 
