@@ -103,7 +103,7 @@ pub unsafe fn borrow_mut<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Er
 /// A new handle holding `value`, written to the out-pointer `out` (checked before).
 ///
 /// # Safety
-/// As [`write`].
+/// As [`write()`].
 pub unsafe fn give<T>(out: *mut *mut T, value: T, name: &str) -> Result<(), Error> {
     check_out(out, name)?;
     let handle = Box::into_raw(Box::new(value));

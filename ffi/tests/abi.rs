@@ -21,7 +21,10 @@ use sordalen_ffi::sequencer::{
     SordalenSequencer, sordalen_sequencer_free, sordalen_sequencer_new,
     sordalen_sequencer_set_speed_limit, sordalen_sequencer_step,
 };
-use sordalen_ffi::types::{SordalenCommand, SordalenPose, SordalenStep, SordalenWaypoint};
+use sordalen_ffi::sequencer::{sordalen_config_default, sordalen_sequencer_reengage};
+use sordalen_ffi::types::{
+    SordalenCommand, SordalenConfig, SordalenLimits, SordalenPose, SordalenStep, SordalenWaypoint,
+};
 use std::ffi::CStr;
 use std::ptr::{null, null_mut};
 
@@ -380,16 +383,16 @@ fn the_last_error_is_the_calling_threads() {
 /// A number from everywhere a C caller could pass: NaN, ±∞, 0, ±huge, tiny, and ordinary.
 fn any_number() -> impl Strategy<Value = f64> {
     prop_oneof![
-        Just(f64::NAN),
-        Just(f64::INFINITY),
-        Just(f64::NEG_INFINITY),
-        Just(0.0),
-        Just(-0.0),
-        Just(f64::MAX),
-        Just(f64::MIN_POSITIVE),
-        Just(5e-324),
-        -1e300..1e300f64,
-        -10.0..10.0f64,
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(f64::NEG_INFINITY),
+        1 => Just(0.0),
+        1 => Just(-0.0),
+        1 => Just(f64::MAX),
+        1 => Just(f64::MIN_POSITIVE),
+        1 => Just(5e-324),
+        1 => -1e300..1e300f64,
+        40 => -10.0..10.0f64,
     ]
 }
 
@@ -477,4 +480,111 @@ proptest! {
             prop_assert!(s != SordalenStatus::Internal, "{}", last_error());
         }
     }
+
+    /// Checks proofs/ffi.md §4: on a valid path, the default settings or (3 cases in 10) drawn
+    /// ones (each number drawn as above, the enumeration fields 0 to 3), drawn limits (each 0
+    /// or drawn), drawn steps (times rising by
+    /// drawn amounts, poses drawn), a drawn speed limit and a re-engagement midway never reach
+    /// `SORDALEN_STATUS_INTERNAL`.
+    #[test]
+    fn no_drawn_step_reaches_the_internal_status(
+        config in prop::option::weighted(0.3, (prop::collection::vec(any_number(), 7), (0u32..4, 0u32..4, 0u32..4))),
+        limits in prop::collection::vec(prop_oneof![3 => Just(0.0), 1 => any_number()], 4),
+        steps in prop::collection::vec((0.0..0.5f64, any_number(), any_number(), any_number()), 1..40),
+        limit in (0u32..4, any_number()),
+    ) {
+        let legs = two_legs();
+        let mut statuses = Vec::new();
+        let mut path = null_mut();
+        // SAFETY (all calls): the pointers are valid and the lengths those of the arrays.
+        statuses.push(unsafe { sordalen_path_new(legs.as_ptr(), 2, &GOAL, 2.0, 2.0, &mut path) });
+        let mut settings: SordalenConfig = unsafe { std::mem::zeroed() };
+        statuses.push(unsafe { sordalen_config_default(&mut settings) });
+        if let Some((numbers, kinds)) = config {
+            settings.lambda_start = numbers[0];
+            settings.overrun = numbers[1];
+            settings.arrival_distance = numbers[2].abs();
+            settings.arrival_heading = numbers[3].abs();
+            settings.arrival_window = numbers[4].abs();
+            settings.stop_speed = numbers[5].abs();
+            settings.speed_scale_value = numbers[6];
+            (settings.profile_from, settings.terminal, settings.speed_scale) = kinds;
+        }
+        let limits = SordalenLimits { v_max: limits[0], omega_max: limits[1], accel_max: limits[2], alpha_max: limits[3] };
+        let mut seq = null_mut();
+        statuses.push(unsafe { sordalen_sequencer_new(path, &settings, &limits, &mut seq) });
+        unsafe { sordalen_path_free(path) };
+        if !seq.is_null() {
+            let mut out: SordalenStep = unsafe { std::mem::zeroed() };
+            let mut t = 0.0;
+            for (i, (dt, x, y, theta)) in steps.iter().enumerate() {
+                t += dt;
+                if i == steps.len() / 2 {
+                    statuses.push(unsafe { sordalen_sequencer_set_speed_limit(seq, limit.0, limit.1) });
+                    statuses.push(unsafe { sordalen_sequencer_reengage(seq, t) });
+                }
+                statuses.push(unsafe { sordalen_sequencer_step(seq, t, *x, *y, *theta, &mut out) });
+            }
+        }
+        unsafe { sordalen_sequencer_free(seq) };
+        let mut law: *mut SordalenPointLaw = null_mut();
+        statuses.push(unsafe { sordalen_point_law_new(2.0, 2.0, &GOAL, &limits, &mut law) });
+        let mut out: SordalenStep = unsafe { std::mem::zeroed() };
+        for (dt, x, y, theta) in &steps {
+            statuses.push(unsafe { sordalen_point_law_step(law, *dt, *x, *y, *theta, &mut out) });
+        }
+        unsafe { sordalen_point_law_free(law) };
+        for s in statuses {
+            prop_assert!(s != SordalenStatus::Internal, "{}", last_error());
+        }
+    }
+}
+
+/// Checks proofs/ffi.md §2 (Not claimed N1): a fit of subnormal settings and coordinates (a case the fuzz target
+/// found) panics inside `Planner::fit` (`f64::clamp` with NaN bounds); at the boundary the
+/// panic is caught and returned as `SORDALEN_STATUS_INTERNAL`, with the message naming the
+/// function, and the out-pointer is left as it was.
+#[test]
+fn a_fit_of_subnormal_settings_panics_and_is_caught_at_the_boundary() {
+    let mut planner: SordalenPlanner = unsafe { std::mem::zeroed() };
+    // SAFETY (all calls): valid pointers, the length of the array.
+    let status = unsafe {
+        sordalen_planner_default(
+            1.265e-321,
+            1.4417760397e-314,
+            1.68877e-319,
+            3.06953737e-315,
+            &mut planner,
+        )
+    };
+    assert_eq!(status, SordalenStatus::Ok);
+    let poses = [
+        SordalenDensePose {
+            x: 2.64424604e-314,
+            y: 2.715491650646e-312,
+            theta: 3.4732834359435e-310,
+            has_theta: true,
+        },
+        SordalenDensePose {
+            x: 4.859561154262343e-305,
+            y: 3.67105271837e-312,
+            theta: 1.0,
+            has_theta: true,
+        },
+    ];
+    let fit = sordalen_ffi::route::SordalenFit {
+        tolerance: 1.776582408901844e-307,
+        heading_tolerance: 3.033155889202398e-144,
+    };
+    let sentinel = std::ptr::dangling_mut::<SordalenPath>();
+    let mut path = sentinel;
+    let status =
+        unsafe { sordalen_path_fit(&planner, poses.as_ptr(), 2, &fit, &mut path, null_mut()) };
+    assert_eq!(status, SordalenStatus::Internal, "{}", last_error());
+    assert!(
+        last_error().starts_with("sordalen_path_fit: internal error: "),
+        "{}",
+        last_error()
+    );
+    assert_eq!(path, sentinel);
 }
