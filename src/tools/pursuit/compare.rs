@@ -21,7 +21,7 @@ use crate::route::{DensePose, Fit, Fitted, Planner, Route, RouteError};
 use crate::sequencer::{Config, ConfigError, OwnedSequencer};
 use crate::sim::{self, Outcome, Settings, SimError};
 
-use super::{PurePursuit, PursuitError};
+use super::{GOAL_TOLERANCE, PurePursuit, PursuitError};
 
 /// The sampling period of both followers \[s\]: 50 Hz, a common rate of a nav2 controller
 /// server (`controller_frequency` 20 Hz by default; 50 Hz is within what users run).
@@ -141,6 +141,10 @@ pub struct Figures {
     pub rms_deviation: f64,
     /// The follower's arrival time by its own rule \[s\], `None` if it did not arrive.
     pub time_to_goal: Option<f64>,
+    /// The time from which the cart stays within [`GOAL_TOLERANCE`] of the last input pose to
+    /// the end of the run \[s\] (the first sample of the last stretch of samples within it),
+    /// `None` if the last sample is not within it.
+    pub time_within_tolerance: Option<f64>,
     /// The distance of the final pose (the end of the run) from the last input pose \[m\].
     pub position_error: f64,
     /// |θ − θ_goal| at the end of the run, wrapped, with θ_goal the heading of the fitted
@@ -227,10 +231,17 @@ pub fn figures(run: &Outcome, polyline: &[(f64, f64)], goal: Pose<f64>) -> Figur
         .collect();
     let n = distances.len().max(1) as f64;
     let q = run.final_pose();
+    let within = |p: &Pose<f64>| (p.x - goal.x).hypot(p.y - goal.y) <= GOAL_TOLERANCE;
+    let outside = run.samples.iter().rposition(|s| !within(&s.pose));
+    let time_within_tolerance = match outside {
+        None => run.samples.first().map(|s| s.t),
+        Some(k) => run.samples.get(k + 1).map(|s| s.t),
+    };
     Figures {
         max_deviation: distances.iter().copied().fold(0.0, f64::max),
         rms_deviation: (distances.iter().map(|d| d * d).sum::<f64>() / n).sqrt(),
         time_to_goal: run.arrival_time,
+        time_within_tolerance,
         position_error: (q.x - goal.x).hypot(q.y - goal.y),
         heading_error: wrap_angle(q.theta - goal.theta).abs(),
     }
@@ -270,20 +281,19 @@ pub fn compare(case: &Case) -> Result<Comparison, CompareError> {
 #[must_use]
 pub fn table(comparisons: &[Comparison]) -> String {
     let mut out = String::from(
-        "| Path | Follower | Max deviation [m] | RMS deviation [m] | Time to goal [s] | \
-         Final position error [m] | Final heading error [rad] |\n\
-         |---|---|---|---|---|---|---|\n",
+        "| Path | Follower | Max deviation [m] | RMS deviation [m] | Arrival [s] | \
+         Within 0.25 m from [s] | Final position error [m] | Final heading error [rad] |\n\
+         |---|---|---|---|---|---|---|---|\n",
     );
     for c in comparisons {
         for (follower, f) in [
             ("sequencer, fitted path", &c.ours_figures),
             ("pure pursuit, L = 0.6 m", &c.pursuit_figures),
         ] {
-            let time = f
-                .time_to_goal
-                .map_or_else(|| "—".to_owned(), |t| format!("{t:.2}"));
+            let seconds = |t: Option<f64>| t.map_or_else(|| "—".to_owned(), |t| format!("{t:.2}"));
+            let (time, within) = (seconds(f.time_to_goal), seconds(f.time_within_tolerance));
             out.push_str(&format!(
-                "| {} | {follower} | {:.4} | {:.4} | {time} | {:.1e} | {:.1e} |\n",
+                "| {} | {follower} | {:.4} | {:.4} | {time} | {within} | {:.1e} | {:.1e} |\n",
                 c.name, f.max_deviation, f.rms_deviation, f.position_error, f.heading_error
             ));
         }
@@ -355,9 +365,12 @@ pub fn staircase(cell: f64, moves: &[(i32, i32)]) -> Vec<DensePose> {
 /// The generated cases of the table: an S-curve sampled every 2 cm with ±2 mm noise, a grid
 /// staircase of 5 cm cells (fitted at 6 cm, 1.2 cells, as tests/common/dense.rs fits
 /// staircases), and a three-point turn with two cusps, under [`generated_limits`], r_min =
-/// 0.5 m, v_cruise = 0.5 m/s, the default fit otherwise.
+/// 0.5 m, v_cruise = 0.5 m/s, ε = 2.5 cm (so that 0.5 m/s is resolved at 50 Hz), the default
+/// fit otherwise.
 pub fn generated() -> Result<Vec<Case>, RouteError> {
-    let planner = Planner::new(0.5, 0.5, gains())?;
+    // ε = 2.5 cm: at 50 Hz the planner caps every speed at ε/(2h) (proofs/route.md §11), so
+    // the default ε = r_min/100 = 5 mm would hold both followers to 0.125 m/s.
+    let planner = Planner::new(0.5, 0.5, gains())?.with_eps(0.025)?;
     let s_curve = driven(
         Pose::new(0.0, 0.0, 0.0),
         &[
