@@ -730,3 +730,37 @@ fn navfn_identity_orientations_are_headings_the_fit_derives() {
         serde_json::from_str(&read(&out.join("summary.json"))).expect("json");
     assert_eq!(summary["arrived"], true);
 }
+
+/// Checks proofs/cli.md §2: the binary does not panic on a dense scenario whose fit meets
+/// subnormal settings and coordinates (the case of proofs/ffi.md N1, where `Planner::fit`
+/// panicked in `f64::clamp` with NaN bounds): `check` and `simulate` exit 2 with one line
+/// `error: …` naming `dense.file` or a field of the file, and write nothing.
+#[test]
+fn a_fit_that_meets_subnormal_settings_is_refused_not_a_panic() {
+    let text = "[gains]\ngamma = 1.68877e-319\nk = 3.06953737e-315\n\n\
+                [planner]\nkind = \"fit\"\nradius = 1.265e-321\ncruise = 1.4417760397e-314\n\n\
+                [dense]\nfile = \"poses.csv\"\ntolerance = 1.776582408901844e-307\n\
+                heading_tolerance = 3.033155889202398e-144\n\n\
+                [simulation]\nduration = 10.0\nmode = \"sampled\"\nstep = 0.02\n";
+    let csv = "2.64424604e-314,2.715491650646e-312,3.4732834359435e-310\n\
+               4.859561154262343e-305,3.67105271837e-312,1.0\n";
+    let dir = tempdir();
+    let file = dir.path().join("scenario.toml");
+    fs::write(&file, text).expect("write");
+    fs::write(dir.path().join("poses.csv"), csv).expect("write");
+    let out = dir.path().join("out");
+    for args in [
+        vec![OsStr::new("check"), file.as_os_str()],
+        vec![
+            OsStr::new("simulate"),
+            file.as_os_str(),
+            OsStr::new("--out"),
+            out.as_os_str(),
+        ],
+    ] {
+        let r = sordalen(&args);
+        assert_eq!(r.code, Some(2), "{args:?}: {}", r.stderr);
+        error_line(&r);
+        assert!(!out.exists(), "wrote {:?}", entries(&out));
+    }
+}
