@@ -377,7 +377,6 @@ fn generated_twins(case: &ChangeCase) -> Option<(Run, Run)> {
 /// The longest unchanged run of a generated case [s].
 const GENERATED_T_MAX: f64 = 300.0;
 
-
 /// Checks proofs/limits.md §6: a speed limit is `None`, `Absolute(c)` with c finite and > 0, or
 /// `Fraction(p)` with p finite and in (0, 1]; any other value is an error that names the field,
 /// never a panic, and leaves the sequencer as it was; the scales are 1, min(1, c/|v|) and p.
@@ -425,7 +424,8 @@ fn bad_speed_limits_are_errors_and_change_nothing() {
     let mut q = CORRIDOR_START;
     for k in 0..200 {
         if k == 50 {
-            seq.set_speed_limit(SpeedLimit::Absolute(0.2)).expect("valid");
+            seq.set_speed_limit(SpeedLimit::Absolute(0.2))
+                .expect("valid");
         }
         q = q.advance(seq.step(k as f64 * h, &q).command, h);
     }
@@ -632,8 +632,12 @@ fn stop_path() -> Path<'static, f64> {
             Waypoint::new(Pose::new(1.0, 0.0, 0.0), 0.0, 0.005).with_dwell(STOP_DWELL),
         ]
     });
-    Path::new(legs, Pose::new(2.0, 0.0, 0.0), Gains::new(2.0, 2.0).expect("valid"))
-        .expect("a valid path")
+    Path::new(
+        legs,
+        Pose::new(2.0, 0.0, 0.0),
+        Gains::new(2.0, 2.0).expect("valid"),
+    )
+    .expect("a valid path")
 }
 
 /// The stand-still of [`stop_path`] [s].
@@ -719,7 +723,13 @@ fn none_restores_the_old_behaviour_after_the_ramp() {
             (10.0, SpeedLimit::Fraction(0.3)),
             (10.5, SpeedLimit::None),
         ];
-        let out = run(seq, CORRIDOR_START, h, &changes, (CORRIDOR_T_MAX / h) as usize);
+        let out = run(
+            seq,
+            CORRIDOR_START,
+            h,
+            &changes,
+            (CORRIDOR_T_MAX / h) as usize,
+        );
         assert!(out.arrived.is_some());
         let after: Vec<&Sample> = out
             .samples
@@ -759,7 +769,8 @@ fn a_limit_set_mid_run_keeps_the_clock_and_the_last_command() {
     assert!(last.v.abs() > 0.1, "moving: {last:?}");
     let t = 300.0 * h;
     assert_eq!(seq.clock(t), t);
-    seq.set_speed_limit(SpeedLimit::Fraction(1.0)).expect("valid");
+    seq.set_speed_limit(SpeedLimit::Fraction(1.0))
+        .expect("valid");
     assert_eq!(seq.clock(t), t);
     assert_eq!(seq.clock(t - h), t - h);
     let accel = 0.05;
@@ -796,12 +807,22 @@ fn the_continuous_entry_points_do_not_see_the_speed_limit() {
     assert_eq!(Controller::limits(&limited), Controller::limits(&seq));
 }
 
+/// What [`check_generated`] found on a case: the gap to the unchanged curve \[m\] and its bound,
+/// and whether either run lost the curvature at some sample (an acceleration limit won, §3).
+#[derive(Debug, Clone, Copy)]
+struct Generated {
+    gap: f64,
+    bound: f64,
+    curvature_lost: bool,
+}
+
 /// Checks the claims of proofs/limits.md §7–§9 and §11 on `case`: the changed run switches as the
 /// unchanged one does, its clock advances by s·Δt, v does not jump beyond the bound of §8 (and
-/// stays within an `Absolute` cap once blended, without acceleration limits), it arrives, and it
-/// lies within [`CURVE_GAP_RATE`]·h of the unchanged curve. Returns that gap as a share of the
-/// bound, or `None` if the unchanged run did not arrive (no claim).
-fn check_generated(case: &ChangeCase) -> Result<Option<f64>, TestCaseError> {
+/// stays within an `Absolute` cap once blended, without acceleration limits), it arrives, and,
+/// unless either run lost the curvature at some sample (§11's exception, N3), it lies within
+/// [`CURVE_GAP_RATE`]·h of the unchanged curve. `None` if the unchanged run did not arrive (no
+/// claim).
+fn check_generated(case: &ChangeCase) -> Result<Option<Generated>, TestCaseError> {
     let Some((free, changed)) = generated_twins(case) else {
         return Ok(None);
     };
@@ -812,10 +833,45 @@ fn check_generated(case: &ChangeCase) -> Result<Option<f64>, TestCaseError> {
         check_cap(&changed)?;
     }
     prop_assert!(changed.arrived.is_some(), "no arrival");
-    let gap = distance_to_polygon(&free.poses(), &changed.poses(), 0.01);
-    let bound = CURVE_GAP_RATE * case.period;
-    prop_assert!(gap <= bound, "{gap:e} m from the unchanged curve");
-    Ok(Some(gap / bound))
+    let lost = |r: &Run| r.samples.iter().any(|s| !s.step.curvature_kept);
+    let found = Generated {
+        gap: distance_to_polygon(&free.poses(), &changed.poses(), 0.01),
+        bound: CURVE_GAP_RATE * case.period,
+        curvature_lost: lost(&free) || lost(&changed),
+    };
+    if !found.curvature_lost {
+        prop_assert!(
+            found.gap <= found.bound,
+            "{:e} m from the unchanged curve",
+            found.gap
+        );
+    }
+    Ok(Some(found))
+}
+
+/// Runs [`check_generated`] on `default` cases of `paths` and prints the largest gap as a share
+/// of its bound, over the cases that keep the curvature and over those that lose it.
+fn check_generated_cases(default: u32, paths: impl Strategy<Value = NearStart>) {
+    let worst = std::cell::Cell::new((0.0_f64, 0.0_f64, 0_u32, 0_u32));
+    runner(default)
+        .run(&change_case(paths), |case| {
+            if let Some(g) = check_generated(&case)? {
+                let (kept, lost, n_kept, n_lost) = worst.get();
+                let share = g.gap / g.bound;
+                worst.set(if g.curvature_lost {
+                    (kept, lost.max(share), n_kept, n_lost + 1)
+                } else {
+                    (kept.max(share), lost, n_kept + 1, n_lost)
+                });
+            }
+            Ok(())
+        })
+        .unwrap();
+    let (kept, lost, n_kept, n_lost) = worst.get();
+    println!(
+        "worst gap {kept:.3} of the bound over {n_kept} cases that keep the curvature; \
+         {lost:.3} over {n_lost} that lose it"
+    );
 }
 
 /// Checks proofs/limits.md §8: on generated paths (`valid_path_near_start`, with stops and
@@ -826,30 +882,102 @@ fn check_generated(case: &ChangeCase) -> Result<Option<f64>, TestCaseError> {
 /// (§11).
 #[test]
 fn changing_limits_on_generated_paths() {
-    let worst = std::cell::Cell::new(0.0_f64);
-    runner(16)
-        .run(&change_case(valid_path_near_start()), |case| {
-            if let Some(share) = check_generated(&case)? {
-                worst.set(worst.get().max(share));
-            }
-            Ok(())
-        })
-        .unwrap();
-    println!("worst gap {:.3} of the bound", worst.get());
+    check_generated_cases(16, valid_path_near_start());
 }
 
 /// Checks proofs/limits.md §8: the claims of [`changing_limits_on_generated_paths`] on paths
 /// that never stop before p_n (`valid_moving_path_near_start`).
 #[test]
 fn changing_limits_on_generated_moving_paths() {
-    let worst = std::cell::Cell::new(0.0_f64);
-    runner(16)
-        .run(&change_case(valid_moving_path_near_start()), |case| {
-            if let Some(share) = check_generated(&case)? {
-                worst.set(worst.get().max(share));
-            }
-            Ok(())
-        })
-        .unwrap();
-    println!("worst gap {:.3} of the bound", worst.get());
+    check_generated_cases(16, valid_moving_path_near_start());
+}
+
+/// The drawn case of [`a_lost_curvature_leaves_the_unchanged_curve_beyond_the_bound`]: one
+/// waypoint at the origin with v = 0 and ε = 9.4 mm, the goal (−2.719, −1.019, 0.717), γ = 2.24,
+/// k = 2.98, a start 4.6 cm from p_1, 1 kHz, |v| ≤ 0.798 m/s, a_max = 0.275 m/s²; the limit set
+/// at the start down to 0.263 m/s, again to it, to a quarter, back to none at 53 % of the
+/// unchanged run.
+fn lost_curvature_case() -> ChangeCase {
+    use sordalen::{Gains, Waypoint};
+    ChangeCase {
+        near: NearStart {
+            path: (
+                vec![Waypoint::new(
+                    Pose::new(0.0, 0.0, 0.0),
+                    0.0,
+                    0.009378107958097738,
+                )],
+                Pose::new(-2.7190643534924566, -1.019216265258034, 0.7172621857203114),
+                Gains::new(2.238144108924554, 2.9758185430607753).expect("valid gains"),
+            ),
+            start: Pose::new(
+                -0.032923880569923354,
+                0.03187735549828402,
+                0.24779080468091463,
+            ),
+        },
+        period: 0.001,
+        limits: Some((0.797631839488906, 0.27512115871350423)),
+        down: 0.2634677162842815,
+        up: 0.2634677162842815,
+        fraction: 0.25,
+        times: [0.0, 0.0, 0.0, 0.5256708376995133],
+    }
+}
+
+/// The drawn case of [`a_slower_twin_that_keeps_the_curvature_leaves_the_bound`]: one waypoint at
+/// the origin with v = 0.536 m/s and ε = 1 cm, the goal (0.997, −0.379, −0.726), γ = 2.75,
+/// k = 2.27, a start 2 cm ahead of p_1, 1 kHz, |v| ≤ 0.790 m/s, a_max = 0.2 m/s²; the limit set
+/// at the start down to 0.05 m/s, again to it, to a quarter, back to none at 83 % of the
+/// unchanged run.
+fn slower_twin_case() -> ChangeCase {
+    use sordalen::{Gains, Waypoint};
+    ChangeCase {
+        near: NearStart {
+            path: (
+                vec![Waypoint::new(
+                    Pose::new(0.0, 0.0, 0.0),
+                    0.5358631862273131,
+                    0.010000000000000004,
+                )],
+                Pose::new(0.9969568736126176, -0.3787576852181955, -0.7261433881109686),
+                Gains::new(2.7503078328311243, 2.269793777342364).expect("valid gains"),
+            ),
+            start: Pose::new(0.02015574610922189, 0.0, 0.0),
+        },
+        period: 0.001,
+        limits: Some((0.7897790607493583, 0.2)),
+        down: 0.05,
+        up: 0.05,
+        fraction: 0.25,
+        times: [0.0, 0.0, 0.0, 0.8270091684178522],
+    }
+}
+
+/// Checks proofs/limits.md §11 (Not claimed N3) on a drawn case ([`lost_curvature_case`]): where
+/// the acceleration limit wins over the curvature in both runs (some 5000 samples each), they
+/// bend apart by 9.0e-3 m, beyond `CURVE_GAP_RATE`·h = 5e-4 m, while every other check of
+/// §7–§9 holds.
+#[test]
+fn a_lost_curvature_leaves_the_unchanged_curve_beyond_the_bound() {
+    let found = check_generated(&lost_curvature_case())
+        .expect("the checks of §7–§9")
+        .expect("the unchanged run arrives");
+    println!("{found:?}");
+    assert!(found.curvature_lost);
+    assert!(found.gap > found.bound, "{found:?}");
+}
+
+/// Checks proofs/limits.md §11 (Not claimed N3) on a drawn case ([`slower_twin_case`]): the run
+/// without the change loses the curvature at some 4800 samples (a_max = 0.2 m/s² against its
+/// start), the slower changed run at none, and the two lie 9.8e-4 m apart, beyond
+/// `CURVE_GAP_RATE`·h = 5e-4 m, while every other check of §7–§9 holds.
+#[test]
+fn a_slower_twin_that_keeps_the_curvature_leaves_the_bound() {
+    let found = check_generated(&slower_twin_case())
+        .expect("the checks of §7–§9")
+        .expect("the unchanged run arrives");
+    println!("{found:?}");
+    assert!(found.curvature_lost);
+    assert!(found.gap > found.bound, "{found:?}");
 }
