@@ -21,7 +21,7 @@ use common::dense::{DENSE_R_MIN, DenseCase, dense_case};
 use common::user_loop::UserLoop;
 
 /// Closed-loop cases per property (a run takes up to a second at 1 kHz).
-const FIT_LOOP_CASES: u32 = 16;
+const FIT_LOOP_CASES: u32 = 32;
 
 /// ◇ The sequencer's deviation from the fitted curve \[m\]: the cart stays within this of the
 /// fitted curve, and so within the fit's tolerance plus this of the input polyline (measured over
