@@ -31,6 +31,10 @@ pub mod coordinates {}
 #[doc = include_str!("../proofs/ffi.md")]
 pub mod ffi {}
 
+#[doc = include_str!("../proofs/fit.md")]
+#[doc = "\n## The items of this proof\n\n- [`Planner::fit`](crate::route::Planner::fit)\n- [`Planner::with_lateral_accel`](crate::route::Planner::with_lateral_accel)\n- [`Fit::with_tolerance`](crate::route::Fit::with_tolerance)\n- [`Fit::with_heading_tolerance`](crate::route::Fit::with_heading_tolerance)\n- [`FitReport::cusps`](crate::route::FitReport::cusps)\n"]
+pub mod fit {}
+
 #[doc = include_str!("../proofs/interop.md")]
 pub mod interop {}
 

@@ -27,7 +27,12 @@ pub const MAX_DENSE_POINTS: usize = 4_000_000;
 
 /// The work of the search, in point visits per densified point, after which the fit gives up
 /// (`RouteError::NoPath` at the farthest point reached): the fit is linear in the input.
-pub const WORK_PER_POINT: usize = 200;
+pub const WORK_PER_POINT: usize = 2000;
+
+/// The work of the search, in point visits, spent without getting past the farthest point
+/// reached, after which the fit gives up there (`RouteError::NoPath`): an input no curve
+/// follows is refused soon after the fit reaches the place where none can.
+pub const LOCAL_WORK: usize = 8_000_000;
 
 /// The densified polyline.
 #[derive(Debug, Clone)]
@@ -231,6 +236,10 @@ fn verify(
     Ok(Piece { seg, a, b, bound })
 }
 
+/// The curvatures tried for a piece that ends at a cusp: the interval cut into this many
+/// parts, besides the usual candidates.
+const CUSP_TRIALS: usize = 8;
+
 /// Where the fit stopped: the densified point no piece could get past.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Stuck(pub usize);
@@ -305,8 +314,12 @@ pub(super) fn fit_curve(
     let mut intervals: Vec<(f64, f64)> = Vec::new();
     let mut ahead: Vec<(f64, f64)> = Vec::new();
     let run_end_after = |a: usize| dense.ends.iter().copied().find(|&e| e > a).unwrap_or(last);
+    let mut local_start = 0usize;
     while a < last {
-        farthest = farthest.max(a);
+        if a > farthest {
+            farthest = a;
+            local_start = work;
+        }
         let run_end = run_end_after(a);
         let cap = limit.map_or(run_end, |l| run_end.min(a + l));
         scan(
@@ -343,36 +356,38 @@ pub(super) fn fit_curve(
             *work += b - a;
             verify(set, dense, pose, direction, k, (a, b))
         };
-        // The final piece from `from` (driven `dir`) from point b: the circle through the last
-        // point, if its curvature is admissible and it verifies.
+        // The piece from `from` (driven `dir`) from point b that ends at the run's end point
+        // exactly: the circle through it, if its curvature is admissible and it verifies.
         let final_from = |from: &Pose<f64>,
                           dir: f64,
                           b: usize,
                           work: &mut usize,
                           buf: &mut Vec<(f64, f64)>|
          -> Option<Piece> {
-            scan(dense, from, dir, (b, last), d_band, k_max, None, buf);
+            scan(dense, from, dir, (b, run_end), d_band, k_max, None, buf);
             *work += buf.len() + 1;
-            if b + buf.len() != last {
+            if b + buf.len() != run_end {
                 return None;
             }
-            let (x, y) = local(from, dir, dense.q[last]);
+            let (x, y) = local(from, dir, dense.q[run_end]);
             let k_end = 2.0 * y / (x * x + y * y);
             let (lo, hi) = buf[buf.len() - 1];
             if !(lo <= k_end && k_end <= hi) {
                 return None;
             }
-            *work += last - b;
-            verify(set, dense, *from, dir, k_end, (b, last)).ok()
+            *work += run_end - b;
+            verify(set, dense, *from, dir, k_end, (b, run_end)).ok()
         };
-        let mut found: Option<Piece>;
-        if b_max == last {
+        // A run ends at its end point exactly: the last point, and each cusp, so that the
+        // reversed run starts on the data.
+        let mut found: Option<Piece> = None;
+        if b_max == run_end && run_end == last {
             found = final_from(&pose, direction, a, &mut work, &mut ahead);
-            // Else end this piece where the final piece from its end reaches the last point:
-            // the farthest of last − 1, last − 2, last − 4, … that does.
+            // Else end this piece where the piece from its end reaches the run's end point:
+            // the farthest of run_end − 1, run_end − 2, run_end − 4, … that does.
             let mut m = 1usize;
-            while found.is_none() && m < last - a {
-                if let Ok(p) = attempt(last - m, &mut work) {
+            while found.is_none() && m < run_end - a {
+                if let Ok(p) = attempt(run_end - m, &mut work) {
                     let end = p.seg.end();
                     if final_from(&end, direction, p.b, &mut work, &mut ahead).is_some() {
                         found = Some(p);
@@ -380,7 +395,8 @@ pub(super) fn fit_curve(
                 }
                 m *= 2;
             }
-        } else {
+        }
+        if found.is_none() && b_max < last {
             // Candidates: ends b at b_max, 3/4 and 1/2 of the way, and the farthest whose
             // tangent-matching curvature lies inside its interval; curvatures: that one
             // (clamped CENTRE_MARGIN clear of the ends), the interval's middle, and 0 where a
@@ -416,6 +432,13 @@ pub(super) fn fit_curve(
                 ];
                 if snap && lo <= 0.0 && 0.0 <= hi {
                     ks.push(0.0);
+                }
+                // At a cusp the next run starts along the reversed tangent: try the interval
+                // through, so that some end tangent lets it start.
+                if b == run_end && b < last {
+                    ks.extend(
+                        (1..CUSP_TRIALS).map(|i| lo + (hi - lo) * i as f64 / CUSP_TRIALS as f64),
+                    );
                 }
                 for k in ks {
                     work += b - a;
@@ -455,7 +478,7 @@ pub(super) fn fit_curve(
             }
             found = best.map(|(_, _, p)| p);
         }
-        if work > budget {
+        if work > budget || work - local_start > LOCAL_WORK {
             return Err(Stuck(farthest));
         }
         match found {
