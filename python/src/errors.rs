@@ -3,9 +3,9 @@
 
 use core::fmt::Display;
 
-use pyo3::PyErr;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
+use pyo3::{PyErr, PyResult};
 
 create_exception!(
     sordalen,
@@ -23,4 +23,20 @@ pub fn error(e: impl Display) -> PyErr {
 /// A `SordalenError` whose message starts with `field`.
 pub fn field_error(field: &str, message: impl Display) -> PyErr {
     SordalenError::new_err(format!("{field}: {message}"))
+}
+
+/// Runs `f`, turning a panic of the library into a `RuntimeError` naming `what` ("internal
+/// error", a bug to report) instead of PyO3's `PanicException`, which derives from
+/// `BaseException` and so escapes a caller's `except Exception`.
+pub fn guard<T>(what: &str, f: impl FnOnce() -> T) -> PyResult<T> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
+        let message = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic".to_owned());
+        pyo3::exceptions::PyRuntimeError::new_err(format!(
+            "{what}: internal error (a bug of sordalen): {message}"
+        ))
+    })
 }

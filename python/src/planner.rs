@@ -7,7 +7,7 @@ use pyo3::types::PyDict;
 use sordalen::Pose;
 use sordalen::route::{self, DensePose, Fit, RoutePose};
 
-use crate::errors::error;
+use crate::errors::{error, guard};
 use crate::types::{Gains, Limits, Path, Waypoint, numbers, pose_tuple};
 
 /// A route pose: (x, y, theta), or (x, y, theta, speed) with the speed magnitude [m/s] to pass
@@ -114,7 +114,7 @@ impl Planner {
     fn dubins(&self, py: Python<'_>, poses: Vec<RoutePoseArg>) -> PyResult<Route> {
         let poses: Vec<RoutePose> = poses.into_iter().map(|p| p.0).collect();
         let planner = self.inner;
-        py.detach(|| planner.dubins(&poses))
+        py.detach(|| guard("Planner.dubins", || planner.dubins(&poses)))?
             .map(|inner| Route { inner })
             .map_err(error)
     }
@@ -124,7 +124,7 @@ impl Planner {
     fn reeds_shepp(&self, py: Python<'_>, poses: Vec<RoutePoseArg>) -> PyResult<Route> {
         let poses: Vec<RoutePose> = poses.into_iter().map(|p| p.0).collect();
         let planner = self.inner;
-        py.detach(|| planner.reeds_shepp(&poses))
+        py.detach(|| guard("Planner.reeds_shepp", || planner.reeds_shepp(&poses)))?
             .map(|inner| Route { inner })
             .map_err(error)
     }
@@ -152,7 +152,9 @@ impl Planner {
         }
         let poses: Vec<DensePose> = poses.into_iter().map(|p| p.0).collect();
         let planner = self.inner;
-        let fitted = py.detach(|| planner.fit(&poses, &fit)).map_err(error)?;
+        let fitted = py
+            .detach(|| guard("Planner.fit", || planner.fit(&poses, &fit)))?
+            .map_err(error)?;
         let r = fitted.report;
         Ok(Fitted {
             route: Route {

@@ -10,7 +10,7 @@ use pyo3::types::PyDict;
 use sordalen::robustness::{self as rob, Header, Report, RunRecord, Shard, Study};
 use sordalen::sweep;
 
-use crate::errors::{SordalenError, field_error};
+use crate::errors::{SordalenError, field_error, guard};
 use crate::scenario::load;
 
 /// The outputs of a sweep from its sorted records (as the command line's `robustness_outputs`).
@@ -184,8 +184,11 @@ pub fn robustness<'py>(
     let header = Header::new(&loaded.name, &plan, &sweep);
     let study = Study::new(&plan, &sweep);
     let cells = header.axes.cells();
-    let records =
-        py.detach(|| rob::run_sweep(&study, &cells, sweep.runs, sweep.seed, shard, &|| {}));
+    let records = py.detach(|| {
+        guard("robustness", || {
+            rob::run_sweep(&study, &cells, sweep.runs, sweep.seed, shard, &|| {})
+        })
+    })?;
     outputs(py, &header, shard, &records)
 }
 

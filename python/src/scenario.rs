@@ -12,7 +12,7 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 use sordalen::scenario::{self, Scenario, ScenarioError};
 
-use crate::errors::SordalenError;
+use crate::errors::{SordalenError, guard};
 
 /// A loaded scenario, its name (the file name, as `summary.json` and `cells.json` carry it) and
 /// the prefix of its error messages (the path as given, as the command line's errors start).
@@ -71,10 +71,12 @@ pub fn load(
     match source {
         Source::Text(text) => {
             let scenario = py
-                .detach(|| match &directory {
-                    Some(dir) => Scenario::from_toml_in(&text, dir),
-                    None => Scenario::from_toml(&text),
-                })
+                .detach(|| {
+                    guard("scenario", || match &directory {
+                        Some(dir) => Scenario::from_toml_in(&text, dir),
+                        None => Scenario::from_toml(&text),
+                    })
+                })?
                 .map_err(|e| invalid(None, e))?;
             Ok(Loaded {
                 scenario,
@@ -92,7 +94,7 @@ pub fn load(
                 .unwrap_or(std::path::Path::new("."))
                 .to_owned();
             let scenario = py
-                .detach(|| Scenario::from_toml_in(&text, &dir))
+                .detach(|| guard("scenario", || Scenario::from_toml_in(&text, &dir)))?
                 .map_err(|e| invalid(Some(&label), e))?;
             let file_name = path
                 .file_name()

@@ -10,6 +10,7 @@ use sordalen::scenario;
 use sordalen::sim::Outcome;
 use sordalen::{Pose, wrap_angle};
 
+use crate::errors::guard;
 use crate::scenario::load;
 use crate::sequencer::phase_code;
 
@@ -179,11 +180,13 @@ pub fn simulate<'py>(
     let loaded = load(py, scenario, name, directory)?;
     let sc = &loaded.scenario;
     let run = py.detach(|| {
-        sc.run().map(|outcome| {
-            let json = summary_json(&loaded.name, sc, &outcome);
-            (Columns::of(&outcome), json)
+        guard("simulate", || {
+            sc.run().map(|outcome| {
+                let json = summary_json(&loaded.name, sc, &outcome);
+                (Columns::of(&outcome), json)
+            })
         })
-    });
+    })?;
     let (c, json) = run.map_err(|e| loaded.error(e))?;
     let json = json.map_err(|e| loaded.error(e))?;
     let out = PyDict::new(py);

@@ -143,3 +143,21 @@ def test_speed_limit_errors():
         seq.set_speed_limit(absolute=-1.0)
     with pytest.raises(so.SordalenError, match="not both"):
         seq.set_speed_limit(absolute=0.2, fraction=0.5)
+
+
+def test_an_internal_error_is_an_exception_not_a_panic():
+    """A case of the FFI's fuzz target on which `Planner::fit` panicked (proofs/ffi.md N1):
+    subnormal settings and coordinates. From Python a panic of the library is a RuntimeError
+    naming the call (an `Exception`), never PyO3's PanicException, which derives from
+    BaseException and would escape `except Exception`; a route error or a route is fine too."""
+    planner = so.Planner(1.265e-321, 1.4417760397e-314, so.Gains(1.68877e-319, 3.06953737e-315))
+    poses = [
+        (2.64424604e-314, 2.715491650646e-312, 3.4732834359435e-310),
+        (4.859561154262343e-305, 3.67105271837e-312, 1.0),
+    ]
+    try:
+        planner.fit(poses, tolerance=1.776582408901844e-307, heading_tolerance=3.033155889202398e-144)
+    except RuntimeError as e:
+        assert str(e).startswith("Planner.fit: internal error"), str(e)
+    except so.SordalenError:
+        pass
