@@ -10,7 +10,8 @@ numbers, bit for bit, as the crate and its command line ``sordalen``.
 (2.7, 0.0)
 
 Errors on bad input raise :class:`SordalenError`, a :class:`ValueError` whose message names
-the field, waypoint or route pose at fault.
+the field, waypoint or route pose at fault. A panic inside the library (a bug) raises
+:class:`RuntimeError` naming the call.
 """
 
 from __future__ import annotations
