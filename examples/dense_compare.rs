@@ -82,22 +82,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .y_desc("y [m]")
             .light_line_style(TRANSPARENT)
             .draw()?;
-        let until = |r: &sordalen::sim::Outcome| {
+        let positions = |r: &sordalen::sim::Outcome| {
             r.samples
                 .iter()
                 .map(|s| (s.pose.x, s.pose.y))
                 .collect::<Vec<_>>()
         };
         let series = [
-            (c.polyline.clone(), grey.stroke_width(4), "input poses"),
+            (c.polyline.clone(), grey.stroke_width(3), "input poses"),
             (
-                until(&c.pursuit),
+                positions(&c.pursuit),
                 red.stroke_width(1),
                 "pure pursuit, L = 0.6 m",
             ),
             (
-                until(&c.ours),
-                blue.stroke_width(1),
+                positions(&c.ours),
+                blue.stroke_width(2),
                 "sequencer, fitted path",
             ),
         ];

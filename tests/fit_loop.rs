@@ -157,6 +157,7 @@ fn fitted_run(
     cruise: f64,
     gains: Gains<f64>,
     limits: Limits<f64>,
+    config: Config<f64>,
 ) -> Result<LoopRun, TestCaseError> {
     let fail = |what: String| TestCaseError::fail(format!("{} case: {what}", case.kind));
     let planner = Planner::new(DENSE_R_MIN, cruise, gains)
@@ -192,7 +193,7 @@ fn fitted_run(
     let delta = route.length() / pieces as f64;
     let chord = delta * delta / (8.0 * DENSE_R_MIN);
     let path = route.into_path().map_err(|e| fail(format!("path: {e}")))?;
-    let mut seq = OwnedSequencer::new(path, Config::default())
+    let mut seq = OwnedSequencer::new(path, config)
         .map_err(|e| fail(format!("config: {e}")))?
         .with_limits(limits);
     let h = 1.0 / rate;
@@ -251,6 +252,10 @@ fn fitted_run(
 /// `PAST_ARRIVAL` seconds after.
 #[test]
 fn fitted_loop() {
+    fitted_loop_under(Config::default(), "default");
+}
+
+fn fitted_loop_under(config: Config<f64>, rules: &str) {
     let worst = core::cell::Cell::new(f64::NEG_INFINITY);
     let worst_curve = core::cell::Cell::new(0.0_f64);
     let latest = core::cell::Cell::new(0.0_f64);
@@ -266,7 +271,7 @@ fn fitted_loop() {
             ),
             |(case, rate, cruise, gamma, k, limits)| {
                 let gains = Gains::new(gamma, k).expect("positive gains");
-                let run = fitted_run(&case, rate, cruise, gains, limits)?;
+                let run = fitted_run(&case, rate, cruise, gains, limits, config)?;
                 worst.set(worst.get().max(run.excess));
                 worst_curve.set(worst_curve.get().max(run.from_curve));
                 latest.set(latest.get().max(run.arrival));
@@ -275,11 +280,19 @@ fn fitted_loop() {
         )
         .unwrap();
     eprintln!(
-        "fitted_loop: worst distance from the fitted curve {:.3e} m (bound {LOOP_DEVIATION} m), worst excess over the tolerance {:.3e} m, latest arrival {:.1} s",
+        "fitted_loop ({rules} rules): worst distance from the fitted curve {:.3e} m (bound {LOOP_DEVIATION} m), worst excess over the tolerance {:.3e} m, latest arrival {:.1} s",
         worst_curve.get(),
         worst.get(),
         latest.get()
     );
+}
+
+/// Checks proofs/pursuit.md §6: ◇ the same as [`fitted_loop`] under the printed rules
+/// (`Config::paper()`): within `LOOP_DEVIATION` of the fitted curve and the fit's tolerance plus
+/// it of the input polyline at every sample, arrival, and arrived for `PAST_ARRIVAL` seconds.
+#[test]
+fn fitted_loop_printed_rules() {
+    fitted_loop_under(Config::paper(), "printed");
 }
 
 /// How far past the goal the cart of [`an_acceleration_limit_the_fit_does_not_plan_for_overshoots_the_goal`]
