@@ -453,9 +453,13 @@ impl Hybrid<f64> for PurePursuit {
             .then(|| dist((q.x, q.y), self.goal()) - self.goal_tolerance)
     }
 
-    fn fire(&mut self, _t: f64, q: &Pose<f64>) -> Event {
+    fn fire(&mut self, t: f64, q: &Pose<f64>) -> Event {
         let p = (q.x, q.y);
-        if self.within_goal(p) {
+        // One of the two guards fired: arrival if the cart is within the goal tolerance, or on
+        // the last run where the segment's guard has not (the event located a rounding short).
+        let segment_fired = self.guard(t, q).is_some_and(|g| g <= 0.0);
+        let last_run = self.run + 1 == self.run_ends.len();
+        if self.within_goal(p) || (last_run && !segment_fired) {
             self.arrived = true;
             return Event::Arrived;
         }
