@@ -2,6 +2,10 @@
 //! their errors, the `[dense]` and `[planner] kind = "fit"` tables, `plan`, `check`, `simulate`
 //! and `robustness` on dense scenarios, and the two shipped ones.
 
+// The shared parts of the library's tests (tests/common) that these tests use.
+#[path = "../../tests/common/strategies.rs"]
+mod strategies;
+
 // The generator of the shipped pose files, compiled here to compare its output with them.
 #[allow(dead_code)]
 #[path = "../../examples/dense_paths.rs"]
@@ -16,6 +20,7 @@ use core::f64::consts::PI;
 use proptest::prelude::*;
 use sordalen::scenario::{QUATERNION_NORM_TOL, Scenario, yaw};
 use sordalen::wrap_angle;
+use strategies::{any_finite, log_uniform};
 
 const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
 /// The repository root: the scenarios the tests read are there.
@@ -763,4 +768,139 @@ fn a_fit_that_meets_subnormal_settings_is_refused_not_a_panic() {
         error_line(&r);
         assert!(!out.exists(), "wrote {:?}", entries(&out));
     }
+}
+
+/// The cases of [`mutated_dense_scenarios_are_accepted_or_rejected_without_panic`] per run
+/// (`PROPTEST_CASES` overrides it).
+const DENSE_MUTANTS: u32 = 48;
+
+/// Checks proofs/cli.md §2 ◇: on drawn mutations of the two shipped dense scenarios — a number of
+/// the scenario replaced by a drawn f64 (extremes and subnormals included), a number of the pose
+/// file replaced, a line of the pose file removed or duplicated, or every coordinate of the room's
+/// CSV scaled by a drawn factor from 1e-300 to 1e300 — `check` exits 0 (and says valid) or 2 with
+/// one line `error: …`, never panics.
+#[test]
+fn mutated_dense_scenarios_are_accepted_or_rejected_without_panic() {
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(DENSE_MUTANTS);
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        source_file: Some(file!()),
+        ..ProptestConfig::with_cases(cases)
+    });
+    let bases: Vec<(String, String, &str)> = SHIPPED_DENSE
+        .iter()
+        .map(|(name, file, _)| {
+            (
+                read(&shipped_path(name)),
+                read(&Path::new(ROOT).join("scenarios").join(file)),
+                *file,
+            )
+        })
+        .collect();
+    let strategy = (
+        0..bases.len(),
+        any::<proptest::sample::Index>(),
+        any::<proptest::sample::Index>(),
+        0..5_u8,
+        any_finite(),
+        log_uniform(1e-300..=1e300),
+    );
+    runner
+        .run(&strategy, |(base, line, field, kind, value, scale)| {
+            let (text, poses, file) = &bases[base];
+            let dir = tempdir();
+            fs::create_dir(dir.path().join("dense")).expect("a directory");
+            let mut text = text.clone();
+            let mut poses: Vec<String> = poses.lines().map(str::to_owned).collect();
+            let at = line.index(poses.len());
+            match kind {
+                0 => {
+                    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+                    let numbered: Vec<usize> = (0..lines.len())
+                        .filter(|&i| {
+                            lines[i]
+                                .split_once(" = ")
+                                .is_some_and(|(_, v)| v.parse::<f64>().is_ok())
+                        })
+                        .collect();
+                    let i = numbered[field.index(numbered.len())];
+                    let key = lines[i].split_once(" = ").expect("a key").0.to_owned();
+                    lines[i] = format!("{key} = {value:e}");
+                    text = lines.join("\n");
+                }
+                1 => {
+                    // One number of the line: a CSV field or a JSON value.
+                    let pieces: Vec<&str> = poses[at].split_inclusive([',', ' ', '}']).collect();
+                    let numeric: Vec<usize> = (0..pieces.len())
+                        .filter(|&j| {
+                            pieces[j]
+                                .trim_end_matches([',', ' ', '}'])
+                                .parse::<f64>()
+                                .is_ok()
+                        })
+                        .collect();
+                    if !numeric.is_empty() {
+                        let j = numeric[field.index(numeric.len())];
+                        let tail: String = pieces[j]
+                            .chars()
+                            .skip_while(|c| !matches!(c, ',' | ' ' | '}'))
+                            .collect();
+                        let mut out: Vec<String> = pieces.iter().map(|p| (*p).to_owned()).collect();
+                        out[j] = format!("{value:?}{tail}");
+                        poses[at] = out.concat();
+                    }
+                }
+                2 => {
+                    poses.remove(at);
+                }
+                3 => poses.insert(at, poses[at].clone()),
+                _ => {
+                    for l in &mut poses {
+                        if let Some((x, y)) = l.split_once(',')
+                            && let (Ok(x), Ok(y)) = (x.parse::<f64>(), y.parse::<f64>())
+                        {
+                            *l = format!("{:?},{:?}", x * scale, y * scale);
+                        }
+                    }
+                }
+            }
+            let scenario = dir.path().join("scenario.toml");
+            fs::write(&scenario, &text).expect("write");
+            fs::write(dir.path().join(file), poses.join("\n") + "\n").expect("write");
+            let r = sordalen([OsStr::new("check"), scenario.as_os_str()]);
+            match r.code {
+                Some(0) => prop_assert!(r.stdout.contains(": valid"), "{}", r.stdout),
+                Some(2) => {
+                    let lines: Vec<&str> = r.stderr.lines().collect();
+                    prop_assert_eq!(lines.len(), 1, "{}", r.stderr);
+                    prop_assert!(lines[0].starts_with("error: "), "{}", lines[0]);
+                }
+                other => prop_assert!(false, "exit {other:?}: {}", r.stderr),
+            }
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+}
+
+/// Checks proofs/cli.md §2: the binary does not panic on dense_parking.toml with
+/// `radius = 5e-324` (the case `mutated_dense_scenarios_are_accepted_or_rejected_without_panic`
+/// drew: base 1, kind 0, the value 5e-324 for `planner.radius`, where `Planner::fit` panicked in
+/// `f64::clamp` with NaN bounds): `check` exits 2 with one line `error: …`.
+#[test]
+fn a_dense_scenario_with_a_subnormal_radius_is_refused_not_a_panic() {
+    let dir = tempdir();
+    fs::create_dir(dir.path().join("dense")).expect("a directory");
+    fs::copy(
+        Path::new(ROOT).join("scenarios/dense/parking.json"),
+        dir.path().join("dense/parking.json"),
+    )
+    .expect("copy");
+    let text = read(&shipped_path("dense_parking")).replace("radius = 0.5", "radius = 5e-324");
+    let file = dir.path().join("scenario.toml");
+    fs::write(&file, text).expect("write");
+    let r = sordalen([OsStr::new("check"), file.as_os_str()]);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    error_line(&r);
 }
