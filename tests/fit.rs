@@ -190,6 +190,8 @@ fn check_fitted(planner: &Planner, case: &DenseCase, fitted: &Fitted) -> Result<
     let end = segs[segs.len() - 1].end();
     prop_assert!((end.x - goal.x).hypot(end.y - goal.y) <= WAYPOINT_ROUNDING);
     prop_assert!(sordalen::wrap_angle(end.theta - goal.theta).abs() <= WAYPOINT_ROUNDING);
+    // §12: no route pose merged below the resolution length.
+    prop_assert!(route.merges().is_empty(), "{:?}", route.merges());
     // §7 and the validation: every speed within every cap.
     route
         .path()
@@ -245,6 +247,18 @@ fn check_speeds(planner: &Planner, fitted: &Fitted) -> Result<(), TestCaseError>
     Ok(())
 }
 
+/// The fit of `case`: every smooth curve and staircase must be accepted (proofs/fit.md §12); a
+/// path with cusps may be refused with `NoPath` (N1), and the case is then left out.
+fn accepted(r: Result<Fitted, RouteError>, case: &DenseCase) -> Result<Fitted, TestCaseError> {
+    match r {
+        Ok(f) => Ok(f),
+        Err(RouteError::NoPath { .. }) if case.kind == "cusps" => {
+            Err(TestCaseError::reject("a path with cusps refused (N1)"))
+        }
+        Err(e) => Err(TestCaseError::fail(format!("{} refused: {e}", case.kind))),
+    }
+}
+
 /// The cusps of a case found where they were made, and each a stop (proofs/fit.md §5).
 fn check_cusps(case: &DenseCase, fitted: &Fitted) -> Result<(), TestCaseError> {
     prop_assert_eq!(&fitted.report.cusps, &case.cusps);
@@ -290,7 +304,7 @@ proptest! {
     #[test]
     fn fits_stay_within_the_tolerance(case in dense::dense_case()) {
         let planner = planner();
-        let fitted = fit(&planner, &case).map_err(|e| TestCaseError::fail(format!("{e}")))?;
+        let fitted = accepted(fit(&planner, &case), &case)?;
         check_fitted(&planner, &case, &fitted)?;
     }
 
@@ -299,7 +313,7 @@ proptest! {
     #[test]
     fn cusps_are_found_and_are_stops(case in dense::cusp_case()) {
         let planner = planner();
-        let fitted = fit(&planner, &case).map_err(|e| TestCaseError::fail(format!("{e}")))?;
+        let fitted = accepted(fit(&planner, &case), &case)?;
         check_cusps(&case, &fitted)?;
         check_fitted(&planner, &case, &fitted)?;
     }
@@ -335,7 +349,7 @@ proptest! {
         if let Some(a) = a_lat {
             planner = planner.with_lateral_accel(a).unwrap();
         }
-        let fitted = fit(&planner, &case).map_err(|e| TestCaseError::fail(format!("{e}")))?;
+        let fitted = accepted(fit(&planner, &case), &case)?;
         check_speeds(&planner, &fitted)?;
         fitted.route.path().map_err(|e| TestCaseError::fail(format!("{e}")))?;
     }
@@ -749,4 +763,72 @@ fn a_cusp_path_once_refused_is_fitted() {
     let fitted = fit(&planner, &case).unwrap();
     check_cusps(&case, &fitted).unwrap();
     check_fitted(&planner, &case, &fitted).unwrap();
+}
+
+/// A path with cusps at 19 and 40 (drawn by `cusp_case`, spacing about 9 cm, noise ≤ 3 mm, no
+/// headings; shrunk by proptest) that the fit refuses at its second cusp (proofs/fit.md N1).
+const REFUSED_AT_A_CUSP: &[(f64, f64)] = &[
+    (-0.0007561520144000116, -0.0024858407233004903),
+    (-0.0033971170107481427, -0.09257306188176564),
+    (-0.006233449475038468, -0.18102809526036182),
+    (-0.0057717804143338075, -0.27320627314537416),
+    (-0.00032071281212173847, -0.36464729366586035),
+    (0.010454712732404291, -0.45746348602259096),
+    (0.022955198726878543, -0.5459374370404008),
+    (0.0411559767113825, -0.6352155908782127),
+    (0.05963497055978745, -0.7254786164407881),
+    (0.08562760793739518, -0.8137129483444261),
+    (0.11340119772456506, -0.899157414308734),
+    (0.13999482697020132, -0.9892249864882042),
+    (0.17506956401477142, -1.069912581757427),
+    (0.21338631132954608, -1.1536732833198033),
+    (0.25609468855945866, -1.234525169791697),
+    (0.2967040845031041, -1.315193111152994),
+    (0.3448895396045197, -1.3935039479962248),
+    (0.39256787465942294, -1.4696800069469513),
+    (0.445885941963547, -1.5464782906682926),
+    (0.5050446134635876, -1.6186893285037625),
+    (0.4495490780627827, -1.5452443090995154),
+    (0.39979868758824033, -1.4721004397672095),
+    (0.35216974571741816, -1.3931016509052365),
+    (0.30862303864404844, -1.3111589630440479),
+    (0.2743279150026968, -1.2289999813688353),
+    (0.24385991119691178, -1.1445272031597278),
+    (0.21498987406528264, -1.0565237991807606),
+    (0.1958421400370077, -0.9673915679694897),
+    (0.177193933486064, -0.8815952203257439),
+    (0.16883799826430265, -0.7914721541060687),
+    (0.16247404401931712, -0.6999900956797136),
+    (0.16258368600493434, -0.6075790298829638),
+    (0.16761283333517235, -0.5185632487118667),
+    (0.17693511676926219, -0.42445976894463194),
+    (0.19001409074014464, -0.33832786647772567),
+    (0.2108524378380514, -0.24917664800097353),
+    (0.23862312909027528, -0.16072514949815864),
+    (0.2692341891267762, -0.07747664116038096),
+    (0.30588352700050014, 0.007160913615730994),
+    (0.3494842502602534, 0.08978752346160046),
+    (0.3919076786419481, 0.1659841961399826),
+    (0.3466717120047502, 0.09540149559151594),
+    (0.3033305493999782, 0.023447358564960566),
+    (0.2586560657874583, -0.048729862740606436),
+    (0.2147913313814594, -0.11956368681784858),
+    (0.17533447922051257, -0.1871255786080403),
+    (0.12810207586493083, -0.2565619170830277),
+];
+
+/// Checks proofs/fit.md §12 (Not claimed N1): a path with cusps drawn from legs of radius ≥ 1 m
+/// with ≤ 3 mm of noise is refused (`NoPath` at its second cusp, pose 40), though such a path is
+/// within 5.3 mm of G1 legs of radius ≥ r_min: the search does not find every curve there is.
+#[test]
+fn a_path_with_cusps_can_be_refused() {
+    let poses: Vec<DensePose> = REFUSED_AT_A_CUSP
+        .iter()
+        .map(|&(x, y)| DensePose::new(x, y))
+        .collect();
+    assert_eq!(poses.len(), 47);
+    assert_eq!(
+        planner().fit(&poses, &Fit::new()).unwrap_err(),
+        RouteError::NoPath { index: 40 }
+    );
 }

@@ -18,7 +18,9 @@
 //!   entered moving, and no long leg crawls between two slow ends; the terminal leg is the last
 //!   min(ℓ/2, 2·v_c/γ) of the last piece (ℓ its length, v_c its speed cap), so that the terminal law
 //!   starts near |v_{n−1}| = γ|d_{n−1}|/2 and converges at a rate of order γ;
-//! - speeds: |v_i| = min(v_cruise, ω_max·r_min on an adjacent arc, ℓ/T_min for either adjacent leg
+//! - speeds: |v_i| = min(v_cruise, ω_max·R and, where set ([`Planner::with_lateral_accel`]),
+//!   √(a_lat·R) on an adjacent arc of radius R (r_min on Dubins and Reeds–Shepp routes, each
+//!   fitted arc's own on a dense path), ℓ/T_min for either adjacent leg
 //!   of arc length ℓ, the route pose's speed), T_min the shortest leg time (default 0.1 s,
 //!   [`DEFAULT_MIN_LEG_TIME`]: a leg's profile lasts τ_f ≥ T_min, so a sampled controller sees it
 //!   at many samples however short the planner made it), and on
@@ -45,6 +47,10 @@
 //!   q_m stay exact. A short piece that no neighbour may take (between two cusps) stays: the
 //!   speeds next to it are lowered ([`Route::slowed`]), after a braking waypoint
 //!   ([`Route::brakes`]).
+//!
+//! Dense paths (a pose every few centimetres, from a grid or lattice planner) are fitted with
+//! lines and arcs of radius ≥ r_min within a tolerance ([`Planner::fit`], [`fit`],
+//! proofs/fit.md), and the fitted curve goes through the same cutting into legs.
 //!
 //! Segments shorter than [`MIN_SEGMENT_PER_RADIUS`]·r_min (the round-off of a planner's closed forms
 //! on degenerate input: poses on one line, a segment of zero length) get no waypoint of their own;

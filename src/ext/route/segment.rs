@@ -1,16 +1,17 @@
-//! The segments of a planned curve: a line or an arc of radius r_min, driven forwards or
-//! reversing, with its curvature and the exact pose along it.
+//! The segments of a planned curve: a line or an arc of radius ≥ r_min (r_min on Dubins and
+//! Reeds–Shepp routes, its own on a fitted dense path), driven forwards or reversing, with its
+//! curvature and the exact pose along it.
 
 use crate::pose::{Command, Pose};
 
 /// The kind of a planned segment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SegmentKind {
-    /// An arc turning left (counter-clockwise in the heading's sense), curvature +1/r_min.
+    /// An arc turning left (counter-clockwise in the heading's sense), curvature +1/radius.
     Left,
     /// A line.
     Straight,
-    /// An arc turning right, curvature −1/r_min.
+    /// An arc turning right, curvature −1/radius.
     Right,
 }
 
@@ -25,7 +26,8 @@ pub struct Segment {
     pub length: f64,
     /// +1 when driven forwards, −1 when reversing.
     pub direction: f64,
-    /// The turning radius r_min \[m\] (also stored for lines, which do not use it).
+    /// The turning radius \[m\]: r_min on Dubins and Reeds–Shepp routes, the arc's own (≥ r_min)
+    /// on a fitted dense path; also stored for lines, which do not use it.
     pub radius: f64,
 }
 
