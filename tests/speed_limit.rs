@@ -230,13 +230,18 @@ fn check_clock(run: &Run) -> Result<(), TestCaseError> {
 /// The periods of the user's loops: 50 Hz and 1 kHz.
 const PERIODS: [f64; 2] = [0.02, 1e-3];
 
-/// The limits of the corridor's runs: none, and |v| ≤ 0.3 m/s with a_max = 0.5 m/s².
-fn corridor_limits() -> [Limits<f64>; 2] {
-    let limited = Limits::none()
+/// The limits of the corridor's runs: none; |v| ≤ 0.3 m/s with |ω| ≤ 0.5 rad/s; and |v| ≤ 0.3
+/// m/s with a_max = 0.5 m/s².
+fn corridor_limits() -> [Limits<f64>; 3] {
+    let velocity = Limits::none()
+        .with_v_max(0.3)
+        .and_then(|l| l.with_omega_max(0.5))
+        .expect("valid limits");
+    let accel = Limits::none()
         .with_v_max(0.3)
         .and_then(|l| l.with_accel_max(0.5))
         .expect("valid limits");
-    [Limits::none(), limited]
+    [Limits::none(), velocity, accel]
 }
 
 /// The changes of the corridor's runs at shares of the unchanged run's arrival time `t_arrival`:
@@ -280,8 +285,8 @@ struct ChangeCase {
     near: NearStart,
     /// The loop's period [s].
     period: f64,
-    /// v_max [m/s] and a_max [m/s²], if limited.
-    limits: Option<(f64, f64)>,
+    /// v_max [m/s], and ω_max [rad/s] or a_max [m/s²], if limited.
+    limits: Option<(f64, Option<f64>, Option<f64>)>,
     /// The speed of the limit set first, and of the one set second [m/s].
     down: f64,
     up: f64,
@@ -293,11 +298,15 @@ struct ChangeCase {
 
 impl ChangeCase {
     fn limits(&self) -> Limits<f64> {
-        self.limits.map_or(Limits::none(), |(v, a)| {
-            Limits::none()
-                .with_v_max(v)
-                .and_then(|l| l.with_accel_max(a))
-                .expect("valid limits")
+        self.limits.map_or(Limits::none(), |(v, omega, accel)| {
+            let mut l = Limits::none().with_v_max(v).expect("valid limits");
+            if let Some(w) = omega {
+                l = l.with_omega_max(w).expect("valid limits");
+            }
+            if let Some(a) = accel {
+                l = l.with_accel_max(a).expect("valid limits");
+            }
+            l
         })
     }
 
@@ -318,14 +327,19 @@ const DOWN_SPEED: std::ops::RangeInclusive<f64> = 0.05..=0.5;
 /// Shares of the generated `Fraction` limits.
 const SHARE: std::ops::RangeInclusive<f64> = 0.25..=1.0;
 
-/// Generated cases on `paths`: a period of 50 Hz or 1 kHz; half of them with v_max in [0.2, 1]
-/// m/s and a_max in [0.2, 2] m/s²; a limit down to [`DOWN_SPEED`], up to between that and 1 m/s,
+/// Generated cases on `paths`: a period of 50 Hz or 1 kHz; a third without limits, a third with
+/// v_max in [0.2, 1] m/s and ω_max in [0.2, 3] rad/s, a third with v_max in [0.2, 1] m/s and
+/// a_max in [0.2, 2] m/s²; a limit down to [`DOWN_SPEED`], up to between that and 1 m/s,
 /// to a share in [`SHARE`], and back to none, at increasing times within the unchanged run.
 fn change_case(paths: impl Strategy<Value = NearStart>) -> impl Strategy<Value = ChangeCase> {
     (
         paths,
         prop_oneof![Just(PERIODS[0]), Just(PERIODS[1])],
-        prop::option::of((0.2..=1.0, 0.2..=2.0)),
+        prop_oneof![
+            Just(None),
+            (0.2..=1.0, 0.2..=3.0).prop_map(|(v, w)| Some((v, Some(w), None))),
+            (0.2..=1.0, 0.2..=2.0).prop_map(|(v, a)| Some((v, None, Some(a)))),
+        ],
         DOWN_SPEED,
         0.0..=1.0,
         SHARE,
@@ -535,8 +549,8 @@ fn a_cap_keeps_the_curvature_where_the_limits_do() {
         .unwrap();
 }
 
-/// Checks proofs/limits.md §7: on the corridor in a user's loop at 50 Hz and 1 kHz, without limits
-/// and with |v| ≤ 0.3 m/s and a_max = 0.5 m/s², a speed limit that goes down, up, to a share and
+/// Checks proofs/limits.md §7: on the corridor in a user's loop at 50 Hz and 1 kHz, without limits,
+/// with |v| ≤ 0.3 m/s and |ω| ≤ 0.5 rad/s, and with |v| ≤ 0.3 m/s and a_max = 0.5 m/s², a speed limit that goes down, up, to a share and
 /// back to none mid-run ([`corridor_changes`]) leaves the switches those of the run without it,
 /// to the same waypoints in the same order, and the clock advances by s·Δt at every sample; both
 /// runs arrive (§9).
@@ -605,8 +619,8 @@ fn corridor_changes_do_not_jump() {
 /// sampled loop's own O(h) error of the continuous curve. Measured worst: see proofs/limits.md §11.
 const CURVE_GAP_RATE: f64 = 0.5;
 
-/// Checks proofs/limits.md §11 (◇ measured on the corridor at 50 Hz and 1 kHz, without limits and
-/// with |v| ≤ 0.3 m/s, a_max = 0.5 m/s²): the run with [`corridor_changes`] lies within
+/// Checks proofs/limits.md §11 (◇ measured on the corridor at 50 Hz and 1 kHz, without limits, with
+/// |v| ≤ 0.3 m/s and |ω| ≤ 0.5 rad/s, and with |v| ≤ 0.3 m/s and a_max = 0.5 m/s²): the run with [`corridor_changes`] lies within
 /// [`CURVE_GAP_RATE`]·h of the polygon through the run without them.
 #[test]
 fn corridor_changes_stay_near_the_unchanged_curve() {
@@ -829,7 +843,7 @@ fn check_generated(case: &ChangeCase) -> Result<Option<Generated>, TestCaseError
     prop_assert_eq!(free.switches(), changed.switches());
     check_clock(&changed)?;
     check_no_jump(&changed, &case.limits())?;
-    if case.limits.is_none() {
+    if case.limits().accel_max().is_none() {
         check_cap(&changed)?;
     }
     prop_assert!(changed.arrived.is_some(), "no arrival");
@@ -875,7 +889,8 @@ fn check_generated_cases(default: u32, paths: impl Strategy<Value = NearStart>) 
 }
 
 /// Checks proofs/limits.md §8: on generated paths (`valid_path_near_start`, with stops and
-/// reversals) in a user's loop at 50 Hz or 1 kHz, with or without v_max and a_max, a speed limit
+/// reversals) in a user's loop at 50 Hz or 1 kHz, without limits, with v_max and ω_max, or with
+/// v_max and a_max, a speed limit
 /// that goes down, up, to a share and back to none at random times keeps the switches of the
 /// run without it, moves the clock by s·Δt, never jumps beyond the bound of §8, arrives
 /// whenever the run without it does (§9), and ◇ lies within `CURVE_GAP_RATE`·h of its curve
@@ -917,7 +932,7 @@ fn lost_curvature_case() -> ChangeCase {
             ),
         },
         period: 0.001,
-        limits: Some((0.797631839488906, 0.27512115871350423)),
+        limits: Some((0.797631839488906, None, Some(0.27512115871350423))),
         down: 0.2634677162842815,
         up: 0.2634677162842815,
         fraction: 0.25,
@@ -946,7 +961,7 @@ fn slower_twin_case() -> ChangeCase {
             start: Pose::new(0.02015574610922189, 0.0, 0.0),
         },
         period: 0.001,
-        limits: Some((0.7897790607493583, 0.2)),
+        limits: Some((0.7897790607493583, None, Some(0.2))),
         down: 0.05,
         up: 0.05,
         fraction: 0.25,
