@@ -693,7 +693,8 @@ fn a_fraction_slows_a_stop_an_absolute_does_not() {
 
 /// Checks proofs/limits.md §10: a speed limit that never binds (`Fraction(1)`, then an `Absolute`
 /// above every speed, then `None`), set mid-run on the corridor at 50 Hz, without limits and
-/// with them, leaves the run bit for bit the run without it: every step, pose and clock.
+/// with them, leaves the run bit for bit the run without it: every step, pose and clock; and so
+/// does setting only `None`.
 #[test]
 fn a_limit_that_never_binds_changes_nothing() {
     let h = 0.02;
@@ -710,15 +711,26 @@ fn a_limit_that_never_binds_changes_nothing() {
             (15.0, SpeedLimit::None),
         ];
         let changed = run(seq, CORRIDOR_START, h, &changes, max);
-        assert_eq!(free.samples.len(), changed.samples.len());
-        for (a, b) in free.samples.iter().zip(&changed.samples) {
-            assert_eq!(
-                (a.pose, a.step, a.clock),
-                (b.pose, b.step, b.clock),
-                "t = {}",
-                a.t
-            );
+        // Only `None`, set twice: no speed limit is ever held.
+        let none = run(
+            seq,
+            CORRIDOR_START,
+            h,
+            &[(3.0, SpeedLimit::None), (7.0, SpeedLimit::None)],
+            max,
+        );
+        for other in [&changed, &none] {
+            assert_eq!(free.samples.len(), other.samples.len());
+            for (a, b) in free.samples.iter().zip(&other.samples) {
+                assert_eq!(
+                    (a.pose, a.step, a.clock),
+                    (b.pose, b.step, b.clock),
+                    "t = {}",
+                    a.t
+                );
+            }
         }
+        assert!(none.samples.iter().all(|s| s.limit == SpeedLimit::None));
     }
 }
 
