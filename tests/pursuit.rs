@@ -304,9 +304,23 @@ fn bad_input_is_refused_with_its_index() {
         Err(PursuitError::OutOfRange(e)) if e.field == "cruise"
     ));
     let ok = PurePursuit::new(&[(0.0, 0.0), (1.0, 0.0)], 0.5).unwrap();
-    assert!(ok.clone().with_lookahead(f64::INFINITY).is_err());
-    assert!(ok.clone().with_goal_tolerance(-1.0).is_err());
-    assert!(ok.clone().with_search_distance(f64::NAN).is_err());
+    let field = |r: Result<PurePursuit, PursuitError>| match r {
+        Err(PursuitError::OutOfRange(e)) => e.field,
+        other => panic!("not refused: {other:?}"),
+    };
+    assert_eq!(field(ok.clone().with_lookahead(f64::INFINITY)), "lookahead");
+    assert_eq!(
+        field(ok.clone().with_goal_tolerance(-1.0)),
+        "goal_tolerance"
+    );
+    assert_eq!(
+        field(ok.clone().with_search_distance(f64::NAN)),
+        "search_distance"
+    );
+    assert_eq!(
+        field(PurePursuit::new(&[(0.0, 0.0), (1.0, 0.0)], f64::NAN)),
+        "cruise"
+    );
     let dup = PurePursuit::new(&[(0.0, 0.0), (0.0, 0.0), (1.0, 0.0), (1.0, 0.0)], 0.5).unwrap();
     assert_eq!(dup.points(), &[(0.0, 0.0), (1.0, 0.0)]);
     assert!(dup.cusps().is_empty());
