@@ -38,6 +38,11 @@ const STAIRCASE_STEPS_PER_PIECE: usize = 10;
 /// same products and square roots, at most a few ulps apart.
 const CAP_ROUNDING: f64 = 1e-12;
 
+/// The rounding of the stations \[m\] (proofs/fit.md §7): a leg's length ℓ is recomputed from
+/// the stations, so its cap ℓ/T carries STATION_ROUNDING/T, and an arc counts as covered by a
+/// leg where they overlap by more than this.
+const STATION_ROUNDING: f64 = 1e-9;
+
 /// The planner the generated paths are fitted with: r_min = `DENSE_R_MIN`, 0.4 m/s, γ = k = 2.
 fn planner() -> Planner {
     Planner::new(dense::DENSE_R_MIN, 0.4, Gains::new(2.0, 2.0).unwrap()).unwrap()
@@ -211,11 +216,11 @@ fn check_speeds(planner: &Planner, fitted: &Fitted) -> Result<(), TestCaseError>
     }
     // The cap of the leg from station a to station b: the least over the arcs it overlaps.
     let leg_cap = |a: f64, b: f64| -> f64 {
-        let mut cap = (b - a) / planner.leg_time();
+        let mut cap = (b - a + STATION_ROUNDING) / planner.leg_time();
         for (k, s) in segs.iter().enumerate() {
             let (s0, s1) = (starts[k], starts[k + 1]);
             let overlap = s1.min(b) - s0.max(a);
-            if s.kind != SegmentKind::Straight && overlap > 1e-9 {
+            if s.kind != SegmentKind::Straight && overlap > STATION_ROUNDING {
                 if let Some(w) = planner.omega_max() {
                     cap = cap.min(w * s.radius);
                 }
@@ -233,14 +238,14 @@ fn check_speeds(planner: &Planner, fitted: &Fitted) -> Result<(), TestCaseError>
         if i > 0 {
             let cap = leg_cap(st[i - 1], st[i]);
             prop_assert!(
-                v <= cap * (1.0 + CAP_ROUNDING) + 1e-12,
+                v <= cap * (1.0 + CAP_ROUNDING),
                 "v_{i} = {v} > {cap} (leg in)"
             );
         }
         let next = if i + 1 < n { st[i + 1] } else { route.length() };
         let cap = leg_cap(st[i], next);
         prop_assert!(
-            v <= cap * (1.0 + CAP_ROUNDING) + 1e-12,
+            v <= cap * (1.0 + CAP_ROUNDING),
             "v_{i} = {v} > {cap} (leg out)"
         );
     }
