@@ -398,23 +398,40 @@ proptest! {
         prop_assert_eq!(&dirty.route, &clean.route);
     }
 
-    /// Checks proofs/fit.md §9: on arbitrary input (any f64, NaN and ±∞ included, headings or
-    /// not) the fit returns Ok or Err and never panics; an Ok route validates, and a non-finite
-    /// coordinate is refused naming its pose.
+    /// Checks proofs/fit.md §9: on arbitrary input and settings (any f64, NaN, ±∞, subnormals
+    /// and huge values included, headings or not; the planner's r_min, cruise speed and gains
+    /// and the fit's tolerance and heading tolerance drawn the same way) the fit returns Ok or
+    /// Err and never panics; an Ok route validates with max_deviation ≤ tol, and a non-finite
+    /// coordinate is refused naming its pose. Settings the setters refuse leave nothing to fit.
     #[test]
     fn arbitrary_input_never_panics(
         poses in prop::collection::vec(
             (any_f64(), any_f64(), prop::option::of(any_f64())),
             0..40,
         ),
-        tol in prop_oneof![Just(DEFAULT_FIT_TOLERANCE), 1e-6..10.0f64],
+        tol in prop_oneof![
+            2 => Just(DEFAULT_FIT_TOLERANCE),
+            2 => 1e-6..10.0f64,
+            3 => any_setting(),
+        ],
+        heading_tol in prop_oneof![
+            2 => Just(DEFAULT_FIT_HEADING_TOLERANCE),
+            3 => any_setting(),
+        ],
+        (r_min, cruise, gamma, k) in prop_oneof![
+            2 => Just((dense::DENSE_R_MIN, 0.4, 2.0, 2.0)),
+            3 => (any_setting(), any_setting(), any_setting(), any_setting()),
+        ],
     ) {
         let poses: Vec<DensePose> = poses
             .into_iter()
             .map(|(x, y, th)| DensePose { x, y, theta: th })
             .collect();
-        let planner = planner();
-        let r = planner.fit(&poses, &Fit::new().with_tolerance(tol).unwrap());
+        let Ok(gains) = Gains::new(gamma, k) else { return Ok(()) };
+        let Ok(planner) = Planner::new(r_min, cruise, gains) else { return Ok(()) };
+        let Ok(settings) = Fit::new().with_tolerance(tol) else { return Ok(()) };
+        let Ok(settings) = settings.with_heading_tolerance(heading_tol) else { return Ok(()) };
+        let r = planner.fit(&poses, &settings);
         let bad = poses.iter().position(|p| {
             !(p.x.is_finite() && p.y.is_finite() && p.theta.is_none_or(f64::is_finite))
         });
@@ -449,6 +466,29 @@ fn any_f64() -> impl Strategy<Value = f64> {
             Just(0.0),
             Just(1e300),
         ],
+        1 => subnormal_or_huge(),
+    ]
+}
+
+/// A subnormal, a tiny normal or a huge finite f64, either sign.
+fn subnormal_or_huge() -> impl Strategy<Value = f64> {
+    let magnitude = prop_oneof![
+        (1u64..1 << 52).prop_map(f64::from_bits),
+        f64::MIN_POSITIVE..1e-290,
+        1e290..f64::MAX,
+    ];
+    (magnitude, any::<bool>()).prop_map(|(m, neg)| if neg { -m } else { m })
+}
+
+/// A setting: ordinary magnitudes, subnormals, tiny and huge values (mostly positive, as the
+/// settings are), and any f64.
+fn any_setting() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => 1e-3..10.0f64,
+        2 => subnormal_or_huge().prop_map(f64::abs),
+        1 => 0.0..core::f64::consts::FRAC_PI_2,
+        1 => any::<f64>(),
+        1 => any_f64(),
     ]
 }
 
@@ -836,4 +876,30 @@ fn a_path_with_cusps_can_be_refused() {
         planner().fit(&poses, &Fit::new()).unwrap_err(),
         RouteError::NoPath { index: 40 }
     );
+}
+
+/// Checks proofs/fit.md §9: the fit of subnormal settings and coordinates that once panicked
+/// (`f64::clamp` with NaN bounds: the interval of curvatures was ±∞ wide, r_min being
+/// subnormal) returns; its admissible intervals are infeasible, and no piece is fitted.
+#[test]
+fn a_fit_of_subnormal_settings_returns_without_a_panic() {
+    let planner = Planner::new(
+        1.265e-321,
+        1.4417760397e-314,
+        Gains::new(1.68877e-319, 3.06953737e-315).unwrap(),
+    )
+    .unwrap();
+    let fit = Fit::new()
+        .with_tolerance(1.776582408901844e-307)
+        .unwrap()
+        .with_heading_tolerance(3.033155889202398e-144)
+        .unwrap();
+    let r = planner.fit(
+        &[
+            DensePose::new(2.64424604e-314, 2.715491650646e-312).with_heading(3.4732834359435e-310),
+            DensePose::new(4.859561154262343e-305, 3.67105271837e-312).with_heading(1.0),
+        ],
+        &fit,
+    );
+    assert_eq!(r.map(|f| f.report), Err(RouteError::NoPath { index: 0 }));
 }

@@ -540,12 +540,12 @@ proptest! {
     }
 }
 
-/// Checks proofs/ffi.md §2 (Not claimed N1): a fit of subnormal settings and coordinates (a case the fuzz target
-/// found) panics inside `Planner::fit` (`f64::clamp` with NaN bounds); at the boundary the
-/// panic is caught and returned as `SORDALEN_STATUS_INTERNAL`, with the message naming the
-/// function, and the out-pointer is left as it was.
+/// Checks proofs/ffi.md §1: a fit of subnormal settings and coordinates (a case the fuzz target
+/// found, where `Planner::fit` once panicked in `f64::clamp` with NaN bounds) is refused with
+/// the fit's route error, `SORDALEN_STATUS_ROUTE`, the message naming the function and the
+/// route pose, and the out-pointer is left as it was.
 #[test]
-fn a_fit_of_subnormal_settings_panics_and_is_caught_at_the_boundary() {
+fn a_fit_of_subnormal_settings_is_a_route_error() {
     let mut planner: SordalenPlanner = unsafe { std::mem::zeroed() };
     // SAFETY (all calls): valid pointers, the length of the array.
     let status = unsafe {
@@ -580,9 +580,9 @@ fn a_fit_of_subnormal_settings_panics_and_is_caught_at_the_boundary() {
     let mut path = sentinel;
     let status =
         unsafe { sordalen_path_fit(&planner, poses.as_ptr(), 2, &fit, &mut path, null_mut()) };
-    assert_eq!(status, SordalenStatus::Internal, "{}", last_error());
+    assert_eq!(status, SordalenStatus::Route, "{}", last_error());
     assert!(
-        last_error().starts_with("sordalen_path_fit: internal error: "),
+        last_error() == "sordalen_path_fit: route poses 0 to 1: no path found",
         "{}",
         last_error()
     );

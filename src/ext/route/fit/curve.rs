@@ -249,6 +249,16 @@ pub(super) struct Stuck(pub usize);
 /// and the next piece has room to turn.
 const CENTRE_MARGIN: f64 = 0.25;
 
+/// `k` clamped to the interval (lo, hi) with `CENTRE_MARGIN` of its width kept clear at each
+/// side; `None` where the margin-clear interval is empty or not a pair of numbers (an interval
+/// whose width overflows, or with an infinite end, as extreme settings and coordinates make
+/// them: the candidate is infeasible, proofs/fit.md §9).
+fn centred(k: f64, (lo, hi): (f64, f64)) -> Option<f64> {
+    let margin = CENTRE_MARGIN * (hi - lo);
+    let (lo, hi) = (lo + margin, hi - margin);
+    (lo <= hi).then(|| k.clamp(lo, hi))
+}
+
 /// The intervals of travel curvature (§5) for the points a+1..=cap from `pose` driven
 /// `direction`: the running intersection, clipped to ±k_max, while it is not empty and the
 /// points do not lie clearly behind the start (x < 0 and ρ > 2d), which an arc of at most π
@@ -350,8 +360,7 @@ pub(super) fn fit_curve(
             let k = if snap && lo <= 0.0 && 0.0 <= hi && turn.abs() <= 0.5 * set.heading_tol {
                 0.0
             } else {
-                let margin = CENTRE_MARGIN * (hi - lo);
-                (turn / x.hypot(y)).clamp(lo + margin, hi - margin)
+                centred(turn / x.hypot(y), (lo, hi)).ok_or(b)?
             };
             *work += b - a;
             verify(set, dense, pose, direction, k, (a, b))
@@ -425,11 +434,8 @@ pub(super) fn fit_curve(
                 let (lo, hi) = intervals[b - a - 1];
                 let (x, y) = local(&pose, direction, dense.q[b]);
                 let turn = wrap_angle(dense.psi[b] - tangent);
-                let margin = CENTRE_MARGIN * (hi - lo);
-                let mut ks = vec![
-                    (turn / x.hypot(y)).clamp(lo + margin, hi - margin),
-                    0.5 * (lo + hi),
-                ];
+                let mut ks: Vec<f64> = centred(turn / x.hypot(y), (lo, hi)).into_iter().collect();
+                ks.push(0.5 * (lo + hi));
                 if snap && lo <= 0.0 && 0.0 <= hi {
                     ks.push(0.0);
                 }
