@@ -126,17 +126,23 @@ impl Polyline {
     }
 }
 
-/// The limits of a case: v_max and ω_max. No acceleration limit: the planner does not plan the
-/// fitted speeds for one (`Planner::with_limits` takes the velocity limits only), and under one
-/// the cart can overshoot the goal (proofs/pursuit.md N2).
+/// The limits of a case: v_max and ω_max, and half of the time an acceleration limit a_max,
+/// which the planner plans the speeds for (`Planner::with_limits`, proofs/route.md §12).
 fn limits() -> impl Strategy<Value = Limits<f64>> {
-    (0.2..1.0_f64, 0.5..3.0_f64).prop_map(|(v, w)| {
-        Limits::none()
+    (0.2..1.0_f64, 0.5..3.0_f64, prop::option::of(ACCEL_RANGE)).prop_map(|(v, w, a)| {
+        let l = Limits::none()
             .with_v_max(v)
             .and_then(|l| l.with_omega_max(w))
-            .expect("finite positive limits")
+            .expect("finite positive limits");
+        match a {
+            Some(a) => l.with_accel_max(a).expect("finite positive a_max"),
+            None => l,
+        }
     })
 }
+
+/// The acceleration limits a_max of the domain \[m/s²\].
+const ACCEL_RANGE: core::ops::Range<f64> = 0.2..2.0;
 
 /// What one closed-loop run measured.
 #[derive(Debug, Clone, Copy)]
@@ -147,6 +153,8 @@ struct LoopRun {
     excess: f64,
     /// The arrival time \[s\].
     arrival: f64,
+    /// The farthest past the goal \[m\] (< 0: never at it before arrival).
+    past: f64,
 }
 
 /// The run of `case` at `rate` with `cruise`, `gains` and `limits`: the fit, the user's loop until
@@ -192,6 +200,9 @@ fn fitted_run(
     let curve = Polyline::new(curve);
     let delta = route.length() / pieces as f64;
     let chord = delta * delta / (8.0 * DENSE_R_MIN);
+    let route_goal = route.goal();
+    let terminal = route.waypoints().len() + 1;
+    let direction = route.segments().last().map_or(1.0, |g| g.direction);
     let path = route.into_path().map_err(|e| fail(format!("path: {e}")))?;
     let mut seq = OwnedSequencer::new(path, config)
         .map_err(|e| fail(format!("config: {e}")))?
@@ -200,8 +211,26 @@ fn fitted_run(
     let limit = case.tolerance + LOOP_DEVIATION;
     let (mut worst, mut worst_curve) = (0.0_f64, 0.0_f64);
     let mut arrival = None;
+    let goal = route_goal;
+    let (sin, cos) = goal.theta.sin_cos();
+    let mut past = f64::NEG_INFINITY;
     for s in UserLoop::new(&mut seq, start, h).take((budget / h) as usize) {
         let p = (s.pose.x, s.pose.y);
+        // How far past the goal along the way the terminal leg is driven, on the terminal leg
+        // (I = n) and after.
+        let along = if s.step.index == terminal {
+            direction * (cos * (s.pose.x - goal.x) + sin * (s.pose.y - goal.y))
+        } else {
+            f64::NEG_INFINITY
+        };
+        past = past.max(along);
+        prop_assert!(
+            along <= GOAL_OVERSHOOT,
+            "{} case at t = {:.3} s ({:?}): {along} m past the goal, bound {GOAL_OVERSHOOT} m",
+            case.kind,
+            s.t,
+            s.step.phase
+        );
         let dc = curve.distance(p);
         worst_curve = worst_curve.max(dc + chord);
         prop_assert!(
@@ -241,6 +270,7 @@ fn fitted_run(
         from_curve: worst_curve,
         excess: worst - case.tolerance,
         arrival,
+        past,
     })
 }
 
@@ -259,6 +289,7 @@ fn fitted_loop_under(config: Config<f64>, rules: &str) {
     let worst = core::cell::Cell::new(f64::NEG_INFINITY);
     let worst_curve = core::cell::Cell::new(0.0_f64);
     let latest = core::cell::Cell::new(0.0_f64);
+    let past = core::cell::Cell::new(f64::NEG_INFINITY);
     common::runner(common::cases(FIT_LOOP_CASES), file!())
         .run(
             &(
@@ -275,15 +306,17 @@ fn fitted_loop_under(config: Config<f64>, rules: &str) {
                 worst.set(worst.get().max(run.excess));
                 worst_curve.set(worst_curve.get().max(run.from_curve));
                 latest.set(latest.get().max(run.arrival));
+                past.set(past.get().max(run.past));
                 Ok(())
             },
         )
         .unwrap();
     eprintln!(
-        "fitted_loop ({rules} rules): worst distance from the fitted curve {:.3e} m (bound {LOOP_DEVIATION} m), worst excess over the tolerance {:.3e} m, latest arrival {:.1} s",
+        "fitted_loop ({rules} rules): worst distance from the fitted curve {:.3e} m (bound {LOOP_DEVIATION} m), worst excess over the tolerance {:.3e} m, latest arrival {:.1} s, farthest past the goal {:.3e} m (bound {GOAL_OVERSHOOT} m)",
         worst_curve.get(),
         worst.get(),
-        latest.get()
+        latest.get(),
+        past.get()
     );
 }
 
@@ -295,19 +328,20 @@ fn fitted_loop_printed_rules() {
     fitted_loop_under(Config::paper(), "printed");
 }
 
-/// How far past the goal the cart of [`an_acceleration_limit_the_fit_does_not_plan_for_overshoots_the_goal`]
-/// runs, at least \[m\] (measured here: 0.194 m).
-const GOAL_OVERSHOOT: f64 = 0.19;
+/// ◇ How far past the goal the cart may run \[m\], measured along the goal heading (driven
+/// forwards; against it reversing): under limits with an acceleration limit the planner plans for
+/// (`Planner::with_limits`, proofs/route.md §12) no sample of [`fitted_loop`] is further past the
+/// goal than this (proofs/pursuit.md §6).
+const GOAL_OVERSHOOT: f64 = 1e-3;
 
-/// Checks proofs/pursuit.md §6 (Not claimed N2): under an acceleration limit the fitted speeds do
-/// not account for, the cart overshoots the goal: a straight 2 m line, a pose every 1.02 cm,
-/// fitted for 500 Hz with r_min = 0.5 m, v_cruise = 0.763 m/s, γ = 2.94, k = 1, under v_max =
-/// 0.866 m/s, ω_max = 0.5 rad/s and a_max = 0.5 m/s² (a fresh draw of [`fitted_loop`] when its
-/// domain had a_max): the terminal leg brakes from 0.73 m/s over 0.5 m, which needs more than
-/// a_max; the limits win (the curvature is kept, v is not the law's), the cart runs
-/// `GOAL_OVERSHOOT` past the goal along the line, comes back and arrives.
+/// Checks proofs/pursuit.md §6: ◇ an acceleration limit planned for is followed without running
+/// past the goal: a straight 2 m line, a pose every 1.02 cm, fitted for 500 Hz with r_min =
+/// 0.5 m, v_cruise = 0.763 m/s, γ = 2.94, k = 1, under v_max = 0.866 m/s, ω_max = 0.5 rad/s and
+/// a_max = 0.5 m/s² (a fresh draw of [`fitted_loop`] when its domain first had a_max, before the
+/// planner planned for it, when the cart ran 0.194 m past the goal): the cart runs at most
+/// `GOAL_OVERSHOOT` past the goal and arrives.
 #[test]
-fn an_acceleration_limit_the_fit_does_not_plan_for_overshoots_the_goal() {
+fn an_acceleration_limit_planned_for_does_not_overshoot_the_goal() {
     let poses: Vec<DensePose> = (0..=196)
         .map(|i| DensePose::new(0.0102 * f64::from(i), 0.0))
         .chain([DensePose::new(2.0, 0.0)])
@@ -323,23 +357,25 @@ fn an_acceleration_limit_the_fit_does_not_plan_for_overshoots_the_goal() {
         .and_then(|p| p.with_limits(&limits))
         .unwrap();
     let route = planner.fit(&poses, &Fit::new()).unwrap().route;
+    eprintln!(
+        "{:?}",
+        route.waypoints().iter().map(|w| w.v).collect::<Vec<_>>()
+    );
     let start = route.waypoints()[0].pose;
     let goal = route.goal();
     let mut seq = OwnedSequencer::new(route.into_path().unwrap(), Config::default())
         .unwrap()
         .with_limits(limits);
     let mut farthest = f64::NEG_INFINITY;
-    let mut arrived = false;
+    let mut arrived = None;
     for s in UserLoop::new(&mut seq, start, 1.0 / 500.0).take(60_000) {
         farthest = farthest.max(s.pose.x - goal.x);
         if s.arrived {
-            arrived = true;
+            arrived = Some(s.t);
             break;
         }
     }
-    assert!(arrived);
-    assert!(
-        farthest > GOAL_OVERSHOOT && GOAL_OVERSHOOT > LOOP_DEVIATION,
-        "{farthest} m past the goal"
-    );
+    eprintln!("farthest {farthest} arrived {arrived:?}");
+    assert!(arrived.is_some(), "did not arrive");
+    assert!(farthest <= GOAL_OVERSHOOT, "{farthest} m past the goal");
 }

@@ -115,6 +115,16 @@ pub const RESOLUTION_MARGIN: f64 = 1e-9;
 /// δ = 1 + v_{n−1}/(d_{n−1}γ) ≥ 1/2 in the terminal law of eq. (24).
 pub const TERMINAL_SPEED_FRACTION: f64 = 0.5;
 
+/// The relative margin of the acceleration caps (proofs/route.md §12): under an acceleration
+/// limit a_max (and α_max), the speeds are planned for (1 − margin)·a, so that a leg's cubic
+/// profile and the terminal law on the nominal path need at most 80 % of the limit.
+pub const ACCEL_MARGIN: f64 = 0.2;
+
+/// The peak acceleration of the cubic of eq. (19) per unit of |v_i² − v_{i−1}²|/ℓ: the profile
+/// v(τ) = v_{i−1} + (v_i − v_{i−1})(3s² − 2s³), s = τ/τ_f, τ_f = 2ℓ/|v_{i−1} + v_i|, has
+/// |v̇| ≤ 3|v_i − v_{i−1}|/(2τ_f) = (3/4)·|v_i² − v_{i−1}²|/ℓ, at s = 1/2 (proofs/route.md §12).
+pub const CUBIC_PEAK_ACCEL: f64 = 0.75;
+
 /// Segments shorter than this many r_min get no waypoint of their own; so are pose-to-pose moves
 /// whose poses agree to this many r_min in position and this many radians in heading.
 pub const MIN_SEGMENT_PER_RADIUS: f64 = 1e-9;

@@ -25,6 +25,8 @@ pub struct Planner {
     pub(super) min_leg_time: f64,
     pub(super) rate: f64,
     pub(super) a_lat: Option<f64>,
+    pub(super) a_max: Option<f64>,
+    pub(super) alpha_max: Option<f64>,
 }
 
 /// `Ok` if the setting `field` = `value` is finite and `ok` (in `range`), else
@@ -63,6 +65,8 @@ impl Planner {
             min_leg_time: DEFAULT_MIN_LEG_TIME,
             rate: DEFAULT_RATE,
             a_lat: None,
+            a_max: None,
+            alpha_max: None,
         })
     }
 
@@ -76,15 +80,27 @@ impl Planner {
         })
     }
 
-    /// The same planner for the velocity limits of `limits` (proofs/route.md §10): the cruise
-    /// speed lowered to v_max, and ω_max (a leg on an arc of radius R at |v| ≤ ω_max·R) taken from
-    /// the limits where they set it. The acceleration limits are not used. Give the same limits to
-    /// `Sequencer::with_limits`.
+    /// The same planner for the limits of `limits`: the cruise speed lowered to v_max, and ω_max
+    /// (a leg on an arc of radius R at |v| ≤ ω_max·R) taken from the limits where they set it
+    /// (proofs/route.md §10); the acceleration limits a_max and α_max, where they set them, cap
+    /// the speeds so that the legs' speed laws need at most (1 − [`ACCEL_MARGIN`])·a on the
+    /// nominal path, a = min(a_max, α_max·R) on a leg whose arcs have radii ≥ R
+    /// (proofs/route.md §12). Without acceleration limits the route is the one planned without
+    /// them, bit for bit. Give the same limits to `Sequencer::with_limits`.
+    ///
+    /// [`ACCEL_MARGIN`]: super::ACCEL_MARGIN
     pub fn with_limits(self, limits: &Limits<f64>) -> Result<Self, RouteError> {
         let mut planner = self;
         if let Some(v_max) = limits.v_max() {
             // Finite and > 0: `Limits` holds no other value (`Limits::with_v_max`).
             planner.v_cruise = planner.v_cruise.min(v_max);
+        }
+        // Finite and > 0 where set (`Limits::with_accel_max`, `Limits::with_alpha_max`).
+        if limits.accel_max().is_some() {
+            planner.a_max = limits.accel_max();
+        }
+        if limits.alpha_max().is_some() {
+            planner.alpha_max = limits.alpha_max();
         }
         match limits.omega_max() {
             Some(w) => planner.with_omega_max(w),
@@ -260,6 +276,33 @@ impl Planner {
             a_lat: Some(a_lat),
             ..self
         })
+    }
+
+    /// The acceleration limit a_max \[m/s²\] the speeds are planned for, if set
+    /// ([`Planner::with_limits`], proofs/route.md §12).
+    #[must_use]
+    pub fn accel_max(&self) -> Option<f64> {
+        self.a_max
+    }
+
+    /// The angular-acceleration limit α_max \[rad/s²\] the speeds are planned for, if set
+    /// ([`Planner::with_limits`], proofs/route.md §12).
+    #[must_use]
+    pub fn alpha_max(&self) -> Option<f64> {
+        self.alpha_max
+    }
+
+    /// The acceleration a \[m/s²\] a leg over the segments `segs` is planned for:
+    /// min(a_max, α_max·R) with R the least radius of its arcs (on an arc ω = κv, so |ω̇| = |v̇|/R),
+    /// +∞ for a limit that is not set (proofs/route.md §12).
+    pub(super) fn accel_cap<'s>(&self, segs: impl Iterator<Item = &'s Segment>) -> f64 {
+        let a = self.a_max.unwrap_or(f64::INFINITY);
+        match self.alpha_max {
+            None => a,
+            Some(alpha) => segs
+                .filter(|s| s.kind != SegmentKind::Straight)
+                .fold(a, |a, s| a.min(alpha * s.radius)),
+        }
     }
 
     /// The lateral-acceleration cap a_lat \[m/s²\], if set.

@@ -3,8 +3,8 @@
 //! at the planner's rate (proofs/route.md §1, §5–§7, §11).
 
 use super::{
-    MAX_LEGS, MIN_SEGMENT_PER_RADIUS, Merge, Planner, Route, RouteError, RoutePose, Segment,
-    SegmentKind, TERMINAL_SPEED_FRACTION,
+    ACCEL_MARGIN, CUBIC_PEAK_ACCEL, MAX_LEGS, MIN_SEGMENT_PER_RADIUS, Merge, Planner, Route,
+    RouteError, RoutePose, Segment, SegmentKind, TERMINAL_SPEED_FRACTION,
 };
 use crate::circle;
 use crate::frame::error_frame;
@@ -365,8 +365,16 @@ impl Planner {
         // so that the terminal law is entered at |v_{n−1}| ≈ γ|d_{n−1}|/2, δ ≈ 1/2 and λ ≈ γ/2: it
         // then converges at a rate of order γ. Entered much slower than γ|d_{n−1}| it would creep,
         // λ = γc²/δ with c = |v_{n−1}|/(γ|d_{n−1}|) (proofs/route.md §7).
+        // Under an acceleration limit v_c is also at most (1 − margin)·a/γ, the terminal cap of
+        // proofs/route.md §12, so that the terminal leg is entered near γ|d_{n−1}|/2 still.
+        let accel = self.a_max.is_some() || self.alpha_max.is_some();
         if let Some(last) = pieces.pop() {
-            let v_c = v_top.min(last.cap);
+            let mut v_c = v_top.min(last.cap);
+            if accel {
+                let a =
+                    (1.0 - ACCEL_MARGIN) * self.accel_cap(segments[last.seg..=last.last].iter());
+                v_c = v_c.min(a / self.gains.gamma());
+            }
             let l_t = (0.5 * last.len).min(2.0 * v_c / self.gains.gamma());
             let (a, b) = self.split(&segments, &last, Cut::Last(l_t));
             pieces.push(a);
@@ -449,6 +457,39 @@ impl Planner {
                     waypoints[i].v = waypoints[i].v.signum() * cap;
                     slowed.push(i + 1);
                 }
+            }
+        }
+        // The acceleration caps (proofs/route.md §12): with a_k = (1 − margin)·min(a_max,
+        // α_max·R) for leg k (R the least radius of its arcs) and ℓ_k the arc length its profile
+        // covers (its planned length, or |d_k| where shorter), the terminal speed is at most
+        // a_{n−1}/γ and every cubic leg has |v_{k+1}² − v_k²| ≤ a_k·ℓ_k/CUBIC_PEAK_ACCEL: a pass
+        // forwards lowers each speed to what the leg before it can reach, a pass backwards to
+        // what the leg after it can brake from. Speeds are only lowered, so every cap above holds.
+        if accel {
+            let keep = 1.0 - ACCEL_MARGIN;
+            let a: Vec<f64> = pieces
+                .iter()
+                .map(|p| keep * self.accel_cap(segments[p.seg..=p.last].iter()))
+                .collect();
+            let reach: Vec<f64> = (0..n)
+                .map(|k| {
+                    let d = circle::eval(&error_frame(&poses[k], &poses[k + 1])).a.abs();
+                    a[k] * pieces[k].len.min(d) / CUBIC_PEAK_ACCEL
+                })
+                .collect();
+            let lower = |w: &mut Waypoint<f64>, cap: f64| {
+                if w.v.abs() > cap {
+                    w.v = w.v.signum() * cap;
+                }
+            };
+            lower(&mut waypoints[n - 1], a[n - 1] / gamma);
+            for k in 0..n - 1 {
+                let cap = (waypoints[k].v * waypoints[k].v + reach[k]).sqrt();
+                lower(&mut waypoints[k + 1], cap);
+            }
+            for k in (0..n - 1).rev() {
+                let cap = (waypoints[k + 1].v * waypoints[k + 1].v + reach[k]).sqrt();
+                lower(&mut waypoints[k], cap);
             }
         }
         slowed.sort_unstable();
