@@ -842,12 +842,11 @@ struct Generated {
     curvature_lost: bool,
 }
 
-/// Checks the claims of proofs/limits.md §7–§9 and §11 on `case`: the changed run switches as the
+/// Checks the claims of proofs/limits.md §7–§9 on `case`: the changed run switches as the
 /// unchanged one does, its clock advances by s·Δt, v does not jump beyond the bound of §8 (and
-/// stays within an `Absolute` cap once blended, without acceleration limits), it arrives, and,
-/// unless either run lost the curvature at some sample (§11's exception, N3), it lies within
-/// [`CURVE_GAP_RATE`]·h of the unchanged curve. `None` if the unchanged run did not arrive (no
-/// claim).
+/// stays within an `Absolute` cap once blended, without acceleration limits), and it arrives;
+/// and measures its gap to the unchanged curve, which §11 does not claim on generated paths (N3,
+/// N4). `None` if the unchanged run did not arrive (no claim).
 fn check_generated(case: &ChangeCase) -> Result<Option<Generated>, TestCaseError> {
     let Some((free, changed)) = generated_twins(case) else {
         return Ok(None);
@@ -860,24 +859,17 @@ fn check_generated(case: &ChangeCase) -> Result<Option<Generated>, TestCaseError
     }
     prop_assert!(changed.arrived.is_some(), "no arrival");
     let lost = |r: &Run| r.samples.iter().any(|s| !s.step.curvature_kept);
-    let found = Generated {
+    Ok(Some(Generated {
         gap: distance_to_polygon(&free.poses(), &changed.poses(), 0.01),
         bound: CURVE_GAP_RATE * case.period,
         curvature_lost: lost(&free) || lost(&changed),
-    };
-    if !found.curvature_lost {
-        prop_assert!(
-            found.gap <= found.bound,
-            "{:e} m from the unchanged curve",
-            found.gap
-        );
-    }
-    Ok(Some(found))
+    }))
 }
 
-/// Runs [`check_generated`] on `default` cases of `paths` and prints the largest gap as a share
-/// of its bound, over the cases that keep the curvature and over those that lose it.
-fn check_generated_cases(default: u32, paths: impl Strategy<Value = NearStart>) {
+/// Runs [`check_generated`] on `default` cases of `paths` (`label` names them) and prints the
+/// largest gap to the unchanged curve as a share of `CURVE_GAP_RATE`·h, over the cases that keep
+/// the curvature and over those that lose it.
+fn check_generated_cases(default: u32, paths: impl Strategy<Value = NearStart>, label: &str) {
     let worst = std::cell::Cell::new((0.0_f64, 0.0_f64, 0_u32, 0_u32));
     runner(default)
         .run(&change_case(paths), |case| {
@@ -895,28 +887,27 @@ fn check_generated_cases(default: u32, paths: impl Strategy<Value = NearStart>) 
         .unwrap();
     let (kept, lost, n_kept, n_lost) = worst.get();
     println!(
-        "worst gap {kept:.3} of the bound over {n_kept} cases that keep the curvature; \
+        "{label}: worst gap {kept:.3} of the bound over {n_kept} cases that keep the curvature; \
          {lost:.3} over {n_lost} that lose it"
     );
 }
 
 /// Checks proofs/limits.md §8: on generated paths (`valid_path_near_start`, with stops and
 /// reversals) in a user's loop at 50 Hz or 1 kHz, without limits, with v_max and ω_max, or with
-/// v_max and a_max, a speed limit
-/// that goes down, up, to a share and back to none at random times keeps the switches of the
-/// run without it, moves the clock by s·Δt, never jumps beyond the bound of §8, arrives
-/// whenever the run without it does (§9), and ◇ lies within `CURVE_GAP_RATE`·h of its curve
-/// (§11).
+/// v_max and a_max, a speed limit that goes down, up, to a share and back to none at random
+/// times keeps the switches of the run without it, moves the clock by s·Δt (§7), never jumps
+/// beyond the bound of §8, and arrives whenever the run without it does (§9); the gap to the
+/// unchanged curve is measured and printed, not claimed (§11, N3, N4).
 #[test]
 fn changing_limits_on_generated_paths() {
-    check_generated_cases(16, valid_path_near_start());
+    check_generated_cases(16, valid_path_near_start(), "paths with stops");
 }
 
 /// Checks proofs/limits.md §8: the claims of [`changing_limits_on_generated_paths`] on paths
 /// that never stop before p_n (`valid_moving_path_near_start`).
 #[test]
 fn changing_limits_on_generated_moving_paths() {
-    check_generated_cases(16, valid_moving_path_near_start());
+    check_generated_cases(16, valid_moving_path_near_start(), "moving paths");
 }
 
 /// The drawn case of [`a_lost_curvature_leaves_the_unchanged_curve_beyond_the_bound`]: one
@@ -1006,5 +997,87 @@ fn a_slower_twin_that_keeps_the_curvature_leaves_the_bound() {
         .expect("the unchanged run arrives");
     println!("{found:?}");
     assert!(found.curvature_lost);
+    assert!(found.gap > found.bound, "{found:?}");
+}
+
+/// The drawn case of [`a_switch_at_another_speed_leaves_the_unchanged_curve_beyond_the_rate`]: a
+/// moving path from the origin (0.966 m/s, ε = 2.8 mm) by p_2 (0.19 m/s, 1 cm) and p_3 = (1.376,
+/// −0.832, 0.277) (0.94 m/s, ε = 1.4 mm) onto the line through p_4, p_5 (0.1 m/s) and the goal,
+/// γ = 3.87, k = 0.5, a start 2.6 cm from p_1, 1 kHz, no limits; the limit down to 0.19 m/s at
+/// 4.5 %, up to 0.96 m/s at 69 %, to 65 % at 88 % and back to none at 89 % of the unchanged run.
+fn switch_speed_case() -> ChangeCase {
+    use sordalen::{Gains, Waypoint};
+    let w = |x: f64, y: f64, theta: f64, v: f64, eps: f64| {
+        Waypoint::new(Pose::new(x, y, theta), v, eps)
+    };
+    ChangeCase {
+        near: NearStart {
+            path: (
+                vec![
+                    w(0.0, 0.0, 0.0, 0.9655426929276555, 0.0027798292961873773),
+                    w(
+                        0.8281721183410269,
+                        -0.5621774664555237,
+                        -1.192734791603234,
+                        0.19111313777666336,
+                        0.010000000000000004,
+                    ),
+                    w(
+                        1.3761459399235183,
+                        -0.8323539228539314,
+                        0.2765964366370066,
+                        0.9407355317539923,
+                        0.0013839752710471996,
+                    ),
+                    w(
+                        4.206592166461448,
+                        -0.028866890232388753,
+                        0.2765964366370066,
+                        0.1,
+                        0.010000000000000004,
+                    ),
+                    w(
+                        4.68758739841675,
+                        0.10767463032551727,
+                        0.2765964366370066,
+                        0.1,
+                        0.010000000000000004,
+                    ),
+                ],
+                Pose::new(5.168582630372052, 0.2442161508834233, 0.2765964366370066),
+                Gains::new(3.873339541698476, 0.5).expect("valid gains"),
+            ),
+            start: Pose::new(
+                -0.011680490625100395,
+                0.02311456233446929,
+                -0.06295560962290944,
+            ),
+        },
+        period: 0.001,
+        limits: None,
+        down: 0.19150821572889729,
+        up: 0.9620237382513925,
+        fraction: 0.6505420764041789,
+        times: [
+            0.04500154482262172,
+            0.6871765527414364,
+            0.8814424082551466,
+            0.8903579817226548,
+        ],
+    }
+}
+
+/// Checks proofs/limits.md §11 (Not claimed N4) on a drawn case ([`switch_speed_case`]): both
+/// runs keep the curvature, but the unchanged run enters p_3's 1.4 mm neighbourhood at 0.94 m/s
+/// and the changed one at 0.19 m/s, so they switch 0.4 mm apart with headings 2.2 mrad apart, and
+/// the next leg carries them 1.03e-3 m apart, beyond `CURVE_GAP_RATE`·h = 5e-4 m, while every
+/// other check of §7–§9 holds.
+#[test]
+fn a_switch_at_another_speed_leaves_the_unchanged_curve_beyond_the_rate() {
+    let found = check_generated(&switch_speed_case())
+        .expect("the checks of §7–§9")
+        .expect("the unchanged run arrives");
+    println!("{found:?}");
+    assert!(!found.curvature_lost);
     assert!(found.gap > found.bound, "{found:?}");
 }
