@@ -2,9 +2,9 @@
 //! tests/common/dense.rs fitted by `Planner::fit` for the loop's rate, followed by the sequencer
 //! under the default rules with velocity limits in a user's loop (step, hold, advance) sampled at
 //! 50 Hz to 1 kHz, from the first input pose, stays within [`LOOP_DEVIATION`] of the fitted curve
-//! and within the fit's tolerance plus it of the input polyline at every sample, arrives, and
-//! stays arrived for [`PAST_ARRIVAL`] seconds; an acceleration limit the fit does not plan for
-//! makes the cart overshoot the goal (N2).
+//! and within the fit's tolerance plus it of the input polyline at every sample, runs at most
+//! [`GOAL_OVERSHOOT`] past the goal, arrives, and stays arrived for [`PAST_ARRIVAL`] seconds, also
+//! under acceleration limits, which the planner plans the speeds for (proofs/route.md §12).
 //!
 //! [`FIT_LOOP_CASES`] cases per property by default (`PROPTEST_CASES` sets it).
 #![cfg(all(feature = "route", feature = "sim"))]
@@ -126,23 +126,36 @@ impl Polyline {
     }
 }
 
-/// The limits of a case: v_max and ω_max, and half of the time an acceleration limit a_max,
-/// which the planner plans the speeds for (`Planner::with_limits`, proofs/route.md §12).
+/// The limits of a case: v_max and ω_max, and half of the time each an acceleration limit a_max
+/// and an angular-acceleration limit α_max, which the planner plans the speeds for
+/// (`Planner::with_limits`, proofs/route.md §12).
 fn limits() -> impl Strategy<Value = Limits<f64>> {
-    (0.2..1.0_f64, 0.5..3.0_f64, prop::option::of(ACCEL_RANGE)).prop_map(|(v, w, a)| {
-        let l = Limits::none()
-            .with_v_max(v)
-            .and_then(|l| l.with_omega_max(w))
-            .expect("finite positive limits");
-        match a {
-            Some(a) => l.with_accel_max(a).expect("finite positive a_max"),
-            None => l,
-        }
-    })
+    (
+        0.2..1.0_f64,
+        0.5..3.0_f64,
+        prop::option::of(ACCEL_RANGE),
+        prop::option::of(ALPHA_RANGE),
+    )
+        .prop_map(|(v, w, a, alpha)| {
+            let mut l = Limits::none()
+                .with_v_max(v)
+                .and_then(|l| l.with_omega_max(w))
+                .expect("finite positive limits");
+            if let Some(a) = a {
+                l = l.with_accel_max(a).expect("finite positive a_max");
+            }
+            if let Some(alpha) = alpha {
+                l = l.with_alpha_max(alpha).expect("finite positive alpha_max");
+            }
+            l
+        })
 }
 
 /// The acceleration limits a_max of the domain \[m/s²\].
 const ACCEL_RANGE: core::ops::Range<f64> = 0.2..2.0;
+
+/// The angular-acceleration limits α_max of the domain \[rad/s²\].
+const ALPHA_RANGE: core::ops::Range<f64> = 1.0..10.0;
 
 /// What one closed-loop run measured.
 #[derive(Debug, Clone, Copy)]
@@ -276,10 +289,11 @@ fn fitted_run(
 
 /// Checks proofs/pursuit.md §6: ◇ over the dense paths of tests/common/dense.rs (smooth curves,
 /// staircases, paths with cusps), rates of 50 Hz to 1 kHz, cruise speeds 0.2–1 m/s, gains in
-/// [1, 3] and velocity limits (v_max 0.2–1 m/s, ω_max 0.5–3 rad/s), the fitted path followed in a
+/// [1, 3], velocity limits (v_max 0.2–1 m/s, ω_max 0.5–3 rad/s) and, half of the time each,
+/// a_max in `ACCEL_RANGE` and α_max in `ALPHA_RANGE`, planned for, the fitted path followed in a
 /// user's loop stays within `LOOP_DEVIATION` of the fitted curve and within the fit's tolerance
-/// plus `LOOP_DEVIATION` of the input polyline at every sample, arrives, and stays arrived for
-/// `PAST_ARRIVAL` seconds after.
+/// plus `LOOP_DEVIATION` of the input polyline at every sample, runs at most `GOAL_OVERSHOOT` past
+/// the goal on the terminal leg, arrives, and stays arrived for `PAST_ARRIVAL` seconds after.
 #[test]
 fn fitted_loop() {
     fitted_loop_under(Config::default(), "default");
@@ -322,7 +336,8 @@ fn fitted_loop_under(config: Config<f64>, rules: &str) {
 
 /// Checks proofs/pursuit.md §6: ◇ the same as [`fitted_loop`] under the printed rules
 /// (`Config::paper()`): within `LOOP_DEVIATION` of the fitted curve and the fit's tolerance plus
-/// it of the input polyline at every sample, arrival, and arrived for `PAST_ARRIVAL` seconds.
+/// it of the input polyline at every sample, at most `GOAL_OVERSHOOT` past the goal, arrival, and
+/// arrived for `PAST_ARRIVAL` seconds.
 #[test]
 fn fitted_loop_printed_rules() {
     fitted_loop_under(Config::paper(), "printed");
@@ -357,10 +372,6 @@ fn an_acceleration_limit_planned_for_does_not_overshoot_the_goal() {
         .and_then(|p| p.with_limits(&limits))
         .unwrap();
     let route = planner.fit(&poses, &Fit::new()).unwrap().route;
-    eprintln!(
-        "{:?}",
-        route.waypoints().iter().map(|w| w.v).collect::<Vec<_>>()
-    );
     let start = route.waypoints()[0].pose;
     let goal = route.goal();
     let mut seq = OwnedSequencer::new(route.into_path().unwrap(), Config::default())
@@ -375,7 +386,6 @@ fn an_acceleration_limit_planned_for_does_not_overshoot_the_goal() {
             break;
         }
     }
-    eprintln!("farthest {farthest} arrived {arrived:?}");
     assert!(arrived.is_some(), "did not arrive");
     assert!(farthest <= GOAL_OVERSHOOT, "{farthest} m past the goal");
 }
