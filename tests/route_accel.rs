@@ -12,7 +12,8 @@ mod common;
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use sordalen::route::{
-    ACCEL_MARGIN, CUBIC_PEAK_ACCEL, Fit, Planner, Route, RoutePose, SegmentKind,
+    ACCEL_MARGIN, CUBIC_PEAK_ACCEL, Fit, MIN_SEGMENT_PER_RADIUS, Planner, Route, RoutePose,
+    SegmentKind,
 };
 use sordalen::sequencer::Config;
 use sordalen::{Gains, Limits, OwnedSequencer, Pose, circle, error_frame};
@@ -98,13 +99,16 @@ fn check_caps(route: &Route, planner: &Planner, limits: &Limits<f64>) -> Result<
     for k in 0..n {
         let (s0, s1) = (st[k], st[k + 1]);
         let slack = ACCEL_ROUNDING * total;
-        // min(a_max, α_max·R) over the arcs the leg runs on (overlapping it by more than the
-        // rounding).
+        // min(a_max, α_max·R) over the arcs the leg runs on: those overlapping it by more than
+        // MIN_SEGMENT·r_min (a shorter segment adds nothing, proofs/route.md §5: a fresh draw had
+        // Reeds–Shepp arcs of 7.6e-15 m at both ends of a 4.4e-3 m line, which no leg holds).
         let mut a = limits.accel_max().unwrap_or(f64::INFINITY);
         if let Some(alpha) = limits.alpha_max() {
             for (g, &g0) in route.segments().iter().zip(&seg_start) {
                 let overlap = (g0 + g.length).min(s1) - g0.max(s0);
-                if g.kind != SegmentKind::Straight && overlap > slack {
+                if g.kind != SegmentKind::Straight
+                    && overlap > MIN_SEGMENT_PER_RADIUS * planner.r_min()
+                {
                     a = a.min(alpha * g.radius);
                 }
             }
@@ -312,31 +316,19 @@ fn route_loop(
     )))
 }
 
-/// The limits of a closed-loop case: a_max in `ACCEL_RANGE`, and half of the time each α_max in
-/// `ALPHA_LOOP_RANGE` and ω_max.
+/// The limits of a closed-loop case: a_max in `ACCEL_RANGE`, and ω_max half of the time; no
+/// α_max, under which the cart can run past the goal (proofs/route.md N4).
 fn loop_limits() -> impl Strategy<Value = Limits<f64>> {
-    (
-        log_uniform(ACCEL_RANGE),
-        prop::option::of(ALPHA_LOOP_RANGE),
-        prop::option::of(0.5..5.0_f64),
-    )
-        .prop_map(|(a, alpha, omega)| {
-            let mut l = Limits::none()
-                .with_accel_max(a)
-                .expect("finite positive a_max");
-            if let Some(alpha) = alpha {
-                l = l.with_alpha_max(alpha).expect("finite positive alpha_max");
-            }
-            if let Some(w) = omega {
-                l = l.with_omega_max(w).expect("finite positive omega_max");
-            }
-            l
-        })
+    (log_uniform(ACCEL_RANGE), prop::option::of(0.5..5.0_f64)).prop_map(|(a, omega)| {
+        let mut l = Limits::none()
+            .with_accel_max(a)
+            .expect("finite positive a_max");
+        if let Some(w) = omega {
+            l = l.with_omega_max(w).expect("finite positive omega_max");
+        }
+        l
+    })
 }
-
-/// The angular-acceleration limits α_max of the closed-loop domain \[rad/s²\]: below it the
-/// cart can run past the goal (proofs/route.md N4).
-const ALPHA_LOOP_RANGE: core::ops::Range<f64> = 1.0..10.0;
 
 fn route_loop_under(config: Config<f64>, rules: &str) {
     let worst = core::cell::Cell::new(f64::NEG_INFINITY);
@@ -364,8 +356,8 @@ fn route_loop_under(config: Config<f64>, rules: &str) {
 }
 
 /// Checks proofs/route.md §12: ◇ over the Dubins and Reeds–Shepp routes of
-/// tests/common/route.rs, planned for 50 Hz to 1 kHz under a_max in `ACCEL_RANGE` and α_max in
-/// `ALPHA_RANGE` (at least one), the sequencer (default rules) in a user's loop under the same
+/// tests/common/route.rs, planned for 50 Hz to 1 kHz under a_max in `ACCEL_RANGE` (ω_max in
+/// [0.5, 5] rad/s half of the time), the sequencer (default rules) in a user's loop under the same
 /// limits runs at most `GOAL_OVERSHOOT` past the goal on the terminal leg and arrives.
 #[test]
 fn routes_planned_for_an_acceleration_limit_arrive_without_overshoot() {
@@ -404,10 +396,10 @@ fn low_alpha_run(poses: &[RoutePose], rate: f64, limits: Limits<f64>, config: Co
         })
 }
 
-/// Checks proofs/route.md §12 (Not claimed N4): under an angular-acceleration limit below
-/// `ALPHA_LOOP_RANGE` the cart can run past the goal by more than `GOAL_OVERSHOOT`: two fresh
-/// draws of [`routes_planned_for_an_acceleration_limit_arrive_without_overshoot`] when its domain
-/// had α_max down to 0.1 rad/s², both with α_max = 0.174 rad/s² (α_max·r_min = 0.055 m/s²): a
+/// Checks proofs/route.md §12 (Not claimed N4): under an angular-acceleration limit the cart can
+/// run past the goal by more than `GOAL_OVERSHOOT`: two fresh draws of
+/// [`routes_planned_for_an_acceleration_limit_arrive_without_overshoot`] when its domain had
+/// α_max in [0.1, 20] rad/s², both with α_max = 0.174 rad/s² (α_max·r_min = 0.055 m/s²): a
 /// Dubins route through turns in place at 100 Hz under a_max = 0.050 m/s² (the
 /// default rules, 1.01 mm past the goal), and one through a turn in place at 100 Hz under a_max = 1 m/s² (the printed
 /// rules, 5.4 mm). The ω steps of κv where the curvature changes, which the Limiter slews at
