@@ -4,7 +4,8 @@
 //! 50 Hz to 1 kHz, from the first input pose, stays within [`LOOP_DEVIATION`] of the fitted curve
 //! and within the fit's tolerance plus it of the input polyline at every sample, runs at most
 //! [`GOAL_OVERSHOOT`] past the goal, arrives, and stays arrived for [`PAST_ARRIVAL`] seconds, also
-//! under acceleration limits, which the planner plans the speeds for (proofs/route.md §12).
+//! under an acceleration limit a_max, which the planner plans the speeds for (proofs/route.md
+//! §12); under an angular-acceleration limit it can leave the fitted curve by more (N3).
 //!
 //! [`FIT_LOOP_CASES`] cases per property by default (`PROPTEST_CASES` sets it).
 #![cfg(all(feature = "route", feature = "sim"))]
@@ -13,7 +14,7 @@ mod common;
 
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
-use sordalen::route::{DensePose, Fit, Planner};
+use sordalen::route::{DensePose, Fit, MIN_SEGMENT_PER_RADIUS, Planner};
 use sordalen::sequencer::Config;
 use sordalen::{Gains, Limits, OwnedSequencer, Phase, Pose};
 
@@ -126,36 +127,25 @@ impl Polyline {
     }
 }
 
-/// The limits of a case: v_max and ω_max, and half of the time each an acceleration limit a_max
-/// and an angular-acceleration limit α_max, which the planner plans the speeds for
-/// (`Planner::with_limits`, proofs/route.md §12).
+/// The limits of a case: v_max and ω_max, and half of the time an acceleration limit a_max,
+/// which the planner plans the speeds for (`Planner::with_limits`, proofs/route.md §12). No
+/// α_max: under one the cart can leave the fitted curve by more than [`LOOP_DEVIATION`]
+/// (proofs/pursuit.md N3).
 fn limits() -> impl Strategy<Value = Limits<f64>> {
-    (
-        0.2..1.0_f64,
-        0.5..3.0_f64,
-        prop::option::of(ACCEL_RANGE),
-        prop::option::of(ALPHA_RANGE),
-    )
-        .prop_map(|(v, w, a, alpha)| {
-            let mut l = Limits::none()
-                .with_v_max(v)
-                .and_then(|l| l.with_omega_max(w))
-                .expect("finite positive limits");
-            if let Some(a) = a {
-                l = l.with_accel_max(a).expect("finite positive a_max");
-            }
-            if let Some(alpha) = alpha {
-                l = l.with_alpha_max(alpha).expect("finite positive alpha_max");
-            }
-            l
-        })
+    (0.2..1.0_f64, 0.5..3.0_f64, prop::option::of(ACCEL_RANGE)).prop_map(|(v, w, a)| {
+        let l = Limits::none()
+            .with_v_max(v)
+            .and_then(|l| l.with_omega_max(w))
+            .expect("finite positive limits");
+        match a {
+            Some(a) => l.with_accel_max(a).expect("finite positive a_max"),
+            None => l,
+        }
+    })
 }
 
 /// The acceleration limits a_max of the domain \[m/s²\].
 const ACCEL_RANGE: core::ops::Range<f64> = 0.2..2.0;
-
-/// The angular-acceleration limits α_max of the domain \[rad/s²\].
-const ALPHA_RANGE: core::ops::Range<f64> = 1.0..10.0;
 
 /// What one closed-loop run measured.
 #[derive(Debug, Clone, Copy)]
@@ -215,7 +205,14 @@ fn fitted_run(
     let chord = delta * delta / (8.0 * DENSE_R_MIN);
     let route_goal = route.goal();
     let terminal = route.waypoints().len() + 1;
-    let direction = route.segments().last().map_or(1.0, |g| g.direction);
+    // The way the terminal leg is driven: its last segment longer than MIN_SEGMENT·r_min's.
+    let tiny = MIN_SEGMENT_PER_RADIUS * DENSE_R_MIN;
+    let direction = route
+        .segments()
+        .iter()
+        .rev()
+        .find(|g| g.length > tiny)
+        .map_or(1.0, |g| g.direction);
     let path = route.into_path().map_err(|e| fail(format!("path: {e}")))?;
     let mut seq = OwnedSequencer::new(path, config)
         .map_err(|e| fail(format!("config: {e}")))?
@@ -289,8 +286,8 @@ fn fitted_run(
 
 /// Checks proofs/pursuit.md §6: ◇ over the dense paths of tests/common/dense.rs (smooth curves,
 /// staircases, paths with cusps), rates of 50 Hz to 1 kHz, cruise speeds 0.2–1 m/s, gains in
-/// [1, 3], velocity limits (v_max 0.2–1 m/s, ω_max 0.5–3 rad/s) and, half of the time each,
-/// a_max in `ACCEL_RANGE` and α_max in `ALPHA_RANGE`, planned for, the fitted path followed in a
+/// [1, 3], velocity limits (v_max 0.2–1 m/s, ω_max 0.5–3 rad/s) and, half of the time, a_max in
+/// `ACCEL_RANGE`, planned for, the fitted path followed in a
 /// user's loop stays within `LOOP_DEVIATION` of the fitted curve and within the fit's tolerance
 /// plus `LOOP_DEVIATION` of the input polyline at every sample, runs at most `GOAL_OVERSHOOT` past
 /// the goal on the terminal leg, arrives, and stays arrived for `PAST_ARRIVAL` seconds after.
@@ -388,4 +385,61 @@ fn an_acceleration_limit_planned_for_does_not_overshoot_the_goal() {
     }
     assert!(arrived.is_some(), "did not arrive");
     assert!(farthest <= GOAL_OVERSHOOT, "{farthest} m past the goal");
+}
+
+/// Checks proofs/pursuit.md §6 (Not claimed N3): under an angular-acceleration limit the cart
+/// can leave the fitted curve by more than `LOOP_DEVIATION`: a fresh draw of [`fitted_loop`] when
+/// its domain had α_max in [1, 10] rad/s² (tests/data/fit_loop_alpha_spline.txt: a spline of 181
+/// poses with headings, tolerance 1 cm, fitted for 200 Hz, v_cruise = 0.797 m/s, γ = 1.22,
+/// k = 2.26, v_max = 0.710 m/s, ω_max = 1.02 rad/s): under α_max = 2.22 rad/s² (with or without
+/// a_max = 1.51 m/s²) the cart is 2.004e-3 m from the fitted curve at t = 7.04 s in a transit,
+/// while under a_max alone it stays within 2.5e-4 m.
+#[test]
+fn an_angular_acceleration_limit_can_take_the_cart_off_the_fitted_curve() {
+    let poses: Vec<DensePose> = include_str!("data/fit_loop_alpha_spline.txt")
+        .lines()
+        .map(|line| {
+            let f: Vec<&str> = line.split(' ').collect();
+            let p = DensePose::new(f[0].parse().unwrap(), f[1].parse().unwrap());
+            match f[2] {
+                "-" => p,
+                theta => p.with_heading(theta.parse().unwrap()),
+            }
+        })
+        .collect();
+    let case = DenseCase {
+        poses,
+        tolerance: 0.01,
+        cusps: vec![],
+        steps: 0,
+        kind: "spline",
+    };
+    let gains = Gains::new(1.220658891156443, 2.2582814095039385).unwrap();
+    let run = |a: Option<f64>, alpha: Option<f64>| {
+        let mut l = Limits::none()
+            .with_v_max(0.7095450020745137)
+            .and_then(|l| l.with_omega_max(1.0228801029699106))
+            .unwrap();
+        if let Some(a) = a {
+            l = l.with_accel_max(a).unwrap();
+        }
+        if let Some(alpha) = alpha {
+            l = l.with_alpha_max(alpha).unwrap();
+        }
+        fitted_run(
+            &case,
+            200.0,
+            0.7973488553095681,
+            gains,
+            l,
+            Config::default(),
+        )
+    };
+    let (a, alpha) = (Some(1.513674556842492), Some(2.2200882954444956));
+    for off in [run(a, alpha), run(None, alpha)] {
+        let text = off.expect_err("within the bound").to_string();
+        assert!(text.contains("m from the fitted curve, bound"), "{text}");
+    }
+    let on = run(a, None).expect("within every bound");
+    assert!(on.from_curve <= LOOP_DEVIATION);
 }

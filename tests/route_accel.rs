@@ -285,7 +285,15 @@ fn route_loop(
     let budget = BUDGET_FACTOR * planned.length() / top + BUDGET_MARGIN;
     let goal = planned.goal();
     let (sin, cos) = goal.theta.sin_cos();
-    let direction = planned.segments().last().map_or(1.0, |g| g.direction);
+    // The way the terminal leg is driven: its last segment longer than MIN_SEGMENT·r_min's (a
+    // fresh draw ended a Reeds–Shepp line with a reversing arc of 6e-17 m, which no leg holds).
+    let tiny = MIN_SEGMENT_PER_RADIUS * planner.r_min();
+    let direction = planned
+        .segments()
+        .iter()
+        .rev()
+        .find(|g| g.length > tiny)
+        .map_or(1.0, |g| g.direction);
     let terminal = planned.waypoints().len() + 1;
     let start: Pose<f64> = planned.waypoints()[0].pose;
     let path = planned
