@@ -737,7 +737,7 @@ fn navfn_identity_orientations_are_headings_the_fit_derives() {
 }
 
 /// Checks proofs/cli.md §2: the binary does not panic on a dense scenario whose fit meets
-/// subnormal settings and coordinates (the case of proofs/ffi.md N1, where `Planner::fit`
+/// subnormal settings and coordinates (the C ABI's fuzz case, where `Planner::fit` once
 /// panicked in `f64::clamp` with NaN bounds): `check` and `simulate` exit 2 with one line
 /// `error: …` naming `dense.file` or a field of the file, and write nothing.
 #[test]
