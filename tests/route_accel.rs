@@ -77,11 +77,30 @@ fn accel_limits() -> impl Strategy<Value = Limits<f64>> {
         })
 }
 
-/// The lowest nonzero planned speed seen, relative to the planner's top speed.
-static SLOWEST: std::sync::Mutex<(f64, f64)> = std::sync::Mutex::new((f64::INFINITY, 0.0));
+/// The lowest nonzero planned speed seen \[m/s\], relative to the planner's top speed, and the
+/// lowest terminal speed \[m/s\], per property.
+#[derive(Debug, Clone, Copy)]
+struct Slowest {
+    ratio: f64,
+    speed: f64,
+    terminal: f64,
+}
+
+impl Slowest {
+    const NONE: Self = Self {
+        ratio: f64::INFINITY,
+        speed: 0.0,
+        terminal: f64::INFINITY,
+    };
+}
 
 /// Checks the caps of proofs/route.md §12 on `route` planned by `planner` under `limits`.
-fn check_caps(route: &Route, planner: &Planner, limits: &Limits<f64>) -> Result<(), TestCaseError> {
+fn check_caps(
+    route: &Route,
+    planner: &Planner,
+    limits: &Limits<f64>,
+    slowest: &core::cell::Cell<Slowest>,
+) -> Result<(), TestCaseError> {
     let w = route.waypoints();
     let n = w.len();
     let pose = |k: usize| if k < n { w[k].pose } else { route.goal() };
@@ -136,20 +155,27 @@ fn check_caps(route: &Route, planner: &Planner, limits: &Limits<f64>) -> Result<
             );
         }
         if v != 0.0 {
-            let mut slowest = SLOWEST.lock().unwrap();
+            let mut low = slowest.get();
             let ratio = v.abs() / planner.top_speed();
-            if ratio < slowest.0 {
-                *slowest = (ratio, v.abs());
+            if ratio < low.ratio {
+                low.ratio = ratio;
+                low.speed = v.abs();
             }
+            if k + 1 == n {
+                low.terminal = low.terminal.min(v.abs());
+            }
+            slowest.set(low);
         }
     }
     Ok(())
 }
 
-/// Prints the lowest nonzero planned speed seen (shared by the two cap properties).
-fn report(what: &str) {
-    let (ratio, v) = *SLOWEST.lock().unwrap();
-    eprintln!("{what}: lowest nonzero planned speed {v:.3e} m/s, {ratio:.3e} of the top speed");
+/// Prints the lowest speeds seen by the property `what`.
+fn report(what: &str, slowest: Slowest) {
+    eprintln!(
+        "{what}: lowest nonzero planned speed {:.3e} m/s, {:.3e} of the top speed; lowest terminal speed {:.3e} m/s",
+        slowest.speed, slowest.ratio, slowest.terminal
+    );
 }
 
 /// Checks proofs/route.md §12: every Dubins and Reeds–Shepp route (the draws of
@@ -160,6 +186,7 @@ fn report(what: &str) {
 /// length and |d|, to `ACCEL_ROUNDING`.
 #[test]
 fn planned_speeds_respect_the_acceleration_caps() {
+    let slowest = core::cell::Cell::new(Slowest::NONE);
     common::runner(common::cases(ROUTE_ACCEL_CASES), file!())
         .run(
             &(
@@ -179,11 +206,14 @@ fn planned_speeds_respect_the_acceleration_caps() {
                 let Ok(planned) = planned else {
                     return Ok(());
                 };
-                check_caps(&planned, &planner, &limits)
+                check_caps(&planned, &planner, &limits, &slowest)
             },
         )
         .unwrap();
-    report("planned_speeds_respect_the_acceleration_caps");
+    report(
+        "planned_speeds_respect_the_acceleration_caps",
+        slowest.get(),
+    );
 }
 
 /// Checks proofs/route.md §12: the caps of [`planned_speeds_respect_the_acceleration_caps`] on
@@ -191,6 +221,7 @@ fn planned_speeds_respect_the_acceleration_caps() {
 /// fitted for 50 Hz to 1 kHz, cruise 0.2–1 m/s, gains in [1, 3].
 #[test]
 fn fitted_speeds_respect_the_acceleration_caps() {
+    let slowest = core::cell::Cell::new(Slowest::NONE);
     common::runner(common::cases(ROUTE_ACCEL_CASES / 10), file!())
         .run(
             &(
@@ -213,11 +244,11 @@ fn fitted_speeds_respect_the_acceleration_caps() {
                 let fitted = planner
                     .fit(&case.poses, &fit)
                     .map_err(|e| TestCaseError::fail(format!("fit: {e}")))?;
-                check_caps(&fitted.route, &planner, &limits)
+                check_caps(&fitted.route, &planner, &limits, &slowest)
             },
         )
         .unwrap();
-    report("fitted_speeds_respect_the_acceleration_caps");
+    report("fitted_speeds_respect_the_acceleration_caps", slowest.get());
 }
 
 /// Checks proofs/route.md §12: without acceleration limits `Planner::with_limits` plans every
