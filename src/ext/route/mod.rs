@@ -28,6 +28,13 @@
 //!   condition γ > −v_{n−1}/d_{n−1} hold by construction, and divided by 1 + B·ε_{n−1}/|d_{n−1}|
 //!   (B = √(1 + π²/4)), the most the terminal law's first speed can exceed v_{n−1} by when the
 //!   switch onto it comes ε_{n−1} early;
+//! - acceleration limits (proofs/route.md §12): where the limits given to
+//!   [`Planner::with_limits`] set a_max or α_max, with a = (1 − [`ACCEL_MARGIN`])·min(a_max,
+//!   α_max·R) for a leg whose arcs have radii ≥ R, the terminal speed is at most a/γ (and the
+//!   terminal leg cut for it) and every other leg of arc length ℓ has
+//!   |v_{k+1}² − v_k²| ≤ a·ℓ/[`CUBIC_PEAK_ACCEL`], so that its cubic profile, whose peak
+//!   acceleration is (3/4)|v_{k+1}² − v_k²|/ℓ, and the terminal law, which decelerates at most
+//!   γ|v_{n−1}|, stay within a on the nominal path; the speeds are only lowered;
 //! - accuracies: ε_i = min(ε, c·ℓ_i, c·ℓ_{i+1}, |x_i^{i+1}|/2), where ℓ_i, ℓ_{i+1} are the arc lengths
 //!   of the legs into and out of p_i, c = sinc(Δ_max)/8 ([`Planner::leg_fraction`], 1/(4π) for
 //!   Δ_max = π/2), and ε defaults to r_min/100 ([`DEFAULT_EPS_PER_RADIUS`]). On an arc leg of angle
