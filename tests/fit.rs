@@ -252,16 +252,10 @@ fn check_speeds(planner: &Planner, fitted: &Fitted) -> Result<(), TestCaseError>
     Ok(())
 }
 
-/// The fit of `case`: every smooth curve and staircase must be accepted (proofs/fit.md §12); a
-/// path with cusps may be refused with `NoPath` (N1), and the case is then left out.
+/// The fit of `case`: every smooth curve, staircase and path with cusps must be accepted
+/// (proofs/fit.md §12).
 fn accepted(r: Result<Fitted, RouteError>, case: &DenseCase) -> Result<Fitted, TestCaseError> {
-    match r {
-        Ok(f) => Ok(f),
-        Err(RouteError::NoPath { .. }) if case.kind == "cusps" => {
-            Err(TestCaseError::reject("a path with cusps refused (N1)"))
-        }
-        Err(e) => Err(TestCaseError::fail(format!("{} refused: {e}", case.kind))),
-    }
+    r.map_err(|e| TestCaseError::fail(format!("{} refused: {e}", case.kind)))
 }
 
 /// The cusps of a case found where they were made, and each a stop (proofs/fit.md §5).
@@ -811,7 +805,8 @@ fn a_cusp_path_once_refused_is_fitted() {
 }
 
 /// A path with cusps at 19 and 40 (drawn by `cusp_case`, spacing about 9 cm, noise ≤ 3 mm, no
-/// headings; shrunk by proptest) that the fit refuses at its second cusp (proofs/fit.md N1).
+/// headings; shrunk by proptest) that the fit's first search refuses at its second cusp
+/// (proofs/fit.md §12).
 const REFUSED_AT_A_CUSP: &[(f64, f64)] = &[
     (-0.0007561520144000116, -0.0024858407233004903),
     (-0.0033971170107481427, -0.09257306188176564),
@@ -862,20 +857,28 @@ const REFUSED_AT_A_CUSP: &[(f64, f64)] = &[
     (0.12810207586493083, -0.2565619170830277),
 ];
 
-/// Checks proofs/fit.md §12 (Not claimed N1): a path with cusps drawn from legs of radius ≥ 1 m
-/// with ≤ 3 mm of noise is refused (`NoPath` at its second cusp, pose 40), though such a path is
-/// within 5.3 mm of G1 legs of radius ≥ r_min: the search does not find every curve there is.
+/// Checks proofs/fit.md §12: the path with cusps that the fit's first search refuses (`NoPath`
+/// at its second cusp, pose 40, with 100 times the work bounds too) is fitted by the search with
+/// the lookahead across cusps, its cusps found at 19 and 40 and each a stop, within the
+/// tolerance (§1–§4 and §7 checked as the properties check them).
 #[test]
-fn a_path_with_cusps_can_be_refused() {
+fn a_cusp_path_once_refused_at_its_second_cusp_is_fitted() {
     let poses: Vec<DensePose> = REFUSED_AT_A_CUSP
         .iter()
         .map(|&(x, y)| DensePose::new(x, y))
         .collect();
     assert_eq!(poses.len(), 47);
-    assert_eq!(
-        planner().fit(&poses, &Fit::new()).unwrap_err(),
-        RouteError::NoPath { index: 40 }
-    );
+    let case = DenseCase {
+        poses,
+        tolerance: dense::DENSE_TOLERANCE,
+        cusps: vec![19, 40],
+        steps: 0,
+        kind: "cusps",
+    };
+    let planner = planner();
+    let fitted = fit(&planner, &case).unwrap();
+    check_cusps(&case, &fitted).unwrap();
+    check_fitted(&planner, &case, &fitted).unwrap();
 }
 
 /// Checks proofs/fit.md §9: the fit of subnormal settings and coordinates that once panicked

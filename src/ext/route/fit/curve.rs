@@ -299,15 +299,76 @@ fn scan(
     }
 }
 
+/// How far the run after the cusp `cusp` reaches (the densified index of the farthest point
+/// its first piece's intervals admit) from the best piece from `from` (driven `direction` from
+/// point b) that ends at the cusp, its curvature chosen as the search chooses it there (the
+/// tangent-matching one, the interval's middle, a line where one fits, and the interval
+/// through); `intervals` are those of b+1..=cusp from `from`. `None` where no such piece
+/// verifies. This is the lookahead across a cusp: the heading a run ends with at its cusp is
+/// the one the next run starts with, and a piece before the cusp that leaves the last piece
+/// no heading the next run can follow is scored below one that does (proofs/fit.md §5).
+#[allow(clippy::too_many_arguments)]
+fn cusp_reach(
+    set: &Settings,
+    dense: &Dense,
+    from: &Pose<f64>,
+    direction: f64,
+    (b, cusp): (usize, usize),
+    intervals: &[(f64, f64)],
+    work: &mut usize,
+    buf: &mut Vec<(f64, f64)>,
+) -> Option<usize> {
+    let last = dense.q.len() - 1;
+    let after = dense
+        .ends
+        .iter()
+        .copied()
+        .find(|&e| e > cusp)
+        .unwrap_or(last);
+    let (lo, hi) = intervals[cusp - b - 1];
+    let (x, y) = local(from, direction, dense.q[cusp]);
+    let (s, c) = from.theta.sin_cos();
+    let tangent = (direction * s).atan2(direction * c);
+    let turn = wrap_angle(dense.psi[cusp] - tangent);
+    let mut ks: Vec<f64> = centred(turn / x.hypot(y), (lo, hi)).into_iter().collect();
+    ks.push(0.5 * (lo + hi));
+    if lo <= 0.0 && 0.0 <= hi {
+        ks.push(0.0);
+    }
+    ks.extend((1..CUSP_TRIALS).map(|i| lo + (hi - lo) * i as f64 / CUSP_TRIALS as f64));
+    let mut best: Option<usize> = None;
+    for k in ks {
+        *work += cusp - b;
+        let Ok(p) = verify(set, dense, *from, direction, k, (b, cusp)) else {
+            continue;
+        };
+        scan(
+            dense,
+            &p.seg.end(),
+            -direction,
+            (cusp, after),
+            BAND_PER_TOLERANCE * set.tol,
+            1.0 / set.r_min,
+            None,
+            buf,
+        );
+        *work += buf.len() + 1;
+        best = best.max(Some(cusp + buf.len()));
+    }
+    best
+}
+
 /// The curve: pieces from `start` (the first point, exactly, with the start heading) driven
 /// `first_direction`, over every densified point, ending at the last point; G1 across pieces
 /// and cusps (each piece starts at the previous one's end pose). Returns the pieces and the
-/// verified Hausdorff bound.
+/// verified Hausdorff bound. With `across_cusps`, a candidate whose lookahead reaches a cusp is
+/// scored by the reach of the run after the cusp (`cusp_reach`).
 pub(super) fn fit_curve(
     set: &Settings,
     dense: &Dense,
     start: Pose<f64>,
     first_direction: f64,
+    across_cusps: bool,
 ) -> Result<(Vec<Piece>, f64), Stuck> {
     let last = dense.q.len() - 1;
     let d_band = BAND_PER_TOLERANCE * set.tol;
@@ -323,6 +384,7 @@ pub(super) fn fit_curve(
     let mut snap = true;
     let mut intervals: Vec<(f64, f64)> = Vec::new();
     let mut ahead: Vec<(f64, f64)> = Vec::new();
+    let mut behind: Vec<(f64, f64)> = Vec::new();
     let run_end_after = |a: usize| dense.ends.iter().copied().find(|&e| e > a).unwrap_or(last);
     let mut local_start = 0usize;
     while a < last {
@@ -469,7 +531,23 @@ pub(super) fn fit_curve(
                         &mut ahead,
                     );
                     work += ahead.len() + 1;
-                    let score = b + ahead.len();
+                    let mut score = b + ahead.len();
+                    if across_cusps && score == next_end && next_end < last {
+                        // The next piece reaches a cusp: score by how far the run after it
+                        // reaches from the best piece that ends there.
+                        if let Some(s) = cusp_reach(
+                            set,
+                            dense,
+                            &end,
+                            next_dir,
+                            (b, next_end),
+                            &ahead,
+                            &mut work,
+                            &mut behind,
+                        ) {
+                            score = s;
+                        }
+                    }
                     let line = k == 0.0;
                     let better = match &best {
                         None => true,

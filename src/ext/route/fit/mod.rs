@@ -4,7 +4,8 @@
 //!
 //! The fit drops duplicate poses, derives the headings that are absent or inconsistent with
 //! the points, finds the cusps (where the direction of travel reverses), and covers the points
-//! between cusps greedily with the longest line or arc that stays within the tolerance. The
+//! between cusps greedily with the longest line or arc that stays within the tolerance (on a
+//! path with cusps that this refuses, again with a lookahead across each cusp). The
 //! curve is G1 (each piece starts at the previous end with its tangent, across cusps too), starts
 //! at the first pose exactly and ends at the last pose's position exactly, and the Hausdorff
 //! distance between it and the input polyline is at most the tolerance (proofs/fit.md §1).
@@ -33,7 +34,16 @@ pub(super) fn run(planner: &Planner, poses: &[DensePose], fit: &Fit) -> Result<F
     };
     let (x0, y0) = prep.points[0];
     let start = Pose::new(x0, y0, prep.start_heading);
-    let (pieces, bound) = curve::fit_curve(&settings, &dense, start, prep.first_direction)
+    // The search, then, on a path with cusps that it refuses, the search with the lookahead
+    // across cusps (proofs/fit.md §1, §12): a path the first accepts is fitted as it was.
+    let (pieces, bound) = curve::fit_curve(&settings, &dense, start, prep.first_direction, false)
+        .or_else(|first| {
+            if prep.cusps.is_empty() {
+                return Err(first);
+            }
+            curve::fit_curve(&settings, &dense, start, prep.first_direction, true)
+                .map_err(|second| curve::Stuck(first.0.max(second.0)))
+        })
         .map_err(|stuck| RouteError::NoPath {
             index: prep.index[dense.src[stuck.0]],
         })?;
