@@ -1,8 +1,8 @@
-//! A speed limit that changes while running (proofs/limits.md §6–§10): set on the sequencer
+//! A speed limit that changes while running (proofs/limits.md §6–§11): set on the sequencer
 //! between the steps of a user's own loop (the README's loop: step at t = k·h, hold the command
-//! for h, advance the pose), it keeps the switches and the curve of the run without it, moves v
-//! by no more than the bound of §8 from one sample to the next, and the run arrives.
-//! `PROPTEST_CASES` overrides the default case counts.
+//! for h, advance the pose), it keeps the switches of the run without it (on the corridor, ◇ its
+//! curve too), advances the clock by s·Δt, moves v by no more than the bound of §8 from one sample
+//! to the next, and the run arrives. `PROPTEST_CASES` overrides the default case counts.
 
 mod common;
 use common::fixtures::{CORRIDOR_START, corridor_path};
@@ -613,10 +613,12 @@ fn corridor_changes_do_not_jump() {
     }
 }
 
-/// ◇ How far a run whose speed limit changes may lie from the curve of the run without it, per
-/// second of the period [m/s]: the distance is at most `CURVE_GAP_RATE`·h (proofs/limits.md §11).
-/// Both are sampled loops of the same law, one at the periods s_k·h ≤ h, so each lies within the
-/// sampled loop's own O(h) error of the continuous curve. Measured worst: see proofs/limits.md §11.
+/// ◇ How far a corridor run whose speed limit changes may lie from the curve of the run without
+/// it, per second of the period [m/s]: at most `CURVE_GAP_RATE`·h (proofs/limits.md §11). Both are
+/// sampled loops of the same law, one at the periods s_k·h ≤ h, each within the sampled loop's own
+/// O(h) error of the continuous curve. Measured worst on the corridor's six runs: 0.125 of it
+/// (6.3e-5 m at 1 kHz without limits). Not claimed on generated paths (N3, N4), whose tests
+/// print the gap as a share of it.
 const CURVE_GAP_RATE: f64 = 0.5;
 
 /// Checks proofs/limits.md §11 (◇ measured on the corridor at 50 Hz and 1 kHz, without limits, with
