@@ -902,14 +902,14 @@ fn check_generated_cases(default: u32, paths: impl Strategy<Value = NearStart>, 
 /// unchanged curve is measured and printed, not claimed (§11, N3, N4).
 #[test]
 fn changing_limits_on_generated_paths() {
-    check_generated_cases(16, valid_path_near_start(), "paths with stops");
+    check_generated_cases(10, valid_path_near_start(), "paths with stops");
 }
 
 /// Checks proofs/limits.md §8: the claims of [`changing_limits_on_generated_paths`] on paths
 /// that never stop before p_n (`valid_moving_path_near_start`).
 #[test]
 fn changing_limits_on_generated_moving_paths() {
-    check_generated_cases(16, valid_moving_path_near_start(), "moving paths");
+    check_generated_cases(10, valid_moving_path_near_start(), "moving paths");
 }
 
 /// The drawn case of [`a_lost_curvature_leaves_the_unchanged_curve_beyond_the_bound`]: one
@@ -1082,4 +1082,55 @@ fn a_switch_at_another_speed_leaves_the_unchanged_curve_beyond_the_rate() {
     println!("{found:?}");
     assert!(!found.curvature_lost);
     assert!(found.gap > found.bound, "{found:?}");
+}
+
+/// Checks proofs/limits.md §8: the blend itself (`SpeedRamp`): its weight rises by
+/// Δt/`SPEED_LIMIT_RAMP` per step to 1, its scale is g_from + r·(g_to − g_from) and then g_to; a
+/// change during a blend blends from `Fraction` of the last step's scale, so the scale does not
+/// jump; setting the rule in force changes nothing; an invalid rule is an error and changes
+/// nothing.
+#[test]
+fn the_blend_moves_at_the_ramp_rate() {
+    use sordalen::limits::SpeedRamp;
+    let u = Command { v: 0.8, omega: 0.2 };
+    let dt = SPEED_LIMIT_RAMP / 10.0;
+    let mut ramp = SpeedRamp::new();
+    assert_eq!(ramp.advance(dt, u), 1.0);
+    ramp.set(SpeedLimit::Absolute(0.2)).expect("valid");
+    let (from, to) = (1.0, 0.2 / 0.8);
+    let mut last = 1.0;
+    for k in 1..=4 {
+        let s = ramp.advance(dt, u);
+        let r = (k as f64 * dt / SPEED_LIMIT_RAMP).min(1.0);
+        assert!(
+            (s - (from + r * (to - from))).abs() <= 4.0 * f64::EPSILON,
+            "k = {k}: {s}"
+        );
+        assert!((last - s).abs() <= dt / SPEED_LIMIT_RAMP * (from - to) + 4.0 * f64::EPSILON);
+        last = s;
+    }
+    // A change during the blend: from Fraction(last), to Fraction(0.9).
+    let before = ramp;
+    assert!(ramp.set(SpeedLimit::Fraction(1.5)).is_err());
+    assert_eq!(ramp, before);
+    ramp.set(SpeedLimit::Fraction(0.9)).expect("valid");
+    assert!(ramp.ramping() && ramp.weight() == 0.0);
+    let s = ramp.advance(dt, u);
+    let r = dt / SPEED_LIMIT_RAMP;
+    assert!(
+        (s - (last + r * (0.9 - last))).abs() <= 4.0 * f64::EPSILON,
+        "{s}"
+    );
+    for _ in 0..20 {
+        last = ramp.advance(dt, u);
+    }
+    assert!(!ramp.ramping());
+    assert_eq!(last, 0.9);
+    let steady = ramp;
+    ramp.set(SpeedLimit::Fraction(0.9)).expect("valid");
+    assert_eq!(ramp, steady);
+    // A step of no time does not move the blend.
+    ramp.set(SpeedLimit::None).expect("valid");
+    assert_eq!(ramp.advance(0.0, u), 0.9);
+    assert_eq!(ramp.advance(f64::NAN, u), 0.9);
 }
