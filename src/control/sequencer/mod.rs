@@ -270,9 +270,10 @@ impl<S: AsRef<[Waypoint<T>]>, T: Real> SequencerBase<S, T> {
     /// an invalid value is an error ([`SpeedLimit::validate`]) and changes nothing.
     ///
     /// The limit acts as the velocity limits do, through the time scaling: its scale g
-    /// ([`SpeedLimit::scale`]) caps the scale of the [`Limits`], one factor s on (v, ω), so the
-    /// cart keeps the curve and the switches of the run without it, and the sequencer's clock σ
-    /// advances by s·Δt ([`Sequencer::clock`]). A change is blended in over
+    /// ([`SpeedLimit::scale`]) caps the scale of the [`Limits`], one factor s on (v, ω), so each
+    /// command keeps the law's curvature, the run is the one without the speed limit sampled at
+    /// the periods s·h and makes its switches in its order, and the sequencer's clock σ advances
+    /// by s·Δt ([`Sequencer::clock`]). A change is blended in over
     /// [`SPEED_LIMIT_RAMP`](crate::limits::SPEED_LIMIT_RAMP) seconds of the caller's time
     /// ([`SpeedRamp`]), so that v does not jump: at one sample the change moves it by at most
     /// Δt/`SPEED_LIMIT_RAMP` times the law's |v|, and under an acceleration limit the command
