@@ -7,7 +7,9 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use sordalen::robustness::{self as rob, Header, Report, RunRecord, Shard, Study};
+use sordalen::robustness::{
+    self as rob, Header, MergeError, Merger, Part, Report, RunRecord, Shard, Study,
+};
 use sordalen::sweep;
 
 use crate::errors::{SordalenError, field_error, guard};
@@ -192,73 +194,29 @@ pub fn robustness<'py>(
     outputs(py, &header, shard, &records)
 }
 
-/// What a merge needs of cells.json: the sweep and the shard, not the statistics.
-#[derive(serde::Deserialize)]
-struct ShardHeader {
-    #[serde(flatten)]
-    header: Header,
-    shard: Option<Shard>,
-}
-
 /// Merges the outputs of the shards 1/n .. n/n of one sweep, given as (cells_json, runs_csv)
 /// texts, into the outputs of the whole sweep, byte for byte the unsharded ones, with the checks
-/// of `sordalen robustness merge`: one sweep, each shard once, every run once.
+/// of `sordalen robustness merge` ([`rob::Merger`], the same): one sweep, each shard once, every
+/// run once (proofs/python.md §2).
 #[pyfunction]
 #[pyo3(name = "_merge")]
 pub fn merge<'py>(py: Python<'py>, parts: Vec<(String, String)>) -> PyResult<Bound<'py, PyDict>> {
     let bad = |m: String| SordalenError::new_err(m);
-    let mut header: Option<Header> = None;
-    let mut seen: Vec<Option<Shard>> = Vec::new();
-    let mut records = Vec::new();
+    let failed = |e: MergeError| bad(e.message(|i| format!("shards[{i}]"), "shards"));
+    let mut merger = Merger::new();
     for (i, (cells_json, runs_csv)) in parts.iter().enumerate() {
-        let h: ShardHeader = serde_json::from_str(cells_json)
+        let (header, shard) = rob::read_cells_header(cells_json)
             .map_err(|e| bad(format!("shards[{i}]: cells.json: {e}")))?;
-        let rs = rob::parse_runs_csv(runs_csv)
+        let records = rob::parse_runs_csv(runs_csv)
             .map_err(|e| bad(format!("shards[{i}]: runs.csv: {e}")))?;
-        if header.as_ref().is_some_and(|first| *first != h.header) {
-            return Err(bad(format!(
-                "shards[{i}]: cells.json describes another sweep than shards[0]"
-            )));
-        }
-        if seen.contains(&h.shard) {
-            return Err(bad(format!(
-                "shards[{i}]: shard {} given twice",
-                h.shard
-                    .map_or_else(|| "(whole)".to_owned(), |s| format!("{}/{}", s.k, s.n))
-            )));
-        }
-        header = Some(h.header);
-        seen.push(h.shard);
-        records.extend(rs);
+        merger
+            .add(Part {
+                header,
+                shard,
+                records,
+            })
+            .map_err(failed)?;
     }
-    let Some(header) = header else {
-        return Err(bad("merge: no shards given".to_owned()));
-    };
-    let n = seen.first().copied().flatten().map_or(1, |s| s.n);
-    let complete = if n == 1 {
-        seen.len() == 1
-    } else {
-        seen.len() == n && seen.iter().all(|s| s.is_some_and(|s| s.n == n))
-    };
-    if !complete {
-        return Err(bad(format!(
-            "merge: the shards are not the shards 1/{n} to {n}/{n} of one sweep"
-        )));
-    }
-    records.sort_by_key(|r| (r.cell, r.run));
-    let cells = header.axes.cells().len();
-    let runs = header.runs_per_cell;
-    let whole = records.len() == cells * runs
-        && records
-            .iter()
-            .enumerate()
-            .all(|(j, r)| r.cell == j / runs && r.run == j % runs);
-    if !whole {
-        return Err(bad(format!(
-            "merge: the shards hold {} runs, not each of the {} runs of the sweep once",
-            records.len(),
-            cells * runs
-        )));
-    }
-    outputs(py, &header, None, &records)
+    let merged = merger.finish().map_err(failed)?;
+    outputs(py, &merged.header, None, &merged.records)
 }

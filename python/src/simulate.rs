@@ -1,128 +1,16 @@
 //! `simulate`: a scenario run as `sordalen simulate` runs it, the trajectory and the switches as
-//! numpy arrays and `summary.json` as its text, byte for byte the command line's.
+//! numpy arrays and `summary.json` as its text, byte for byte the command line's: both are
+//! [`Summary::of`] (proofs/python.md §1).
 
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde::Serialize;
-
-use sordalen::scenario;
+use sordalen::scenario::Summary;
 use sordalen::sim::Outcome;
-use sordalen::{Pose, wrap_angle};
 
 use crate::errors::guard;
 use crate::scenario::load;
 use crate::sequencer::phase_code;
-
-/// Distance of `q` to the goal \[m\] and its |heading error| \[rad\] (as the command line's).
-fn pose_error(q: &Pose<f64>, goal: &Pose<f64>) -> (f64, f64) {
-    (
-        (q.x - goal.x).hypot(q.y - goal.y),
-        wrap_angle(q.theta - goal.theta).abs(),
-    )
-}
-
-fn pose_array(p: &Pose<f64>) -> [f64; 3] {
-    [p.x, p.y, p.theta]
-}
-
-/// The contents of summary.json, field for field the command line's.
-#[derive(Serialize)]
-struct Summary<'a> {
-    scenario: String,
-    kind: &'a str,
-    mode: &'a str,
-    step: f64,
-    duration: f64,
-    goal: [f64; 3],
-    final_pose: [f64; 3],
-    final_distance: f64,
-    final_heading_error: f64,
-    arrived: bool,
-    arrival_time: Option<f64>,
-    arrival_measured_distance: Option<f64>,
-    arrival_measured_heading_error: Option<f64>,
-    max_abs_v: f64,
-    max_abs_omega: f64,
-    switch_times: Vec<f64>,
-    samples: usize,
-    limits: Option<LimitsSummary>,
-    limited_fraction: Option<f64>,
-    min_scale: Option<f64>,
-}
-
-#[derive(Serialize)]
-struct LimitsSummary {
-    v_max: Option<f64>,
-    omega_max: Option<f64>,
-    accel_max: Option<f64>,
-    alpha_max: Option<f64>,
-}
-
-/// The fraction of [0, T] during which a limit changed the law's command and the smallest
-/// time scale over [0, T], T the arrival time or the last sample's (as the command line's).
-fn limit_activity(outcome: &Outcome) -> (f64, f64) {
-    let samples = &outcome.samples;
-    let end = outcome
-        .arrival_time
-        .or_else(|| samples.last().map(|s| s.t))
-        .unwrap_or(0.0);
-    let mut active = 0.0;
-    let mut min_scale = 1.0_f64;
-    for (k, s) in samples.iter().enumerate() {
-        if s.t > end {
-            break;
-        }
-        min_scale = min_scale.min(s.scale);
-        let next = samples.get(k + 1).map_or(end, |n| n.t.min(end));
-        if s.is_limited() {
-            active += next - s.t;
-        }
-    }
-    let fraction = if end > 0.0 { active / end } else { 0.0 };
-    (fraction, min_scale)
-}
-
-fn summary_json(
-    name: &str,
-    sc: &scenario::Scenario,
-    outcome: &Outcome,
-) -> Result<String, serde_json::Error> {
-    let goal = sc.goal();
-    let settings = sc.settings();
-    let (mode, step) = scenario::mode_key(settings.mode);
-    let (final_distance, final_heading_error) = pose_error(&outcome.final_pose(), &goal);
-    let limits = sc.limits();
-    let activity = (!limits.is_none()).then(|| limit_activity(outcome));
-    let summary = Summary {
-        scenario: name.to_owned(),
-        kind: if sc.is_point() { "point" } else { "path" },
-        mode,
-        step,
-        duration: settings.duration,
-        goal: pose_array(&goal),
-        final_pose: pose_array(&outcome.final_pose()),
-        final_distance,
-        final_heading_error,
-        arrived: outcome.arrival_time.is_some(),
-        arrival_time: outcome.arrival_time,
-        arrival_measured_distance: outcome.arrival_measured.map(|q| pose_error(&q, &goal).0),
-        arrival_measured_heading_error: outcome.arrival_measured.map(|q| pose_error(&q, &goal).1),
-        max_abs_v: outcome.max_abs_v(),
-        max_abs_omega: outcome.max_abs_omega(),
-        switch_times: outcome.switches.iter().map(|s| s.t).collect(),
-        samples: outcome.samples.len(),
-        limits: (!limits.is_none()).then(|| LimitsSummary {
-            v_max: limits.v_max(),
-            omega_max: limits.omega_max(),
-            accel_max: limits.accel_max(),
-            alpha_max: limits.alpha_max(),
-        }),
-        limited_fraction: activity.map(|a| a.0),
-        min_scale: activity.map(|a| a.1 + 0.0),
-    };
-    Ok(serde_json::to_string_pretty(&summary)? + "\n")
-}
 
 /// The columns of a run.
 struct Columns {
@@ -182,7 +70,7 @@ pub fn simulate<'py>(
     let run = py.detach(|| {
         guard("simulate", || {
             sc.run().map(|outcome| {
-                let json = summary_json(&loaded.name, sc, &outcome);
+                let json = Summary::of(&loaded.name, sc, &outcome).to_json();
                 (Columns::of(&outcome), json)
             })
         })

@@ -15,9 +15,9 @@ use std::path::Path as FsPath;
 use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use sordalen::Pose;
 use sordalen::scenario::{self, Scenario, ScenarioError};
 use sordalen::sim::Outcome;
-use sordalen::{Pose, wrap_angle};
 
 use crate::error::{Failure, input};
 
@@ -59,15 +59,7 @@ pub(crate) fn pose_array(p: &Pose<f64>) -> [f64; 3] {
 
 /// Distance to the goal \[m\] and |heading error| \[rad\] of the last pose.
 pub(crate) fn final_error(outcome: &Outcome, goal: &Pose<f64>) -> (f64, f64) {
-    pose_error(&outcome.final_pose(), goal)
-}
-
-/// Distance of `q` to the goal \[m\] and its |heading error| \[rad\].
-pub(crate) fn pose_error(q: &Pose<f64>, goal: &Pose<f64>) -> (f64, f64) {
-    (
-        (q.x - goal.x).hypot(q.y - goal.y),
-        wrap_angle(q.theta - goal.theta).abs(),
-    )
+    scenario::pose_error(&outcome.final_pose(), goal)
 }
 
 pub(crate) fn progress(len: usize) -> ProgressBar {

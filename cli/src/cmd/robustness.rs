@@ -7,7 +7,9 @@ use std::path::{Path as FsPath, PathBuf};
 
 use anyhow::anyhow;
 
-use sordalen::robustness::{self as rob, Header, Report, RunRecord, Shard, Study};
+use sordalen::robustness::{
+    self as rob, Header, MergeError, Merger, Part, Report, RunRecord, Shard, Study,
+};
 use sordalen::sweep;
 
 use super::{load, progress};
@@ -94,80 +96,36 @@ pub(crate) fn robustness(
 }
 
 /// Reads one shard's directory: its report's header and shard, and its records.
-pub(crate) fn read_shard(dir: &FsPath) -> Result<(Header, Option<Shard>, Vec<RunRecord>), Failure> {
+pub(crate) fn read_shard(dir: &FsPath) -> Result<Part, Failure> {
     let read = |name: &str| {
         let p = dir.join(name);
         fs::read_to_string(&p).map_err(|e| input(anyhow!("cannot read {}: {e}", p.display())))
     };
-    /// What a merge needs of cells.json: the sweep and the shard, not the statistics.
-    #[derive(serde::Deserialize)]
-    struct ShardHeader {
-        #[serde(flatten)]
-        header: Header,
-        shard: Option<Shard>,
-    }
     let cells_json = read("cells.json")?;
-    let report: ShardHeader = serde_json::from_str(&cells_json)
+    let (header, shard) = rob::read_cells_header(&cells_json)
         .map_err(|e| input(anyhow!("{}: {e}", dir.join("cells.json").display())))?;
     let records = rob::parse_runs_csv(&read("runs.csv")?)
         .map_err(|e| input(anyhow!("{}: {e}", dir.join("runs.csv").display())))?;
-    Ok((report.header, report.shard, records))
+    Ok(Part {
+        header,
+        shard,
+        records,
+    })
 }
 
+/// `robustness merge`: the checks and the merge are [`rob::Merger`]'s, each directory read and
+/// checked in turn; a failure names the directory.
 pub(crate) fn merge(dirs: &[PathBuf], out: &FsPath) -> Result<(), Failure> {
-    let mut header: Option<Header> = None;
-    let mut seen: Vec<Option<Shard>> = Vec::new();
-    let mut records = Vec::new();
+    let failed = |e: MergeError| {
+        input(anyhow!(
+            e.message(|i| dirs[i].display().to_string(), "directories")
+        ))
+    };
+    let mut merger = Merger::new();
     for dir in dirs {
-        let (h, shard, rs) = read_shard(dir)?;
-        if header.as_ref().is_some_and(|first| *first != h) {
-            return Err(input(anyhow!(
-                "{}: cells.json describes another sweep than {}",
-                dir.display(),
-                dirs[0].display()
-            )));
-        }
-        if seen.contains(&shard) {
-            return Err(input(anyhow!(
-                "{}: shard {} given twice",
-                dir.display(),
-                shard.map_or_else(|| "(whole)".to_owned(), |s| format!("{}/{}", s.k, s.n))
-            )));
-        }
-        header = Some(h);
-        seen.push(shard);
-        records.extend(rs);
+        merger.add(read_shard(dir)?).map_err(failed)?;
     }
-    let Some(header) = header else {
-        return Err(input(anyhow!("merge: no directories given")));
-    };
-    // Either one whole sweep, or shards 1..N of one N, each once.
-    let n = seen.first().copied().flatten().map_or(1, |s| s.n);
-    let complete = if n == 1 {
-        seen.len() == 1
-    } else {
-        seen.len() == n && seen.iter().all(|s| s.is_some_and(|s| s.n == n))
-    };
-    if !complete {
-        return Err(input(anyhow!(
-            "merge: the directories are not the shards 1/{n} to {n}/{n} of one sweep"
-        )));
-    }
-    records.sort_by_key(|r| (r.cell, r.run));
-    let cells = header.axes.cells().len();
-    let runs = header.runs_per_cell;
-    let whole = records.len() == cells * runs
-        && records
-            .iter()
-            .enumerate()
-            .all(|(j, r)| r.cell == j / runs && r.run == j % runs);
-    if !whole {
-        return Err(input(anyhow!(
-            "merge: the shards hold {} runs, not each of the {} runs of the sweep once",
-            records.len(),
-            cells * runs
-        )));
-    }
-    let (outputs, table) = robustness_outputs(&header, None, &records, out)?;
+    let merged = merger.finish().map_err(failed)?;
+    let (outputs, table) = robustness_outputs(&merged.header, None, &merged.records, out)?;
     write_outputs(out, &outputs, &table)
 }

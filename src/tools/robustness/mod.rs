@@ -22,7 +22,7 @@
 //! ([`Controller`](crate::controller::Controller)): the sequencer, or the point law's
 //! [`PointController`](crate::law::PointController), what a user's loop steps. Files: `run` (the
 //! study and its lean loop), `plant` (the imperfect actuators and the drawn start), `stats` (the
-//! percentiles, the report and the table), `csv` (`runs.csv`), `figure` (its figure).
+//! percentiles, the report and the table), `csv` (`runs.csv`), `figure` (its figure), `merge` (the merge of shards).
 
 use serde::{Deserialize, Serialize};
 
@@ -36,11 +36,13 @@ use crate::sweep::{Axis, Sweep};
 mod csv;
 #[cfg(feature = "plot")]
 pub mod figure;
+mod merge;
 mod plant;
 mod run;
 mod stats;
 
 pub use csv::{CsvError, RUNS_HEADER, parse_runs_csv, runs_csv};
+pub use merge::{MergeError, Merged, Merger, Part, merge, read_cells_header};
 pub use plant::{delay_margin, lag_factors};
 pub use run::{LegArc, Shard, Study, run_sweep, shard_len, simulate};
 pub use stats::{CellStats, Header, Percentiles, Report, table};

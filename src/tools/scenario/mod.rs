@@ -101,7 +101,7 @@
 //! reader, [`Scenario::from_toml`]), `fields.rs` (typed access to a TOML table, with the field
 //! names of errors), `names.rs` (the names of the enums in the file, read and written from one
 //! table each), `sweep.rs` (the `[robustness]` table's reader), `emit.rs`
-//! ([`Scenario::to_waypoints_toml`]), `poses.rs` (the pose files of `[dense]`), `checks.rs` ([`Scenario::validate`],
+//! ([`Scenario::to_waypoints_toml`]), `poses.rs` (the pose files of `[dense]`), `summary.rs` ([`Summary`], the run's `summary.json`), `checks.rs` ([`Scenario::validate`],
 //! [`Scenario::warnings`], [`Scenario::within_bounds`] and the range checks) and `bounds.rs`
 //! ([`Scenario::bounds`], the derived bounds that the checks use and `check` prints).
 
@@ -112,6 +112,7 @@ mod error;
 mod fields;
 mod names;
 mod poses;
+mod summary;
 mod sweep;
 mod toml;
 
@@ -123,6 +124,7 @@ pub use checks::{
 pub use error::ScenarioError;
 pub use names::mode_key;
 pub use poses::{PoseFile, PoseFormat, QUATERNION_NORM_TOL, yaw};
+pub use summary::{LimitsSummary, Summary, limit_activity, pose_error};
 
 use crate::circle;
 use crate::frame::error_frame;
