@@ -80,6 +80,10 @@ pub mod profiles {}
 #[doc = "\n## The items of this proof\n\n- [`PurePursuit::new`](crate::pursuit::PurePursuit::new)\n- [`PursuitError`](crate::pursuit::PursuitError)\n- [`PurePursuit::with_limits`](crate::pursuit::PurePursuit::with_limits)\n- [`pursuit::compare::figures`](crate::pursuit::compare::figures)\n- [`compare::compare`](crate::pursuit::compare::compare)\n- [`compare::table`](crate::pursuit::compare::table)\n- [`compare::readme_cases`](crate::pursuit::compare::readme_cases)\n"]
 pub mod pursuit {}
 
+#[doc = include_str!("../proofs/python.md")]
+#[doc = "\n## The items of this proof\n\n- [`Summary::of`](crate::scenario::Summary::of)\n- [`Summary::to_json`](crate::scenario::Summary::to_json)\n- [`robustness::Merger`](crate::robustness::Merger)\n- [`robustness::read_cells_header`](crate::robustness::read_cells_header)\n- [`MergeError::message`](crate::robustness::MergeError::message)\n- [`Sequencer::step`](crate::sequencer::Sequencer::step)\n"]
+pub mod python {}
+
 #[doc = include_str!("../proofs/robustness.md")]
 #[doc = "\n## The items of this proof\n\n- [`robustness::Study::run`](crate::robustness::Study::run)\n- [`robustness::lag_factors`](crate::robustness::lag_factors)\n- [`robustness::run_seed`](crate::robustness::run_seed)\n- [`robustness::run_sweep`](crate::robustness::run_sweep)\n- [`robustness::parse_runs_csv`](crate::robustness::parse_runs_csv)\n- [`Percentiles::of`](crate::robustness::Percentiles::of)\n- [`sweep::Sweep`](crate::sweep::Sweep)\n- [`robustness::LegArc::distance`](crate::robustness::LegArc::distance)\n- [`robustness::delay_margin`](crate::robustness::delay_margin)\n- [`Gains::h_max`](crate::law::Gains::h_max)\n"]
 pub mod robustness {}

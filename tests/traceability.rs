@@ -3,7 +3,9 @@
 //! - Every `tests/<file>.rs::<name>` cited in `proofs/*.md` is a test function in that file.
 //! - Every test function in `tests/*.rs`, `cli/tests/*.rs` and `ffi/tests/*.rs` has a doc comment that starts
 //!   `/// Checks proofs/<file>.md §<n>`, naming a proof file that exists and a section that file
-//!   has, and is cited by that proof file.
+//!   has, and is cited by that proof file; so has every `def test_` of `python/tests/*.py`, in
+//!   the first line of its docstring (`"""Checks proofs/<file>.md §<n>`), cited as
+//!   `python/tests/<file>.py::<name>`.
 //! - Every numbered equation of the paper and Theorem 1 has one row in `proofs/README.md` §eqs,
 //!   whose proof sections exist and whose tests are listed by those sections.
 //! - Every numbered Statement item and every "Not claimed" entry of a proof has a table row, and
@@ -130,13 +132,57 @@ fn citations() -> Vec<(String, String, String)> {
 /// the C ABI's (its tests build and run the C and C++ programs).
 const TEST_DIRS: [&str; 3] = ["tests", "cli/tests", "ffi/tests"];
 
+/// The Python package's tests (pytest, run by `.ci/python`), cited as
+/// `python/tests/<file>.py::<name>`.
+const PYTHON_TEST_DIR: &str = "python/tests";
+
+/// The test functions of one Python test file: a top-level `def test_<name>(`, whose doc is the
+/// first line of the docstring on the line after it (`"""Checks proofs/…`), without the quotes.
+fn python_test_fns(path: &Path) -> Vec<TestFn> {
+    let text = read(path);
+    let lines: Vec<&str> = text.lines().collect();
+    let file = path
+        .file_name()
+        .expect("file name")
+        .to_string_lossy()
+        .into_owned();
+    let mut out = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        let Some(rest) = line.strip_prefix("def test_") else {
+            continue;
+        };
+        let name: String = rest
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        let doc = lines
+            .get(i + 1)
+            .and_then(|l| l.trim().strip_prefix("\"\"\""))
+            .map(|d| d.trim_end_matches("\"\"\"").trim().to_owned());
+        out.push(TestFn {
+            file: file.clone(),
+            name: format!("test_{name}"),
+            doc,
+        });
+    }
+    out
+}
+
 fn all_tests() -> BTreeMap<(String, String), TestFn> {
-    TEST_DIRS
+    let rust = TEST_DIRS
         .iter()
         .flat_map(|dir| files(dir, "rs"))
-        .collect::<Vec<_>>()
-        .iter()
+        .collect::<Vec<_>>();
+    let python = files(PYTHON_TEST_DIR, "py");
+    let python_tests: Vec<TestFn> = python.iter().flat_map(|p| python_test_fns(p)).collect();
+    // A reader that finds no Python test would pass every check of them vacuously.
+    assert!(
+        !python_tests.is_empty(),
+        "no `def test_` found in {PYTHON_TEST_DIR}"
+    );
+    rust.iter()
         .flat_map(|p| test_fns(p))
+        .chain(python_tests)
         .map(|t| ((t.file.clone(), t.name.clone()), t))
         .collect()
 }

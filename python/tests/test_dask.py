@@ -20,6 +20,9 @@ POINT = ROOT / "scenarios" / "robustness_point.toml"
 
 
 def test_dask_shards_merge_to_the_unsharded_bytes(tmp_path):
+    """Checks proofs/python.md §2: 4 shards run as Dask tasks on 2 worker processes merge to the
+    unsharded sweep's bytes.
+    """
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster, distributed.Client(cluster) as client:

@@ -32,6 +32,9 @@ def planner():
 
 
 def test_a_dense_path_is_fitted_within_its_tolerance_and_followed():
+    """Checks proofs/python.md §7: a dense path is fitted within its tolerance and followed to
+    arrival from Python.
+    """
     poses = dense_poses()
     fitted = planner().fit(poses)
     r = fitted.report
@@ -51,6 +54,9 @@ def test_a_dense_path_is_fitted_within_its_tolerance_and_followed():
 
 
 def test_headings_given_or_left_out():
+    """Checks proofs/python.md §7: headings may be given, None or left out; left out they are
+    derived.
+    """
     line = [(0.05 * i, 0.0) for i in range(40)]
     with_none = [(x, y, None) for x, y in line]
     with_heading = [(x, y, 0.0) for x, y in line]
@@ -62,6 +68,7 @@ def test_headings_given_or_left_out():
 
 
 def test_fit_errors_name_the_input_pose():
+    """Checks proofs/python.md §5: a bad input pose or fit setting raises SordalenError naming it."""
     poses = [(0.05 * i, 0.0) for i in range(40)]
     poses[5] = (float("nan"), 0.0)
     with pytest.raises(so.SordalenError, match=r"\b5\b"):
@@ -93,6 +100,9 @@ file = "drive.csv"
 
 
 def test_a_dense_scenario_is_bit_for_bit_the_cli(cli, tmp_path):
+    """Checks proofs/python.md §1: a `[dense]` scenario simulates bit for bit as `sordalen
+    simulate`, from a file or text with a directory.
+    """
     (tmp_path / "drive.csv").write_text(dense_csv())
     scenario = tmp_path / "drive.toml"
     scenario.write_text(DENSE)
@@ -112,6 +122,9 @@ def test_a_dense_scenario_is_bit_for_bit_the_cli(cli, tmp_path):
 
 
 def test_the_speed_limit_is_blended_in_and_kept():
+    """Checks proofs/python.md §7: a speed limit set while running is blended in without a jump and
+    kept.
+    """
     gains = so.Gains(2.0, 2.0)
     path = so.Path([so.Waypoint((0.0, 0.0, 0.0), 0.5, 0.001)], (3.0, 0.0, 0.0), gains)
     seq = so.Sequencer(path)
@@ -135,6 +148,7 @@ def test_the_speed_limit_is_blended_in_and_kept():
 
 
 def test_speed_limit_errors():
+    """Checks proofs/python.md §5: a bad speed limit raises SordalenError."""
     path = so.Path([so.Waypoint((0.0, 0.0, 0.0), 0.5, 0.001)], (3.0, 0.0, 0.0), so.Gains(2.0, 2.0))
     seq = so.Sequencer(path)
     with pytest.raises(so.SordalenError):
@@ -146,7 +160,9 @@ def test_speed_limit_errors():
 
 
 def test_an_internal_error_is_an_exception_not_a_panic():
-    """A case of the FFI's fuzz target on which `Planner::fit` panicked (proofs/ffi.md N1):
+    """Checks proofs/python.md §5: a panic of the library is a RuntimeError naming the call.
+
+    A case of the FFI's fuzz target on which `Planner::fit` panicked (proofs/ffi.md §4):
     subnormal settings and coordinates. From Python a panic of the library is a RuntimeError
     naming the call (an `Exception`), never PyO3's PanicException, which derives from
     BaseException and would escape `except Exception`; a route error or a route is fine too."""

@@ -32,21 +32,31 @@ def longest_stall(call):
     return max(b - a for a, b in zip(points, points[1:])), end - start
 
 
+# The longest pause of the other thread during a call, as a share of the call: with the GIL held
+# the pause is the whole call (proofs/python.md §3).
+MAX_STALL_SHARE = 0.5
+# The shortest call that tells a released GIL from a held one [s].
+MIN_CALL_SECONDS = 0.05
+
+
 def check(call):
     stall, duration = longest_stall(call)
-    # The other thread ran during the call: no pause of more than half of it (with the GIL held
-    # the pause is the whole call).
-    assert duration > 0.05, f"call too short to tell: {duration:.3f} s"
-    assert stall < 0.5 * duration, (stall, duration)
+    # The other thread ran during the call: no pause of more than MAX_STALL_SHARE of it.
+    assert duration > MIN_CALL_SECONDS, f"call too short to tell: {duration:.3f} s"
+    assert stall < MAX_STALL_SHARE * duration, (stall, duration)
 
 
 def test_batch_commands_release_the_gil():
+    """Checks proofs/python.md §3: `PointLaw.commands` over 2e6 poses lets another thread run (no
+    pause over MAX_STALL_SHARE of the call).
+    """
     law = so.PointLaw(so.Gains(1.35, 4.60))
     poses = np.random.default_rng(0).uniform(-2, 2, (2_000_000, 3))
     check(lambda: law.commands(poses))
 
 
 def test_simulate_releases_the_gil():
+    """Checks proofs/python.md §3: `simulate` of a 1000 s sampled corridor lets another thread run."""
     text = (ROOT / "scenarios" / "corridor.toml").read_text()
     assert "duration = 40.0" in text
     assert 'mode = "continuous"' in text
@@ -55,4 +65,5 @@ def test_simulate_releases_the_gil():
 
 
 def test_robustness_releases_the_gil():
+    """Checks proofs/python.md §3: `robustness` of 2000 runs a cell lets another thread run."""
     check(lambda: so.robustness(ROOT / "scenarios" / "robustness_point.toml", runs=2000))

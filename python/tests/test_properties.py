@@ -39,6 +39,9 @@ PATH = corridor()
 @settings(max_examples=300, deadline=None)
 @given(st.lists(st.tuples(finite, pose), min_size=1, max_size=40), st.booleans())
 def test_sequencer_step_is_finite_on_finite_input(steps, paper):
+    """Checks proofs/python.md §6: `Sequencer.step` raises nothing and commands finite numbers on
+    drawn finite input.
+    """
     seq = so.Sequencer(PATH, paper=paper)
     for t, q in steps:
         s = seq.step(t, q)
@@ -49,6 +52,9 @@ def test_sequencer_step_is_finite_on_finite_input(steps, paper):
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.tuples(finite, pose), min_size=1, max_size=20))
 def test_sequencer_step_under_limits_is_finite_and_within_them(steps):
+    """Checks proofs/python.md §6: under limits, `Sequencer.step` raises nothing and stays within
+    them on drawn finite input.
+    """
     seq = so.Sequencer(PATH, limits=so.Limits(v_max=0.3, omega_max=0.5))
     for t, q in steps:
         s = seq.step(t, q)
@@ -72,6 +78,9 @@ poses_strategy = st.integers(0, 64).flatmap(
 @settings(max_examples=300, deadline=None)
 @given(law_strategy, poses_strategy)
 def test_batch_commands_equal_the_elementwise_calls(law, poses):
+    """Checks proofs/python.md §4: `PointLaw.commands` equals the element-wise `command`, bit for
+    bit.
+    """
     batch = law.commands(poses)
     assert batch.shape == (len(poses), 2) and batch.dtype == np.float64
     one_by_one = np.array([law.command(row) for row in poses], dtype=np.float64).reshape(-1, 2)
@@ -81,6 +90,9 @@ def test_batch_commands_equal_the_elementwise_calls(law, poses):
 @settings(max_examples=300, deadline=None)
 @given(law_strategy, poses_strategy)
 def test_batch_circle_maps_equal_the_elementwise_calls(law, poses):
+    """Checks proofs/python.md §4: `PointLaw.circle_maps` equals the element-wise `circle_map`, bit
+    for bit.
+    """
     batch = law.circle_maps(poses)
     maps = [law.circle_map(row) for row in poses]
     for name in ("theta_d", "a", "alpha", "b1", "b2", "b2_a"):
@@ -92,6 +104,9 @@ def test_batch_circle_maps_equal_the_elementwise_calls(law, poses):
 @settings(max_examples=50, deadline=None)
 @given(law_strategy, poses_strategy)
 def test_batch_takes_non_contiguous_arrays(law, poses):
+    """Checks proofs/python.md §4: a strided (non-contiguous) array gives the batch of its
+    contiguous copy, bit for bit.
+    """
     wide = np.zeros((len(poses), 6))
     wide[:, ::2] = poses  # a strided view: every other column
     assert np.array_equal(bits(law.commands(wide[:, ::2])), bits(law.commands(poses)))
@@ -138,6 +153,9 @@ CORRIDOR = corridor_dict()
 @settings(max_examples=200, deadline=None)
 @given(st.data())
 def test_a_bad_value_raises_an_error_naming_its_field(data):
+    """Checks proofs/python.md §5: a drawn bad value of a scenario field raises SordalenError
+    starting with the field.
+    """
     import copy
 
     import pytest

@@ -19,6 +19,9 @@ def whole():
 
 
 def test_the_sweep_is_byte_for_byte_the_cli(cli, whole, tmp_path):
+    """Checks proofs/python.md §2: the sweep's runs.csv, cells.json and robustness.svg are byte for
+    byte `sordalen robustness`'s.
+    """
     out = tmp_path / "cli"
     subprocess.run(
         [cli, "robustness", str(POINT), "--runs", str(RUNS), "--out", str(out)],
@@ -31,6 +34,9 @@ def test_the_sweep_is_byte_for_byte_the_cli(cli, whole, tmp_path):
 
 
 def test_shards_merge_to_the_unsharded_bytes(whole):
+    """Checks proofs/python.md §2: 3 shards, merged in reverse order, give the unsharded sweep's
+    bytes.
+    """
     n = 3
     shards = [so.robustness(POINT, runs=RUNS, shard=(k, n)) for k in range(1, n + 1)]
     assert sum(len(s.runs["run"]) for s in shards) == len(whole.runs["run"]) == 8 * RUNS
@@ -42,6 +48,9 @@ def test_shards_merge_to_the_unsharded_bytes(whole):
 
 
 def test_a_sweep_written_and_merged_from_directories(whole, tmp_path):
+    """Checks proofs/python.md §2: shards written to directories merge from them to the unsharded
+    bytes.
+    """
     dirs = []
     for k in (1, 2):
         d = tmp_path / f"shard{k}"
@@ -52,6 +61,7 @@ def test_a_sweep_written_and_merged_from_directories(whole, tmp_path):
 
 
 def test_the_runs_are_the_columns_of_runs_csv(whole):
+    """Checks proofs/python.md §2: the runs' arrays are the columns of runs.csv."""
     r = whole.runs
     lines = whole.runs_csv.splitlines()
     header = lines[0].split(",")
@@ -69,6 +79,9 @@ def test_the_runs_are_the_columns_of_runs_csv(whole):
 
 
 def test_merge_refuses_a_missing_or_repeated_shard():
+    """Checks proofs/python.md §2: the merge refuses a missing or repeated shard and a shard of
+    another sweep.
+    """
     a = so.robustness(POINT, runs=1, shard=(1, 2))
     with pytest.raises(so.SordalenError, match="not the shards"):
         so.merge([a])
@@ -80,6 +93,7 @@ def test_merge_refuses_a_missing_or_repeated_shard():
 
 
 def test_errors_name_the_argument():
+    """Checks proofs/python.md §5: a bad shard or runs argument raises SordalenError naming it."""
     with pytest.raises(so.SordalenError, match=r"^shard"):
         so.robustness(POINT, runs=1, shard=(3, 2))
     with pytest.raises(so.SordalenError, match=r"^runs"):

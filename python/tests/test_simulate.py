@@ -36,6 +36,9 @@ def column(rows, j, kind=float):
 
 @pytest.mark.parametrize("scenario", SCENARIOS, ids=lambda p: p.name)
 def test_simulate_is_bit_for_bit_the_cli(cli, scenario, tmp_path):
+    """Checks proofs/python.md §1: on every shipped scenario the arrays are trajectory.csv and
+    switches.csv bit for bit, summary.json byte for byte.
+    """
     out = tmp_path / "out"
     subprocess.run([cli, "simulate", str(scenario), "--out", str(out)], check=True, capture_output=True)
     sim = so.simulate(str(scenario))
@@ -65,6 +68,9 @@ def test_simulate_is_bit_for_bit_the_cli(cli, scenario, tmp_path):
 
 
 def test_text_dict_and_path_run_alike():
+    """Checks proofs/python.md §1: a scenario as a path, TOML text or a dict runs alike, bit for
+    bit.
+    """
     path = next(p for p in SCENARIOS if p.name == "corridor.toml")
     by_path = so.simulate(path)
     text = path.read_text()
@@ -78,6 +84,7 @@ def test_text_dict_and_path_run_alike():
 
 
 def test_a_dict_with_numpy_values_runs():
+    """Checks proofs/python.md §1: a dict with numpy values runs."""
     d = {
         "gains": {"gamma": np.float64(1.35), "k": 4.6},
         "start": {"pose": np.array([0.5, 0.5, 1.0])},
@@ -97,6 +104,9 @@ def corridor_text(**replace):
 
 
 def test_errors_name_the_field():
+    """Checks proofs/python.md §5: a bad scenario field raises SordalenError starting with the
+    field.
+    """
     with pytest.raises(so.SordalenError, match=r"^gains\.k"):
         so.simulate(corridor_text(**{"k = 2.0": "k = -2.0"}))
     with pytest.raises(so.SordalenError, match=r"^simulation\.mode"):
@@ -106,6 +116,9 @@ def test_errors_name_the_field():
 
 
 def test_errors_name_the_waypoint():
+    """Checks proofs/python.md §5: a bad waypoint raises SordalenError starting with
+    `waypoints[i]`.
+    """
     d = tomllib.loads(corridor_text())
     d["waypoints"][2]["velocity"] = -0.5  # against the 0.5 before it, without a stop
     with pytest.raises(so.SordalenError, match=r"^waypoints\[\d+\]"):
@@ -113,6 +126,9 @@ def test_errors_name_the_waypoint():
 
 
 def test_a_file_error_starts_with_the_file(tmp_path):
+    """Checks proofs/python.md §5: a bad or missing file raises SordalenError starting with the
+    file; a non-scenario is a TypeError.
+    """
     bad = tmp_path / "bad.toml"
     bad.write_text(corridor_text(**{"k = 2.0": "k = 0"}))
     with pytest.raises(so.SordalenError, match=r"bad\.toml: gains\.k"):
