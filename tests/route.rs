@@ -1869,3 +1869,273 @@ fn a_dubins_loop_back_to_an_inner_route_pose_ends_beyond_its_round_off() {
     let end = curve_at_from(&planned, route[0].pose, planned.length(), &ends);
     assert!(position_gap(&end, &route[2].pose) <= tol);
 }
+
+/// A setting drawn over `lo..=hi` with its extremes: `lo` or `hi` exactly (1/4 each), else
+/// log-uniform between them.
+fn extreme(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    let (a, b) = (lo.ln(), hi.ln());
+    prop_oneof![
+        1 => Just(lo),
+        1 => Just(hi),
+        2 => (a..=b).prop_map(move |l| l.exp().clamp(lo, hi)),
+    ]
+}
+
+/// A positive setting anywhere: one of the accepted extremes of `lo..=f64::MAX` (15/16, see
+/// [`extreme`]) or a value the planner refuses, below `lo` down to the subnormals (1/16).
+fn any_positive(lo: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        15 => extreme(lo, f64::MAX),
+        1 => prop_oneof![Just(5e-324), Just(1e-310), Just(1e-300), extreme(1e-300, lo)]
+            .prop_map(move |v: f64| if v >= lo { v * 0.5 } else { v }),
+    ]
+}
+
+/// Raw planner settings: r_min, v_cruise, γ, k, ω_max, ε, Δ_max, the stand-still, T_min, the
+/// rate, a_lat, and the limits' v_max, a_max, α_max (`None`: the default or unset).
+type RawSettings = (
+    (f64, f64, f64, f64),
+    (Option<f64>, Option<f64>, Option<f64>, Option<f64>),
+    (Option<f64>, Option<f64>, Option<f64>),
+    (Option<f64>, Option<f64>, Option<f64>),
+);
+
+fn any_settings() -> impl Strategy<Value = RawSettings> {
+    let big = f64::MAX;
+    (
+        (
+            prop_oneof![8 => extreme(Planner::SCALE_MIN, Planner::SCALE_MAX), 1 => any_positive(Planner::SCALE_MIN),
+                1 => extreme(Planner::SCALE_MAX, big)],
+            any_positive(Planner::SCALE_MIN),
+            prop_oneof![8 => extreme(5e-324, Planner::SCALE_MAX), 1 => extreme(Planner::SCALE_MAX, big)],
+            extreme(5e-324, big),
+        ),
+        (
+            prop::option::of(any_positive(Planner::SCALE_MIN)),
+            prop::option::of(any_positive(Planner::EPS_MIN)),
+            prop::option::of(prop_oneof![
+                Just(1e-300),
+                Just(Planner::MAX_ANGLE_MAX),
+                Just(PI * (1.0 - EPS)),
+                1e-3..PI
+            ]),
+            prop::option::of(prop_oneof![Just(0.0), extreme(5e-324, big)]),
+        ),
+        (
+            prop::option::of(prop_oneof![Just(0.0), extreme(5e-324, big)]),
+            prop::option::of(any_positive(Planner::RATE_MIN)),
+            prop::option::of(any_positive(Planner::SCALE_MIN)),
+        ),
+        (
+            prop::option::of(any_positive(Planner::SCALE_MIN)),
+            prop::option::of(any_positive(Planner::SCALE_MIN)),
+            prop::option::of(any_positive(Planner::SCALE_MIN)),
+        ),
+    )
+}
+
+/// The planner of `raw`, or the `RouteError::Setting` of its first refused setting (a `Gains`
+/// or `Limits` refusal is one too: neither holds a subnormal it would refuse).
+fn build(raw: RawSettings) -> Result<Planner, RouteError> {
+    let ((r_min, cruise, gamma, k), (omega, eps, angle, dwell), (t_min, rate, a_lat), lim) = raw;
+    let gains = Gains::new(gamma, k).expect("γ, k finite and > 0");
+    let mut p = Planner::new(r_min, cruise, gains)?;
+    if let Some(w) = omega {
+        p = p.with_omega_max(w)?;
+    }
+    if let Some(e) = eps {
+        p = p.with_eps(e)?;
+    }
+    if let Some(a) = angle {
+        p = p.with_max_angle(a)?;
+    }
+    if let Some(d) = dwell {
+        p = p.with_stop_dwell(d)?;
+    }
+    if let Some(t) = t_min {
+        p = p.with_min_leg_time(t)?;
+    }
+    if let Some(r) = rate {
+        p = p.with_rate(r)?;
+    }
+    if let Some(a) = a_lat {
+        p = p.with_lateral_accel(a)?;
+    }
+    let (v_max, a_max, alpha_max) = lim;
+    let mut limits = sordalen::Limits::none();
+    if let Some(v) = v_max {
+        limits = limits.with_v_max(v).expect("finite and > 0");
+    }
+    if let Some(a) = a_max {
+        limits = limits.with_accel_max(a).expect("finite and > 0");
+    }
+    if let Some(a) = alpha_max {
+        limits = limits.with_alpha_max(a).expect("finite and > 0");
+    }
+    p.with_limits(&limits)
+}
+
+/// Plans `route` both ways for the settings `raw`: a refused setting is a `RouteError::Setting`,
+/// and every route planned for accepted settings validates (no `RouteError::Invalid`).
+/// Returns the number of routes planned (`Ok`).
+fn check_settings(raw: RawSettings, route: &[RoutePose]) -> Result<usize, TestCaseError> {
+    let mut planned_routes = 0;
+    let planner = match build(raw) {
+        Ok(p) => p,
+        Err(RouteError::Setting { .. }) => return Ok(0),
+        Err(e) => return Err(TestCaseError::fail(format!("refused with {e}"))),
+    };
+    for kind in [Kind::Dubins, Kind::ReedsShepp] {
+        match plan(kind, &planner, route) {
+            Ok(planned) => {
+                planned
+                    .path()
+                    .map_err(|e| TestCaseError::fail(format!("{kind:?}: Ok but {e}")))?;
+                planned_routes += 1;
+            }
+            Err(e @ RouteError::Invalid(_)) => {
+                return Err(TestCaseError::fail(format!("{kind:?}: {e}")));
+            }
+            Err(_) => {}
+        }
+    }
+    Ok(planned_routes)
+}
+
+/// Checks proofs/route.md §1: for settings drawn anywhere (each at the ends of its
+/// accepted range, inside it, or refused below it down to the subnormals, `Planner::SCALE_MIN`,
+/// `Planner::SCALE_MAX`, `Planner::EPS_MIN`, `Planner::RATE_MIN`), every setting is refused with
+/// `RouteError::Setting` or accepted, and every route planned for accepted settings validates;
+/// no setting panics.
+#[test]
+fn every_accepted_setting_plans_valid_routes() {
+    let planned = Cell::new(0usize);
+    runner(common::cases(ROUTE_CASES))
+        .run(&(any_settings(), any_route()), |(raw, route)| {
+            planned.set(planned.get() + check_settings(raw, &route)?);
+            Ok(())
+        })
+        .unwrap();
+    println!("{} routes planned and validated", planned.get());
+}
+
+/// The raw settings of `r_min`, `cruise` and the gains, every other setting the default.
+fn scales(r_min: f64, cruise: f64, gamma: f64, k: f64) -> RawSettings {
+    (
+        (r_min, cruise, gamma, k),
+        (None, None, None, None),
+        (None, None, None),
+        (None, None, None),
+    )
+}
+
+/// Checks proofs/route.md §9: a subnormal cruise speed or accuracy, for which the planned path
+/// once failed `Path::new` ("accuracy eps must be > 0, got 0": the speeds underflowed), is
+/// refused, naming the setting (v_cruise is checked when a route is planned, ε by `with_eps`).
+#[test]
+fn a_subnormal_cruise_or_accuracy_is_refused() {
+    let p = Planner::new(1.0, 0.5, gains()).unwrap();
+    let route = [Pose::new(0.0, 0.0, 0.0), Pose::new(3.0, 1.0, 1.0)];
+    let tiny = Planner::new(1.0, 5e-324, gains()).expect("> 0: checked when planned");
+    for e in [
+        tiny.dubins(&route).unwrap_err(),
+        tiny.reeds_shepp(&route).unwrap_err(),
+    ] {
+        assert!(
+            matches!(
+                e,
+                RouteError::Setting {
+                    field: "v_cruise",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+    let e = p.with_eps(5e-324).unwrap_err();
+    assert!(matches!(e, RouteError::Setting { field: "eps", .. }), "{e}");
+    check_settings(
+        scales(1.0, 5e-324, 2.0, 2.0),
+        &[route[0].into(), route[1].into()],
+    )
+    .unwrap();
+}
+
+/// Checks proofs/route.md §9: the drawn case of r_min = 1e3 m, v_cruise = 1e-3 m/s and γ = 1e3
+/// s⁻¹ (then accepted), whose Dubins loop back to a pose 6.1e-6 m behind the start ended beyond
+/// its terminal leg of 2v/γ = 2e-6 m (`Path::new`: a leg of the wrong direction), is refused:
+/// r_min and γ above `Planner::SCALE_MAX`, v_cruise below `Planner::SCALE_MIN`.
+#[test]
+fn a_planner_of_huge_radius_and_gain_and_tiny_cruise_is_refused() {
+    let route = [
+        RoutePose::from(Pose::new(0.0, 0.0, 0.0)),
+        RoutePose::from(Pose::new(-6.14093532842492e-6, 0.0, 0.0)),
+    ];
+    let p = Planner::new(1000.0, 0.001, Gains::new(1000.0, 5e-324).unwrap()).unwrap();
+    let e = p.dubins(&route).unwrap_err();
+    assert!(
+        matches!(e, RouteError::Setting { field: "r_min", .. }),
+        "{e}"
+    );
+    let ok = Planner::new(Planner::SCALE_MAX, 0.5, gains()).unwrap();
+    let p = Planner::new(1.0, 0.5, Gains::new(1000.0, 1.0).unwrap()).unwrap();
+    let e = p.dubins(&route).unwrap_err();
+    assert!(
+        matches!(e, RouteError::Setting { field: "gamma", .. }),
+        "{e}"
+    );
+    let p = Planner::new(1.0, 0.001, gains()).unwrap();
+    let e = p.reeds_shepp(&route).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            RouteError::Setting {
+                field: "v_cruise",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    ok.dubins(&route).unwrap().path().unwrap();
+    check_settings(scales(1000.0, 0.001, 1000.0, 5e-324), &route).unwrap();
+}
+
+/// Checks proofs/route.md §9: the drawn case of Δ_max = π(1 − ε) (then accepted), whose half-circle
+/// leg had its frame coordinate x = R sin Δ below the round-off (`Path::new`: a leg of the wrong
+/// direction), is refused: Δ_max above `Planner::MAX_ANGLE_MAX` = 0.95π.
+#[test]
+fn a_leg_angle_near_pi_is_refused() {
+    let raw = (
+        (0.01, 0.01, 5e-324, 5e-324),
+        (None, None, Some(3.1415926535897922), None),
+        (None, Some(f64::MAX), None),
+        (None, None, None),
+    );
+    let e = build(raw).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            RouteError::Setting {
+                field: "max_angle",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let route = [
+        RoutePose::from(Pose::new(
+            -3.504206405608837,
+            -1.348122312593111,
+            1.6612761378691567,
+        )),
+        RoutePose::from(Pose::new(
+            -3.5032847674812038,
+            -1.3582806199173016,
+            1.6612761378691567,
+        )),
+    ];
+    check_settings(raw, &route).unwrap();
+    let mut at_max = raw;
+    at_max.1.2 = Some(Planner::MAX_ANGLE_MAX);
+    check_settings(at_max, &route).unwrap();
+}

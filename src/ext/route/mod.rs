@@ -239,7 +239,11 @@ pub enum RouteError {
         /// The planner's `max_angle` \[rad\].
         max_angle: f64,
     },
-    /// The planned path failed `Path::new`; proofs/route.md §1 shows this cannot happen.
+    /// The planned path failed `Path::new`. For the settings the planner accepts (the ranges of
+    /// proofs/route.md §9, [`Planner::SCALE_MIN`] and its neighbours) proofs/route.md §1 shows
+    /// this does not happen in exact arithmetic, and its round-off at the ranges' extremes is
+    /// measured (◇ §1); outside them (a subnormal cruise speed or accuracy) it did, and such
+    /// settings are refused with [`RouteError::Setting`].
     #[error("the planned path failed validation: {0}")]
     Invalid(#[from] PathError),
 }
@@ -290,7 +294,8 @@ pub struct Route {
 
 impl Route {
     /// The path through the route's waypoints, validated for the route's gains (the planner's).
-    /// A planned route always validates (proofs/route.md §1); the result is that check.
+    /// A route planned for accepted settings validates (proofs/route.md §1, §9); the result is
+    /// that check.
     pub fn path(&self) -> Result<Path<'_, f64>, PathError> {
         Path::new(&self.waypoints, self.goal, self.gains)
     }

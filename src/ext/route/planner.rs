@@ -46,11 +46,61 @@ pub(super) fn setting(
         })
 }
 
+/// Checks r_min, v_cruise and γ against the ranges a route is planned for
+/// ([`Planner::SCALE_MIN`], [`Planner::SCALE_MAX`]): r_min in \[1e-2, 1e2\] m, v_cruise ≥ 1e-2 m/s,
+/// γ ≤ 1e2 s⁻¹ (proofs/route.md §9).
+fn planned_scales(r_min: f64, v_cruise: f64, gains: Gains<f64>) -> Result<(), RouteError> {
+    setting(
+        "r_min",
+        r_min,
+        (Planner::SCALE_MIN..=Planner::SCALE_MAX).contains(&r_min),
+        "in [1e-2, 1e2]",
+    )?;
+    setting(
+        "v_cruise",
+        v_cruise,
+        v_cruise >= Planner::SCALE_MIN,
+        ">= 1e-2",
+    )?;
+    let gamma = gains.gamma();
+    setting("gamma", gamma, gamma <= Planner::SCALE_MAX, "<= 1e2")
+}
+
+/// Checks a rate or acceleration cap `field` = `value` against its range: ≥
+/// [`Planner::SCALE_MIN`] (proofs/route.md §9).
+fn planned_cap(field: &'static str, value: f64) -> Result<(), RouteError> {
+    setting(field, value, value >= Planner::SCALE_MIN, ">= 1e-2")
+}
+
 impl Planner {
+    /// The least r_min \[m\], v_cruise, v_max \[m/s\], ω_max \[rad/s\], a_lat, a_max \[m/s²\]
+    /// and α_max \[rad/s²\] a route is planned for, 1e-2: below it the speeds and the terminal
+    /// leg's length (≈ 2v/γ) come near the round-off of the coordinates or underflow, and the
+    /// planned waypoints could fail `Path::new` (proofs/route.md §1, §9).
+    pub const SCALE_MIN: f64 = 1e-2;
+
+    /// The largest r_min \[m\] and γ \[s⁻¹\] a route is planned for, 1e2 (proofs/route.md §9).
+    pub const SCALE_MAX: f64 = 1e2;
+
+    /// The least accuracy ε \[m\] a route is planned for, 1e-4 (the default r_min/100 is at least
+    /// 1e-4 m; proofs/route.md §9).
+    pub const EPS_MIN: f64 = 1e-4;
+
+    /// The largest maximum arc leg angle Δ_max \[rad\], 0.95π: on an arc leg of angle near π the
+    /// frame coordinate x = R sin Δ that gives the leg its direction is below the round-off of
+    /// the positions, and the leg could fail `Path::new` (proofs/route.md §1, §9).
+    pub const MAX_ANGLE_MAX: f64 = 0.95 * core::f64::consts::PI;
+
+    /// The least controller rate \[Hz\] a route is planned for, 10 Hz (proofs/route.md §9).
+    pub const RATE_MIN: f64 = 10.0;
+
     /// A planner for the turning radius `r_min` \[m\] > 0 and the cruise speed `v_cruise` \[m/s\] > 0,
     /// validating for `gains`; no angular-rate limit, Δ_max = π/2, ε = r_min/100, a shortest leg
     /// time of 0.1 s, no stand-still at stops, legs resolved for a 1 kHz controller
-    /// ([`DEFAULT_RATE`]).
+    /// ([`DEFAULT_RATE`]). [`Planner::dubins`] and [`Planner::reeds_shepp`] refuse r_min outside
+    /// \[1e-2, 1e2\] m, v_cruise below 1e-2 m/s and γ above 1e2 s⁻¹ ([`Planner::SCALE_MIN`],
+    /// [`Planner::SCALE_MAX`]; `RouteError::Setting`): at such scales the planned waypoints
+    /// could fail `Path::new` (proofs/route.md §9). A fit ([`Planner::fit`]) does not check them.
     pub fn new(r_min: f64, v_cruise: f64, gains: Gains<f64>) -> Result<Self, RouteError> {
         setting("r_min", r_min, r_min > 0.0, "> 0")?;
         setting("v_cruise", v_cruise, v_cruise > 0.0, "> 0")?;
@@ -70,10 +120,11 @@ impl Planner {
         })
     }
 
-    /// The same planner with the angular-rate limit `omega_max` \[rad/s\] > 0: a leg on an arc of
-    /// radius R is driven at |v| ≤ ω_max·R.
+    /// The same planner with the angular-rate limit `omega_max` \[rad/s\] ≥ 1e-2
+    /// ([`Planner::SCALE_MIN`]): a leg on an arc of radius R is driven at |v| ≤ ω_max·R.
     pub fn with_omega_max(self, omega_max: f64) -> Result<Self, RouteError> {
         setting("omega_max", omega_max, omega_max > 0.0, "> 0")?;
+        planned_cap("omega_max", omega_max)?;
         Ok(Self {
             omega_max: Some(omega_max),
             ..self
@@ -86,10 +137,21 @@ impl Planner {
     /// the speeds so that the legs' speed laws need at most (1 − [`ACCEL_MARGIN`])·a on the
     /// nominal path, a = min(a_max, α_max·R) on a leg whose arcs have radii ≥ R
     /// (proofs/route.md §12). Without acceleration limits the route is the one planned without
-    /// them, bit for bit. Give the same limits to `Sequencer::with_limits`.
+    /// them, bit for bit. Give the same limits to `Sequencer::with_limits`. Limits below
+    /// [`Planner::SCALE_MIN`] (v_max, ω_max, a_max, α_max < 1e-2) are refused
+    /// (`RouteError::Setting` naming the limit; proofs/route.md §9).
     ///
     /// [`ACCEL_MARGIN`]: super::ACCEL_MARGIN
     pub fn with_limits(self, limits: &Limits<f64>) -> Result<Self, RouteError> {
+        for (field, value) in [
+            ("v_max", limits.v_max()),
+            ("accel_max", limits.accel_max()),
+            ("alpha_max", limits.alpha_max()),
+        ] {
+            if let Some(value) = value {
+                planned_cap(field, value)?;
+            }
+        }
         let mut planner = self;
         if let Some(v_max) = limits.v_max() {
             // Finite and > 0: `Limits` holds no other value (`Limits::with_v_max`).
@@ -108,7 +170,8 @@ impl Planner {
         }
     }
 
-    /// The same planner with the maximum arc leg angle `max_angle` \[rad\] in (0, π).
+    /// The same planner with the maximum arc leg angle `max_angle` \[rad\] in (0, 0.95π]
+    /// ([`Planner::MAX_ANGLE_MAX`]).
     pub fn with_max_angle(self, max_angle: f64) -> Result<Self, RouteError> {
         setting(
             "max_angle",
@@ -116,12 +179,20 @@ impl Planner {
             max_angle > 0.0 && max_angle < core::f64::consts::PI,
             "in (0, pi)",
         )?;
+        setting(
+            "max_angle",
+            max_angle,
+            max_angle <= Self::MAX_ANGLE_MAX,
+            "in (0, 0.95*pi]",
+        )?;
         Ok(Self { max_angle, ..self })
     }
 
-    /// The same planner with the accuracy `eps` \[m\] > 0 (an upper bound: short legs get less).
+    /// The same planner with the accuracy `eps` \[m\] ≥ 1e-4 ([`Planner::EPS_MIN`]; an upper
+    /// bound: short legs get less).
     pub fn with_eps(self, eps: f64) -> Result<Self, RouteError> {
         setting("eps", eps, eps > 0.0, "> 0")?;
+        setting("eps", eps, eps >= Self::EPS_MIN, ">= 1e-4")?;
         Ok(Self { eps, ..self })
     }
 
@@ -154,8 +225,12 @@ impl Planner {
     /// h·max(|v_{i−1}|, |v_i|) ≤ ε_i/2, the continuous run's step check at step h; pieces shorter
     /// than [`Planner::resolution_length`] are merged into a neighbour driven the same way, and a
     /// route pose whose curve is shorter is merged into its neighbour ([`Route::merges`]).
+    ///
+    /// The rate must be at least [`Planner::RATE_MIN`] = 10 Hz (`RouteError::Setting`; below it
+    /// the resolved speed (1 − μ)ε/(2h) comes near underflow, proofs/route.md §9).
     pub fn with_rate(self, rate: f64) -> Result<Self, RouteError> {
         setting("rate", rate, rate > 0.0, "> 0")?;
+        setting("rate", rate, rate >= Self::RATE_MIN, ">= 10")?;
         Ok(Self { rate, ..self })
     }
 
@@ -268,10 +343,12 @@ impl Planner {
         }
     }
 
-    /// The same planner with the lateral-acceleration cap `a_lat` \[m/s²\] > 0: a leg on an arc
-    /// of radius R is driven at |v| ≤ √(a_lat·R), so that v²/R ≤ a_lat (proofs/fit.md §7).
+    /// The same planner with the lateral-acceleration cap `a_lat` \[m/s²\] ≥ 1e-2
+    /// ([`Planner::SCALE_MIN`]): a leg on an arc of radius R is driven at |v| ≤ √(a_lat·R), so
+    /// that v²/R ≤ a_lat (proofs/fit.md §7).
     pub fn with_lateral_accel(self, a_lat: f64) -> Result<Self, RouteError> {
         setting("a_lat", a_lat, a_lat > 0.0, "> 0")?;
+        planned_cap("a_lat", a_lat)?;
         Ok(Self {
             a_lat: Some(a_lat),
             ..self
@@ -338,7 +415,8 @@ impl Planner {
         super::fit::run(self, poses, fit)
     }
 
-    /// The shortest forward-only (Dubins) route through `route`.
+    /// The shortest forward-only (Dubins) route through `route`; settings outside the planned
+    /// ranges ([`Planner::new`]) are refused (`RouteError::Setting`).
     ///
     /// ```
     /// use sordalen::route::Planner;
@@ -350,6 +428,7 @@ impl Planner {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn dubins<P: Into<RoutePose> + Copy>(&self, route: &[P]) -> Result<Route, RouteError> {
+        planned_scales(self.r_min, self.v_cruise, self.gains)?;
         self.plan(route, |index, q0, q1| {
             let from = dubins_paths::f64::PosRot::from_floats(q0.x, q0.y, q0.theta);
             let to = dubins_paths::f64::PosRot::from_floats(q1.x, q1.y, q1.theta);
@@ -364,8 +443,10 @@ impl Planner {
         })
     }
 
-    /// The shortest forwards-and-reversing (Reeds–Shepp) route through `route`.
+    /// The shortest forwards-and-reversing (Reeds–Shepp) route through `route`; settings outside
+    /// the planned ranges ([`Planner::new`]) are refused (`RouteError::Setting`).
     pub fn reeds_shepp<P: Into<RoutePose> + Copy>(&self, route: &[P]) -> Result<Route, RouteError> {
+        planned_scales(self.r_min, self.v_cruise, self.gains)?;
         self.plan(route, |index, q0, q1| {
             let (sin, cos) = q0.theta.sin_cos();
             let (dx, dy) = (q1.x - q0.x, q1.y - q0.y);

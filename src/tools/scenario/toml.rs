@@ -369,11 +369,12 @@ impl Scenario {
         })
     }
 
-    /// Plans the route with the planner of `fields` for `gains` and the velocity limits of
-    /// `[limits]` (`Planner::with_limits`: the cruise speed lowered to v_max, ω_max from the
-    /// limits); the table's `omega_max`, if given, replaces the limits' ω_max for planning. The
-    /// legs are resolved for the table's `rate`, by default 1/`step` of `[simulation]` (a step
-    /// that is not finite and > 0 is refused later, and plans at `route::DEFAULT_RATE`).
+    /// Plans the route with the planner of `fields` for `gains` and the limits of `[limits]`
+    /// (`Planner::with_limits`: the cruise speed lowered to v_max, ω_max from the limits, and the
+    /// speeds planned for accel_max and alpha_max, proofs/route.md §12); the table's
+    /// `omega_max`, if given, replaces the limits' ω_max for planning. The legs are resolved for
+    /// the table's `rate`, by default 1/`step` of `[simulation]` (a step that is not finite
+    /// and > 0 is refused later, and plans at `route::DEFAULT_RATE`).
     fn plan(
         route: &[RoutePose],
         fields: PlannerFields,
