@@ -881,6 +881,74 @@ fn a_cusp_path_once_refused_at_its_second_cusp_is_fitted() {
     check_fitted(&planner, &case, &fitted).unwrap();
 }
 
+/// A path with cusps at 6 and 18 (38 poses; drawn by `cusp_case`'s generator at its hardest
+/// corner: noise 3 mm, spacing 7–10 cm, no headings) that the fit's first search refuses at
+/// its second cusp (proofs/fit.md §12).
+const REFUSED_AT_A_NOISY_CUSP: &[(f64, f64)] = &[
+    (4.446050607774546, 0.5652074592225407),
+    (4.371334252576331, 0.6038840275541935),
+    (4.293657600656404, 0.634092386145712),
+    (4.211518858491387, 0.6741306359604086),
+    (4.137893564829215, 0.7056018755338297),
+    (4.054654705880709, 0.7391069664188818),
+    (3.978235750693258, 0.7728630780947273),
+    (4.061690622016058, 0.736146180800918),
+    (4.1446674171227675, 0.6891991483572941),
+    (4.215968841656868, 0.6355872260911718),
+    (4.291089711054397, 0.5808112734623158),
+    (4.3552289725220446, 0.5149411794435245),
+    (4.414611684120994, 0.44281094913884606),
+    (4.467700770690356, 0.3698517018647883),
+    (4.5179525176351065, 0.2896141263235328),
+    (4.560804986104886, 0.20545700750202503),
+    (4.58957628284914, 0.1225081077105987),
+    (4.616010520336315, 0.03221722459993182),
+    (4.637278693039023, -0.05636424535060933),
+    (4.626188529002737, 0.03587465823958054),
+    (4.616842094246128, 0.13422907219447575),
+    (4.607032160518743, 0.23191058793148217),
+    (4.606138920311303, 0.32944715344286146),
+    (4.610815972426826, 0.42471912346993335),
+    (4.611437404336988, 0.5212740957808611),
+    (4.621823159357484, 0.6169785435714215),
+    (4.636665182312103, 0.7131907441330798),
+    (4.654906979880813, 0.8081795939279547),
+    (4.676305664772917, 0.8984280902850066),
+    (4.697592506300865, 0.9928431768799667),
+    (4.727199109039546, 1.0828753068831507),
+    (4.758998658467773, 1.1732149551622384),
+    (4.7962057187522715, 1.2629838820838144),
+    (4.831644551555644, 1.3565424081157198),
+    (4.877570685787696, 1.4400246570691375),
+    (4.924467529386955, 1.5245869588966883),
+    (4.973334410777317, 1.6100357499624733),
+    (5.025721321587799, 1.6854600632624226),
+];
+
+/// Checks proofs/fit.md §12: a path with cusps at 6 and 18 that the fit's first search refuses
+/// (`NoPath` at its second cusp, pose 18) is fitted by the search with the lookahead across
+/// cusps, its cusps found and each a stop, within the tolerance (§1–§4 and §7 checked as the
+/// properties check them).
+#[test]
+fn a_noisy_cusp_path_refused_by_the_first_search_is_fitted() {
+    let poses: Vec<DensePose> = REFUSED_AT_A_NOISY_CUSP
+        .iter()
+        .map(|&(x, y)| DensePose::new(x, y))
+        .collect();
+    assert_eq!(poses.len(), 38);
+    let case = DenseCase {
+        poses,
+        tolerance: dense::DENSE_TOLERANCE,
+        cusps: vec![6, 18],
+        steps: 0,
+        kind: "cusps",
+    };
+    let planner = planner();
+    let fitted = fit(&planner, &case).unwrap();
+    check_cusps(&case, &fitted).unwrap();
+    check_fitted(&planner, &case, &fitted).unwrap();
+}
+
 /// Checks proofs/fit.md §9: the fit of subnormal settings and coordinates that once panicked
 /// (`f64::clamp` with NaN bounds: the interval of curvatures was ±∞ wide, r_min being
 /// subnormal) returns; its admissible intervals are infeasible, and no piece is fitted.
