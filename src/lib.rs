@@ -122,7 +122,7 @@ pub use circle::CircleMap;
 pub use controller::{Controller, Hybrid};
 pub use frame::{ErrorPose, error_frame};
 pub use law::{ArrivalError, Gains, GainsError, PointController, PointLaw};
-pub use limits::{Limited, Limits, LimitsError};
+pub use limits::{Limited, Limits, LimitsError, SpeedLimit};
 #[cfg(feature = "alloc")]
 pub use path::OwnedPath;
 pub use path::{Path, PathBase, PathError, Waypoint};
