@@ -1904,10 +1904,13 @@ fn any_settings() -> impl Strategy<Value = RawSettings> {
     let big = f64::MAX;
     (
         (
-            prop_oneof![8 => extreme(Planner::SCALE_MIN, Planner::SCALE_MAX), 1 => any_positive(Planner::SCALE_MIN),
-                1 => extreme(Planner::SCALE_MAX, big)],
+            prop_oneof![
+                8 => extreme(Planner::SCALE_MIN, Planner::SCALE_MAX),
+                1 => extreme(Planner::SCALE_MAX, Planner::RADIUS_MAX),
+                1 => any_positive(Planner::SCALE_MIN),
+            ],
             any_positive(Planner::SCALE_MIN),
-            prop_oneof![8 => extreme(5e-324, Planner::SCALE_MAX), 1 => extreme(Planner::SCALE_MAX, big)],
+            prop_oneof![8 => extreme(5e-324, Planner::GAIN_MAX), 1 => extreme(Planner::GAIN_MAX, big)],
             extreme(5e-324, big),
         ),
         (
@@ -1976,7 +1979,9 @@ fn build(raw: RawSettings) -> Result<Planner, RouteError> {
 }
 
 /// Plans `route` both ways for the settings `raw`: a refused setting is a `RouteError::Setting`,
-/// and every route planned for accepted settings validates (no `RouteError::Invalid`).
+/// and every route planned for accepted settings with r_min ≤ `Planner::SCALE_MAX` validates (no
+/// `RouteError::Invalid`); above it (up to `Planner::RADIUS_MAX`) only that planning returns
+/// (route.md N5).
 /// Returns the number of routes planned (`Ok`).
 fn check_settings(raw: RawSettings, route: &[RoutePose]) -> Result<usize, TestCaseError> {
     let mut planned_routes = 0;
@@ -1985,15 +1990,18 @@ fn check_settings(raw: RawSettings, route: &[RoutePose]) -> Result<usize, TestCa
         Err(RouteError::Setting { .. }) => return Ok(0),
         Err(e) => return Err(TestCaseError::fail(format!("refused with {e}"))),
     };
+    let claimed = planner.r_min() <= Planner::SCALE_MAX;
     for kind in [Kind::Dubins, Kind::ReedsShepp] {
         match plan(kind, &planner, route) {
             Ok(planned) => {
-                planned
-                    .path()
-                    .map_err(|e| TestCaseError::fail(format!("{kind:?}: Ok but {e}")))?;
-                planned_routes += 1;
+                if planned.path().is_ok() {
+                    planned_routes += 1;
+                } else if claimed {
+                    let e = planned.path().unwrap_err();
+                    return Err(TestCaseError::fail(format!("{kind:?}: Ok but {e}")));
+                }
             }
-            Err(e @ RouteError::Invalid(_)) => {
+            Err(e @ RouteError::Invalid(_)) if claimed => {
                 return Err(TestCaseError::fail(format!("{kind:?}: {e}")));
             }
             Err(_) => {}
@@ -2004,9 +2012,10 @@ fn check_settings(raw: RawSettings, route: &[RoutePose]) -> Result<usize, TestCa
 
 /// Checks proofs/route.md §1: for settings drawn anywhere (each at the ends of its
 /// accepted range, inside it, or refused below it down to the subnormals, `Planner::SCALE_MIN`,
-/// `Planner::SCALE_MAX`, `Planner::EPS_MIN`, `Planner::RATE_MIN`), every setting is refused with
-/// `RouteError::Setting` or accepted, and every route planned for accepted settings validates;
-/// no setting panics.
+/// `Planner::SCALE_MAX`, `Planner::RADIUS_MAX`, `Planner::GAIN_MAX`, `Planner::EPS_MIN`, `Planner::RATE_MIN`,
+/// `Planner::MAX_ANGLE_MAX`), every setting is refused with `RouteError::Setting` or accepted,
+/// and every route planned for accepted settings with r_min ≤ `Planner::SCALE_MAX` validates
+/// (above it not claimed, N5); no setting panics.
 #[test]
 fn every_accepted_setting_plans_valid_routes() {
     let planned = Cell::new(0usize);
@@ -2064,7 +2073,8 @@ fn a_subnormal_cruise_or_accuracy_is_refused() {
 /// Checks proofs/route.md §9: the drawn case of r_min = 1e3 m, v_cruise = 1e-3 m/s and γ = 1e3
 /// s⁻¹ (then accepted), whose Dubins loop back to a pose 6.1e-6 m behind the start ended beyond
 /// its terminal leg of 2v/γ = 2e-6 m (`Path::new`: a leg of the wrong direction), is refused:
-/// r_min and γ above `Planner::SCALE_MAX`, v_cruise below `Planner::SCALE_MIN`.
+/// γ above `Planner::GAIN_MAX`, v_cruise below `Planner::SCALE_MIN` (r_min = 1e3 m is accepted,
+/// `Planner::RADIUS_MAX`, but not claimed, N5).
 #[test]
 fn a_planner_of_huge_radius_and_gain_and_tiny_cruise_is_refused() {
     let route = [
@@ -2074,10 +2084,15 @@ fn a_planner_of_huge_radius_and_gain_and_tiny_cruise_is_refused() {
     let p = Planner::new(1000.0, 0.001, Gains::new(1000.0, 5e-324).unwrap()).unwrap();
     let e = p.dubins(&route).unwrap_err();
     assert!(
-        matches!(e, RouteError::Setting { field: "r_min", .. }),
+        matches!(
+            e,
+            RouteError::Setting {
+                field: "v_cruise",
+                ..
+            }
+        ),
         "{e}"
     );
-    let ok = Planner::new(Planner::SCALE_MAX, 0.5, gains()).unwrap();
     let p = Planner::new(1.0, 0.5, Gains::new(1000.0, 1.0).unwrap()).unwrap();
     let e = p.dubins(&route).unwrap_err();
     assert!(
@@ -2096,6 +2111,7 @@ fn a_planner_of_huge_radius_and_gain_and_tiny_cruise_is_refused() {
         ),
         "{e}"
     );
+    let ok = Planner::new(Planner::SCALE_MAX, 0.5, gains()).unwrap();
     ok.dubins(&route).unwrap().path().unwrap();
     check_settings(scales(1000.0, 0.001, 1000.0, 5e-324), &route).unwrap();
 }
@@ -2138,4 +2154,52 @@ fn a_leg_angle_near_pi_is_refused() {
     let mut at_max = raw;
     at_max.1.2 = Some(Planner::MAX_ANGLE_MAX);
     check_settings(at_max, &route).unwrap();
+}
+
+/// Checks proofs/route.md N5: for r_min above `Planner::SCALE_MAX` (accepted up to
+/// `Planner::RADIUS_MAX`) a planned route can fail `Path::new`: a drawn Dubins route to a pose
+/// 1e-3 m ahead and turned by 1e-3 rad with r_min = 1e13 m, v_cruise = 1e-2 m/s and
+/// γ = `Planner::GAIN_MAX` = 10 s⁻¹ (its loop ends beyond its terminal leg: a leg of the wrong
+/// direction), while the same route with r_min = `Planner::SCALE_MAX` validates.
+#[test]
+fn a_route_of_radius_1e13_can_fail_validation() {
+    let route = [
+        RoutePose::from(Pose::new(0.0, 0.0, 0.0)),
+        RoutePose::from(Pose::new(0.0010000000000000002, 0.0, 0.0010000000000000002)),
+    ];
+    let g = Gains::new(Planner::GAIN_MAX, 5e-324).unwrap();
+    let p = Planner::new(Planner::RADIUS_MAX, 0.01, g).unwrap();
+    let e = p.dubins(&route).unwrap_err();
+    assert!(matches!(e, RouteError::Invalid(_)), "{e}");
+    let ok = Planner::new(Planner::SCALE_MAX, 0.01, g).unwrap();
+    ok.dubins(&route).unwrap().path().unwrap();
+    ok.reeds_shepp(&route).unwrap().path().unwrap();
+}
+
+/// Checks proofs/route.md §9: the drawn case of r_min = 1e2 m, v_cruise = 1e-2 m/s, γ = 1e2 s⁻¹
+/// and a_max = 1e-2 m/s² (then accepted), whose Dubins loop back to a pose 1.7e-6 m behind the
+/// start ended beyond its terminal leg of 1.2e-7 m (`Path::new`: a leg of the wrong direction),
+/// is refused: γ above `Planner::GAIN_MAX`; with γ = `Planner::GAIN_MAX` it validates.
+#[test]
+fn a_loop_back_with_a_large_gain_and_a_low_acceleration_limit_is_refused() {
+    let raw = (
+        (100.0, 0.01, 100.0, 5e-324),
+        (None, None, None, None),
+        (None, None, None),
+        (None, Some(0.01), None),
+    );
+    let route = [
+        RoutePose::from(Pose::new(0.0, 0.0, 0.0)),
+        RoutePose::from(Pose::new(-1.7198536126623697e-6, 0.0, 0.0)),
+    ];
+    let p = build(raw).unwrap();
+    let e = p.dubins(&route).unwrap_err();
+    assert!(
+        matches!(e, RouteError::Setting { field: "gamma", .. }),
+        "{e}"
+    );
+    check_settings(raw, &route).unwrap();
+    let mut at_max = raw;
+    at_max.0.2 = Planner::GAIN_MAX;
+    assert_eq!(check_settings(at_max, &route).unwrap(), 2);
 }

@@ -47,14 +47,15 @@ pub(super) fn setting(
 }
 
 /// Checks r_min, v_cruise and γ against the ranges a route is planned for
-/// ([`Planner::SCALE_MIN`], [`Planner::SCALE_MAX`]): r_min in \[1e-2, 1e2\] m, v_cruise ≥ 1e-2 m/s,
-/// γ ≤ 1e2 s⁻¹ (proofs/route.md §9).
+/// ([`Planner::SCALE_MIN`], [`Planner::RADIUS_MAX`], [`Planner::SCALE_MAX`]): r_min in
+/// \[1e-2, 1e13\] m, v_cruise ≥ 1e-2 m/s, γ ≤ 10 s⁻¹ ([`Planner::GAIN_MAX`];
+/// proofs/route.md §9).
 fn planned_scales(r_min: f64, v_cruise: f64, gains: Gains<f64>) -> Result<(), RouteError> {
     setting(
         "r_min",
         r_min,
-        (Planner::SCALE_MIN..=Planner::SCALE_MAX).contains(&r_min),
-        "in [1e-2, 1e2]",
+        (Planner::SCALE_MIN..=Planner::RADIUS_MAX).contains(&r_min),
+        "in [1e-2, 1e13]",
     )?;
     setting(
         "v_cruise",
@@ -63,7 +64,7 @@ fn planned_scales(r_min: f64, v_cruise: f64, gains: Gains<f64>) -> Result<(), Ro
         ">= 1e-2",
     )?;
     let gamma = gains.gamma();
-    setting("gamma", gamma, gamma <= Planner::SCALE_MAX, "<= 1e2")
+    setting("gamma", gamma, gamma <= Planner::GAIN_MAX, "<= 10")
 }
 
 /// Checks a rate or acceleration cap `field` = `value` against its range: ≥
@@ -79,8 +80,19 @@ impl Planner {
     /// planned waypoints could fail `Path::new` (proofs/route.md §1, §9).
     pub const SCALE_MIN: f64 = 1e-2;
 
-    /// The largest r_min \[m\] and γ \[s⁻¹\] a route is planned for, 1e2 (proofs/route.md §9).
+    /// The largest r_min \[m\] for which the planned path is claimed to validate, 1e2
+    /// (proofs/route.md §1, §9, N5).
     pub const SCALE_MAX: f64 = 1e2;
+
+    /// The largest γ \[s⁻¹\] a route is planned for, 10: the terminal leg is about 2v/γ long
+    /// and v can be as low as a_max/γ, so that a larger γ makes it shorter than the planner's
+    /// tolerance of 1e-9·r_min on the curve (proofs/route.md §9).
+    pub const GAIN_MAX: f64 = 10.0;
+
+    /// The largest r_min \[m\] a route is planned for, 1e13 (proofs/route.md §9). That the
+    /// planned path validates is claimed for r_min ≤ [`Planner::SCALE_MAX`] only: above it a
+    /// route can fail `Path::new` (`RouteError::Invalid`, proofs/route.md N5).
+    pub const RADIUS_MAX: f64 = 1e13;
 
     /// The least accuracy ε \[m\] a route is planned for, 1e-4 (the default r_min/100 is at least
     /// 1e-4 m; proofs/route.md §9).
@@ -98,9 +110,11 @@ impl Planner {
     /// validating for `gains`; no angular-rate limit, Δ_max = π/2, ε = r_min/100, a shortest leg
     /// time of 0.1 s, no stand-still at stops, legs resolved for a 1 kHz controller
     /// ([`DEFAULT_RATE`]). [`Planner::dubins`] and [`Planner::reeds_shepp`] refuse r_min outside
-    /// \[1e-2, 1e2\] m, v_cruise below 1e-2 m/s and γ above 1e2 s⁻¹ ([`Planner::SCALE_MIN`],
-    /// [`Planner::SCALE_MAX`]; `RouteError::Setting`): at such scales the planned waypoints
-    /// could fail `Path::new` (proofs/route.md §9). A fit ([`Planner::fit`]) does not check them.
+    /// \[1e-2, 1e13\] m, v_cruise below 1e-2 m/s and γ above 10 s⁻¹ ([`Planner::SCALE_MIN`],
+    /// [`Planner::RADIUS_MAX`], [`Planner::GAIN_MAX`]; `RouteError::Setting`): at such scales
+    /// the planned waypoints failed `Path::new` (proofs/route.md §9); for r_min above
+    /// [`Planner::SCALE_MAX`] = 1e2 m they still can (N5). A fit ([`Planner::fit`]) does not
+    /// check them.
     pub fn new(r_min: f64, v_cruise: f64, gains: Gains<f64>) -> Result<Self, RouteError> {
         setting("r_min", r_min, r_min > 0.0, "> 0")?;
         setting("v_cruise", v_cruise, v_cruise > 0.0, "> 0")?;
