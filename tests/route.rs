@@ -2156,8 +2156,8 @@ fn a_leg_angle_near_pi_is_refused() {
     check_settings(at_max, &route).unwrap();
 }
 
-/// Checks proofs/route.md N5: for r_min above `Planner::SCALE_MAX` (accepted up to
-/// `Planner::RADIUS_MAX`) a planned route can fail `Path::new`: a drawn Dubins route to a pose
+/// Checks proofs/route.md §1 (Not claimed N5): for r_min above `Planner::SCALE_MAX` (accepted
+/// up to `Planner::RADIUS_MAX`) a planned route can fail `Path::new`: a drawn Dubins route to a pose
 /// 1e-3 m ahead and turned by 1e-3 rad with r_min = 1e13 m, v_cruise = 1e-2 m/s and
 /// γ = `Planner::GAIN_MAX` = 10 s⁻¹ (its loop ends beyond its terminal leg: a leg of the wrong
 /// direction), while the same route with r_min = `Planner::SCALE_MAX` validates.
