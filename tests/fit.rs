@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use common::dense::{self, DenseCase};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
-use sordalen::route::fit::DUPLICATE_PER_TOLERANCE;
+use sordalen::route::fit::{DUPLICATE_PER_TOLERANCE, GOAL_HEADING_ROUNDING};
 use sordalen::route::{
     DEFAULT_FIT_HEADING_TOLERANCE, DEFAULT_FIT_TOLERANCE, DensePose, Fit, Fitted, Planner,
     RouteError, Segment, SegmentKind,
@@ -33,6 +33,10 @@ const WAYPOINT_ROUNDING: f64 = 1e-9;
 /// A straight staircase of `steps` grid steps is fitted with at most
 /// max(1, ⌈steps / `STAIRCASE_STEPS_PER_PIECE`⌉) pieces (proofs/fit.md §6).
 const STAIRCASE_STEPS_PER_PIECE: usize = 10;
+
+/// The round-off allowed on a held heading's check \[rad\] (proofs/fit.md §13): the headings of
+/// the sampled poses are formed by `Segment::pose_at` with a few roundings each.
+const HEADING_ROUNDING: f64 = 1e-9;
 
 /// The relative rounding allowed on a speed cap (proofs/fit.md §7): the caps are formed by the
 /// same products and square roots, at most a few ulps apart.
@@ -95,6 +99,66 @@ fn sample_curve(segments: &[Segment], step: f64) -> Vec<(f64, f64)> {
         }
     }
     out
+}
+
+/// Poses every `step` (or closer) along the segments, as `sample_curve`.
+fn sample_curve_poses(segments: &[Segment], step: f64) -> Vec<Pose<f64>> {
+    let mut out = vec![segments[0].start];
+    for seg in segments {
+        let n = (seg.length / step).ceil().max(1.0) as usize;
+        for k in 1..=n {
+            out.push(seg.pose_at(seg.length * k as f64 / n as f64));
+        }
+    }
+    out
+}
+
+/// The held headings of proofs/fit.md §13 on a smooth curve or a path with cusps whose headings
+/// are given: every one is consistent (`derived_headings` is the count of the poses without),
+/// so every one is held, and for each kept pose some point of the curve within the tolerance
+/// (plus the sampling error σ/2) has a tangent within the heading tolerance of its heading,
+/// forwards or backwards, plus σ/(2·r_min) (the heading turns at most 1/r_min per metre) and
+/// `HEADING_ROUNDING`; and the goal is the last input pose exactly (§4).
+fn check_held_headings(
+    planner: &Planner,
+    case: &DenseCase,
+    fitted: &Fitted,
+) -> Result<(), TestCaseError> {
+    if case.kind == "staircase" || case.poses.iter().any(|p| p.theta.is_none()) {
+        return Ok(());
+    }
+    let report = &fitted.report;
+    prop_assert_eq!(report.derived_headings, 0, "{}", case.kind);
+    let tol = case.tolerance;
+    let step = SAMPLE_PER_TOLERANCE * tol;
+    let samples = sample_curve_poses(fitted.route.segments(), step);
+    let reach = tol + 0.5 * step;
+    let allowed = DEFAULT_FIT_HEADING_TOLERANCE + 0.5 * step / planner.r_min() + HEADING_ROUNDING;
+    for (i, p) in case.poses.iter().enumerate() {
+        if report.duplicates.contains(&i) {
+            continue;
+        }
+        let h = p.theta.expect("given");
+        let best = samples
+            .iter()
+            .filter(|q| (q.x - p.x).hypot(q.y - p.y) <= reach)
+            .map(|q| {
+                let e = sordalen::wrap_angle(q.theta - h).abs();
+                e.min(PI_ - e)
+            })
+            .fold(f64::INFINITY, f64::min);
+        prop_assert!(
+            best <= allowed,
+            "pose {i}: heading off by {best} > {allowed}"
+        );
+    }
+    let last = case.poses[case.poses.len() - 1];
+    let goal = fitted.route.goal();
+    prop_assert_eq!(
+        (goal.x, goal.y, goal.theta),
+        (last.x, last.y, last.theta.unwrap())
+    );
+    Ok(())
 }
 
 /// A grid of cells of side `cell` over `points`, for nearest-point queries.
@@ -299,12 +363,13 @@ proptest! {
     /// Checks proofs/fit.md §1: on smooth curves, staircases and paths with cusps the sampled
     /// Hausdorff distance between the fitted curve and the kept polyline is within the bound
     /// the fit verified (≤ the tolerance) plus the sampling error σ/2 and `HAUSDORFF_ROUNDING`;
-    /// with §2–§4 and §7 on the same fits.
+    /// with §2–§4, §7 and §13 on the same fits.
     #[test]
     fn fits_stay_within_the_tolerance(case in dense::dense_case()) {
         let planner = planner();
         let fitted = accepted(fit(&planner, &case), &case)?;
         check_fitted(&planner, &case, &fitted)?;
+        check_held_headings(&planner, &case, &fitted)?;
     }
 
     /// Checks proofs/fit.md §5: every cusp of a path with cusps is found at its index, and is
@@ -315,6 +380,7 @@ proptest! {
         let fitted = accepted(fit(&planner, &case), &case)?;
         check_cusps(&case, &fitted)?;
         check_fitted(&planner, &case, &fitted)?;
+        check_held_headings(&planner, &case, &fitted)?;
     }
 
     /// Checks proofs/fit.md §6: a straight staircase of `steps` grid steps is fitted with at
@@ -973,4 +1039,45 @@ fn a_fit_of_subnormal_settings_returns_without_a_panic() {
         &fit,
     );
     assert_eq!(r.map(|f| f.report), Err(RouteError::NoPath { index: 0 }));
+}
+
+/// Checks proofs/fit.md §4 and §13: a line and a quarter circle of radius 1 m with exact
+/// headings, at r_min = 0.5 m, ε = 0.02 and 50 Hz, ends at the last input pose exactly (heading
+/// π/2, where the fit without held headings ended at 1.4625 rad), with 4 pieces (a line, an arc
+/// into the quarter circle, and the biarc to the goal pose) and every heading held; without the
+/// headings the goal heading is the curve's tangent.
+#[test]
+fn a_line_and_a_quarter_circle_end_with_the_goal_heading() {
+    use core::f64::consts::FRAC_PI_2;
+    let path = |headings: bool| -> Vec<DensePose> {
+        let h = |p: DensePose, t: f64| if headings { p.with_heading(t) } else { p };
+        let mut poses: Vec<DensePose> = (0..40)
+            .map(|i| h(DensePose::new(0.05 * i as f64, 0.0), 0.0))
+            .collect();
+        poses.extend((0..=31).map(|i| {
+            let phi = i as f64 / 31.0 * FRAC_PI_2;
+            h(DensePose::new(2.0 + phi.sin(), 1.0 - phi.cos()), phi)
+        }));
+        poses
+    };
+    let planner = Planner::new(0.5, 0.4, Gains::new(2.0, 2.0).unwrap())
+        .unwrap()
+        .with_rate(50.0)
+        .unwrap()
+        .with_eps(0.02)
+        .unwrap();
+    let given = path(true);
+    let fitted = planner.fit(&given, &Fit::new()).unwrap();
+    let last = given[given.len() - 1];
+    let goal = fitted.route.goal();
+    assert_eq!((goal.x, goal.y, goal.theta), (last.x, last.y, FRAC_PI_2));
+    assert_eq!(fitted.report.pieces, 4);
+    assert_eq!(fitted.report.derived_headings, 0);
+    let segs = fitted.route.segments();
+    let end = segs[segs.len() - 1].end();
+    assert!(sordalen::wrap_angle(end.theta - FRAC_PI_2).abs() <= GOAL_HEADING_ROUNDING);
+    let bare = planner.fit(&path(false), &Fit::new()).unwrap();
+    let segs = bare.route.segments();
+    assert_eq!(bare.route.goal().theta, segs[segs.len() - 1].end().theta);
+    assert!((bare.route.goal().theta - FRAC_PI_2).abs() > DEFAULT_FIT_HEADING_TOLERANCE);
 }

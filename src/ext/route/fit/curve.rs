@@ -47,11 +47,18 @@ pub(super) struct Dense {
     pub psi: Vec<f64>,
     /// The indices of the ends of the runs: the cusps, then the last point.
     pub ends: Vec<usize>,
+    /// The held heading at each point: the given consistent heading of a kept pose, `None` at
+    /// the points inserted and where the heading is derived.
+    pub held: Vec<Option<f64>>,
+    /// The heading tolerance the held headings are held to \[rad\].
+    pub heading_tol: f64,
+    /// The cart heading the curve ends with where it is held (proofs/fit.md §4).
+    pub goal_heading: Option<f64>,
 }
 
 /// `prep`'s polyline with points inserted so that consecutive points are at most
 /// [`DENSIFY_PER_TOLERANCE`]·`tol` apart; the polyline is unchanged.
-pub(super) fn densify(prep: &Prepared, tol: f64) -> Result<Dense, RouteError> {
+pub(super) fn densify(prep: &Prepared, tol: f64, heading_tol: f64) -> Result<Dense, RouteError> {
     let spacing = DENSIFY_PER_TOLERANCE * tol;
     let p = &prep.points;
     let counts: Vec<f64> = p
@@ -71,7 +78,8 @@ pub(super) fn densify(prep: &Prepared, tol: f64) -> Result<Dense, RouteError> {
         });
     }
     let total = total as usize + 1; // exact: an integer below MAX_DENSE_POINTS
-    let (mut q, mut src, mut psi) = (
+    let (mut q, mut src, mut psi, mut held) = (
+        Vec::with_capacity(total),
         Vec::with_capacity(total),
         Vec::with_capacity(total),
         Vec::with_capacity(total),
@@ -96,6 +104,7 @@ pub(super) fn densify(prep: &Prepared, tol: f64) -> Result<Dense, RouteError> {
                 )
             });
             src.push(k);
+            held.push(if t == 0 { prep.held[k] } else { None });
             psi.push(if t == 0 && after_cusp {
                 // The cusp ends its run: the direction it is reached in.
                 prep.travel[k]
@@ -109,6 +118,7 @@ pub(super) fn densify(prep: &Prepared, tol: f64) -> Result<Dense, RouteError> {
     let n = p.len() - 1;
     q.push(p[n]);
     src.push(n);
+    held.push(prep.held[n]);
     psi.push(prep.travel[n]);
     ends.push(q.len() - 1);
     let delta = q
@@ -121,6 +131,9 @@ pub(super) fn densify(prep: &Prepared, tol: f64) -> Result<Dense, RouteError> {
         src,
         psi,
         ends,
+        held,
+        heading_tol,
+        goal_heading: prep.goal_heading,
     })
 }
 
@@ -227,13 +240,135 @@ fn verify(
         let (s, d) = nearest(k, len, local(&start, direction, dense.q[j]));
         let gap = s - s_prev;
         let pair = 0.5 * (d_prev + d + dense.delta[j - 1].max(gap));
-        if !(gap >= 0.0 && pair <= set.tol) {
+        if !(gap >= 0.0 && pair <= set.tol && holds(set, dense.held[j], start.theta + k * s)) {
             return Err(j);
         }
         bound = bound.max(pair);
         (s_prev, d_prev) = (s, d);
     }
     Ok(Piece { seg, a, b, bound })
+}
+
+/// Whether the curve's heading `theta` at a point's parameter holds its held heading `held`
+/// within the heading tolerance, forwards or backwards (proofs/fit.md §13); `true` where none is
+/// held.
+fn holds(set: &Settings, held: Option<f64>, theta: f64) -> bool {
+    held.is_none_or(|h| {
+        let e = wrap_angle(theta - h).abs();
+        e.min(PI - e) <= set.heading_tol
+    })
+}
+
+/// The most the goal heading of the curve's last segment, as built, may differ from the held
+/// goal heading \[rad\]: the rounding of the biarc's construction (proofs/fit.md §4).
+pub const GOAL_HEADING_ROUNDING: f64 = 1e-9;
+
+/// The fraction of the heading tolerance that the search's intervals of curvature hold a held
+/// heading to (the check holds it to the whole tolerance): as `BAND_PER_TOLERANCE` for the
+/// position (proofs/fit.md §13).
+pub const HEADING_BAND_PER_TOLERANCE: f64 = 0.8;
+
+/// The biarc from `start` driven `direction` to q_b with the cart heading `goal` there (the two
+/// arcs of equal tangent lengths, proofs/fit.md §4), checked over the points a..=b as `verify`
+/// checks a piece (each point on the first arc until its nearest point on the second is nearer
+/// or it lies past the first's end, then on the second; q_b on the second); each arc of radius
+/// ≥ r_min turning at most π, and the second's end heading within `GOAL_HEADING_ROUNDING` of
+/// `goal`. `Err(j)`: the first point that fails.
+fn verify_biarc(
+    set: &Settings,
+    dense: &Dense,
+    start: Pose<f64>,
+    direction: f64,
+    goal: f64,
+    (a, b): (usize, usize),
+) -> Result<[Piece; 2], usize> {
+    let k_max = 1.0 / set.r_min;
+    let (vx, vy) = local(&start, direction, dense.q[b]);
+    let phi = wrap_angle(goal - start.theta);
+    let (sp, cp) = phi.sin_cos();
+    let (tx, ty) = (1.0 + cp, sp);
+    let vt = vx * tx + vy * ty;
+    let vv = vx * vx + vy * vy;
+    // d solves 2(cos φ − 1)d² − 2(v·t)d + v·v = 0, the root written without cancellation.
+    let disc = vt * vt - 2.0 * (cp - 1.0) * vv;
+    let d = vv / (vt + disc.sqrt());
+    if !(d > 0.0 && d.is_finite()) {
+        return Err(b);
+    }
+    let (jx, jy) = (0.5 * (d + vx - d * cp), 0.5 * (vy - d * sp));
+    let arc = |k: f64, (x, y): (f64, f64)| -> Option<f64> {
+        if !(k.abs() <= k_max) {
+            return None;
+        }
+        let len = if k == 0.0 {
+            x
+        } else {
+            let t = (k.abs() * x).atan2(1.0 - k * y);
+            if t.is_nan() || t > MAX_PIECE_TURN {
+                return None;
+            }
+            t / k.abs()
+        };
+        (len > 1e-3 * set.tol).then_some(len)
+    };
+    let k1 = 2.0 * jy / (jx * jx + jy * jy);
+    let len1 = arc(k1, (jx, jy)).ok_or(b)?;
+    let (seg1, k1) = segment(set, start, direction, k1, len1);
+    let mid = seg1.end();
+    let (x2, y2) = local(&mid, direction, dense.q[b]);
+    let k2 = 2.0 * y2 / (x2 * x2 + y2 * y2);
+    let len2 = arc(k2, (x2, y2)).ok_or(b)?;
+    let (seg2, k2) = segment(set, mid, direction, k2, len2);
+    if !(wrap_angle(seg2.end().theta - goal).abs() <= GOAL_HEADING_ROUNDING) {
+        return Err(b);
+    }
+    let qa = dense.q[a];
+    let (mut s_prev, mut d_prev) = (0.0, (qa.0 - start.x).hypot(qa.1 - start.y));
+    let mut bounds = [d_prev, 0.0];
+    let mut on_second = false;
+    let mut m = a;
+    for j in a + 1..=b {
+        let (s2, d2) = nearest(k2, len2, local(&mid, direction, dense.q[j]));
+        if !on_second {
+            let (s1, d1) = nearest(k1, len1, local(&start, direction, dense.q[j]));
+            if j < b && s1 < len1 && d1 <= d2 {
+                let gap = s1 - s_prev;
+                let pair = 0.5 * (d_prev + d1 + dense.delta[j - 1].max(gap));
+                if !(gap >= 0.0
+                    && pair <= set.tol
+                    && holds(set, dense.held[j], start.theta + k1 * s1))
+                {
+                    return Err(j);
+                }
+                bounds[0] = bounds[0].max(pair);
+                (s_prev, d_prev, m) = (s1, d1, j);
+                continue;
+            }
+            on_second = true;
+        }
+        let s = len1 + s2;
+        let gap = s - s_prev;
+        let pair = 0.5 * (d_prev + d2 + dense.delta[j - 1].max(gap));
+        if !(gap >= 0.0 && pair <= set.tol && holds(set, dense.held[j], mid.theta + k2 * s2)) {
+            return Err(j);
+        }
+        bounds[1] = bounds[1].max(pair);
+        (s_prev, d_prev) = (s, d2);
+    }
+    Ok([
+        Piece {
+            seg: seg1,
+            a,
+            b: m,
+            bound: bounds[0],
+        },
+        Piece {
+            seg: seg2,
+            a: m,
+            b,
+            bound: bounds[1],
+        },
+    ])
 }
 
 /// The curvatures tried for a piece that ends at a cusp: the interval cut into this many
@@ -275,6 +410,7 @@ fn scan(
     out: &mut Vec<(f64, f64)>,
 ) {
     out.clear();
+    let h_band = HEADING_BAND_PER_TOLERANCE * dense.heading_tol;
     let (mut lo, mut hi) = (-k_max, k_max);
     for j in a + 1..=cap {
         let (x, y) = local(pose, direction, dense.q[j]);
@@ -291,6 +427,30 @@ fn scan(
         if den > 0.0 {
             lo = lo.max(2.0 * (y - d) / den);
             hi = hi.min(2.0 * (y + d) / den);
+            // A held heading: the tangent at q's radial projection turns by
+            // α(κ) = atan2(κx, 1 − κy) from the start's, increasing in κ where x > 0, so
+            // |α − e| ≤ h_band is κ ∈ [κ(e − h_band), κ(e + h_band)], κ(α) = sin α/(x cos α +
+            // y sin α) where that denominator is > 0 (else no bound on that side).
+            if let (Some(h), true) = (dense.held[j], x > 0.0) {
+                let mut e = wrap_angle(h - pose.theta);
+                if e > 0.5 * PI {
+                    e -= PI;
+                } else if e < -0.5 * PI {
+                    e += PI;
+                }
+                let k_of = |alpha: f64| {
+                    let alpha = alpha.clamp(-0.5 * PI, 0.5 * PI);
+                    let (sa, ca) = alpha.sin_cos();
+                    let den = x * ca + y * sa;
+                    (den > 0.0).then(|| sa / den)
+                };
+                if let Some(k) = k_of(e - h_band) {
+                    lo = lo.max(k);
+                }
+                if let Some(k) = k_of(e + h_band) {
+                    hi = hi.min(k);
+                }
+            }
         }
         if lo.is_nan() || hi.is_nan() || lo > hi {
             break;
@@ -427,13 +587,13 @@ pub(super) fn fit_curve(
             *work += b - a;
             verify(set, dense, pose, direction, k, (a, b))
         };
-        // The piece from `from` (driven `dir`) from point b that ends at the run's end point
-        // exactly: the circle through it, if its curvature is admissible and it verifies.
-        let final_from = |from: &Pose<f64>,
-                          dir: f64,
-                          b: usize,
-                          work: &mut usize,
-                          buf: &mut Vec<(f64, f64)>|
+        // The circle from `from` (driven `dir`) from point b through the run's end point, if
+        // its curvature is admissible and it verifies.
+        let final_circle = |from: &Pose<f64>,
+                            dir: f64,
+                            b: usize,
+                            work: &mut usize,
+                            buf: &mut Vec<(f64, f64)>|
          -> Option<Piece> {
             scan(dense, from, dir, (b, run_end), d_band, k_max, None, buf);
             *work += buf.len() + 1;
@@ -449,11 +609,40 @@ pub(super) fn fit_curve(
             *work += run_end - b;
             verify(set, dense, *from, dir, k_end, (b, run_end)).ok()
         };
+        // The piece from `from` (driven `dir`) from point b that ends at the run's end point
+        // exactly: the circle through it, if its curvature is admissible and it verifies; at the
+        // last point with a held goal heading, that circle where it ends with the goal heading
+        // (to `GOAL_HEADING_ROUNDING`), else the biarc to the goal pose (proofs/fit.md §4).
+        let final_from = |from: &Pose<f64>,
+                          dir: f64,
+                          b: usize,
+                          work: &mut usize,
+                          buf: &mut Vec<(f64, f64)>|
+         -> Option<(Piece, Option<Piece>)> {
+            let goal = dense.goal_heading.filter(|_| run_end == last);
+            let one = final_circle(from, dir, b, work, buf);
+            match (goal, one) {
+                (None, one) => one.map(|p| (p, None)),
+                (Some(h), Some(p))
+                    if wrap_angle(p.seg.end().theta - h).abs() <= GOAL_HEADING_ROUNDING =>
+                {
+                    Some((p, None))
+                }
+                (Some(h), _) => {
+                    *work += 2 * (run_end - b);
+                    verify_biarc(set, dense, *from, dir, h, (b, run_end))
+                        .ok()
+                        .map(|[p, q]| (p, Some(q)))
+                }
+            }
+        };
         // A run ends at its end point exactly: the last point, and each cusp, so that the
         // reversed run starts on the data.
         let mut found: Option<Piece> = None;
+        let mut second: Option<Piece> = None;
         if b_max == run_end && run_end == last {
-            found = final_from(&pose, direction, a, &mut work, &mut ahead);
+            (found, second) = final_from(&pose, direction, a, &mut work, &mut ahead)
+                .map_or((None, None), |(p, q)| (Some(p), q));
             // Else end this piece where the piece from its end reaches the run's end point:
             // the farthest of run_end − 1, run_end − 2, run_end − 4, … that does.
             let mut m = 1usize;
@@ -568,6 +757,13 @@ pub(super) fn fit_curve(
         match found {
             Some(p) => {
                 pieces.push(p);
+                let p = match second {
+                    Some(q) => {
+                        pieces.push(q);
+                        q
+                    }
+                    None => p,
+                };
                 pose = p.seg.end();
                 a = p.b;
                 if dense.ends.contains(&a) && a < last {

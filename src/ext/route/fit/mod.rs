@@ -18,15 +18,15 @@ use crate::pose::{Pose, wrap_angle};
 use super::{MIN_SEGMENT_PER_RADIUS, Planner, Route, RouteError, RoutePose, SegmentKind};
 
 pub use curve::{
-    BAND_PER_TOLERANCE, DENSIFY_PER_TOLERANCE, LOCAL_WORK, MAX_DENSE_POINTS, MAX_PIECE_TURN,
-    WORK_PER_POINT,
+    BAND_PER_TOLERANCE, DENSIFY_PER_TOLERANCE, GOAL_HEADING_ROUNDING, HEADING_BAND_PER_TOLERANCE,
+    LOCAL_WORK, MAX_DENSE_POINTS, MAX_PIECE_TURN, WORK_PER_POINT,
 };
 pub use prepare::{DUPLICATE_PER_TOLERANCE, WINDOW_PER_TOLERANCE};
 
 /// The fit of `poses` for `planner` (`Planner::fit`, proofs/fit.md).
 pub(super) fn run(planner: &Planner, poses: &[DensePose], fit: &Fit) -> Result<Fitted, RouteError> {
     let prep = prepare::prepare(poses, fit)?;
-    let dense = curve::densify(&prep, fit.tolerance())?;
+    let dense = curve::densify(&prep, fit.tolerance(), fit.heading_tolerance())?;
     let settings = curve::Settings {
         r_min: planner.r_min(),
         tol: fit.tolerance(),
@@ -79,7 +79,10 @@ pub(super) fn run(planner: &Planner, poses: &[DensePose], fit: &Fit) -> Result<F
         .collect();
     let (xn, yn) = prep.points[prep.points.len() - 1];
     let end = pieces[pieces.len() - 1].seg.end();
-    route.push(RoutePose::new(Pose::new(xn, yn, end.theta)));
+    // The goal heading: the held one where the last pose's heading is consistent (the curve
+    // ends with it to `GOAL_HEADING_ROUNDING`, §4), else the curve's tangent.
+    let goal_theta = prep.goal_heading.unwrap_or(end.theta);
+    route.push(RoutePose::new(Pose::new(xn, yn, goal_theta)));
     let groups: Vec<Vec<(SegmentKind, f64, f64)>> = bounds
         .windows(2)
         .map(|w| {

@@ -36,6 +36,13 @@ pub(super) struct Prepared {
     pub start_heading: f64,
     /// The kept poses whose heading was absent or inconsistent.
     pub derived: usize,
+    /// The given heading of each kept pose where it is consistent (held by the fit within the
+    /// heading tolerance, proofs/fit.md §13), `None` where it is derived.
+    pub held: Vec<Option<f64>>,
+    /// The goal heading the curve ends with: the last pose's given heading where it is
+    /// consistent with the last run's driving direction (proofs/fit.md §4), else `None` (the
+    /// curve's tangent there).
+    pub goal_heading: Option<f64>,
 }
 
 /// Checks `poses` and makes them ready for the curve fit.
@@ -176,6 +183,7 @@ pub(super) fn prepare(poses: &[DensePose], fit: &Fit) -> Result<Prepared, RouteE
     // The direction of travel at each pose: the chord from w behind to w ahead within its run
     // (cut at the run's ends, and at least the neighbouring segment).
     let mut travel = vec![0.0; n];
+    let mut window = vec![(0usize, 0usize); n];
     let mut bounds = vec![0usize];
     bounds.extend(cusps.iter().copied());
     bounds.push(n - 1);
@@ -190,6 +198,7 @@ pub(super) fn prepare(poses: &[DensePose], fit: &Fit) -> Result<Prepared, RouteE
                 (from, to)
             };
             *t = angle(points[from], points[to]);
+            window[k] = (from, to);
         }
     }
     // At a cusp the pose ends one run and starts the next: its direction of travel is that of
@@ -225,6 +234,32 @@ pub(super) fn prepare(poses: &[DensePose], fit: &Fit) -> Result<Prepared, RouteE
     let derived = (0..n)
         .filter(|&k| heading_of(k).is_none_or(|th| !consistent(th, k)))
         .count();
+    // Held (proofs/fit.md §13): a consistent heading whose chord's window holds no given heading
+    // that is inconsistent at its own pose (a grid walk's step headings, a multiple of π/4,
+    // are then not held where the walk's steps turn within the window). `odd[i]`: such poses
+    // before i.
+    let mut odd = vec![0usize; n + 1];
+    for k in 0..n {
+        let bad = heading_of(k).is_some_and(|th| !consistent(th, k));
+        odd[k + 1] = odd[k] + usize::from(bad);
+    }
+    let held: Vec<Option<f64>> = (0..n)
+        .map(|k| {
+            let (from, to) = window[k];
+            heading_of(k).filter(|&th| consistent(th, k) && odd[to + 1] == odd[from])
+        })
+        .collect();
+    let last_direction = if cusps.len() % 2 == 0 {
+        first_direction
+    } else {
+        -first_direction
+    };
+    let end_expected = if last_direction > 0.0 {
+        travel[n - 1]
+    } else {
+        wrap_angle(travel[n - 1] + core::f64::consts::PI)
+    };
+    let goal_heading = held[n - 1].filter(|&th| wrap_angle(th - end_expected).abs() <= tol_h);
     let expected = if first_direction > 0.0 {
         travel[0]
     } else {
@@ -243,5 +278,7 @@ pub(super) fn prepare(poses: &[DensePose], fit: &Fit) -> Result<Prepared, RouteE
         first_direction,
         start_heading,
         derived,
+        held,
+        goal_heading,
     })
 }
