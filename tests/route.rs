@@ -1910,7 +1910,11 @@ fn any_settings() -> impl Strategy<Value = RawSettings> {
                 1 => any_positive(Planner::SCALE_MIN),
             ],
             any_positive(Planner::SCALE_MIN),
-            prop_oneof![8 => extreme(5e-324, Planner::GAIN_MAX), 1 => extreme(Planner::GAIN_MAX, big)],
+            prop_oneof![
+                8 => extreme(Planner::SCALE_MIN, Planner::GAIN_MAX),
+                1 => extreme(Planner::GAIN_MAX, big),
+                1 => extreme(5e-324, Planner::SCALE_MIN),
+            ],
             extreme(5e-324, big),
         ),
         (
@@ -2202,4 +2206,36 @@ fn a_loop_back_with_a_large_gain_and_a_low_acceleration_limit_is_refused() {
     let mut at_max = raw;
     at_max.0.2 = Planner::GAIN_MAX;
     assert_eq!(check_settings(at_max, &route).unwrap(), 2);
+}
+
+/// Checks proofs/route.md §9: the drawn case of a subnormal γ = 8e-323 s⁻¹ (then accepted), whose
+/// Reeds–Shepp route failed `Path::new` at its terminal leg (the speed γ|d|/2 underflowed, so that
+/// γ did not exceed −v/d), is refused: γ below `Planner::SCALE_MIN`.
+#[test]
+fn a_subnormal_gain_is_refused() {
+    let raw = (
+        (1.7825047933367766, 1.0, 8e-323, 5e-324),
+        (None, None, None, None),
+        (None, None, None),
+        (None, None, None),
+    );
+    let route = [
+        RoutePose::from(Pose::new(0.0, 0.0, 0.0)),
+        RoutePose::from(Pose::new(
+            2.8395635928677847,
+            -2.9294954115333005,
+            2.7446091752557136,
+        )),
+        RoutePose::from(Pose::new(
+            0.952282457488617,
+            -4.122855882766789,
+            2.9360521903442174,
+        )),
+    ];
+    let e = build(raw).unwrap().reeds_shepp(&route).unwrap_err();
+    assert!(
+        matches!(e, RouteError::Setting { field: "gamma", .. }),
+        "{e}"
+    );
+    check_settings(raw, &route).unwrap();
 }

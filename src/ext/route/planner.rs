@@ -48,7 +48,7 @@ pub(super) fn setting(
 
 /// Checks r_min, v_cruise and γ against the ranges a route is planned for
 /// ([`Planner::SCALE_MIN`], [`Planner::RADIUS_MAX`], [`Planner::SCALE_MAX`]): r_min in
-/// \[1e-2, 1e13\] m, v_cruise ≥ 1e-2 m/s, γ ≤ 10 s⁻¹ ([`Planner::GAIN_MAX`];
+/// \[1e-2, 1e13\] m, v_cruise ≥ 1e-2 m/s, γ in \[1e-2, 10\] s⁻¹ ([`Planner::GAIN_MAX`];
 /// proofs/route.md §9).
 fn planned_scales(r_min: f64, v_cruise: f64, gains: Gains<f64>) -> Result<(), RouteError> {
     setting(
@@ -64,7 +64,12 @@ fn planned_scales(r_min: f64, v_cruise: f64, gains: Gains<f64>) -> Result<(), Ro
         ">= 1e-2",
     )?;
     let gamma = gains.gamma();
-    setting("gamma", gamma, gamma <= Planner::GAIN_MAX, "<= 10")
+    setting(
+        "gamma",
+        gamma,
+        (Planner::SCALE_MIN..=Planner::GAIN_MAX).contains(&gamma),
+        "in [1e-2, 10]",
+    )
 }
 
 /// Checks a rate or acceleration cap `field` = `value` against its range: ≥
@@ -74,8 +79,9 @@ fn planned_cap(field: &'static str, value: f64) -> Result<(), RouteError> {
 }
 
 impl Planner {
-    /// The least r_min \[m\], v_cruise, v_max \[m/s\], ω_max \[rad/s\], a_lat, a_max \[m/s²\]
-    /// and α_max \[rad/s²\] a route is planned for, 1e-2: below it the speeds and the terminal
+    /// The least r_min \[m\], v_cruise, v_max \[m/s\], γ \[s⁻¹\], ω_max \[rad/s\], a_lat,
+    /// a_max \[m/s²\] and α_max \[rad/s²\] a route is planned for, 1e-2 (a subnormal γ
+    /// underflowed the terminal speed γ|d|/2): below it the speeds and the terminal
     /// leg's length (≈ 2v/γ) come near the round-off of the coordinates or underflow, and the
     /// planned waypoints could fail `Path::new` (proofs/route.md §1, §9).
     pub const SCALE_MIN: f64 = 1e-2;
@@ -110,8 +116,9 @@ impl Planner {
     /// validating for `gains`; no angular-rate limit, Δ_max = π/2, ε = r_min/100, a shortest leg
     /// time of 0.1 s, no stand-still at stops, legs resolved for a 1 kHz controller
     /// ([`DEFAULT_RATE`]). [`Planner::dubins`] and [`Planner::reeds_shepp`] refuse r_min outside
-    /// \[1e-2, 1e13\] m, v_cruise below 1e-2 m/s and γ above 10 s⁻¹ ([`Planner::SCALE_MIN`],
-    /// [`Planner::RADIUS_MAX`], [`Planner::GAIN_MAX`]; `RouteError::Setting`): at such scales
+    /// \[1e-2, 1e13\] m, v_cruise below 1e-2 m/s and γ outside \[1e-2, 10\] s⁻¹
+    /// ([`Planner::SCALE_MIN`], [`Planner::RADIUS_MAX`], [`Planner::GAIN_MAX`];
+    /// `RouteError::Setting`): at such scales
     /// the planned waypoints failed `Path::new` (proofs/route.md §9); for r_min above
     /// [`Planner::SCALE_MAX`] = 1e2 m they still can (N5). A fit ([`Planner::fit`]) does not
     /// check them.
