@@ -1041,8 +1041,8 @@ fn a_fit_of_subnormal_settings_returns_without_a_panic() {
     assert_eq!(r.map(|f| f.report), Err(RouteError::NoPath { index: 0 }));
 }
 
-/// Checks proofs/fit.md §4 and §13: a line and a quarter circle of radius 1 m with exact
-/// headings, at r_min = 0.5 m, ε = 0.02 and 50 Hz, ends at the last input pose exactly (heading
+/// Checks proofs/fit.md §13: a line and a quarter circle of radius 1 m with exact headings
+/// (goal heading as §4 says), at r_min = 0.5 m, ε = 0.02 and 50 Hz, ends at the last input pose exactly (heading
 /// π/2, where the fit without held headings ended at 1.4625 rad), with 4 pieces (a line, an arc
 /// into the quarter circle, and the biarc to the goal pose) and every heading held; without the
 /// headings the goal heading is the curve's tangent.
