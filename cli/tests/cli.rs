@@ -3111,3 +3111,39 @@ fn the_speed_scale_key_is_checked_and_planned() {
         assert_eq!(planned.config(), config(&text), "{value:?}");
     }
 }
+
+/// Checks proofs/cli.md §1: a route setting outside the planner's ranges (proofs/route.md §9) is
+/// rejected naming the table it is written in: γ under `gains`, the acceleration limits under
+/// `limits`, the planner's own settings under `planner`.
+#[test]
+fn route_settings_out_of_the_planners_ranges_name_their_table() {
+    let dubins = fs::read_to_string(Path::new(ROOT).join("scenarios/route_dubins.toml"))
+        .expect("shipped scenario");
+    let sampled = edit(&dubins, "mode = \"continuous\"", "mode = \"sampled\"");
+    let cases = [
+        (edit(&dubins, "gamma = 2.0", "gamma = 20.0"), "gains.gamma"),
+        (
+            edit(&dubins, "cruise = 0.5", "cruise = 0.001"),
+            "planner.cruise",
+        ),
+        (
+            edit(
+                &sampled,
+                "[simulation]",
+                "[limits]\naccel_max = 0.001\n\n[simulation]",
+            ),
+            "limits.accel_max",
+        ),
+        (
+            edit(
+                &sampled,
+                "[simulation]",
+                "[limits]\nalpha_max = 0.001\n\n[simulation]",
+            ),
+            "limits.alpha_max",
+        ),
+    ];
+    for (text, field) in cases {
+        assert_rejected(field, &text, field, "out of range");
+    }
+}

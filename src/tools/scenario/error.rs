@@ -276,6 +276,9 @@ pub(super) fn route_field(error: &RouteError) -> String {
                 "eps" => "accuracy",
                 "a_lat" => "lateral_accel",
                 "v_max" => return "limits.v_max".to_owned(),
+                "accel_max" => return "limits.accel_max".to_owned(),
+                "alpha_max" => return "limits.alpha_max".to_owned(),
+                "gamma" => return "gains.gamma".to_owned(),
                 other => other,
             }
         ),
