@@ -297,7 +297,8 @@ fn verify_biarc(
     }
     let (jx, jy) = (0.5 * (d + vx - d * cp), 0.5 * (vy - d * sp));
     let arc = |k: f64, (x, y): (f64, f64)| -> Option<f64> {
-        if !(k.abs() <= k_max) {
+        // NaN is refused too.
+        if k.abs().partial_cmp(&k_max).is_none_or(|o| o.is_gt()) {
             return None;
         }
         let len = if k == 0.0 {
@@ -319,7 +320,11 @@ fn verify_biarc(
     let k2 = 2.0 * y2 / (x2 * x2 + y2 * y2);
     let len2 = arc(k2, (x2, y2)).ok_or(b)?;
     let (seg2, k2) = segment(set, mid, direction, k2, len2);
-    if !(wrap_angle(seg2.end().theta - goal).abs() <= GOAL_HEADING_ROUNDING) {
+    let off = wrap_angle(seg2.end().theta - goal).abs();
+    if off
+        .partial_cmp(&GOAL_HEADING_ROUNDING)
+        .is_none_or(|o| o.is_gt())
+    {
         return Err(b);
     }
     let qa = dense.q[a];
