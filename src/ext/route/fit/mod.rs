@@ -105,6 +105,10 @@ pub(super) fn run(planner: &Planner, poses: &[DensePose], fit: &Fit) -> Result<F
             cusps: prep.cusps.iter().map(|&c| prep.index[c]).collect(),
             duplicates: prep.duplicates,
             derived_headings: prep.derived,
+            held_headings: (0..prep.points.len())
+                .filter(|&k| prep.held[k].is_some())
+                .map(|k| prep.index[k])
+                .collect(),
         },
     })
 }
@@ -235,6 +239,9 @@ pub struct FitReport {
     pub duplicates: Vec<usize>,
     /// The number of poses whose heading was absent or inconsistent, and so derived.
     pub derived_headings: usize,
+    /// The input indices of the poses whose heading the fit held: the curve's tangent at each is
+    /// within the heading tolerance of it, forwards or backwards (proofs/fit.md §13).
+    pub held_headings: Vec<usize>,
 }
 
 /// A fitted dense path: the route and what the fit did.
