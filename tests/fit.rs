@@ -1084,6 +1084,7 @@ fn a_line_and_a_quarter_circle_end_with_the_goal_heading() {
     assert!((bare.route.goal().theta - FRAC_PI_2).abs() > DEFAULT_FIT_HEADING_TOLERANCE);
 }
 /// A case a property of this file drew (proofs/fit.md §13): a staircase with step headings; (x, y, heading).
+#[allow(clippy::approx_constant)] // the drawn values, written out
 const STAIRCASE_HELD_A: &[(f64, f64, f64)] = &[
     (0.0, 0.0, -2.356194490192345),
     (
@@ -1164,6 +1165,7 @@ fn staircase_held_a_case() -> DenseCase {
 }
 
 /// A case a property of this file drew (proofs/fit.md §13): a straight staircase with step headings (π/2 and 3π/4), which the first held headings (consistent at their own pose only) refused; (x, y, heading).
+#[allow(clippy::approx_constant)] // the drawn values, written out
 const STAIRCASE_HELD_B: &[(f64, f64, f64)] = &[
     (0.0, 0.0, 1.5707963267948966),
     (0.0, 0.025, 1.5707963267948966),
@@ -1223,6 +1225,7 @@ fn staircase_held_b_case() -> DenseCase {
 }
 
 /// A case a property of this file drew (proofs/fit.md §13): a path with cusps with one heading inconsistent near its cusp; (x, y, heading).
+#[allow(clippy::approx_constant)] // the drawn values, written out
 const CUSPS_ONE_DERIVED_A: &[(f64, f64, f64)] = &[
     (0.0, 0.0, 0.0),
     (
@@ -1620,6 +1623,7 @@ fn cusps_one_derived_a_case() -> DenseCase {
 }
 
 /// A case a property of this file drew (proofs/fit.md §13): a path with cusps with one heading inconsistent near its cusp; (x, y, heading).
+#[allow(clippy::approx_constant)] // the drawn values, written out
 const CUSPS_ONE_DERIVED_B: &[(f64, f64, f64)] = &[
     (
         0.000220877515436239,
