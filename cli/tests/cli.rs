@@ -1122,7 +1122,7 @@ const SUMMARY_KEYS: [&str; 20] = [
 /// decimals.
 const MEASURED_ARRIVALS: [(&str, f64, i32); 11] = [
     ("corridor", 28.544, 3),
-    ("dense_parking", 42.54, 2),
+    ("dense_parking", 42.92, 2),
     ("dense_room", 46.74, 2),
     ("point", 13.427, 3),
     ("cusp", 28.508, 3),

@@ -525,7 +525,9 @@ fn plan_writes_a_dense_scenario_that_runs_as_the_fit() {
 /// Checks proofs/cli.md §11: `check` on each shipped dense scenario exits 0 and prints the fit's
 /// report as the library has it (`Scenario::dense`): the input poses, the pieces, the waypoints,
 /// the max deviation and the tolerance, the cusps and the duplicates with the line or entry of
-/// each, the derived headings; the fitted headings give no heading-mismatch warning.
+/// each, the derived headings; a heading-mismatch warning only where a fitted piece shorter than
+/// the resolution length was merged into the leg out of that waypoint (`Route::merged_legs`,
+/// proofs/route.md §11), and none in the room.
 #[test]
 fn check_reports_the_fit() {
     for (name, file, _) in SHIPPED_DENSE {
@@ -534,11 +536,27 @@ fn check_reports_the_fit() {
         let report = &dense.report;
         let r = sordalen([OsStr::new("check"), shipped_path(name).as_os_str()]);
         assert_eq!(r.code, Some(0), "{name}: {}", r.stderr);
-        assert!(
-            !r.stderr.contains("heading mismatch"),
-            "{name}: {}",
-            r.stderr
-        );
+        let merged = scenario.route().expect("a fitted route").merged_legs();
+        for line in r.stderr.lines().filter(|l| l.contains("heading mismatch")) {
+            // `warning: waypoints[j]: heading mismatch …`: the start of leg j + 1.
+            let j: usize = line
+                .split("waypoints[")
+                .nth(1)
+                .and_then(|rest| rest.split(']').next())
+                .and_then(|j| j.parse().ok())
+                .unwrap_or_else(|| panic!("{name}: unreadable warning {line:?}"));
+            assert!(
+                merged.contains(&(j + 1)),
+                "{name}: a mismatch at waypoint {j}, whose leg out was not merged ({merged:?}): {line}"
+            );
+        }
+        if name == "dense_room" {
+            assert!(
+                !r.stderr.contains("heading mismatch"),
+                "{name}: {}",
+                r.stderr
+            );
+        }
         let named = |indices: &[usize]| {
             if indices.is_empty() {
                 return "none".to_owned();
