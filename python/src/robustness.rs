@@ -8,14 +8,15 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use sordalen::robustness::{
-    self as rob, Header, MergeError, Merger, Part, Report, RunRecord, Shard, Study,
+    self as rob, Header, MergeError, Merger, Part, RunRecord, Shard, Study,
 };
 use sordalen::sweep;
 
 use crate::errors::{SordalenError, field_error, guard};
 use crate::scenario::load;
 
-/// The outputs of a sweep from its sorted records (as the command line's `robustness_outputs`).
+/// The outputs of a sweep from its sorted records: the three files of `robustness::files`, which
+/// the command line writes, and the runs as columns.
 fn outputs<'py>(
     py: Python<'py>,
     header: &Header,
@@ -23,23 +24,19 @@ fn outputs<'py>(
     records: &[RunRecord],
 ) -> PyResult<Bound<'py, PyDict>> {
     let cells = header.axes.cells();
-    let (runs_csv, json, svg) = py.detach(|| {
-        let report = Report::new(header.clone(), shard, records);
-        let json = serde_json::to_string_pretty(&report).map(|j| j + "\n");
-        let svg = rob::figure::svg(&report);
-        (rob::runs_csv(&cells, records), json, svg)
-    });
-    let json = json.map_err(|e| SordalenError::new_err(e.to_string()))?;
-    let svg = svg.map_err(|e| {
-        SordalenError::new_err(format!(
-            "{}: the sweep cannot be drawn: {e}",
-            header.scenario
-        ))
-    })?;
+    let files = py
+        .detach(|| rob::files(header, shard, records))
+        .map_err(|e| match e {
+            rob::FilesError::Json(e) => SordalenError::new_err(e.to_string()),
+            rob::FilesError::Figure(e) => SordalenError::new_err(format!(
+                "{}: the sweep cannot be drawn: {e}",
+                header.scenario
+            )),
+        })?;
     let out = PyDict::new(py);
-    out.set_item("runs_csv", runs_csv)?;
-    out.set_item("cells_json", json)?;
-    out.set_item("svg", svg)?;
+    out.set_item("runs_csv", files.runs_csv)?;
+    out.set_item("cells_json", files.cells_json)?;
+    out.set_item("svg", files.svg)?;
     out.set_item("table", rob::table(header, records))?;
     out.set_item("shard", shard.map(|s| (s.k, s.n)))?;
     let cols = PyDict::new(py);

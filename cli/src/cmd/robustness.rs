@@ -8,7 +8,7 @@ use std::path::{Path as FsPath, PathBuf};
 use anyhow::anyhow;
 
 use sordalen::robustness::{
-    self as rob, Header, MergeError, Merger, Part, Report, RunRecord, Shard, Study,
+    self as rob, Header, MergeError, Merger, Part, RunRecord, Shard, Study,
 };
 use sordalen::sweep;
 
@@ -23,19 +23,17 @@ pub(crate) fn robustness_outputs(
     records: &[RunRecord],
     out: &FsPath,
 ) -> Result<(Vec<Output>, String), Failure> {
-    let cells = header.axes.cells();
-    let report = Report::new(header.clone(), shard, records);
-    let json = serde_json::to_string_pretty(&report).map_err(other)? + "\n";
-    let svg = rob::figure::svg(&report).map_err(|e| {
-        input(anyhow!(
+    let files = rob::files(header, shard, records).map_err(|e| match e {
+        rob::FilesError::Json(e) => other(e),
+        rob::FilesError::Figure(e) => input(anyhow!(
             "{}: the sweep cannot be drawn: {e}",
             header.scenario
-        ))
+        )),
     })?;
     let outputs = vec![
-        output("runs.csv", rob::runs_csv(&cells, records)),
-        output("cells.json", json),
-        output("robustness.svg", svg),
+        output("runs.csv", files.runs_csv),
+        output("cells.json", files.cells_json),
+        output("robustness.svg", files.svg),
     ];
     let mut table = rob::table(header, records);
     let shard_note = shard.map_or_else(String::new, |s| format!(" (shard {}/{})", s.k, s.n));
@@ -44,7 +42,7 @@ pub(crate) fn robustness_outputs(
         "{}: {} runs in {} cells{shard_note}; h_max = {:?} s; wrote runs.csv, cells.json, robustness.svg to {}",
         header.scenario,
         records.len(),
-        cells.len(),
+        header.axes.cells().len(),
         header.h_max,
         out.display()
     );

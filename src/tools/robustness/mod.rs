@@ -36,12 +36,14 @@ use crate::sweep::{Axis, Sweep};
 mod csv;
 #[cfg(feature = "plot")]
 pub mod figure;
+mod files;
 mod merge;
 mod plant;
 mod run;
 mod stats;
 
 pub use csv::{CsvError, RUNS_HEADER, parse_runs_csv, runs_csv};
+pub use files::{Files, FilesError, files};
 pub use merge::{MergeError, Merged, Merger, Part, merge, read_cells_header};
 pub use plant::{delay_margin, lag_factors};
 pub use run::{LegArc, Shard, Study, run_sweep, shard_len, simulate};
