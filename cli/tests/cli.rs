@@ -1,6 +1,10 @@
 //! The `sordalen` binary run as a user would run it (proofs/cli.md): scenario files good and bad,
 //! the exit codes and the one-line errors, the all-or-nothing outputs, and the four commands.
 
+// What the command line's tests share (cli/tests/common).
+mod common;
+use common::{BIN, ROOT, Ran, entries, error_line, read, shipped_path, sordalen, tempdir};
+
 // The shared parts of the library's tests (tests/common) that these tests use.
 #[path = "../../tests/common/strategies.rs"]
 mod strategies;
@@ -8,7 +12,7 @@ use strategies::*;
 
 use std::ffi::OsStr;
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use approx::assert_abs_diff_eq;
@@ -16,10 +20,6 @@ use core::f64::consts::{FRAC_PI_2, PI};
 use proptest::prelude::*;
 use sordalen::scenario::Scenario;
 use sordalen::{Gains, Pose, Waypoint, circle, error_frame, law};
-
-const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
-/// The repository root: the scenarios and proofs the tests read are there.
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 /// The shipped scenarios and whether each must arrive within its duration.
 const SHIPPED: [&str; 7] = [
@@ -61,29 +61,6 @@ const ARRIVAL_TOL: f64 = 3.0e-8;
 /// circle-map.md §5 bounds the error of a by 1e-12 relative.
 const D_TOL: f64 = 1e-12;
 
-/// The result of one run of the binary.
-struct Ran {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-fn sordalen<I, S>(args: I) -> Ran
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<OsStr>,
-{
-    let out = Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    Ran {
-        code: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    }
-}
-
 fn shipped(name: &str) -> String {
     fs::read_to_string(
         Path::new(ROOT)
@@ -91,16 +68,6 @@ fn shipped(name: &str) -> String {
             .join(format!("{name}.toml")),
     )
     .expect("shipped scenario")
-}
-
-fn shipped_path(name: &str) -> PathBuf {
-    Path::new(ROOT)
-        .join("scenarios")
-        .join(format!("{name}.toml"))
-}
-
-fn tempdir() -> tempfile::TempDir {
-    tempfile::tempdir().expect("temporary directory")
 }
 
 /// `text` with the one occurrence of `from` replaced by `to`.
@@ -120,32 +87,6 @@ fn edit_waypoint(text: &str, i: usize, from: &str, to: &str) -> String {
     );
     parts[i] = parts[i].replacen(from, to, 1);
     parts.join("[[waypoints]]")
-}
-
-/// The single stderr line, which must start with `error: `.
-fn error_line(r: &Ran) -> &str {
-    let lines: Vec<&str> = r.stderr.lines().collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "expected one stderr line, got {:?}",
-        r.stderr
-    );
-    assert!(
-        lines[0].starts_with("error: "),
-        "not an error line: {:?}",
-        lines[0]
-    );
-    lines[0]
-}
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .expect("readable directory")
-        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
 }
 
 /// Runs `simulate` and `check` on `text`: both exit 2 with one line `error: …` that contains
@@ -183,10 +124,6 @@ fn assert_rejected(case: &str, text: &str, field: &str, phrase: &str) {
             entries(&out)
         );
     }
-}
-
-fn read(path: &Path) -> String {
-    fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
 }
 
 fn parse_f64(s: &str) -> f64 {

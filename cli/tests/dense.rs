@@ -2,6 +2,10 @@
 //! their errors, the `[dense]` and `[planner] kind = "fit"` tables, `plan`, `check`, `simulate`
 //! and `robustness` on dense scenarios, and the two shipped ones.
 
+// What the command line's tests share (cli/tests/common).
+mod common;
+use common::{ROOT, entries, error_line, read, shipped_path, sordalen, tempdir};
+
 // The shared parts of the library's tests (tests/common) that these tests use.
 #[path = "../../tests/common/strategies.rs"]
 mod strategies;
@@ -13,8 +17,7 @@ mod dense_paths;
 
 use std::ffi::OsStr;
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
 use core::f64::consts::PI;
 use proptest::prelude::*;
@@ -22,77 +25,10 @@ use sordalen::scenario::{QUATERNION_NORM_TOL, Scenario, yaw};
 use sordalen::wrap_angle;
 use strategies::{any_finite, log_uniform};
 
-const BIN: &str = env!("CARGO_BIN_EXE_sordalen");
-/// The repository root: the scenarios the tests read are there.
-const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-
 /// The largest |yaw(s·q(θ)) − θ| \[rad\] for the quaternion q(θ) = (0, 0, sin θ/2, cos θ/2) of a
 /// heading θ scaled by s within [`QUATERNION_NORM_TOL`] of 1: atan2 of (s²·sin θ, s²·cos θ), each
 /// rounded a few times, is θ to a few ulps of π.
 const YAW_TOL: f64 = 4.0 * f64::EPSILON * PI;
-
-/// The result of one run of the binary.
-struct Ran {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-fn sordalen<I, S>(args: I) -> Ran
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<OsStr>,
-{
-    let out = Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    Ran {
-        code: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    }
-}
-
-fn tempdir() -> tempfile::TempDir {
-    tempfile::tempdir().expect("temporary directory")
-}
-
-fn read(path: &Path) -> String {
-    fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
-}
-
-fn shipped_path(name: &str) -> PathBuf {
-    Path::new(ROOT)
-        .join("scenarios")
-        .join(format!("{name}.toml"))
-}
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = fs::read_dir(dir)
-        .expect("readable directory")
-        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
-
-/// The single stderr line, which must start with `error: `.
-fn error_line(r: &Ran) -> &str {
-    let lines: Vec<&str> = r.stderr.lines().collect();
-    assert_eq!(
-        lines.len(),
-        1,
-        "expected one stderr line, got {:?}",
-        r.stderr
-    );
-    assert!(
-        lines[0].starts_with("error: "),
-        "not an error line: {:?}",
-        lines[0]
-    );
-    lines[0]
-}
 
 /// A dense scenario's text without its `[dense]` table: a fit planner, sampled at 50 Hz.
 const BASE: &str = "[gains]\ngamma = 2.0\nk = 2.0\n\n\
