@@ -344,12 +344,7 @@ impl<T: Real> Limits<T> {
     /// is NaN or outside (0, 1] caps nothing.
     #[must_use]
     pub fn limit_velocity_capped(&self, desired: Command<T>, cap: T) -> Limited<T> {
-        let cap = if cap > T::zero() && cap <= T::one() {
-            cap
-        } else {
-            T::one()
-        };
-        let s = self.scale(desired).min(cap);
+        let s = self.scale(desired).min(valid_cap(cap));
         let command = if s == T::one() {
             desired
         } else {
@@ -414,11 +409,7 @@ impl<T: Real> Limits<T> {
         cap: T,
     ) -> Limited<T> {
         let zero = T::zero();
-        let cap = if cap > zero && cap <= T::one() {
-            cap
-        } else {
-            T::one()
-        };
+        let cap = valid_cap(cap);
         let s_vel = self.scale(desired);
         let scaled = |s: T| Command {
             v: desired.v * s,
@@ -492,6 +483,16 @@ impl<T: Real> Limits<T> {
             v: clamp(u.v, previous.v, dv),
             omega: clamp(u.omega, previous.omega, dw),
         }
+    }
+}
+
+/// A scale cap in (0, 1] as given, or 1 (no cap) for one that is NaN or outside it.
+#[inline]
+fn valid_cap<T: Real>(cap: T) -> T {
+    if cap > T::zero() && cap <= T::one() {
+        cap
+    } else {
+        T::one()
     }
 }
 
@@ -571,7 +572,7 @@ impl<T: Real> SpeedLimit<T> {
             Self::Absolute(_) => one,
             Self::Fraction(p) => p,
         };
-        if s > T::zero() && s <= one { s } else { one }
+        valid_cap(s)
     }
 }
 
