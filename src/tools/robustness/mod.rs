@@ -36,6 +36,7 @@ use crate::sweep::{Axis, Sweep};
 mod csv;
 #[cfg(feature = "plot")]
 pub mod figure;
+#[cfg(feature = "plot")]
 mod files;
 mod merge;
 mod plant;
@@ -43,6 +44,7 @@ mod run;
 mod stats;
 
 pub use csv::{CsvError, RUNS_HEADER, parse_runs_csv, runs_csv};
+#[cfg(feature = "plot")]
 pub use files::{Files, FilesError, files};
 pub use merge::{MergeError, Merged, Merger, Part, merge, read_cells_header};
 pub use plant::{delay_margin, lag_factors};
